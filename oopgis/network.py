@@ -1,0 +1,369 @@
+"""Networks as plain arrays in a metric CRS: coordinates, undirected edges, lengths, CSR adjacency."""
+
+from __future__ import annotations
+
+from collections.abc import Hashable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import networkx as nx
+import numpy as np
+import pyproj
+import shapely
+
+from .errors import CRSError, NetworkError
+
+HEURISTICS = ("euclidean", "octile", "none")
+
+
+def _as_crs(crs: Any) -> pyproj.CRS | None:
+    """Return ``crs`` as a :class:`pyproj.CRS` (``None`` stays ``None``: a local Cartesian frame)."""
+    if crs is None or isinstance(crs, pyproj.CRS):
+        return crs
+    try:
+        return pyproj.CRS.from_user_input(crs)
+    except pyproj.exceptions.CRSError as exc:
+        msg = f"crs {crs!r} is not a known coordinate reference system: {exc}"
+        raise CRSError(msg) from None
+
+
+@dataclass(frozen=True, eq=False)
+class Network:
+    """An undirected, weighted network embedded in a metric plane.
+
+    Build one with :meth:`from_arrays` or :meth:`from_networkx` (or a source in
+    :mod:`oopgis.sources`) rather than directly.
+
+    Attributes
+    ----------
+    xy : numpy.ndarray
+        ``(N, 2)`` float64 node coordinates in the units of ``crs`` (metres).
+    edges : numpy.ndarray
+        ``(E, 2)`` int64 node indices of each undirected edge.
+    length : numpy.ndarray
+        ``(E,)`` float64 edge lengths ``ℓ(e)``.
+    crs : pyproj.CRS or None
+        Coordinate reference system; ``None`` is a local Cartesian frame in metres (the lattice).
+    geometry : numpy.ndarray or None
+        ``(E,)`` shapely LineStrings oriented from ``edges[:, 0]`` to ``edges[:, 1]``, or ``None``
+        when every edge is the straight segment between its end nodes.
+    node_ids : numpy.ndarray or None
+        The node identifiers of the source (OSM ids, raster cells), ``None`` for ``0..N-1``.
+    heuristic : str
+        Admissible A* heuristic valid for this network: ``"euclidean"`` (any network whose edge
+        lengths are at least the straight-line distance between their ends), ``"octile"`` (square
+        8-adjacency lattices) or ``"none"`` (plain Dijkstra).
+    spacing : float
+        Lattice spacing used by the octile heuristic (1.0 elsewhere).
+    indptr, indices, adj_edge : numpy.ndarray
+        CSR adjacency: the neighbours of node ``u`` are ``indices[indptr[u]:indptr[u+1]]`` in
+        ascending order, reached through edges ``adj_edge[indptr[u]:indptr[u+1]]``.
+    """
+
+    xy: np.ndarray
+    edges: np.ndarray
+    length: np.ndarray
+    crs: pyproj.CRS | None = None
+    geometry: np.ndarray | None = None
+    node_ids: np.ndarray | None = None
+    heuristic: str = "euclidean"
+    spacing: float = 1.0
+    name: str = "network"
+    attribution: str = ""
+    indptr: np.ndarray = field(init=False, repr=False)
+    indices: np.ndarray = field(init=False, repr=False)
+    adj_edge: np.ndarray = field(init=False, repr=False)
+    _cache: dict = field(init=False, repr=False, default_factory=dict)
+
+    def __post_init__(self) -> None:
+        xy = np.ascontiguousarray(self.xy, dtype=np.float64)
+        edges = np.ascontiguousarray(self.edges, dtype=np.int64).reshape(-1, 2)
+        length = np.ascontiguousarray(self.length, dtype=np.float64).reshape(-1)
+        if xy.ndim != 2 or xy.shape[1] != 2:
+            msg = f"xy must have shape (N, 2), got {xy.shape}"
+            raise NetworkError(msg)
+        if not np.isfinite(xy).all():
+            msg = "xy holds non-finite node coordinates"
+            raise NetworkError(msg)
+        n = len(xy)
+        if len(edges) and (edges.min() < 0 or edges.max() >= n):
+            msg = f"edges refer to nodes outside 0..{n - 1}"
+            raise NetworkError(msg)
+        if len(length) != len(edges):
+            msg = f"length has {len(length)} values for {len(edges)} edges"
+            raise NetworkError(msg)
+        if len(length) and (not np.isfinite(length).all() or length.min() < 0):
+            msg = "edge lengths must be finite and non-negative"
+            raise NetworkError(msg)
+        if self.heuristic not in HEURISTICS:
+            msg = f"heuristic must be one of {HEURISTICS}, got {self.heuristic!r}"
+            raise NetworkError(msg)
+        geometry = self.geometry
+        if geometry is not None:
+            geometry = np.asarray(geometry, dtype=object)
+            if geometry.shape != (len(edges),):
+                msg = f"geometry has {geometry.shape} entries for {len(edges)} edges"
+                raise NetworkError(msg)
+        crs = _as_crs(self.crs)
+        if crs is not None and crs.is_geographic:
+            msg = (
+                f"network CRS {crs.name!r} is geographic (degrees); project it to a metric CRS "
+                "first (e.g. the local UTM zone)"
+            )
+            raise CRSError(msg)
+        for name, value in (("xy", xy), ("edges", edges), ("length", length)):
+            value.setflags(write=False)
+            object.__setattr__(self, name, value)
+        object.__setattr__(self, "geometry", geometry)
+        object.__setattr__(self, "crs", crs)
+        indptr, indices, adj_edge = _csr(n, edges)
+        object.__setattr__(self, "indptr", indptr)
+        object.__setattr__(self, "indices", indices)
+        object.__setattr__(self, "adj_edge", adj_edge)
+
+    # -- construction -------------------------------------------------------------------------
+    @classmethod
+    def from_arrays(
+        cls,
+        xy: np.ndarray,
+        edges: np.ndarray,
+        *,
+        length: np.ndarray | None = None,
+        crs: Any = None,
+        geometry: Sequence[shapely.LineString] | np.ndarray | None = None,
+        node_ids: np.ndarray | None = None,
+        heuristic: str = "euclidean",
+        spacing: float = 1.0,
+        name: str = "network",
+        attribution: str = "",
+    ) -> Network:
+        """Build a network from node coordinates and an edge list.
+
+        Parameters
+        ----------
+        xy : numpy.ndarray
+            ``(N, 2)`` node coordinates (metres).
+        edges : numpy.ndarray
+            ``(E, 2)`` node index pairs; each undirected edge once.
+        length : numpy.ndarray, optional
+            Edge lengths; default the geometry's length, else the straight-line distance.
+        crs : pyproj.CRS-like, optional
+            The coordinates' CRS; must be projected (metric). ``None``: local Cartesian metres.
+        geometry : sequence of shapely.LineString, optional
+            Real edge shapes, oriented from ``edges[:, 0]`` to ``edges[:, 1]``.
+        node_ids : numpy.ndarray, optional
+            Identifiers of the nodes in their source.
+        heuristic : {"euclidean", "octile", "none"}
+            A* heuristic admissible for this network.
+        spacing : float
+            Lattice spacing (octile heuristic only).
+        name, attribution : str
+            Description and data attribution carried into output files.
+
+        Returns
+        -------
+        Network
+        """
+        xy = np.asarray(xy, dtype=np.float64)
+        edges = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
+        if xy.ndim != 2 or xy.shape[-1] != 2:
+            msg = f"xy must have shape (N, 2), got {xy.shape}"
+            raise NetworkError(msg)
+        if len(edges) and (edges.min() < 0 or edges.max() >= len(xy)):
+            msg = f"edges refer to nodes outside 0..{len(xy) - 1}"
+            raise NetworkError(msg)
+        if length is None:
+            if geometry is not None:
+                length = shapely.length(np.asarray(geometry, dtype=object))
+            else:
+                length = np.hypot(*(xy[edges[:, 1]] - xy[edges[:, 0]]).T)
+        return cls(
+            xy=xy,
+            edges=edges,
+            length=np.asarray(length, dtype=np.float64),
+            crs=crs,
+            geometry=None if geometry is None else np.asarray(geometry, dtype=object),
+            node_ids=None if node_ids is None else np.asarray(node_ids),
+            heuristic=heuristic,
+            spacing=float(spacing),
+            name=name,
+            attribution=attribution,
+        )
+
+    @classmethod
+    def from_networkx(
+        cls,
+        G: nx.Graph,
+        *,
+        x: str = "x",
+        y: str = "y",
+        length: str | None = "length",
+        geometry: str | None = "geometry",
+        crs: Any = None,
+        name: str | None = None,
+    ) -> Network:
+        """Build a network from a networkx graph whose nodes carry coordinates.
+
+        Parallel edges (MultiGraph) and the two directions of a DiGraph collapse to the shortest
+        undirected edge between each node pair; self-loops are dropped.
+
+        Parameters
+        ----------
+        G : networkx.Graph
+            Graph with node attributes ``x`` and ``y`` (metres).
+        x, y : str
+            Node attribute names of the coordinates.
+        length : str or None
+            Edge attribute holding the length; missing values fall back to the geometry's length
+            or the straight-line distance.
+        geometry : str or None
+            Edge attribute holding a shapely LineString (osmnx convention).
+        crs : pyproj.CRS-like, optional
+            CRS of the coordinates; default ``G.graph["crs"]`` when present.
+        name : str, optional
+            Network name; default ``G.graph["name"]`` or ``"network"``.
+
+        Returns
+        -------
+        Network
+        """
+        nodes = list(G.nodes)
+        if not nodes:
+            msg = "graph G has no nodes"
+            raise NetworkError(msg)
+        index = {node: i for i, node in enumerate(nodes)}
+        try:
+            xy = np.array([[G.nodes[n][x], G.nodes[n][y]] for n in nodes], dtype=np.float64)
+        except KeyError as exc:
+            msg = f"graph node lacks coordinate attribute {exc.args[0]!r}"
+            raise NetworkError(msg) from None
+        best: dict[tuple[int, int], tuple[float, Any]] = {}
+        for u, v, data in G.edges(data=True):
+            i, j = index[u], index[v]
+            if i == j:
+                continue
+            geom = data.get(geometry) if geometry else None
+            if length and data.get(length) is not None:
+                ell = float(data[length])
+            elif geom is not None:
+                ell = float(geom.length)
+            else:
+                ell = float(np.hypot(*(xy[j] - xy[i])))
+            key = (i, j) if i < j else (j, i)
+            if geom is not None and i > j:
+                geom = geom.reverse()
+            if key not in best or ell < best[key][0]:
+                best[key] = (ell, geom)
+        keys = sorted(best)
+        edges = np.array(keys, dtype=np.int64).reshape(-1, 2)
+        lengths = np.array([best[k][0] for k in keys], dtype=np.float64)
+        geoms = [best[k][1] for k in keys]
+        if any(g is not None for g in geoms):
+            geoms = [
+                g if g is not None else shapely.LineString([xy[a], xy[b]])
+                for g, (a, b) in zip(geoms, keys, strict=True)
+            ]
+            geom_arr = np.asarray(geoms, dtype=object)
+        else:
+            geom_arr = None
+        return cls.from_arrays(
+            xy,
+            edges,
+            length=lengths,
+            crs=crs if crs is not None else G.graph.get("crs"),
+            geometry=geom_arr,
+            node_ids=np.asarray(nodes, dtype=object if not _all_int(nodes) else np.int64),
+            name=name or str(G.graph.get("name", "network")),
+        )
+
+    def to_networkx(self) -> nx.Graph:
+        """Return the network as an undirected :class:`networkx.Graph`.
+
+        Nodes are the source node ids (or ``0..N-1``) with ``x``/``y`` attributes; edges carry
+        ``length``, ``edge`` (the edge index here) and ``geometry`` when present.
+        """
+        G = nx.Graph(crs=self.crs, name=self.name)
+        ids = self.node_ids if self.node_ids is not None else np.arange(self.n_nodes)
+        G.add_nodes_from(
+            (ids[i].item() if hasattr(ids[i], "item") else ids[i], {"x": float(px), "y": float(py)})
+            for i, (px, py) in enumerate(self.xy)
+        )
+        for e, (a, b) in enumerate(self.edges):
+            data: dict[str, Any] = {"length": float(self.length[e]), "edge": e}
+            if self.geometry is not None:
+                data["geometry"] = self.geometry[e]
+            ua = ids[a].item() if hasattr(ids[a], "item") else ids[a]
+            ub = ids[b].item() if hasattr(ids[b], "item") else ids[b]
+            G.add_edge(ua, ub, **data)
+        return G
+
+    # -- queries ------------------------------------------------------------------------------
+    @property
+    def n_nodes(self) -> int:
+        """Number of nodes."""
+        return len(self.xy)
+
+    @property
+    def n_edges(self) -> int:
+        """Number of undirected edges."""
+        return len(self.edges)
+
+    @property
+    def straight(self) -> bool:
+        """True when every edge is the straight segment between its end nodes."""
+        return self.geometry is None
+
+    def edge_geometries(self) -> np.ndarray:
+        """Return ``(E,)`` shapely LineStrings: the real geometry, or straight segments."""
+        if self.geometry is not None:
+            return self.geometry
+        seg = np.stack([self.xy[self.edges[:, 0]], self.xy[self.edges[:, 1]]], axis=1)
+        return shapely.linestrings(seg)
+
+    def node_index(self, node_id: Hashable) -> int:
+        """Return the index of the node whose source id is ``node_id``."""
+        if self.node_ids is None:
+            if isinstance(node_id, (int, np.integer)) and 0 <= int(node_id) < self.n_nodes:
+                return int(node_id)
+        else:
+            hits = np.flatnonzero(self.node_ids == node_id)
+            if len(hits):
+                return int(hits[0])
+        msg = f"node {node_id!r} is not in network {self.name!r}"
+        raise NetworkError(msg)
+
+    def nearest_node(self, x: float, y: float) -> tuple[int, float]:
+        """Return the index of the node nearest to ``(x, y)`` and its distance (network units)."""
+        d = np.hypot(self.xy[:, 0] - x, self.xy[:, 1] - y)
+        i = int(np.argmin(d))
+        return i, float(d[i])
+
+    def bounds(self) -> tuple[float, float, float, float]:
+        """Return ``(xmin, ymin, xmax, ymax)`` of the node coordinates."""
+        lo = self.xy.min(axis=0)
+        hi = self.xy.max(axis=0)
+        return float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1])
+
+    def __repr__(self) -> str:
+        crs = self.crs.to_string() if self.crs is not None else "local"
+        return f"Network({self.name!r}, nodes={self.n_nodes}, edges={self.n_edges}, crs={crs})"
+
+
+def _all_int(values: list) -> bool:
+    return all(isinstance(v, (int, np.integer)) for v in values)
+
+
+def _csr(n: int, edges: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Symmetric CSR adjacency with neighbours sorted ascending (the documented scan order)."""
+    e = len(edges)
+    src = np.concatenate([edges[:, 0], edges[:, 1]])
+    dst = np.concatenate([edges[:, 1], edges[:, 0]])
+    eid = np.concatenate([np.arange(e), np.arange(e)]).astype(np.int64)
+    order = np.lexsort((eid, dst, src))
+    src, dst, eid = src[order], dst[order], eid[order]
+    indptr = np.zeros(n + 1, dtype=np.int64)
+    np.add.at(indptr, src + 1, 1)
+    np.cumsum(indptr, out=indptr)
+    for arr in (indptr, dst, eid):
+        arr.setflags(write=False)
+    return indptr, np.ascontiguousarray(dst), np.ascontiguousarray(eid)

@@ -1,0 +1,18 @@
+"""Traversal policies on (Network, ObstacleField, source, target): RD and baselines."""
+
+from __future__ import annotations
+
+from .base import REACHED, UNREACHABLE, Traversal
+from .rd import clairvoyant, optimistic, reset_disambiguation
+
+POLICIES = {"rd": reset_disambiguation, "optimistic": optimistic, "clairvoyant": clairvoyant}
+
+__all__ = [
+    "POLICIES",
+    "REACHED",
+    "UNREACHABLE",
+    "Traversal",
+    "clairvoyant",
+    "optimistic",
+    "reset_disambiguation",
+]

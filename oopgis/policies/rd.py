@@ -1,0 +1,496 @@
+"""Reset Disambiguation (RD) and its baselines, compiled with numba.
+
+Shortest paths are A* searches (octile heuristic on square 8-adjacency lattices, Euclidean
+elsewhere, both admissible because ``w(e) >= ℓ(e)``). **Tie-break rule** (documented, and the
+same on every machine): the open list is a binary heap ordered by ``(f = g + h, node index)``;
+a node's tentative distance and predecessor change only on a strict decrease; neighbours are
+scanned in ascending node index. Among equal-weight paths this picks one deterministically, so
+a seed reproduces a traversal bit for bit whatever the backend.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from ..errors import InvalidParameterError, NetworkError, ObstacleError
+from ..network import Network
+from ..obstacles import Incidence, ObstacleField, _edge_coords, _entry_distance, incidence
+from .base import REACHED, UNREACHABLE, Traversal
+
+_INF = np.inf
+_SQRT2M1 = np.sqrt(2.0) - 1.0
+_HEUR = {"none": 0, "euclidean": 1, "octile": 2}
+
+
+# -- compiled kernels -----------------------------------------------------------------------------
+@njit(cache=True, inline="always")
+def _before(ka, na, kb, nb):
+    """Heap order: (key, node index) lexicographic — the documented tie-break."""
+    return ka < kb or (ka == kb and na < nb)
+
+
+@njit(cache=True)
+def _sift_up(hk, hn, pos, i):
+    key = hk[i]
+    node = hn[i]
+    while i > 0:
+        parent = (i - 1) >> 1
+        if _before(key, node, hk[parent], hn[parent]):
+            hk[i] = hk[parent]
+            hn[i] = hn[parent]
+            pos[hn[i]] = i
+            i = parent
+        else:
+            break
+    hk[i] = key
+    hn[i] = node
+    pos[node] = i
+
+
+@njit(cache=True)
+def _sift_down(hk, hn, pos, i, size):
+    key = hk[i]
+    node = hn[i]
+    while True:
+        child = 2 * i + 1
+        if child >= size:
+            break
+        right = child + 1
+        if right < size and _before(hk[right], hn[right], hk[child], hn[child]):
+            child = right
+        if _before(hk[child], hn[child], key, node):
+            hk[i] = hk[child]
+            hn[i] = hn[child]
+            pos[hn[i]] = i
+            i = child
+        else:
+            break
+    hk[i] = key
+    hn[i] = node
+    pos[node] = i
+
+
+@njit(cache=True, inline="always")
+def _h(xy, v, t, heur):
+    if heur == 0:
+        return 0.0
+    dx = abs(xy[v, 0] - xy[t, 0])
+    dy = abs(xy[v, 1] - xy[t, 1])
+    if heur == 2:
+        if dx > dy:
+            return dx + _SQRT2M1 * dy
+        return dy + _SQRT2M1 * dx
+    return np.sqrt(dx * dx + dy * dy)
+
+
+@njit(cache=True)
+def _astar(
+    indptr, indices, adj_edge, xy, w, s, t, heur, g, pred, pred_e, stamp, closed, qid, hk, hn, pos
+):
+    """Least-weight s→t path under ``w`` (inf = unusable) into ``g``/``pred``/``pred_e``.
+
+    Indexed binary heap (decrease-key, at most one entry per node); ``pos`` must be all -1 on
+    entry and is left so. ``stamp``/``closed`` equal to ``qid`` mark valid/settled nodes.
+    """
+    g[s] = 0.0
+    pred[s] = -1
+    pred_e[s] = -1
+    stamp[s] = qid
+    hk[0] = _h(xy, s, t, heur)
+    hn[0] = s
+    pos[s] = 0
+    size = 1
+    found = False
+    while size > 0:
+        u = hn[0]
+        pos[u] = -1
+        size -= 1
+        if size > 0:
+            hk[0] = hk[size]
+            hn[0] = hn[size]
+            _sift_down(hk, hn, pos, 0, size)
+        closed[u] = qid
+        if u == t:
+            found = True
+            break
+        gu = g[u]
+        for k in range(indptr[u], indptr[u + 1]):
+            we = w[adj_edge[k]]
+            if we == _INF:
+                continue
+            v = indices[k]
+            ng = gu + we
+            if stamp[v] != qid or ng < g[v]:
+                stamp[v] = qid
+                g[v] = ng
+                pred[v] = u
+                pred_e[v] = adj_edge[k]
+                # a (rounding-)inconsistent heuristic may have settled v early: reopen it
+                closed[v] = -1
+                f = ng + _h(xy, v, t, heur)
+                i = pos[v]
+                if i < 0:
+                    hk[size] = f
+                    hn[size] = v
+                    size += 1
+                    _sift_up(hk, hn, pos, size - 1)
+                else:
+                    hk[i] = f
+                    _sift_up(hk, hn, pos, i)
+    for i in range(size):
+        pos[hn[i]] = -1
+    return found
+
+
+@njit(cache=True)
+def _weight(e, length, edge_ptr, edge_obs, state, p, cost, factor):
+    """Eq. (2.1): ℓ(e) + factor·Σ c/(1−p) over unresolved disks (ascending id); inf if blocked."""
+    acc = 0.0
+    for j in range(edge_ptr[e], edge_ptr[e + 1]):
+        x = edge_obs[j]
+        st = state[x]
+        if st == 1:
+            return _INF
+        if st == 0:
+            if p[x] >= 1.0:
+                return _INF
+            acc += cost[x] / (1.0 - p[x])
+    return length[e] + factor * acc
+
+
+@njit(cache=True)
+def _grow(a, n):
+    b = np.empty(max(2 * len(a), n), a.dtype)
+    b[: len(a)] = a
+    return b
+
+
+@njit(cache=True)
+def _rd_kernel(
+    indptr,
+    indices,
+    adj_edge,
+    xy,
+    length,
+    eu,
+    coords,
+    offsets,
+    edge_ptr,
+    edge_obs,
+    obs_ptr,
+    obs_edge,
+    centers,
+    radius,
+    p,
+    cost,
+    truth,
+    s,
+    t,
+    factor,
+    heur,
+    sense,
+):
+    """RD walk. ``sense=False`` gives the clairvoyant lower bound (true disks known, no sensing)."""
+    n = len(xy)
+    ne = len(length)
+    k = len(p)
+    state = np.zeros(k, np.int8)  # 0 unresolved, 1 known true, 2 known false
+    if not sense:
+        for x in range(k):
+            state[x] = 1 if truth[x] else 2
+    w = length.copy()
+    for e in range(ne):
+        if edge_ptr[e + 1] > edge_ptr[e]:
+            w[e] = _weight(e, length, edge_ptr, edge_obs, state, p, cost, factor)
+    g = np.empty(n, np.float64)
+    pred = np.empty(n, np.int64)
+    pred_e = np.empty(n, np.int64)
+    stamp = np.full(n, -1, np.int64)
+    closed = np.full(n, -1, np.int64)
+    hk = np.empty(n, np.float64)
+    hn = np.empty(n, np.int64)
+    pos = np.full(n, -1, np.int64)
+    path_n = np.empty(64, np.int64)
+    path_e = np.empty(64, np.int64)
+    walk = np.empty(256, np.int64)
+    walk[0] = s
+    nw = 1
+    legs = np.empty(16, np.int64)
+    nl = 0
+    ev_step = np.empty(k, np.int64)
+    ev_vertex = np.empty(k, np.int64)
+    ev_obs = np.empty(k, np.int64)
+    ev_true = np.empty(k, np.bool_)
+    ev_cost = np.empty(k, np.float64)
+    ev_cum = np.empty(k, np.float64)
+    nev = 0
+    length_walked = 0.0
+    dis_cost = 0.0
+    queries = 0
+    reached = True
+    u = s
+    while u != t:
+        found = _astar(
+            indptr,
+            indices,
+            adj_edge,
+            xy,
+            w,
+            u,
+            t,
+            heur,
+            g,
+            pred,
+            pred_e,
+            stamp,
+            closed,
+            queries,
+            hk,
+            hn,
+            pos,
+        )
+        queries += 1
+        if not found:
+            reached = False
+            break
+        # path u -> t from the predecessor chain
+        m = 0
+        v = t
+        while v != u:
+            if m + 1 >= len(path_n):
+                path_n = _grow(path_n, m + 2)
+                path_e = _grow(path_e, m + 2)
+            path_n[m] = v
+            path_e[m] = pred_e[v]
+            m += 1
+            v = pred[v]
+        path_n[m] = u
+        if nl == 0 or legs[nl - 1] != nw - 1:
+            if nl == len(legs):
+                legs = _grow(legs, nl + 1)
+            legs[nl] = nw - 1
+            nl += 1
+        reset = False
+        for i in range(m, 0, -1):
+            a = path_n[i]
+            e = path_e[i - 1]
+            b = path_n[i - 1]
+            best = -1
+            bestd = _INF
+            if sense:
+                rev = a != eu[e]
+                for j in range(edge_ptr[e], edge_ptr[e + 1]):
+                    x = edge_obs[j]
+                    if state[x] != 0:
+                        continue
+                    d = _entry_distance(
+                        coords, offsets, e, rev, centers[x, 0], centers[x, 1], radius[x] * radius[x]
+                    )
+                    if best < 0 or d < bestd:  # ids ascend: ties keep the smaller id
+                        best = x
+                        bestd = d
+            if best >= 0:
+                dis_cost += cost[best]
+                state[best] = 1 if truth[best] else 2
+                ev_step[nev] = nw - 1
+                ev_vertex[nev] = a
+                ev_obs[nev] = best
+                ev_true[nev] = truth[best]
+                ev_cost[nev] = cost[best]
+                ev_cum[nev] = length_walked + dis_cost
+                nev += 1
+                for j in range(obs_ptr[best], obs_ptr[best + 1]):
+                    e2 = obs_edge[j]
+                    w[e2] = _weight(e2, length, edge_ptr, edge_obs, state, p, cost, factor)
+                u = a
+                reset = True
+                break
+            length_walked += length[e]
+            if nw == len(walk):
+                walk = _grow(walk, nw + 1)
+            walk[nw] = b
+            nw += 1
+        if not reset:
+            u = t
+    return (
+        reached,
+        length_walked,
+        dis_cost,
+        walk[:nw].copy(),
+        legs[:nl].copy(),
+        ev_step[:nev].copy(),
+        ev_vertex[:nev].copy(),
+        ev_obs[:nev].copy(),
+        ev_true[:nev].copy(),
+        ev_cost[:nev].copy(),
+        ev_cum[:nev].copy(),
+        queries,
+    )
+
+
+# -- Python API -----------------------------------------------------------------------------------
+def _check_node(network: Network, name: str, v: int) -> int:
+    if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
+        msg = f"{name} must be a node index (int), got {v!r}"
+        raise NetworkError(msg)
+    if not 0 <= int(v) < network.n_nodes:
+        msg = f"{name} = {v} is not a node of {network.name!r} (0..{network.n_nodes - 1})"
+        raise NetworkError(msg)
+    return int(v)
+
+
+def _run(network, field, source, target, *, penalty_factor, inc, sense, policy) -> Traversal:
+    if not isinstance(network, Network):
+        msg = f"network must be an oopgis Network, got {type(network).__name__}"
+        raise NetworkError(msg)
+    if not isinstance(field, ObstacleField):
+        msg = f"field must be an ObstacleField, got {type(field).__name__}"
+        raise ObstacleError(msg)
+    s = _check_node(network, "source", source)
+    t = _check_node(network, "target", target)
+    factor = float(penalty_factor)
+    if not (np.isfinite(factor) and factor >= 0):
+        msg = f"penalty_factor must be finite and >= 0, got {penalty_factor!r}"
+        raise InvalidParameterError(msg)
+    if inc is None:
+        inc = incidence(network, field)
+    elif inc.n_edges != network.n_edges or inc.n_obstacles != len(field):
+        msg = "incidence was computed for another network or obstacle field"
+        raise InvalidParameterError(msg)
+    coords, offsets = _edge_coords(network)
+    out = _rd_kernel(
+        network.indptr,
+        network.indices,
+        network.adj_edge,
+        network.xy,
+        network.length,
+        network.edges[:, 0],
+        coords,
+        offsets,
+        inc.edge_ptr,
+        inc.obstacle,
+        inc.obs_ptr,
+        inc.obs_edge,
+        field.centers,
+        field.radius,
+        field.p,
+        field.cost,
+        field.truth,
+        s,
+        t,
+        factor,
+        _HEUR[network.heuristic],
+        sense,
+    )
+    reached, length, dis, walk, legs, st, vx, ob, tr, co, cu, queries = out
+    return Traversal(
+        policy=policy,
+        status=REACHED if reached else UNREACHABLE,
+        source=s,
+        target=t,
+        walk=walk,
+        length=float(length),
+        disambiguation_cost=float(dis),
+        replans=max(int(queries) - 1, 0),
+        leg_starts=legs,
+        event_step=st,
+        event_vertex=vx,
+        event_obstacle=ob,
+        event_true=tr,
+        event_cost=co,
+        event_cumulative=cu,
+    )
+
+
+def reset_disambiguation(
+    network: Network,
+    field: ObstacleField,
+    source: int,
+    target: int,
+    *,
+    penalty_factor: float = 0.5,
+    incidence: Incidence | None = None,
+) -> Traversal:
+    """Traverse with the Reset Disambiguation policy (DESIGN.md, paper §2.2).
+
+    At the current vertex ``u`` (first ``source``) RD plans the least-weight ``u→target`` path
+    under ``w(e) = ℓ(e) + penalty_factor·Σ c(x)/(1−p(x))`` over unresolved disks meeting ``e``
+    (``∞`` for edges meeting a disk known to be true, or one with ``p = 1``). It walks the path;
+    before an edge that meets unresolved disks it disambiguates exactly one — the disk the edge
+    enters first from ``u`` (ties by smaller id) — pays its cost, and replans from ``u``. The
+    walk ends at ``target`` (``"reached"``) or when no finite path is left (``"unreachable"``,
+    with the costs so far).
+
+    Parameters
+    ----------
+    network : Network
+        The network (metric CRS).
+    field : ObstacleField
+        The obstacles, with truth, marks and costs.
+    source, target : int
+        Node indices.
+    penalty_factor : float
+        The ½ of eq. (2.1).
+    incidence : Incidence, optional
+        Precomputed disk–edge incidence of ``field`` on ``network``.
+
+    Returns
+    -------
+    Traversal
+    """
+    return _run(
+        network,
+        field,
+        source,
+        target,
+        penalty_factor=penalty_factor,
+        inc=incidence,
+        sense=True,
+        policy="rd",
+    )
+
+
+def optimistic(
+    network: Network,
+    field: ObstacleField,
+    source: int,
+    target: int,
+    *,
+    incidence: Incidence | None = None,
+) -> Traversal:
+    """Baseline that plans as if every unresolved disk were passable (RD with factor 0).
+
+    It still disambiguates each disk before entering it and replans when one is true.
+    """
+    return _run(
+        network,
+        field,
+        source,
+        target,
+        penalty_factor=0.0,
+        inc=incidence,
+        sense=True,
+        policy="optimistic",
+    )
+
+
+def clairvoyant(
+    network: Network,
+    field: ObstacleField,
+    source: int,
+    target: int,
+    *,
+    incidence: Incidence | None = None,
+) -> Traversal:
+    """Lower bound: the shortest path avoiding the true disks, with every status known for free."""
+    return _run(
+        network,
+        field,
+        source,
+        target,
+        penalty_factor=0.0,
+        inc=incidence,
+        sense=False,
+        policy="clairvoyant",
+    )

@@ -1,0 +1,154 @@
+"""Spatial point processes as small frozen models with ``.sample(window, rng) -> (k, 2)``."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import InvalidParameterError
+from .window import Window
+
+#: Largest number of points one pattern may hold (guards against typos such as n=1e9).
+MAX_POINTS = 1_000_000
+
+
+class Pattern(np.ndarray):
+    """A ``(k, 2)`` float array of points that also carries ``info`` (sampler diagnostics)."""
+
+    info: dict
+
+    def __new__(cls, xy: np.ndarray, info: dict | None = None) -> Pattern:
+        obj = np.asarray(xy, dtype=np.float64).reshape(-1, 2).view(cls)
+        obj.info = dict(info or {})
+        return obj
+
+    def __array_finalize__(self, obj) -> None:
+        self.info = getattr(obj, "info", {})
+
+
+class PointProcess:
+    """Base class: a point process in a window's projected coordinates."""
+
+    name: str = "process"
+
+    def sample(self, window: Window, rng: np.random.Generator) -> Pattern:
+        """Draw one pattern in ``window`` using ``rng`` only."""
+        raise NotImplementedError
+
+    def params(self) -> dict:
+        """Parameters as a flat dict (for output tables)."""
+        return {k: v for k, v in self.__dict__.items() if not k.startswith("_")}
+
+
+def _check_rng(rng: np.random.Generator) -> None:
+    if not isinstance(rng, np.random.Generator):
+        msg = f"rng must be a numpy.random.Generator, got {type(rng).__name__}"
+        raise InvalidParameterError(msg)
+
+
+def _check_count(name: str, n: int) -> int:
+    if isinstance(n, bool) or int(n) != n or n < 0:
+        msg = f"{name} must be a non-negative integer, got {n!r}"
+        raise InvalidParameterError(msg)
+    if n > MAX_POINTS:
+        msg = f"{name} = {n} exceeds the maximum of {MAX_POINTS} points per pattern"
+        raise InvalidParameterError(msg)
+    return int(n)
+
+
+def uniform_points(window: Window, n: int, rng: np.random.Generator) -> np.ndarray:
+    """``n`` independent uniform points in ``window`` (rejection from its bounding box).
+
+    Batches are sized from the window's fill ratio so the loop runs a handful of times; the
+    points are the first ``n`` accepted draws in draw order, so the result depends only on
+    ``rng``'s state.
+    """
+    n = _check_count("n", n)
+    _check_rng(rng)
+    if n == 0:
+        return np.zeros((0, 2))
+    xmin, ymin, xmax, ymax = window.bounds
+    fill = window.area / ((xmax - xmin) * (ymax - ymin))
+    if fill < 1e-6:
+        msg = "window fills under 1e-6 of its bounding box; uniform sampling is not practical"
+        raise InvalidParameterError(msg)
+    out = np.empty((n, 2))
+    have = 0
+    while have < n:
+        m = int(np.ceil((n - have) / fill * 1.1)) + 8
+        xy = rng.uniform((xmin, ymin), (xmax, ymax), size=(m, 2))
+        xy = xy[window.contains(xy)]
+        take = min(len(xy), n - have)
+        out[have : have + take] = xy[:take]
+        have += take
+    return out
+
+
+@dataclass(frozen=True)
+class Uniform(PointProcess):
+    """Binomial process: exactly ``n`` independent uniform points in the window.
+
+    Parameters
+    ----------
+    n : int
+        Number of points.
+    """
+
+    n: int
+    name = "uniform"
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "n", _check_count("n", self.n))
+
+    def sample(self, window: Window, rng: np.random.Generator) -> Pattern:
+        return Pattern(uniform_points(window, self.n, rng), {"n": self.n})
+
+
+@dataclass(frozen=True)
+class Poisson(PointProcess):
+    """Homogeneous Poisson process with ``intensity`` points per unit area.
+
+    Parameters
+    ----------
+    intensity : float
+        Points per unit area (CRS units²). Use :meth:`with_mean` to give the expected count.
+    """
+
+    intensity: float
+    name = "poisson"
+
+    def __post_init__(self) -> None:
+        lam = float(self.intensity)
+        if not (np.isfinite(lam) and lam >= 0):
+            msg = f"intensity must be finite and >= 0, got {self.intensity!r}"
+            raise InvalidParameterError(msg)
+        object.__setattr__(self, "intensity", lam)
+
+    @classmethod
+    def with_mean(cls, mean: float, window: Window) -> Poisson:
+        """Poisson process with ``mean`` expected points in ``window``."""
+        if not (np.isfinite(mean) and mean >= 0):
+            msg = f"expected count must be finite and >= 0, got {mean!r}"
+            raise InvalidParameterError(msg)
+        return cls(mean / window.area)
+
+    def sample(self, window: Window, rng: np.random.Generator) -> Pattern:
+        _check_rng(rng)
+        mean = self.intensity * window.area
+        if mean > MAX_POINTS:
+            msg = f"expected count {mean:g} exceeds the maximum of {MAX_POINTS} points"
+            raise InvalidParameterError(msg)
+        n = int(rng.poisson(mean))
+        return Pattern(uniform_points(window, n, rng), {"n": n, "mean": mean})
+
+
+def process_from_name(name: str, **params) -> PointProcess:
+    """Build a process from its name (``"uniform"``, ``"poisson"``) and parameters."""
+    table = {"uniform": Uniform, "binomial": Uniform, "poisson": Poisson}
+    try:
+        cls = table[name.lower()]
+    except KeyError:
+        msg = f"unknown pattern {name!r}; choose one of {sorted(table)}"
+        raise InvalidParameterError(msg) from None
+    return cls(**params)

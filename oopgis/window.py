@@ -1,0 +1,245 @@
+"""Insertion windows: validated shapely (Multi)Polygons with a projected CRS."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pyproj
+import shapely
+from shapely.geometry.base import BaseGeometry
+
+from .errors import CRSError, InputFileError, WindowError
+from .network import _as_crs
+
+
+@dataclass(frozen=True, eq=False)
+class Window:
+    """A polygonal insertion window in a projected (metric) CRS, spatstat's ``owin`` analogue.
+
+    Attributes
+    ----------
+    geometry : shapely.Polygon or shapely.MultiPolygon
+        The window; holes and several parts are allowed.
+    crs : pyproj.CRS or None
+        Its CRS; ``None`` is a local Cartesian frame in metres (the lattice). Geographic CRSs
+        are refused: call :meth:`to_utm` (or :meth:`to_crs`) on a geographic window first, or
+        build it with ``Window.from_geometry(..., project=True)``.
+    """
+
+    geometry: BaseGeometry
+    crs: pyproj.CRS | None = None
+
+    def __post_init__(self) -> None:
+        geom = self.geometry
+        if not isinstance(geom, (shapely.Polygon, shapely.MultiPolygon)):
+            msg = f"window geometry must be a Polygon or MultiPolygon, got {geom.geom_type}"
+            raise WindowError(msg)
+        if geom.is_empty:
+            msg = "window geometry is empty"
+            raise WindowError(msg)
+        if not geom.is_valid:
+            msg = f"window geometry is invalid: {shapely.is_valid_reason(geom)}"
+            raise WindowError(msg)
+        if not geom.area > 0:
+            msg = "window has zero area"
+            raise WindowError(msg)
+        crs = _as_crs(self.crs)
+        if crs is not None and crs.is_geographic:
+            msg = (
+                f"window CRS {crs.name!r} is geographic (degrees); sampling needs metres: "
+                "use Window.to_utm() or Window.from_geometry(..., project=True)"
+            )
+            raise CRSError(msg)
+        object.__setattr__(self, "crs", crs)
+        shapely.prepare(geom)
+
+    # -- constructors -------------------------------------------------------------------------
+    @classmethod
+    def rectangle(
+        cls, xmin: float, ymin: float, xmax: float, ymax: float, *, crs: Any = None
+    ) -> Window:
+        """Axis-aligned rectangle ``[xmin, xmax] × [ymin, ymax]``."""
+        if not (np.isfinite([xmin, ymin, xmax, ymax]).all() and xmax > xmin and ymax > ymin):
+            msg = f"rectangle bounds ({xmin}, {ymin}, {xmax}, {ymax}) need xmin < xmax, ymin < ymax"
+            raise WindowError(msg)
+        return cls(shapely.box(xmin, ymin, xmax, ymax), crs=crs)
+
+    @classmethod
+    def from_geometry(cls, geometry: BaseGeometry, *, crs: Any = None, project: bool = False):
+        """Window from any shapely (Multi)Polygon.
+
+        Parameters
+        ----------
+        geometry : shapely.Polygon or shapely.MultiPolygon
+            Window shape.
+        crs : pyproj.CRS-like, optional
+            Its CRS.
+        project : bool
+            When ``crs`` is geographic, project the window to its local UTM zone instead of
+            raising :class:`~oopgis.errors.CRSError`.
+        """
+        crs = _as_crs(crs)
+        if crs is not None and crs.is_geographic and project:
+            return _project_to_utm(geometry, crs)
+        return cls(geometry, crs=crs)
+
+    @classmethod
+    def annulus(
+        cls,
+        center: tuple[float, float],
+        r_inner: float,
+        r_outer: float,
+        *,
+        crs: Any = None,
+        quad_segs: int = 64,
+    ) -> Window:
+        """Ring between radii ``r_inner`` (>= 0) and ``r_outer`` around ``center``."""
+        if not (0 <= r_inner < r_outer and np.isfinite(r_outer)):
+            msg = f"annulus needs 0 <= r_inner < r_outer, got {r_inner}, {r_outer}"
+            raise WindowError(msg)
+        c = shapely.Point(center)
+        ring = c.buffer(r_outer, quad_segs=quad_segs)
+        if r_inner > 0:
+            ring = ring.difference(c.buffer(r_inner, quad_segs=quad_segs))
+        return cls(ring, crs=crs)
+
+    @classmethod
+    def homothetic(
+        cls,
+        bounds: tuple[float, float, float, float] | BaseGeometry,
+        factor: float,
+        *,
+        crs: Any = None,
+    ) -> Window:
+        """Scale a region about its centroid by ``factor`` in (0, 1] (paper: a homothetic subregion).
+
+        ``bounds`` is ``(xmin, ymin, xmax, ymax)`` or a polygon (e.g. a network's hull).
+        """
+        if not 0 < factor <= 1:
+            msg = f"homothetic factor must lie in (0, 1], got {factor}"
+            raise WindowError(msg)
+        geom = shapely.box(*bounds) if isinstance(bounds, tuple) else bounds
+        c = geom.centroid
+        return cls(shapely.affinity.scale(geom, factor, factor, origin=c), crs=crs)
+
+    @classmethod
+    def from_file(
+        cls, path: str | Path, *, layer: str | int | None = None, to_crs: Any = None
+    ) -> Window:
+        """Union of the polygons of a vector layer, reprojected to ``to_crs`` (or local UTM).
+
+        Parameters
+        ----------
+        path : str or pathlib.Path
+            Any OGR vector file (GeoPackage, GeoJSON, shapefile...).
+        layer : str or int, optional
+            Layer name or index; default the first.
+        to_crs : pyproj.CRS-like, optional
+            Target CRS (e.g. the network's). Default: the layer's CRS, or its local UTM zone when
+            that is geographic.
+        """
+        import pyogrio
+
+        path = Path(path)
+        if not path.exists():
+            msg = f"window file {str(path)!r} does not exist"
+            raise InputFileError(msg)
+        try:
+            df = pyogrio.read_dataframe(path, layer=layer)
+        except Exception as exc:  # pyogrio raises several DataSource errors
+            msg = f"cannot read window file {str(path)!r}: {exc}"
+            raise InputFileError(msg) from None
+        polys = df.geometry[df.geometry.geom_type.isin(["Polygon", "MultiPolygon"])]
+        if polys.empty:
+            msg = f"window file {str(path)!r} has no polygon features"
+            raise InputFileError(msg)
+        geom = shapely.make_valid(shapely.union_all(polys.values))
+        geom = _polygonal(geom)
+        src = _as_crs(df.crs)
+        if to_crs is not None:
+            return (
+                cls(geom, crs=src).to_crs(to_crs)
+                if src is not None and not src.is_geographic
+                else _reproject(geom, src, _as_crs(to_crs))
+            )
+        if src is not None and src.is_geographic:
+            return _project_to_utm(geom, src)
+        return cls(geom, crs=src)
+
+    # -- queries ------------------------------------------------------------------------------
+    @property
+    def area(self) -> float:
+        """Area in CRS units squared."""
+        return float(self.geometry.area)
+
+    @property
+    def bounds(self) -> tuple[float, float, float, float]:
+        """``(xmin, ymin, xmax, ymax)``."""
+        return tuple(float(v) for v in self.geometry.bounds)
+
+    def contains(self, xy: np.ndarray) -> np.ndarray:
+        """Boolean mask of the points ``xy`` (``(k, 2)``) inside the closed window."""
+        xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
+        return shapely.intersects_xy(self.geometry, xy[:, 0], xy[:, 1])
+
+    def dilate(self, distance: float) -> Window:
+        """Window grown by ``distance`` (spatstat ``dilation``)."""
+        return Window(self.geometry.buffer(distance), crs=self.crs)
+
+    def to_crs(self, crs: Any) -> Window:
+        """Reproject to ``crs`` (must be projected)."""
+        target = _as_crs(crs)
+        if self.crs is None or target is None:
+            if self.crs == target:
+                return self
+            msg = "cannot reproject a window without a CRS (or to no CRS)"
+            raise CRSError(msg)
+        return _reproject(self.geometry, self.crs, target)
+
+    def __repr__(self) -> str:
+        crs = self.crs.to_string() if self.crs is not None else "local"
+        return f"Window({self.geometry.geom_type}, area={self.area:.6g}, crs={crs})"
+
+
+def _polygonal(geom: BaseGeometry) -> BaseGeometry:
+    if isinstance(geom, shapely.GeometryCollection) and not isinstance(
+        geom, (shapely.MultiPolygon,)
+    ):
+        parts = [g for g in geom.geoms if isinstance(g, (shapely.Polygon, shapely.MultiPolygon))]
+        geom = shapely.union_all(parts)
+    return geom
+
+
+def _reproject(geom: BaseGeometry, src: pyproj.CRS, dst: pyproj.CRS) -> Window:
+    if dst.is_geographic:
+        msg = f"target CRS {dst.name!r} is geographic; windows need a projected CRS"
+        raise CRSError(msg)
+    tr = pyproj.Transformer.from_crs(src, dst, always_xy=True)
+    # densify first so straight edges in one CRS stay faithful in the other
+    dens = shapely.segmentize(geom, max(geom.length / 1000.0, 1e-9))
+    out = shapely.transform(dens, lambda xy: np.column_stack(tr.transform(xy[:, 0], xy[:, 1])))
+    return Window(shapely.make_valid(out), crs=dst)
+
+
+def utm_crs_for(lon: float, lat: float) -> pyproj.CRS:
+    """The WGS 84 / UTM zone CRS containing ``(lon, lat)``."""
+    from pyproj.aoi import AreaOfInterest
+    from pyproj.database import query_utm_crs_info
+
+    info = query_utm_crs_info(
+        datum_name="WGS 84", area_of_interest=AreaOfInterest(lon, lat, lon, lat)
+    )
+    if not info:
+        msg = f"no UTM zone found for lon={lon}, lat={lat}"
+        raise CRSError(msg)
+    return pyproj.CRS.from_epsg(info[0].code)
+
+
+def _project_to_utm(geom: BaseGeometry, src: pyproj.CRS) -> Window:
+    to_ll = pyproj.Transformer.from_crs(src, "EPSG:4326", always_xy=True)
+    c = geom.centroid
+    lon, lat = to_ll.transform(c.x, c.y)
+    return _reproject(geom, src, utm_crs_for(lon, lat))
