@@ -54,7 +54,12 @@ class Network:
         lengths are at least the straight-line distance between their ends), ``"octile"`` (square
         8-adjacency lattices) or ``"none"`` (plain Dijkstra).
     spacing : float
-        Lattice spacing used by the octile heuristic (1.0 elsewhere).
+        Lattice spacing (1.0 elsewhere).
+    name, attribution : str
+        Description, and the data attribution carried into every output file.
+    grid : tuple or None
+        ``(nx, ny, diagonal)`` when nodes and edges follow :func:`oopgis.sources.lattice`'s
+        layout exactly; enables the analytic lattice incidence path.
     indptr, indices, adj_edge : numpy.ndarray
         CSR adjacency: the neighbours of node ``u`` are ``indices[indptr[u]:indptr[u+1]]`` in
         ascending order, reached through edges ``adj_edge[indptr[u]:indptr[u+1]]``.
@@ -70,6 +75,7 @@ class Network:
     spacing: float = 1.0
     name: str = "network"
     attribution: str = ""
+    grid: tuple | None = None
     indptr: np.ndarray = field(init=False, repr=False)
     indices: np.ndarray = field(init=False, repr=False)
     adj_edge: np.ndarray = field(init=False, repr=False)
@@ -136,6 +142,7 @@ class Network:
         spacing: float = 1.0,
         name: str = "network",
         attribution: str = "",
+        grid: tuple | None = None,
     ) -> Network:
         """Build a network from node coordinates and an edge list.
 
@@ -159,6 +166,8 @@ class Network:
             Lattice spacing (octile heuristic only).
         name, attribution : str
             Description and data attribution carried into output files.
+        grid : tuple, optional
+            ``(nx, ny, diagonal)`` for :func:`oopgis.sources.lattice`'s exact layout.
 
         Returns
         -------
@@ -188,6 +197,7 @@ class Network:
             spacing=float(spacing),
             name=name,
             attribution=attribution,
+            grid=grid,
         )
 
     @classmethod

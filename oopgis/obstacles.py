@@ -564,6 +564,109 @@ def _grid_incidence(
 
 
 @njit(cache=True)
+def _lattice_incidence(xy, nx, ny, diagonal, spacing, centers, radius):
+    """Lattice fast path: each disk's chord on every grid row, column and diagonal line gives
+    the few candidate edges analytically (widened by one edge at each end); each candidate is
+    then decided by the same exact test as every other path, so results are identical.
+
+    Edge ids follow :func:`oopgis.sources.lattice`: east, north, north-east, north-west blocks.
+    """
+    k = len(centers)
+    e0 = ny * (nx - 1)
+    e1 = (ny - 1) * nx
+    e2 = (ny - 1) * (nx - 1)
+    x0 = xy[0, 0]
+    y0 = xy[0, 1]
+    cap = 0
+    for o in range(k):
+        span = int(2.0 * radius[o] / spacing) + 6
+        cap += (4 if diagonal else 2) * span * span
+    out_e = np.empty(cap, np.int64)
+    out_o = np.empty(cap, np.int64)
+    m = 0
+    root2 = np.sqrt(2.0)
+    for o in range(k):
+        cx = centers[o, 0]
+        cy = centers[o, 1]
+        r2 = radius[o] * radius[o]
+        fx = (cx - x0) / spacing
+        fy = (cy - y0) / spacing
+        rr = radius[o] / spacing
+        # east edges (i, j) -> (i + 1, j), row by row
+        for j in range(max(int(np.floor(fy - rr)) - 1, 0), min(int(np.floor(fy + rr)) + 2, ny)):
+            d = j - fy
+            w = rr * rr - d * d
+            w = np.sqrt(w) if w > 0.0 else 0.0
+            lo = max(int(np.floor(fx - w)) - 1, 0)
+            hi = min(int(np.floor(fx + w)) + 1, nx - 2)
+            for i in range(lo, hi + 1):
+                a = j * nx + i
+                b = a + 1
+                dx = xy[b, 0] - xy[a, 0]
+                dy = xy[b, 1] - xy[a, 1]
+                if _seg_meets(xy[a, 0], xy[a, 1], dx, dy, dx * dx + dy * dy, cx, cy, r2):
+                    out_e[m] = j * (nx - 1) + i
+                    out_o[m] = o
+                    m += 1
+        # north edges (i, j) -> (i, j + 1), column by column
+        for i in range(max(int(np.floor(fx - rr)) - 1, 0), min(int(np.floor(fx + rr)) + 2, nx)):
+            d = i - fx
+            w = rr * rr - d * d
+            w = np.sqrt(w) if w > 0.0 else 0.0
+            lo = max(int(np.floor(fy - w)) - 1, 0)
+            hi = min(int(np.floor(fy + w)) + 1, ny - 2)
+            for j in range(lo, hi + 1):
+                a = j * nx + i
+                b = a + nx
+                dx = xy[b, 0] - xy[a, 0]
+                dy = xy[b, 1] - xy[a, 1]
+                if _seg_meets(xy[a, 0], xy[a, 1], dx, dy, dx * dx + dy * dy, cx, cy, r2):
+                    out_e[m] = e0 + j * nx + i
+                    out_o[m] = o
+                    m += 1
+        if not diagonal:
+            continue
+        reach = rr * root2
+        # north-east edges (i, j) -> (i + 1, j + 1) on the lines i - j = q
+        for q in range(int(np.floor(fx - fy - reach)) - 1, int(np.floor(fx - fy + reach)) + 2):
+            mc = 0.5 * (fx + fy - q)
+            perp = fx - fy - q
+            w = 0.5 * (rr * rr - 0.5 * perp * perp)
+            w = np.sqrt(w) if w > 0.0 else 0.0
+            lo = max(int(np.floor(mc - w)) - 1, 0, -q)
+            hi = min(int(np.floor(mc + w)) + 1, ny - 2, nx - 2 - q)
+            for j in range(lo, hi + 1):
+                i = j + q
+                a = j * nx + i
+                b = a + nx + 1
+                dx = xy[b, 0] - xy[a, 0]
+                dy = xy[b, 1] - xy[a, 1]
+                if _seg_meets(xy[a, 0], xy[a, 1], dx, dy, dx * dx + dy * dy, cx, cy, r2):
+                    out_e[m] = e0 + e1 + j * (nx - 1) + i
+                    out_o[m] = o
+                    m += 1
+        # north-west edges (i + 1, j) -> (i, j + 1) on the lines (i + 1) + j = q
+        for q in range(int(np.floor(fx + fy - reach)) - 1, int(np.floor(fx + fy + reach)) + 2):
+            mc = 0.5 * (q - fx + fy)
+            perp = q - fx - fy
+            w = 0.5 * (rr * rr - 0.5 * perp * perp)
+            w = np.sqrt(w) if w > 0.0 else 0.0
+            lo = max(int(np.floor(mc - w)) - 1, 0, q - nx + 1)
+            hi = min(int(np.floor(mc + w)) + 1, ny - 2, q - 1)
+            for j in range(lo, hi + 1):
+                i = q - j - 1
+                a = j * nx + i + 1
+                b = (j + 1) * nx + i
+                dx = xy[b, 0] - xy[a, 0]
+                dy = xy[b, 1] - xy[a, 1]
+                if _seg_meets(xy[a, 0], xy[a, 1], dx, dy, dx * dx + dy * dy, cx, cy, r2):
+                    out_e[m] = e0 + e1 + e2 + j * (nx - 1) + i
+                    out_o[m] = o
+                    m += 1
+    return out_e[:m], out_o[:m]
+
+
+@njit(cache=True)
 def _polyline_hits(coords, offsets, cand_e, cand_o, centers, radius):
     """Exact closed disk vs polyline for candidate pairs."""
     n = len(cand_e)
@@ -676,23 +779,38 @@ def incidence(network: Network, field: ObstacleField, *, method: str = "auto") -
         The network; its spatial indexes are built once and cached on it.
     field : ObstacleField
         The obstacles.
-    method : {"auto", "grid", "strtree"}
+    method : {"auto", "lattice", "grid", "strtree"}
+        ``"lattice"``: analytic candidates on :func:`~oopgis.sources.lattice` networks;
         ``"grid"``: compiled scan of a uniform grid of straight edges (fast path);
         ``"strtree"``: shapely STRtree candidates, then the same exact test on each piece of the
         real edge geometry (general path). ``"auto"`` picks the grid for straight-edge
-        networks. Both give identical incidence on straight edges.
+        networks (``"lattice"`` for lattices). All give identical incidence where they apply.
 
     Returns
     -------
     Incidence
     """
     if method == "auto":
-        method = "grid" if network.straight else "strtree"
+        if network.grid is not None and network.straight:
+            method = "lattice"
+        else:
+            method = "grid" if network.straight else "strtree"
     k = len(field)
     centers = np.ascontiguousarray(field.centers, dtype=np.float64)
     radius = np.ascontiguousarray(field.radius, dtype=np.float64)
     empty = k == 0 or network.n_edges == 0
-    if method == "grid":
+    if method == "lattice":
+        if network.grid is None or not network.straight:
+            msg = "the lattice incidence path needs a network built by oopgis.lattice()"
+            raise InvalidParameterError(msg)
+        if empty:
+            e = o = np.zeros(0, np.int64)
+        else:
+            nx_, ny_, diag = network.grid
+            e, o = _lattice_incidence(
+                network.xy, nx_, ny_, diag, network.spacing, centers, radius
+            )
+    elif method == "grid":
         if not network.straight:
             msg = "the grid incidence path needs straight edges; use method='strtree'"
             raise InvalidParameterError(msg)
@@ -717,6 +835,6 @@ def incidence(network: Network, field: ObstacleField, *, method: str = "auto") -
             hit = _polyline_hits(coords, offsets, e, o, centers, radius)
             e, o = e[hit], o[hit]
     else:
-        msg = f"incidence method must be 'auto', 'grid' or 'strtree', got {method!r}"
+        msg = f"incidence method must be auto, lattice, grid or strtree, got {method!r}"
         raise InvalidParameterError(msg)
     return Incidence.from_pairs(network.n_edges, k, e, o)

@@ -15,7 +15,16 @@ from numba import njit
 
 from ..errors import InvalidParameterError, NetworkError, ObstacleError
 from ..network import Network
-from ..obstacles import Incidence, ObstacleField, _edge_coords, _entry_distance, incidence
+from ..obstacles import (
+    Incidence,
+    ObstacleField,
+    _edge_coords,
+    _edge_grid,
+    _entry_distance,
+    _grid_incidence,
+    _lattice_incidence,
+    incidence,
+)
 from .base import REACHED, UNREACHABLE, Traversal
 
 _INF = np.inf
@@ -85,11 +94,11 @@ def _h(xy, v, t, heur):
 
 
 @njit(cache=True)
-def _astar(
-    indptr, indices, adj_edge, xy, w, s, t, heur, g, pred, pred_e, stamp, closed, qid, hk, hn, pos
-):
+def _astar(indptr, indices, adj_edge, hv, w, s, t, g, pred, pred_e, stamp, closed, qid, hk, hn,
+           pos):  # fmt: skip
     """Least-weight s→t path under ``w`` (inf = unusable) into ``g``/``pred``/``pred_e``.
 
+    ``hv[v]`` is the heuristic (a lower bound of the v→t distance) of every node.
     Indexed binary heap (decrease-key, at most one entry per node); ``pos`` must be all -1 on
     entry and is left so. ``stamp``/``closed`` equal to ``qid`` mark valid/settled nodes.
     """
@@ -97,7 +106,7 @@ def _astar(
     pred[s] = -1
     pred_e[s] = -1
     stamp[s] = qid
-    hk[0] = _h(xy, s, t, heur)
+    hk[0] = hv[s]
     hn[0] = s
     pos[s] = 0
     size = 1
@@ -128,7 +137,7 @@ def _astar(
                 pred_e[v] = adj_edge[k]
                 # a (rounding-)inconsistent heuristic may have settled v early: reopen it
                 closed[v] = -1
-                f = ng + _h(xy, v, t, heur)
+                f = ng + hv[v]
                 i = pos[v]
                 if i < 0:
                     hk[size] = f
@@ -144,18 +153,24 @@ def _astar(
 
 
 @njit(cache=True)
-def _weight(e, length, edge_ptr, edge_obs, state, p, cost, factor):
-    """Eq. (2.1): ℓ(e) + factor·Σ c/(1−p) over unresolved disks (ascending id); inf if blocked."""
+def _weight(e, length, head, nxt, pair_o, state, pen, factor):
+    """Eq. (2.1): ℓ(e) + factor·Σ c/(1−p) over unresolved disks (ascending id); inf if blocked.
+
+    ``pen[x] = c(x)/(1−p(x))``, ``inf`` for ``p = 1`` (blocked without sensing). The disks of
+    ``e`` are the linked list ``head[e] → nxt[...]`` over the pairs, in ascending id.
+    """
     acc = 0.0
-    for j in range(edge_ptr[e], edge_ptr[e + 1]):
-        x = edge_obs[j]
+    q = head[e]
+    while q >= 0:
+        x = pair_o[q]
         st = state[x]
         if st == 1:
             return _INF
         if st == 0:
-            if p[x] >= 1.0:
+            if pen[x] == _INF:
                 return _INF
-            acc += cost[x] / (1.0 - p[x])
+            acc += pen[x]
+        q = nxt[q]
     return length[e] + factor * acc
 
 
@@ -167,42 +182,60 @@ def _grow(a, n):
 
 
 @njit(cache=True)
-def _rd_kernel(
-    indptr,
-    indices,
-    adj_edge,
-    xy,
-    length,
-    eu,
-    coords,
-    offsets,
-    edge_ptr,
-    edge_obs,
-    obs_ptr,
-    obs_edge,
-    centers,
-    radius,
-    p,
-    cost,
-    truth,
-    s,
-    t,
-    factor,
-    heur,
-    sense,
-):
-    """RD walk. ``sense=False`` gives the clairvoyant lower bound (true disks known, no sensing)."""
+def _rd_lattice(nx, ny, diagonal, spacing, indptr, indices, adj_edge, xy, length, eu, coords,
+                offsets, centers, radius, p, cost, truth, s, t, factor, heur, sense):  # fmt: skip
+    """Lattice fast path in one compiled call: analytic incidence, then the RD walk."""
+    pair_e, pair_o = _lattice_incidence(xy, nx, ny, diagonal, spacing, centers, radius)
+    return _rd_kernel(indptr, indices, adj_edge, xy, length, eu, coords, offsets, pair_e, pair_o,
+                      centers, radius, p, cost, truth, s, t, factor, heur, sense)  # fmt: skip
+
+
+@njit(cache=True)
+def _rd_grid(gax, gay, gdx, gdy, gll, gmx, gmy, ghalf, cell_ptr, cell_edges, x0, y0, h, ncx, ncy,
+             hm, indptr, indices, adj_edge, xy, length, eu, coords, offsets, centers, radius, p,
+             cost, truth, s, t, factor, heur, sense):  # fmt: skip
+    """Straight-edge fast path in one compiled call: grid incidence, then the RD walk."""
+    pair_e, pair_o = _grid_incidence(gax, gay, gdx, gdy, gll, gmx, gmy, ghalf, cell_ptr,
+                                     cell_edges, x0, y0, h, ncx, ncy, hm, centers, radius)  # fmt: skip
+    return _rd_kernel(indptr, indices, adj_edge, xy, length, eu, coords, offsets, pair_e, pair_o,
+                      centers, radius, p, cost, truth, s, t, factor, heur, sense)  # fmt: skip
+
+
+@njit(cache=True)
+def _rd_kernel(indptr, indices, adj_edge, xy, length, eu, coords, offsets, pair_e, pair_o,
+               centers, radius, p, cost, truth, s, t, factor, heur, sense):  # fmt: skip
+    """RD walk over the (edge, disk) pairs ``pair_e``/``pair_o`` (ascending disk id).
+
+    ``sense=False`` gives the clairvoyant lower bound (true disks known, nothing sensed).
+    """
     n = len(xy)
-    ne = len(length)
     k = len(p)
+    npairs = len(pair_e)
     state = np.zeros(k, np.int8)  # 0 unresolved, 1 known true, 2 known false
-    if not sense:
-        for x in range(k):
+    pen = np.empty(k, np.float64)
+    for x in range(k):
+        pen[x] = _INF if p[x] >= 1.0 else cost[x] / (1.0 - p[x])
+        if not sense:
             state[x] = 1 if truth[x] else 2
+    # per-edge lists (ascending id: built back to front), per-disk ranges of the pairs
+    head = np.full(len(length), -1, np.int64)
+    nxt = np.empty(npairs, np.int64)
+    obs_ptr = np.zeros(k + 1, np.int64)
+    for q in range(npairs - 1, -1, -1):
+        e = pair_e[q]
+        nxt[q] = head[e]
+        head[e] = q
+        obs_ptr[pair_o[q] + 1] += 1
+    for x in range(k):
+        obs_ptr[x + 1] += obs_ptr[x]
     w = length.copy()
-    for e in range(ne):
-        if edge_ptr[e + 1] > edge_ptr[e]:
-            w[e] = _weight(e, length, edge_ptr, edge_obs, state, p, cost, factor)
+    for q in range(npairs):
+        e = pair_e[q]
+        if head[e] == q:
+            w[e] = _weight(e, length, head, nxt, pair_o, state, pen, factor)
+    hv = np.empty(n, np.float64)
+    for v in range(n):
+        hv[v] = _h(xy, v, t, heur)
     g = np.empty(n, np.float64)
     pred = np.empty(n, np.int64)
     pred_e = np.empty(n, np.int64)
@@ -231,25 +264,8 @@ def _rd_kernel(
     reached = True
     u = s
     while u != t:
-        found = _astar(
-            indptr,
-            indices,
-            adj_edge,
-            xy,
-            w,
-            u,
-            t,
-            heur,
-            g,
-            pred,
-            pred_e,
-            stamp,
-            closed,
-            queries,
-            hk,
-            hn,
-            pos,
-        )
+        found = _astar(indptr, indices, adj_edge, hv, w, u, t, g, pred, pred_e, stamp, closed,
+                       queries, hk, hn, pos)  # fmt: skip
         queries += 1
         if not found:
             reached = False
@@ -280,8 +296,10 @@ def _rd_kernel(
             bestd = _INF
             if sense:
                 rev = a != eu[e]
-                for j in range(edge_ptr[e], edge_ptr[e + 1]):
-                    x = edge_obs[j]
+                j = head[e]
+                while j >= 0:
+                    x = pair_o[j]
+                    j = nxt[j]
                     if state[x] != 0:
                         continue
                     d = _entry_distance(
@@ -301,8 +319,8 @@ def _rd_kernel(
                 ev_cum[nev] = length_walked + dis_cost
                 nev += 1
                 for j in range(obs_ptr[best], obs_ptr[best + 1]):
-                    e2 = obs_edge[j]
-                    w[e2] = _weight(e2, length, edge_ptr, edge_obs, state, p, cost, factor)
+                    e2 = pair_e[j]
+                    w[e2] = _weight(e2, length, head, nxt, pair_o, state, pen, factor)
                 u = a
                 reset = True
                 break
@@ -330,6 +348,14 @@ def _rd_kernel(
 
 
 # -- Python API -----------------------------------------------------------------------------------
+def _edge_tails(network: Network) -> np.ndarray:
+    eu = network._cache.get("edge_tails")
+    if eu is None:
+        eu = np.ascontiguousarray(network.edges[:, 0])
+        network._cache["edge_tails"] = eu
+    return eu
+
+
 def _check_node(network: Network, name: str, v: int) -> int:
     if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
         msg = f"{name} must be a node index (int), got {v!r}"
@@ -353,36 +379,25 @@ def _run(network, field, source, target, *, penalty_factor, inc, sense, policy) 
     if not (np.isfinite(factor) and factor >= 0):
         msg = f"penalty_factor must be finite and >= 0, got {penalty_factor!r}"
         raise InvalidParameterError(msg)
-    if inc is None:
-        inc = incidence(network, field)
-    elif inc.n_edges != network.n_edges or inc.n_obstacles != len(field):
-        msg = "incidence was computed for another network or obstacle field"
-        raise InvalidParameterError(msg)
     coords, offsets = _edge_coords(network)
-    out = _rd_kernel(
-        network.indptr,
-        network.indices,
-        network.adj_edge,
-        network.xy,
-        network.length,
-        network.edges[:, 0],
-        coords,
-        offsets,
-        inc.edge_ptr,
-        inc.obstacle,
-        inc.obs_ptr,
-        inc.obs_edge,
-        field.centers,
-        field.radius,
-        field.p,
-        field.cost,
-        field.truth,
-        s,
-        t,
-        factor,
-        _HEUR[network.heuristic],
-        sense,
-    )
+    common = (network.indptr, network.indices, network.adj_edge, network.xy, network.length,
+              _edge_tails(network), coords, offsets)  # fmt: skip
+    obstacles = (field.centers, field.radius, field.p, field.cost, field.truth)
+    tail = (s, t, factor, _HEUR[network.heuristic], sense)
+    if inc is None and network.straight and len(field):
+        if network.grid is not None:
+            nx_, ny_, diag = network.grid
+            out = _rd_lattice(nx_, ny_, diag, network.spacing, *common, *obstacles, *tail)
+        else:
+            out = _rd_grid(*_edge_grid(network), *common, *obstacles, *tail)
+    else:
+        if inc is None:
+            inc = incidence(network, field)
+        elif inc.n_edges != network.n_edges or inc.n_obstacles != len(field):
+            msg = "incidence was computed for another network or obstacle field"
+            raise InvalidParameterError(msg)
+        pair_o = np.repeat(np.arange(inc.n_obstacles, dtype=np.int64), np.diff(inc.obs_ptr))
+        out = _rd_kernel(*common, inc.obs_edge, pair_o, *obstacles, *tail)
     reached, length, dis, walk, legs, st, vx, ob, tr, co, cu, queries = out
     return Traversal(
         policy=policy,

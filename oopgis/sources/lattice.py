@@ -79,6 +79,7 @@ def lattice(
         heuristic="octile" if diagonal else "euclidean",
         spacing=spacing,
         name=f"lattice {nx}x{ny}",
+        grid=(nx, ny, bool(diagonal)),
     )
 
 

@@ -1,0 +1,100 @@
+"""Benchmark: milliseconds per RD realization on the paper's lattice, vs the reference RD.
+
+Prints one JSON object. For n = 10, 50, 100 obstacles (half true, one uniform pattern with n/2
+chosen as true), it times ``incidence + reset_disambiguation`` on pre-sampled fields ("excluding
+sampling") and ``sample_field + incidence + reset_disambiguation`` ("including sampling"), and
+the pure-Python reference RD of ``tests/reference_rd.py`` (networkx Dijkstra, brute-force
+incidence) on a few of the same fields, in the same run, to report the speed ratio.
+
+Usage: python benchmarks/bench_rd.py [--reps 300] [--ref-reps 3]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+import oopgis as og
+from oopgis.experiment import trial_rng
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+from reference_rd import reference_rd  # noqa: E402
+
+
+def _fields(sc, n, reps, seed):
+    comp = og.Composition.mixed_single(og.Uniform(n), n_true=n // 2)
+    return [
+        og.sample_field(sc.window, comp, trial_rng(seed, n, i), radius=sc.radius, cost=sc.cost)
+        for i in range(reps)
+    ]
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--reps", type=int, default=300)
+    ap.add_argument("--ref-reps", type=int, default=3)
+    ap.add_argument("--seed", type=int, default=2024)
+    args = ap.parse_args()
+
+    sc = og.paper_scenario()
+    net = sc.network
+    # warm up: compile/load kernels once (not timed)
+    warm = _fields(sc, 10, 1, 0)[0]
+    og.reset_disambiguation(net, warm, sc.source, sc.target)
+    out = {
+        "benchmark": "rd_realization_ms",
+        "lattice": "101x101 8-adjacency",
+        "python": platform.python_version(),
+        "machine": platform.machine(),
+        "reps": args.reps,
+        "ref_reps": args.ref_reps,
+        "results": [],
+    }
+    for n in (10, 50, 100):
+        comp = og.Composition.mixed_single(og.Uniform(n), n_true=n // 2)
+        fields = _fields(sc, n, args.reps, args.seed)
+        excl = []
+        for f in fields:
+            t0 = time.perf_counter()
+            og.reset_disambiguation(net, f, sc.source, sc.target)
+            excl.append(time.perf_counter() - t0)
+        incl = []
+        for i in range(args.reps):
+            t0 = time.perf_counter()
+            f = og.sample_field(sc.window, comp, trial_rng(args.seed + 1, n, i))
+            og.reset_disambiguation(net, f, sc.source, sc.target)
+            incl.append(time.perf_counter() - t0)
+        ref, fast_same, agree = [], [], 0
+        edges = net.edges.tolist()
+        for f in fields[: args.ref_reps]:
+            t0 = time.perf_counter()
+            r = reference_rd(net.xy, edges, f.centers, f.radius, f.truth, f.p, f.cost,
+                             sc.source, sc.target)
+            ref.append(time.perf_counter() - t0)
+            t0 = time.perf_counter()
+            tr = og.reset_disambiguation(net, f, sc.source, sc.target)
+            fast_same.append(time.perf_counter() - t0)
+            agree += int(abs(r["cost"] - tr.cost) <= 1e-9 * max(1.0, tr.cost))
+        med_ref = float(np.median(ref))
+        med_fast = float(np.median(fast_same))
+        out["results"].append({
+            "n": n,
+            "n_true": n // 2,
+            "median_ms_excluding_sampling": 1e3 * float(np.median(excl)),
+            "median_ms_including_sampling": 1e3 * float(np.median(incl)),
+            "p90_ms_excluding_sampling": 1e3 * float(np.quantile(excl, 0.9)),
+            "reference_median_ms": 1e3 * med_ref,
+            "speedup_vs_reference": med_ref / med_fast,
+            "reference_cost_agreement": f"{agree}/{len(ref)}",
+        })
+    print(json.dumps(out, indent=2))
+
+
+if __name__ == "__main__":
+    main()

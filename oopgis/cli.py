@@ -1,0 +1,309 @@
+"""The ``oopgis`` command: argument parsing, progress and one-line errors around the library."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+from . import __version__
+from .errors import InvalidParameterError, OopgisError
+
+EXIT_USAGE = 2
+
+
+class _Parser(argparse.ArgumentParser):
+    """ArgumentParser whose errors are one line on stderr and exit code 2."""
+
+    def error(self, message: str) -> None:  # noqa: D102 - argparse API
+        self.exit(EXIT_USAGE, f"oopgis: error: {message}\n")
+
+
+def _pair(name: str, text: str) -> tuple[float, float]:
+    parts = text.split(",")
+    try:
+        if len(parts) != 2:
+            raise ValueError
+        a, b = (float(p) for p in parts)
+    except ValueError:
+        msg = f"{name} must be two numbers 'A,B', got {text!r}"
+        raise InvalidParameterError(msg) from None
+    return a, b
+
+
+def _bounds(name: str, text: str) -> tuple[float, float, float, float]:
+    parts = text.split(",")
+    try:
+        if len(parts) != 4:
+            raise ValueError
+        vals = tuple(float(p) for p in parts)
+    except ValueError:
+        msg = f"{name} must be four numbers 'XMIN,YMIN,XMAX,YMAX', got {text!r}"
+        raise InvalidParameterError(msg) from None
+    return vals  # type: ignore[return-value]
+
+
+def _nonneg_int(name: str, value: int) -> int:
+    if value < 0:
+        msg = f"{name} must be >= 0, got {value}"
+        raise InvalidParameterError(msg)
+    return value
+
+
+class _Progress:
+    """Progress on stderr: a tqdm bar, JSON lines (for GUIs such as the QGIS plugin) or nothing."""
+
+    def __init__(self, mode: str, total: int, desc: str) -> None:
+        if mode == "auto":
+            mode = "bar" if sys.stderr.isatty() and total > 1 else "none"
+        self.mode = mode
+        self.total = total
+        self._bar = None
+        if mode == "bar":
+            from tqdm import tqdm
+
+            self._bar = tqdm(total=total, desc=desc, unit="rep", file=sys.stderr)
+
+    def __call__(self, done: int, total: int) -> None:
+        if self._bar is not None:
+            self._bar.update(1)
+        elif self.mode == "json":
+            sys.stderr.write(json.dumps({"progress": done / total, "done": done, "total": total}))
+            sys.stderr.write("\n")
+            sys.stderr.flush()
+
+    def close(self) -> None:
+        if self._bar is not None:
+            self._bar.close()
+
+
+def _build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog="oopgis",
+        description="Adversarial obstacle placement and Reset Disambiguation routing.",
+    )
+    parser.add_argument("--version", action="version", version=f"oopgis {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sub.required = True
+
+    r = sub.add_parser(
+        "route",
+        help="sample obstacles and route across them with RD (default: the paper's lattice)",
+        description=(
+            "Sample an obstacle field in the insertion window and traverse it from s to t. "
+            "Without options this is the paper's lattice scenario: 101x101 8-adjacency grid, "
+            "s=(50,100), t=(50,1), window [10,90]^2, r=4.5, c=5, Beta(6,2)/Beta(2,6) marks."
+        ),
+    )
+    g = r.add_argument_group("obstacles")
+    g.add_argument("--pattern", default="uniform", choices=["uniform", "poisson"],
+                   help="point process placing the disk centres (default: uniform)")
+    g.add_argument("--n-true", type=int, default=25,
+                   help="true (blocking) obstacles; expected count for poisson (default: 25)")
+    g.add_argument("--n-false", type=int, default=25,
+                   help="false alarms; expected count for poisson (default: 25)")
+    g.add_argument("--composition", default="independent", choices=["independent", "single"],
+                   help="independent patterns per type, or one pattern of n-true + n-false "
+                        "points with n-true chosen at random as true (default: independent)")
+    g.add_argument("--radius", type=float, default=None, help="disk radius (default: 4.5)")
+    g.add_argument("--cost", type=float, default=None,
+                   help="disambiguation cost per disk (default: 5)")
+    g.add_argument("--true-beta", default="6,2", metavar="A,B",
+                   help="Beta law of the marks of true obstacles (default: 6,2)")
+    g.add_argument("--false-beta", default="2,6", metavar="A,B",
+                   help="Beta law of the marks of false obstacles (default: 2,6)")
+    n = r.add_argument_group("lattice")
+    n.add_argument("--size", type=int, default=101, help="grid points per side (default: 101)")
+    n.add_argument("--window", default="10,10,90,90", metavar="XMIN,YMIN,XMAX,YMAX",
+                   help="insertion window (default: 10,10,90,90)")
+    n.add_argument("--source", default="50,100", metavar="X,Y", help="start point (50,100)")
+    n.add_argument("--target", default="50,1", metavar="X,Y", help="target point (50,1)")
+    p = r.add_argument_group("policy and runs")
+    p.add_argument("--policy", default="rd", choices=["rd", "optimistic", "clairvoyant"],
+                   help="traversal policy (default: rd)")
+    p.add_argument("--penalty-factor", type=float, default=0.5,
+                   help="factor of the risk term of eq. (2.1) (default: 0.5)")
+    p.add_argument("--seed", type=int, default=0, help="root seed (default: 0)")
+    p.add_argument("--reps", type=int, default=None,
+                   help="what-if: N independent realizations (rep i is seeded by (seed, i); "
+                        "a single run is rep 0)")
+    o = r.add_argument_group("output")
+    o.add_argument("--out", type=Path, help="GeoPackage of the run (rep 0 with --reps)")
+    o.add_argument("--png", type=Path, help="PNG map of the route (rep 0 with --reps)")
+    o.add_argument("--table", type=Path, help="per-rep table, .parquet or .csv (with --reps)")
+    o.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    o.add_argument("--progress", default="auto", choices=["auto", "bar", "json", "none"],
+                   help="progress on stderr (default: a bar on terminals)")
+    r.set_defaults(func=_cmd_route)
+    return parser
+
+
+def _cmd_route(args: argparse.Namespace) -> int:
+    from . import io
+    from .experiment import rep_row, summarize, trial_rng, realize
+    from .obstacles import Composition, SensorModel
+    from .processes import Poisson, Uniform
+    from .sources.lattice import paper_scenario
+
+    # validate everything, and every output path, before any work
+    sensor = SensorModel(
+        true_beta=_pair("--true-beta", args.true_beta),
+        false_beta=_pair("--false-beta", args.false_beta),
+    )
+    n_true = _nonneg_int("--n-true", args.n_true)
+    n_false = _nonneg_int("--n-false", args.n_false)
+    if args.reps is not None and args.reps < 1:
+        msg = f"--reps must be >= 1, got {args.reps}"
+        raise InvalidParameterError(msg)
+    if args.seed < 0:
+        msg = f"--seed must be >= 0, got {args.seed}"
+        raise InvalidParameterError(msg)
+    if args.table is not None and args.reps is None:
+        msg = "--table needs --reps"
+        raise InvalidParameterError(msg)
+    if args.out is not None:
+        io.check_writable(args.out, suffixes=(".gpkg",))
+    if args.png is not None:
+        io.check_writable(args.png, suffixes=(".png",))
+    if args.table is not None:
+        io.check_writable(args.table, suffixes=(".parquet", ".csv"))
+    radius = 4.5 if args.radius is None else args.radius
+    cost = 5.0 if args.cost is None else args.cost
+    scenario = paper_scenario(
+        size=args.size,
+        source=_pair("--source", args.source),
+        target=_pair("--target", args.target),
+        window=_bounds("--window", args.window),
+        radius=radius,
+        cost=cost,
+        sensor=sensor,
+        penalty_factor=args.penalty_factor,
+    )
+    composition = _composition(args.pattern, args.composition, n_true, n_false, scenario.window)
+    # a zero-size field cannot fail validation later; check radius/cost on the field itself
+    from .obstacles import ObstacleField
+
+    ObstacleField(centers=[[0.0, 0.0]], radius=radius, truth=[False], p=[0.5], cost=cost)
+
+    reps = args.reps or 1
+    run_info = {
+        "command": "route",
+        "scenario": scenario.name,
+        "pattern": args.pattern,
+        "composition": args.composition,
+        "n_true": n_true,
+        "n_false": n_false,
+        "radius": radius,
+        "cost": cost,
+        "true_beta": list(sensor.true_beta),
+        "false_beta": list(sensor.false_beta),
+        "penalty_factor": args.penalty_factor,
+        "policy": args.policy,
+        "seed": args.seed,
+        "reps": reps,
+        "rng": "SeedSequence(seed, spawn_key=(rep,))",
+    }
+    progress = _Progress(args.progress, reps, "route")
+    rows, first = [], None
+    try:
+        for i in range(reps):
+            real = realize(scenario, composition, trial_rng(args.seed, i), policy=args.policy)
+            if first is None:
+                first = real
+            rows.append(rep_row(i, args.seed, real))
+            progress(i + 1, reps)
+    finally:
+        progress.close()
+
+    import pandas as pd
+
+    table = pd.DataFrame(rows)
+    tables = {"reps": table} if args.reps is not None else None
+    if args.out is not None:
+        io.write_gpkg(
+            args.out,
+            network=scenario.network,
+            field=first.field,
+            traversal=first.traversal,
+            window=scenario.window,
+            run=run_info,
+            tables=tables,
+        )
+    if args.png is not None:
+        from .plot import plot_traversal, save_png
+
+        fig = plot_traversal(scenario.network, first.field, first.traversal,
+                             window=scenario.window)
+        save_png(fig, args.png)
+    if args.table is not None:
+        io.write_table(table, args.table)
+
+    if args.reps is None:
+        result: dict[str, Any] = first.traversal.summary()
+    else:
+        result = summarize(table)
+    if args.json:
+        print(json.dumps(result))
+    else:
+        _print_human(result, args)
+    return 0
+
+
+def _composition(pattern, mode, n_true, n_false, window):
+    from .obstacles import Composition
+    from .processes import Poisson, Uniform
+
+    def proc(n):
+        return Uniform(n) if pattern == "uniform" else Poisson.with_mean(n, window)
+
+    if mode == "single":
+        if pattern == "poisson":
+            total = Poisson.with_mean(n_true + n_false, window)
+            frac = n_true / (n_true + n_false) if n_true + n_false else 0.0
+            return Composition.mixed_single(total, true_fraction=frac)
+        return Composition.mixed_single(Uniform(n_true + n_false), n_true=n_true)
+    if n_true and n_false:
+        return Composition.mixed(proc(n_true), proc(n_false))
+    if n_true:
+        return Composition.true_only(proc(n_true))
+    return Composition.false_only(proc(n_false))
+
+
+def _print_human(result: dict, args: argparse.Namespace) -> None:
+    if "reps" in result:
+        c, d = result["cost"], result["n_disambiguations"]
+        print(
+            f"{result['reps']} realizations: cost mean {c['mean']:.3f} (sd {c['sd']:.3f}, "
+            f"median {c['median']:.3f}, 90% [{c['q05']:.3f}, {c['q95']:.3f}]); "
+            f"disambiguations mean {d['mean']:.3f}; unreachable {result['unreachable']}"
+        )
+    else:
+        print(
+            f"{result['status']}: cost {result['cost']:.3f} = length {result['length']:.3f} "
+            f"+ disambiguation {result['disambiguation_cost']:.3f} "
+            f"({result['n_disambiguations']} disambiguations, {result['replans']} replans)"
+        )
+    for name in ("out", "png", "table"):
+        path = getattr(args, name, None)
+        if path is not None:
+            print(f"wrote {path}")
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the ``oopgis`` command; returns the exit code."""
+    parser = _build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except OopgisError as exc:
+        sys.stderr.write(f"oopgis: error: {exc}\n")
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        sys.stderr.write("oopgis: interrupted\n")
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

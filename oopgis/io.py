@@ -1,0 +1,670 @@
+"""GeoPackage output of a run (network, window, obstacles, route, events) and atomic file writes."""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import math
+import os
+import re
+import shutil
+import tempfile
+import warnings
+from collections.abc import Iterator, Mapping
+from datetime import datetime, timezone
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import pandas as pd
+import pyproj
+import shapely
+
+from .errors import CRSError, InputFileError, InvalidParameterError, OutputError
+from .network import Network
+from .obstacles import ObstacleField
+from .policies.base import Traversal
+from .window import Window
+
+if TYPE_CHECKING:
+    import geopandas as gpd
+
+#: The spatial layers of a run file, in the order they are written.
+SPATIAL_LAYERS = (
+    "network_edges",
+    "window",
+    "obstacles",
+    "route",
+    "route_legs",
+    "disambiguations",
+    "endpoints",
+)
+#: The attribute-only table holding the run's parameters and provenance.
+RUN_TABLE = "run"
+#: Every layer :func:`write_gpkg` always writes (extra ``tables`` come after these).
+LAYERS = (*SPATIAL_LAYERS, RUN_TABLE)
+#: Columns of the ``run`` table that :func:`write_gpkg` fills itself.
+RUN_RESERVED = ("oopgis_version", "created", "attribution", "crs")
+
+_GPKG_VERSION = "1.3"
+_NAME_RE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+_OBSTACLE_FIELDS = ("x", "y", "radius", "truth", "p", "cost")
+
+
+# -- output paths and atomic writes ---------------------------------------------------------------
+def check_writable(path: str | os.PathLike, *, suffix: str = ".gpkg") -> Path:
+    """Check that an output file can be created at ``path``, before any work is done.
+
+    The directory must exist and accept new files (tested by creating and removing a probe
+    there), ``path`` must not be a directory and must end in ``suffix``. An existing file at
+    ``path`` is fine: writers replace it atomically.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        Output file (``~`` is expanded).
+    suffix : str
+        Required file extension, compared case-insensitively (``".gpkg"``, ``".png"``...).
+
+    Returns
+    -------
+    pathlib.Path
+        The absolute output path.
+
+    Raises
+    ------
+    oopgis.errors.OutputError
+        When the file cannot be written there, naming the path and the reason.
+    """
+    dest = Path(os.path.abspath(Path(path).expanduser()))
+    if dest.suffix.lower() != suffix.lower():
+        msg = f"output file {str(dest)!r} must end in {suffix!r}"
+        raise OutputError(msg)
+    if dest.is_dir():
+        msg = f"output path {str(dest)!r} is a directory, not a file"
+        raise OutputError(msg)
+    parent = dest.parent
+    if not parent.exists():
+        msg = f"cannot write {str(dest)!r}: directory {str(parent)!r} does not exist"
+        raise OutputError(msg)
+    if not parent.is_dir():
+        msg = f"cannot write {str(dest)!r}: {str(parent)!r} is not a directory"
+        raise OutputError(msg)
+    try:
+        probe = tempfile.mkdtemp(prefix=f".{dest.name}.probe-", dir=parent)
+    except OSError as exc:
+        msg = f"cannot write {str(dest)!r}: directory {str(parent)!r} is not writable ({exc})"
+        raise OutputError(msg) from None
+    os.rmdir(probe)
+    return dest
+
+
+@contextlib.contextmanager
+def _atomic_output(dest: Path) -> Iterator[Path]:
+    """Yield a temporary path next to ``dest``; move it onto ``dest`` only if the block succeeds.
+
+    The temporary file lives in a private directory ``.{name}.tmp-XXXX`` in ``dest``'s directory
+    (same file system, so the final :func:`os.replace` is atomic; SQLite journals land there too).
+    Whatever happens, that directory is removed: a failure leaves ``dest`` untouched.
+    """
+    try:
+        tmpdir = Path(tempfile.mkdtemp(prefix=f".{dest.name}.tmp-", dir=dest.parent))
+    except OSError as exc:
+        msg = f"cannot write {str(dest)!r}: {exc}"
+        raise OutputError(msg) from None
+    tmp = tmpdir / dest.name
+    try:
+        yield tmp
+        if not tmp.is_file():
+            msg = f"writing {str(dest)!r} produced no file"
+            raise OutputError(msg)
+        with open(tmp, "rb") as fh:
+            os.fsync(fh.fileno())
+        try:
+            os.replace(tmp, dest)
+        except OSError as exc:
+            msg = f"cannot move the finished file onto {str(dest)!r}: {exc}"
+            raise OutputError(msg) from None
+    finally:
+        shutil.rmtree(tmpdir, ignore_errors=True)
+
+
+# -- geometry helpers -----------------------------------------------------------------------------
+def _walk_edges(network: Network, vertices: np.ndarray) -> np.ndarray:
+    """Edge index of each step ``vertices[i] -> vertices[i + 1]`` (smallest id among parallels)."""
+    vertices = np.asarray(vertices, dtype=np.int64)
+    if len(vertices) < 2:
+        return np.zeros(0, np.int64)
+    a, b = vertices[:-1], vertices[1:]
+    n = network.n_nodes
+    src = np.repeat(np.arange(n, dtype=np.int64), np.diff(network.indptr))
+    keys = src * n + network.indices  # CSR rows are sorted by (src, dst, edge): keys ascend
+    want = a * n + b
+    pos = np.searchsorted(keys, want)
+    ok = pos < len(keys)
+    ok[ok] = keys[pos[ok]] == want[ok]
+    if not ok.all():
+        i = int(np.flatnonzero(~ok)[0])
+        msg = (
+            f"the walk steps from node {int(a[i])} to node {int(b[i])}, which is not an edge of "
+            f"network {network.name!r}: the traversal does not belong to this network"
+        )
+        raise InvalidParameterError(msg)
+    return network.adj_edge[pos]
+
+
+def _walk_coordinates(network: Network, vertices: np.ndarray) -> np.ndarray:
+    """``(m, 2)`` coordinates of a walk: node positions, or the real edge shapes when present.
+
+    A single-vertex walk gives that vertex twice (a degenerate two-point line).
+    """
+    vertices = np.asarray(vertices, dtype=np.int64)
+    if len(vertices) == 0:
+        return np.zeros((0, 2))
+    if len(vertices) == 1:
+        return network.xy[[vertices[0], vertices[0]]]
+    if network.geometry is None:
+        _walk_edges(network, vertices)  # validates that every step is an edge
+        return network.xy[vertices]
+    parts = [network.xy[vertices[:1]]]
+    for u, e in zip(vertices[:-1], _walk_edges(network, vertices), strict=True):
+        c = shapely.get_coordinates(network.geometry[e])
+        if u != network.edges[e, 0]:
+            c = c[::-1]
+        parts.append(c[1:])
+    return np.concatenate(parts)
+
+
+def _line(coords: np.ndarray) -> shapely.LineString:
+    return shapely.linestrings(np.asarray(coords, dtype=np.float64).reshape(-1, 2))
+
+
+# -- value helpers --------------------------------------------------------------------------------
+def _scalar(value: Any) -> Any:
+    """A GeoPackage-storable scalar: numbers, text, bools and None pass; anything else is JSON."""
+    if isinstance(value, np.generic):
+        value = value.item()
+    if value is None or isinstance(value, (bool, int, str)):
+        return value
+    if isinstance(value, float):
+        return None if math.isnan(value) else value
+    return json.dumps(_jsonable(value), ensure_ascii=False, sort_keys=True, default=str)
+
+
+def _jsonable(value: Any) -> Any:
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, Mapping):
+        return {str(k): _jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple, set, frozenset)):
+        return [_jsonable(v) for v in value]
+    if isinstance(value, (Path, pyproj.CRS)):
+        return str(value)
+    return value
+
+
+def _crs_text(crs: pyproj.CRS | None) -> str:
+    return "local" if crs is None else crs.to_wkt()
+
+
+def _check_crs(name: str, crs: pyproj.CRS | None, network_crs: pyproj.CRS | None) -> None:
+    if crs is not None and network_crs is not None and crs != network_crs:
+        msg = (
+            f"{name} CRS {crs.name!r} differs from the network CRS {network_crs.name!r}; "
+            "bring both into the network's CRS first"
+        )
+        raise CRSError(msg)
+    if crs is not None and network_crs is None:
+        msg = f"{name} has CRS {crs.name!r} but the network has none (a local frame)"
+        raise CRSError(msg)
+
+
+# -- layer builders -------------------------------------------------------------------------------
+def _gdf(columns: dict, geometry: np.ndarray, crs: pyproj.CRS | None) -> gpd.GeoDataFrame:
+    import geopandas as gpd
+
+    geom = gpd.GeoSeries(np.asarray(geometry, dtype=object), crs=crs)
+    return gpd.GeoDataFrame(columns, geometry=geom, crs=crs)
+
+
+def _edges_layer(network: Network) -> gpd.GeoDataFrame:
+    return _gdf(
+        {
+            "edge": np.arange(network.n_edges, dtype=np.int64),
+            "u": network.edges[:, 0],
+            "v": network.edges[:, 1],
+            "length": network.length,
+        },
+        network.edge_geometries(),
+        network.crs,
+    )
+
+
+def _window_layer(window: Window | None, crs: pyproj.CRS | None) -> gpd.GeoDataFrame:
+    geoms = [] if window is None else [window.geometry]
+    cols = {
+        "area": np.array([window.area] if window is not None else [], dtype=np.float64),
+    }
+    return _gdf(cols, np.array(geoms, dtype=object), crs)
+
+
+def _obstacles_layer(
+    field: ObstacleField, traversal: Traversal, crs: pyproj.CRS | None
+) -> gpd.GeoDataFrame:
+    k = len(field)
+    ev_obs = np.asarray(traversal.event_obstacle, dtype=np.int64)
+    if len(ev_obs) and (ev_obs.min() < 0 or ev_obs.max() >= k):
+        msg = (
+            f"the traversal disambiguates obstacle {int(ev_obs.max())}, but the field has only "
+            f"{k} obstacles: the traversal does not belong to this field"
+        )
+        raise InvalidParameterError(msg)
+    order = np.full(k, -1, dtype=np.int64)
+    order[ev_obs] = np.arange(len(ev_obs), dtype=np.int64)
+    dis = order >= 0
+    order_field = pd.array(order, dtype="Int64")
+    order_field[~dis] = pd.NA  # NULL in the file: "not disambiguated" is no position at all
+    outcome = np.full(k, None, dtype=object)
+    outcome[ev_obs] = np.where(np.asarray(traversal.event_true, dtype=bool), "true", "false")
+    return _gdf(
+        {
+            "id": np.arange(k, dtype=np.int64),
+            "x": field.centers[:, 0],
+            "y": field.centers[:, 1],
+            "radius": field.radius,
+            "truth": field.truth.astype(bool),
+            "p": field.p,
+            "cost": field.cost,
+            "disambiguated": dis,
+            "order": order_field,
+            "outcome": outcome,
+        },
+        field.disks() if k else np.zeros(0, dtype=object),
+        crs,
+    )
+
+
+def _route_layer(network: Network, traversal: Traversal) -> gpd.GeoDataFrame:
+    coords = _walk_coordinates(network, traversal.walk)
+    return _gdf(
+        {
+            "policy": [str(traversal.policy)],
+            "status": [str(traversal.status)],
+            "cost": [float(traversal.cost)],
+            "length": [float(traversal.length)],
+            "disambiguation_cost": [float(traversal.disambiguation_cost)],
+            "n_disambiguations": np.array([traversal.n_disambiguations], dtype=np.int64),
+            "replans": np.array([traversal.replans], dtype=np.int64),
+            "source": np.array([traversal.source], dtype=np.int64),
+            "target": np.array([traversal.target], dtype=np.int64),
+        },
+        np.array([_line(coords)], dtype=object),
+        network.crs,
+    )
+
+
+def _legs_layer(network: Network, traversal: Traversal) -> gpd.GeoDataFrame:
+    legs = traversal.legs()
+    geoms = np.array([_line(_walk_coordinates(network, leg)) for leg in legs], dtype=object)
+    lengths = [float(network.length[_walk_edges(network, leg)].sum()) for leg in legs]
+    return _gdf(
+        {
+            "leg": np.arange(len(legs), dtype=np.int64),
+            "start_vertex": np.array([int(leg[0]) for leg in legs], dtype=np.int64),
+            "end_vertex": np.array([int(leg[-1]) for leg in legs], dtype=np.int64),
+            "length": np.array(lengths, dtype=np.float64),
+        },
+        geoms,
+        network.crs,
+    )
+
+
+def _events_layer(network: Network, traversal: Traversal) -> gpd.GeoDataFrame:
+    ev = traversal.events
+    cols = {
+        "order": ev["order"].to_numpy(np.int64),
+        "step": ev["step"].to_numpy(np.int64),
+        "vertex": ev["vertex"].to_numpy(np.int64),
+        "obstacle": ev["obstacle"].to_numpy(np.int64),
+        "outcome": ev["outcome"].to_numpy(object),
+        "cost": ev["cost"].to_numpy(np.float64),
+        "cumulative_cost": ev["cumulative_cost"].to_numpy(np.float64),
+    }
+    return _gdf(cols, shapely.points(network.xy[cols["vertex"]]), network.crs)
+
+
+def _endpoints_layer(network: Network, traversal: Traversal) -> gpd.GeoDataFrame:
+    nodes = np.array([traversal.source, traversal.target], dtype=np.int64)
+    return _gdf(
+        {"role": np.array(["source", "target"], dtype=object), "node": nodes},
+        shapely.points(network.xy[nodes]),
+        network.crs,
+    )
+
+
+def _run_table(run: Mapping | None, network: Network) -> pd.DataFrame:
+    from . import __version__
+
+    run = dict(run or {})
+    reserved = {name.lower() for name in (*RUN_RESERVED, "fid")}
+    seen: set[str] = set()
+    for key in run:
+        if not isinstance(key, str) or not _NAME_RE.match(key):
+            msg = f"run keys must be identifiers (letters, digits, _), got {key!r}"
+            raise InvalidParameterError(msg)
+        if key.lower() in reserved:
+            msg = f"run key {key!r} is reserved; write_gpkg fills {', '.join(RUN_RESERVED)}"
+            raise InvalidParameterError(msg)
+        if key.lower() in seen:
+            msg = f"run key {key!r} repeats another key up to case (GeoPackage fields ignore case)"
+            raise InvalidParameterError(msg)
+        seen.add(key.lower())
+    row = {key: _scalar(value) for key, value in run.items()}
+    row.update(
+        oopgis_version=__version__,
+        created=datetime.now(timezone.utc).isoformat(timespec="seconds"),
+        attribution=network.attribution or "",
+        crs=_crs_text(network.crs),
+    )
+    # a lone None has no type: store it as a NULL text field
+    return pd.DataFrame(
+        {k: pd.array([v], dtype="string") if v is None else [v] for k, v in row.items()}
+    )
+
+
+def _extra_table(name: Any, df: Any) -> pd.DataFrame:
+    taken = {n.lower() for n in LAYERS}
+    if not isinstance(name, str) or not _NAME_RE.match(name):
+        msg = f"table names must be identifiers (letters, digits, _), got {name!r}"
+        raise InvalidParameterError(msg)
+    if name.lower() in taken:
+        msg = f"table name {name!r} clashes with a layer of the run file ({', '.join(LAYERS)})"
+        raise InvalidParameterError(msg)
+    if not isinstance(df, pd.DataFrame):
+        msg = f"table {name!r} must be a pandas.DataFrame, got {type(df).__name__}"
+        raise InvalidParameterError(msg)
+    out = df.copy()
+    for col in out.columns:
+        if out[col].dtype == object:
+            out[col] = [_scalar(v) for v in out[col]]
+    return out
+
+
+# -- public API -----------------------------------------------------------------------------------
+def write_gpkg(
+    path: str | os.PathLike,
+    *,
+    network: Network,
+    field: ObstacleField,
+    traversal: Traversal,
+    window: Window | None = None,
+    run: Mapping[str, Any] | None = None,
+    tables: Mapping[str, pd.DataFrame] | None = None,
+) -> Path:
+    """Write one run to a GeoPackage 1.3 file, atomically.
+
+    Layers (CRS = ``network.crs``; a network without CRS is written in GeoPackage's
+    "Undefined Cartesian SRS", ``srs_id = -1``):
+
+    - ``network_edges`` (LineString): ``edge``, ``u``, ``v`` (node indices), ``length``.
+    - ``window`` (Polygon/MultiPolygon): the insertion window and its ``area``; created empty
+      when ``window`` is None, so every run file has the same layers.
+    - ``obstacles`` (Polygon, disks with 16 segments per quarter circle; the exact centres are
+      the fields): ``id``, ``x``, ``y``, ``radius``, ``truth``, ``p``, ``cost``,
+      ``disambiguated``, ``order`` (position in the disambiguation sequence from 0, **NULL**
+      when not disambiguated) and ``outcome`` (``"true"``/``"false"``, NULL when not
+      disambiguated).
+    - ``route`` (LineString, one feature): the walk, with ``policy``, ``status``, ``cost`` (C),
+      ``length`` (L), ``disambiguation_cost``, ``n_disambiguations``, ``replans``, ``source``,
+      ``target``. A walk of a single vertex (source = target, or stuck at the source) is
+      written as a degenerate two-point line on that vertex, so the layer always has its row.
+    - ``route_legs`` (LineString): one feature per leg of :meth:`Traversal.legs`, with ``leg``,
+      ``start_vertex``, ``end_vertex``, ``length`` (sum of the walked edges' lengths); a
+      single-vertex leg is a degenerate two-point line like the route.
+    - ``disambiguations`` (Point, at the event vertex): ``order``, ``step``, ``vertex``,
+      ``obstacle``, ``outcome``, ``cost``, ``cumulative_cost``; created empty (with its fields)
+      when nothing was disambiguated.
+    - ``endpoints`` (Point): ``role`` (``"source"``/``"target"``) and ``node``.
+    - ``run`` (attribute-only table, one row): the ``run`` items plus ``oopgis_version``,
+      ``created`` (UTC, ISO 8601), ``attribution`` and ``crs`` (WKT, or ``"local"``).
+      Non-scalar values are JSON-encoded.
+    - one attribute-only table per item of ``tables``.
+
+    When straight edges are replaced by real geometries (OSM, rasters) the route and legs follow
+    those shapes. A non-empty ``network.attribution`` is stored as every layer's description
+    (``gpkg_contents.description``) and in the ``run`` table.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        Output ``.gpkg`` file; an existing file is replaced.
+    network : Network
+        The network routed on.
+    field : ObstacleField
+        The obstacles (same CRS as the network, or none).
+    traversal : Traversal
+        A traversal of ``network`` among ``field``.
+    window : Window, optional
+        The insertion window (same CRS as the network, or none).
+    run : mapping, optional
+        Parameters and provenance for the ``run`` table (seed, composition, ...); keys must be
+        identifiers and may not be one of :data:`RUN_RESERVED`.
+    tables : mapping of str to pandas.DataFrame, optional
+        Extra attribute-only tables (e.g. a per-realization ``reps`` table).
+
+    Returns
+    -------
+    pathlib.Path
+        The absolute path written.
+
+    Raises
+    ------
+    oopgis.errors.OutputError
+        When ``path`` cannot be written (checked before any work) or writing fails; no partial
+        file is left and an existing file at ``path`` is kept.
+    oopgis.errors.CRSError
+        When the field or window CRS differs from the network's.
+    oopgis.errors.InvalidParameterError
+        When the traversal does not fit the network or field, or ``run``/``tables`` are invalid.
+    """
+    import pyogrio
+
+    dest = check_writable(path)
+    crs = network.crs
+    _check_crs("obstacle field", field.crs, crs)
+    if window is not None:
+        _check_crs("window", window.crs, crs)
+    for role in ("source", "target"):
+        node = int(getattr(traversal, role))
+        if not 0 <= node < network.n_nodes:
+            msg = f"traversal {role} {node} is not a node of network {network.name!r}"
+            raise InvalidParameterError(msg)
+    layers: list[tuple[str, Any, str | None]] = [
+        ("network_edges", _edges_layer(network), "LineString"),
+        ("window", _window_layer(window, crs), _window_type(window)),
+        ("obstacles", _obstacles_layer(field, traversal, crs), "Polygon"),
+        ("route", _route_layer(network, traversal), "LineString"),
+        ("route_legs", _legs_layer(network, traversal), "LineString"),
+        ("disambiguations", _events_layer(network, traversal), "Point"),
+        ("endpoints", _endpoints_layer(network, traversal), "Point"),
+        (RUN_TABLE, _run_table(run, network), None),
+    ]
+    for name, df in (tables or {}).items():
+        layers.append((name, _extra_table(name, df), None))
+
+    spatial_opts = {"SRID": "-1"} if crs is None and _gdal_at_least(3, 9) else {}
+    description = network.attribution or ""
+    with _atomic_output(dest) as tmp:
+        try:
+            for i, (name, df, gtype) in enumerate(layers):
+                opts = {"DESCRIPTION": description} if description else {}
+                kwargs: dict[str, Any] = {}
+                if gtype is not None:
+                    opts.update(spatial_opts)
+                    kwargs["geometry_type"] = gtype
+                with warnings.catch_warnings():
+                    # pyogrio warns for every layer without CRS: that is the local frame here
+                    warnings.filterwarnings(
+                        "ignore", message=".*crs.*not provided", category=UserWarning
+                    )
+                    pyogrio.write_dataframe(
+                        df,
+                        str(tmp),
+                        layer=name,
+                        driver="GPKG",
+                        dataset_options={"VERSION": _GPKG_VERSION} if i == 0 else None,
+                        layer_options=opts or None,
+                        **kwargs,
+                    )
+        except (OSError, pyogrio.errors.DataSourceError, pyogrio.errors.DataLayerError) as exc:
+            msg = f"cannot write GeoPackage {str(dest)!r}: {exc}"
+            raise OutputError(msg) from exc
+    return dest
+
+
+def _window_type(window: Window | None) -> str:
+    if window is not None and isinstance(window.geometry, shapely.MultiPolygon):
+        return "MultiPolygon"
+    return "Polygon"
+
+
+def _gdal_at_least(major: int, minor: int) -> bool:
+    import pyogrio
+
+    return tuple(pyogrio.__gdal_version__[:2]) >= (major, minor)
+
+
+def read_layers(path: str | os.PathLike) -> list[str]:
+    """Return the names of the layers and tables of a vector file (e.g. a run GeoPackage).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        Any OGR-readable vector file.
+
+    Returns
+    -------
+    list of str
+    """
+    import pyogrio
+
+    src = _existing(path)
+    try:
+        return [str(name) for name in pyogrio.list_layers(src)[:, 0]]
+    except Exception as exc:  # pyogrio raises several DataSource errors
+        msg = f"cannot read layers of {str(src)!r}: {exc}"
+        raise InputFileError(msg) from None
+
+
+def read_obstacles(path: str | os.PathLike, *, layer: str = "obstacles") -> ObstacleField:
+    """Load an obstacle field written by :func:`write_gpkg` (or any layer with the same fields).
+
+    Centres come from the exact ``x``/``y`` fields (not the polygon outlines), with ``radius``,
+    ``truth``, ``p`` and ``cost``; rows are ordered by ``id`` when that field exists. The CRS
+    is the layer's; GeoPackage's undefined SRSs give ``None`` (a local frame).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The GeoPackage (or other vector file).
+    layer : str
+        Layer name.
+
+    Returns
+    -------
+    ObstacleField
+
+    Raises
+    ------
+    oopgis.errors.InputFileError
+        When the file, the layer or one of the fields is missing, or the values are invalid.
+    """
+    import pyogrio
+
+    src = _existing(path)
+    names = read_layers(src)
+    if layer not in names:
+        msg = f"{str(src)!r} has no layer {layer!r} (layers: {', '.join(names) or 'none'})"
+        raise InputFileError(msg)
+    try:
+        info = pyogrio.read_info(src, layer=layer)
+    except Exception as exc:
+        msg = f"cannot read layer {layer!r} of {str(src)!r}: {exc}"
+        raise InputFileError(msg) from None
+    fields = [str(f) for f in info["fields"]]
+    missing = [f for f in _OBSTACLE_FIELDS if f not in fields]
+    if missing:
+        msg = (
+            f"layer {layer!r} of {str(src)!r} lacks the field(s) {', '.join(missing)} "
+            f"(has: {', '.join(fields) or 'none'})"
+        )
+        raise InputFileError(msg)
+    wanted = [*_OBSTACLE_FIELDS, *(["id"] if "id" in fields else [])]
+    try:
+        df = pyogrio.read_dataframe(src, layer=layer, columns=wanted, read_geometry=False)
+    except Exception as exc:
+        msg = f"cannot read layer {layer!r} of {str(src)!r}: {exc}"
+        raise InputFileError(msg) from None
+    if "id" in df.columns:
+        df = df.sort_values("id", kind="stable")
+    for f in _OBSTACLE_FIELDS:
+        if df[f].isna().any():
+            msg = f"field {f!r} of layer {layer!r} in {str(src)!r} has empty (NULL) values"
+            raise InputFileError(msg)
+    try:
+        return ObstacleField(
+            centers=np.column_stack([df["x"].to_numpy(float), df["y"].to_numpy(float)]),
+            radius=df["radius"].to_numpy(float),
+            truth=df["truth"].to_numpy(),
+            p=df["p"].to_numpy(float),
+            cost=df["cost"].to_numpy(float),
+            crs=_read_crs(info.get("crs")),
+        )
+    except Exception as exc:
+        msg = f"layer {layer!r} of {str(src)!r} is not a valid obstacle field: {exc}"
+        raise InputFileError(msg) from None
+
+
+def read_crs(path: str | os.PathLike, *, layer: str = "network_edges") -> pyproj.CRS | None:
+    """Return the CRS of a layer; ``None`` for GeoPackage's undefined (local) SRSs.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The GeoPackage.
+    layer : str
+        Layer name.
+
+    Returns
+    -------
+    pyproj.CRS or None
+    """
+    import pyogrio
+
+    src = _existing(path)
+    try:
+        info = pyogrio.read_info(src, layer=layer)
+    except Exception as exc:
+        msg = f"cannot read layer {layer!r} of {str(src)!r}: {exc}"
+        raise InputFileError(msg) from None
+    return _read_crs(info.get("crs"))
+
+
+def _read_crs(text: str | None) -> pyproj.CRS | None:
+    if not text:
+        return None
+    crs = pyproj.CRS.from_user_input(text)
+    if crs.name.startswith("Undefined"):  # GPKG srs_id -1 / 0 / GDAL's 99999
+        return None
+    return crs
+
+
+def _existing(path: str | os.PathLike) -> Path:
+    src = Path(path).expanduser()
+    if not src.is_file():
+        what = "is a directory" if src.is_dir() else "does not exist"
+        msg = f"input file {str(src)!r} {what}"
+        raise InputFileError(msg)
+    return src

@@ -1,0 +1,255 @@
+"""Route maps: network, window, obstacles, the walked route and its disambiguations (matplotlib)."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+import shapely
+
+from .errors import InvalidParameterError, OutputError
+from .io import _atomic_output, _walk_coordinates, check_writable
+from .network import Network
+from .obstacles import ObstacleField
+from .policies.base import Traversal
+from .window import Window
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+_EDGE_COLOR = "#c8c8c8"
+_ROUTE_COLOR = "#1f5fd1"
+_TRUE_COLOR = "#d62728"
+_FALSE_COLOR = "#7f7f7f"
+_FALSE_EVENT_COLOR = "#2ca02c"
+
+
+def _edge_segments(network: Network) -> list[np.ndarray] | np.ndarray:
+    """Edge polylines for a LineCollection: an ``(E, 2, 2)`` array for straight edges."""
+    if network.geometry is None:
+        return np.stack([network.xy[network.edges[:, 0]], network.xy[network.edges[:, 1]]], axis=1)
+    coords, index = shapely.get_coordinates(network.geometry, return_index=True)
+    cuts = np.flatnonzero(np.diff(index)) + 1
+    return np.split(coords, cuts)
+
+
+def _disk_collection(field: ObstacleField, mask: np.ndarray, **style):
+    from matplotlib.collections import PatchCollection
+    from matplotlib.patches import Circle
+
+    circles = [
+        Circle((float(x), float(y)), float(r))
+        for (x, y), r in zip(field.centers[mask], field.radius[mask], strict=True)
+    ]
+    return PatchCollection(circles, match_original=False, **style)
+
+
+def plot_traversal(
+    network: Network,
+    field: ObstacleField,
+    traversal: Traversal,
+    *,
+    window: Window | None = None,
+    ax: Axes | None = None,
+    title: str | None = None,
+    show_edges: bool = True,
+) -> Figure:
+    """Draw a traversal on its network: a route map.
+
+    Network edges are light grey, the window is outlined in black, true disks are filled red,
+    false disks are dashed grey outlines, and disambiguated disks get a thicker edge. The route
+    is blue; each disambiguation is marked where it happened (red cross: the obstacle was true,
+    green circle: false); the source is a black triangle and the target a black star.
+
+    Parameters
+    ----------
+    network : Network
+        The network routed on.
+    field : ObstacleField
+        The obstacles.
+    traversal : Traversal
+        The traversal to draw.
+    window : Window, optional
+        Insertion window to outline.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; default a new figure (no pyplot, no display needed).
+    title : str, optional
+        First title line (default: the policy and status); a second line always gives C, L,
+        the disambiguation cost and N_dis.
+    show_edges : bool
+        Draw the network edges (a single LineCollection, fast for large networks).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure holding the map.
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.collections import LineCollection
+    from matplotlib.colors import to_rgba
+    from matplotlib.figure import Figure
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    if ax is None:
+        fig = Figure(figsize=(9.0, 6.5), layout="constrained")
+        FigureCanvasAgg(fig)
+        ax = fig.add_subplot()
+    else:
+        fig = ax.figure
+    handles: list = []
+
+    if show_edges and network.n_edges:
+        lw = 0.5 if network.n_edges < 20_000 else 0.3
+        ax.add_collection(
+            LineCollection(_edge_segments(network), colors=_EDGE_COLOR, linewidths=lw, zorder=1)
+        )
+        handles.append(Line2D([], [], color=_EDGE_COLOR, lw=1.0, label="network"))
+
+    if window is not None:
+        geoms = getattr(window.geometry, "geoms", [window.geometry])
+        for poly in geoms:
+            for ring in (poly.exterior, *poly.interiors):
+                xy = np.asarray(ring.coords)
+                ax.plot(xy[:, 0], xy[:, 1], color="black", lw=1.0, zorder=2)
+        handles.append(Line2D([], [], color="black", lw=1.0, label="window"))
+
+    k = len(field)
+    if k:
+        dis = np.zeros(k, dtype=bool)
+        dis[np.asarray(traversal.event_obstacle, dtype=np.int64)] = True
+        truth = field.truth.astype(bool)
+        for is_true in (True, False):
+            for emph in (False, True):
+                mask = (truth == is_true) & (dis == emph)
+                if not mask.any():
+                    continue
+                lw = 2.2 if emph else 0.9
+                if is_true:
+                    style = dict(facecolor=to_rgba(_TRUE_COLOR, 0.35), edgecolor="#8b0000")
+                else:
+                    style = dict(facecolor="none", edgecolor=_FALSE_COLOR, linestyle="--")
+                ax.add_collection(_disk_collection(field, mask, linewidths=lw, zorder=3, **style))
+        handles.append(
+            Patch(facecolor=to_rgba(_TRUE_COLOR, 0.35), edgecolor="#8b0000", label="true obstacle")
+        )
+        handles.append(
+            Patch(facecolor="none", edgecolor=_FALSE_COLOR, linestyle="--", label="false obstacle")
+        )
+        if dis.any():
+            handles.append(
+                Patch(facecolor="none", edgecolor="black", lw=2.2, label="disambiguated (thick)")
+            )
+
+    route = _walk_coordinates(network, traversal.walk)
+    ax.plot(route[:, 0], route[:, 1], color=_ROUTE_COLOR, lw=2.0, zorder=4)
+    handles.append(Line2D([], [], color=_ROUTE_COLOR, lw=2.0, label="route"))
+
+    ev_xy = network.xy[np.asarray(traversal.event_vertex, dtype=np.int64)]
+    ev_true = np.asarray(traversal.event_true, dtype=bool)
+    if ev_true.any():
+        ax.scatter(*ev_xy[ev_true].T, marker="x", s=70, c=_TRUE_COLOR, linewidths=2.0, zorder=6)
+        handles.append(
+            Line2D([], [], ls="", marker="x", ms=8, mew=2, color=_TRUE_COLOR, label="sensed: true")
+        )
+    if (~ev_true).any():
+        ax.scatter(
+            *ev_xy[~ev_true].T,
+            marker="o",
+            s=55,
+            facecolors="none",
+            edgecolors=_FALSE_EVENT_COLOR,
+            linewidths=2.0,
+            zorder=6,
+        )
+        handles.append(
+            Line2D(
+                [],
+                [],
+                ls="",
+                marker="o",
+                ms=8,
+                mfc="none",
+                mew=2,
+                color=_FALSE_EVENT_COLOR,
+                label="sensed: false",
+            )
+        )
+
+    s_xy, t_xy = network.xy[int(traversal.source)], network.xy[int(traversal.target)]
+    ax.scatter([s_xy[0]], [s_xy[1]], marker="^", s=110, c="black", zorder=7)
+    ax.scatter([t_xy[0]], [t_xy[1]], marker="*", s=180, c="black", zorder=7)
+    handles.append(Line2D([], [], ls="", marker="^", ms=9, color="black", label="source"))
+    handles.append(Line2D([], [], ls="", marker="*", ms=12, color="black", label="target"))
+
+    pts = [network.xy, route]
+    if k:
+        r = field.radius[:, None]
+        pts += [field.centers - r, field.centers + r]
+    allxy = np.concatenate(pts)
+    lo, hi = allxy.min(axis=0), allxy.max(axis=0)
+    pad = 0.02 * max(float((hi - lo).max()), 1e-9)
+    ax.set_xlim(lo[0] - pad, hi[0] + pad)
+    ax.set_ylim(lo[1] - pad, hi[1] + pad)
+    ax.set_aspect("equal")
+
+    head = title if title is not None else f"{traversal.policy}: {traversal.status}"
+    stats = (
+        f"C = {traversal.cost:.2f}, L = {traversal.length:.2f}, "
+        f"disambiguation cost = {traversal.disambiguation_cost:.2f}, "
+        f"N_dis = {traversal.n_disambiguations}"
+    )
+    ax.set_title(f"{head}\n{stats}", fontsize=10)
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
+    if network.crs is None:
+        ax.set_xlabel("x (local frame)")
+        ax.set_ylabel("y (local frame)")
+    else:
+        unit = network.crs.axis_info[0].unit_name if network.crs.axis_info else ""
+        ax.set_xlabel(f"x ({unit})" if unit else "x")
+        ax.set_ylabel(f"y ({unit})" if unit else "y")
+    return fig
+
+
+def save_png(fig: Figure, path: str | os.PathLike, *, dpi: int = 150) -> Path:
+    """Save a figure as PNG, atomically (temporary file in the same directory, then rename).
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure (e.g. from :func:`plot_traversal`).
+    path : str or os.PathLike
+        Output ``.png`` file; an existing file is replaced.
+    dpi : int
+        Resolution in dots per inch.
+
+    Returns
+    -------
+    pathlib.Path
+        The absolute path written.
+
+    Raises
+    ------
+    oopgis.errors.OutputError
+        When ``path`` does not end in ``.png``, its directory is missing or not writable, or
+        saving fails; no partial file is left.
+    oopgis.errors.InvalidParameterError
+        When ``dpi`` is not a positive number.
+    """
+    if isinstance(dpi, bool) or not (
+        isinstance(dpi, (int, float)) and np.isfinite(dpi) and dpi > 0
+    ):
+        msg = f"dpi must be a positive number, got {dpi!r}"
+        raise InvalidParameterError(msg)
+    dest = check_writable(path, suffix=".png")
+    with _atomic_output(dest) as tmp:
+        try:
+            with open(tmp, "wb") as fh:
+                fig.savefig(fh, format="png", dpi=dpi)
+        except OSError as exc:
+            msg = f"cannot write PNG {str(dest)!r}: {exc}"
+            raise OutputError(msg) from exc
+    return dest
