@@ -74,8 +74,9 @@ def main() -> None:
         edges = net.edges.tolist()
         for f in fields[: args.ref_reps]:
             t0 = time.perf_counter()
-            r = reference_rd(net.xy, edges, f.centers, f.radius, f.truth, f.p, f.cost,
-                             sc.source, sc.target)
+            r = reference_rd(
+                net.xy, edges, f.centers, f.radius, f.truth, f.p, f.cost, sc.source, sc.target
+            )
             ref.append(time.perf_counter() - t0)
             t0 = time.perf_counter()
             tr = og.reset_disambiguation(net, f, sc.source, sc.target)
@@ -83,16 +84,18 @@ def main() -> None:
             agree += int(abs(r["cost"] - tr.cost) <= 1e-9 * max(1.0, tr.cost))
         med_ref = float(np.median(ref))
         med_fast = float(np.median(fast_same))
-        out["results"].append({
-            "n": n,
-            "n_true": n // 2,
-            "median_ms_excluding_sampling": 1e3 * float(np.median(excl)),
-            "median_ms_including_sampling": 1e3 * float(np.median(incl)),
-            "p90_ms_excluding_sampling": 1e3 * float(np.quantile(excl, 0.9)),
-            "reference_median_ms": 1e3 * med_ref,
-            "speedup_vs_reference": med_ref / med_fast,
-            "reference_cost_agreement": f"{agree}/{len(ref)}",
-        })
+        out["results"].append(
+            {
+                "n": n,
+                "n_true": n // 2,
+                "median_ms_excluding_sampling": 1e3 * float(np.median(excl)),
+                "median_ms_including_sampling": 1e3 * float(np.median(incl)),
+                "p90_ms_excluding_sampling": 1e3 * float(np.quantile(excl, 0.9)),
+                "reference_median_ms": 1e3 * med_ref,
+                "speedup_vs_reference": med_ref / med_fast,
+                "reference_cost_agreement": f"{agree}/{len(ref)}",
+            }
+        )
     print(json.dumps(out, indent=2))
 
 

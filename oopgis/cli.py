@@ -98,53 +98,97 @@ def _build_parser() -> argparse.ArgumentParser:
         ),
     )
     g = r.add_argument_group("obstacles")
-    g.add_argument("--pattern", default="uniform", choices=["uniform", "poisson"],
-                   help="point process placing the disk centres (default: uniform)")
-    g.add_argument("--n-true", type=int, default=25,
-                   help="true (blocking) obstacles; expected count for poisson (default: 25)")
-    g.add_argument("--n-false", type=int, default=25,
-                   help="false alarms; expected count for poisson (default: 25)")
-    g.add_argument("--composition", default="independent", choices=["independent", "single"],
-                   help="independent patterns per type, or one pattern of n-true + n-false "
-                        "points with n-true chosen at random as true (default: independent)")
+    g.add_argument(
+        "--pattern",
+        default="uniform",
+        choices=["uniform", "poisson"],
+        help="point process placing the disk centres (default: uniform)",
+    )
+    g.add_argument(
+        "--n-true",
+        type=int,
+        default=25,
+        help="true (blocking) obstacles; expected count for poisson (default: 25)",
+    )
+    g.add_argument(
+        "--n-false",
+        type=int,
+        default=25,
+        help="false alarms; expected count for poisson (default: 25)",
+    )
+    g.add_argument(
+        "--composition",
+        default="independent",
+        choices=["independent", "single"],
+        help="independent patterns per type, or one pattern of n-true + n-false "
+        "points with n-true chosen at random as true (default: independent)",
+    )
     g.add_argument("--radius", type=float, default=None, help="disk radius (default: 4.5)")
-    g.add_argument("--cost", type=float, default=None,
-                   help="disambiguation cost per disk (default: 5)")
-    g.add_argument("--true-beta", default="6,2", metavar="A,B",
-                   help="Beta law of the marks of true obstacles (default: 6,2)")
-    g.add_argument("--false-beta", default="2,6", metavar="A,B",
-                   help="Beta law of the marks of false obstacles (default: 2,6)")
+    g.add_argument(
+        "--cost", type=float, default=None, help="disambiguation cost per disk (default: 5)"
+    )
+    g.add_argument(
+        "--true-beta",
+        default="6,2",
+        metavar="A,B",
+        help="Beta law of the marks of true obstacles (default: 6,2)",
+    )
+    g.add_argument(
+        "--false-beta",
+        default="2,6",
+        metavar="A,B",
+        help="Beta law of the marks of false obstacles (default: 2,6)",
+    )
     n = r.add_argument_group("lattice")
     n.add_argument("--size", type=int, default=101, help="grid points per side (default: 101)")
-    n.add_argument("--window", default="10,10,90,90", metavar="XMIN,YMIN,XMAX,YMAX",
-                   help="insertion window (default: 10,10,90,90)")
+    n.add_argument(
+        "--window",
+        default="10,10,90,90",
+        metavar="XMIN,YMIN,XMAX,YMAX",
+        help="insertion window (default: 10,10,90,90)",
+    )
     n.add_argument("--source", default="50,100", metavar="X,Y", help="start point (50,100)")
     n.add_argument("--target", default="50,1", metavar="X,Y", help="target point (50,1)")
     p = r.add_argument_group("policy and runs")
-    p.add_argument("--policy", default="rd", choices=["rd", "optimistic", "clairvoyant"],
-                   help="traversal policy (default: rd)")
-    p.add_argument("--penalty-factor", type=float, default=0.5,
-                   help="factor of the risk term of eq. (2.1) (default: 0.5)")
+    p.add_argument(
+        "--policy",
+        default="rd",
+        choices=["rd", "optimistic", "clairvoyant"],
+        help="traversal policy (default: rd)",
+    )
+    p.add_argument(
+        "--penalty-factor",
+        type=float,
+        default=0.5,
+        help="factor of the risk term of eq. (2.1) (default: 0.5)",
+    )
     p.add_argument("--seed", type=int, default=0, help="root seed (default: 0)")
-    p.add_argument("--reps", type=int, default=None,
-                   help="what-if: N independent realizations (rep i is seeded by (seed, i); "
-                        "a single run is rep 0)")
+    p.add_argument(
+        "--reps",
+        type=int,
+        default=None,
+        help="what-if: N independent realizations (rep i is seeded by (seed, i); "
+        "a single run is rep 0)",
+    )
     o = r.add_argument_group("output")
     o.add_argument("--out", type=Path, help="GeoPackage of the run (rep 0 with --reps)")
     o.add_argument("--png", type=Path, help="PNG map of the route (rep 0 with --reps)")
     o.add_argument("--table", type=Path, help="per-rep table, .parquet or .csv (with --reps)")
     o.add_argument("--json", action="store_true", help="print one JSON object on stdout")
-    o.add_argument("--progress", default="auto", choices=["auto", "bar", "json", "none"],
-                   help="progress on stderr (default: a bar on terminals)")
+    o.add_argument(
+        "--progress",
+        default="auto",
+        choices=["auto", "bar", "json", "none"],
+        help="progress on stderr (default: a bar on terminals)",
+    )
     r.set_defaults(func=_cmd_route)
     return parser
 
 
 def _cmd_route(args: argparse.Namespace) -> int:
     from . import io
-    from .experiment import rep_row, summarize, trial_rng, realize
-    from .obstacles import Composition, SensorModel
-    from .processes import Poisson, Uniform
+    from .experiment import realize, rep_row, summarize, trial_rng
+    from .obstacles import SensorModel
     from .sources.lattice import paper_scenario
 
     # validate everything, and every output path, before any work
@@ -234,8 +278,7 @@ def _cmd_route(args: argparse.Namespace) -> int:
     if args.png is not None:
         from .plot import plot_traversal, save_png
 
-        fig = plot_traversal(scenario.network, first.field, first.traversal,
-                             window=scenario.window)
+        fig = plot_traversal(scenario.network, first.field, first.traversal, window=scenario.window)
         save_png(fig, args.png)
     if args.table is not None:
         io.write_table(table, args.table)

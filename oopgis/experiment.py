@@ -98,19 +98,22 @@ def iter_reps(
     radius: float | None = None,
     cost: float | None = None,
 ) -> Iterator[tuple[int, Realization]]:
-    """Yield ``(rep, Realization)`` for ``rep = 0..reps-1``; rep ``i`` uses ``trial_rng(seed, i)``."""
+    """Yield ``(rep, Realization)`` for ``rep = 0..reps-1``, seeded by ``trial_rng(seed, rep)``."""
     if isinstance(reps, bool) or int(reps) != reps or reps < 1:
         msg = f"reps must be a positive integer, got {reps!r}"
         raise InvalidParameterError(msg)
     for i in range(int(reps)):
-        yield i, realize(
-            scenario,
-            composition,
-            trial_rng(seed, i),
-            policy=policy,
-            sensor=sensor,
-            radius=radius,
-            cost=cost,
+        yield (
+            i,
+            realize(
+                scenario,
+                composition,
+                trial_rng(seed, i),
+                policy=policy,
+                sensor=sensor,
+                radius=radius,
+                cost=cost,
+            ),
         )
 
 
@@ -142,8 +145,14 @@ def what_if(
     """
     rows = []
     for i, real in iter_reps(
-        scenario, composition, reps=reps, seed=seed, policy=policy, sensor=sensor,
-        radius=radius, cost=cost,
+        scenario,
+        composition,
+        reps=reps,
+        seed=seed,
+        policy=policy,
+        sensor=sensor,
+        radius=radius,
+        cost=cost,
     ):
         rows.append(rep_row(i, seed, real))
         if progress is not None:

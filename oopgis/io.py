@@ -10,8 +10,8 @@ import re
 import shutil
 import tempfile
 import warnings
-from collections.abc import Iterator, Mapping
-from datetime import datetime, timezone
+from collections.abc import Iterator, Mapping, Sequence
+from datetime import date, datetime, timezone
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -52,19 +52,19 @@ _OBSTACLE_FIELDS = ("x", "y", "radius", "truth", "p", "cost")
 
 
 # -- output paths and atomic writes ---------------------------------------------------------------
-def check_writable(path: str | os.PathLike, *, suffix: str = ".gpkg") -> Path:
+def check_writable(path: str | os.PathLike, *, suffixes: str | Sequence[str] = (".gpkg",)) -> Path:
     """Check that an output file can be created at ``path``, before any work is done.
 
     The directory must exist and accept new files (tested by creating and removing a probe
-    there), ``path`` must not be a directory and must end in ``suffix``. An existing file at
-    ``path`` is fine: writers replace it atomically.
+    there), ``path`` must not be a directory and must end in one of ``suffixes``. An existing
+    file at ``path`` is fine: writers replace it atomically.
 
     Parameters
     ----------
     path : str or os.PathLike
         Output file (``~`` is expanded).
-    suffix : str
-        Required file extension, compared case-insensitively (``".gpkg"``, ``".png"``...).
+    suffixes : str or sequence of str
+        Accepted file extensions, compared case-insensitively (``".gpkg"``, ``".png"``...).
 
     Returns
     -------
@@ -77,8 +77,9 @@ def check_writable(path: str | os.PathLike, *, suffix: str = ".gpkg") -> Path:
         When the file cannot be written there, naming the path and the reason.
     """
     dest = Path(os.path.abspath(Path(path).expanduser()))
-    if dest.suffix.lower() != suffix.lower():
-        msg = f"output file {str(dest)!r} must end in {suffix!r}"
+    allowed = (suffixes,) if isinstance(suffixes, str) else tuple(suffixes)
+    if dest.suffix.lower() not in {s.lower() for s in allowed}:
+        msg = f"output file {str(dest)!r} must end in {' or '.join(map(repr, allowed))}"
         raise OutputError(msg)
     if dest.is_dir():
         msg = f"output path {str(dest)!r} is a directory, not a file"
@@ -184,7 +185,9 @@ def _scalar(value: Any) -> Any:
     """A GeoPackage-storable scalar: numbers, text, bools and None pass; anything else is JSON."""
     if isinstance(value, np.generic):
         value = value.item()
-    if value is None or isinstance(value, (bool, int, str)):
+    if value is None or value is pd.NA or value is pd.NaT:
+        return None
+    if isinstance(value, (bool, int, str, date)):  # datetimes become GeoPackage DateTime
         return value
     if isinstance(value, float):
         return None if math.isnan(value) else value
@@ -534,6 +537,42 @@ def _gdal_at_least(major: int, minor: int) -> bool:
     import pyogrio
 
     return tuple(pyogrio.__gdal_version__[:2]) >= (major, minor)
+
+
+def write_table(table: pd.DataFrame, path: str | os.PathLike) -> Path:
+    """Write a plain table (e.g. per-realization results) to Parquet or CSV, atomically.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The table; its index is not written.
+    path : str or os.PathLike
+        Output file ending in ``.parquet`` or ``.csv``; an existing file is replaced.
+
+    Returns
+    -------
+    pathlib.Path
+        The absolute path written.
+
+    Raises
+    ------
+    oopgis.errors.OutputError
+        When ``path`` cannot be written; no partial file is left.
+    """
+    if not isinstance(table, pd.DataFrame):
+        msg = f"table must be a pandas.DataFrame, got {type(table).__name__}"
+        raise InvalidParameterError(msg)
+    dest = check_writable(path, suffixes=(".parquet", ".csv"))
+    with _atomic_output(dest) as tmp:
+        try:
+            if dest.suffix.lower() == ".csv":
+                table.to_csv(tmp, index=False)
+            else:
+                table.to_parquet(tmp, index=False)
+        except OSError as exc:
+            msg = f"cannot write table {str(dest)!r}: {exc}"
+            raise OutputError(msg) from exc
+    return dest
 
 
 def read_layers(path: str | os.PathLike) -> list[str]:

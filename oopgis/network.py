@@ -1,4 +1,4 @@
-"""Networks as plain arrays in a metric CRS: coordinates, undirected edges, lengths, CSR adjacency."""
+"""Networks as plain arrays in a metric CRS: coordinates, edges, lengths, CSR adjacency."""
 
 from __future__ import annotations
 
@@ -17,7 +17,7 @@ HEURISTICS = ("euclidean", "octile", "none")
 
 
 def _as_crs(crs: Any) -> pyproj.CRS | None:
-    """Return ``crs`` as a :class:`pyproj.CRS` (``None`` stays ``None``: a local Cartesian frame)."""
+    """Return ``crs`` as a :class:`pyproj.CRS`; ``None`` stays ``None`` (local Cartesian frame)."""
     if crs is None or isinstance(crs, pyproj.CRS):
         return crs
     try:

@@ -807,9 +807,7 @@ def incidence(network: Network, field: ObstacleField, *, method: str = "auto") -
             e = o = np.zeros(0, np.int64)
         else:
             nx_, ny_, diag = network.grid
-            e, o = _lattice_incidence(
-                network.xy, nx_, ny_, diag, network.spacing, centers, radius
-            )
+            e, o = _lattice_incidence(network.xy, nx_, ny_, diag, network.spacing, centers, radius)
     elif method == "grid":
         if not network.straight:
             msg = "the grid incidence path needs straight edges; use method='strtree'"

@@ -244,7 +244,7 @@ def save_png(fig: Figure, path: str | os.PathLike, *, dpi: int = 150) -> Path:
     ):
         msg = f"dpi must be a positive number, got {dpi!r}"
         raise InvalidParameterError(msg)
-    dest = check_writable(path, suffix=".png")
+    dest = check_writable(path, suffixes=(".png",))
     with _atomic_output(dest) as tmp:
         try:
             with open(tmp, "wb") as fh:

@@ -114,7 +114,7 @@ class Window:
         *,
         crs: Any = None,
     ) -> Window:
-        """Scale a region about its centroid by ``factor`` in (0, 1] (paper: a homothetic subregion).
+        """Scale a region about its centroid by ``factor`` in (0, 1] (a homothetic subregion).
 
         ``bounds`` is ``(xmin, ymin, xmax, ymax)`` or a polygon (e.g. a network's hull).
         """

@@ -152,7 +152,7 @@ def _astar(indptr, indices, adj_edge, hv, w, s, t, g, pred, pred_e, stamp, close
     return found
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _weight(e, length, head, nxt, pair_o, state, pen, factor):
     """Eq. (2.1): ℓ(e) + factor·Σ c/(1−p) over unresolved disks (ascending id); inf if blocked.
 
@@ -195,8 +195,9 @@ def _rd_grid(gax, gay, gdx, gdy, gll, gmx, gmy, ghalf, cell_ptr, cell_edges, x0,
              hm, indptr, indices, adj_edge, xy, length, eu, coords, offsets, centers, radius, p,
              cost, truth, s, t, factor, heur, sense):  # fmt: skip
     """Straight-edge fast path in one compiled call: grid incidence, then the RD walk."""
-    pair_e, pair_o = _grid_incidence(gax, gay, gdx, gdy, gll, gmx, gmy, ghalf, cell_ptr,
-                                     cell_edges, x0, y0, h, ncx, ncy, hm, centers, radius)  # fmt: skip
+    grid = (gax, gay, gdx, gdy, gll, gmx, gmy, ghalf, cell_ptr, cell_edges, x0, y0, h, ncx, ncy,
+            hm)  # fmt: skip
+    pair_e, pair_o = _grid_incidence(*grid, centers, radius)
     return _rd_kernel(indptr, indices, adj_edge, xy, length, eu, coords, offsets, pair_e, pair_o,
                       centers, radius, p, cost, truth, s, t, factor, heur, sense)  # fmt: skip
 
@@ -217,22 +218,29 @@ def _rd_kernel(indptr, indices, adj_edge, xy, length, eu, coords, offsets, pair_
         pen[x] = _INF if p[x] >= 1.0 else cost[x] / (1.0 - p[x])
         if not sense:
             state[x] = 1 if truth[x] else 2
-    # per-edge lists (ascending id: built back to front), per-disk ranges of the pairs
-    head = np.full(len(length), -1, np.int64)
-    nxt = np.empty(npairs, np.int64)
+    # initial weights accumulated over the pairs, which come in ascending disk id: the same
+    # additions in the same order as _weight, so the same floats
+    ne = len(length)
+    acc = np.zeros(ne, np.float64)
+    unres = np.zeros(ne, np.int32)  # unresolved disks meeting each edge
     obs_ptr = np.zeros(k + 1, np.int64)
-    for q in range(npairs - 1, -1, -1):
-        e = pair_e[q]
-        nxt[q] = head[e]
-        head[e] = q
-        obs_ptr[pair_o[q] + 1] += 1
-    for x in range(k):
-        obs_ptr[x + 1] += obs_ptr[x]
-    w = length.copy()
     for q in range(npairs):
         e = pair_e[q]
-        if head[e] == q:
-            w[e] = _weight(e, length, head, nxt, pair_o, state, pen, factor)
+        x = pair_o[q]
+        obs_ptr[x + 1] += 1
+        if state[x] == 1:
+            acc[e] = _INF
+        elif state[x] == 0:
+            acc[e] += pen[x]
+            unres[e] += 1
+    for x in range(k):
+        obs_ptr[x + 1] += obs_ptr[x]
+    w = np.empty(ne, np.float64)
+    for e in range(ne):
+        w[e] = _INF if acc[e] == _INF else length[e] + factor * acc[e]
+    # per-edge linked lists (ascending id), built only once a disambiguation needs them
+    head = np.empty(0, np.int64)
+    nxt = np.empty(0, np.int64)
     hv = np.empty(n, np.float64)
     for v in range(n):
         hv[v] = _h(xy, v, t, heur)
@@ -294,7 +302,13 @@ def _rd_kernel(indptr, indices, adj_edge, xy, length, eu, coords, offsets, pair_
             b = path_n[i - 1]
             best = -1
             bestd = _INF
-            if sense:
+            if unres[e] > 0:
+                if len(head) == 0:
+                    head = np.full(ne, -1, np.int64)
+                    nxt = np.empty(npairs, np.int64)
+                    for q in range(npairs - 1, -1, -1):
+                        nxt[q] = head[pair_e[q]]
+                        head[pair_e[q]] = q
                 rev = a != eu[e]
                 j = head[e]
                 while j >= 0:
@@ -320,6 +334,7 @@ def _rd_kernel(indptr, indices, adj_edge, xy, length, eu, coords, offsets, pair_
                 nev += 1
                 for j in range(obs_ptr[best], obs_ptr[best + 1]):
                     e2 = pair_e[j]
+                    unres[e2] -= 1
                     w[e2] = _weight(e2, length, head, nxt, pair_o, state, pen, factor)
                 u = a
                 reset = True

@@ -1,0 +1,241 @@
+"""Point processes: exact counts, support (holes respected), uniformity, Poisson counts, errors.
+
+Oracles: point-in-shape tests written here with numpy inequalities (not shapely), closed-form
+means/variances, and scipy.stats goodness-of-fit tests with fixed seeds.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy import stats
+
+import oopgis as og
+from oopgis.errors import InvalidParameterError
+
+SETTINGS = settings(max_examples=30, deadline=None, derandomize=True)
+
+
+# -- random windows with an independent membership test -------------------------------------------
+@st.composite
+def windows(draw):
+    """A (Window, inside(xy) -> bool mask) pair: box with a box hole, annulus or two boxes."""
+    kind = draw(st.sampled_from(["holed", "annulus", "multi"]))
+    x0 = draw(st.floats(-1e3, 1e3))
+    y0 = draw(st.floats(-1e3, 1e3))
+    w = draw(st.floats(1.0, 200.0))
+    h = draw(st.floats(1.0, 200.0))
+    if kind == "holed":
+        fx0, fx1 = sorted(draw(st.lists(st.floats(0.05, 0.95), min_size=2, max_size=2)))
+        fy0, fy1 = sorted(draw(st.lists(st.floats(0.05, 0.95), min_size=2, max_size=2)))
+        fx1, fy1 = max(fx1, fx0 + 0.02), max(fy1, fy0 + 0.02)
+        hx0, hx1 = x0 + fx0 * w, x0 + fx1 * w
+        hy0, hy1 = y0 + fy0 * h, y0 + fy1 * h
+        outer = shapely.box(x0, y0, x0 + w, y0 + h)
+        hole = shapely.box(hx0, hy0, hx1, hy1)
+        win = og.Window.from_geometry(shapely.Polygon(outer.exterior.coords, [hole.exterior.coords]))
+
+        def inside(xy):
+            x, y = xy[:, 0], xy[:, 1]
+            in_outer = (x >= x0) & (x <= x0 + w) & (y >= y0) & (y <= y0 + h)
+            in_hole = (x > hx0) & (x < hx1) & (y > hy0) & (y < hy1)
+            return in_outer & ~in_hole
+
+    elif kind == "annulus":
+        r_out = w
+        r_in = draw(st.one_of(st.just(0.0), st.floats(0.05, 0.9))) * r_out
+        quad = 32
+        win = og.Window.annulus((x0, y0), r_in, r_out, quad_segs=quad)
+        # the polygons are inscribed in the circles: the outer one lies inside r_out, the hole
+        # contains the disk of the inner polygon's apothem
+        apothem = r_in * math.cos(math.pi / (4 * quad))
+
+        def inside(xy):
+            d = np.hypot(xy[:, 0] - x0, xy[:, 1] - y0)
+            return (d <= r_out * (1 + 1e-12)) & (d >= apothem * (1 - 1e-12))
+
+    else:
+        gap = draw(st.floats(0.5, 100.0))  # disjoint parts (touching ones would be invalid)
+        w2 = draw(st.floats(1.0, 50.0))
+        bx0 = x0 + w + gap
+        a = shapely.box(x0, y0, x0 + w, y0 + h)
+        b = shapely.box(bx0, y0, bx0 + w2, y0 + w2)
+        win = og.Window.from_geometry(shapely.MultiPolygon([a, b]))
+
+        def inside(xy):
+            x, y = xy[:, 0], xy[:, 1]
+            in_a = (x >= x0) & (x <= x0 + w) & (y >= y0) & (y <= y0 + h)
+            in_b = (x >= bx0) & (x <= bx0 + w2) & (y >= y0) & (y <= y0 + w2)
+            return in_a | in_b
+
+    return win, inside
+
+
+@SETTINGS
+@given(windows(), st.integers(0, 300), st.integers(0, 2**32 - 1))
+def test_uniform_gives_exactly_n_points_inside(win_inside, n, seed):
+    win, inside = win_inside
+    pts = og.Uniform(n).sample(win, np.random.default_rng(seed))
+    assert pts.shape == (n, 2)
+    assert pts.dtype == np.float64
+    assert np.isfinite(pts).all()
+    assert inside(np.asarray(pts)).all()
+    assert win.contains(pts).all()
+    assert pts.info["n"] == n
+
+
+@SETTINGS
+@given(windows(), st.floats(0.0, 200.0), st.integers(0, 2**32 - 1))
+def test_poisson_points_are_inside(win_inside, mean, seed):
+    win, inside = win_inside
+    pts = og.Poisson.with_mean(mean, win).sample(win, np.random.default_rng(seed))
+    assert pts.ndim == 2 and pts.shape[1] == 2
+    assert inside(np.asarray(pts)).all()
+    assert pts.info["n"] == len(pts)
+    assert pts.info["mean"] == pytest.approx(mean, rel=1e-9, abs=1e-12)
+
+
+def test_hole_receives_no_points_and_parts_get_area_shares():
+    # 10 x 10 square with a 6 x 6 hole: the frame has area 64
+    outer = shapely.box(0, 0, 10, 10)
+    hole = shapely.box(2, 2, 8, 8)
+    win = og.Window.from_geometry(shapely.Polygon(outer.exterior.coords, [hole.exterior.coords]))
+    pts = og.Uniform(20_000).sample(win, np.random.default_rng(1))
+    x, y = pts[:, 0], pts[:, 1]
+    assert not ((x > 2) & (x < 8) & (y > 2) & (y < 8)).any()
+    # the bottom strip [0,10]x[0,2] holds 20/64 of the area: binomial 3-SE check
+    share = 20 / 64
+    got = np.mean(y < 2)
+    se = math.sqrt(share * (1 - share) / len(pts))
+    assert abs(got - share) < 3 * se
+
+
+def test_multipolygon_parts_get_area_shares():
+    a, b = shapely.box(0, 0, 1, 1), shapely.box(10, 0, 13, 1)  # areas 1 and 3
+    win = og.Window.from_geometry(shapely.MultiPolygon([a, b]))
+    n = 10_000
+    pts = og.Uniform(n).sample(win, np.random.default_rng(2))
+    got = np.mean(pts[:, 0] < 5)
+    se = math.sqrt(0.25 * 0.75 / n)
+    assert abs(got - 0.25) < 3 * se
+
+
+def test_uniform_is_uniform_on_a_rectangle():
+    win = og.Window.rectangle(10, 10, 90, 50)
+    n = 20_000
+    pts = og.Uniform(n).sample(win, np.random.default_rng(3))
+    # marginal KS tests
+    assert stats.kstest(pts[:, 0], stats.uniform(10, 80).cdf).pvalue > 1e-3
+    assert stats.kstest(pts[:, 1], stats.uniform(10, 40).cdf).pvalue > 1e-3
+    # joint chi-square on an 8 x 5 grid of equal cells
+    counts, _, _ = np.histogram2d(pts[:, 0], pts[:, 1], bins=[8, 5], range=[[10, 90], [10, 50]])
+    assert counts.sum() == n
+    assert stats.chisquare(counts.ravel()).pvalue > 1e-3
+    # and independence of x and y
+    assert abs(stats.pearsonr(pts[:, 0], pts[:, 1]).statistic) < 4 / math.sqrt(n)
+
+
+def test_uniform_rejects_points_from_a_skewed_sampler():
+    """The chi-square check above has power: a pattern crowded to one side fails it."""
+    rng = np.random.default_rng(4)
+    xy = np.column_stack([10 + 80 * rng.beta(1.2, 1.0, 20_000), rng.uniform(10, 50, 20_000)])
+    counts, _, _ = np.histogram2d(xy[:, 0], xy[:, 1], bins=[8, 5], range=[[10, 90], [10, 50]])
+    assert stats.chisquare(counts.ravel()).pvalue < 1e-3
+
+
+def test_poisson_counts():
+    win = og.Window.rectangle(10, 10, 90, 90)
+    proc = og.Poisson(30 / 6400)
+    rng = np.random.default_rng(5)
+    draws = 2000
+    counts = np.array([len(proc.sample(win, rng)) for _ in range(draws)])
+    mean = proc.intensity * win.area
+    assert mean == pytest.approx(30.0, rel=1e-12)
+    se = math.sqrt(mean / draws)
+    assert abs(counts.mean() - mean) < 3 * se
+    # Poisson dispersion: variance ≈ mean (SE of the sample variance ≈ sqrt(2/draws)·mean)
+    assert abs(counts.var(ddof=1) - mean) < 4 * math.sqrt(2 / draws) * mean + mean / draws
+    # and the count distribution itself
+    hist = np.bincount(counts, minlength=80)[:80]
+    expected = stats.poisson(mean).pmf(np.arange(80)) * draws
+    keep = expected > 5
+    obs = np.append(hist[keep], draws - hist[keep].sum())
+    exp = np.append(expected[keep], draws - expected[keep].sum())
+    assert stats.chisquare(obs, exp).pvalue > 1e-3
+
+
+def test_poisson_with_mean():
+    win = og.Window.annulus((0, 0), 1, 3)
+    proc = og.Poisson.with_mean(12.0, win)
+    assert proc.intensity == pytest.approx(12.0 / win.area, rel=1e-15)
+    assert og.Poisson.with_mean(0.0, win).intensity == 0.0
+    assert len(og.Poisson(0.0).sample(win, np.random.default_rng(0))) == 0
+    with pytest.raises(InvalidParameterError, match="expected count"):
+        og.Poisson.with_mean(-1.0, win)
+    with pytest.raises(InvalidParameterError, match="expected count"):
+        og.Poisson.with_mean(np.inf, win)
+
+
+def test_zero_points():
+    win = og.Window.rectangle(0, 0, 1, 1)
+    pts = og.Uniform(0).sample(win, np.random.default_rng(0))
+    assert pts.shape == (0, 2)
+
+
+def test_uniform_uses_only_the_given_rng():
+    win = og.Window.rectangle(0, 0, 5, 5)
+    a = og.Uniform(50).sample(win, np.random.default_rng(9))
+    np.random.seed(0)  # global state must not matter
+    b = og.Uniform(50).sample(win, np.random.default_rng(9))
+    np.testing.assert_array_equal(a, b)
+    c = og.Uniform(50).sample(win, np.random.default_rng(10))
+    assert not np.array_equal(a, c)
+
+
+# -- bad input --------------------------------------------------------------------------------------
+@pytest.mark.parametrize("n", [-1, 2.5, "3", 1_000_001, 10**9, True])
+def test_uniform_rejects_bad_counts(n):
+    with pytest.raises(InvalidParameterError, match="n"):
+        og.Uniform(n)
+
+
+def test_uniform_accepts_integral_values():
+    assert og.Uniform(3.0).n == 3
+    assert og.Uniform(np.int64(4)).n == 4
+    assert og.Uniform(1_000_000).n == 1_000_000
+
+
+@pytest.mark.parametrize("intensity", [-1.0, np.inf, np.nan])
+def test_poisson_rejects_bad_intensity(intensity):
+    with pytest.raises(InvalidParameterError, match="intensity"):
+        og.Poisson(intensity)
+
+
+def test_poisson_rejects_huge_expected_count():
+    win = og.Window.rectangle(0, 0, 100, 100)
+    with pytest.raises(InvalidParameterError, match="exceeds"):
+        og.Poisson(1e3).sample(win, np.random.default_rng(0))
+
+
+@pytest.mark.parametrize("rng", [np.random.RandomState(0), 0, None, "seed"])
+def test_non_generator_rng_rejected(rng):
+    win = og.Window.rectangle(0, 0, 1, 1)
+    for proc in (og.Uniform(3), og.Uniform(0), og.Poisson(1.0)):
+        with pytest.raises(InvalidParameterError, match="Generator"):
+            proc.sample(win, rng)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="BUG: _check_count calls int(n) before validating, so Uniform(nan) / Uniform(inf) / "
+    "Uniform(None) raise bare ValueError / OverflowError / TypeError, not InvalidParameterError",
+)
+@pytest.mark.parametrize("n", [float("nan"), float("inf"), None])
+def test_uniform_rejects_non_numbers(n):
+    with pytest.raises(InvalidParameterError):
+        og.Uniform(n)
