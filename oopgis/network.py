@@ -83,7 +83,7 @@ class Network:
 
     def __post_init__(self) -> None:
         xy = np.ascontiguousarray(self.xy, dtype=np.float64)
-        edges = np.ascontiguousarray(self.edges, dtype=np.int64).reshape(-1, 2)
+        edges = np.ascontiguousarray(_edge_array(self.edges))
         length = np.ascontiguousarray(self.length, dtype=np.float64).reshape(-1)
         if xy.ndim != 2 or xy.shape[1] != 2:
             msg = f"xy must have shape (N, 2), got {xy.shape}"
@@ -174,12 +174,15 @@ class Network:
         Network
         """
         xy = np.asarray(xy, dtype=np.float64)
-        edges = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
+        edges = _edge_array(edges)
         if xy.ndim != 2 or xy.shape[-1] != 2:
             msg = f"xy must have shape (N, 2), got {xy.shape}"
             raise NetworkError(msg)
         if len(edges) and (edges.min() < 0 or edges.max() >= len(xy)):
             msg = f"edges refer to nodes outside 0..{len(xy) - 1}"
+            raise NetworkError(msg)
+        if geometry is not None and len(geometry) != len(edges):
+            msg = f"geometry has {len(geometry)} entries for {len(edges)} edges"
             raise NetworkError(msg)
         if length is None:
             if geometry is not None:
@@ -260,8 +263,8 @@ class Network:
             else:
                 ell = float(np.hypot(*(xy[j] - xy[i])))
             key = (i, j) if i < j else (j, i)
-            if geom is not None and i > j:
-                geom = geom.reverse()
+            if geom is not None:
+                geom = _orient(geom, xy[key[0]], xy[key[1]])
             if key not in best or ell < best[key][0]:
                 best[key] = (ell, geom)
         keys = sorted(best)
@@ -357,6 +360,32 @@ class Network:
     def __repr__(self) -> str:
         crs = self.crs.to_string() if self.crs is not None else "local"
         return f"Network({self.name!r}, nodes={self.n_nodes}, edges={self.n_edges}, crs={crs})"
+
+
+def _edge_array(edges) -> np.ndarray:
+    """``(E, 2)`` int64 node pairs; refuses other shapes and non-integer indices."""
+    arr = np.asarray(edges)
+    if arr.size == 0:
+        return np.zeros((0, 2), dtype=np.int64)
+    if arr.ndim != 2 or arr.shape[1] != 2:
+        msg = f"edges must have shape (E, 2), got {arr.shape}"
+        raise NetworkError(msg)
+    if not np.issubdtype(arr.dtype, np.integer):
+        if not (np.issubdtype(arr.dtype, np.floating) and np.isfinite(arr).all()):
+            msg = f"edges must hold integer node indices, got dtype {arr.dtype}"
+            raise NetworkError(msg)
+        if not np.array_equal(arr, np.round(arr)):
+            msg = "edges must hold integer node indices, got fractional values"
+            raise NetworkError(msg)
+    return arr.astype(np.int64)
+
+
+def _orient(geom, start: np.ndarray, end: np.ndarray):
+    """Return ``geom`` running from the end nearer ``start`` to the one nearer ``end``."""
+    coords = np.asarray(geom.coords)
+    forward = np.hypot(*(coords[0] - start)) + np.hypot(*(coords[-1] - end))
+    backward = np.hypot(*(coords[0] - end)) + np.hypot(*(coords[-1] - start))
+    return geom.reverse() if backward < forward else geom
 
 
 def _all_int(values: list) -> bool:

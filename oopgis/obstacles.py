@@ -9,6 +9,7 @@ import numpy as np
 import pyproj
 from numba import njit
 
+from . import _validate
 from .errors import InvalidParameterError, ObstacleError
 from .network import Network, _as_crs
 from .processes import PointProcess, Uniform
@@ -208,7 +209,7 @@ class Composition:
     n_true : int or None
         Exact number of true points in the single pattern (or use ``true_fraction``).
     true_fraction : float or None
-        Share of the single pattern's points chosen as true (rounded to nearest).
+        Share of the single pattern's points chosen as true (rounded half up).
     """
 
     mode: str = "independent"
@@ -249,12 +250,13 @@ class Composition:
         if (n_true is None) == (true_fraction is None):
             msg = "give exactly one of n_true and true_fraction"
             raise InvalidParameterError(msg)
-        if n_true is not None and (int(n_true) != n_true or n_true < 0):
-            msg = f"n_true must be a non-negative integer, got {n_true!r}"
-            raise InvalidParameterError(msg)
-        if true_fraction is not None and not 0 <= true_fraction <= 1:
-            msg = f"true_fraction must lie in [0, 1], got {true_fraction!r}"
-            raise InvalidParameterError(msg)
+        if n_true is not None:
+            n_true = _validate.count("n_true", n_true)
+        if true_fraction is not None:
+            true_fraction = _validate.real("true_fraction", true_fraction, minimum=0.0)
+            if true_fraction > 1:
+                msg = f"true_fraction must lie in [0, 1], got {true_fraction!r}"
+                raise InvalidParameterError(msg)
         return cls(
             mode="single",
             process=_proc(process),
@@ -291,7 +293,10 @@ class Composition:
             diag.update(getattr(pts, "info", {}))
             pts = np.asarray(pts, dtype=np.float64).reshape(-1, 2)
             k = len(pts)
-            n_t = self.n_true if self.n_true is not None else int(round(self.true_fraction * k))
+            # round half up: a 0.25 share of 10 points gives 3 true ones
+            n_t = self.n_true
+            if n_t is None:
+                n_t = int(np.floor(self.true_fraction * k + 0.5))
             if n_t > k:
                 msg = f"n_true = {n_t} exceeds the {k} points of the pattern"
                 raise InvalidParameterError(msg)
@@ -526,10 +531,10 @@ def _grid_incidence(
     cap = 0
     for o in range(k):
         reach = radius[o] + hm
-        i0 = max(int(np.floor((centers[o, 0] - reach - x0) / h)), 0)
-        i1 = min(int(np.floor((centers[o, 0] + reach - x0) / h)), ncx - 1)
-        j0 = max(int(np.floor((centers[o, 1] - reach - y0) / h)), 0)
-        j1 = min(int(np.floor((centers[o, 1] + reach - y0) / h)), ncy - 1)
+        i0 = max(_fl((centers[o, 0] - reach - x0) / h, -1, ncx), 0)
+        i1 = min(_fl((centers[o, 0] + reach - x0) / h, -1, ncx), ncx - 1)
+        j0 = max(_fl((centers[o, 1] - reach - y0) / h, -1, ncy), 0)
+        j1 = min(_fl((centers[o, 1] + reach - y0) / h, -1, ncy), ncy - 1)
         bbox[o, 0] = i0
         bbox[o, 1] = i1
         bbox[o, 2] = j0
@@ -563,6 +568,16 @@ def _grid_incidence(
     return out_e[:m], out_o[:m]
 
 
+@njit(cache=True, inline="always")
+def _fl(v, lo, hi):
+    """``floor(v)`` as an int, clamped to ``[lo, hi]`` before conversion (no overflow)."""
+    if v < lo:
+        return lo
+    if v > hi:
+        return hi
+    return int(np.floor(v))
+
+
 @njit(cache=True)
 def _lattice_incidence(xy, nx, ny, diagonal, spacing, centers, radius):
     """Lattice fast path: each disk's chord on every grid row, column and diagonal line gives
@@ -577,10 +592,11 @@ def _lattice_incidence(xy, nx, ny, diagonal, spacing, centers, radius):
     e2 = (ny - 1) * (nx - 1)
     x0 = xy[0, 0]
     y0 = xy[0, 1]
+    ne = e0 + e1 + (2 * e2 if diagonal else 0)
     cap = 0
     for o in range(k):
-        span = int(2.0 * radius[o] / spacing) + 6
-        cap += (4 if diagonal else 2) * span * span
+        span = min(2.0 * radius[o] / spacing + 6.0, float(nx + ny + 6))
+        cap += min(int((4.0 if diagonal else 2.0) * span * span), ne)
     out_e = np.empty(cap, np.int64)
     out_o = np.empty(cap, np.int64)
     m = 0
@@ -593,12 +609,12 @@ def _lattice_incidence(xy, nx, ny, diagonal, spacing, centers, radius):
         fy = (cy - y0) / spacing
         rr = radius[o] / spacing
         # east edges (i, j) -> (i + 1, j), row by row
-        for j in range(max(int(np.floor(fy - rr)) - 1, 0), min(int(np.floor(fy + rr)) + 2, ny)):
+        for j in range(max(_fl(fy - rr, -2, ny) - 1, 0), min(_fl(fy + rr, -2, ny) + 2, ny)):
             d = j - fy
             w = rr * rr - d * d
             w = np.sqrt(w) if w > 0.0 else 0.0
-            lo = max(int(np.floor(fx - w)) - 1, 0)
-            hi = min(int(np.floor(fx + w)) + 1, nx - 2)
+            lo = max(_fl(fx - w, -2, nx) - 1, 0)
+            hi = min(_fl(fx + w, -2, nx) + 1, nx - 2)
             for i in range(lo, hi + 1):
                 a = j * nx + i
                 b = a + 1
@@ -609,12 +625,12 @@ def _lattice_incidence(xy, nx, ny, diagonal, spacing, centers, radius):
                     out_o[m] = o
                     m += 1
         # north edges (i, j) -> (i, j + 1), column by column
-        for i in range(max(int(np.floor(fx - rr)) - 1, 0), min(int(np.floor(fx + rr)) + 2, nx)):
+        for i in range(max(_fl(fx - rr, -2, nx) - 1, 0), min(_fl(fx + rr, -2, nx) + 2, nx)):
             d = i - fx
             w = rr * rr - d * d
             w = np.sqrt(w) if w > 0.0 else 0.0
-            lo = max(int(np.floor(fy - w)) - 1, 0)
-            hi = min(int(np.floor(fy + w)) + 1, ny - 2)
+            lo = max(_fl(fy - w, -2, ny) - 1, 0)
+            hi = min(_fl(fy + w, -2, ny) + 1, ny - 2)
             for j in range(lo, hi + 1):
                 a = j * nx + i
                 b = a + nx
@@ -628,13 +644,16 @@ def _lattice_incidence(xy, nx, ny, diagonal, spacing, centers, radius):
             continue
         reach = rr * root2
         # north-east edges (i, j) -> (i + 1, j + 1) on the lines i - j = q
-        for q in range(int(np.floor(fx - fy - reach)) - 1, int(np.floor(fx - fy + reach)) + 2):
+        big = nx + ny + 4
+        q0 = max(_fl(fx - fy - reach, -big, big) - 1, -(ny - 1))
+        q1 = min(_fl(fx - fy + reach, -big, big) + 2, nx - 1)
+        for q in range(q0, q1):
             mc = 0.5 * (fx + fy - q)
             perp = fx - fy - q
             w = 0.5 * (rr * rr - 0.5 * perp * perp)
             w = np.sqrt(w) if w > 0.0 else 0.0
-            lo = max(int(np.floor(mc - w)) - 1, 0, -q)
-            hi = min(int(np.floor(mc + w)) + 1, ny - 2, nx - 2 - q)
+            lo = max(_fl(mc - w, -big, big) - 1, 0, -q)
+            hi = min(_fl(mc + w, -big, big) + 1, ny - 2, nx - 2 - q)
             for j in range(lo, hi + 1):
                 i = j + q
                 a = j * nx + i
@@ -646,13 +665,15 @@ def _lattice_incidence(xy, nx, ny, diagonal, spacing, centers, radius):
                     out_o[m] = o
                     m += 1
         # north-west edges (i + 1, j) -> (i, j + 1) on the lines (i + 1) + j = q
-        for q in range(int(np.floor(fx + fy - reach)) - 1, int(np.floor(fx + fy + reach)) + 2):
+        q0 = max(_fl(fx + fy - reach, -big, 2 * big) - 1, 1)
+        q1 = min(_fl(fx + fy + reach, -big, 2 * big) + 2, nx + ny - 1)
+        for q in range(q0, q1):
             mc = 0.5 * (q - fx + fy)
             perp = q - fx - fy
             w = 0.5 * (rr * rr - 0.5 * perp * perp)
             w = np.sqrt(w) if w > 0.0 else 0.0
-            lo = max(int(np.floor(mc - w)) - 1, 0, q - nx + 1)
-            hi = min(int(np.floor(mc + w)) + 1, ny - 2, q - 1)
+            lo = max(_fl(mc - w, -big, 2 * big) - 1, 0, q - nx + 1)
+            hi = min(_fl(mc + w, -big, 2 * big) + 1, ny - 2, q - 1)
             for j in range(lo, hi + 1):
                 i = q - j - 1
                 a = j * nx + i + 1

@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import _validate
 from .errors import InvalidParameterError
 from .window import Window
 
@@ -48,13 +49,11 @@ def _check_rng(rng: np.random.Generator) -> None:
 
 
 def _check_count(name: str, n: int) -> int:
-    if isinstance(n, bool) or int(n) != n or n < 0:
-        msg = f"{name} must be a non-negative integer, got {n!r}"
-        raise InvalidParameterError(msg)
+    n = _validate.count(name, n)
     if n > MAX_POINTS:
         msg = f"{name} = {n} exceeds the maximum of {MAX_POINTS} points per pattern"
         raise InvalidParameterError(msg)
-    return int(n)
+    return n
 
 
 def uniform_points(window: Window, n: int, rng: np.random.Generator) -> np.ndarray:
@@ -119,18 +118,13 @@ class Poisson(PointProcess):
     name = "poisson"
 
     def __post_init__(self) -> None:
-        lam = float(self.intensity)
-        if not (np.isfinite(lam) and lam >= 0):
-            msg = f"intensity must be finite and >= 0, got {self.intensity!r}"
-            raise InvalidParameterError(msg)
+        lam = _validate.real("intensity", self.intensity, minimum=0.0)
         object.__setattr__(self, "intensity", lam)
 
     @classmethod
     def with_mean(cls, mean: float, window: Window) -> Poisson:
         """Poisson process with ``mean`` expected points in ``window``."""
-        if not (np.isfinite(mean) and mean >= 0):
-            msg = f"expected count must be finite and >= 0, got {mean!r}"
-            raise InvalidParameterError(msg)
+        mean = _validate.real("expected count", mean, minimum=0.0)
         return cls(mean / window.area)
 
     def sample(self, window: Window, rng: np.random.Generator) -> Pattern:

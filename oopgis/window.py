@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -34,23 +35,13 @@ class Window:
 
     def __post_init__(self) -> None:
         geom = self.geometry
-        if not isinstance(geom, (shapely.Polygon, shapely.MultiPolygon)):
-            msg = f"window geometry must be a Polygon or MultiPolygon, got {geom.geom_type}"
-            raise WindowError(msg)
-        if geom.is_empty:
-            msg = "window geometry is empty"
-            raise WindowError(msg)
-        if not geom.is_valid:
-            msg = f"window geometry is invalid: {shapely.is_valid_reason(geom)}"
-            raise WindowError(msg)
-        if not geom.area > 0:
-            msg = "window has zero area"
-            raise WindowError(msg)
+        _check_geometry(geom)
         crs = _as_crs(self.crs)
         if crs is not None and crs.is_geographic:
             msg = (
                 f"window CRS {crs.name!r} is geographic (degrees); sampling needs metres: "
-                "use Window.to_utm() or Window.from_geometry(..., project=True)"
+                "build it with Window.from_geometry(..., project=True) to use the local UTM "
+                "zone, or reproject it first"
             )
             raise CRSError(msg)
         object.__setattr__(self, "crs", crs)
@@ -83,6 +74,7 @@ class Window:
         """
         crs = _as_crs(crs)
         if crs is not None and crs.is_geographic and project:
+            _check_geometry(geometry)
             return _project_to_utm(geometry, crs)
         return cls(geometry, crs=crs)
 
@@ -101,15 +93,19 @@ class Window:
             msg = f"annulus needs 0 <= r_inner < r_outer, got {r_inner}, {r_outer}"
             raise WindowError(msg)
         c = shapely.Point(center)
-        ring = c.buffer(r_outer, quad_segs=quad_segs)
-        if r_inner > 0:
-            ring = ring.difference(c.buffer(r_inner, quad_segs=quad_segs))
+        try:
+            ring = c.buffer(r_outer, quad_segs=quad_segs)
+            if r_inner > 0:
+                ring = ring.difference(c.buffer(r_inner, quad_segs=quad_segs))
+        except shapely.errors.GEOSException as exc:
+            msg = f"annulus with radii {r_inner}, {r_outer} cannot be built: {exc}"
+            raise WindowError(msg) from None
         return cls(ring, crs=crs)
 
     @classmethod
     def homothetic(
         cls,
-        bounds: tuple[float, float, float, float] | BaseGeometry,
+        bounds: Sequence[float] | BaseGeometry,
         factor: float,
         *,
         crs: Any = None,
@@ -121,7 +117,15 @@ class Window:
         if not 0 < factor <= 1:
             msg = f"homothetic factor must lie in (0, 1], got {factor}"
             raise WindowError(msg)
-        geom = shapely.box(*bounds) if isinstance(bounds, tuple) else bounds
+        if isinstance(bounds, BaseGeometry):
+            geom = bounds
+        else:
+            try:
+                xmin, ymin, xmax, ymax = (float(v) for v in bounds)
+            except (TypeError, ValueError):
+                msg = f"homothetic bounds must be (xmin, ymin, xmax, ymax) or a polygon: {bounds!r}"
+                raise WindowError(msg) from None
+            geom = Window.rectangle(xmin, ymin, xmax, ymax).geometry
         c = geom.centroid
         return cls(shapely.affinity.scale(geom, factor, factor, origin=c), crs=crs)
 
@@ -202,6 +206,23 @@ class Window:
     def __repr__(self) -> str:
         crs = self.crs.to_string() if self.crs is not None else "local"
         return f"Window({self.geometry.geom_type}, area={self.area:.6g}, crs={crs})"
+
+
+def _check_geometry(geom: Any) -> None:
+    """Raise WindowError unless ``geom`` is a valid, non-empty (Multi)Polygon of positive area."""
+    if not isinstance(geom, (shapely.Polygon, shapely.MultiPolygon)):
+        kind = getattr(geom, "geom_type", type(geom).__name__)
+        msg = f"window geometry must be a Polygon or MultiPolygon, got {kind}"
+        raise WindowError(msg)
+    if geom.is_empty:
+        msg = "window geometry is empty"
+        raise WindowError(msg)
+    if not geom.is_valid:
+        msg = f"window geometry is invalid: {shapely.is_valid_reason(geom)}"
+        raise WindowError(msg)
+    if not geom.area > 0:
+        msg = "window has zero area"
+        raise WindowError(msg)
 
 
 def _polygonal(geom: BaseGeometry) -> BaseGeometry:

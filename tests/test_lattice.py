@@ -116,7 +116,13 @@ def test_paper_scenario_is_parametric():
 # -- other sizes, spacings and adjacencies vs networkx --------------------------------------------
 @pytest.mark.parametrize(
     "nx_, ny, spacing, diagonal",
-    [(11, 7, 2.5, True), (7, 11, 1.0, True), (11, 7, 2.5, False), (5, 5, 0.3, False), (1, 6, 2, True)],
+    [
+        (11, 7, 2.5, True),
+        (7, 11, 1.0, True),
+        (11, 7, 2.5, False),
+        (5, 5, 0.3, False),
+        (1, 6, 2, True),
+    ],
 )
 def test_lattice_matches_networkx(nx_, ny, spacing, diagonal):
     net = og.lattice(nx_, ny, spacing=spacing, diagonal=diagonal)
@@ -250,12 +256,6 @@ def test_from_networkx_digraph_reverses_geometry_to_edge_orientation():
     assert net.length[0] == pytest.approx(2 * math.hypot(2, 2), rel=1e-15)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: from_networkx on an undirected Graph trusts the (u, v) order networkx reports, "
-    "which is not the order the edge (and its geometry) was added in; a geometry drawn 1 → 0 is "
-    "stored unreversed on edge [0, 1], so it starts at the wrong node",
-)
 def test_from_networkx_undirected_geometry_is_oriented_by_its_end_points():
     G = nx.Graph()
     G.add_node(0, x=0.0, y=0.0)
@@ -270,7 +270,7 @@ def test_from_networkx_undirected_geometry_is_oriented_by_its_end_points():
     assert net.length[0] == pytest.approx(2 * math.hypot(2, 2), rel=1e-15)
 
 
-# -- bad input --------------------------------------------------------------------------------------
+# -- bad input ------------------------------------------------------------------------------------
 XY3 = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]])
 
 
@@ -353,31 +353,18 @@ def test_network_arrays_are_read_only():
         net.length[0] = 5.0
 
 
-# -- bugs found -------------------------------------------------------------------------------------
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: Network.from_arrays reshapes any edge array to (-1, 2); an (E, 3) array whose "
-    "size is even is silently re-read as different edges instead of raising NetworkError",
-)
+# -- regressions -----------------------------------------------------------------------------------
 def test_from_arrays_rejects_edges_with_three_columns():
     xy = np.zeros((3, 2)) + np.arange(3)[:, None]
     with pytest.raises(NetworkError):
         og.Network.from_arrays(xy, [[0, 1, 2], [1, 2, 0]])  # becomes [[0,1],[2,1],[2,0]] today
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: non-integer node indices in edges are silently truncated (1.7 -> 1)",
-)
 def test_from_arrays_rejects_fractional_edge_indices():
     with pytest.raises(NetworkError):
         og.Network.from_arrays(XY3, [[0, 1.7]])
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: lattice(nan) raises a bare ValueError from int(nan), not NetworkError",
-)
 def test_lattice_nan_size_raises_network_error():
     with pytest.raises(NetworkError):
         og.lattice(float("nan"))

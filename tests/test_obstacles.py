@@ -30,7 +30,7 @@ def _field(**kw):
     return og.ObstacleField(**base)
 
 
-# -- ObstacleField ------------------------------------------------------------------------------
+# -- ObstacleField --------------------------------------------------------------------------------
 def test_field_broadcasts_scalars():
     f = _field()
     assert len(f) == 3
@@ -112,7 +112,7 @@ def test_field_accepts_p_bounds_and_zero_cost():
     assert f.cost.tolist() == [0.0, 0.0, 0.0]
 
 
-# -- sensor -------------------------------------------------------------------------------------
+# -- sensor ---------------------------------------------------------------------------------------
 def _beta_se(a: float, b: float, n: int) -> float:
     var = a * b / ((a + b) ** 2 * (a + b + 1))
     return math.sqrt(var / n)
@@ -162,7 +162,7 @@ def test_sensor_rejects_malformed_pairs(which, pair):
         og.SensorModel(**{which: pair})
 
 
-# -- compositions -------------------------------------------------------------------------------
+# -- compositions ---------------------------------------------------------------------------------
 def test_false_only_and_true_only():
     rng = np.random.default_rng(13)
     f = og.sample_field(WIN, og.Composition.false_only(25), rng)
@@ -222,7 +222,7 @@ def test_mixed_single_true_fraction_with_random_counts():
     comp = og.Composition.mixed_single(og.Poisson.with_mean(30, WIN), true_fraction=0.25)
     for seed in range(10):
         f = og.sample_field(WIN, comp, np.random.default_rng(seed))
-        assert f.n_true == round(0.25 * len(f))
+        assert f.n_true == int(np.floor(0.25 * len(f) + 0.5))  # documented: half up
 
 
 def test_mixed_single_n_true_larger_than_pattern():
@@ -268,12 +268,16 @@ def test_sample_field_per_obstacle_radius_and_cost():
     np.testing.assert_array_equal(f.radius, radius)
     np.testing.assert_array_equal(f.cost, cost)
     with pytest.raises(ObstacleError, match="radius has 3 values for 12"):
-        og.sample_field(WIN, og.Composition.mixed(4, 8), np.random.default_rng(17), radius=[1, 2, 3])
+        og.sample_field(
+            WIN, og.Composition.mixed(4, 8), np.random.default_rng(17), radius=[1, 2, 3]
+        )
 
 
 def test_sample_field_custom_sensor_and_rng_check():
     sensor = og.SensorModel(true_beta=(50, 1), false_beta=(1, 50))
-    f = og.sample_field(WIN, og.Composition.mixed(200, 200), np.random.default_rng(18), sensor=sensor)
+    f = og.sample_field(
+        WIN, og.Composition.mixed(200, 200), np.random.default_rng(18), sensor=sensor
+    )
     assert f.p[f.truth].mean() > 0.95 and f.p[~f.truth].mean() < 0.05
     with pytest.raises(InvalidParameterError, match="Generator"):
         og.sample_field(WIN, og.Composition.mixed(2, 2), np.random.RandomState(0))
@@ -294,11 +298,6 @@ def test_sample_field_draw_order_is_centres_then_marks():
     np.testing.assert_array_equal(f.p, p)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: mixed_single(n_true=nan) raises a bare ValueError from int(nan) instead of "
-    "InvalidParameterError",
-)
 def test_mixed_single_rejects_nan_n_true():
     with pytest.raises(InvalidParameterError):
         og.Composition.mixed_single(10, n_true=float("nan"))

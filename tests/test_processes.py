@@ -38,7 +38,9 @@ def windows(draw):
         hy0, hy1 = y0 + fy0 * h, y0 + fy1 * h
         outer = shapely.box(x0, y0, x0 + w, y0 + h)
         hole = shapely.box(hx0, hy0, hx1, hy1)
-        win = og.Window.from_geometry(shapely.Polygon(outer.exterior.coords, [hole.exterior.coords]))
+        win = og.Window.from_geometry(
+            shapely.Polygon(outer.exterior.coords, [hole.exterior.coords])
+        )
 
         def inside(xy):
             x, y = xy[:, 0], xy[:, 1]
@@ -190,14 +192,14 @@ def test_zero_points():
 def test_uniform_uses_only_the_given_rng():
     win = og.Window.rectangle(0, 0, 5, 5)
     a = og.Uniform(50).sample(win, np.random.default_rng(9))
-    np.random.seed(0)  # global state must not matter
+    np.random.seed(0)  # noqa: NPY002 -- global state must not matter
     b = og.Uniform(50).sample(win, np.random.default_rng(9))
     np.testing.assert_array_equal(a, b)
     c = og.Uniform(50).sample(win, np.random.default_rng(10))
     assert not np.array_equal(a, c)
 
 
-# -- bad input --------------------------------------------------------------------------------------
+# -- bad input ------------------------------------------------------------------------------------
 @pytest.mark.parametrize("n", [-1, 2.5, "3", 1_000_001, 10**9, True])
 def test_uniform_rejects_bad_counts(n):
     with pytest.raises(InvalidParameterError, match="n"):
@@ -230,11 +232,6 @@ def test_non_generator_rng_rejected(rng):
             proc.sample(win, rng)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: _check_count calls int(n) before validating, so Uniform(nan) / Uniform(inf) / "
-    "Uniform(None) raise bare ValueError / OverflowError / TypeError, not InvalidParameterError",
-)
 @pytest.mark.parametrize("n", [float("nan"), float("inf"), None])
 def test_uniform_rejects_non_numbers(n):
     with pytest.raises(InvalidParameterError):

@@ -184,7 +184,9 @@ def test_project_picks_the_local_utm_zone(lon, lat, epsg):
 
 def test_project_polygon_with_hole_keeps_the_hole():
     outer = shapely.box(-85.50, 32.59, -85.46, 32.62)
-    poly = shapely.Polygon(outer.exterior.coords, [shapely.box(-85.49, 32.60, -85.47, 32.61).exterior.coords])
+    poly = shapely.Polygon(
+        outer.exterior.coords, [shapely.box(-85.49, 32.60, -85.47, 32.61).exterior.coords]
+    )
     w = og.Window.from_geometry(poly, crs="EPSG:4326", project=True)
     assert len(w.geometry.interiors) == 1
     assert w.area == pytest.approx(_geodesic_area(poly), rel=0.01)
@@ -197,23 +199,12 @@ def test_projected_window_reprojects_back_and_forth():
     assert w2.area == pytest.approx(w.area, rel=1e-3)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: from_geometry(project=True) runs shapely.make_valid before validating, so an "
-    "invalid (self-intersecting) lon/lat polygon is silently repaired instead of raising "
-    "WindowError as the same polygon does without project=True",
-)
 def test_project_does_not_hide_invalid_geometry():
     bowtie = shapely.Polygon([(-85.50, 32.59), (-85.46, 32.62), (-85.46, 32.59), (-85.50, 32.62)])
     with pytest.raises(WindowError, match="invalid"):
         og.Window.from_geometry(bowtie, crs="EPSG:4326", project=True)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: the CRSError for a geographic window tells the user to call Window.to_utm(), "
-    "which does not exist",
-)
 def test_methods_suggested_by_the_crs_error_exist():
     with pytest.raises(CRSError) as info:
         og.Window.rectangle(0, 0, 1, 1, crs="EPSG:4326")
@@ -223,11 +214,6 @@ def test_methods_suggested_by_the_crs_error_exist():
     assert not missing, f"the message suggests missing methods {missing}: {info.value}"
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: homothetic() accepts only a tuple of bounds; a list or array raises a bare "
-    "AttributeError ('list' object has no attribute 'centroid')",
-)
 def test_homothetic_accepts_list_bounds():
     assert og.Window.homothetic([0, 0, 100, 100], 0.8).area == pytest.approx(6400.0)
 

@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from .. import _validate
 from ..errors import InvalidParameterError, NetworkError, ObstacleError
 from ..network import Network
 from ..obstacles import (
@@ -390,10 +391,7 @@ def _run(network, field, source, target, *, penalty_factor, inc, sense, policy) 
         raise ObstacleError(msg)
     s = _check_node(network, "source", source)
     t = _check_node(network, "target", target)
-    factor = float(penalty_factor)
-    if not (np.isfinite(factor) and factor >= 0):
-        msg = f"penalty_factor must be finite and >= 0, got {penalty_factor!r}"
-        raise InvalidParameterError(msg)
+    factor = _validate.real("penalty_factor", penalty_factor, minimum=0.0)
     coords, offsets = _edge_coords(network)
     common = (network.indptr, network.indices, network.adj_edge, network.xy, network.length,
               _edge_tails(network), coords, offsets)  # fmt: skip

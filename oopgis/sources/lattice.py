@@ -7,6 +7,7 @@ from typing import Any
 
 import numpy as np
 
+from .. import _validate
 from ..errors import InvalidParameterError, NetworkError
 from ..network import Network
 from ..obstacles import SensorModel
@@ -47,16 +48,18 @@ def lattice(
     """
     ny = nx if ny is None else ny
     for name, v in (("nx", nx), ("ny", ny)):
-        if isinstance(v, bool) or int(v) != v or v < 1:
+        try:
+            ok = _validate.count(name, v) >= 1
+        except InvalidParameterError:
+            ok = False
+        if not ok:
             msg = f"{name} must be a positive integer, got {v!r}"
             raise NetworkError(msg)
     nx, ny = int(nx), int(ny)
     if nx * ny > 50_000_000:
         msg = f"lattice of {nx} x {ny} nodes is too large"
         raise NetworkError(msg)
-    if not (np.isfinite(spacing) and spacing > 0):
-        msg = f"spacing must be finite and > 0, got {spacing!r}"
-        raise NetworkError(msg)
+    spacing = _validate.real("spacing", spacing, positive=True, error=NetworkError)
     ii, jj = np.meshgrid(np.arange(nx), np.arange(ny))
     xy = np.column_stack([ii.ravel(), jj.ravel()]).astype(np.float64) * spacing
     xy += np.asarray(origin, dtype=np.float64)
@@ -150,15 +153,9 @@ def paper_scenario(
             raise InvalidParameterError(msg)
         ends.append(i)
     win = window if isinstance(window, Window) else Window.rectangle(*window, crs=net.crs)
-    if not (np.isfinite(radius) and radius > 0):
-        msg = f"radius must be finite and > 0, got {radius!r}"
-        raise InvalidParameterError(msg)
-    if not (np.isfinite(cost) and cost >= 0):
-        msg = f"cost must be finite and >= 0, got {cost!r}"
-        raise InvalidParameterError(msg)
-    if not (np.isfinite(penalty_factor) and penalty_factor >= 0):
-        msg = f"penalty_factor must be finite and >= 0, got {penalty_factor!r}"
-        raise InvalidParameterError(msg)
+    radius = _validate.real("radius", radius, positive=True)
+    cost = _validate.real("cost", cost, minimum=0.0)
+    penalty_factor = _validate.real("penalty_factor", penalty_factor, minimum=0.0)
     return LatticeScenario(
         network=net,
         source=ends[0],

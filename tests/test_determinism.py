@@ -1,0 +1,139 @@
+"""Determinism: a seed reproduces fields and traversals bit for bit, in this and another process.
+
+The same script body runs in-process and in a fresh interpreter (``sys.executable``); both
+print a JSON summary with SHA-256 hashes of every array and ``float.hex`` of every cost, which
+must be identical.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import numpy as np
+
+import oopgis as og
+
+SCRIPT = textwrap.dedent(
+    """
+    import hashlib, json
+    import numpy as np
+    import oopgis as og
+
+    def digest(a):
+        a = np.ascontiguousarray(a)
+        head = f"{a.dtype}{a.shape}".encode()
+        return hashlib.sha256(head + a.tobytes()).hexdigest()
+
+    def summary(seeds):
+        sc = og.paper_scenario()
+        out = []
+        for seed in seeds:
+            rng = np.random.default_rng(seed)
+            comp = og.Composition.mixed(og.Uniform(30), og.Poisson.with_mean(70, sc.window))
+            f = og.sample_field(sc.window, comp, rng, radius=sc.radius, cost=sc.cost)
+            single = og.sample_field(
+                sc.window, og.Composition.mixed_single(50, n_true=20), rng
+            )
+            row = {
+                "seed": seed,
+                "k": len(f),
+                "centers": digest(f.centers),
+                "p": digest(f.p),
+                "truth": digest(f.truth),
+                "single": digest(np.concatenate([single.centers.ravel(), single.p, single.truth])),
+                "incidence": digest(og.incidence(sc.network, f).pairs()),
+            }
+            for name, policy in (
+                ("rd", og.reset_disambiguation),
+                ("optimistic", og.optimistic),
+                ("clairvoyant", og.clairvoyant),
+            ):
+                tr = policy(sc.network, f, sc.source, sc.target)
+                row[name] = {
+                    "status": tr.status,
+                    "cost": float(tr.cost).hex(),
+                    "length": float(tr.length).hex(),
+                    "n_dis": tr.n_disambiguations,
+                    "replans": tr.replans,
+                    "walk": digest(tr.walk),
+                    "legs": digest(tr.leg_starts),
+                    "events": digest(np.concatenate([
+                        tr.event_step, tr.event_vertex, tr.event_obstacle,
+                        tr.event_true.astype(np.int64),
+                    ])),
+                    "event_costs": digest(np.concatenate([tr.event_cost, tr.event_cumulative])),
+                }
+            out.append(row)
+        return out
+    """
+)
+SEEDS = [0, 1, 2024, 987654321]
+
+
+def _summary(seeds):
+    namespace: dict = {}
+    exec(compile(SCRIPT, "<determinism script>", "exec"), namespace)
+    return namespace["summary"](seeds)
+
+
+def test_same_seed_same_arrays_in_process():
+    sc = og.paper_scenario()
+    comp = og.Composition.mixed(30, 70)
+    a = og.sample_field(sc.window, comp, np.random.default_rng(42))
+    b = og.sample_field(sc.window, comp, np.random.default_rng(42))
+    for name in ("centers", "radius", "truth", "p", "cost"):
+        x, y = getattr(a, name), getattr(b, name)
+        assert x.dtype == y.dtype and x.tobytes() == y.tobytes(), name
+    ta = og.reset_disambiguation(sc.network, a, sc.source, sc.target)
+    tb = og.reset_disambiguation(sc.network, b, sc.source, sc.target)
+    for name in ("walk", "leg_starts", "event_step", "event_vertex", "event_obstacle",
+                 "event_true", "event_cost", "event_cumulative"):  # fmt: skip
+        x, y = getattr(ta, name), getattr(tb, name)
+        assert x.dtype == y.dtype and x.tobytes() == y.tobytes(), name
+    assert ta.summary() == tb.summary()
+    assert float(ta.cost).hex() == float(tb.cost).hex()
+    # a different seed gives a different field (the comparison above has power)
+    c = og.sample_field(sc.window, comp, np.random.default_rng(43))
+    assert a.centers.tobytes() != c.centers.tobytes()
+
+
+def test_repeated_traversals_do_not_share_state():
+    """Running other instances in between must not change a traversal (no leaked caches)."""
+    sc = og.paper_scenario()
+    fields = [
+        og.sample_field(sc.window, og.Composition.mixed(40, 60), np.random.default_rng(s))
+        for s in range(3)
+    ]
+    first = [og.reset_disambiguation(sc.network, f, sc.source, sc.target) for f in fields]
+    again = [og.reset_disambiguation(sc.network, f, sc.source, sc.target) for f in fields[::-1]]
+    for x, y in zip(first, again[::-1], strict=True):
+        assert x.walk.tobytes() == y.walk.tobytes()
+        assert x.event_obstacle.tobytes() == y.event_obstacle.tobytes()
+        assert float(x.cost).hex() == float(y.cost).hex()
+
+
+def test_same_summary_in_another_process():
+    here = _summary(SEEDS)
+    assert here == _summary(SEEDS)  # and twice in-process
+    code = SCRIPT + f"\nprint(json.dumps(summary({SEEDS!r})))\n"
+    env = dict(os.environ, PYTHONHASHSEED="12345")  # a different hash seed must not matter
+    proc = subprocess.run(
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        cwd=Path(__file__).resolve().parents[1],
+        env=env,
+        check=False,
+    )
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    there = json.loads(proc.stdout.strip().splitlines()[-1])
+    assert there == json.loads(json.dumps(here))
+    # the instances are not trivial: some disambiguate, and seeds differ
+    assert any(row["rd"]["n_dis"] > 0 for row in here)
+    assert len({row["centers"] for row in here}) == len(SEEDS)
