@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import time
 from pathlib import Path
 from typing import Any
 
@@ -170,6 +171,16 @@ def _build_parser() -> argparse.ArgumentParser:
         help="what-if: N independent realizations (rep i is seeded by (seed, i); "
         "a single run is rep 0)",
     )
+    g.add_argument(
+        "--obstacles",
+        type=Path,
+        metavar="FILE",
+        help="route across the obstacles of a vector layer (fields x, y, radius, truth, p, "
+        "cost, e.g. the obstacles layer of an oopgis GeoPackage) instead of sampling them",
+    )
+    g.add_argument(
+        "--obstacles-layer", default="obstacles", help="layer of --obstacles (default: obstacles)"
+    )
     o = r.add_argument_group("output")
     o.add_argument("--out", type=Path, help="GeoPackage of the run (rep 0 with --reps)")
     o.add_argument("--png", type=Path, help="PNG map of the route (rep 0 with --reps)")
@@ -187,7 +198,7 @@ def _build_parser() -> argparse.ArgumentParser:
 
 def _cmd_route(args: argparse.Namespace) -> int:
     from . import io
-    from .experiment import realize, rep_row, summarize, trial_rng
+    from .experiment import Realization, realize, rep_row, summarize, traverse, trial_rng
     from .obstacles import SensorModel
     from .sources.lattice import paper_scenario
 
@@ -206,6 +217,9 @@ def _cmd_route(args: argparse.Namespace) -> int:
         raise InvalidParameterError(msg)
     if args.table is not None and args.reps is None:
         msg = "--table needs --reps"
+        raise InvalidParameterError(msg)
+    if args.obstacles is not None and args.reps is not None:
+        msg = "--reps samples new obstacles each time; it cannot be combined with --obstacles"
         raise InvalidParameterError(msg)
     if args.out is not None:
         io.check_writable(args.out, suffixes=(".gpkg",))
@@ -252,7 +266,14 @@ def _cmd_route(args: argparse.Namespace) -> int:
     progress = _Progress(args.progress, reps, "route")
     rows, first = [], None
     try:
-        for i in range(reps):
+        if args.obstacles is not None:
+            field = io.read_obstacles(args.obstacles, layer=args.obstacles_layer)
+            run_info.update(obstacles=str(args.obstacles), pattern="file")
+            t0 = time.perf_counter()
+            trav = traverse(scenario, field, policy=args.policy)
+            first = Realization(field, trav, time.perf_counter() - t0)
+            rows.append(rep_row(0, args.seed, first))
+        for i in range(reps if args.obstacles is None else 0):
             real = realize(scenario, composition, trial_rng(args.seed, i), policy=args.policy)
             if first is None:
                 first = real
@@ -337,7 +358,10 @@ def _print_human(result: dict, args: argparse.Namespace) -> None:
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``oopgis`` command; returns the exit code."""
     parser = _build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # usage errors (already printed in one line), --help, --version
+        return int(exc.code or 0)
     try:
         return args.func(args)
     except OopgisError as exc:

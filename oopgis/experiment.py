@@ -9,8 +9,8 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from .errors import InvalidParameterError
-from .obstacles import Composition, ObstacleField, SensorModel, incidence, sample_field
+from .errors import CRSError, InvalidParameterError
+from .obstacles import Composition, ObstacleField, SensorModel, sample_field
 from .policies import POLICIES, Traversal
 from .sources.lattice import LatticeScenario
 
@@ -66,9 +66,7 @@ def realize(
     -------
     Realization
     """
-    if policy not in POLICIES:
-        msg = f"unknown policy {policy!r}; choose one of {sorted(POLICIES)}"
-        raise InvalidParameterError(msg)
+    _check_policy(policy)
     t0 = time.perf_counter()
     field = sample_field(
         scenario.window,
@@ -78,13 +76,29 @@ def realize(
         cost=scenario.cost if cost is None else cost,
         sensor=sensor or scenario.sensor,
     )
-    inc = incidence(scenario.network, field)
-    run = POLICIES[policy]
-    kwargs = {"incidence": inc}
-    if policy == "rd":
-        kwargs["penalty_factor"] = scenario.penalty_factor
-    trav = run(scenario.network, field, scenario.source, scenario.target, **kwargs)
+    trav = traverse(scenario, field, policy=policy)
     return Realization(field, trav, time.perf_counter() - t0)
+
+
+def _check_policy(policy: str) -> None:
+    if policy not in POLICIES:
+        msg = f"unknown policy {policy!r}; choose one of {sorted(POLICIES)}"
+        raise InvalidParameterError(msg)
+
+
+def traverse(scenario: LatticeScenario, field: ObstacleField, *, policy: str = "rd") -> Traversal:
+    """Traverse a given obstacle field from the scenario's source to its target with ``policy``."""
+    _check_policy(policy)
+    if (field.crs is None) != (scenario.network.crs is None) or (
+        field.crs is not None and not field.crs.equals(scenario.network.crs)
+    ):
+        name = field.crs.name if field.crs is not None else "no CRS (local frame)"
+        net = scenario.network.crs.name if scenario.network.crs is not None else "a local frame"
+        msg = f"obstacles are in {name} but the network is in {net}"
+        raise CRSError(msg)
+    kwargs = {"penalty_factor": scenario.penalty_factor} if policy == "rd" else {}
+    run = POLICIES[policy]
+    return run(scenario.network, field, scenario.source, scenario.target, **kwargs)
 
 
 def iter_reps(
