@@ -57,8 +57,10 @@ def _check_count(name: str, n: int) -> int:
 
 
 def uniform_points(window: Window, n: int, rng: np.random.Generator) -> np.ndarray:
-    """``n`` independent uniform points in ``window`` (rejection from its bounding box).
+    """``n`` independent uniform points in ``window``.
 
+    An axis-aligned rectangle is sampled directly; any other window by rejection from its
+    bounding box.
     Batches are sized from the window's fill ratio so the loop runs a handful of times; the
     points are the first ``n`` accepted draws in draw order, so the result depends only on
     ``rng``'s state.
@@ -68,6 +70,9 @@ def uniform_points(window: Window, n: int, rng: np.random.Generator) -> np.ndarr
     if n == 0:
         return np.zeros((0, 2))
     xmin, ymin, xmax, ymax = window.bounds
+    if window.is_rectangle:
+        # axis-aligned rectangle (the paper's window): direct draws, nothing rejected
+        return rng.uniform((xmin, ymin), (xmax, ymax), size=(n, 2))
     fill = window.area / ((xmax - xmin) * (ymax - ymin))
     if fill < 1e-6:
         msg = "window fills under 1e-6 of its bounding box; uniform sampling is not practical"

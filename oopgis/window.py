@@ -175,6 +175,18 @@ class Window:
 
     # -- queries ------------------------------------------------------------------------------
     @property
+    def is_rectangle(self) -> bool:
+        """True when the window is an axis-aligned rectangle (its own bounding box)."""
+        cached = self.__dict__.get("_is_rectangle")
+        if cached is None:
+            g = self.geometry
+            cached = isinstance(g, shapely.Polygon) and not g.interiors and (
+                abs(shapely.box(*g.bounds).area - g.area) <= 1e-12 * g.area
+            )
+            object.__setattr__(self, "_is_rectangle", cached)
+        return cached
+
+    @property
     def area(self) -> float:
         """Area in CRS units squared."""
         return float(self.geometry.area)
