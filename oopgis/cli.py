@@ -46,13 +46,6 @@ def _bounds(name: str, text: str) -> tuple[float, float, float, float]:
     return vals  # type: ignore[return-value]
 
 
-def _nonneg_int(name: str, value: int) -> int:
-    if value < 0:
-        msg = f"{name} must be >= 0, got {value}"
-        raise InvalidParameterError(msg)
-    return value
-
-
 class _Progress:
     """Progress on stderr: a tqdm bar, JSON lines (for GUIs such as the QGIS plugin) or nothing."""
 
@@ -80,6 +73,76 @@ class _Progress:
             self._bar.close()
 
 
+def _add_pattern_options(cmd: argparse.ArgumentParser) -> argparse._ArgumentGroup:
+    g = cmd.add_argument_group("obstacle pattern")
+    g.add_argument(
+        "--pattern",
+        default="uniform",
+        choices=["uniform", "poisson", "strauss", "matern", "thomas"],
+        help="point process placing the disk centres (default: uniform)",
+    )
+    g.add_argument(
+        "--n-true", type=int, help="true (blocking) obstacles (default: 25; expected for poisson)"
+    )
+    g.add_argument("--n-false", type=int, help="false alarms (default: 25; expected for poisson)")
+    g.add_argument(
+        "--n", type=int, help="one pattern of N obstacles, --true-share of them true (default half)"
+    )
+    g.add_argument(
+        "--true-share",
+        type=float,
+        help="share of true obstacles in a single pattern (--n, matern, thomas; default 0.5)",
+    )
+    g.add_argument(
+        "--composition",
+        default="independent",
+        choices=["independent", "single"],
+        help="independent patterns per type, or one pattern of n-true + n-false "
+        "points with n-true chosen at random as true (default: independent)",
+    )
+    g.add_argument("--d", type=float, help="strauss: interaction distance")
+    g.add_argument("--gamma", type=float, help="strauss: interaction parameter in [0, 1]")
+    g.add_argument(
+        "--proposals",
+        type=int,
+        help="strauss: Metropolis-Hastings proposals (default 300 n, 1000 n when gamma = 0)",
+    )
+    g.add_argument(
+        "--kappa", type=float, help="matern/thomas: expected number of parents in the window"
+    )
+    g.add_argument("--r0", type=float, help="matern: cluster radius")
+    g.add_argument("--sigma", type=float, help="thomas: offspring standard deviation")
+    g.add_argument("--mu", type=float, help="matern/thomas: mean offspring per parent (10)")
+    return g
+
+
+def _composition_from(args: argparse.Namespace, window):
+    from .obstacles import build_composition
+
+    return build_composition(
+        args.pattern,
+        window,
+        n_true=args.n_true,
+        n_false=args.n_false,
+        n=args.n,
+        true_share=args.true_share,
+        mode=args.composition,
+        d=args.d,
+        gamma=args.gamma,
+        proposals=args.proposals,
+        kappa=args.kappa,
+        r0=args.r0,
+        sigma=args.sigma,
+        mu=args.mu,
+    )
+
+
+def _pattern_info(args: argparse.Namespace) -> dict:
+    keys = ("pattern", "composition", "n_true", "n_false", "n", "true_share", "d", "gamma",
+            "proposals", "kappa", "r0", "sigma", "mu")  # fmt: skip
+    return {k: getattr(args, k) for k in keys if getattr(args, k) is not None}
+
+
 def _build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="oopgis",
@@ -98,32 +161,7 @@ def _build_parser() -> argparse.ArgumentParser:
             "s=(50,100), t=(50,1), window [10,90]^2, r=4.5, c=5, Beta(6,2)/Beta(2,6) marks."
         ),
     )
-    g = r.add_argument_group("obstacles")
-    g.add_argument(
-        "--pattern",
-        default="uniform",
-        choices=["uniform", "poisson"],
-        help="point process placing the disk centres (default: uniform)",
-    )
-    g.add_argument(
-        "--n-true",
-        type=int,
-        default=25,
-        help="true (blocking) obstacles; expected count for poisson (default: 25)",
-    )
-    g.add_argument(
-        "--n-false",
-        type=int,
-        default=25,
-        help="false alarms; expected count for poisson (default: 25)",
-    )
-    g.add_argument(
-        "--composition",
-        default="independent",
-        choices=["independent", "single"],
-        help="independent patterns per type, or one pattern of n-true + n-false "
-        "points with n-true chosen at random as true (default: independent)",
-    )
+    g = _add_pattern_options(r)
     g.add_argument("--radius", type=float, default=None, help="disk radius (default: 4.5)")
     g.add_argument(
         "--cost", type=float, default=None, help="disambiguation cost per disk (default: 5)"
@@ -193,7 +231,100 @@ def _build_parser() -> argparse.ArgumentParser:
         help="progress on stderr (default: a bar on terminals)",
     )
     r.set_defaults(func=_cmd_route)
+
+    smp = sub.add_parser(
+        "sample",
+        help="sample an obstacle field in a window and write it as GeoPackage layers",
+        description=(
+            "Sample obstacle centres from a point process in an insertion window, give each a "
+            "truth and a Beta sensor mark, and write points, disks, the window and the "
+            "sampler's diagnostics to a GeoPackage (readable by oopgis route --obstacles)."
+        ),
+    )
+    _add_pattern_options(smp)
+    m = smp.add_argument_group("marks and disks")
+    m.add_argument("--radius", type=float, default=4.5, help="disk radius (default: 4.5)")
+    m.add_argument("--cost", type=float, default=5.0, help="disambiguation cost (default: 5)")
+    m.add_argument("--true-beta", default="6,2", metavar="A,B", help="marks of true obstacles")
+    m.add_argument("--false-beta", default="2,6", metavar="A,B", help="marks of false obstacles")
+    w = smp.add_argument_group("window")
+    w.add_argument(
+        "--window",
+        default="10,10,90,90",
+        metavar="XMIN,YMIN,XMAX,YMAX",
+        help="rectangular window in a local metric frame (default: the paper's 10,10,90,90)",
+    )
+    w.add_argument(
+        "--window-file",
+        type=Path,
+        metavar="FILE",
+        help="polygon layer (any OGR format and CRS; geographic ones are projected to the "
+        "local UTM zone); overrides --window",
+    )
+    w.add_argument("--window-layer", help="layer of --window-file (default: the first)")
+    o2 = smp.add_argument_group("output")
+    o2.add_argument("--seed", type=int, default=0, help="seed (default: 0)")
+    o2.add_argument("--out", type=Path, required=True, help="output GeoPackage")
+    o2.add_argument("--json", action="store_true", help="print one JSON summary on stdout")
+    smp.set_defaults(func=_cmd_sample)
     return parser
+
+
+def _cmd_sample(args: argparse.Namespace) -> int:
+    from . import io
+    from .experiment import trial_rng
+    from .obstacles import SensorModel, sample_field
+    from .window import Window
+
+    sensor = SensorModel(
+        true_beta=_pair("--true-beta", args.true_beta),
+        false_beta=_pair("--false-beta", args.false_beta),
+    )
+    if args.seed < 0:
+        msg = f"--seed must be >= 0, got {args.seed}"
+        raise InvalidParameterError(msg)
+    io.check_writable(args.out, suffixes=(".gpkg",))
+    if args.window_file is not None:
+        window = Window.from_file(args.window_file, layer=args.window_layer)
+    else:
+        window = Window.rectangle(*_bounds("--window", args.window))
+    composition = _composition_from(args, window)
+    field = sample_field(
+        window, composition, trial_rng(args.seed, 0), radius=args.radius, cost=args.cost,
+        sensor=sensor,
+    )  # fmt: skip
+    diag = {k: v for k, v in field.meta.get("diagnostics", {}).items() if not k.endswith("trace")}
+    summary = {"n": len(field), "n_true": field.n_true, "n_false": field.n_false, **diag}
+    run = {
+        "command": "sample",
+        **_pattern_info(args),
+        "radius": args.radius,
+        "cost": args.cost,
+        "true_beta": list(sensor.true_beta),
+        "false_beta": list(sensor.false_beta),
+        "seed": args.seed,
+        "window_area": window.area,
+        **{f"diag_{k}": v for k, v in diag.items()},
+    }
+    io.write_obstacles(args.out, field=field, window=window, run=run)
+    if args.json:
+        print(json.dumps(summary, default=_json_default))
+    else:
+        extra = ", ".join(f"{k} {v}" for k, v in diag.items())
+        print(f"{len(field)} obstacles ({field.n_true} true){'; ' + extra if extra else ''}")
+        print(f"wrote {args.out}")
+    return 0
+
+
+def _json_default(value):
+    import numpy as np
+
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    msg = f"not JSON serialisable: {type(value).__name__}"
+    raise TypeError(msg)
 
 
 def _cmd_route(args: argparse.Namespace) -> int:
@@ -207,8 +338,6 @@ def _cmd_route(args: argparse.Namespace) -> int:
         true_beta=_pair("--true-beta", args.true_beta),
         false_beta=_pair("--false-beta", args.false_beta),
     )
-    n_true = _nonneg_int("--n-true", args.n_true)
-    n_false = _nonneg_int("--n-false", args.n_false)
     if args.reps is not None and args.reps < 1:
         msg = f"--reps must be >= 1, got {args.reps}"
         raise InvalidParameterError(msg)
@@ -239,7 +368,7 @@ def _cmd_route(args: argparse.Namespace) -> int:
         sensor=sensor,
         penalty_factor=args.penalty_factor,
     )
-    composition = _composition(args.pattern, args.composition, n_true, n_false, scenario.window)
+    composition = _composition_from(args, scenario.window)
     # a zero-size field cannot fail validation later; check radius/cost on the field itself
     from .obstacles import ObstacleField
 
@@ -249,10 +378,7 @@ def _cmd_route(args: argparse.Namespace) -> int:
     run_info = {
         "command": "route",
         "scenario": scenario.name,
-        "pattern": args.pattern,
-        "composition": args.composition,
-        "n_true": n_true,
-        "n_false": n_false,
+        **_pattern_info(args),
         "radius": radius,
         "cost": cost,
         "true_beta": list(sensor.true_beta),
@@ -315,26 +441,6 @@ def _cmd_route(args: argparse.Namespace) -> int:
     return 0
 
 
-def _composition(pattern, mode, n_true, n_false, window):
-    from .obstacles import Composition
-    from .processes import Poisson, Uniform
-
-    def proc(n):
-        return Uniform(n) if pattern == "uniform" else Poisson.with_mean(n, window)
-
-    if mode == "single":
-        if pattern == "poisson":
-            total = Poisson.with_mean(n_true + n_false, window)
-            frac = n_true / (n_true + n_false) if n_true + n_false else 0.0
-            return Composition.mixed_single(total, true_fraction=frac)
-        return Composition.mixed_single(Uniform(n_true + n_false), n_true=n_true)
-    if n_true and n_false:
-        return Composition.mixed(proc(n_true), proc(n_false))
-    if n_true:
-        return Composition.true_only(proc(n_true))
-    return Composition.false_only(proc(n_false))
-
-
 def _print_human(result: dict, args: argparse.Namespace) -> None:
     if "reps" in result:
         c, d = result["cost"], result["n_disambiguations"]
@@ -357,6 +463,10 @@ def _print_human(result: dict, args: argparse.Namespace) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``oopgis`` command; returns the exit code."""
+    import warnings
+
+    # library warnings (e.g. an unreachable hard core) as one line each, not a source dump
+    warnings.formatwarning = lambda message, category, *a, **k: f"oopgis: warning: {message}\n"
     parser = _build_parser()
     try:
         args = parser.parse_args(argv)

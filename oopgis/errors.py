@@ -33,3 +33,11 @@ class OutputError(OopgisError):
 
 class InputFileError(OopgisError):
     """An input file is missing, unreadable or lacks the expected layer or fields."""
+
+
+class HardCoreError(OopgisError):
+    """A hard-core (Strauss γ = 0) pattern could not be reached and ``strict=True`` was asked."""
+
+
+class HardCoreWarning(UserWarning):
+    """A hard-core pattern was returned with close pairs left (the window cannot be packed)."""

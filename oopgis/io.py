@@ -254,10 +254,15 @@ def _window_layer(window: Window | None, crs: pyproj.CRS | None) -> gpd.GeoDataF
 
 
 def _obstacles_layer(
-    field: ObstacleField, traversal: Traversal, crs: pyproj.CRS | None
+    field: ObstacleField, traversal: Traversal | None, crs: pyproj.CRS | None
 ) -> gpd.GeoDataFrame:
     k = len(field)
-    ev_obs = np.asarray(traversal.event_obstacle, dtype=np.int64)
+    if traversal is None:
+        ev_obs = np.zeros(0, dtype=np.int64)
+        ev_true = np.zeros(0, dtype=bool)
+    else:
+        ev_obs = np.asarray(traversal.event_obstacle, dtype=np.int64)
+        ev_true = np.asarray(traversal.event_true, dtype=bool)
     if len(ev_obs) and (ev_obs.min() < 0 or ev_obs.max() >= k):
         msg = (
             f"the traversal disambiguates obstacle {int(ev_obs.max())}, but the field has only "
@@ -270,7 +275,7 @@ def _obstacles_layer(
     order_field = pd.array(order, dtype="Int64")
     order_field[~dis] = pd.NA  # NULL in the file: "not disambiguated" is no position at all
     outcome = np.full(k, None, dtype=object)
-    outcome[ev_obs] = np.where(np.asarray(traversal.event_true, dtype=bool), "true", "false")
+    outcome[ev_obs] = np.where(ev_true, "true", "false")
     return _gdf(
         {
             "id": np.arange(k, dtype=np.int64),
@@ -347,7 +352,7 @@ def _endpoints_layer(network: Network, traversal: Traversal) -> gpd.GeoDataFrame
     )
 
 
-def _run_table(run: Mapping | None, network: Network) -> pd.DataFrame:
+def _run_table(run: Mapping | None, network: Network | None) -> pd.DataFrame:
     from . import __version__
 
     run = dict(run or {})
@@ -368,8 +373,8 @@ def _run_table(run: Mapping | None, network: Network) -> pd.DataFrame:
     row.update(
         oopgis_version=__version__,
         created=datetime.now(timezone.utc).isoformat(timespec="seconds"),
-        attribution=network.attribution or "",
-        crs=_crs_text(network.crs),
+        attribution=(network.attribution or "") if network is not None else "",
+        crs=_crs_text(network.crs if network is not None else run.pop("_crs", None)),
     )
     # a lone None has no type: store it as a NULL text field
     return pd.DataFrame(
@@ -472,7 +477,6 @@ def write_gpkg(
     oopgis.errors.InvalidParameterError
         When the traversal does not fit the network or field, or ``run``/``tables`` are invalid.
     """
-    import pyogrio
 
     dest = check_writable(path)
     crs = network.crs
@@ -497,8 +501,15 @@ def write_gpkg(
     for name, df in (tables or {}).items():
         layers.append((name, _extra_table(name, df), None))
 
+    _write_layers(dest, layers, crs, network.attribution or "")
+    return dest
+
+
+def _write_layers(dest: Path, layers: list, crs: pyproj.CRS | None, description: str) -> None:
+    """Write ``(name, frame, geometry type or None)`` layers to ``dest`` atomically."""
+    import pyogrio
+
     spatial_opts = {"SRID": "-1"} if crs is None and _gdal_at_least(3, 9) else {}
-    description = network.attribution or ""
     with _atomic_output(dest) as tmp:
         try:
             for i, (name, df, gtype) in enumerate(layers):
@@ -524,7 +535,74 @@ def write_gpkg(
         except (OSError, pyogrio.errors.DataSourceError, pyogrio.errors.DataLayerError) as exc:
             msg = f"cannot write GeoPackage {str(dest)!r}: {exc}"
             raise OutputError(msg) from exc
+
+
+def write_obstacles(
+    path: str | os.PathLike,
+    *,
+    field: ObstacleField,
+    window: Window | None = None,
+    run: Mapping[str, Any] | None = None,
+    attribution: str = "",
+) -> Path:
+    """Write a sampled obstacle field (no traversal) to a GeoPackage 1.3 file, atomically.
+
+    Layers (CRS = the field's): ``points`` (the disk centres as points, with ``id``,
+    ``truth``, ``p``, ``cost``, ``radius``), ``obstacles`` (the disks, the fields of
+    :func:`write_gpkg`'s layer, which :func:`read_obstacles` and ``oopgis route --obstacles``
+    read back), ``window`` and the ``run`` table.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        Output ``.gpkg`` file; an existing file is replaced.
+    field : ObstacleField
+        The obstacles.
+    window : Window, optional
+        The window they were sampled in (same CRS).
+    run : mapping, optional
+        Parameters and diagnostics for the ``run`` table.
+    attribution : str
+        Data attribution stored in every layer's description.
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    dest = check_writable(path)
+    crs = field.crs
+    if window is not None:
+        _check_crs("window", window.crs, crs)
+    k = len(field)
+    points = _gdf(
+        {
+            "id": np.arange(k, dtype=np.int64),
+            "truth": field.truth.astype(bool),
+            "p": field.p,
+            "cost": field.cost,
+            "radius": field.radius,
+        },
+        shapely.points(field.centers) if k else np.zeros(0, dtype=object),
+        crs,
+    )
+    run = dict(run or {})
+    run["_crs"] = crs
+    layers = [
+        ("points", points, "Point"),
+        ("obstacles", _obstacles_layer(field, None, crs), "Polygon"),
+        ("window", _window_layer(window, crs), _window_type(window)),
+        (RUN_TABLE, _run_table_named(run, attribution), None),
+    ]
+    _write_layers(dest, layers, crs, attribution)
     return dest
+
+
+def _run_table_named(run: dict, attribution: str) -> pd.DataFrame:
+    crs = run.pop("_crs", None)
+    table = _run_table(run, None)
+    table["attribution"] = attribution
+    table["crs"] = _crs_text(crs)
+    return table
 
 
 def _window_type(window: Window | None) -> str:

@@ -857,3 +857,152 @@ def incidence(network: Network, field: ObstacleField, *, method: str = "auto") -
         msg = f"incidence method must be auto, lattice, grid or strtree, got {method!r}"
         raise InvalidParameterError(msg)
     return Incidence.from_pairs(network.n_edges, k, e, o)
+
+
+# -- compositions from named parameters (the CLI, designs) --------------------------------------
+COUNT_PATTERNS = ("uniform", "poisson", "strauss")
+CLUSTER_PATTERNS = ("matern", "thomas")
+
+
+def build_composition(
+    pattern: str,
+    window: Window,
+    *,
+    n_true: int | None = None,
+    n_false: int | None = None,
+    n: int | None = None,
+    true_share: float | None = None,
+    mode: str = "independent",
+    d: float | None = None,
+    gamma: float | None = None,
+    proposals: int | None = None,
+    kappa: float | None = None,
+    r0: float | None = None,
+    sigma: float | None = None,
+    mu: float | None = None,
+) -> Composition:
+    """A composition from a pattern name and its parameters, as the command line gives them.
+
+    Counted patterns (``uniform``, ``poisson`` — counts are expected counts —, ``strauss``):
+
+    - ``n`` given: one pattern of ``n`` points, ``n_true`` of them true (default
+      ``true_share`` = ½ of them, rounded half up);
+    - else ``n_true`` and ``n_false`` (default 25 each): independent patterns per type
+      (``mode="independent"``), or one pattern of ``n_true + n_false`` points with ``n_true``
+      chosen at random as true (``mode="single"``).
+
+    Cluster patterns (``matern``, ``thomas``) have random counts: one pattern, a ``true_share``
+    (default ½) of its points chosen as true. ``kappa`` is the paper's κ, the expected number
+    of parents in the window.
+
+    Parameters
+    ----------
+    pattern : str
+        ``uniform``, ``poisson``, ``strauss``, ``matern`` or ``thomas``.
+    window : Window
+        The insertion window (for expected counts).
+    n_true, n_false, n, true_share, mode
+        Counts and composition, see above.
+    d, gamma, proposals
+        Strauss interaction distance, interaction parameter and MH proposals.
+    kappa, r0, sigma, mu
+        Cluster parameters: expected parents in the window, Matérn cluster radius, Thomas
+        offspring standard deviation, mean offspring per parent (default 10).
+
+    Returns
+    -------
+    Composition
+    """
+    from .processes import MaternCluster, Poisson, Strauss, Thomas, Uniform
+
+    pattern = str(pattern).lower()
+    given = {
+        "d": d, "gamma": gamma, "proposals": proposals, "kappa": kappa, "r0": r0,
+        "sigma": sigma, "mu": mu,
+    }  # fmt: skip
+    allowed = {
+        "uniform": set(),
+        "poisson": set(),
+        "strauss": {"d", "gamma", "proposals"},
+        "matern": {"kappa", "r0", "mu"},
+        "thomas": {"kappa", "sigma", "mu"},
+    }
+    if pattern not in allowed:
+        msg = f"unknown pattern {pattern!r}; choose one of {sorted(allowed)}"
+        raise InvalidParameterError(msg)
+    stray = sorted(k for k, v in given.items() if v is not None and k not in allowed[pattern])
+    if stray:
+        msg = f"parameter(s) {', '.join(stray)} do not apply to pattern {pattern!r}"
+        raise InvalidParameterError(msg)
+    if mode not in ("independent", "single"):
+        msg = f"composition mode must be 'independent' or 'single', got {mode!r}"
+        raise InvalidParameterError(msg)
+    if true_share is not None:
+        true_share = _validate.real("true_share", true_share, minimum=0.0)
+        if true_share > 1:
+            msg = f"true_share must lie in [0, 1], got {true_share!r}"
+            raise InvalidParameterError(msg)
+
+    if pattern in CLUSTER_PATTERNS:
+        if n is not None or n_true is not None or n_false is not None:
+            msg = f"{pattern} patterns have random counts: give true_share, not n or n_true/n_false"
+            raise InvalidParameterError(msg)
+        if kappa is None:
+            msg = f"pattern {pattern!r} needs kappa (expected parents in the window)"
+            raise InvalidParameterError(msg)
+        mu = 10.0 if mu is None else mu
+        if pattern == "matern":
+            if r0 is None:
+                msg = "pattern 'matern' needs r0 (the cluster radius)"
+                raise InvalidParameterError(msg)
+            proc = MaternCluster(r0=r0, mu=mu, parents=kappa)
+        else:
+            if sigma is None:
+                msg = "pattern 'thomas' needs sigma (the offspring standard deviation)"
+                raise InvalidParameterError(msg)
+            proc = Thomas(sigma=sigma, mu=mu, parents=kappa)
+        share = 0.5 if true_share is None else true_share
+        return Composition.mixed_single(proc, true_fraction=share)
+
+    if pattern == "strauss" and (d is None or gamma is None):
+        msg = "pattern 'strauss' needs d (interaction distance) and gamma (interaction, 0..1)"
+        raise InvalidParameterError(msg)
+
+    def proc_for(k: int):
+        if pattern == "uniform":
+            return Uniform(k)
+        if pattern == "poisson":
+            return Poisson.with_mean(k, window)
+        return Strauss(k, d, gamma, proposals=proposals)
+
+    if n is not None:
+        n = _validate.count("n", n)
+        if n_true is None:
+            if n_false is not None:
+                n_true = n - _validate.count("n_false", n_false)
+            else:
+                n_true = int(np.floor((0.5 if true_share is None else true_share) * n + 0.5))
+        n_true = _validate.count("n_true", n_true)
+        if n_true > n or (n_false is not None and n_true + n_false != n):
+            msg = f"n_true = {n_true} and n_false = {n_false} do not add up to n = {n}"
+            raise InvalidParameterError(msg)
+        if pattern == "poisson":
+            share = n_true / n if n else 0.0
+            return Composition.mixed_single(proc_for(n), true_fraction=share)
+        return Composition.mixed_single(proc_for(n), n_true=n_true)
+    if true_share is not None:
+        msg = "true_share needs n (one pattern of n points)"
+        raise InvalidParameterError(msg)
+    n_true = _validate.count("n_true", 25 if n_true is None else n_true)
+    n_false = _validate.count("n_false", 25 if n_false is None else n_false)
+    if mode == "single":
+        total = n_true + n_false
+        if pattern == "poisson":
+            share = n_true / total if total else 0.0
+            return Composition.mixed_single(proc_for(total), true_fraction=share)
+        return Composition.mixed_single(proc_for(total), n_true=n_true)
+    if n_true and n_false:
+        return Composition.mixed(proc_for(n_true), proc_for(n_false))
+    if n_true:
+        return Composition.true_only(proc_for(n_true))
+    return Composition.false_only(proc_for(n_false))

@@ -180,8 +180,10 @@ class Window:
         cached = self.__dict__.get("_is_rectangle")
         if cached is None:
             g = self.geometry
-            cached = isinstance(g, shapely.Polygon) and not g.interiors and (
-                abs(shapely.box(*g.bounds).area - g.area) <= 1e-12 * g.area
+            cached = (
+                isinstance(g, shapely.Polygon)
+                and not g.interiors
+                and (abs(shapely.box(*g.bounds).area - g.area) <= 1e-12 * g.area)
             )
             object.__setattr__(self, "_is_rectangle", cached)
         return cached
