@@ -149,6 +149,9 @@ class Poisson(PointProcess):
 #: cell lists.
 _BRUTE_MAX = 256
 
+# Uniform spots of the window are drawn inline in each loop (uniform in the bounding box,
+# redrawn until inside): a helper taking the state array costs a reference-count round trip
+# per call, several times the draw itself.
 # xoshiro256** (Blackman & Vigna 2018), seeded through splitmix64 by one 63-bit draw of the
 # caller's Generator: the MH chain draws ~3 numbers per proposal, and numpy's per-call cost
 # (or a numpy Generator inside numba, ~17 ns a draw) would dominate it.
@@ -198,7 +201,8 @@ def _next(st):
 @njit(cache=True, inline="always")
 def _unif(st):
     """Uniform double in [0, 1) from the top 53 bits."""
-    return float(_next(st) >> _S11) * (1.0 / 9007199254740992.0)
+    # via int64 (the value has 53 bits): the unsigned-to-double conversion is much slower
+    return float(np.int64(_next(st) >> _S11)) * (1.0 / 9007199254740992.0)
 
 
 @njit(cache=True)
@@ -221,16 +225,6 @@ def _pip(px, py, coords, ring_ptr):
 
 
 @njit(cache=True, inline="always")
-def _spot(st, x0, y0, sx, sy, rect, coords, ring_ptr):
-    """A uniform point of the window: uniform in its bounding box, rejected until inside."""
-    while True:
-        x = x0 + sx * _unif(st)
-        y = y0 + sy * _unif(st)
-        if rect or _pip(x, y, coords, ring_ptr):
-            return x, y
-
-
-@njit(cache=True, inline="always")
 def _cell(v, lo, h, nc):
     c = int((v - lo) / h)
     if c < 0:
@@ -240,7 +234,7 @@ def _cell(v, lo, h, nc):
     return c
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _scan(xs, ys, m, vx, vy, d2):
     """Points among the first ``m`` strictly closer than √d2 to ``v`` (a vectorisable loop)."""
     t = 0
@@ -315,7 +309,11 @@ def _mh_brute(st, xs, ys, n_prop, gamma, d2, s, thin, x0, y0, sx, sy, rect, coor
     accepted = 0
     for _ in range(n_prop):
         i = min(int(_unif(st) * n), n - 1)
-        vx, vy = _spot(st, x0, y0, sx, sy, rect, coords, ring_ptr)
+        vx = x0 + sx * _unif(st)
+        vy = y0 + sy * _unif(st)
+        while not rect and not _pip(vx, vy, coords, ring_ptr):
+            vx = x0 + sx * _unif(st)
+            vy = y0 + sy * _unif(st)
         dx = xs[i] - vx
         dy = ys[i] - vy
         t_new = _scan(xs, ys, n, vx, vy, d2) - ((dx * dx + dy * dy) < d2)
@@ -355,7 +353,11 @@ def _mh_cells(st, xs, ys, head, nxt, prv, cell, n_prop, gamma, d2, s, thin, x0, 
     accepted = 0
     for _ in range(n_prop):
         i = min(int(_unif(st) * n), n - 1)
-        vx, vy = _spot(st, x0, y0, sx, sy, rect, coords, ring_ptr)
+        vx = x0 + sx * _unif(st)
+        vy = y0 + sy * _unif(st)
+        while not rect and not _pip(vx, vy, coords, ring_ptr):
+            vx = x0 + sx * _unif(st)
+            vy = y0 + sy * _unif(st)
         t_new = _count_cells(xs, ys, head, nxt, vx, vy, i, d2, x0, y0, h, ncx, ncy)
         t_old = 0
         if gamma == 0.0:
@@ -373,6 +375,90 @@ def _mh_cells(st, xs, ys, head, nxt, prv, cell, n_prop, gamma, d2, s, thin, x0, 
             xs[i] = vx
             ys[i] = vy
             s += t_new - t_old
+            accepted += 1
+        since += 1
+        if since == thin:
+            since = 0
+            trace[nt] = s
+            nt += 1
+    return accepted, s, trace[:nt]
+
+
+@njit(cache=True)
+def _cover(cov, px, py, d2, gx0, gy0, c, gx, gy, delta):
+    """Add ``delta`` to every raster cell lying wholly inside the open disk of radius √d2."""
+    r = np.sqrt(d2)
+    i0 = max(int((px - r - gx0) / c), 0)
+    i1 = min(int((px + r - gx0) / c), gx - 1)
+    j0 = max(int((py - r - gy0) / c), 0)
+    j1 = min(int((py + r - gy0) / c), gy - 1)
+    for j in range(j0, j1 + 1):
+        ya = gy0 + j * c - py
+        yb = ya + c
+        dy2 = max(ya * ya, yb * yb)
+        for i in range(i0, i1 + 1):
+            xa = gx0 + i * c - px
+            xb = xa + c
+            if max(xa * xa, xb * xb) + dy2 < d2:  # the farthest corner is inside
+                cov[j * gx + i] += delta
+
+
+@njit(cache=True)
+def _mh_hard(st, xs, ys, head, nxt, prv, cell, n_prop, d, s, thin, x0, y0, sx, sy, rect, coords,
+             ring_ptr, h, ncx, ncy, brute):  # fmt: skip
+    """The MH shift loop for the hard core (γ = 0): a move is accepted iff its spot is free.
+
+    Most spots are rejected; a raster of cells wholly inside some point's disk settles those
+    at once (a spot in a cell covered by another point has that point closer than d), and
+    only the remaining spots are checked point by point. Decisions are exact either way.
+    """
+    n = len(xs)
+    d2 = d * d
+    c = max(d / 4.0, sx / 512.0, sy / 512.0)
+    gx = int(sx / c) + 1
+    gy = int(sy / c) + 1
+    inv_c = 1.0 / c
+    cov = np.zeros(gx * gy, np.int32)
+    for q in range(n):
+        _cover(cov, xs[q], ys[q], d2, x0, y0, c, gx, gy, 1)
+    trace = np.empty(n_prop // thin + 1, np.int64)
+    trace[0] = s
+    nt = 1
+    since = 0
+    accepted = 0
+    for _ in range(n_prop):
+        i = min(int(_unif(st) * n), n - 1)
+        vx = x0 + sx * _unif(st)
+        vy = y0 + sy * _unif(st)
+        while not rect and not _pip(vx, vy, coords, ring_ptr):
+            vx = x0 + sx * _unif(st)
+            vy = y0 + sy * _unif(st)
+        ci = min(int((vx - x0) * inv_c), gx - 1)
+        cj = min(int((vy - y0) * inv_c), gy - 1)
+        k = cov[cj * gx + ci]
+        if k > 0:
+            # does the moving point itself cover this cell? (then one cover is its own)
+            xa = x0 + ci * c - xs[i]
+            xb = xa + c
+            ya = y0 + cj * c - ys[i]
+            yb = ya + c
+            if max(xa * xa, xb * xb) + max(ya * ya, yb * yb) < d2:
+                k -= 1
+        if k > 0:
+            accept = False
+        else:
+            accept = _count(xs, ys, n, head, nxt, vx, vy, i, d2, x0, y0, h, ncx, ncy, brute) == 0
+        if accept:
+            t_old = _count(xs, ys, n, head, nxt, xs[i], ys[i], i, d2, x0, y0, h, ncx, ncy, brute)
+            _cover(cov, xs[i], ys[i], d2, x0, y0, c, gx, gy, -1)
+            _cover(cov, vx, vy, d2, x0, y0, c, gx, gy, 1)
+            if not brute:
+                _unlink(i, head, nxt, prv, cell)
+                _link(i, _cell(vy, y0, h, ncy) * ncx + _cell(vx, x0, h, ncx), head, nxt, prv,
+                      cell)  # fmt: skip
+            xs[i] = vx
+            ys[i] = vy
+            s -= t_old
             accepted += 1
         since += 1
         if since == thin:
@@ -405,7 +491,11 @@ def _strauss_kernel(n, d, gamma, n_prop, tries, repair, seed, x0, y0, sx, sy, re
         px = 0.0
         py = 0.0
         for _ in range(max(tries, 1)):
-            px, py = _spot(st, x0, y0, sx, sy, rect, coords, ring_ptr)
+            px = x0 + sx * _unif(st)
+            py = y0 + sy * _unif(st)
+            while not rect and not _pip(px, py, coords, ring_ptr):
+                px = x0 + sx * _unif(st)
+                py = y0 + sy * _unif(st)
             if _count(xs, ys, i, head, nxt, px, py, -1, d2, x0, y0, h, ncx, ncy, brute) == 0:
                 break
         xs[i] = px
@@ -419,7 +509,11 @@ def _strauss_kernel(n, d, gamma, n_prop, tries, repair, seed, x0, y0, sx, sy, re
         moved = False
         while budget > 0:
             budget -= 1
-            vx, vy = _spot(st, x0, y0, sx, sy, rect, coords, ring_ptr)
+            vx = x0 + sx * _unif(st)
+            vy = y0 + sy * _unif(st)
+            while not rect and not _pip(vx, vy, coords, ring_ptr):
+                vx = x0 + sx * _unif(st)
+                vy = y0 + sy * _unif(st)
             if _count(xs, ys, n, head, nxt, vx, vy, i, d2, x0, y0, h, ncx, ncy, brute) == 0:
                 _unlink(i, head, nxt, prv, cell)
                 xs[i] = vx
@@ -434,7 +528,11 @@ def _strauss_kernel(n, d, gamma, n_prop, tries, repair, seed, x0, y0, sx, sy, re
     for i in range(n):
         s += _count(xs, ys, n, head, nxt, xs[i], ys[i], i, d2, x0, y0, h, ncx, ncy, brute)
     s //= 2
-    if brute:
+    if gamma == 0.0:
+        accepted, s, trace = _mh_hard(st, xs, ys, head, nxt, prv, cell, n_prop, d, s, thin, x0,
+                                      y0, sx, sy, rect, coords, ring_ptr, h, ncx, ncy,
+                                      brute)  # fmt: skip
+    elif brute:
         accepted, s, trace = _mh_brute(st, xs, ys, n_prop, gamma, d2, s, thin, x0, y0, sx, sy,
                                        rect, coords, ring_ptr)  # fmt: skip
     else:
