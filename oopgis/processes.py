@@ -404,6 +404,25 @@ def _cover(cov, px, py, d2, gx0, gy0, c, gx, gy, delta):
 
 
 @njit(cache=True)
+def _hard_move(xs, ys, head, nxt, prv, cell, cov, i, vx, vy, d2, x0, y0, c, gx, gy, h, ncx, ncy,
+               brute):  # fmt: skip
+    """Move point ``i`` to ``v`` if no other point is closer than √d2 to it; return the close
+    pairs it leaves (-1: not moved)."""
+    n = len(xs)
+    if _count(xs, ys, n, head, nxt, vx, vy, i, d2, x0, y0, h, ncx, ncy, brute) != 0:
+        return -1
+    t_old = _count(xs, ys, n, head, nxt, xs[i], ys[i], i, d2, x0, y0, h, ncx, ncy, brute)
+    _cover(cov, xs[i], ys[i], d2, x0, y0, c, gx, gy, -1)
+    _cover(cov, vx, vy, d2, x0, y0, c, gx, gy, 1)
+    if not brute:
+        _unlink(i, head, nxt, prv, cell)
+        _link(i, _cell(vy, y0, h, ncy) * ncx + _cell(vx, x0, h, ncx), head, nxt, prv, cell)
+    xs[i] = vx
+    ys[i] = vy
+    return t_old
+
+
+@njit(cache=True)
 def _mh_hard(st, xs, ys, head, nxt, prv, cell, n_prop, d, s, thin, x0, y0, sx, sy, rect, coords,
              ring_ptr, h, ncx, ncy, brute):  # fmt: skip
     """The MH shift loop for the hard core (γ = 0): a move is accepted iff its spot is free.
@@ -444,22 +463,13 @@ def _mh_hard(st, xs, ys, head, nxt, prv, cell, n_prop, d, s, thin, x0, y0, sx, s
             yb = ya + c
             if max(xa * xa, xb * xb) + max(ya * ya, yb * yb) < d2:
                 k -= 1
-        if k > 0:
-            accept = False
-        else:
-            accept = _count(xs, ys, n, head, nxt, vx, vy, i, d2, x0, y0, h, ncx, ncy, brute) == 0
-        if accept:
-            t_old = _count(xs, ys, n, head, nxt, xs[i], ys[i], i, d2, x0, y0, h, ncx, ncy, brute)
-            _cover(cov, xs[i], ys[i], d2, x0, y0, c, gx, gy, -1)
-            _cover(cov, vx, vy, d2, x0, y0, c, gx, gy, 1)
-            if not brute:
-                _unlink(i, head, nxt, prv, cell)
-                _link(i, _cell(vy, y0, h, ncy) * ncx + _cell(vx, x0, h, ncx), head, nxt, prv,
-                      cell)  # fmt: skip
-            xs[i] = vx
-            ys[i] = vy
-            s -= t_old
-            accepted += 1
+        if k == 0:
+            # the rare spots the raster cannot settle: an exact check, out of the hot loop
+            moved = _hard_move(xs, ys, head, nxt, prv, cell, cov, i, vx, vy, d2, x0, y0, c, gx,
+                               gy, h, ncx, ncy, brute)  # fmt: skip
+            if moved >= 0:
+                s -= moved
+                accepted += 1
         since += 1
         if since == thin:
             since = 0
