@@ -950,6 +950,7 @@ def build_composition(
         if kappa is None:
             msg = f"pattern {pattern!r} needs kappa (expected parents in the window)"
             raise InvalidParameterError(msg)
+        kappa = _validate.real("kappa", kappa, minimum=0.0)
         mu = 10.0 if mu is None else mu
         if pattern == "matern":
             if r0 is None:

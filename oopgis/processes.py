@@ -302,7 +302,7 @@ def _unlink(q, head, nxt, prv, cell):
 def _mh_brute(st, xs, ys, n_prop, gamma, d2, s, thin, x0, y0, sx, sy, rect, coords, ring_ptr):
     """The MH shift loop, neighbours counted by scanning every point (small n)."""
     n = len(xs)
-    trace = np.empty(n_prop // thin + 1, np.int64)
+    trace = np.empty(n_prop // thin + 2, np.int64)
     trace[0] = s
     nt = 1
     since = 0
@@ -338,6 +338,9 @@ def _mh_brute(st, xs, ys, n_prop, gamma, d2, s, thin, x0, y0, sx, sy, rect, coor
             since = 0
             trace[nt] = s
             nt += 1
+    if since > 0:  # a last, partial sweep: the trace ends at the returned pattern
+        trace[nt] = s
+        nt += 1
     return accepted, s, trace[:nt]
 
 
@@ -346,7 +349,7 @@ def _mh_cells(st, xs, ys, head, nxt, prv, cell, n_prop, gamma, d2, s, thin, x0, 
               rect, coords, ring_ptr, h, ncx, ncy):  # fmt: skip
     """The MH shift loop, neighbours counted from cell lists (large n)."""
     n = len(xs)
-    trace = np.empty(n_prop // thin + 1, np.int64)
+    trace = np.empty(n_prop // thin + 2, np.int64)
     trace[0] = s
     nt = 1
     since = 0
@@ -381,6 +384,9 @@ def _mh_cells(st, xs, ys, head, nxt, prv, cell, n_prop, gamma, d2, s, thin, x0, 
             since = 0
             trace[nt] = s
             nt += 1
+    if since > 0:  # a last, partial sweep: the trace ends at the returned pattern
+        trace[nt] = s
+        nt += 1
     return accepted, s, trace[:nt]
 
 
@@ -440,7 +446,7 @@ def _mh_hard(st, xs, ys, head, nxt, prv, cell, n_prop, d, s, thin, x0, y0, sx, s
     cov = np.zeros(gx * gy, np.int32)
     for q in range(n):
         _cover(cov, xs[q], ys[q], d2, x0, y0, c, gx, gy, 1)
-    trace = np.empty(n_prop // thin + 1, np.int64)
+    trace = np.empty(n_prop // thin + 2, np.int64)
     trace[0] = s
     nt = 1
     since = 0
@@ -475,6 +481,9 @@ def _mh_hard(st, xs, ys, head, nxt, prv, cell, n_prop, d, s, thin, x0, y0, sx, s
             since = 0
             trace[nt] = s
             nt += 1
+    if since > 0:  # a last, partial sweep: the trace ends at the returned pattern
+        trace[nt] = s
+        nt += 1
     return accepted, s, trace[:nt]
 
 
@@ -603,7 +612,9 @@ class Strauss(PointProcess):
     -----
     ``info`` of the returned :class:`Pattern`: ``proposals``, ``accepted``, ``acceptance``,
     ``close_pairs``, ``hard_core_reached`` (γ = 0 only), ``start`` ("rsa" or "uniform"),
-    ``start_failures`` and ``trace``.
+    ``start_failures`` and ``trace`` (close pairs at the start, after every ``thin`` proposals
+    and at the end). Without interaction (γ = 1, d = 0 or n < 2) the binomial pattern is
+    drawn directly: ``proposals`` is then 0 and ``trace`` empty.
     """
 
     n: int
@@ -791,7 +802,7 @@ class MaternCluster(PointProcess):
         xy = np.repeat(par, counts, axis=0) + np.column_stack([rad * np.cos(ang),
                                                                rad * np.sin(ang)])  # fmt: skip
         keep = window.contains(xy)
-        info = {"parents": n_par, "offspring": total, "n": int(keep.sum()), "kappa": kappa}
+        info = {"parents": n_par, "offspring": total, "n": int(keep.sum()), "intensity": kappa}
         return Pattern(xy[keep], info)
 
 
@@ -846,7 +857,7 @@ class Thomas(PointProcess):
             raise InvalidParameterError(msg)
         xy = np.repeat(par, counts, axis=0) + rng.normal(0.0, self.sigma, size=(total, 2))
         keep = window.contains(xy)
-        info = {"parents": n_par, "offspring": total, "n": int(keep.sum()), "kappa": kappa}
+        info = {"parents": n_par, "offspring": total, "n": int(keep.sum()), "intensity": kappa}
         return Pattern(xy[keep], info)
 
 
