@@ -7,6 +7,7 @@ from .network import Network
 from .obstacles import Composition, Incidence, ObstacleField, SensorModel, incidence, sample_field
 from .policies import Traversal, clairvoyant, optimistic, reset_disambiguation
 from .processes import MaternCluster, PointProcess, Poisson, Strauss, Thomas, Uniform
+from .scenario import Scenario
 from .sources.lattice import LatticeScenario, lattice, paper_scenario
 from .summaries import envelope, kest, lest
 from .window import Window
@@ -33,6 +34,7 @@ __all__ = [
     "ObstacleField",
     "PointProcess",
     "Poisson",
+    "Scenario",
     "SensorModel",
     "Traversal",
     "Uniform",

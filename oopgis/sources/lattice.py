@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -11,6 +10,7 @@ from .. import _validate
 from ..errors import InvalidParameterError, NetworkError
 from ..network import Network
 from ..obstacles import SensorModel
+from ..scenario import Scenario
 from ..window import Window
 
 
@@ -86,24 +86,8 @@ def lattice(
     )
 
 
-@dataclass(frozen=True)
-class LatticeScenario:
-    """A complete routing scenario: network, endpoints, window and obstacle defaults.
-
-    The defaults are the paper's (§3.4): Ω = [0, 100]² as a 101 × 101 8-adjacency lattice,
-    ``s = (50, 100)``, ``t = (50, 1)``, window [10, 90]², ``r = 4.5``, ``c = 5``,
-    ``p_T ~ Beta(6, 2)``, ``p_F ~ Beta(2, 6)``, penalty factor ½.
-    """
-
-    network: Network
-    source: int
-    target: int
-    window: Window
-    radius: float = 4.5
-    cost: float = 5.0
-    sensor: SensorModel = field(default_factory=SensorModel)
-    penalty_factor: float = 0.5
-    name: str = "paper-lattice"
+#: The paper's scenario is a :class:`~oopgis.scenario.Scenario` on a lattice.
+LatticeScenario = Scenario
 
 
 def paper_scenario(
@@ -118,7 +102,7 @@ def paper_scenario(
     sensor: SensorModel | None = None,
     penalty_factor: float = 0.5,
     crs: Any = None,
-) -> LatticeScenario:
+) -> Scenario:
     """The paper's lattice scenario (every value a default, none a constant).
 
     Parameters
@@ -142,7 +126,7 @@ def paper_scenario(
 
     Returns
     -------
-    LatticeScenario
+    Scenario
     """
     net = lattice(size, spacing=spacing, crs=crs)
     ends = []
@@ -156,7 +140,7 @@ def paper_scenario(
     radius = _validate.real("radius", radius, positive=True)
     cost = _validate.real("cost", cost, minimum=0.0)
     penalty_factor = _validate.real("penalty_factor", penalty_factor, minimum=0.0)
-    return LatticeScenario(
+    return Scenario(
         network=net,
         source=ends[0],
         target=ends[1],
