@@ -267,7 +267,175 @@ def _build_parser() -> argparse.ArgumentParser:
     o2.add_argument("--out", type=Path, required=True, help="output GeoPackage")
     o2.add_argument("--json", action="store_true", help="print one JSON summary on stdout")
     smp.set_defaults(func=_cmd_sample)
+    _add_sweep_parser(sub)
     return parser
+
+
+def _add_sweep_parser(sub) -> None:
+    sw = sub.add_parser(
+        "sweep",
+        help="run (or resume) a Monte Carlo sweep of a design into a Parquet dataset",
+        description=(
+            "Run every trial of a design (a TOML file: pattern, parameter grid, composition, "
+            "obstacles, replications, seed) and write one Parquet row per trial under "
+            "OUT/trials/ with OUT/manifest.json. Chunks are committed atomically: rerun the "
+            "same command after an interruption to compute only what is missing. Rows are "
+            "identical for every backend, worker count and chunk size."
+        ),
+    )
+    sw.add_argument("design", type=Path, help="design TOML file (see data/designs/)")
+    sw.add_argument("--out", type=Path, help="output directory (required unless --dry-run)")
+    sw.add_argument(
+        "--backend",
+        choices=["serial", "processes", "dask"],
+        default=None,
+        help="serial, local processes (default) or Dask distributed (default with --scheduler; "
+        "a LocalCluster without one)",
+    )
+    sw.add_argument("--workers", type=int, help="worker processes (default: all cores)")
+    sw.add_argument(
+        "--scheduler", metavar="tcp://HOST:PORT", help="address of a running Dask scheduler"
+    )
+    sw.add_argument("--chunk-size", type=int, help="trials per chunk (default: up to 1000)")
+    sw.add_argument(
+        "--dry-run",
+        action="store_true",
+        help="print the trial count and an estimated time from a short calibration; no output",
+    )
+    sw.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    sw.add_argument(
+        "--progress",
+        default="auto",
+        choices=["auto", "bar", "json", "none"],
+        help="progress on stderr (default: a bar with ETA on terminals)",
+    )
+    sw.set_defaults(func=_cmd_sweep)
+
+
+class _SweepProgress:
+    """Sweep progress on stderr, in trials: a tqdm bar with ETA, or JSON lines with an ETA."""
+
+    def __init__(self, mode: str) -> None:
+        if mode == "auto":
+            mode = "bar" if sys.stderr.isatty() else "none"
+        self.mode = mode
+        self._bar = None
+        self._t0 = time.perf_counter()
+        self._first: int | None = None
+
+    def __call__(self, done: int, total: int) -> None:
+        if self._first is None:
+            self._first = done
+            self._t0 = time.perf_counter()
+            if self.mode == "bar":
+                from tqdm import tqdm
+
+                self._bar = tqdm(
+                    total=total,
+                    initial=done,
+                    desc="sweep",
+                    unit="trial",
+                    file=sys.stderr,
+                    smoothing=0.1,
+                )
+                return
+        if self._bar is not None:
+            self._bar.update(done - self._bar.n)
+        elif self.mode == "json":
+            rate = (done - self._first) / max(time.perf_counter() - self._t0, 1e-9)
+            eta = (total - done) / rate if rate > 0 else None
+            line = {
+                "progress": done / total if total else 1.0,
+                "done": done,
+                "total": total,
+                "eta_seconds": None if eta is None else round(eta, 1),
+            }
+            sys.stderr.write(json.dumps(line) + "\n")
+            sys.stderr.flush()
+
+    def close(self) -> None:
+        if self._bar is not None:
+            self._bar.close()
+
+
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    from .experiment import estimate_sweep, load_design, run_sweep
+
+    # everything is validated before any work: the design, the options, the output directory
+    design = load_design(args.design)
+    backend = args.backend or ("dask" if args.scheduler else "processes")
+    if args.scheduler is not None and backend != "dask":
+        msg = f"--scheduler needs --backend dask, not {backend}"
+        raise InvalidParameterError(msg)
+    if args.workers is not None and args.workers < 1:
+        msg = f"--workers must be >= 1, got {args.workers}"
+        raise InvalidParameterError(msg)
+    if args.chunk_size is not None and args.chunk_size < 1:
+        msg = f"--chunk-size must be >= 1, got {args.chunk_size}"
+        raise InvalidParameterError(msg)
+    if args.out is None and not args.dry_run:
+        msg = "the following arguments are required: --out"
+        raise InvalidParameterError(msg)
+    import os
+
+    workers = 1 if backend == "serial" else (args.workers or os.cpu_count() or 1)
+    if args.dry_run:
+        est = estimate_sweep(design, workers=workers, out=args.out)
+        if args.json:
+            print(json.dumps(est))
+        else:
+            print(
+                f"{est['name']}: {est['trials']} trials ({est['cells']} cells x "
+                f"{est['replications']} replications) in {est['chunks']} chunks of "
+                f"{est['chunk_size']}; {est['done']} done, {est['remaining']} to run"
+            )
+            print(
+                f"estimated {_duration(est['estimated_seconds'])} on {workers} worker(s) "
+                f"({est['seconds_per_trial'] * 1e3:.2f} ms per trial over "
+                f"{est['calibration_trials']} calibration trials)"
+            )
+        return 0
+    progress = _SweepProgress(args.progress)
+    try:
+        result = run_sweep(
+            design,
+            args.out,
+            backend=backend,
+            workers=args.workers,
+            scheduler=args.scheduler,
+            chunk_size=args.chunk_size,
+            progress=progress,
+        )
+    except KeyboardInterrupt:
+        progress.close()
+        sys.stderr.write(
+            "oopgis: interrupted; finished chunks are saved, rerun the same command to resume\n"
+        )
+        return 130
+    finally:
+        progress.close()
+    res = result.to_dict()
+    if args.json:
+        print(json.dumps(res))
+    else:
+        c = res["cost"]
+        print(
+            f"{res['rows']} rows ({res['computed']} computed in {_duration(res['seconds'])}, "
+            f"{res['resumed_chunks']} chunks resumed); cost mean {c['mean']:.3f} "
+            f"(sd {c['sd']:.3f}); disambiguations mean {res['n_disambiguations']['mean']:.3f}; "
+            f"unreachable {res['unreachable']}"
+        )
+        print(f"wrote {result.out}")
+    return 0
+
+
+def _duration(seconds: float) -> str:
+    seconds = float(seconds)
+    if seconds < 90:
+        return f"{seconds:.1f} s"
+    if seconds < 5400:
+        return f"{seconds / 60:.1f} min"
+    return f"{seconds / 3600:.2f} h"
 
 
 def _cmd_sample(args: argparse.Namespace) -> int:

@@ -41,3 +41,11 @@ class HardCoreError(OopgisError):
 
 class HardCoreWarning(UserWarning):
     """A hard-core pattern was returned with close pairs left (the window cannot be packed)."""
+
+
+class DesignError(OopgisError):
+    """A sweep design is invalid: unknown pattern or key, missing field, bad value, empty grid."""
+
+
+class SourceUnavailableError(OopgisError):
+    """An online data source (OpenStreetMap's Overpass or Nominatim) cannot be reached."""

@@ -1,10 +1,13 @@
-"""Trials and seeding: one realization (field + traversal) per key, what-if repetitions."""
+"""Trials and seeding: realizations, what-if repetitions, and resumable Monte Carlo sweeps."""
 
 from __future__ import annotations
 
+import json
+import os
 import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -196,3 +199,521 @@ def summarize(table: pd.DataFrame) -> dict:
         out[col] = _stats(table[col].to_numpy())
     out["unreachable"] = int((table["status"] == "unreachable").sum())
     return out
+
+
+# -- sweeps ---------------------------------------------------------------------------------------
+from ._design import Design, load_design  # noqa: E402
+from ._store import SweepStore  # noqa: E402
+
+#: Largest default chunk (trials); smaller designs get at least ``16`` chunks of >= 10 trials.
+DEFAULT_CHUNK = 1000
+BACKENDS = ("serial", "processes", "dask")
+#: Seconds to wait for a Dask scheduler given by address.
+DASK_CONNECT_TIMEOUT = 30
+#: Result columns after the parameters; the realised counts are ``realised_*`` because count
+#: parameters (``n_true``, ``n_false``) may be columns too, and differ for random-count patterns.
+_RESULT_COLUMNS = (
+    ("realised_n_true", "int64"),
+    ("realised_n_false", "int64"),
+    ("cost", "float64"),
+    ("length", "float64"),
+    ("disambiguation_cost", "float64"),
+    ("n_disambiguations", "int64"),
+    ("replans", "int64"),
+    ("status", "string"),
+)
+
+
+def default_chunk_size(design: Design) -> int:
+    """Trials per chunk when none is asked: ``min(1000, max(10, ⌈trials / 16⌉))``."""
+    if design.chunk_size is not None:
+        return design.chunk_size
+    return min(DEFAULT_CHUNK, max(10, -(-design.n_trials // 16)))
+
+
+def design_scenario(design: Design) -> LatticeScenario:
+    """The lattice scenario of a design (:func:`~oopgis.sources.lattice.paper_scenario`)."""
+    from .sources.lattice import paper_scenario
+
+    ob = design.obstacles
+    kw = {k: v for k, v in design.network.items() if k != "kind"}
+    sensor = SensorModel(true_beta=ob.true_beta, false_beta=ob.false_beta)
+    return paper_scenario(radius=ob.radius, cost=ob.cost, sensor=sensor, **kw)
+
+
+def cell_composition(design: Design, cell: dict, window) -> Composition:
+    """The :class:`~oopgis.obstacles.Composition` of one cell's parameters."""
+    from .obstacles import build_composition
+
+    pat = {
+        k: cell[k] for k in ("d", "gamma", "proposals", "kappa", "r0", "sigma", "mu") if k in cell
+    }
+    comp = design.composition
+    if design.pattern in ("matern", "thomas"):
+        share = {"false": 0.0, "true": 1.0}.get(comp, cell.get("true_share", 0.5))
+        return build_composition(design.pattern, window, true_share=share, **pat)
+    if comp == "false":
+        return build_composition(design.pattern, window, n_true=0, n_false=cell["n_false"], **pat)
+    if comp == "true":
+        return build_composition(design.pattern, window, n_true=cell["n_true"], n_false=0, **pat)
+    if "n" in cell:
+        n = cell["n"]
+        n_true = cell.get("n_true")
+        if n_true is None:
+            n_true = int(np.floor(cell["true_share"] * n + 0.5))
+        n_false = n - n_true
+    else:
+        n_true, n_false = cell["n_true"], cell["n_false"]
+    return build_composition(
+        design.pattern, window, n_true=n_true, n_false=n_false, mode=design.mode, **pat
+    )
+
+
+def _schema(design: Design):
+    import pyarrow as pa
+
+    from ._design import _INT
+
+    fields = [pa.field("cell", pa.int64()), pa.field("rep", pa.int64())]
+    fields += [pa.field(k, pa.int64() if k in _INT else pa.float64()) for k in design.columns]
+    fields += [
+        pa.field(k, pa.string() if t == "string" else pa.from_numpy_dtype(np.dtype(t)))
+        for k, t in _RESULT_COLUMNS
+    ]
+    if design.pattern == "strauss":
+        fields.append(pa.field("close_pairs", pa.int64()))
+    fields.append(pa.field("runtime", pa.float64()))
+    return pa.schema(fields)
+
+
+class _Runner:
+    """A design, its scenario and per-cell compositions, ready to run trials (one per process)."""
+
+    def __init__(self, design: Design) -> None:
+        from .obstacles import RadiusSet
+
+        self.design = design
+        self.scenario = design_scenario(design)
+        ob = design.obstacles
+        self.radius_set = RadiusSet(ob.radii, ob.costs) if ob.radii is not None else None
+        self.schema = _schema(design)
+        self._comps: dict[int, tuple[dict, Composition]] = {}
+
+    def cell(self, index: int) -> tuple[dict, Composition]:
+        hit = self._comps.get(index)
+        if hit is None:
+            if len(self._comps) > 4096:
+                self._comps.clear()
+            params = self.design.cell(index)
+            hit = (params, cell_composition(self.design, params, self.scenario.window))
+            self._comps[index] = hit
+        return hit
+
+    def trial(self, cell: int, rep: int) -> dict:
+        """One trial's row; its only randomness is ``trial_rng(seed, cell, rep)``."""
+        import warnings
+
+        from .errors import HardCoreWarning
+
+        params, comp = self.cell(cell)
+        radius = self.radius_set if self.radius_set is not None else params.get("radius")
+        with warnings.catch_warnings():
+            # an unpackable hard core is expected in parts of the paper's grid: the row keeps
+            # the residual close pairs instead of a warning per trial
+            warnings.simplefilter("ignore", HardCoreWarning)
+            real = realize(
+                self.scenario,
+                comp,
+                trial_rng(self.design.seed, cell, rep),
+                policy=self.design.policy,
+                radius=radius,
+                cost=params.get("cost"),
+            )
+        row = {
+            "cell": cell,
+            "rep": rep,
+            **params,
+            "realised_n_true": real.field.n_true,
+            "realised_n_false": real.field.n_false,
+            **real.traversal.summary(),
+        }
+        if self.design.pattern == "strauss":
+            diag = real.field.meta.get("diagnostics", {})
+            row["close_pairs"] = int(sum(v for k, v in diag.items() if k.endswith("close_pairs")))
+        row["runtime"] = real.seconds
+        return row
+
+    def run(self, start: int, stop: int):
+        """Rows of trials ``[start, stop)`` (canonical order) as a :class:`pyarrow.Table`."""
+        import pyarrow as pa
+
+        reps = self.design.replications
+        rows = [self.trial(*divmod(t, reps)) for t in range(start, stop)]
+        cols = {f.name: [r[f.name] for r in rows] for f in self.schema}
+        return pa.Table.from_pydict(cols, schema=self.schema)
+
+    def warm(self) -> None:
+        """Compile or load every kernel a trial of this design uses (one trial of cell 0)."""
+        self.trial(0, 0)
+
+
+_WORKER: dict = {}
+
+
+def _worker_runner(design_data: dict) -> _Runner:
+    """This process's runner for a design, built and warmed once (not per trial or chunk)."""
+    key = json.dumps(design_data, sort_keys=True)
+    runner = _WORKER.get(key)
+    if runner is None:
+        _WORKER.clear()
+        runner = _Runner(Design.from_dict(design_data))
+        runner.warm()
+        _WORKER[key] = runner
+    return runner
+
+
+def _init_worker(design_data: dict) -> None:
+    """Process-pool initializer: build and warm the runner before the first chunk arrives."""
+    import signal
+
+    # Ctrl-C goes to the whole process group; the parent handles it and stops the pool
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _worker_runner(design_data)
+
+
+def run_chunk(design_data: dict, chunk: int, start: int, stop: int):
+    """Worker entry point: ``(chunk, rows of trials [start, stop))`` as a pyarrow Table."""
+    return chunk, _worker_runner(design_data).run(start, stop)
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """What :func:`run_sweep` did: the store, trial counts and wall time."""
+
+    out: Path
+    n_trials: int
+    computed_trials: int
+    computed_chunks: int
+    skipped_chunks: int
+    seconds: float
+    summary: dict
+
+    def to_dict(self) -> dict:
+        return {
+            "out": str(self.out),
+            "trials": self.n_trials,
+            "computed": self.computed_trials,
+            "computed_chunks": self.computed_chunks,
+            "resumed_chunks": self.skipped_chunks,
+            "seconds": self.seconds,
+            **self.summary,
+        }
+
+
+def _as_design(design: Design | str | os.PathLike | dict) -> Design:
+    if isinstance(design, Design):
+        return design
+    if isinstance(design, dict):
+        return Design.from_dict(design)
+    return load_design(design)
+
+
+def _check_backend(backend: str, workers: int | None, scheduler: str | None) -> int:
+    if backend not in BACKENDS:
+        msg = f"unknown backend {backend!r}; choose one of {', '.join(BACKENDS)}"
+        raise InvalidParameterError(msg)
+    if scheduler is not None and backend != "dask":
+        msg = f"a scheduler address needs the dask backend, not {backend!r}"
+        raise InvalidParameterError(msg)
+    if workers is not None and (
+        isinstance(workers, bool) or int(workers) != workers or workers < 1
+    ):
+        msg = f"workers must be a positive integer, got {workers!r}"
+        raise InvalidParameterError(msg)
+    if backend == "serial":
+        return 1
+    return int(workers) if workers is not None else (os.cpu_count() or 1)
+
+
+def run_sweep(
+    design: Design | str | os.PathLike,
+    out: str | os.PathLike,
+    *,
+    backend: str = "processes",
+    workers: int | None = None,
+    scheduler: str | None = None,
+    chunk_size: int | None = None,
+    progress: Callable[[int, int], None] | None = None,
+) -> SweepResult:
+    """Run (or resume) a Monte Carlo sweep into a Parquet store.
+
+    Every trial of ``design`` not yet committed in ``out`` is computed and written, one Parquet
+    file per chunk, atomically; rerunning the same call after an interruption (Ctrl-C,
+    SIGKILL, a dead worker) computes only the missing chunks and ends with exactly the rows of
+    an uninterrupted run. Rows are identical for every backend, worker count and chunk size.
+
+    Parameters
+    ----------
+    design : Design or path
+        The design, or its TOML file.
+    out : str or os.PathLike
+        Output directory (created; an existing one must hold the same design).
+    backend : {"serial", "processes", "dask"}
+        In-process loop, a local process pool (default), or Dask distributed.
+    workers : int, optional
+        Processes (or LocalCluster workers); default all cores. Ignored with a scheduler.
+    scheduler : str, optional
+        Address of a running Dask scheduler (``tcp://host:port``); dask backend only. Without
+        it the dask backend starts a LocalCluster.
+    chunk_size : int, optional
+        Trials per chunk (default :func:`default_chunk_size`; a resumed sweep keeps its own).
+    progress : callable, optional
+        ``progress(done, total)`` in trials, called at start and after each chunk.
+
+    Returns
+    -------
+    SweepResult
+    """
+    import time as _time
+
+    design = _as_design(design)
+    n_workers = _check_backend(backend, workers, scheduler)
+    existing = SweepStore.read_manifest(out) if Path(out).is_dir() else None
+    if chunk_size is None:
+        chunk_size = existing["chunk_size"] if existing else default_chunk_size(design)
+    chunk_size = _validate_chunk(chunk_size)
+    store = SweepStore.open(out, design, chunk_size=chunk_size)
+    done = store.done()
+    todo = [k for k in range(store.manifest["n_chunks"]) if k not in done]
+    total = design.n_trials
+    finished = sum(b - a for a, b in map(store.chunk_range, done))
+    if progress is not None:
+        progress(finished, total)
+    t0 = _time.perf_counter()
+    run = {
+        "backend": backend,
+        "workers": n_workers if scheduler is None else None,
+        "scheduler": scheduler,
+        "started": _now(),
+        "chunks_before": len(done),
+    }
+    computed = 0
+    data = design.to_dict()
+    try:
+        for chunk, table in _execute(backend, data, store, todo, n_workers, scheduler):
+            store.write_chunk(chunk, table)
+            computed += 1
+            finished += table.num_rows
+            if progress is not None:
+                progress(finished, total)
+    finally:
+        seconds = _time.perf_counter() - t0
+        complete = computed == len(todo)
+        run.update(finished=_now(), chunks_computed=computed, seconds=round(seconds, 3))
+        store.record_run(run, complete=complete)
+    computed_trials = sum(b - a for a, b in map(store.chunk_range, todo))
+    return SweepResult(
+        store.root, total, computed_trials, computed, len(done), seconds, sweep_summary(store.root)
+    )
+
+
+def _now() -> str:
+    from ._store import _now as now
+
+    return now()
+
+
+def _validate_chunk(chunk_size) -> int:
+    if isinstance(chunk_size, bool) or int(chunk_size) != chunk_size or chunk_size < 1:
+        msg = f"chunk size must be a positive integer, got {chunk_size!r}"
+        raise InvalidParameterError(msg)
+    return int(chunk_size)
+
+
+def _execute(backend, data, store, todo, n_workers, scheduler):
+    """Yield ``(chunk, table)`` for every chunk in ``todo``, in completion order."""
+    if not todo:
+        return
+    if backend == "serial":
+        runner = _worker_runner(data)
+        for k in todo:
+            yield k, runner.run(*store.chunk_range(k))
+    elif backend == "processes":
+        yield from _execute_processes(data, store, todo, n_workers)
+    else:
+        yield from _execute_dask(data, store, todo, n_workers, scheduler)
+
+
+def _execute_processes(data, store, todo, n_workers):
+    import multiprocessing as mp
+    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+    from concurrent.futures.process import BrokenProcessPool
+
+    pending = list(todo)
+    restarts = 0
+    ctx = mp.get_context("spawn")
+    while pending:
+        pool = ProcessPoolExecutor(
+            max_workers=n_workers, mp_context=ctx, initializer=_init_worker, initargs=(data,)
+        )
+        queue = list(pending)
+        inflight: dict = {}
+        try:
+            while queue or inflight:
+                while queue and len(inflight) < 2 * n_workers:
+                    k = queue.pop(0)
+                    inflight[pool.submit(run_chunk, data, k, *store.chunk_range(k))] = k
+                ready, _ = wait(inflight, return_when=FIRST_COMPLETED)
+                for fut in ready:
+                    k = inflight.pop(fut)
+                    chunk, table = fut.result()
+                    pending.remove(k)
+                    yield chunk, table
+        except BrokenProcessPool:
+            # a worker died (killed, out of memory): start a new pool for what is left
+            restarts += 1
+            if restarts > 3:
+                msg = (
+                    "worker processes keep dying; the finished chunks are saved, rerun the "
+                    "same command to resume"
+                )
+                raise RuntimeError(msg) from None
+        finally:
+            pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _execute_dask(data, store, todo, n_workers, scheduler):
+    try:
+        from distributed import Client, LocalCluster, as_completed
+    except ImportError:
+        msg = "the dask backend needs dask.distributed: pip install 'oopgis[dask]'"
+        raise InvalidParameterError(msg) from None
+    cluster = None
+    try:
+        if scheduler is None:
+            cluster = LocalCluster(
+                n_workers=n_workers, threads_per_worker=1, processes=True, dashboard_address=None
+            )
+            client = Client(cluster)
+        else:
+            client = Client(scheduler, timeout=DASK_CONNECT_TIMEOUT)
+    except (OSError, TimeoutError) as exc:
+        if cluster is not None:
+            cluster.close()
+        msg = f"cannot connect to the Dask scheduler {scheduler or '(local)'}: {exc}"
+        raise InvalidParameterError(msg) from None
+    try:
+        client.run(_worker_runner, data)  # warm every current worker once
+        slots = max(1, sum(client.nthreads().values()))
+        queue = list(todo)
+        ac = as_completed()
+        for _ in range(min(len(queue), 2 * slots)):
+            k = queue.pop(0)
+            ac.add(client.submit(run_chunk, data, k, *store.chunk_range(k), pure=False))
+        for fut in ac:
+            chunk, table = fut.result()
+            fut.release()
+            if queue:
+                k = queue.pop(0)
+                ac.add(client.submit(run_chunk, data, k, *store.chunk_range(k), pure=False))
+            yield chunk, table
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def read_sweep(out: str | os.PathLike, *, columns: list[str] | None = None) -> pd.DataFrame:
+    """All committed rows of a sweep, sorted by ``(cell, rep)``."""
+    import pyarrow as pa
+
+    store = SweepStore(Path(out), SweepStore.read_manifest(out) or {})
+    if not store.manifest:
+        msg = f"{out} is not an oopgis sweep (no manifest.json)"
+        raise InvalidParameterError(msg)
+    tables = list(store.iter_tables(columns))
+    if not tables:
+        return pd.DataFrame(columns=columns or [])
+    df = pa.concat_tables(tables).to_pandas()
+    return df.sort_values(["cell", "rep"]).reset_index(drop=True) if "cell" in df else df
+
+
+def sweep_summary(out: str | os.PathLike) -> dict:
+    """Streaming summary of a sweep's rows: counts, mean/sd of cost and N_dis, unreachable."""
+    manifest = SweepStore.read_manifest(out)
+    store = SweepStore(Path(out), manifest)
+    n = 0
+    sums = {"cost": [0.0, 0.0], "n_disambiguations": [0.0, 0.0], "runtime": [0.0, 0.0]}
+    unreachable = 0
+    for t in store.iter_tables(["cost", "n_disambiguations", "status", "runtime"]):
+        n += t.num_rows
+        for k, acc in sums.items():
+            x = t.column(k).to_numpy().astype(np.float64)
+            acc[0] += float(x.sum())
+            acc[1] += float((x * x).sum())
+        unreachable += int(
+            np.sum(t.column("status").to_numpy(zero_copy_only=False) == "unreachable")
+        )
+    out_d: dict = {"rows": n, "complete": n == manifest["n_trials"], "unreachable": unreachable}
+    for k, (s1, s2) in sums.items():
+        mean = s1 / n if n else float("nan")
+        var = (s2 - n * mean * mean) / (n - 1) if n > 1 else 0.0
+        out_d[k] = {"mean": mean, "sd": float(np.sqrt(max(var, 0.0)))}
+    return out_d
+
+
+def estimate_sweep(
+    design: Design | str | os.PathLike,
+    *,
+    workers: int = 1,
+    out: str | os.PathLike | None = None,
+    calibration_trials: int = 24,
+    budget_seconds: float = 10.0,
+) -> dict:
+    """Trial count and an estimated wall time from a short calibration (``--dry-run``).
+
+    Times up to ``calibration_trials`` trials (rep 0 of cells spread evenly over the grid,
+    after one warm-up trial; at most ``budget_seconds``) and scales their mean to the trials
+    still missing in ``out``, divided over ``workers`` at the measured 2-process efficiency.
+    Nothing is written.
+    """
+    import time as _time
+
+    design = _as_design(design)
+    done = 0
+    chunk = default_chunk_size(design)
+    if out is not None and Path(out).is_dir():
+        manifest = SweepStore.read_manifest(out)
+        if manifest is not None:
+            store = SweepStore(Path(out), manifest)
+            SweepStore._check_same(store.root, manifest, design, manifest["chunk_size"])
+            chunk = manifest["chunk_size"]
+            done = sum(b - a for a, b in map(store.chunk_range, store.done()))
+    runner = _Runner(design)
+    runner.warm()
+    k = max(1, min(int(calibration_trials), design.n_cells))
+    cells = np.unique(np.linspace(0, design.n_cells - 1, k).round().astype(int))
+    times = []
+    t_end = _time.perf_counter() + budget_seconds
+    for c in cells:
+        runner.trial(int(c), 0)
+        times.append(runner.trial(int(c), 1 % design.replications)["runtime"])
+        if _time.perf_counter() > t_end:
+            break
+    per_trial = float(np.mean(times)) * 1.03  # plus chunk hand-off and Parquet writes
+    remaining = design.n_trials - done
+    efficiency = 1.0 if workers == 1 else 0.9
+    return {
+        "name": design.name,
+        "cells": design.n_cells,
+        "replications": design.replications,
+        "trials": design.n_trials,
+        "done": done,
+        "remaining": remaining,
+        "chunk_size": chunk,
+        "chunks": -(-design.n_trials // chunk),
+        "calibration_trials": len(times),
+        "seconds_per_trial": per_trial,
+        "workers": workers,
+        "estimated_seconds": remaining * per_trial / (workers * efficiency),
+    }

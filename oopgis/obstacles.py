@@ -191,6 +191,54 @@ class SensorModel:
         return rng.beta(a, b) if len(truth) else np.zeros(0)
 
 
+# -- heterogeneous radii --------------------------------------------------------------------------
+@dataclass(frozen=True)
+class RadiusSet:
+    """Per-obstacle radii drawn uniformly from a set, each with its paired disambiguation cost.
+
+    The paper's heterogeneous-radius comparison (§4.3) uses ``radii = (3, 4.5, 6, 7.5)`` with
+    ``costs = (3, 5, 7, 9)``: a larger disk costs more to disambiguate.
+
+    Parameters
+    ----------
+    radii : tuple of float
+        Candidate radii (each > 0).
+    costs : tuple of float
+        The disambiguation cost paired with each radius (each >= 0), same length as ``radii``.
+    """
+
+    radii: tuple[float, ...]
+    costs: tuple[float, ...]
+
+    def __post_init__(self) -> None:
+        try:
+            radii = tuple(float(v) for v in self.radii)
+            costs = tuple(float(v) for v in self.costs)
+        except (TypeError, ValueError):
+            msg = (
+                f"radii and costs must be sequences of numbers, got {self.radii!r}, {self.costs!r}"
+            )
+            raise InvalidParameterError(msg) from None
+        if not radii or len(radii) != len(costs):
+            msg = f"radii and costs must be non-empty and of equal length, got {len(radii)} and "
+            msg += f"{len(costs)}"
+            raise InvalidParameterError(msg)
+        if not all(np.isfinite(r) and r > 0 for r in radii):
+            msg = f"radii must be finite and > 0, got {radii}"
+            raise InvalidParameterError(msg)
+        if not all(np.isfinite(c) and c >= 0 for c in costs):
+            msg = f"costs must be finite and >= 0, got {costs}"
+            raise InvalidParameterError(msg)
+        object.__setattr__(self, "radii", radii)
+        object.__setattr__(self, "costs", costs)
+
+    def sample(self, k: int, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+        """Draw ``k`` (radius, cost) pairs uniformly from the set (one integer draw per obstacle,
+        in id order); returns ``(radius, cost)`` arrays."""
+        idx = rng.integers(0, len(self.radii), size=k)
+        return np.asarray(self.radii)[idx], np.asarray(self.costs)[idx]
+
+
 # -- compositions ---------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class Composition:
@@ -321,7 +369,7 @@ def sample_field(
     composition: Composition,
     rng: np.random.Generator,
     *,
-    radius: float | np.ndarray = 4.5,
+    radius: float | np.ndarray | RadiusSet = 4.5,
     cost: float | np.ndarray = 5.0,
     sensor: SensorModel | None = None,
 ) -> ObstacleField:
@@ -337,7 +385,9 @@ def sample_field(
         The only source of randomness. Draw order: centres (true then false, or the single
         pattern then its true subset), then the marks in id order.
     radius, cost : float or array
-        Disk radius and disambiguation cost, scalar or one per obstacle.
+        Disk radius and disambiguation cost, scalar or one per obstacle. ``radius`` may also be a
+        :class:`RadiusSet`: each obstacle's radius is then drawn uniformly from the set, after
+        the marks, and its paired cost replaces ``cost``.
     sensor : SensorModel, optional
         Beta sensor model; default the paper's Beta(6, 2) / Beta(2, 6).
 
@@ -351,6 +401,8 @@ def sample_field(
     sensor = sensor or SensorModel()
     centers, truth, diag = composition.sample_centers(window, rng)
     p = sensor.sample(truth, rng)
+    if isinstance(radius, RadiusSet):
+        radius, cost = radius.sample(len(centers), rng)
     return ObstacleField(
         centers=centers,
         radius=radius,

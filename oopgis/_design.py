@@ -1,0 +1,497 @@
+"""Sweep designs: a pattern, a parameter grid, a composition and its obstacles, from TOML."""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import json
+import math
+import numbers
+import os
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .errors import DesignError, OopgisError
+
+PATTERNS = ("uniform", "poisson", "strauss", "matern", "thomas")
+COMPOSITIONS = ("false", "true", "mixed")
+CLUSTER = ("matern", "thomas")
+
+#: Parameters of each pattern (besides the counts).
+PATTERN_PARAMS = {
+    "uniform": (),
+    "poisson": (),
+    "strauss": ("d", "gamma", "proposals"),
+    "matern": ("kappa", "r0", "mu"),
+    "thomas": ("kappa", "sigma", "mu"),
+}
+#: Count parameters and the compositions they apply to (counted patterns).
+COUNT_PARAMS = {
+    "false": ("n_false",),
+    "true": ("n_true",),
+    "mixed": ("n", "n_true", "n_false", "true_share"),
+}
+#: Kind of every parameter: integer counts, and reals with their range.
+_INT = {"n", "n_true", "n_false", "proposals"}
+_RANGE = {
+    "d": (0.0, None, False),
+    "gamma": (0.0, 1.0, False),
+    "true_share": (0.0, 1.0, False),
+    "kappa": (0.0, None, False),
+    "r0": (0.0, None, True),
+    "sigma": (0.0, None, True),
+    "mu": (0.0, None, False),
+    "radius": (0.0, None, True),
+    "cost": (0.0, None, False),
+}
+_TOP_KEYS = {
+    "name",
+    "description",
+    "pattern",
+    "composition",
+    "mode",
+    "replications",
+    "seed",
+    "policy",
+    "grid",
+    "parameters",
+    "obstacles",
+    "network",
+    "chunk_size",
+}
+_OBSTACLE_KEYS = {"radius", "cost", "radii", "costs", "true_beta", "false_beta"}
+_NETWORK_KEYS = {"kind", "size", "spacing", "source", "target", "window", "penalty_factor"}
+_POLICIES = ("rd", "optimistic", "clairvoyant")
+#: Largest number of trials one design may ask for (a guard against typos).
+MAX_TRIALS = 1_000_000_000
+
+
+def _fail(key: str, what: str) -> DesignError:
+    return DesignError(f"design key {key!r}: {what}")
+
+
+def _is_int(v: Any) -> bool:
+    return isinstance(v, numbers.Integral) and not isinstance(v, (bool, np.bool_))
+
+
+def _is_real(v: Any) -> bool:
+    return isinstance(v, numbers.Real) and not isinstance(v, (bool, np.bool_))
+
+
+def _param_value(key: str, name: str, v: Any) -> int | float:
+    """Check one value of parameter ``name`` (reported as design key ``key``)."""
+    if name in _INT:
+        if isinstance(v, float) and v.is_integer():
+            v = int(v)
+        if not _is_int(v):
+            raise _fail(key, f"must be an integer, got {v!r}")
+        if v < 0:
+            raise _fail(key, f"must be >= 0, got {v!r}")
+        return int(v)
+    if not _is_real(v) or not math.isfinite(float(v)):
+        raise _fail(key, f"must be a finite number, got {v!r}")
+    lo, hi, strict = _RANGE[name]
+    v = float(v)
+    if (strict and not v > lo) or v < lo:
+        raise _fail(key, f"must be {'>' if strict else '>='} {lo:g}, got {v!r}")
+    if hi is not None and v > hi:
+        raise _fail(key, f"must be <= {hi:g}, got {v!r}")
+    return v
+
+
+def _pair(key: str, v: Any) -> tuple[float, float]:
+    if not isinstance(v, (list, tuple)) or len(v) != 2 or not all(_is_real(x) for x in v):
+        raise _fail(key, f"must be a pair of numbers [a, b], got {v!r}")
+    a, b = float(v[0]), float(v[1])
+    if not (a > 0 and b > 0 and math.isfinite(a) and math.isfinite(b)):
+        raise _fail(key, f"Beta parameters must be finite and > 0, got {v!r}")
+    return a, b
+
+
+def _unknown(section: str, given: Mapping, allowed: set | tuple) -> None:
+    stray = sorted(set(given) - set(allowed))
+    if stray:
+        key = f"{section}.{stray[0]}" if section else stray[0]
+        raise _fail(key, f"unknown key; allowed: {', '.join(sorted(allowed))}")
+
+
+@dataclass(frozen=True)
+class Obstacles:
+    """Disk sizes, costs and sensor marks of a design.
+
+    Either one ``radius`` and ``cost`` for every disk, or ``radii`` with paired ``costs``: each
+    disk's radius drawn uniformly from ``radii`` (paper §4.3: (3, 4.5, 6, 7.5) with costs
+    (3, 5, 7, 9)). ``radius`` and ``cost`` may also be grid parameters.
+    """
+
+    radius: float = 4.5
+    cost: float = 5.0
+    radii: tuple[float, ...] | None = None
+    costs: tuple[float, ...] | None = None
+    true_beta: tuple[float, float] = (6.0, 2.0)
+    false_beta: tuple[float, float] = (2.0, 6.0)
+
+
+@dataclass(frozen=True)
+class Design:
+    """A Monte Carlo sweep: every combination of a parameter grid, ``replications`` times.
+
+    Cells are the grid's combinations in canonical order: :func:`itertools.product` over the
+    grid's keys in the order given (the last key varies fastest). Trial ``(cell, rep)`` draws
+    all its randomness from ``trial_rng(seed, cell, rep)``, so its row does not depend on the
+    backend, the worker count or the chunking.
+
+    Parameters
+    ----------
+    pattern : str
+        ``uniform``, ``poisson``, ``strauss``, ``matern`` or ``thomas``.
+    grid : dict
+        Parameter name → sequence of values (at least one key, no empty list).
+    composition : {"false", "true", "mixed"}
+        False alarms only, true obstacles only, or both. Counted patterns take ``n_false``
+        (false), ``n_true`` (true), or for mixed ``n`` with ``n_true`` or ``true_share``, or
+        ``n_true`` with ``n_false``. Cluster patterns (random counts) take ``true_share``
+        (mixed only; default ½).
+    replications : int
+        Trials per cell (>= 1).
+    seed : int
+        Root seed (>= 0).
+    parameters : dict
+        Fixed parameter values (anything a grid may hold).
+    mode : {"single", "independent"}
+        Mixed counted designs: one pattern with ``n_true`` of its points chosen as true (the
+        paper's case, default) or one independent pattern per type.
+    obstacles : Obstacles
+        Radii, costs and sensor marks.
+    network : dict
+        ``kind = "lattice"`` (the default and, so far, the only kind) and
+        :func:`~oopgis.sources.lattice.paper_scenario` keywords: ``size``, ``spacing``,
+        ``source``, ``target``, ``window``, ``penalty_factor``.
+    policy : str
+        Traversal policy (default ``"rd"``).
+    name, description : str
+        Labels (not part of the design's identity).
+    chunk_size : int, optional
+        Trials per chunk (default: chosen by the runner).
+    """
+
+    pattern: str
+    grid: dict
+    composition: str
+    replications: int
+    seed: int
+    parameters: dict = field(default_factory=dict)
+    mode: str = "single"
+    obstacles: Obstacles = field(default_factory=Obstacles)
+    network: dict = field(default_factory=dict)
+    policy: str = "rd"
+    name: str = "design"
+    description: str = ""
+    chunk_size: int | None = None
+
+    def __post_init__(self) -> None:
+        for key in ("grid", "parameters", "network"):
+            if not isinstance(getattr(self, key), Mapping):
+                raise _fail(key, "must be a table")
+        if not isinstance(self.obstacles, Obstacles):
+            raise _fail("obstacles", "must be an Obstacles object")
+        checked = _validate(self.to_dict())
+        for k in ("grid", "parameters", "obstacles", "network"):
+            object.__setattr__(self, k, checked[k])
+
+    # -- construction and identity ----------------------------------------------------------------
+    @classmethod
+    def from_dict(cls, data: Mapping) -> Design:
+        """Build a design from a mapping shaped like the TOML file (validated)."""
+        if not isinstance(data, Mapping):
+            raise DesignError(f"a design must be a table of keys, got {type(data).__name__}")
+        _unknown("", data, _TOP_KEYS)
+        for key in ("pattern", "composition", "grid", "replications", "seed"):
+            if key not in data:
+                raise _fail(
+                    key, "missing (required: pattern, composition, grid, replications, seed)"
+                )
+        obs = data.get("obstacles", {})
+        if not isinstance(obs, Mapping):
+            raise _fail("obstacles", "must be a table")
+        _unknown("obstacles", obs, _OBSTACLE_KEYS)
+        kw = {k: data[k] for k in data if k != "obstacles"}
+        ob = Obstacles(**{k: (tuple(v) if isinstance(v, list) else v) for k, v in obs.items()})
+        return cls(obstacles=ob, **kw)
+
+    def to_dict(self) -> dict:
+        """The design as plain data (the TOML file's shape; JSON-serialisable)."""
+        ob = self.obstacles
+        obs = {
+            "radius": ob.radius,
+            "cost": ob.cost,
+            "true_beta": list(ob.true_beta),
+            "false_beta": list(ob.false_beta),
+        }
+        if ob.radii is not None or ob.costs is not None:
+            obs.update(radii=_listify(ob.radii), costs=_listify(ob.costs))
+        out = {
+            "name": self.name,
+            "description": self.description,
+            "pattern": self.pattern,
+            "composition": self.composition,
+            "mode": self.mode,
+            "replications": self.replications,
+            "seed": self.seed,
+            "policy": self.policy,
+            "grid": {k: _listify(v) for k, v in dict(self.grid).items()},
+            "parameters": dict(self.parameters),
+            "obstacles": obs,
+            "network": {k: _listify(v) for k, v in dict(self.network).items()},
+        }
+        if self.chunk_size is not None:
+            out["chunk_size"] = self.chunk_size
+        return out
+
+    @property
+    def fingerprint(self) -> str:
+        """SHA-256 of everything that determines the rows (not the name, description or chunk
+        size)."""
+        d = self.to_dict()
+        for k in ("name", "description", "chunk_size"):
+            d.pop(k, None)
+        text = json.dumps(d, sort_keys=False, separators=(",", ":"))
+        return hashlib.sha256(text.encode()).hexdigest()
+
+    # -- cells and trials -------------------------------------------------------------------------
+    @property
+    def n_cells(self) -> int:
+        """Number of grid combinations."""
+        return math.prod(len(v) for v in self.grid.values())
+
+    @property
+    def n_trials(self) -> int:
+        """``n_cells · replications``."""
+        return self.n_cells * self.replications
+
+    @property
+    def columns(self) -> tuple[str, ...]:
+        """Parameter columns of the rows: grid keys, then fixed parameters."""
+        return (*self.grid, *(k for k in self.parameters if k not in self.grid))
+
+    def cell(self, index: int) -> dict:
+        """Parameters of cell ``index`` (canonical order), fixed parameters included."""
+        if not 0 <= index < self.n_cells:
+            msg = f"cell index {index} is outside 0..{self.n_cells - 1}"
+            raise DesignError(msg)
+        out = dict(self.parameters)
+        keys = list(self.grid)
+        for k in reversed(keys):
+            vals = self.grid[k]
+            index, j = divmod(index, len(vals))
+            out[k] = vals[j]
+        return {k: out[k] for k in self.columns}
+
+    def cells(self) -> Iterator[dict]:
+        """Every cell's parameters, in canonical order."""
+        fixed = {k: v for k, v in self.parameters.items() if k not in self.grid}
+        for combo in itertools.product(*self.grid.values()):
+            yield {**dict(zip(self.grid, combo, strict=True)), **fixed}
+
+
+def _listify(v: Any) -> Any:
+    return list(v) if isinstance(v, tuple) else v
+
+
+def _validate(d: dict) -> dict:
+    """Check a design's plain-data form; return normalised grid, parameters, obstacles, network."""
+    pattern = d["pattern"]
+    if not isinstance(pattern, str) or pattern.lower() not in PATTERNS:
+        raise _fail("pattern", f"unknown pattern {pattern!r}; choose one of {', '.join(PATTERNS)}")
+    pattern = pattern.lower()
+    comp = d["composition"]
+    if comp not in COMPOSITIONS:
+        raise _fail("composition", f"must be one of {', '.join(COMPOSITIONS)}, got {comp!r}")
+    if d["mode"] not in ("single", "independent"):
+        raise _fail("mode", f"must be 'single' or 'independent', got {d['mode']!r}")
+    if d["policy"] not in _POLICIES:
+        raise _fail("policy", f"must be one of {', '.join(_POLICIES)}, got {d['policy']!r}")
+    for key, lo in (("replications", 1), ("seed", 0)):
+        v = d[key]
+        if not _is_int(v) or v < lo:
+            raise _fail(key, f"must be an integer >= {lo}, got {v!r}")
+    if d.get("chunk_size") is not None and (not _is_int(d["chunk_size"]) or d["chunk_size"] < 1):
+        raise _fail("chunk_size", f"must be an integer >= 1, got {d['chunk_size']!r}")
+    for key in ("name", "description"):
+        if not isinstance(d[key], str):
+            raise _fail(key, f"must be a string, got {d[key]!r}")
+
+    counts = () if pattern in CLUSTER else COUNT_PARAMS[comp]
+    if pattern in CLUSTER and comp == "mixed":
+        counts = ("true_share",)
+    allowed = (*PATTERN_PARAMS[pattern], *counts, "radius", "cost")
+    grid, params = d["grid"], d["parameters"]
+    if not isinstance(grid, Mapping):
+        raise _fail("grid", "must be a table of parameter = [values]")
+    if not isinstance(params, Mapping):
+        raise _fail("parameters", "must be a table of parameter = value")
+    if not grid:
+        raise _fail("grid", "is empty; give at least one parameter with a list of values")
+    hint = f"{pattern} with composition {comp!r} takes {', '.join(allowed)}"
+    out_grid = {}
+    for k, vals in grid.items():
+        if k not in allowed:
+            raise _fail(f"grid.{k}", f"unknown parameter; {hint}")
+        if isinstance(vals, (str, bytes)) or not hasattr(vals, "__iter__"):
+            vals = [vals]
+        vals = list(vals)
+        if not vals:
+            raise _fail(f"grid.{k}", "has no values")
+        vals = [_param_value(f"grid.{k}", k, v) for v in vals]
+        if len(set(vals)) != len(vals):
+            raise _fail(f"grid.{k}", f"repeats a value: {vals}")
+        out_grid[k] = tuple(vals)
+    out_params = {}
+    for k, v in params.items():
+        if k not in allowed:
+            raise _fail(f"parameters.{k}", f"unknown parameter; {hint}")
+        if k in out_grid:
+            raise _fail(f"parameters.{k}", "is also a grid parameter")
+        out_params[k] = _param_value(f"parameters.{k}", k, v)
+    given = set(out_grid) | set(out_params)
+
+    # counts: exactly what the composition needs
+    where = lambda k: f"grid.{k}" if k in out_grid else f"parameters.{k}"  # noqa: E731
+    if pattern not in CLUSTER:
+        if comp == "false" and "n_false" not in given:
+            raise _fail("grid.n_false", "missing: a false-only design needs n_false")
+        if comp == "true" and "n_true" not in given:
+            raise _fail("grid.n_true", "missing: a true-only design needs n_true")
+        if comp == "mixed":
+            ok = {
+                frozenset({"n", "n_true"}),
+                frozenset({"n", "true_share"}),
+                frozenset({"n_true", "n_false"}),
+            }
+            have = frozenset(given & {"n", "n_true", "n_false", "true_share"})
+            if have not in ok:
+                raise _fail(
+                    "grid.n",
+                    "a mixed design needs n with n_true or true_share, or "
+                    f"n_true with n_false; got {sorted(have) or 'none'}",
+                )
+    if pattern == "strauss":
+        for k in ("d", "gamma"):
+            if k not in given:
+                raise _fail(f"grid.{k}", "missing: a strauss design needs d and gamma")
+    if pattern in CLUSTER:
+        need = ("kappa", "r0") if pattern == "matern" else ("kappa", "sigma")
+        for k in need:
+            if k not in given:
+                raise _fail(f"grid.{k}", f"missing: a {pattern} design needs {' and '.join(need)}")
+    n_trials = math.prod(len(v) for v in out_grid.values()) * d["replications"]
+    if n_trials > MAX_TRIALS:
+        raise _fail("replications", f"the design has {n_trials} trials, over {MAX_TRIALS}")
+    if "n" in given and "n_true" in given:
+        for n in out_grid.get("n", (out_params.get("n"),)):
+            for nt in out_grid.get("n_true", (out_params.get("n_true"),)):
+                if nt > n:
+                    raise _fail(where("n_true"), f"n_true = {nt} exceeds n = {n}")
+
+    # obstacles
+    ob = d["obstacles"]
+    radius = _param_value("obstacles.radius", "radius", ob["radius"])
+    cost = _param_value("obstacles.cost", "cost", ob["cost"])
+    radii, costs = ob.get("radii"), ob.get("costs")
+    if (radii is None) != (costs is None):
+        raise _fail(
+            "obstacles.costs" if costs is None else "obstacles.radii",
+            "radii and costs go together (one cost per radius)",
+        )
+    if radii is not None:
+        if not isinstance(radii, (list, tuple)) or not radii:
+            raise _fail("obstacles.radii", f"must be a non-empty list, got {radii!r}")
+        if not isinstance(costs, (list, tuple)) or len(costs) != len(radii):
+            raise _fail("obstacles.costs", f"must list one cost per radius ({len(radii)})")
+        radii = tuple(_param_value("obstacles.radii", "radius", v) for v in radii)
+        costs = tuple(_param_value("obstacles.costs", "cost", v) for v in costs)
+        if "radius" in given or "cost" in given:
+            raise _fail("obstacles.radii", "cannot be combined with a radius or cost parameter")
+    obstacles = {
+        "radius": radius,
+        "cost": cost,
+        "radii": radii,
+        "costs": costs,
+        "true_beta": _pair("obstacles.true_beta", ob["true_beta"]),
+        "false_beta": _pair("obstacles.false_beta", ob["false_beta"]),
+    }
+
+    net = d["network"]
+    if not isinstance(net, Mapping):
+        raise _fail("network", "must be a table")
+    _unknown("network", net, _NETWORK_KEYS)
+    net = dict(net)
+    kind = net.get("kind", "lattice")
+    if kind != "lattice":
+        raise _fail("network.kind", f"only 'lattice' is supported by sweeps so far, got {kind!r}")
+    net["kind"] = "lattice"
+    for key, n in (("source", 2), ("target", 2), ("window", 4)):
+        if key in net:
+            v = net[key]
+            if not isinstance(v, (list, tuple)) or len(v) != n or not all(_is_real(x) for x in v):
+                raise _fail(f"network.{key}", f"must be a list of {n} numbers, got {v!r}")
+            net[key] = tuple(float(x) for x in v)
+    if "size" in net and (not _is_int(net["size"]) or net["size"] < 2):
+        raise _fail("network.size", f"must be an integer >= 2, got {net['size']!r}")
+    for key in ("spacing", "penalty_factor"):
+        if key in net:
+            if not _is_real(net[key]) or not net[key] >= 0:
+                raise _fail(f"network.{key}", f"must be a number >= 0, got {net[key]!r}")
+            net[key] = float(net[key])
+    return {
+        "grid": out_grid,
+        "parameters": out_params,
+        "obstacles": Obstacles(**obstacles),
+        "network": net,
+    }
+
+
+def load_design(path: str | os.PathLike) -> Design:
+    """Read and validate a design TOML file.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The TOML file (see ``data/designs/`` for the paper's designs).
+
+    Returns
+    -------
+    Design
+
+    Raises
+    ------
+    oopgis.errors.DesignError
+        Unreadable or invalid TOML, unknown keys, missing fields or bad values; the one-line
+        message names the key.
+    """
+    try:
+        import tomllib
+    except ModuleNotFoundError:  # Python 3.10
+        import tomli as tomllib  # type: ignore[no-redef]
+
+    p = Path(path).expanduser()
+    try:
+        data = tomllib.loads(p.read_text(encoding="utf-8"))
+    except OSError as exc:
+        msg = f"cannot read design {p}: {exc.strerror or exc}"
+        raise DesignError(msg) from None
+    except tomllib.TOMLDecodeError as exc:
+        msg = f"design {p} is not valid TOML: {exc}"
+        raise DesignError(msg) from None
+    data.setdefault("name", p.stem)
+    try:
+        return Design.from_dict(data)
+    except DesignError:
+        raise
+    except (TypeError, OopgisError) as exc:
+        msg = f"design {p}: {exc}"
+        raise DesignError(msg) from None

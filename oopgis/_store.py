@@ -1,0 +1,252 @@
+"""Resumable sweep stores: a directory of atomically written Parquet chunks and a manifest."""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+import re
+import tempfile
+from collections.abc import Iterator
+from datetime import datetime, timezone
+from pathlib import Path
+
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+from ._design import Design
+from .errors import DesignError, OutputError
+
+FORMAT = "oopgis-sweep/1"
+MANIFEST = "manifest.json"
+TRIALS = "trials"
+_CHUNK_RE = re.compile(r"^part-(\d{6,})\.parquet$")
+
+
+def _now() -> str:
+    return datetime.now(timezone.utc).isoformat(timespec="seconds")
+
+
+def _versions() -> dict:
+    import numba
+    import numpy
+
+    from . import __version__
+
+    return {
+        "oopgis": __version__,
+        "numpy": numpy.__version__,
+        "numba": numba.__version__,
+        "pyarrow": pa.__version__,
+        "python": platform.python_version(),
+    }
+
+
+def _atomic_bytes(dest: Path, data: bytes) -> None:
+    fd, tmp = tempfile.mkstemp(prefix=f".{dest.name}.", suffix=".tmp", dir=dest.parent)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, dest)
+    except BaseException:
+        with _suppress():
+            os.unlink(tmp)
+        raise
+
+
+class _suppress:
+    def __enter__(self) -> None:
+        return None
+
+    def __exit__(self, *exc) -> bool:
+        return exc[0] is not None and issubclass(exc[0], OSError)
+
+
+class SweepStore:
+    """The output directory of one sweep.
+
+    Layout: ``manifest.json`` (the design, its fingerprint, seed, chunking, versions, runs) and
+    ``trials/part-NNNNNN.parquet``, chunk ``k`` holding trials ``k·chunk_size`` up to
+    ``(k+1)·chunk_size − 1`` in canonical order (trial ``t`` = cell ``t // replications``,
+    replicate ``t % replications``). Each chunk is written to a hidden temporary file, flushed
+    to disk and renamed into place, so a chunk file is either complete or absent; ``trials/``
+    is a Parquet dataset (``pandas.read_parquet(DIR / "trials")``).
+    """
+
+    def __init__(self, root: Path, manifest: dict) -> None:
+        self.root = root
+        self.manifest = manifest
+
+    # -- opening ------------------------------------------------------------------------------
+    @classmethod
+    def open(cls, out: str | os.PathLike, design: Design, *, chunk_size: int) -> SweepStore:
+        """Create the store, or reopen it to resume the same design.
+
+        Raises
+        ------
+        oopgis.errors.OutputError
+            When ``out`` is a file, cannot be created, or is a non-empty directory that is not
+            an oopgis sweep.
+        oopgis.errors.DesignError
+            When ``out`` holds a sweep of a different design (or another chunk size).
+        """
+        root = Path(os.path.abspath(Path(out).expanduser()))
+        existing = cls.read_manifest(root)
+        if existing is not None:
+            cls._check_same(root, existing, design, chunk_size)
+            store = cls(root, existing)
+        else:
+            if root.exists() and not root.is_dir():
+                msg = f"--out {root} exists and is not a directory"
+                raise OutputError(msg)
+            if root.is_dir() and any(root.iterdir()):
+                msg = f"--out {root} is a non-empty directory without an oopgis {MANIFEST}"
+                raise OutputError(msg)
+            if not root.parent.is_dir():
+                msg = f"cannot create {root}: the directory {root.parent} does not exist"
+                raise OutputError(msg)
+            n_chunks = -(-design.n_trials // chunk_size)
+            manifest = {
+                "format": FORMAT,
+                "design": design.to_dict(),
+                "fingerprint": design.fingerprint,
+                "seed": design.seed,
+                "n_cells": design.n_cells,
+                "replications": design.replications,
+                "n_trials": design.n_trials,
+                "chunk_size": chunk_size,
+                "n_chunks": n_chunks,
+                "chunking": "chunk k holds trials k*chunk_size .. min((k+1)*chunk_size, "
+                "n_trials) - 1; trial t is cell t // replications, replicate t % replications",
+                "rng": "numpy.random.default_rng(SeedSequence(seed, spawn_key=(cell, rep)))",
+                "cell_order": "itertools.product over the grid keys in order, last fastest",
+                "versions": _versions(),
+                "created": _now(),
+                "complete": False,
+                "runs": [],
+            }
+            try:
+                (root / TRIALS).mkdir(parents=True, exist_ok=True)
+            except OSError as exc:
+                msg = f"cannot create {root}: {exc.strerror or exc}"
+                raise OutputError(msg) from None
+            store = cls(root, manifest)
+            store.write_manifest()
+        store._clean_temporaries()
+        return store
+
+    @staticmethod
+    def read_manifest(root: str | os.PathLike) -> dict | None:
+        """The manifest of a sweep directory, or None when there is none."""
+        path = Path(root) / MANIFEST
+        if not path.is_file():
+            return None
+        try:
+            manifest = json.loads(path.read_text(encoding="utf-8"))
+        except (OSError, ValueError) as exc:
+            msg = f"{path} is not a readable oopgis manifest: {exc}"
+            raise OutputError(msg) from None
+        if manifest.get("format") != FORMAT:
+            msg = f"{path} is not an {FORMAT} manifest (format {manifest.get('format')!r})"
+            raise OutputError(msg)
+        return manifest
+
+    @staticmethod
+    def _check_same(root: Path, manifest: dict, design: Design, chunk_size: int) -> None:
+        if manifest["fingerprint"] != design.fingerprint:
+            old, new = manifest["design"], design.to_dict()
+            keys = [
+                k
+                for k in new
+                if k not in ("name", "description", "chunk_size") and old.get(k) != new[k]
+            ]
+            for k in ("grid", "parameters", "obstacles", "network"):
+                if k in keys and isinstance(old.get(k), dict):
+                    sub = sorted({*old[k], *new[k]})
+                    keys[keys.index(k)] = (
+                        ", ".join(f"{k}.{s}" for s in sub if old[k].get(s) != new[k].get(s)) or k
+                    )
+            msg = (
+                f"{root} holds a sweep of a different design (changed: "
+                f"{', '.join(keys) or 'design'}); use another --out to run the new design"
+            )
+            raise DesignError(msg)
+        if manifest["chunk_size"] != chunk_size:
+            msg = (
+                f"{root} was started with chunk size {manifest['chunk_size']}, not "
+                f"{chunk_size}; resume with the same chunk size"
+            )
+            raise DesignError(msg)
+
+    # -- chunks -------------------------------------------------------------------------------
+    @property
+    def trials_dir(self) -> Path:
+        return self.root / TRIALS
+
+    def chunk_path(self, chunk: int) -> Path:
+        return self.trials_dir / f"part-{chunk:06d}.parquet"
+
+    def chunk_range(self, chunk: int) -> tuple[int, int]:
+        """Trial indices ``[start, stop)`` of ``chunk``."""
+        size = self.manifest["chunk_size"]
+        return chunk * size, min((chunk + 1) * size, self.manifest["n_trials"])
+
+    def done(self) -> set[int]:
+        """Chunks already committed (complete files with the expected row count)."""
+        out = set()
+        n_chunks = self.manifest["n_chunks"]
+        for entry in os.scandir(self.trials_dir):
+            m = _CHUNK_RE.match(entry.name)
+            if not m or int(m.group(1)) >= n_chunks:
+                continue
+            k = int(m.group(1))
+            start, stop = self.chunk_range(k)
+            try:
+                rows = pq.read_metadata(entry.path).num_rows
+            except (OSError, pa.ArrowException):
+                rows = -1
+            if rows == stop - start:
+                out.add(k)
+            else:  # cannot happen with atomic renames, but never trust a bad file
+                os.unlink(entry.path)
+        return out
+
+    def write_chunk(self, chunk: int, table: pa.Table) -> None:
+        """Commit one chunk atomically (temporary file, fsync, rename)."""
+        dest = self.chunk_path(chunk)
+        fd, tmp = tempfile.mkstemp(prefix=f".{dest.name}.", suffix=".tmp", dir=self.trials_dir)
+        try:
+            with os.fdopen(fd, "wb") as fh:
+                pq.write_table(table, fh, compression="zstd")
+                fh.flush()
+                os.fsync(fh.fileno())
+            os.replace(tmp, dest)
+        except BaseException:
+            with _suppress():
+                os.unlink(tmp)
+            raise
+
+    def _clean_temporaries(self) -> None:
+        for entry in os.scandir(self.trials_dir):
+            if entry.name.startswith(".") and entry.name.endswith(".tmp"):
+                with _suppress():
+                    os.unlink(entry.path)
+
+    def iter_tables(self, columns: list[str] | None = None) -> Iterator[pa.Table]:
+        """Committed chunks one at a time, in chunk order (bounded memory)."""
+        for k in sorted(self.done()):
+            yield pq.read_table(self.chunk_path(k), columns=columns)
+
+    # -- manifest -----------------------------------------------------------------------------
+    def write_manifest(self) -> None:
+        text = json.dumps(self.manifest, indent=2, default=str) + "\n"
+        _atomic_bytes(self.root / MANIFEST, text.encode())
+
+    def record_run(self, run: dict, *, complete: bool) -> None:
+        self.manifest["runs"].append(run)
+        self.manifest["complete"] = complete
+        if complete:
+            self.manifest.setdefault("completed", _now())
+        self.write_manifest()

@@ -1,0 +1,268 @@
+"""Sweeps: identical rows for every backend, worker count and chunking; atomic resumable chunks."""
+
+from __future__ import annotations
+
+import json
+import os
+import random
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from oopgis.cli import main
+from oopgis.errors import DesignError
+from oopgis.experiment import load_design, read_sweep, run_sweep
+
+SMALL = """
+name = "small"
+pattern = "strauss"
+composition = "mixed"
+replications = 3
+seed = 11
+[grid]
+n = [8, 40]
+d = [3.0, 7.0]
+gamma = [0.0, 0.5]
+[parameters]
+true_share = 0.5
+"""
+# slow enough trials (n = 100 hard core) that a kill lands in the middle of the sweep
+KILL = """
+name = "kill"
+pattern = "strauss"
+composition = "false"
+replications = 40
+seed = 3
+[grid]
+n_false = [100]
+d = [5.0, 7.0, 9.0]
+gamma = [0.0, 0.2]
+"""
+
+
+def rows(out) -> pd.DataFrame:
+    return read_sweep(out).drop(columns="runtime")
+
+
+@pytest.fixture(scope="module")
+def small(tmp_path_factory):
+    base = tmp_path_factory.mktemp("small")
+    path = base / "small.toml"
+    path.write_text(SMALL)
+    ref = base / "serial"
+    run_sweep(path, ref, backend="serial", chunk_size=24)  # one chunk
+    return path, rows(ref)
+
+
+def test_rows_have_every_parameter_and_result(small):
+    path, ref = small
+    d = load_design(path)
+    assert len(ref) == d.n_trials == 24
+    assert list(ref.columns[:6]) == ["cell", "rep", "n", "d", "gamma", "true_share"]
+    for col in (
+        "realised_n_true",
+        "realised_n_false",
+        "cost",
+        "length",
+        "disambiguation_cost",
+        "n_disambiguations",
+        "replans",
+        "status",
+        "close_pairs",
+    ):
+        assert col in ref
+    assert (ref.realised_n_true + ref.realised_n_false == ref.n).all()
+    assert ref.cost.equals(ref.length + ref.disambiguation_cost)
+    assert not ref.duplicated(["cell", "rep"]).any()
+
+
+@pytest.mark.parametrize(
+    ("backend", "workers", "chunk"), [("serial", 1, 5), ("processes", 2, 4), ("processes", 1, 7)]
+)
+def test_backends_workers_and_chunking_give_identical_rows(
+    small, tmp_path, backend, workers, chunk
+):
+    path, ref = small
+    res = run_sweep(path, tmp_path / "o", backend=backend, workers=workers, chunk_size=chunk)
+    assert res.computed_trials == 24 and res.summary["rows"] == 24
+    pd.testing.assert_frame_equal(rows(tmp_path / "o"), ref)
+    manifest = json.loads((tmp_path / "o" / "manifest.json").read_text())
+    assert manifest["complete"] and manifest["chunk_size"] == chunk
+    assert manifest["fingerprint"] == load_design(path).fingerprint
+    assert {"oopgis", "numpy", "numba"} <= set(manifest["versions"])
+
+
+def test_dask_local_cluster_gives_identical_rows(small, tmp_path):
+    pytest.importorskip("distributed")
+    path, ref = small
+    run_sweep(path, tmp_path / "o", backend="dask", workers=1, chunk_size=6)
+    pd.testing.assert_frame_equal(rows(tmp_path / "o"), ref)
+
+
+def test_resume_computes_only_missing_chunks(small, tmp_path):
+    path, ref = small
+    out = tmp_path / "o"
+    run_sweep(path, out, backend="serial", chunk_size=5)
+    parts = sorted((out / "trials").glob("part-*.parquet"))
+    assert len(parts) == 5
+    for p in parts[1::2]:
+        p.unlink()
+    (out / "trials" / ".part-000001.parquet.x.tmp").write_bytes(b"half a file")
+    stamp = parts[0].stat().st_mtime_ns
+    res = run_sweep(path, out, backend="serial")  # the manifest's chunk size
+    assert res.computed_chunks == 2 and res.skipped_chunks == 3
+    assert parts[0].stat().st_mtime_ns == stamp
+    assert not list((out / "trials").glob(".*"))
+    pd.testing.assert_frame_equal(rows(out), ref)
+    again = run_sweep(path, out, backend="serial")
+    assert again.computed_chunks == 0 and again.summary["complete"]
+
+
+def test_changed_design_or_chunking_is_refused(small, tmp_path, capsys):
+    path, _ = small
+    out = tmp_path / "o"
+    run_sweep(path, out, backend="serial", chunk_size=12)
+    changed = tmp_path / "changed.toml"
+    changed.write_text(SMALL.replace("d = [3.0, 7.0]", "d = [3.0, 8.0]"))
+    with pytest.raises(DesignError, match=r"different design \(changed: grid\.d\)"):
+        run_sweep(changed, out, backend="serial")
+    with pytest.raises(DesignError, match="chunk size 12"):
+        run_sweep(path, out, backend="serial", chunk_size=5)
+    code = main(["sweep", str(changed), "--out", str(out), "--progress", "none"])
+    err = capsys.readouterr().err
+    assert code == 2 and err.startswith("oopgis: error: ") and "grid.d" in err
+    (tmp_path / "junk").mkdir()
+    (tmp_path / "junk" / "file.txt").write_text("x")
+    code = main(["sweep", str(path), "--out", str(tmp_path / "junk")])
+    assert code == 2 and "without an oopgis manifest.json" in capsys.readouterr().err
+
+
+def test_cli_json_summary_and_progress_lines(small, tmp_path, capsys):
+    path, ref = small
+    out = tmp_path / "o"
+    code = main(
+        [
+            "sweep",
+            str(path),
+            "--out",
+            str(out),
+            "--backend",
+            "serial",
+            "--json",
+            "--progress",
+            "json",
+            "--chunk-size",
+            "8",
+        ]
+    )
+    stdout, stderr = capsys.readouterr()
+    assert code == 0
+    res = json.loads(stdout)
+    assert res["rows"] == 24 and res["computed"] == 24 and res["complete"]
+    assert res["cost"]["mean"] == pytest.approx(ref.cost.mean())
+    lines = [json.loads(x) for x in stderr.splitlines()]
+    assert [x["done"] for x in lines] == [0, 8, 16, 24] and lines[-1]["progress"] == 1.0
+    assert "eta_seconds" in lines[-1]
+
+
+def _sweep_cmd(design: Path, out: Path) -> list[str]:
+    return [
+        sys.executable,
+        "-m",
+        "oopgis",
+        "sweep",
+        str(design),
+        "--out",
+        str(out),
+        "--workers",
+        "2",
+        "--chunk-size",
+        "4",
+        "--progress",
+        "none",
+    ]
+
+
+def _committed(out: Path) -> int:
+    d = out / "trials"
+    return len(list(d.glob("part-*.parquet"))) if d.is_dir() else 0
+
+
+def _start(cmd: list[str]) -> subprocess.Popen:
+    return subprocess.Popen(
+        cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True
+    )
+
+
+def _stop_group(proc: subprocess.Popen, sig: int) -> None:
+    """Signal the sweep and the worker processes it started (its own process group)."""
+    try:
+        os.killpg(proc.pid, sig)
+    except ProcessLookupError:
+        pass
+    proc.wait(timeout=60)
+    if sig != signal.SIGKILL:
+        return
+    try:  # orphaned pool workers exit on their own; make sure none outlives the test
+        os.killpg(proc.pid, signal.SIGKILL)
+    except ProcessLookupError:
+        pass
+
+
+def test_sigkill_at_random_points_then_resume_gives_identical_rows(tmp_path):
+    design = tmp_path / "kill.toml"
+    design.write_text(KILL)
+    ref = tmp_path / "ref"
+    run_sweep(design, ref, backend="serial", chunk_size=60)
+    expected = rows(ref)
+    n_chunks = -(-len(expected) // 4)  # 60 chunks of 4
+    out = tmp_path / "o"
+    rnd = random.Random(20250101)
+    kills = 0
+    for _ in range(3):
+        before = _committed(out)
+        target = min(n_chunks - 5, before + rnd.randint(3, 12))
+        proc = _start(_sweep_cmd(design, out))
+        deadline = time.monotonic() + 120
+        while _committed(out) < target and proc.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.005)
+        if proc.poll() is None:
+            _stop_group(proc, signal.SIGKILL)
+            kills += 1
+        partial = read_sweep(out)
+        assert not partial.duplicated(["cell", "rep"]).any()
+        pd.testing.assert_frame_equal(
+            partial.drop(columns="runtime"),
+            expected.merge(partial[["cell", "rep"]], on=["cell", "rep"]),
+        )
+    assert kills >= 2 and _committed(out) < n_chunks
+    done = subprocess.run(
+        _sweep_cmd(design, out) + ["--json"], capture_output=True, text=True, timeout=300
+    )
+    assert done.returncode == 0, done.stderr
+    res = json.loads(done.stdout)
+    assert res["rows"] == len(expected) and res["resumed_chunks"] > 0
+    pd.testing.assert_frame_equal(rows(out), expected)
+
+
+def test_ctrl_c_stops_cleanly_and_resumes(tmp_path):
+    design = tmp_path / "kill.toml"
+    design.write_text(KILL)
+    out = tmp_path / "o"
+    proc = _start(_sweep_cmd(design, out))
+    deadline = time.monotonic() + 120
+    while _committed(out) < 3 and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.005)
+    assert proc.poll() is None
+    _stop_group(proc, signal.SIGINT)
+    err = proc.stderr.read().decode()
+    assert proc.returncode == 130 and "rerun the same command to resume" in err
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert not manifest["complete"] and manifest["runs"][-1]["chunks_computed"] >= 3
+    res = run_sweep(design, out, backend="serial")
+    assert res.skipped_chunks >= 3 and res.summary["rows"] == 240
