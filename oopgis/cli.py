@@ -268,7 +268,79 @@ def _build_parser() -> argparse.ArgumentParser:
     o2.add_argument("--json", action="store_true", help="print one JSON summary on stdout")
     smp.set_defaults(func=_cmd_sample)
     _add_sweep_parser(sub)
+    _add_analyze_parser(sub)
     return parser
+
+
+def _add_analyze_parser(sub) -> None:
+    an = sub.add_parser(
+        "analyze",
+        help="analyse sweep results: robust regression, random forest, ZINB, stochastic "
+        "ordering, the paper's figures and a findings table, as an HTML report",
+        description=(
+            "Fit the paper's models (second-order Huber robust regression with backward "
+            "elimination, random forest importance, ZINB of N_dis), test stochastic orderings "
+            "and draw the paper's figures for one or more sweep directories; write "
+            "REPORT_DIR/report.html with figures/*.png and tables/*.csv|json, atomically."
+        ),
+    )
+    an.add_argument("results", type=Path, nargs="+", metavar="RESULTS_DIR",
+                    help="sweep directories (oopgis sweep --out)")  # fmt: skip
+    an.add_argument(
+        "--out",
+        type=Path,
+        required=True,
+        metavar="REPORT_DIR",
+        help="report directory (an earlier report there is replaced)",
+    )
+    an.add_argument(
+        "--log-cost", action="store_true", help="model log C instead of C in the robust regressions"
+    )
+    an.add_argument(
+        "--max-rows",
+        type=int,
+        default=100_000,
+        help="rows per model fit, a seeded uniform subsample (default 100000; 0: all rows)",
+    )
+    an.add_argument("--seed", type=int, default=0, help="seed of subsamples and forests (0)")
+    an.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    an.add_argument("--progress", default="auto", choices=["auto", "text", "none"],
+                    help="progress messages on stderr (default: on terminals)")  # fmt: skip
+    an.set_defaults(func=_cmd_analyze)
+
+
+def _cmd_analyze(args: argparse.Namespace) -> int:
+    from .analysis import build_report
+
+    if args.max_rows < 0:
+        msg = f"--max-rows must be >= 0, got {args.max_rows}"
+        raise InvalidParameterError(msg)
+    if args.seed < 0:
+        msg = f"--seed must be >= 0, got {args.seed}"
+        raise InvalidParameterError(msg)
+    mode = args.progress
+    if mode == "auto":
+        mode = "text" if sys.stderr.isatty() else "none"
+
+    def say(message: str) -> None:
+        if mode == "text":
+            sys.stderr.write(f"oopgis: {message}\n")
+            sys.stderr.flush()
+
+    out = build_report(args.results, args.out, log=args.log_cost,
+                       max_rows=args.max_rows or None, seed=args.seed, progress=say)  # fmt: skip
+    meta = json.loads((out / "report.json").read_text(encoding="utf-8"))
+    if args.json:
+        print(json.dumps({"out": str(out), "report": str(out / "report.html"),
+                          "figures": meta["figures"], "tables": meta["tables"],
+                          "seconds": meta["seconds"]}))  # fmt: skip
+    else:
+        print(
+            f"{len(meta['figures'])} figures, {len(meta['tables'])} tables in "
+            f"{_duration(meta['seconds'])}"
+        )
+        print(f"wrote {out / 'report.html'}")
+    return 0
 
 
 def _add_sweep_parser(sub) -> None:

@@ -49,3 +49,7 @@ class DesignError(OopgisError):
 
 class SourceUnavailableError(OopgisError):
     """An online data source (OpenStreetMap's Overpass or Nominatim) cannot be reached."""
+
+
+class AnalysisError(OopgisError):
+    """Results cannot be analysed: not a sweep, no rows, or no predictors a model needs."""

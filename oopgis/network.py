@@ -214,6 +214,8 @@ class Network:
         geometry: str | None = "geometry",
         crs: Any = None,
         name: str | None = None,
+        attribution: str | None = None,
+        heuristic: str = "euclidean",
     ) -> Network:
         """Build a network from a networkx graph whose nodes carry coordinates.
 
@@ -235,6 +237,12 @@ class Network:
             CRS of the coordinates; default ``G.graph["crs"]`` when present.
         name : str, optional
             Network name; default ``G.graph["name"]`` or ``"network"``.
+        attribution : str, optional
+            Data attribution carried into output files (e.g. OpenStreetMap's ODbL notice);
+            default ``G.graph["attribution"]`` or none.
+        heuristic : {"euclidean", "none"}
+            A* heuristic; ``"none"`` when edge weights may be shorter than the straight line
+            between their ends.
 
         Returns
         -------
@@ -287,6 +295,10 @@ class Network:
             geometry=geom_arr,
             node_ids=np.asarray(nodes, dtype=object if not _all_int(nodes) else np.int64),
             name=name or str(G.graph.get("name", "network")),
+            attribution=attribution
+            if attribution is not None
+            else str(G.graph.get("attribution", "")),
+            heuristic=heuristic,
         )
 
     def to_networkx(self) -> nx.Graph:

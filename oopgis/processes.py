@@ -10,7 +10,7 @@ from numba import njit
 
 from . import _validate
 from .errors import HardCoreError, HardCoreWarning, InvalidParameterError
-from .window import Window
+from .window import LineSupport, Window, measure
 
 #: Largest number of points one pattern may hold (guards against typos such as n=1e9).
 MAX_POINTS = 1_000_000
@@ -62,7 +62,7 @@ def uniform_points(window: Window, n: int, rng: np.random.Generator) -> np.ndarr
     """``n`` independent uniform points in ``window``.
 
     An axis-aligned rectangle is sampled directly; any other window by rejection from its
-    bounding box.
+    bounding box; a :class:`~oopgis.window.LineSupport` uniformly by length on its lines.
     Batches are sized from the window's fill ratio so the loop runs a handful of times; the
     points are the first ``n`` accepted draws in draw order, so the result depends only on
     ``rng``'s state.
@@ -71,6 +71,9 @@ def uniform_points(window: Window, n: int, rng: np.random.Generator) -> np.ndarr
     _check_rng(rng)
     if n == 0:
         return np.zeros((0, 2))
+    if isinstance(window, LineSupport):
+        # on the network: uniform by length on the window's lines
+        return window.sample_uniform(n, rng)
     xmin, ymin, xmax, ymax = window.bounds
     if window.is_rectangle:
         # axis-aligned rectangle (the paper's window): direct draws, nothing rejected
@@ -115,10 +118,14 @@ class Uniform(PointProcess):
 class Poisson(PointProcess):
     """Homogeneous Poisson process with ``intensity`` points per unit area.
 
+    On a :class:`~oopgis.window.LineSupport` (centres on the network) the intensity is per unit
+    *length* of the lines and the points are uniform by length on them.
+
     Parameters
     ----------
     intensity : float
-        Points per unit area (CRS units²). Use :meth:`with_mean` to give the expected count.
+        Points per unit area (CRS units²), or per unit length on a line support. Use
+        :meth:`with_mean` to give the expected count.
     """
 
     intensity: float
@@ -132,11 +139,11 @@ class Poisson(PointProcess):
     def with_mean(cls, mean: float, window: Window) -> Poisson:
         """Poisson process with ``mean`` expected points in ``window``."""
         mean = _validate.real("expected count", mean, minimum=0.0)
-        return cls(mean / window.area)
+        return cls(mean / measure(window))
 
     def sample(self, window: Window, rng: np.random.Generator) -> Pattern:
         _check_rng(rng)
-        mean = self.intensity * window.area
+        mean = self.intensity * measure(window)
         if mean > MAX_POINTS:
             msg = f"expected count {mean:g} exceeds the maximum of {MAX_POINTS} points"
             raise InvalidParameterError(msg)
@@ -489,7 +496,7 @@ def _mh_hard(st, xs, ys, head, nxt, prv, cell, n_prop, d, s, thin, x0, y0, sx, s
 
 @njit(cache=True)
 def _strauss_kernel(n, d, gamma, n_prop, tries, repair, seed, x0, y0, sx, sy, rect, coords,
-                    ring_ptr, h, ncx, ncy, thin, brute):  # fmt: skip
+                    ring_ptr, h, ncx, ncy, thin, brute, raster):  # fmt: skip
     """Fixed-n Strauss by Metropolis–Hastings shifts (spatstat ``rmh`` with ``p = 1``).
 
     Start: random sequential adsorption — point ``i`` takes the first of up to ``tries``
@@ -547,7 +554,7 @@ def _strauss_kernel(n, d, gamma, n_prop, tries, repair, seed, x0, y0, sx, sy, re
     for i in range(n):
         s += _count(xs, ys, n, head, nxt, xs[i], ys[i], i, d2, x0, y0, h, ncx, ncy, brute)
     s //= 2
-    if gamma == 0.0:
+    if gamma == 0.0 and raster:
         accepted, s, trace = _mh_hard(st, xs, ys, head, nxt, prv, cell, n_prop, d, s, thin, x0,
                                       y0, sx, sy, rect, coords, ring_ptr, h, ncx, ncy,
                                       brute)  # fmt: skip
@@ -583,6 +590,10 @@ class Strauss(PointProcess):
     has no close neighbour, so γ = 0 is a hard core whenever one is reachable. The chain starts
     from random sequential adsorption (a hard-core start where one is quickly found; points
     that find no free spot start uniform), or from a uniform pattern when γ = 1.
+
+    On a :class:`~oopgis.window.LineSupport` (centres on the network) the same chain runs with
+    spots drawn uniformly by length on the lines (start, repair and proposals alike); distances
+    stay Euclidean, so the law is ∝ γ^s(x) with respect to length measure on the lines.
 
     Where the window cannot be packed (e.g. n = 100, d = 15, γ = 0 in [10, 90]²) the sampler
     still returns after its proposal budget, as spatstat does: the pattern's ``info`` reports
@@ -666,20 +677,32 @@ class Strauss(PointProcess):
             if gamma == 0.0:
                 info["hard_core_reached"] = info["close_pairs"] == 0
             return Pattern(xy, info)
-        if _fill(window) < 1e-6:
+        lines = isinstance(window, LineSupport)
+        if not lines and _fill(window) < 1e-6:
             msg = "window fills under 1e-6 of its bounding box; uniform sampling is not practical"
             raise InvalidParameterError(msg)
         # cells at least d wide (neighbours lie in the 3 x 3 block), at most 64 per side
         h = max(d, sx / 64, sy / 64)
         ncx = int(sx / h) + 1
         ncy = int(sy / h) + 1
-        coords, ring_ptr = _rings(window)
         seed = int(rng.integers(0, 2**63 - 1))  # the chain's only draw from rng
+        # the hard-core raster pays when most spots are blocked (disks cover the window about
+        # once or more); sparse patterns accept most moves and are cheaper without it
+        raster = gamma == 0.0 and n * np.pi * d * d > window.area
         thin = self.thin or n
-        xy, s, accepted, failed, trace = _strauss_kernel(
-            n, d, gamma, n_prop, 20, 20 * n, seed, xmin, ymin, sx, sy, window.is_rectangle,
-            coords, ring_ptr, h, ncx, ncy, thin, n <= _BRUTE_MAX,
-        )  # fmt: skip
+        if lines:
+            # on the network: proposals are uniform spots on the lines (a symmetric proposal,
+            # so the chain targets γ^s with respect to length measure); distances Euclidean
+            xy, s, accepted, failed, trace = _strauss_lines_kernel(
+                n, d, gamma, n_prop, 20, 20 * n, seed, window._cum, window._a, window._d,
+                window._seglen, xmin, ymin, h, ncx, ncy, thin, n <= _BRUTE_MAX,
+            )  # fmt: skip
+        else:
+            coords, ring_ptr = _rings(window)
+            xy, s, accepted, failed, trace = _strauss_kernel(
+                n, d, gamma, n_prop, 20, 20 * n, seed, xmin, ymin, sx, sy, window.is_rectangle,
+                coords, ring_ptr, h, ncx, ncy, thin, n <= _BRUTE_MAX, raster,
+            )  # fmt: skip
         info = {
             "n": n,
             "proposals": int(n_prop),
@@ -702,6 +725,116 @@ class Strauss(PointProcess):
                     raise HardCoreError(msg)
                 warnings.warn(msg, HardCoreWarning, stacklevel=2)
         return Pattern(xy, info)
+
+
+@njit(cache=True, inline="always")
+def _line_spot(st, cum, a, dv, seglen):
+    """A uniform spot (by length) on the pieces ``a + t·dv``, ``t ∈ [0, 1]``."""
+    m = len(cum)
+    u = _unif(st) * cum[m - 1]
+    lo = 0
+    hi = m - 1
+    while lo < hi:  # first piece whose cumulative end exceeds u
+        mid = (lo + hi) >> 1
+        if cum[mid] > u:
+            hi = mid
+        else:
+            lo = mid + 1
+    f = (u - (cum[lo] - seglen[lo])) / seglen[lo]
+    f = min(max(f, 0.0), 1.0)
+    return a[lo, 0] + f * dv[lo, 0], a[lo, 1] + f * dv[lo, 1]
+
+
+@njit(cache=True)
+def _strauss_lines_kernel(n, d, gamma, n_prop, tries, repair, seed, cum, a, dv, seglen, x0, y0,
+                          h, ncx, ncy, thin, brute):  # fmt: skip
+    """Fixed-n Strauss MH with every spot uniform on line pieces (centres on the network).
+
+    The same start (random sequential adsorption, then a repair pass), proposal and acceptance
+    rules as :func:`_strauss_kernel`; only the spot generator differs.
+    """
+    st = _seed_state(seed)
+    d2 = d * d
+    xs = np.empty(n, np.float64)
+    ys = np.empty(n, np.float64)
+    head = np.full(ncx * ncy, -1, np.int64)
+    nxt = np.empty(n, np.int64)
+    prv = np.empty(n, np.int64)
+    cell = np.empty(n, np.int64)
+    for i in range(n):
+        px = 0.0
+        py = 0.0
+        for _ in range(max(tries, 1)):
+            px, py = _line_spot(st, cum, a, dv, seglen)
+            if _count(xs, ys, i, head, nxt, px, py, -1, d2, x0, y0, h, ncx, ncy, brute) == 0:
+                break
+        xs[i] = px
+        ys[i] = py
+        _link(i, _cell(py, y0, h, ncy) * ncx + _cell(px, x0, h, ncx), head, nxt, prv, cell)
+    failed = 0
+    budget = repair
+    for i in range(n):
+        if _count(xs, ys, n, head, nxt, xs[i], ys[i], i, d2, x0, y0, h, ncx, ncy, brute) == 0:
+            continue
+        moved = False
+        while budget > 0:
+            budget -= 1
+            vx, vy = _line_spot(st, cum, a, dv, seglen)
+            if _count(xs, ys, n, head, nxt, vx, vy, i, d2, x0, y0, h, ncx, ncy, brute) == 0:
+                _unlink(i, head, nxt, prv, cell)
+                xs[i] = vx
+                ys[i] = vy
+                _link(i, _cell(vy, y0, h, ncy) * ncx + _cell(vx, x0, h, ncx), head, nxt, prv,
+                      cell)  # fmt: skip
+                moved = True
+                break
+        if not moved:
+            failed += 1
+    s = 0
+    for i in range(n):
+        s += _count(xs, ys, n, head, nxt, xs[i], ys[i], i, d2, x0, y0, h, ncx, ncy, brute)
+    s //= 2
+    trace = np.empty(n_prop // thin + 2, np.int64)
+    trace[0] = s
+    nt = 1
+    since = 0
+    accepted = 0
+    for _ in range(n_prop):
+        i = min(int(_unif(st) * n), n - 1)
+        vx, vy = _line_spot(st, cum, a, dv, seglen)
+        t_new = _count(xs, ys, n, head, nxt, vx, vy, i, d2, x0, y0, h, ncx, ncy, brute)
+        t_old = 0
+        if gamma == 0.0:
+            accept = t_new == 0
+            if accept:
+                t_old = _count(xs, ys, n, head, nxt, xs[i], ys[i], i, d2, x0, y0, h, ncx, ncy,
+                               brute)  # fmt: skip
+        else:
+            t_old = _count(xs, ys, n, head, nxt, xs[i], ys[i], i, d2, x0, y0, h, ncx, ncy, brute)
+            accept = t_new <= t_old
+            if not accept:
+                accept = _unif(st) < gamma ** (t_new - t_old)
+        if accept:
+            if not brute:
+                _unlink(i, head, nxt, prv, cell)
+                _link(i, _cell(vy, y0, h, ncy) * ncx + _cell(vx, x0, h, ncx), head, nxt, prv,
+                      cell)  # fmt: skip
+            xs[i] = vx
+            ys[i] = vy
+            s += t_new - t_old
+            accepted += 1
+        since += 1
+        if since == thin:
+            since = 0
+            trace[nt] = s
+            nt += 1
+    if since > 0:
+        trace[nt] = s
+        nt += 1
+    out = np.empty((n, 2), np.float64)
+    out[:, 0] = xs
+    out[:, 1] = ys
+    return out, s, accepted, failed, trace[:nt]
 
 
 def _rings(window: Window) -> tuple[np.ndarray, np.ndarray]:
@@ -737,7 +870,7 @@ def _kappa(kappa: float | None, parents: float | None, window: Window) -> float:
         raise InvalidParameterError(msg)
     if kappa is not None:
         return _validate.real("kappa", kappa, minimum=0.0)
-    return _validate.real("parents", parents, minimum=0.0) / window.area
+    return _validate.real("parents", parents, minimum=0.0) / measure(window)
 
 
 @dataclass(frozen=True)
@@ -754,6 +887,12 @@ class MaternCluster(PointProcess):
       the intensity is ``parents / window.area``.
 
     The expected number of points in the window is ``kappa · mu · area`` (= ``parents · mu``).
+
+    On a :class:`~oopgis.window.LineSupport` (centres on the network): parents are a Poisson
+    process uniform by length on the lines of the window dilated by ``r0`` (``kappa`` per unit
+    length; ``parents`` per window: ``parents / length``); each parent has Poisson(``mu``)
+    offspring uniform by length on the lines within Euclidean distance ``r0`` of it; offspring
+    outside the window are dropped.
 
     Parameters
     ----------
@@ -789,6 +928,8 @@ class MaternCluster(PointProcess):
     def sample(self, window: Window, rng: np.random.Generator) -> Pattern:
         _check_rng(rng)
         kappa = self.intensity(window)
+        if isinstance(window, LineSupport):
+            return _cluster_on_lines(window, kappa, self.r0, self.mu, None, rng)
         big = window.dilate(self.r0)
         n_par = _poisson_count(kappa * big.area, rng, "parents")
         par = uniform_points(big, n_par, rng)
@@ -812,6 +953,11 @@ class Thomas(PointProcess):
 
     Like :class:`MaternCluster` with offspring displaced by N(0, σ²) in each coordinate; parents
     on the window dilated by ``4σ`` (spatstat's default expansion).
+
+    On a :class:`~oopgis.window.LineSupport`: parents uniform by length on the lines of the
+    window dilated by ``4σ``; each has Poisson(``mu``) offspring on the lines with density
+    ∝ exp(−|x − parent|² / 2σ²) per unit length, truncated at 4σ (drawn by rejection from
+    uniform spots on the lines within 4σ); offspring outside the window are dropped.
 
     Parameters
     ----------
@@ -847,6 +993,8 @@ class Thomas(PointProcess):
     def sample(self, window: Window, rng: np.random.Generator) -> Pattern:
         _check_rng(rng)
         kappa = self.intensity(window)
+        if isinstance(window, LineSupport):
+            return _cluster_on_lines(window, kappa, 4.0 * self.sigma, self.mu, self.sigma, rng)
         big = window.dilate(4.0 * self.sigma)
         n_par = _poisson_count(kappa * big.area, rng, "parents")
         par = uniform_points(big, n_par, rng)
@@ -859,6 +1007,57 @@ class Thomas(PointProcess):
         keep = window.contains(xy)
         info = {"parents": n_par, "offspring": total, "n": int(keep.sum()), "intensity": kappa}
         return Pattern(xy[keep], info)
+
+
+def _cluster_on_lines(
+    support: LineSupport,
+    kappa: float,
+    reach: float,
+    mu: float,
+    sigma: float | None,
+    rng: np.random.Generator,
+) -> Pattern:
+    """Cluster process on a line support (Matérn when ``sigma`` is None, else Thomas)."""
+    big = support.dilate(reach)
+    n_par = _poisson_count(kappa * big.length, rng, "parents")
+    par = big.sample_uniform(n_par, rng)
+    counts = rng.poisson(mu, size=n_par)
+    total = int(counts.sum())
+    if total > MAX_POINTS:
+        msg = f"the pattern would hold {total} points, over the maximum of {MAX_POINTS}"
+        raise InvalidParameterError(msg)
+    out = []
+    for j in range(n_par):
+        c = int(counts[j])
+        if c == 0:
+            continue
+        start, vec, ll = big.pieces_in_disk(par[j], reach)
+        if not len(ll) or not ll.sum() > 0:
+            continue
+        cum = np.cumsum(ll)
+
+        def spots(m, start=start, vec=vec, ll=ll, cum=cum):
+            s = rng.random(m) * cum[-1]
+            k = np.minimum(np.searchsorted(cum, s, side="right"), len(cum) - 1)
+            f = np.clip((s - (cum[k] - ll[k])) / ll[k], 0.0, 1.0)
+            return start[k] + f[:, None] * vec[k]
+
+        if sigma is None:
+            out.append(spots(c))
+            continue
+        got, need = [], c
+        while need > 0:  # rejection: Gaussian weight on uniform spots within 4σ
+            xy = spots(2 * need + 4)
+            r2 = ((xy - par[j]) ** 2).sum(axis=1)
+            xy = xy[rng.random(len(xy)) < np.exp(-0.5 * r2 / (sigma * sigma))][:need]
+            got.append(xy)
+            need -= len(xy)
+        out.append(np.concatenate(got))
+    xy = np.concatenate(out) if out else np.zeros((0, 2))
+    keep = Window.contains(support, xy)
+    info = {"parents": n_par, "offspring": total, "n": int(keep.sum()), "intensity": kappa,
+            "support": "lines"}  # fmt: skip
+    return Pattern(xy[keep], info)
 
 
 def _poisson_count(mean: float, rng: np.random.Generator, what: str) -> int:

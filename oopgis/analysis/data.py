@@ -1,0 +1,212 @@
+"""Loading sweep results for analysis: rows, design metadata, predictors and the paper's names."""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from ..errors import AnalysisError
+
+#: Sweep columns → the paper's symbols (for tables and figure labels).
+SYMBOLS = {
+    "gamma": "γ",
+    "d": "d",
+    "n_false": "n_F",
+    "n_true": "n_T",
+    "n": "n_o",
+    "true_share": "true share",
+    "kappa": "κ",
+    "r0": "r0",
+    "sigma": "σ",
+    "mu": "μ",
+    "radius": "r",
+    "cost": "C",
+    "n_disambiguations": "N_dis",
+    "realised_n_false": "n_F",
+    "realised_n_true": "n_T",
+}
+#: Parameters that shape the pattern (as opposed to obstacle counts).
+SHAPE_PARAMETERS = ("gamma", "d", "kappa", "r0", "sigma", "mu", "radius")
+_REQUIRED = ("cell", "rep", "cost", "n_disambiguations", "status")
+
+
+def symbol(name: str) -> str:
+    """The paper's symbol for a column (the column name itself when it has none)."""
+    return SYMBOLS.get(name, name)
+
+
+@dataclass(frozen=True)
+class Study:
+    """The trial rows of one sweep with what the analysis needs to know about its design.
+
+    Attributes
+    ----------
+    name : str
+        Design name.
+    pattern : str
+        Point process (``strauss``, ``matern``, ``uniform``, ...).
+    composition : str
+        ``false``, ``true`` or ``mixed``.
+    rows : pandas.DataFrame
+        One row per trial (as :func:`oopgis.experiment.read_sweep` returns them), with the
+        derived count columns ``n_F``, ``n_T`` and ``n_o`` (realised counts).
+    grid : dict
+        The design's grid (parameter → levels).
+    radius : float or None
+        Scalar obstacle radius of the design, when it has one.
+    source : str
+        The results directory.
+    """
+
+    name: str
+    pattern: str
+    composition: str
+    rows: pd.DataFrame
+    grid: dict = field(default_factory=dict)
+    radius: float | None = None
+    source: str = ""
+
+    @property
+    def varying(self) -> list[str]:
+        """Grid parameters with more than one level, in grid order."""
+        return [k for k, v in self.grid.items() if len(v) > 1 and k in self.rows]
+
+    @property
+    def count_column(self) -> str | None:
+        """The column holding the obstacle count the paper uses for this composition."""
+        if self.composition == "false":
+            return "n_false" if "n_false" in self.grid else "n_F"
+        if self.composition == "true":
+            return "n_true" if "n_true" in self.grid else "n_T"
+        return "n" if "n" in self.grid else "n_o"
+
+    def regression_predictors(self) -> list[str]:
+        """Predictors of the paper's cost models: the varying grid parameters; for mixed
+        studies also the realised false count ``n_F`` (paper eq. A9: n_o and n_F)."""
+        preds = [k for k in self.varying if k != "true_share"]
+        if self.composition == "mixed" and "n_false" not in preds and "n_true" not in preds:
+            if self.rows["n_F"].nunique() > 1:
+                preds.append("n_F")
+        # the paper's clustered false/true cost models use κ and r0 only (eqs. A7, A10)
+        return preds
+
+    def zinb_predictors(self) -> tuple[list[str], list[str]]:
+        """``(count part, zero-inflation part)`` as in the paper (§4.5.3, Appendix A1): the
+        pattern's shape parameters (plus n_F for mixed studies) in the count part and the
+        obstacle count in the zero-inflation part."""
+        count = [k for k in self.varying if k in SHAPE_PARAMETERS]
+        infl_col = self.count_column
+        if self.composition == "mixed":
+            if self.rows["n_F"].nunique() > 1:
+                count.append("n_F")
+            if self.pattern in ("matern", "thomas"):
+                infl_col = "n_T"
+        infl = [infl_col] if infl_col in self.rows and self.rows[infl_col].nunique() > 1 else []
+        return count, infl
+
+
+def load_study(path: str | os.PathLike) -> Study:
+    """Read a sweep directory as a :class:`Study`.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        A results directory (``manifest.json`` and ``trials/part-*.parquet``).
+
+    Returns
+    -------
+    Study
+
+    Raises
+    ------
+    oopgis.errors.AnalysisError
+        When ``path`` is not an oopgis sweep, holds no rows, or lacks the result columns.
+    """
+    from .._store import SweepStore
+    from ..errors import OutputError
+    from ..experiment import read_sweep
+
+    root = Path(path)
+    if not root.is_dir():
+        msg = f"{root} is not a directory (expected an oopgis sweep: manifest.json + trials/)"
+        raise AnalysisError(msg)
+    try:
+        manifest = SweepStore.read_manifest(root)
+    except OutputError as exc:
+        raise AnalysisError(str(exc)) from None
+    if manifest is None or not (root / "trials").is_dir():
+        msg = f"{root} is not an oopgis sweep (no manifest.json and trials/)"
+        raise AnalysisError(msg)
+    try:
+        rows = read_sweep(root)
+    except Exception as exc:  # unreadable parquet
+        msg = f"cannot read the trials of {root}: {exc}"
+        raise AnalysisError(msg) from None
+    if len(rows) == 0:
+        msg = f"{root} holds no finished trials yet; run the sweep first"
+        raise AnalysisError(msg)
+    missing = [c for c in _REQUIRED if c not in rows]
+    if missing:
+        msg = f"{root} lacks the result column(s) {', '.join(missing)}"
+        raise AnalysisError(msg)
+    design = manifest.get("design", {})
+    return make_study(
+        rows,
+        name=design.get("name", root.name),
+        pattern=design.get("pattern", "unknown"),
+        composition=design.get("composition", "mixed"),
+        grid=design.get("grid", {}),
+        radius=(design.get("obstacles") or {}).get("radius"),
+        source=str(root),
+    )
+
+
+def make_study(
+    rows: pd.DataFrame,
+    *,
+    name: str = "study",
+    pattern: str = "strauss",
+    composition: str = "false",
+    grid: dict | None = None,
+    radius: float | None = 4.5,
+    source: str = "",
+) -> Study:
+    """A :class:`Study` from trial rows in memory (adds ``n_F``, ``n_T``, ``n_o``).
+
+    ``grid`` defaults to the distinct values of the known parameter columns.
+    """
+    rows = rows.copy()
+    if "realised_n_false" in rows:
+        rows["n_F"] = rows["realised_n_false"].astype(np.int64)
+        rows["n_T"] = rows["realised_n_true"].astype(np.int64)
+        rows["n_o"] = rows["n_F"] + rows["n_T"]
+    if grid is None:
+        grid = {
+            k: sorted(rows[k].unique().tolist())
+            for k in ("n", "n_true", "n_false", "true_share", *SHAPE_PARAMETERS)
+            if k in rows
+        }
+    rows["cost"] = rows["cost"].astype(np.float64)
+    return Study(name, pattern, composition, rows, dict(grid), radius, source)
+
+
+def require(study: Study, columns: list[str], *, what: str) -> None:
+    """Raise :class:`AnalysisError` unless ``columns`` exist and vary in the study."""
+    if not columns:
+        msg = (
+            f"{study.source or study.name}: {what} needs at least one predictor that varies "
+            f"across the design (this sweep has {study.rows['cell'].nunique()} cell(s) and no "
+            "varying parameter)"
+        )
+        raise AnalysisError(msg)
+    for c in columns:
+        if c not in study.rows:
+            msg = f"{study.source or study.name}: {what} needs the column {c!r}, which is missing"
+            raise AnalysisError(msg)
+        if study.rows[c].nunique() < 2:
+            msg = f"{study.source or study.name}: {what} needs {c!r} to vary, it is constant"
+            raise AnalysisError(msg)

@@ -1,0 +1,139 @@
+"""The paper's analysis figures as matplotlib Figures (Figure API, no pyplot state)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+from matplotlib.figure import Figure
+
+from ..errors import AnalysisError
+from .data import symbol
+from .ordering import dkw_epsilon, ecdf
+
+
+def _figure(size=(6.4, 4.4)) -> tuple[Figure, object]:
+    fig = Figure(figsize=size, layout="constrained")
+    return fig, fig.add_subplot()
+
+
+def _check(rows: pd.DataFrame, cols: list[str], what: str) -> None:
+    for c in cols:
+        if c not in rows:
+            msg = f"the {what} figure needs the column {c!r}, which is missing"
+            raise AnalysisError(msg)
+
+
+def _levels_cmap(n: int):
+    from matplotlib import colormaps
+
+    cmap = colormaps["viridis"]
+    return [cmap(v) for v in np.linspace(0.0, 0.92, max(n, 1))]
+
+
+def mean_vs(
+    rows: pd.DataFrame, x: str, by: str, *, response: str = "cost", max_lines: int = 12
+) -> Figure:
+    """Interaction plot: the mean of ``response`` (over all other factors) against ``x``, one
+    line per level of ``by`` (paper Figs. 3a, 4, 6a). Many levels are thinned to
+    ``max_lines`` evenly spaced ones."""
+    _check(rows, [x, by, response], "interaction")
+    m = rows.groupby([by, x])[response].mean().unstack(by)
+    levels = list(m.columns)
+    if len(levels) > max_lines:
+        keep = np.unique(np.linspace(0, len(levels) - 1, max_lines).round().astype(int))
+        levels = [levels[i] for i in keep]
+    fig, ax = _figure()
+    for color, lev in zip(_levels_cmap(len(levels)), levels, strict=False):
+        ax.plot(m.index, m[lev], marker="o", ms=3, lw=1.2, color=color,
+                label=f"{symbol(by)} = {lev:g}")  # fmt: skip
+    ax.set_xlabel(symbol(x))
+    ax.set_ylabel(f"mean {symbol(response)}" if response != "cost" else "mean traversal cost C̄")
+    ax.set_title(f"C̄ vs {symbol(x)} for each {symbol(by)} (averaged over the other factors)",
+                 fontsize=10)  # fmt: skip
+    ax.legend(fontsize=7, ncol=2 if len(levels) > 6 else 1, loc="best")
+    ax.grid(alpha=0.3)
+    return fig
+
+
+def corr_vs(
+    rows: pd.DataFrame, x: str = "d", by: str = "gamma", *, count: str | None = None
+) -> Figure:
+    """Corr(C̄, ``by``) against ``x`` (paper Fig. 3b): at each ``x`` the correlation, across the
+    levels of ``by``, of the cell means C̄; one thin line per level of ``count`` (the
+    obstacle count) and a thick line for C̄ averaged over counts."""
+    _check(rows, [x, by, "cost"], "correlation")
+    fig, ax = _figure()
+
+    def corr_line(frame):
+        m = frame.groupby([x, by])["cost"].mean().unstack(by)
+        lv = np.asarray(m.columns, dtype=float)
+        return m.index, [np.corrcoef(lv, r)[0, 1] if np.std(r) > 0 else np.nan
+                         for r in m.to_numpy()]  # fmt: skip
+
+    if count is not None and count in rows and rows[count].nunique() > 1:
+        levels = sorted(rows[count].unique())
+        for color, lev in zip(_levels_cmap(len(levels)), levels, strict=False):
+            xs, cs = corr_line(rows[rows[count] == lev])
+            ax.plot(xs, cs, lw=0.9, color=color, alpha=0.8, label=f"{symbol(count)} = {lev:g}")
+    xs, cs = corr_line(rows)
+    ax.plot(xs, cs, lw=2.4, color="black", label="all counts")
+    ax.axhline(0, color="grey", lw=0.8)
+    ax.set_ylim(-1.05, 1.05)
+    ax.set_xlabel(symbol(x))
+    ax.set_ylabel(f"Corr(C̄, {symbol(by)})")
+    ax.set_title(f"Correlation of C̄ with {symbol(by)} at each {symbol(x)}", fontsize=10)
+    ax.legend(fontsize=7, ncol=2, loc="best")
+    ax.grid(alpha=0.3)
+    return fig
+
+
+def contour(rows: pd.DataFrame, x: str, y: str, *, response: str = "cost") -> Figure:
+    """Filled contours of C̄ over the (``x``, ``y``) grid (paper Figs. 5, 6b)."""
+    _check(rows, [x, y, response], "contour")
+    m = rows.groupby([y, x])[response].mean().unstack(x)
+    if m.shape[0] < 2 or m.shape[1] < 2:
+        msg = f"a contour of C̄ needs at least two levels of {x!r} and of {y!r}"
+        raise AnalysisError(msg)
+    fig, ax = _figure()
+    xx, yy = np.meshgrid(np.asarray(m.columns, float), np.asarray(m.index, float))
+    cs = ax.contourf(xx, yy, m.to_numpy(), levels=14, cmap="viridis")
+    fig.colorbar(cs, ax=ax, label="mean traversal cost C̄")
+    ax.set_xlabel(symbol(x))
+    ax.set_ylabel(symbol(y))
+    ax.set_title(f"C̄ over ({symbol(x)}, {symbol(y)})", fontsize=10)
+    return fig
+
+
+def importance(result, *, title: str = "Random-forest permutation importance") -> Figure:
+    """Bar chart of a :class:`~oopgis.analysis.forest.ForestResult`'s permutation importance
+    (increase in MSE, ± sd over permutations), most important on top (paper Fig. 7)."""
+    imp = result.importance.iloc[::-1]
+    fig, ax = _figure((6.0, 0.6 + 0.5 * len(imp)))
+    ax.barh([symbol(p) for p in imp["predictor"]], imp["perm_mean"], xerr=imp["perm_sd"],
+            color="#3b6ea5")  # fmt: skip
+    ax.set_xlabel("increase in MSE when permuted")
+    ax.set_title(f"{title}\nOOB R² = {result.oob_r2:.3f}, OOB MSE = {result.mse:.2f}", fontsize=10)
+    ax.grid(axis="x", alpha=0.3)
+    return fig
+
+
+def ecdfs(
+    samples: dict[str, np.ndarray], *, alpha: float = 0.05, xlabel: str = "traversal cost C"
+) -> Figure:
+    """ECDFs of several cost samples with their DKW (1 − ``alpha``) bands (paper §6)."""
+    if not samples:
+        msg = "an ECDF figure needs at least one sample"
+        raise AnalysisError(msg)
+    fig, ax = _figure()
+    for color, (name, x) in zip(_levels_cmap(len(samples)), samples.items(), strict=False):
+        v, f = ecdf(x)
+        eps = dkw_epsilon(len(np.asarray(x)), alpha=alpha)
+        ax.step(v, f, where="post", color=color, lw=1.3, label=f"{name} (n = {len(x)})")
+        ax.fill_between(v, np.clip(f - eps, 0, 1), np.clip(f + eps, 0, 1), step="post",
+                        color=color, alpha=0.15, lw=0)  # fmt: skip
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("empirical CDF")
+    ax.set_title(f"ECDFs with {100 * (1 - alpha):.0f} % DKW bands", fontsize=10)
+    ax.legend(fontsize=7, loc="lower right")
+    ax.grid(alpha=0.3)
+    return fig

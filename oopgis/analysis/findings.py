@@ -1,0 +1,503 @@
+"""The paper's quantitative claims (abstract, Table "optimal strategies", §4.1–§4.6, §6) held
+against measured studies: the paper's value, ours, and a verdict."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from .data import Study
+from .ordering import dominance_chain, prob_less
+
+NOT_HERE = "not in these results"
+#: Relative tolerance for "agrees" on a numeric claim.
+TOLERANCE = 0.25
+
+#: Paper's eq. (A1) (= eq. 4.2), false obstacles, Strauss, terms in our column names.
+PAPER_A1 = {
+    "(Intercept)": 99.270, "gamma": -4.21, "d": 0.33, "n_false": 0.1897, "gamma^2": 1.68,
+    "d^2": -0.025, "n_false^2": 0.0006, "d:gamma": 0.365, "n_false:d": -0.0064,
+}  # fmt: skip
+
+
+def _row(source, claim, paper, ours, verdict, study="", note=""):
+    return {"source": source, "claim": claim, "paper": paper, "ours": ours,
+            "verdict": verdict, "study": study, "note": note}  # fmt: skip
+
+
+def _num_verdict(ours: float, paper: float, *, unit: str = "", tol: float = TOLERANCE) -> str:
+    diff = ours - paper
+    ok = abs(diff) <= tol * abs(paper)
+    return f"{'agrees' if ok else 'differs'} ({diff:+.3g}{unit}; {100 * diff / paper:+.0f} %)"
+
+
+def _find(studies: list[Study], pattern: str, composition: str | None = None, *, need=()):
+    for s in studies:
+        if s.pattern == pattern and (composition is None or s.composition == composition):
+            if all(c in s.varying for c in need):
+                return s
+    return None
+
+
+def _count_col(s: Study) -> str:
+    c = s.count_column
+    return c if c in s.rows else "n_o"
+
+
+def _means(s: Study, keys: list[str]) -> pd.Series:
+    return s.rows.groupby(keys)["cost"].mean()
+
+
+def _strauss_rows(s: Study, label: str, radius: float) -> list[dict]:
+    rows = []
+    n_col = _count_col(s)
+    m = _means(s, ["d", "gamma"]).unstack("gamma")
+    g0, g1 = m.columns.min(), m.columns.max()
+    # regular vs uniform (abstract: "up to 40 %")
+    cell = _means(s, [n_col, "d", "gamma"]).unstack("gamma")
+    rel_cell = (cell[g0] / cell[g1] - 1.0) * 100
+    rel_avg = (m[g0] / m[g1] - 1.0) * 100
+    (n_star, d_star) = rel_cell.idxmax()
+    ours = (f"max +{rel_cell.max():.1f} % at {n_col} = {n_star:g}, d = {d_star:g} "
+            f"(γ = {g0:g} vs γ = {g1:g}, same n and d); averaged over counts max "
+            f"+{rel_avg.max():.1f} % at d = {rel_avg.idxmax():g}")  # fmt: skip
+    rows.append(_row("abstract", "strongly regular placements raise traversal cost by up to "
+                     "40 % (vs uniform)", "+40 %", ours,
+                     _num_verdict(rel_cell.max(), 40.0, unit=" pp"), label))  # fmt: skip
+    # optimum (Table optimal strategies, §4.1, §A1.8)
+    (d_opt, g_opt) = m.stack().idxmax()
+    ok = 6 < d_opt < 8 and g_opt < (0.1 if s.composition != "true" else 0.4)
+    gam_lim = "0.4" if s.composition == "true" else "0.1"
+    top_n = s.rows[n_col].max()
+    mt = s.rows[s.rows[n_col] == top_n].groupby(["d", "gamma"])["cost"].mean()
+    d_top, g_top = mt.idxmax()
+    rows.append(
+        _row(
+            "Table optimal strategies; §4.6",
+            f"{s.composition} only, Strauss: cost is maximised at "
+            f"moderate d ∈ (6, 8) and low γ < {gam_lim}",
+            f"d ∈ (6, 8), γ < {gam_lim}",
+            f"argmax of C̄ (averaged over counts): d = {d_opt:g}, γ = {g_opt:g} (C̄ = "
+            f"{m.stack().max():.2f}); at {n_col} = {top_n:g}: d = {d_top:g}, γ = {g_top:g}",
+            "agrees" if ok else f"differs (d* = {d_opt:g}, γ* = {g_opt:g})",
+            label,
+        )
+    )
+    # peak of C̄ at d ≈ 1.5 r
+    target = 1.5 * radius
+    d_peak = m[g0].idxmax()
+    d_peak_all = m.mean(axis=1).idxmax()
+    ok = abs(d_peak - target) <= 0.25 * radius
+    rows.append(_row(
+        "§4.1, §6.4, §7", "C̄ vs d is concave-down and peaks at d ≈ 1.5 r",
+        f"d ≈ {target:g} (1.5 r, r = {radius:g})",
+        f"peak at d = {d_peak:g} = {d_peak / radius:.2f} r for γ = {g0:g}; at d = "
+        f"{d_peak_all:g} averaged over γ",
+        ("agrees" if ok else "differs")
+        + f" ({d_peak - target:+.2g} = {(d_peak - target) / radius:+.2f} r)",
+        label))  # fmt: skip
+    # sign of Corr(C̄, γ) vs d
+    lv = np.asarray(m.columns, float)
+    corr = pd.Series([np.corrcoef(lv, r)[0, 1] for r in m.to_numpy()], index=m.index)
+    neg = corr[corr < 0].index
+    pos_after = corr[(corr > 0) & (corr.index > (neg.max() if len(neg) else 0))].index
+    d_change = float(pos_after.min()) if len(pos_after) else np.nan
+    ok = np.isfinite(d_change) and abs(d_change - 2 * radius) <= 0.25 * radius
+    rows.append(
+        _row(
+            "§4.1, §A1.1 (Fig. 3b)",
+            "Corr(C̄, γ) < 0 for small to moderate d and > 0 for "
+            "d ≳ 2r (regularity helps below 2r, hurts above)",
+            f"sign change near d = 2r = {2 * radius:g}",
+            f"Corr < 0 for d ∈ [{corr.index.min():g}, {neg.max() if len(neg) else np.nan:g}] "
+            f"(min {corr.min():.2f} at d = {corr.idxmin():g}); > 0 from d = {d_change:g} "
+            f"(max {corr.max():.2f})",
+            ("agrees" if ok else "differs") + f" (change at {d_change / radius:.2f} r)",
+            label,
+        )
+    )
+    # invariance to γ near d = 2r and at small d
+    spread = (m.max(axis=1) - m.min(axis=1)) / m.mean(axis=1) * 100
+    d2r = spread.index[np.argmin(np.abs(spread.index - 2 * radius))]
+    d_mid = spread.index[np.argmin(np.abs(spread.index - target))]
+    rows.append(_row(
+        "§A1.1 (Fig. 5a)", "around d = 2r, C̄ is nearly invariant to γ",
+        "nearly invariant", f"range of C̄ over γ: {spread[d2r]:.1f} % of C̄ at d = {d2r:g} vs "
+        f"{spread[d_mid]:.1f} % at d = {d_mid:g}; smallest ({spread.min():.1f} %) at d = "
+        f"{spread.idxmin():g}",
+        "agrees" if spread[d2r] < 0.5 * spread[d_mid] else
+        f"differs (d = 2r still spans {spread[d2r]:.1f} %)", label))  # fmt: skip
+    small = spread[spread.index <= 1.5].max()
+    rows.append(
+        _row(
+            "§4.1",
+            "for small d, increased regularity has little impact on C̄",
+            "little impact",
+            f"range of C̄ over γ at d ≤ 1.5: at most {small:.1f} % of C̄",
+            "agrees" if small < 2.0 else f"differs ({small:.1f} %)",
+            label,
+        )
+    )
+    far = m[m.index >= 10]
+    if len(far):
+        g_min = far.mean(axis=0).idxmin()
+        rows.append(
+            _row(
+                "§A1.1 (Fig. 5a)",
+                "traversal is cheapest for d ≳ 10 at γ ≈ 0.15",
+                "γ ≈ 0.15",
+                f"argmin over γ of C̄ averaged over d ≥ 10: γ = {g_min:g} (C̄ = "
+                f"{far.mean(axis=0).min():.2f} vs {far[g1].mean():.2f} at γ = {g1:g})",
+                "agrees" if abs(g_min - 0.15) <= 0.1 else f"differs (γ* = {g_min:g})",
+                label,
+            )
+        )
+    by_n = _means(s, [n_col])
+    inc = bool(np.all(np.diff(by_n.to_numpy()) > 0))
+    rows.append(
+        _row(
+            "§4.1 (OPA recommendations); §A1.1",
+            f"increasing the count ({n_col}) raises C̄",
+            "increasing",
+            f"C̄ from {by_n.iloc[0]:.2f} ({n_col} = {by_n.index[0]:g}) to "
+            f"{by_n.iloc[-1]:.2f} ({n_col} = {by_n.index[-1]:g})",
+            "agrees" if inc else "differs (not monotone)",
+            label,
+        )
+    )
+    # §6.4 conjectures (ii)-(a)/(b): P(W^γ' ≤ W^γ) for γ < γ'
+    near = s.rows[s.rows["d"] <= 2 * radius]
+    farr = s.rows[s.rows["d"] > 2 * radius]
+    for sub, cond, a, b, conj in (
+        (near, "d ≤ 2r", g1, g0, "(ii)-(a) P(W^γ' ≤ W^γ) > 0.5"),
+        (farr, "d > 2r", g0, g1, "(ii)-(b) P(W^γ ≤ W^γ') > 0.5"),
+    ):
+        if not len(sub):
+            continue
+        pl = prob_less(sub.loc[sub["gamma"] == a, "cost"], sub.loc[sub["gamma"] == b, "cost"],
+                       labels=(f"γ={a:g}", f"γ={b:g}"))  # fmt: skip
+        adj = pl.estimate - pl.p_tie / 2
+        rows.append(_row(
+            "§6.4 conjecture", f"{conj} for γ = {g0:g} < γ' = {g1:g}, {cond}", "> 0.5",
+            f"P(W_γ={a:g} ≤ W_γ={b:g}) = {pl.estimate:.3f} [{pl.low:.3f}, {pl.high:.3f}]; ties "
+            f"{pl.p_tie:.3f}, tie-split {adj:.3f}",
+            ("agrees" if pl.low > 0.5 else "differs") + f" (tie-split {adj - 0.5:+.3f} vs ½)",
+            label))  # fmt: skip
+    # §6.3 variability: Range/Var(uniform) ≥ Range/Var(regular) for d ≤ 2r
+    nn = near.groupby([n_col, "d", "gamma"])["cost"].agg(["var", "max", "min"])
+    v0 = nn.xs(g0, level="gamma")
+    v1 = nn.xs(g1, level="gamma")
+    frac_var = float(np.mean(v1["var"] >= v0["var"]))
+    frac_rng = float(np.mean((v1["max"] - v1["min"]) >= (v0["max"] - v0["min"])))
+    rows.append(
+        _row(
+            "§6.3",
+            "Range(W^Unif) ≥ Range(W^Str) for d ≤ 2r, similarly for variances",
+            "uniform ≥ regular",
+            f"per (count, d ≤ 2r) cell, γ = {g1:g} vs {g0:g}: range ≥ in {100 * frac_rng:.0f} %, "
+            f"variance ≥ in {100 * frac_var:.0f} % of cells",
+            "agrees" if frac_var > 0.5 and frac_rng > 0.5 else "differs",
+            label,
+        )
+    )
+    return rows
+
+
+def _regression_rows(s: Study, analyses: dict, label: str) -> list[dict]:
+    rows = []
+    reg = analyses.get("regression")
+    if reg is not None and s.pattern == "strauss" and s.composition == "false":
+        rows.append(_row("§4.5.1, §A1.1", "robust regression cuts the residual SE vs OLS",
+                         "4.48 (OLS) → 3.78 (robust)",
+                         f"{reg.ols_rse:.2f} (OLS) → {reg.robust_rse:.2f} (robust)",
+                         ("agrees that robust < OLS" if reg.robust_rse < reg.ols_rse else
+                          "differs: robust ≥ OLS")
+                         + f"; values: OLS {_num_verdict(reg.ols_rse, 4.48)}, robust "
+                         f"{_num_verdict(reg.robust_rse, 3.78)}", label))  # fmt: skip
+        co = dict(zip(reg.coefficients["term"], reg.coefficients["estimate"], strict=False))
+        same = [k for k, v in PAPER_A1.items() if k in co and np.sign(co[k]) == np.sign(v)]
+        parts = [f"{k} {co.get(k, float('nan')):.4g} ({v:g})" for k, v in PAPER_A1.items()]
+        rows.append(
+            _row(
+                "§4.5.1 eq. (4.2)/(A1)",
+                "second-order model of C (γ·n_F dropped)",
+                "; ".join(f"{k} {v:g}" for k, v in PAPER_A1.items()),
+                "ours (paper): " + "; ".join(parts) + f"; dropped: {reg.dropped or 'none'}",
+                f"{len(same)}/{len(PAPER_A1)} signs agree; γ·n_F "
+                + ("dropped" if "n_false:gamma" in reg.dropped else "kept (|t| ≥ 1.96)"),
+                label,
+            )
+        )
+    rf = analyses.get("forest")
+    if rf is not None and s.pattern == "strauss" and s.composition == "false":
+        rows.append(
+            _row(
+                "§4.5.2, §A1.1",
+                "RF (C ~ n_F, d, γ) explains 66.86 % of the variance",
+                "66.86 %",
+                f"{100 * rf.oob_r2:.2f} % (OOB)",
+                _num_verdict(100 * rf.oob_r2, 66.86, unit=" pp"),
+                label,
+            )
+        )
+        rows.append(
+            _row(
+                "§4.5.2, §A1.1",
+                "RF mean squared residual 19.04",
+                "19.04",
+                f"{rf.mse:.2f} (OOB)",
+                _num_verdict(rf.mse, 19.04),
+                label,
+            )
+        )
+        rank = [p for p in rf.ranking]
+        rows.append(
+            _row(
+                "§4.5.2 Table RF",
+                "RF importance order n_F, d, γ",
+                "n_F, d, γ",
+                ", ".join(rank),
+                "agrees" if rank == ["n_false", "d", "gamma"] else "differs",
+                label,
+            )
+        )
+    rf2 = analyses.get("forest_ndis")
+    if rf2 is not None and s.pattern == "strauss" and s.composition == "false":
+        rows.append(
+            _row(
+                "§A1.1",
+                "RF with N_dis explains 74.5 % (MSR 14.65); order N_dis, n_F, d, γ",
+                "74.5 %, 14.65; N_dis, n_F, d, γ",
+                f"{100 * rf2.oob_r2:.1f} %, {rf2.mse:.2f}; " + ", ".join(rf2.ranking),
+                _num_verdict(100 * rf2.oob_r2, 74.5, unit=" pp")
+                + "; order "
+                + (
+                    "agrees"
+                    if rf2.ranking == ["n_disambiguations", "n_false", "d", "gamma"]
+                    else "differs"
+                ),
+                label,
+            )
+        )
+    zb = analyses.get("zinb")
+    if zb is not None and s.pattern == "strauss" and s.composition == "false":
+        for part, term, val in (("count", "gamma", -0.062), ("count", "d", -0.054),
+                                ("zero", "n_false", -0.0925)):  # fmt: skip
+            row = zb.coefficients[(zb.coefficients["part"] == part)
+                                  & (zb.coefficients["term"] == term)]  # fmt: skip
+            if not len(row):
+                continue
+            est, pv = float(row["estimate"].iloc[0]), float(row["p"].iloc[0])
+            rows.append(_row("§4.5.3, §A1.1", f"ZINB {part} part: {term} coefficient {val:g}, "
+                             "significant", f"{val:g}", f"{est:.4f} (p = {pv:.2g})",
+                             _num_verdict(est, val) + ("" if pv < 0.05 else "; not significant"),
+                             label))  # fmt: skip
+        rows.append(
+            _row(
+                "§4.5.3",
+                "ZINB beats the intercept-only model (χ² test)",
+                "significant",
+                f"LR = {zb.lr_stat:.1f} on {zb.lr_df} df, p = {zb.lr_p:.2g}",
+                "agrees" if zb.lr_p < 0.05 else "differs",
+                label,
+            )
+        )
+    return rows
+
+
+def findings_table(studies: list[Study], analyses: dict[str, dict]) -> pd.DataFrame:
+    """Every quantitative claim of the abstract, Table "optimal strategies", §4.1–§4.6 and §6
+    against the given studies; claims no study can answer say ``not in these results``.
+
+    Parameters
+    ----------
+    studies : list of Study
+    analyses : dict
+        Per study name, the fitted models (``regression``, ``forest``, ``forest_ndis``,
+        ``zinb``), as :func:`oopgis.analysis.report.analyse_study` returns them.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``source``, ``claim``, ``paper``, ``ours``, ``verdict``, ``study``, ``note``.
+    """
+    rows: list[dict] = []
+    strauss = {c: _find(studies, "strauss", c, need=("d", "gamma")) for c in
+               ("false", "true", "mixed")}  # fmt: skip
+    for _comp, s in strauss.items():
+        if s is not None:
+            rows += _strauss_rows(s, s.name, s.radius or 4.5)
+            rows += _regression_rows(s, analyses.get(s.name, {}), s.name)
+    if strauss["false"] is None:
+        rows.append(
+            _row(
+                "abstract",
+                "strongly regular placements raise cost up to 40 %",
+                "+40 %",
+                NOT_HERE,
+                NOT_HERE,
+            )
+        )
+    if strauss["true"] is None:
+        rows.append(
+            _row(
+                "Table optimal strategies",
+                "true only, Strauss: d ∈ (6, 8), γ < 0.4",
+                "d ∈ (6, 8), γ < 0.4",
+                NOT_HERE,
+                NOT_HERE,
+            )
+        )
+    # clustering vs dispersed
+    mat = [s for s in studies if s.pattern == "matern" and {"kappa", "r0"} <= set(s.varying)]
+    if mat:
+        for s in mat:
+            m = _means(s, ["kappa", "r0"]).unstack("r0")
+            red = (1.0 - m[m.columns.min()] / m[m.columns.max()]) * 100
+            rows.append(
+                _row(
+                    "abstract",
+                    "clustering lowers traversal cost by up to 25 % (vs uniform)",
+                    "−25 %",
+                    f"tight (r0 = {m.columns.min():g}) vs dispersed (r0 = "
+                    f"{m.columns.max():g}) clusters, same κ: up to −{red.max():.1f} % at κ = "
+                    f"{red.idxmax():g}",
+                    _num_verdict(red.max(), 25.0, unit=" pp"),
+                    s.name,
+                    "baseline: the most dispersed clusters of the same study (no uniform study)",
+                )
+            )
+            k_opt, r_opt = m.stack().idxmax()
+            ok = k_opt == m.index.max() and r_opt >= np.median(m.columns)
+            rows.append(
+                _row(
+                    "Table optimal strategies; §4.2",
+                    f"{s.composition}, Matérn: larger r0, high κ (peak near κ ≈ 12, r0 ≈ 50)",
+                    "κ ≈ 12, r0 ≈ 50",
+                    f"argmax C̄: κ = {k_opt:g}, r0 = {r_opt:g}",
+                    "agrees" if ok else f"differs (κ* = {k_opt:g}, r0* = {r_opt:g})",
+                    s.name,
+                )
+            )
+            lo, hi = m.columns.min(), m.columns.max()
+            pl = prob_less(s.rows.loc[s.rows["r0"] == lo, "cost"],
+                           s.rows.loc[s.rows["r0"] == hi, "cost"],
+                           labels=(f"r0={lo:g}", f"r0={hi:g}"))  # fmt: skip
+            rows.append(_row("§6.4 conjecture", "(iii) P(W^r0 ≤ W^r0') > 0.5 for r0 < r0'",
+                             "> 0.5", f"{pl.estimate:.3f} [{pl.low:.3f}, {pl.high:.3f}] "
+                             f"(r0 = {lo:g} vs {hi:g}; ties {pl.p_tie:.3f})",
+                             "agrees" if pl.low > 0.5 else "differs", s.name))  # fmt: skip
+    else:
+        rows.append(
+            _row(
+                "abstract",
+                "clustering lowers traversal cost by up to 25 % (vs uniform)",
+                "−25 %",
+                NOT_HERE,
+                NOT_HERE,
+            )
+        )
+        rows.append(
+            _row(
+                "Table optimal strategies",
+                "Matérn (false/true/mixed): larger r0, high κ",
+                "κ ≈ 12, r0 ≈ 50",
+                NOT_HERE,
+                NOT_HERE,
+            )
+        )
+    # true share 30 % → 70 %
+    ratio = [s for s in studies if "true_share" in s.varying]
+    shares_done = False
+    for s in ratio:
+        m = _means(s, ["true_share"])
+        if 0.3 in m.index and 0.7 in m.index:
+            shares_done = True
+            f = m[0.7] / m[0.3]
+            extra = (m[0.7] - 99.0) / (m[0.3] - 99.0)
+            rows.append(_row("abstract", "raising the true share from 30 % to 70 % nearly "
+                             "doubles the traversal cost", "×≈2",
+                             f"C̄ ×{f:.2f} ({m[0.3]:.2f} → {m[0.7]:.2f}); the cost above the "
+                             f"straight route (99) ×{extra:.2f}",
+                             ("agrees" if 1.7 <= f <= 2.2 else "differs") + f" (×{f:.2f} vs ×2)",
+                             s.name))  # fmt: skip
+            samples = {f"share {v:g}": s.rows.loc[s.rows["true_share"] == v, "cost"].to_numpy()
+                       for v in sorted(s.rows["true_share"].unique())}  # fmt: skip
+            ch = dominance_chain(samples)
+            rows.append(
+                _row(
+                    "§6.2 Corollary",
+                    "W^ρ ≤st W^ρ' for ρ < ρ' (true share)",
+                    "ordered",
+                    "; ".join(
+                        f"{a}→{b}: {v}"
+                        for a, b, v in zip(ch["a"], ch["b"], ch["verdict"], strict=False)
+                    ),
+                    "agrees" if ch["holds"].all() else "differs",
+                    s.name,
+                )
+            )
+    if not shares_done:
+        rows.append(
+            _row(
+                "abstract",
+                "true share 30 % → 70 % nearly doubles the cost",
+                "×≈2",
+                NOT_HERE,
+                NOT_HERE,
+            )
+        )
+    # composition ordering F ≤st M ≤st T for one pattern
+    for pat in ("strauss", "matern", "uniform"):
+        comps = {c: next((s for s in studies if s.pattern == pat and s.composition == c), None)
+                 for c in ("false", "mixed", "true")}  # fmt: skip
+        have = {c: s for c, s in comps.items() if s is not None}
+        if len(have) >= 2:
+            ch = dominance_chain({c: s.rows["cost"].to_numpy() for c, s in have.items()})
+            rows.append(
+                _row(
+                    "§6.2 Prop.; §6.5",
+                    f"C^F ≤st C^M ≤st C^T ({pat})",
+                    "ordered",
+                    "; ".join(
+                        f"{a} vs {b}: {v}"
+                        for a, b, v in zip(ch["a"], ch["b"], ch["verdict"], strict=False)
+                    ),
+                    "agrees" if ch["holds"].all() else "differs",
+                    ", ".join(s.name for s in have.values()),
+                )
+            )
+            break
+    else:
+        rows.append(
+            _row(
+                "§6.2 Prop.; §6.5",
+                "C^F ≤st C^M ≤st C^T",
+                "ordered",
+                NOT_HERE,
+                NOT_HERE,
+                note="needs false-only, mixed and true-only studies",
+            )
+        )
+    if not mat:
+        rows.append(
+            _row(
+                "§6.3",
+                "Range(W^Mat) ≥ Range(W^Unif) ≥ Range(W^Str) for d ≤ 2r",
+                "ordered",
+                NOT_HERE,
+                NOT_HERE,
+                note="needs a Matérn study",
+            )
+        )
+    if strauss["mixed"] is None and not ratio:
+        rows.append(
+            _row(
+                "Table optimal strategies; §4.6",
+                "mixed: prefer n_T > n_F",
+                "n_T > n_F",
+                NOT_HERE,
+                NOT_HERE,
+            )
+        )
+    return pd.DataFrame(rows)

@@ -1,0 +1,521 @@
+"""OpenStreetMap street networks (osmnx): online queries, offline extracts and GraphML."""
+
+from __future__ import annotations
+
+import contextlib
+import re
+import tempfile
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import networkx as nx
+import numpy as np
+import pyproj
+import shapely
+import shapely.ops
+from shapely.geometry.base import BaseGeometry
+
+from ..errors import (
+    InputFileError,
+    InvalidParameterError,
+    NetworkError,
+    SourceUnavailableError,
+)
+from ..network import Network
+
+#: Attribution every layer built from OpenStreetMap data must carry.
+OSM_ATTRIBUTION = "© OpenStreetMap contributors, ODbL 1.0"
+
+#: osmnx's network types (``osmnx._overpass._get_network_filter``).
+NETWORK_TYPES = ("all", "all_public", "bike", "drive", "drive_service", "walk")
+
+#: Suffixes read by :func:`network_from_osm_file`.
+OSM_SUFFIXES = (".osm", ".xml", ".osm.bz2", ".xml.bz2", ".osm.pbf", ".pbf")
+
+_OFFLINE_HINT = (
+    "work offline with --osm-file FILE (an .osm, .osm.bz2 or .osm.pbf extract) or --graphml FILE"
+)
+
+
+# -- online queries -------------------------------------------------------------------------------
+def network_from_place(
+    query: str | dict,
+    *,
+    network_type: str = "all",
+    simplify: bool = True,
+    retain_all: bool = False,
+    which_result: int | None = None,
+    cache_folder: str | Path | None = None,
+) -> Network:
+    """Street network of a geocoded place (osmnx ``graph_from_place``), in its UTM zone.
+
+    Parameters
+    ----------
+    query : str or dict
+        Place to geocode with Nominatim, e.g. ``"Auburn, Alabama, USA"``.
+    network_type : str
+        One of :data:`NETWORK_TYPES` (osmnx's filters).
+    simplify : bool
+        Simplify the topology (osmnx): interstitial nodes become curved edge geometries.
+    retain_all : bool
+        Keep every component; default only the largest (weakly) connected one.
+    which_result : int, optional
+        Which Nominatim result to use (osmnx's default picks the first polygon).
+    cache_folder : str or pathlib.Path, optional
+        osmnx HTTP cache folder for this call (default ``osmnx.settings.cache_folder``); cached
+        responses are used without network access.
+
+    Returns
+    -------
+    Network
+        Undirected, projected to the local UTM zone, edges with their real geometry,
+        attribution :data:`OSM_ATTRIBUTION`.
+
+    Raises
+    ------
+    oopgis.errors.SourceUnavailableError
+        Without network access (the message names ``--osm-file``, the offline route).
+    """
+    ox = _osmnx()
+    _check_network_type(network_type)
+    kwargs = {"network_type": network_type, "simplify": simplify, "retain_all": retain_all}
+    if which_result is not None:
+        kwargs["which_result"] = which_result
+    G = _online(ox.graph_from_place, (query,), kwargs, f"place {query!r}", cache_folder)
+    return graph_to_network(G, name=str(query))
+
+
+def network_from_point(
+    center: tuple[float, float],
+    dist: float,
+    *,
+    network_type: str = "all",
+    dist_type: str = "bbox",
+    simplify: bool = True,
+    retain_all: bool = False,
+    cache_folder: str | Path | None = None,
+) -> Network:
+    """Street network within ``dist`` metres of ``center = (lat, lon)`` (osmnx
+    ``graph_from_point``), in its UTM zone.
+
+    Parameters
+    ----------
+    center : tuple of float
+        ``(lat, lon)`` in degrees, osmnx's order (the CLI's ``--point LAT,LON``).
+    dist : float
+        Distance in metres (> 0).
+    network_type, simplify, retain_all, cache_folder
+        As in :func:`network_from_place`.
+    dist_type : {"bbox", "network"}
+        osmnx's meaning of ``dist``.
+
+    Returns
+    -------
+    Network
+    """
+    ox = _osmnx()
+    _check_network_type(network_type)
+    lat, lon = _latlon(center)
+    if not (np.isfinite(dist) and dist > 0):
+        msg = f"dist must be a positive number of metres, got {dist!r}"
+        raise InvalidParameterError(msg)
+    kwargs = {"dist": float(dist), "dist_type": dist_type, "network_type": network_type,
+              "simplify": simplify, "retain_all": retain_all}  # fmt: skip
+    G = _online(ox.graph_from_point, ((lat, lon),), kwargs, f"point {lat},{lon}", cache_folder)
+    return graph_to_network(G, name=f"OSM {network_type} within {dist:g} m of {lat},{lon}")
+
+
+def network_from_bbox(
+    bbox: tuple[float, float, float, float],
+    *,
+    network_type: str = "all",
+    simplify: bool = True,
+    retain_all: bool = False,
+    cache_folder: str | Path | None = None,
+) -> Network:
+    """Street network in ``bbox = (west, south, east, north)`` degrees (osmnx
+    ``graph_from_bbox``; the CLI's ``--bbox W,S,E,N``), in its UTM zone.
+
+    Parameters
+    ----------
+    bbox : tuple of float
+        ``(west, south, east, north)`` = osmnx 2's ``(left, bottom, right, top)``.
+    network_type, simplify, retain_all, cache_folder
+        As in :func:`network_from_place`.
+
+    Returns
+    -------
+    Network
+    """
+    ox = _osmnx()
+    _check_network_type(network_type)
+    try:
+        west, south, east, north = (float(v) for v in bbox)
+    except (TypeError, ValueError):
+        msg = f"bbox must be (west, south, east, north) in degrees, got {bbox!r}"
+        raise InvalidParameterError(msg) from None
+    if not (-180 <= west < east <= 180 and -90 <= south < north <= 90):
+        msg = f"bbox {bbox!r} needs -180 <= west < east <= 180 and -90 <= south < north <= 90"
+        raise InvalidParameterError(msg)
+    kwargs = {"network_type": network_type, "simplify": simplify, "retain_all": retain_all}
+    G = _online(ox.graph_from_bbox, ((west, south, east, north),), kwargs, f"bbox {bbox}",
+                cache_folder)  # fmt: skip
+    return graph_to_network(G, name=f"OSM {network_type} in bbox {west},{south},{east},{north}")
+
+
+def network_from_polygon(
+    polygon: BaseGeometry | str | Path,
+    *,
+    crs: Any = "EPSG:4326",
+    network_type: str = "all",
+    simplify: bool = True,
+    retain_all: bool = False,
+    cache_folder: str | Path | None = None,
+) -> Network:
+    """Street network inside a polygon (osmnx ``graph_from_polygon``), in its UTM zone.
+
+    Parameters
+    ----------
+    polygon : shapely.Polygon, shapely.MultiPolygon, str or pathlib.Path
+        The boundary, or a vector file whose polygons are united (any CRS; the CLI's
+        ``--polygon FILE``).
+    crs : pyproj.CRS-like
+        CRS of a geometry given directly (default longitude/latitude).
+    network_type, simplify, retain_all, cache_folder
+        As in :func:`network_from_place`.
+
+    Returns
+    -------
+    Network
+    """
+    ox = _osmnx()
+    _check_network_type(network_type)
+    if isinstance(polygon, (str, Path)):
+        geom, src = _polygon_file(Path(polygon))
+    else:
+        geom, src = polygon, pyproj.CRS.from_user_input(crs)
+    if not isinstance(geom, (shapely.Polygon, shapely.MultiPolygon)) or geom.is_empty:
+        msg = f"polygon must be a non-empty Polygon or MultiPolygon, got {geom.geom_type}"
+        raise InvalidParameterError(msg)
+    if not src.equals(pyproj.CRS.from_epsg(4326)):
+        tr = pyproj.Transformer.from_crs(src, "EPSG:4326", always_xy=True)
+        geom = shapely.transform(geom, lambda xy: np.column_stack(tr.transform(*xy.T)))
+    kwargs = {"network_type": network_type, "simplify": simplify, "retain_all": retain_all}
+    G = _online(ox.graph_from_polygon, (geom,), kwargs, "polygon", cache_folder)
+    return graph_to_network(G, name=f"OSM {network_type} in polygon")
+
+
+# -- offline files --------------------------------------------------------------------------------
+def network_from_osm_file(
+    path: str | Path,
+    *,
+    network_type: str | None = None,
+    simplify: bool = True,
+    retain_all: bool = False,
+) -> Network:
+    """Street network of an OSM extract: ``.osm``/``.osm.bz2`` (osmnx ``graph_from_xml``) or
+    ``.osm.pbf`` (pyosmium, converted to XML in a temporary file: the same graph).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The extract (the CLI's ``--osm-file``).
+    network_type : str, optional
+        Keep only the ways osmnx's filter of this type keeps (:data:`NETWORK_TYPES`, applied to
+        the ways' tags before simplification). Default ``None``: every way of the file, exactly
+        as ``osmnx.graph_from_xml`` reads it.
+    simplify, retain_all : bool
+        As in :func:`network_from_place` (``retain_all=True`` keeps every component).
+
+    Returns
+    -------
+    Network
+        Undirected, projected to the local UTM zone, with the edges' real geometry.
+
+    Raises
+    ------
+    oopgis.errors.InputFileError
+        Missing, unreadable, truncated or street-less file.
+    """
+    path = Path(path)
+    if network_type is not None:
+        _check_network_type(network_type)
+    if not path.is_file():
+        msg = f"OSM file {str(path)!r} does not exist"
+        raise InputFileError(msg)
+    name = path.name
+    lower = name.lower()
+    if not lower.endswith(OSM_SUFFIXES):
+        msg = f"OSM file {str(path)!r} must end in one of {', '.join(OSM_SUFFIXES)}"
+        raise InputFileError(msg)
+    if lower.endswith(".pbf"):
+        with tempfile.TemporaryDirectory(prefix="oopgis-pbf-") as tmp:
+            xml = Path(tmp) / (name[: -len(".pbf")].removesuffix(".osm") + ".osm")
+            _pbf_to_xml(path, xml)
+            G = _read_xml(xml, path, network_type, simplify, retain_all)
+    else:
+        G = _read_xml(path, path, network_type, simplify, retain_all)
+    return graph_to_network(G, name=name)
+
+
+def network_from_graphml(path: str | Path) -> Network:
+    """Street network from an osmnx GraphML file (``osmnx.save_graphml``), in its UTM zone
+    unless already projected.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The GraphML file (the CLI's ``--graphml``).
+
+    Returns
+    -------
+    Network
+    """
+    ox = _osmnx()
+    path = Path(path)
+    if not path.is_file():
+        msg = f"GraphML file {str(path)!r} does not exist"
+        raise InputFileError(msg)
+    try:
+        G = ox.load_graphml(path)
+    except Exception as exc:  # ElementTree, networkx and osmnx raise various errors
+        msg = f"cannot read GraphML file {str(path)!r}: {_first_line(exc)}"
+        raise InputFileError(msg) from None
+    if "crs" not in G.graph:
+        msg = f"GraphML file {str(path)!r} has no graph 'crs' attribute (not an osmnx graph?)"
+        raise InputFileError(msg)
+    return graph_to_network(G, name=path.name)
+
+
+# -- conversion -----------------------------------------------------------------------------------
+def graph_to_network(
+    G: nx.MultiDiGraph, *, name: str | None = None, attribution: str = OSM_ATTRIBUTION
+) -> Network:
+    """Convert an osmnx graph to an undirected :class:`~oopgis.network.Network` in UTM.
+
+    The graph is projected to its local UTM zone (``osmnx.project_graph``) when it is in
+    degrees. The two directions of a street (identical geometry, reversed) become one edge;
+    one-way tags are ignored (the networks of oopgis are undirected, as the paper's routing).
+    Distinct parallel edges between two nodes are all kept: each but the shortest is split at
+    its midpoint by a new node (id ``-1, -2, ...``), so no alternative street is lost.
+    Self-loops are dropped. ``ℓ(e)`` is the length of the projected edge geometry (it differs
+    from osmnx's great-circle ``length`` by the UTM scale factor, under 0.1 %), so it is never
+    shorter than the straight line between its projected ends and the Euclidean A* heuristic
+    stays admissible.
+
+    Parameters
+    ----------
+    G : networkx.MultiDiGraph
+        An osmnx graph (nodes with ``x``/``y``, graph attribute ``crs``).
+    name : str, optional
+        Network name; default ``G.graph["name"]``.
+    attribution : str
+        Data attribution (default OpenStreetMap's ODbL notice).
+
+    Returns
+    -------
+    Network
+    """
+    if G.number_of_nodes() == 0:
+        msg = f"the OpenStreetMap graph {name or ''} has no nodes".replace("  ", " ")
+        raise NetworkError(msg)
+    crs = pyproj.CRS.from_user_input(G.graph.get("crs", "EPSG:4326"))
+    if crs.is_geographic:
+        G = _osmnx().project_graph(G)
+        crs = pyproj.CRS.from_user_input(G.graph["crs"])
+    xy = {n: (float(d["x"]), float(d["y"])) for n, d in G.nodes(data=True)}
+    pairs: dict[tuple, list[np.ndarray]] = {}
+    for u, v, data in G.edges(data=True):
+        if u == v:
+            continue
+        geom = data.get("geometry")
+        coords = (
+            np.asarray(geom.coords, dtype=np.float64)
+            if geom is not None
+            else np.array([xy[u], xy[v]], dtype=np.float64)
+        )
+        if _rank(u) > _rank(v):
+            u, v, coords = v, u, coords[::-1]
+        # osmnx geometries run u -> v; pin the ends on the nodes exactly
+        coords = coords.copy()
+        coords[0], coords[-1] = xy[u], xy[v]
+        known = pairs.setdefault((u, v), [])
+        if not any(len(c) == len(coords) and np.allclose(c, coords, atol=1e-6) for c in known):
+            known.append(coords)
+    H = nx.Graph(crs=crs)
+    H.add_nodes_from((n, {"x": p[0], "y": p[1]}) for n, p in xy.items())
+    new_id = -1
+    for (u, v), geoms in pairs.items():
+        lines = sorted((shapely.LineString(c) for c in geoms), key=lambda g: g.length)
+        H.add_edge(u, v, geometry=lines[0])
+        for line in lines[1:]:
+            mid = line.interpolate(0.5, normalized=True)
+            H.add_node(new_id, x=mid.x, y=mid.y)
+            first = shapely.ops.substring(line, 0.0, 0.5, normalized=True)
+            second = shapely.ops.substring(line, 0.5, 1.0, normalized=True)
+            H.add_edge(u, new_id, geometry=first)
+            H.add_edge(new_id, v, geometry=second)
+            new_id -= 1
+    return Network.from_networkx(
+        H,
+        length=None,
+        crs=crs,
+        name=name or str(G.graph.get("name", "OpenStreetMap")),
+        attribution=attribution,
+    )
+
+
+# -- helpers --------------------------------------------------------------------------------------
+def _osmnx():
+    try:
+        import osmnx
+    except ImportError:  # pragma: no cover - a dependency
+        msg = "OpenStreetMap sources need osmnx: pip install 'osmnx>=2.0'"
+        raise InputFileError(msg) from None
+    return osmnx
+
+
+def _rank(node: Any) -> tuple:
+    return (0, node) if isinstance(node, (int, np.integer)) else (1, str(node))
+
+
+def _first_line(exc: BaseException) -> str:
+    text = str(exc).strip().splitlines()
+    return (text[0] if text else type(exc).__name__)[:300]
+
+
+def _check_network_type(network_type: str) -> None:
+    if network_type not in NETWORK_TYPES:
+        msg = f"network_type must be one of {', '.join(NETWORK_TYPES)}, got {network_type!r}"
+        raise InvalidParameterError(msg)
+
+
+def _latlon(center: Any) -> tuple[float, float]:
+    try:
+        lat, lon = (float(v) for v in center)
+    except (TypeError, ValueError):
+        msg = f"point must be (lat, lon) in degrees, got {center!r}"
+        raise InvalidParameterError(msg) from None
+    if not (-90 <= lat <= 90 and -180 <= lon <= 180):
+        msg = f"point ({lat}, {lon}) is not a (lat, lon) pair in degrees"
+        raise InvalidParameterError(msg)
+    return lat, lon
+
+
+@contextlib.contextmanager
+def _settings(**values: Any) -> Iterator[None]:
+    """Temporarily set ``osmnx.settings`` attributes (restored afterwards)."""
+    ox = _osmnx()
+    old = {k: getattr(ox.settings, k) for k in values}
+    try:
+        for k, v in values.items():
+            setattr(ox.settings, k, v)
+        yield
+    finally:
+        for k, v in old.items():
+            setattr(ox.settings, k, v)
+
+
+def _online(func, args: tuple, kwargs: dict, what: str, cache_folder) -> nx.MultiDiGraph:
+    """Call an osmnx downloader; network failures become one-line oopgis errors."""
+    import requests
+
+    ox = _osmnx()
+    extra = {} if cache_folder is None else {"cache_folder": str(cache_folder)}
+    try:
+        with _settings(**extra):
+            return func(*args, **kwargs)
+    except requests.exceptions.RequestException as exc:
+        msg = (
+            f"cannot reach OpenStreetMap (Nominatim/Overpass) for {what}: "
+            f"{type(exc).__name__}; {_OFFLINE_HINT}"
+        )
+        raise SourceUnavailableError(msg) from None
+    except ox._errors.InsufficientResponseError as exc:
+        msg = f"OpenStreetMap returned no street network for {what}: {_first_line(exc)}"
+        raise NetworkError(msg) from None
+    except (ValueError, TypeError) as exc:
+        msg = f"osmnx refused the query for {what}: {_first_line(exc)}"
+        raise InvalidParameterError(msg) from None
+
+
+def _pbf_to_xml(src: Path, dest: Path) -> None:
+    """Copy every object of a PBF file into an OSM XML file (pyosmium)."""
+    try:
+        import osmium
+    except ImportError:  # pragma: no cover - a dependency
+        msg = "reading .osm.pbf needs pyosmium: pip install osmium"
+        raise InputFileError(msg) from None
+    try:
+        with osmium.SimpleWriter(str(dest)) as writer:
+            for obj in osmium.FileProcessor(str(src)):
+                writer.add(obj)
+    except Exception as exc:  # libosmium raises RuntimeError subclasses for corrupt input
+        msg = f"cannot read OSM PBF file {str(src)!r} (truncated or corrupt?): {_first_line(exc)}"
+        raise InputFileError(msg) from None
+
+
+def _read_xml(
+    xml: Path, shown: Path, network_type: str | None, simplify: bool, retain_all: bool
+) -> nx.MultiDiGraph:
+    ox = _osmnx()
+    try:
+        if network_type is None:
+            G = ox.graph_from_xml(xml, simplify=simplify, retain_all=retain_all)
+        else:
+            flt = _parse_filter(ox._overpass._get_network_filter(network_type))
+            keys = sorted({k for k, _, _ in flt} | set(ox.settings.useful_tags_way))
+            with _settings(useful_tags_way=keys):
+                G = ox.graph_from_xml(xml, simplify=False, retain_all=True)
+            drop = [(u, v, k) for u, v, k, d in G.edges(keys=True, data=True)
+                    if not _keep(d, flt)]  # fmt: skip
+            G.remove_edges_from(drop)
+            G.remove_nodes_from([n for n in list(G.nodes) if G.degree(n) == 0])
+            if G.number_of_nodes() and not retain_all:
+                G = ox.truncate.largest_component(G, strongly=False)
+            if simplify and G.number_of_edges():
+                G = ox.simplify_graph(G)
+    except Exception as exc:  # bz2 EOFError, SAX parse errors, osmnx errors on empty data...
+        msg = (
+            f"cannot read OSM file {str(shown)!r} (unreadable, truncated or without streets): "
+            f"{type(exc).__name__}: {_first_line(exc)}"
+        )
+        raise InputFileError(msg) from None
+    if G.number_of_edges() == 0:
+        what = f"no {network_type} street" if network_type else "no street"
+        msg = f"OSM file {str(shown)!r} has {what} ways"
+        raise InputFileError(msg)
+    return G
+
+
+_FILTER = re.compile(r'\["([^"]+)"(?:(!?~)"([^"]*)")?\]')
+
+
+def _parse_filter(text: str) -> list[tuple[str, str | None, re.Pattern | None]]:
+    """Overpass tag filters ``["k"]``, ``["k"~"re"]``, ``["k"!~"re"]`` as (key, op, regex)."""
+    return [(k, op or None, re.compile(rx) if op else None) for k, op, rx in _FILTER.findall(text)]
+
+
+def _keep(data: dict, flt) -> bool:
+    """Overpass semantics: ``["k"]`` needs the tag; ``!~`` passes when absent or not matching;
+    ``~`` needs a matching value (regexes search, unanchored)."""
+    for key, op, rx in flt:
+        value = data.get(key)
+        values = [] if value is None else [str(v) for v in np.atleast_1d(value)]
+        if op is None:
+            if not values:
+                return False
+        elif op == "!~":
+            if any(rx.search(v) for v in values):
+                return False
+        elif not any(rx.search(v) for v in values):
+            return False
+    return True
+
+
+def _polygon_file(path: Path) -> tuple[BaseGeometry, pyproj.CRS]:
+    from ..window import Window
+
+    win = Window.from_file(path, to_crs=None)  # validates and reprojects to a metric CRS
+    return win.geometry, win.crs

@@ -1,0 +1,268 @@
+"""Raster grids (rasterio): 8-adjacency networks of passable cells, e.g. navigable water."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pyproj
+
+from ..errors import CRSError, InputFileError, InvalidParameterError, NetworkError
+from ..network import Network, _as_crs
+
+#: Largest raster (cells) turned into a network; larger grids should be cropped or coarsened.
+MAX_CELLS = 25_000_000
+
+
+def network_from_raster(
+    path: str | Path,
+    *,
+    band: int = 1,
+    passable: Iterable[float] | float | None = None,
+    below: float | None = None,
+    above: float | None = None,
+    cost: bool = False,
+    corner_cutting: bool = False,
+    largest_component: bool = False,
+    crs: Any = None,
+    to_crs: Any = None,
+    name: str | None = None,
+    attribution: str = "",
+) -> Network:
+    """Build the 8-adjacency network of the passable cells of a raster band.
+
+    Nodes are the centres of the passable cells (id ``row · width + col``); edges join each
+    passable cell to its passable horizontal, vertical and diagonal neighbours. Cells are
+    passable
+
+    - by value set: ``passable=0`` (the water of a 1 = land / 0 = water mask) or several values;
+    - by threshold: ``below=z`` (value < z, e.g. bathymetry ``z < −draught``) and/or
+      ``above=z`` (value > z);
+    - as a cost surface (``cost=True``): every valid cell with a value > 0 (restricted further
+      by ``below``/``above`` when given); an edge's length is its geometric length times the
+      mean cost of its two cells. Costs below 1 would make the straight-line A* heuristic
+      overestimate, so the network then uses ``heuristic="none"`` (plain Dijkstra); with all
+      costs >= 1 it stays Euclidean.
+
+    Nodata (the band's nodata value or mask) and NaN cells are never passable.
+
+    **Diagonals and corner cutting.** A diagonal step between two cells passes the corner that
+    the two other cells of the 2 × 2 block share. With ``corner_cutting=False`` (default) it is
+    allowed only when at least one of those two cells is passable — a vessel does not slip
+    between two land cells that touch at a corner; ``True`` allows every diagonal between
+    passable cells (plain 8-adjacency).
+
+    **Geographic rasters** (degrees) are not warped: the cell centres are projected to the
+    local UTM zone of the raster's centre (or ``to_crs``), and edge lengths are the Euclidean
+    distances between the projected centres (for a few degrees, within a fraction of a percent
+    of the geodesic). Projected rasters keep their CRS and cell centres.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        A GeoTIFF (any raster GDAL reads).
+    band : int
+        1-based band index.
+    passable, below, above, cost
+        The passability rule, see above (at least one of ``passable``, ``below``, ``above``
+        or ``cost``).
+    corner_cutting : bool
+        Allow diagonals between two blocked cells (see above).
+    largest_component : bool
+        Keep only the largest connected component (e.g. the open sea, not inland ponds).
+    crs : pyproj.CRS-like, optional
+        The raster's CRS when the file declares none.
+    to_crs : pyproj.CRS-like, optional
+        Metric CRS of the network (default: the raster's, or its local UTM zone).
+    name, attribution : str, optional
+        Network name (default the file name) and data attribution for output files.
+
+    Returns
+    -------
+    Network
+
+    Raises
+    ------
+    oopgis.errors.InputFileError
+        Missing or unreadable file, bad band.
+    oopgis.errors.NetworkError
+        No passable cell.
+    """
+    import rasterio
+
+    path = Path(path)
+    if passable is None and below is None and above is None and not cost:
+        msg = "give a passability rule: passable values, below/above thresholds, or cost=True"
+        raise InvalidParameterError(msg)
+    if passable is not None and cost:
+        msg = "passable values and cost=True exclude each other (a cost surface has values)"
+        raise InvalidParameterError(msg)
+    if not path.is_file():
+        msg = f"raster file {str(path)!r} does not exist"
+        raise InputFileError(msg)
+    try:
+        with rasterio.open(path) as src:
+            if not 1 <= int(band) <= src.count:
+                msg = f"raster {str(path)!r} has bands 1..{src.count}, not {band!r}"
+                raise InputFileError(msg)
+            if src.width * src.height > MAX_CELLS:
+                msg = (
+                    f"raster {str(path)!r} has {src.width * src.height} cells, over {MAX_CELLS}; "
+                    "crop or coarsen it first"
+                )
+                raise InputFileError(msg)
+            data = src.read(int(band), masked=True)
+            transform = src.transform
+            src_crs = _as_crs(src.crs) if src.crs is not None else _as_crs(crs)
+    except InputFileError:
+        raise
+    except Exception as exc:  # rasterio raises RasterioIOError and friends
+        text = str(exc).strip().splitlines()
+        msg = f"cannot read raster {str(path)!r}: {text[0] if text else type(exc).__name__}"
+        raise InputFileError(msg) from None
+    if src_crs is None:
+        msg = f"raster {str(path)!r} declares no CRS; give its CRS (crs=...)"
+        raise CRSError(msg)
+    values = np.asarray(data.filled(np.nan) if data.dtype.kind == "f" else data.data)
+    valid = ~np.ma.getmaskarray(data)
+    if values.dtype.kind == "f":
+        valid &= np.isfinite(values)
+    mask = _passable(values, valid, passable, below, above, cost)
+    rule = _rule_text(passable, below, above, cost)
+    if not mask.any():
+        msg = f"raster {str(path)!r} has no passable cell ({rule}, nodata excluded)"
+        raise NetworkError(msg)
+
+    height, width = mask.shape
+    rows, cols = np.nonzero(mask)
+    cell_id = rows.astype(np.int64) * width + cols
+    index = np.full(mask.shape, -1, dtype=np.int64)
+    index[rows, cols] = np.arange(len(rows))
+    pairs = _adjacency(mask, index, corner_cutting)
+
+    # cell centres, projected when the raster is geographic
+    t = transform
+    cc, rr = cols + 0.5, rows + 0.5
+    x = t.a * cc + t.b * rr + t.c
+    y = t.d * cc + t.e * rr + t.f
+    target = _target(src_crs, to_crs, x, y)
+    if not target.equals(src_crs):
+        tr = pyproj.Transformer.from_crs(src_crs, target, always_xy=True)
+        x, y = tr.transform(x, y)
+    xy = np.column_stack([x, y])
+    length = np.hypot(*(xy[pairs[:, 1]] - xy[pairs[:, 0]]).T)
+    heuristic = "euclidean"
+    if cost:
+        c = values[rows, cols].astype(np.float64)
+        length = length * 0.5 * (c[pairs[:, 0]] + c[pairs[:, 1]])
+        if c.min() < 1:
+            heuristic = "none"
+    if largest_component and len(pairs):
+        keep = _largest(len(xy), pairs)
+        remap = np.full(len(xy), -1, dtype=np.int64)
+        remap[keep] = np.arange(len(keep))
+        ok = (remap[pairs[:, 0]] >= 0) & (remap[pairs[:, 1]] >= 0)
+        pairs, length = remap[pairs[ok]], length[ok]
+        xy, cell_id = xy[keep], cell_id[keep]
+    elif largest_component:
+        xy, cell_id = xy[:1], cell_id[:1]
+    return Network.from_arrays(
+        xy,
+        pairs,
+        length=length,
+        crs=target,
+        node_ids=cell_id,
+        heuristic=heuristic,
+        name=name or path.name,
+        attribution=attribution,
+    )
+
+
+def raster_components(network: Network) -> np.ndarray:
+    """Sizes of the connected components of a network, largest first."""
+    from scipy.sparse.csgraph import connected_components
+
+    _, labels = connected_components(
+        _adjacency_matrix(network.n_nodes, network.edges), directed=False
+    )
+    return np.sort(np.bincount(labels))[::-1]
+
+
+def _passable(values, valid, passable, below, above, cost) -> np.ndarray:
+    mask = valid.copy()
+    with np.errstate(invalid="ignore"):
+        if passable is not None:
+            vals = np.atleast_1d(np.asarray(passable, dtype=np.float64))
+            mask &= np.isin(values, vals)
+        if below is not None:
+            mask &= values < float(below)
+        if above is not None:
+            mask &= values > float(above)
+        if cost:
+            mask &= values > 0
+    return mask
+
+
+def _rule_text(passable, below, above, cost) -> str:
+    parts = []
+    if passable is not None:
+        parts.append(f"passable values {list(np.atleast_1d(passable))}")
+    if below is not None:
+        parts.append(f"value < {below}")
+    if above is not None:
+        parts.append(f"value > {above}")
+    if cost:
+        parts.append("cost > 0")
+    return ", ".join(parts)
+
+
+def _adjacency(mask: np.ndarray, index: np.ndarray, corner_cutting: bool) -> np.ndarray:
+    """``(E, 2)`` node pairs of the 8-adjacency among passable cells."""
+    m = mask
+    parts = []
+
+    def add(sel, a, b):
+        parts.append(np.column_stack([a[sel], b[sel]]))
+
+    add(m[:, :-1] & m[:, 1:], index[:, :-1], index[:, 1:])  # east
+    add(m[:-1, :] & m[1:, :], index[:-1, :], index[1:, :])  # south
+    d1 = m[:-1, :-1] & m[1:, 1:]  # south-east
+    d2 = m[:-1, 1:] & m[1:, :-1]  # south-west
+    if not corner_cutting:
+        d1 &= m[:-1, 1:] | m[1:, :-1]
+        d2 &= m[:-1, :-1] | m[1:, 1:]
+    add(d1, index[:-1, :-1], index[1:, 1:])
+    add(d2, index[:-1, 1:], index[1:, :-1])
+    return np.concatenate(parts).astype(np.int64)
+
+
+def _adjacency_matrix(n: int, pairs: np.ndarray):
+    from scipy.sparse import coo_matrix
+
+    return coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
+
+
+def _largest(n: int, pairs: np.ndarray) -> np.ndarray:
+    from scipy.sparse.csgraph import connected_components
+
+    _, labels = connected_components(_adjacency_matrix(n, pairs), directed=False)
+    big = np.argmax(np.bincount(labels))
+    return np.flatnonzero(labels == big)
+
+
+def _target(src: pyproj.CRS, to_crs: Any, x: np.ndarray, y: np.ndarray) -> pyproj.CRS:
+    if to_crs is not None:
+        target = _as_crs(to_crs)
+        if target.is_geographic:
+            msg = f"target CRS {target.name!r} is geographic; networks need a metric CRS"
+            raise CRSError(msg)
+        return target
+    if not src.is_geographic:
+        return src
+    from ..window import utm_crs_for
+
+    tr = pyproj.Transformer.from_crs(src, "EPSG:4326", always_xy=True)
+    lon, lat = tr.transform(0.5 * (x.min() + x.max()), 0.5 * (y.min() + y.max()))
+    return utm_crs_for(lon, lat)
