@@ -77,7 +77,7 @@ def _add_pattern_options(cmd: argparse.ArgumentParser) -> argparse._ArgumentGrou
     g = cmd.add_argument_group("obstacle pattern")
     g.add_argument(
         "--pattern",
-        default="uniform",
+        default=None,
         choices=["uniform", "poisson", "strauss", "matern", "thomas"],
         help="point process placing the disk centres (default: uniform)",
     )
@@ -120,7 +120,7 @@ def _composition_from(args: argparse.Namespace, window):
     from .obstacles import build_composition
 
     return build_composition(
-        args.pattern,
+        args.pattern or "uniform",
         window,
         n_true=args.n_true,
         n_false=args.n_false,
@@ -138,9 +138,193 @@ def _composition_from(args: argparse.Namespace, window):
 
 
 def _pattern_info(args: argparse.Namespace) -> dict:
-    keys = ("pattern", "composition", "n_true", "n_false", "n", "true_share", "d", "gamma",
-            "proposals", "kappa", "r0", "sigma", "mu")  # fmt: skip
-    return {k: getattr(args, k) for k in keys if getattr(args, k) is not None}
+    keys = (
+        "pattern",
+        "composition",
+        "n_true",
+        "n_false",
+        "n",
+        "true_share",
+        "d",
+        "gamma",
+        "proposals",
+        "kappa",
+        "r0",
+        "sigma",
+        "mu",
+    )
+    info = {k: getattr(args, k) for k in keys if getattr(args, k) is not None}
+    info.setdefault("pattern", "uniform")
+    return info
+
+
+_PATTERN_KEYS = (
+    "pattern",
+    "n_true",
+    "n_false",
+    "n",
+    "true_share",
+    "d",
+    "gamma",
+    "proposals",
+    "kappa",
+    "r0",
+    "sigma",
+    "mu",
+)
+_REAL_KEYS = (
+    "place",
+    "point",
+    "bbox",
+    "polygon",
+    "osm_file",
+    "graphml",
+    "lines",
+    "raster",
+    "scenario",
+)
+_AUBURN = {"auburn, al", "auburn al", "auburn, alabama", "auburn alabama"}
+
+
+def _pattern_given(args: argparse.Namespace) -> bool:
+    return any(getattr(args, k, None) is not None for k in _PATTERN_KEYS)
+
+
+def _real_requested(args: argparse.Namespace) -> bool:
+    real = [k for k in _REAL_KEYS if getattr(args, k, None) is not None]
+    if real:
+        lattice = [
+            k for k in ("size", "window", "source", "target") if getattr(args, k) is not None
+        ]
+        if lattice:
+            msg = (
+                f"--{lattice[0]} is a lattice option; on a real network use --from/--to and "
+                "--window-file/--window-factor/--path-buffer"
+            )
+            raise InvalidParameterError(msg)
+    return bool(real)
+
+
+def _floats(name: str, text: str | None, count: int) -> tuple[float, ...] | None:
+    if text is None:
+        return None
+    parts = text.split(",")
+    try:
+        if len(parts) != count:
+            raise ValueError
+        return tuple(float(p) for p in parts)
+    except ValueError:
+        msg = f"{name} must be {count} comma-separated numbers, got {text!r}"
+        raise InvalidParameterError(msg) from None
+
+
+def _scenario_dir() -> Path:
+    return Path(__file__).resolve().parents[1] / "data" / "scenarios"
+
+
+def _real_scenario(args: argparse.Namespace, sensor):
+    """Scenario, named placement (or None) and endpoint snaps for a real network."""
+    from .sources.cases import load_network, load_scenario, real_scenario
+    from .sources.endpoints import snap_point
+
+    if args.place is not None and args.place.strip().lower() in _AUBURN and args.scenario is None:
+        args.scenario = _scenario_dir() / "auburn.toml"
+        args.place = None
+    if args.scenario is not None:
+        others = [k for k in _REAL_KEYS if k != "scenario" and getattr(args, k) is not None]
+        if others:
+            msg = f"--scenario brings its own network; drop --{others[0].replace('_', '-')}"
+            raise InvalidParameterError(msg)
+        case = load_scenario(args.scenario)
+        sc = case.scenario
+        if args.radius is not None or args.cost is not None:
+            import dataclasses
+
+            sc = dataclasses.replace(
+                sc,
+                radius=sc.radius if args.radius is None else args.radius,
+                cost=sc.cost if args.cost is None else args.cost,
+            )
+        name = args.placement or ("regular" if "regular" in case.placements else None)
+        if name is None:
+            name = next((k for k, v in case.placements.items() if v.get("pattern") != "none"), None)
+        if name is not None and name not in case.placements:
+            msg = (
+                f"--placement {name!r} is not in {args.scenario}; choose one of "
+                f"{', '.join(case.placements)}"
+            )
+            raise InvalidParameterError(msg)
+        return sc, case.placements.get(name) if name else None, list(case.snaps)
+    if args.radius is None or args.cost is None:
+        msg = "on a real network give --radius and --cost (both in metres)"
+        raise InvalidParameterError(msg)
+    passable = None
+    if args.passable is not None:
+        passable = _floats("--passable", args.passable, len(args.passable.split(",")))
+    point = _floats("--point", args.point, 2)
+    bbox = _floats("--bbox", args.bbox, 4)
+    net = load_network(
+        place=args.place,
+        point=point,
+        dist=args.dist,
+        bbox=bbox,
+        polygon=args.polygon,
+        osm_file=args.osm_file,
+        graphml=args.graphml,
+        lines=args.lines,
+        raster=args.raster,
+        network_type=args.network_type,
+        layer=args.lines_layer,
+        tolerance=args.snap_tolerance,
+        passable=passable,
+        below=args.below,
+        above=args.above,
+        cost=args.cost_surface,
+        corner_cutting=args.corner_cutting,
+        largest_component=args.raster is not None or args.lines is not None,
+    )
+    xmin, ymin, xmax, ymax = net.bounds()
+    corner = max(xmax - xmin, ymax - ymin)
+    src = snap_point(
+        net,
+        _floats("--from", args.from_, 2) or (xmin, ymax),
+        name="--from",
+        max_distance=args.max_snap if args.from_ else corner,
+        largest_only=True,
+    )
+    dst = snap_point(
+        net,
+        _floats("--to", args.to, 2) or (xmax, ymin),
+        name="--to",
+        max_distance=args.max_snap if args.to else corner,
+        largest_only=True,
+    )
+    sc = real_scenario(
+        net,
+        src,
+        dst,
+        radius=args.radius,
+        cost=args.cost,
+        window_file=args.window_file,
+        factor=args.window_factor,
+        path_buffer=args.path_buffer,
+        on_network=args.on_network,
+        keep_clear=args.keep_clear,
+        sensor=sensor,
+        penalty_factor=args.penalty_factor,
+    )
+    return sc, None, [src, dst]
+
+
+def _placement_composition(placement: dict, window):
+    from .obstacles import Composition, build_composition
+    from .processes import Uniform
+
+    kw = dict(placement)
+    pattern = kw.pop("pattern", "uniform")
+    if pattern == "none":
+        return Composition.false_only(Uniform(0))
+    return build_composition(pattern, window, **kw)
 
 
 def _build_parser() -> argparse.ArgumentParser:
@@ -179,15 +363,88 @@ def _build_parser() -> argparse.ArgumentParser:
         help="Beta law of the marks of false obstacles (default: 2,6)",
     )
     n = r.add_argument_group("lattice")
-    n.add_argument("--size", type=int, default=101, help="grid points per side (default: 101)")
+    n.add_argument("--size", type=int, default=None, help="grid points per side (default: 101)")
     n.add_argument(
         "--window",
-        default="10,10,90,90",
+        default=None,
         metavar="XMIN,YMIN,XMAX,YMAX",
         help="insertion window (default: 10,10,90,90)",
     )
-    n.add_argument("--source", default="50,100", metavar="X,Y", help="start point (50,100)")
-    n.add_argument("--target", default="50,1", metavar="X,Y", help="target point (50,1)")
+    n.add_argument("--source", default=None, metavar="X,Y", help="start point (50,100)")
+    n.add_argument("--target", default=None, metavar="X,Y", help="target point (50,1)")
+    rn = r.add_argument_group(
+        "real network (instead of the lattice; everything is projected to the local UTM zone)"
+    )
+    rn.add_argument(
+        "--place",
+        help="OpenStreetMap place name (online); 'Auburn, AL' runs the "
+        "paper's downtown Auburn scenario (data/scenarios/auburn.toml)",
+    )
+    rn.add_argument("--point", metavar="LAT,LON", help="OpenStreetMap around a point (online)")
+    rn.add_argument("--dist", type=float, help="--point: half-side in metres (default 1000)")
+    rn.add_argument("--bbox", metavar="W,S,E,N", help="OpenStreetMap bounding box (online)")
+    rn.add_argument("--polygon", type=Path, metavar="FILE", help="OSM inside a polygon file")
+    rn.add_argument("--osm-file", type=Path, metavar="FILE", help=".osm, .osm.bz2 or .osm.pbf")
+    rn.add_argument("--graphml", type=Path, metavar="FILE", help="osmnx GraphML file")
+    rn.add_argument("--lines", type=Path, metavar="FILE", help="any OGR line layer")
+    rn.add_argument("--lines-layer", help="layer of --lines (default: the first)")
+    rn.add_argument(
+        "--snap-tolerance",
+        type=float,
+        default=0.5,
+        help="--lines: endpoint snapping tolerance in metres (default 0.5)",
+    )
+    rn.add_argument("--raster", type=Path, metavar="FILE", help="GeoTIFF grid of cells")
+    rn.add_argument("--passable", metavar="V[,V...]", help="--raster: passable cell values")
+    rn.add_argument("--below", type=float, help="--raster: cells with value below this pass")
+    rn.add_argument("--above", type=float, help="--raster: cells with value above this pass")
+    rn.add_argument(
+        "--cost-surface",
+        action="store_true",
+        help="--raster: values are costs; edge weight = length x mean cost",
+    )
+    rn.add_argument(
+        "--corner-cutting",
+        action="store_true",
+        help="--raster: allow diagonals between two blocked cells",
+    )
+    rn.add_argument("--network-type", help="OSM network type (drive, walk, all, ...)")
+    rn.add_argument(
+        "--scenario",
+        type=Path,
+        metavar="FILE.toml",
+        help="a case-study scenario file (data/scenarios/)",
+    )
+    rn.add_argument("--placement", help="named placement of --scenario (default: regular)")
+    rn.add_argument(
+        "--from",
+        dest="from_",
+        metavar="A,B",
+        help="start: lon,lat or x,y in the network CRS (default: north-west corner)",
+    )
+    rn.add_argument(
+        "--to", metavar="A,B", help="target: lon,lat or x,y (default: south-east corner)"
+    )
+    rn.add_argument("--max-snap", type=float, help="largest endpoint snap distance (metres)")
+    rn.add_argument(
+        "--window-file", type=Path, metavar="FILE", help="insertion window polygons (any CRS)"
+    )
+    rn.add_argument(
+        "--window-factor", type=float, help="window = the network's extent scaled by this factor"
+    )
+    rn.add_argument(
+        "--path-buffer",
+        type=float,
+        help="window = the obstacle-free shortest path buffered by these metres",
+    )
+    rn.add_argument(
+        "--on-network",
+        action="store_true",
+        help="obstacle centres on the network's lines (length-weighted)",
+    )
+    rn.add_argument(
+        "--keep-clear", type=float, help="no obstacle centre within these metres of either endpoint"
+    )
     p = r.add_argument_group("policy and runs")
     p.add_argument(
         "--policy",
@@ -284,8 +541,13 @@ def _add_analyze_parser(sub) -> None:
             "REPORT_DIR/report.html with figures/*.png and tables/*.csv|json, atomically."
         ),
     )
-    an.add_argument("results", type=Path, nargs="+", metavar="RESULTS_DIR",
-                    help="sweep directories (oopgis sweep --out)")  # fmt: skip
+    an.add_argument(
+        "results",
+        type=Path,
+        nargs="+",
+        metavar="RESULTS_DIR",
+        help="sweep directories (oopgis sweep --out)",
+    )
     an.add_argument(
         "--out",
         type=Path,
@@ -304,8 +566,12 @@ def _add_analyze_parser(sub) -> None:
     )
     an.add_argument("--seed", type=int, default=0, help="seed of subsamples and forests (0)")
     an.add_argument("--json", action="store_true", help="print one JSON object on stdout")
-    an.add_argument("--progress", default="auto", choices=["auto", "text", "none"],
-                    help="progress messages on stderr (default: on terminals)")  # fmt: skip
+    an.add_argument(
+        "--progress",
+        default="auto",
+        choices=["auto", "text", "none"],
+        help="progress messages on stderr (default: on terminals)",
+    )
     an.set_defaults(func=_cmd_analyze)
 
 
@@ -327,13 +593,27 @@ def _cmd_analyze(args: argparse.Namespace) -> int:
             sys.stderr.write(f"oopgis: {message}\n")
             sys.stderr.flush()
 
-    out = build_report(args.results, args.out, log=args.log_cost,
-                       max_rows=args.max_rows or None, seed=args.seed, progress=say)  # fmt: skip
+    out = build_report(
+        args.results,
+        args.out,
+        log=args.log_cost,
+        max_rows=args.max_rows or None,
+        seed=args.seed,
+        progress=say,
+    )
     meta = json.loads((out / "report.json").read_text(encoding="utf-8"))
     if args.json:
-        print(json.dumps({"out": str(out), "report": str(out / "report.html"),
-                          "figures": meta["figures"], "tables": meta["tables"],
-                          "seconds": meta["seconds"]}))  # fmt: skip
+        print(
+            json.dumps(
+                {
+                    "out": str(out),
+                    "report": str(out / "report.html"),
+                    "figures": meta["figures"],
+                    "tables": meta["tables"],
+                    "seconds": meta["seconds"],
+                }
+            )
+        )
     else:
         print(
             f"{len(meta['figures'])} figures, {len(meta['tables'])} tables in "
@@ -530,9 +810,13 @@ def _cmd_sample(args: argparse.Namespace) -> int:
         window = Window.rectangle(*_bounds("--window", args.window))
     composition = _composition_from(args, window)
     field = sample_field(
-        window, composition, trial_rng(args.seed, 0), radius=args.radius, cost=args.cost,
+        window,
+        composition,
+        trial_rng(args.seed, 0),
+        radius=args.radius,
+        cost=args.cost,
         sensor=sensor,
-    )  # fmt: skip
+    )
     diag = {k: v for k, v in field.meta.get("diagnostics", {}).items() if not k.endswith("trace")}
     summary = {"n": len(field), "n_true": field.n_true, "n_false": field.n_false, **diag}
     run = {
@@ -596,28 +880,43 @@ def _cmd_route(args: argparse.Namespace) -> int:
         io.check_writable(args.png, suffixes=(".png",))
     if args.table is not None:
         io.check_writable(args.table, suffixes=(".parquet", ".csv"))
-    radius = 4.5 if args.radius is None else args.radius
-    cost = 5.0 if args.cost is None else args.cost
-    scenario = paper_scenario(
-        size=args.size,
-        source=_pair("--source", args.source),
-        target=_pair("--target", args.target),
-        window=_bounds("--window", args.window),
-        radius=radius,
-        cost=cost,
-        sensor=sensor,
-        penalty_factor=args.penalty_factor,
-    )
-    composition = _composition_from(args, scenario.window)
+    real = _real_requested(args)
+    placement = None
+    snaps: list = []
+    if real:
+        scenario, placement, snaps = _real_scenario(args, sensor)
+        radius, cost = scenario.radius, scenario.cost
+    else:
+        radius = 4.5 if args.radius is None else args.radius
+        cost = 5.0 if args.cost is None else args.cost
+        scenario = paper_scenario(
+            size=101 if args.size is None else args.size,
+            source=_pair("--source", args.source or "50,100"),
+            target=_pair("--target", args.target or "50,1"),
+            window=_bounds("--window", args.window or "10,10,90,90"),
+            radius=radius,
+            cost=cost,
+            sensor=sensor,
+            penalty_factor=args.penalty_factor,
+        )
+    if placement is not None and not _pattern_given(args):
+        composition = _placement_composition(placement, scenario.window)
+    else:
+        composition = _composition_from(args, scenario.window)
     # a zero-size field cannot fail validation later; check radius/cost on the field itself
     from .obstacles import ObstacleField
 
     ObstacleField(centers=[[0.0, 0.0]], radius=radius, truth=[False], p=[0.5], cost=cost)
 
+    for role, snap in zip(("source", "target"), snaps, strict=False):
+        sys.stderr.write(
+            f"oopgis: {role} snapped to node {snap.node} ({snap.distance:.1f} m away)\n"
+        )
     reps = args.reps or 1
     run_info = {
         "command": "route",
         "scenario": scenario.name,
+        "network": scenario.network.name,
         **_pattern_info(args),
         "radius": radius,
         "cost": cost,
