@@ -11,11 +11,10 @@ import subprocess
 import pyogrio
 import pytest
 import shapely
+from conftest import _shared_file
 
 from oopgis.cli import main
 from oopgis.sources.cases import load_network
-
-from conftest import _shared_file
 
 LAYERS = {"network_edges", "window", "obstacles", "route", "route_legs", "disambiguations",
           "endpoints", "run"}  # fmt: skip
