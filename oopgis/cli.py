@@ -275,6 +275,8 @@ def _real_scenario(args: argparse.Namespace, sensor):
         raster=args.raster,
         network_type=args.network_type,
         layer=args.lines_layer,
+        cost_field=args.cost_field,
+        oneway_field=args.oneway_field,
         tolerance=args.snap_tolerance,
         passable=passable,
         below=args.below,
@@ -393,6 +395,12 @@ def _build_parser() -> argparse.ArgumentParser:
         type=float,
         default=0.5,
         help="--lines: endpoint snapping tolerance in metres (default 0.5)",
+    )
+    rn.add_argument("--cost-field", help="--lines: numeric field whose value replaces the length")
+    rn.add_argument(
+        "--oneway-field",
+        help="--lines: one-way field (networks are undirected: one-way edges are kept two-way, "
+        "with a warning)",
     )
     rn.add_argument("--raster", type=Path, metavar="FILE", help="GeoTIFF grid of cells")
     rn.add_argument("--passable", metavar="V[,V...]", help="--raster: passable cell values")
