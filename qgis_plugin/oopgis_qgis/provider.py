@@ -1,0 +1,70 @@
+"""The ``oopgis`` Processing provider and its setting (the path of the oopgis command)."""
+
+import os
+import shutil
+
+from qgis.core import QgsProcessingProvider
+
+from . import runner
+
+SETTING = runner.SETTING  # "OOPGIS_COMMAND"
+
+
+def _config():
+    """``(ProcessingConfig, Setting)`` of QGIS's Processing plugin, or ``(None, None)``."""
+    try:
+        from processing.core.ProcessingConfig import ProcessingConfig, Setting
+    except ImportError:  # Processing plugin not available: environment variable / PATH only
+        return None, None
+    return ProcessingConfig, Setting
+
+
+class OopgisProvider(QgsProcessingProvider):
+    """Obstacle sampling, RD routing and what-if studies through the oopgis command."""
+
+    def id(self):
+        return "oopgis"
+
+    def name(self):
+        return "oopgis"
+
+    def longName(self):  # noqa: N802
+        return "oopgis (obstacle placement and Reset Disambiguation routing)"
+
+    def icon(self):
+        return QgsProcessingProvider.icon(self)
+
+    def load(self):
+        config, setting = _config()
+        if config is not None:
+            config.settingIcons[self.name()] = self.icon()
+            config.addSetting(
+                setting(
+                    self.name(),
+                    SETTING,
+                    "oopgis command (empty: found on PATH; the environment variable "
+                    "OOPGIS_COMMAND takes precedence)",
+                    shutil.which("oopgis") or "",
+                    valuetype=setting.FILE,
+                )
+            )
+            config.readSettings()
+        self.refreshAlgorithms()
+        return True
+
+    def unload(self):
+        config, _ = _config()
+        if config is not None:
+            try:
+                config.removeSetting(SETTING)
+            except Exception:  # noqa: BLE001 (never registered)
+                pass
+
+    def loadAlgorithms(self):  # noqa: N802
+        from .algorithms import RdRoute, SampleObstacles, WhatIf
+
+        for alg in (SampleObstacles(), RdRoute(), WhatIf()):
+            self.addAlgorithm(alg)
+
+    def versionInfo(self):  # noqa: N802
+        return os.environ.get(SETTING, "") or "oopgis"
