@@ -912,14 +912,7 @@ class MaternCluster(PointProcess):
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "r0", _validate.real("r0", self.r0, positive=True))
-        object.__setattr__(self, "mu", _validate.real("mu", self.mu, minimum=0.0))
-        if (self.kappa is None) == (self.parents is None):
-            msg = "give exactly one of kappa (parents per unit area) and parents (in the window)"
-            raise InvalidParameterError(msg)
-        for name in ("kappa", "parents"):
-            v = getattr(self, name)
-            if v is not None:
-                object.__setattr__(self, name, _validate.real(name, v, minimum=0.0))
+        _check_cluster(self)
 
     def intensity(self, window: Window) -> float:
         """Parent intensity per unit area in ``window``."""
@@ -930,21 +923,11 @@ class MaternCluster(PointProcess):
         kappa = self.intensity(window)
         if isinstance(window, LineSupport):
             return _cluster_on_lines(window, kappa, self.r0, self.mu, None, rng)
-        big = window.dilate(self.r0)
-        n_par = _poisson_count(kappa * big.area, rng, "parents")
-        par = uniform_points(big, n_par, rng)
-        counts = rng.poisson(self.mu, size=n_par)
-        total = int(counts.sum())
-        if total > MAX_POINTS:
-            msg = f"the pattern would hold {total} points, over the maximum of {MAX_POINTS}"
-            raise InvalidParameterError(msg)
+        par, counts, total = _parents(window, kappa, self.r0, self.mu, rng)
         rad = self.r0 * np.sqrt(rng.random(total))
         ang = 2.0 * np.pi * rng.random(total)
-        xy = np.repeat(par, counts, axis=0) + np.column_stack([rad * np.cos(ang),
-                                                               rad * np.sin(ang)])  # fmt: skip
-        keep = window.contains(xy)
-        info = {"parents": n_par, "offspring": total, "n": int(keep.sum()), "intensity": kappa}
-        return Pattern(xy[keep], info)
+        offset = np.column_stack([rad * np.cos(ang), rad * np.sin(ang)])
+        return _clustered(window, par, counts, offset, kappa)
 
 
 @dataclass(frozen=True)
@@ -977,14 +960,7 @@ class Thomas(PointProcess):
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "sigma", _validate.real("sigma", self.sigma, positive=True))
-        object.__setattr__(self, "mu", _validate.real("mu", self.mu, minimum=0.0))
-        if (self.kappa is None) == (self.parents is None):
-            msg = "give exactly one of kappa (parents per unit area) and parents (in the window)"
-            raise InvalidParameterError(msg)
-        for name in ("kappa", "parents"):
-            v = getattr(self, name)
-            if v is not None:
-                object.__setattr__(self, name, _validate.real(name, v, minimum=0.0))
+        _check_cluster(self)
 
     def intensity(self, window: Window) -> float:
         """Parent intensity per unit area in ``window``."""
@@ -995,18 +971,9 @@ class Thomas(PointProcess):
         kappa = self.intensity(window)
         if isinstance(window, LineSupport):
             return _cluster_on_lines(window, kappa, 4.0 * self.sigma, self.mu, self.sigma, rng)
-        big = window.dilate(4.0 * self.sigma)
-        n_par = _poisson_count(kappa * big.area, rng, "parents")
-        par = uniform_points(big, n_par, rng)
-        counts = rng.poisson(self.mu, size=n_par)
-        total = int(counts.sum())
-        if total > MAX_POINTS:
-            msg = f"the pattern would hold {total} points, over the maximum of {MAX_POINTS}"
-            raise InvalidParameterError(msg)
-        xy = np.repeat(par, counts, axis=0) + rng.normal(0.0, self.sigma, size=(total, 2))
-        keep = window.contains(xy)
-        info = {"parents": n_par, "offspring": total, "n": int(keep.sum()), "intensity": kappa}
-        return Pattern(xy[keep], info)
+        par, counts, total = _parents(window, kappa, 4.0 * self.sigma, self.mu, rng)
+        offset = rng.normal(0.0, self.sigma, size=(total, 2))
+        return _clustered(window, par, counts, offset, kappa)
 
 
 def _cluster_on_lines(
@@ -1057,6 +1024,41 @@ def _cluster_on_lines(
     keep = Window.contains(support, xy)
     info = {"parents": n_par, "offspring": total, "n": int(keep.sum()), "intensity": kappa,
             "support": "lines"}  # fmt: skip
+    return Pattern(xy[keep], info)
+
+
+def _check_cluster(proc) -> None:
+    """Shared validation of the cluster processes' ``mu`` and parent intensity."""
+    object.__setattr__(proc, "mu", _validate.real("mu", proc.mu, minimum=0.0))
+    if (proc.kappa is None) == (proc.parents is None):
+        msg = "give exactly one of kappa (parents per unit area) and parents (in the window)"
+        raise InvalidParameterError(msg)
+    for name in ("kappa", "parents"):
+        v = getattr(proc, name)
+        if v is not None:
+            object.__setattr__(proc, name, _validate.real(name, v, minimum=0.0))
+
+
+def _parents(window: Window, kappa: float, reach: float, mu: float, rng: np.random.Generator):
+    """Poisson parents on the window dilated by ``reach`` and their Poisson(mu) offspring counts
+    (draw order: parent count, parent positions, offspring counts)."""
+    big = window.dilate(reach)
+    n_par = _poisson_count(kappa * big.area, rng, "parents")
+    par = uniform_points(big, n_par, rng)
+    counts = rng.poisson(mu, size=n_par)
+    total = int(counts.sum())
+    if total > MAX_POINTS:
+        msg = f"the pattern would hold {total} points, over the maximum of {MAX_POINTS}"
+        raise InvalidParameterError(msg)
+    return par, counts, total
+
+
+def _clustered(window: Window, par: np.ndarray, counts: np.ndarray, offset: np.ndarray,
+               kappa: float) -> Pattern:  # fmt: skip
+    """Offspring = parents repeated by their counts + offsets, those in the window kept."""
+    xy = np.repeat(par, counts, axis=0) + offset
+    keep = window.contains(xy)
+    info = {"parents": len(par), "offspring": len(xy), "n": int(keep.sum()), "intensity": kappa}
     return Pattern(xy[keep], info)
 
 
