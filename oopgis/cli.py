@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import sys
 import time
 from pathlib import Path
@@ -1008,6 +1009,27 @@ def _print_human(result: dict, args: argparse.Namespace) -> None:
             print(f"wrote {path}")
 
 
+#: Options whose value is a comma-separated list of numbers that may start with a minus sign.
+_COORD_OPTIONS = ("--from", "--to", "--point", "--bbox", "--source", "--target", "--window")
+_NUMBERS = re.compile(r"^-\d*\.?\d+(e[-+]?\d+)?(,-?\d*\.?\d+(e[-+]?\d+)?)*$", re.IGNORECASE)
+
+
+def _glue_negative_values(argv: list[str]) -> list[str]:
+    """``--from -85.48,32.6`` → ``--from=-85.48,32.6``: argparse would read the value as an
+    option because it starts with a minus sign."""
+    out: list[str] = []
+    i = 0
+    while i < len(argv):
+        a = argv[i]
+        if a in _COORD_OPTIONS and i + 1 < len(argv) and _NUMBERS.match(argv[i + 1]):
+            out.append(f"{a}={argv[i + 1]}")
+            i += 2
+            continue
+        out.append(a)
+        i += 1
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``oopgis`` command; returns the exit code."""
     import warnings
@@ -1016,7 +1038,7 @@ def main(argv: list[str] | None = None) -> int:
     warnings.formatwarning = lambda message, category, *a, **k: f"oopgis: warning: {message}\n"
     parser = _build_parser()
     try:
-        args = parser.parse_args(argv)
+        args = parser.parse_args(_glue_negative_values(sys.argv[1:] if argv is None else argv))
     except SystemExit as exc:  # usage errors (already printed in one line), --help, --version
         return int(exc.code or 0)
     try:

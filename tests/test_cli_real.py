@@ -153,3 +153,15 @@ def test_place_offline_names_the_offline_route(capsys, tmp_path, monkeypatch):
     monkeypatch.setattr(osmnx, "graph_from_place", offline)
     _one_line_exit_2(capsys, tmp_path, "--place", "Aguascalientes, Mexico", "--radius", 20,
                      "--cost", 40, words="--osm-file")  # fmt: skip
+
+
+def test_negative_lon_lat_endpoints_need_no_equals_sign(capsys, agu):
+    # argparse alone would read "-102.28,21.87" as an option
+    args = ["route", "--osm-file", agu, "--n-true", 0, "--n-false", 0, "--radius", 10,
+            "--cost", 10, "--json"]  # fmt: skip
+    ends = ["-102.2785,21.8735", "-102.2655,21.8645"]
+    code, spaced, err = run(capsys, *args, "--from", ends[0], "--to", ends[1])
+    assert code == 0, err
+    code, glued, _ = run(capsys, *args, f"--from={ends[0]}", f"--to={ends[1]}")
+    assert code == 0 and json.loads(spaced) == json.loads(glued)
+    assert json.loads(spaced)["cost"] > 0
