@@ -138,27 +138,6 @@ def _composition_from(args: argparse.Namespace, window):
     )
 
 
-def _pattern_info(args: argparse.Namespace) -> dict:
-    keys = (
-        "pattern",
-        "composition",
-        "n_true",
-        "n_false",
-        "n",
-        "true_share",
-        "d",
-        "gamma",
-        "proposals",
-        "kappa",
-        "r0",
-        "sigma",
-        "mu",
-    )
-    info = {k: getattr(args, k) for k in keys if getattr(args, k) is not None}
-    info.setdefault("pattern", "uniform")
-    return info
-
-
 _PATTERN_KEYS = (
     "pattern",
     "n_true",
@@ -173,6 +152,15 @@ _PATTERN_KEYS = (
     "sigma",
     "mu",
 )
+
+
+def _pattern_info(args: argparse.Namespace) -> dict:
+    keys = ("composition", *_PATTERN_KEYS)
+    info = {k: getattr(args, k) for k in keys if getattr(args, k) is not None}
+    info.setdefault("pattern", "uniform")
+    return info
+
+
 _REAL_KEYS = (
     "place",
     "point",
@@ -185,6 +173,15 @@ _REAL_KEYS = (
     "scenario",
 )
 _AUBURN = {"auburn, al", "auburn al", "auburn, alabama", "auburn alabama"}
+
+
+def _sensor_from(args: argparse.Namespace):
+    from .obstacles import SensorModel
+
+    return SensorModel(
+        true_beta=_pair("--true-beta", args.true_beta),
+        false_beta=_pair("--false-beta", args.false_beta),
+    )
 
 
 def _pattern_given(args: argparse.Namespace) -> bool:
@@ -802,13 +799,10 @@ def _duration(seconds: float) -> str:
 def _cmd_sample(args: argparse.Namespace) -> int:
     from . import io
     from .experiment import trial_rng
-    from .obstacles import SensorModel, sample_field
+    from .obstacles import sample_field
     from .window import Window
 
-    sensor = SensorModel(
-        true_beta=_pair("--true-beta", args.true_beta),
-        false_beta=_pair("--false-beta", args.false_beta),
-    )
+    sensor = _sensor_from(args)
     if args.seed < 0:
         msg = f"--seed must be >= 0, got {args.seed}"
         raise InvalidParameterError(msg)
@@ -863,14 +857,10 @@ def _json_default(value):
 def _cmd_route(args: argparse.Namespace) -> int:
     from . import io
     from .experiment import Realization, realize, rep_row, summarize, traverse, trial_rng
-    from .obstacles import SensorModel
     from .sources.lattice import paper_scenario
 
     # validate everything, and every output path, before any work
-    sensor = SensorModel(
-        true_beta=_pair("--true-beta", args.true_beta),
-        false_beta=_pair("--false-beta", args.false_beta),
-    )
+    sensor = _sensor_from(args)
     if args.reps is not None and args.reps < 1:
         msg = f"--reps must be >= 1, got {args.reps}"
         raise InvalidParameterError(msg)

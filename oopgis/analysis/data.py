@@ -210,3 +210,26 @@ def require(study: Study, columns: list[str], *, what: str) -> None:
         if study.rows[c].nunique() < 2:
             msg = f"{study.source or study.name}: {what} needs {c!r} to vary, it is constant"
             raise AnalysisError(msg)
+
+
+def check_varying(frame: pd.DataFrame, predictors: list[str], *, what: str) -> None:
+    """Raise :class:`AnalysisError` unless ``predictors`` is non-empty and each one varies."""
+    if not predictors:
+        msg = f"{what} needs at least one varying predictor"
+        raise AnalysisError(msg)
+    for c in predictors:
+        if frame[c].nunique() < 2:
+            msg = f"{what} needs {c!r} to vary, it is constant"
+            raise AnalysisError(msg)
+
+
+def subsample(
+    frame: pd.DataFrame, max_rows: int | None, seed: int
+) -> tuple[pd.DataFrame, list[str]]:
+    """A seeded uniform subsample of at most ``max_rows`` rows (row order kept), and a note."""
+    n_total = len(frame)
+    if max_rows is None or n_total <= max_rows:
+        return frame, []
+    idx = np.random.default_rng(seed).choice(n_total, size=max_rows, replace=False)
+    note = f"fitted on a uniform subsample of {max_rows} of {n_total} rows (seed {seed})"
+    return frame.iloc[np.sort(idx)], [note]

@@ -10,6 +10,7 @@ import numpy as np
 import pandas as pd
 
 from ..errors import AnalysisError
+from .data import check_varying, subsample
 
 #: Two-sided 5 % normal critical value used by the elimination rule.
 Z_CRIT = 1.959963984540054
@@ -197,20 +198,8 @@ def robust_regression(
         if c not in frame:
             msg = f"robust regression needs the column {c!r}, which is missing"
             raise AnalysisError(msg)
-    if not predictors:
-        msg = "robust regression needs at least one varying predictor"
-        raise AnalysisError(msg)
-    for c in predictors:
-        if frame[c].nunique() < 2:
-            msg = f"robust regression needs {c!r} to vary, it is constant"
-            raise AnalysisError(msg)
-    n_total = len(frame)
-    sub = frame
-    notes = []
-    if max_rows is not None and n_total > max_rows:
-        idx = np.random.default_rng(seed).choice(n_total, size=max_rows, replace=False)
-        sub = frame.iloc[np.sort(idx)]
-        notes.append(f"fitted on a uniform subsample of {max_rows} of {n_total} rows (seed {seed})")
+    check_varying(frame, predictors, what="robust regression")
+    sub, notes = subsample(frame, max_rows, seed)
     y = sub[response].to_numpy(dtype=np.float64)
     if log:
         if np.any(y <= 0):
@@ -278,7 +267,7 @@ def robust_regression(
         ols_rse=ols_rse,
         robust_rse=scale,
         n=len(y),
-        n_total=n_total,
+        n_total=len(frame),
         rule=rule,
         iterations=iters,
         notes=notes,

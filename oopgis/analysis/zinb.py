@@ -10,6 +10,7 @@ import pandas as pd
 from scipy import stats
 
 from ..errors import AnalysisError
+from .data import check_varying, subsample
 
 
 @dataclass(frozen=True)
@@ -203,20 +204,8 @@ def zinb(
         if c not in frame:
             msg = f"the ZINB model needs the column {c!r}, which is missing"
             raise AnalysisError(msg)
-    if not count and not inflation:
-        msg = "the ZINB model needs at least one varying predictor"
-        raise AnalysisError(msg)
-    for c in [*count, *inflation]:
-        if frame[c].nunique() < 2:
-            msg = f"the ZINB model needs {c!r} to vary, it is constant"
-            raise AnalysisError(msg)
-    n_total = len(frame)
-    sub = frame
-    notes = []
-    if max_rows is not None and n_total > max_rows:
-        idx = np.random.default_rng(seed).choice(n_total, size=max_rows, replace=False)
-        sub = frame.iloc[np.sort(idx)]
-        notes.append(f"fitted on a uniform subsample of {max_rows} of {n_total} rows (seed {seed})")
+    check_varying(frame, [*count, *inflation], what="the ZINB model")
+    sub, notes = subsample(frame, max_rows, seed)
     y = sub[response].to_numpy(dtype=np.float64)
     if np.any(y < 0) or np.any(y != np.round(y)):
         msg = f"{response} must be a non-negative count"
@@ -271,6 +260,6 @@ def zinb(
         lr_p=float(stats.chi2.sf(lr, df)),
         converged=converged,
         n=len(y),
-        n_total=n_total,
+        n_total=len(frame),
         notes=notes,
     )
