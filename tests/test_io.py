@@ -16,6 +16,7 @@ import pyogrio
 import pyproj
 import pytest
 import shapely
+from conftest import run_with_both_outcomes
 
 import oopgis as og
 from oopgis import io as ogio
@@ -34,28 +35,9 @@ LAYERS = [
 OSM = "© OpenStreetMap contributors, ODbL 1.0"
 
 
-def _run_with_both_outcomes(crs=None):
-    """Paper lattice and the first seed whose RD traversal senses a true and a false obstacle."""
-    sc = og.paper_scenario(crs=crs)
-    for seed in range(200):
-        rng = np.random.default_rng(seed)
-        field = og.sample_field(
-            sc.window,
-            og.Composition.mixed(50, 50),
-            rng,
-            radius=sc.radius,
-            cost=sc.cost,
-            sensor=sc.sensor,
-        )
-        trav = og.reset_disambiguation(sc.network, field, sc.source, sc.target)
-        if trav.event_true.any() and (~trav.event_true).any():
-            return sc, field, trav
-    pytest.fail("no seed in 0..199 gives a traversal with both disambiguation outcomes")
-
-
 @pytest.fixture(scope="module")
 def local_run():
-    return _run_with_both_outcomes()
+    return run_with_both_outcomes()
 
 
 @pytest.fixture(scope="module")
@@ -174,7 +156,7 @@ def test_local_crs_is_undefined_cartesian(local_file):
 
 
 def test_projected_crs_round_trip(tmp_path):
-    sc, field, trav = _run_with_both_outcomes(crs="EPSG:32616")
+    sc, field, trav = run_with_both_outcomes(crs="EPSG:32616")
     path = ogio.write_gpkg(
         tmp_path / "utm.gpkg", network=sc.network, field=field, traversal=trav, window=sc.window
     )

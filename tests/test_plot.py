@@ -9,6 +9,7 @@ import sys
 import numpy as np
 import pytest
 import shapely
+from conftest import run_with_both_outcomes
 
 import oopgis as og
 from oopgis.errors import InvalidParameterError, OutputError
@@ -20,21 +21,7 @@ PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 @pytest.fixture(scope="module")
 def lattice_run():
     """Paper lattice with a traversal that senses at least one true and one false obstacle."""
-    sc = og.paper_scenario()
-    for seed in range(200):
-        rng = np.random.default_rng(seed)
-        field = og.sample_field(
-            sc.window,
-            og.Composition.mixed(50, 50),
-            rng,
-            radius=sc.radius,
-            cost=sc.cost,
-            sensor=sc.sensor,
-        )
-        trav = og.reset_disambiguation(sc.network, field, sc.source, sc.target)
-        if trav.event_true.any() and (~trav.event_true).any():
-            return sc, field, trav
-    pytest.fail("no seed in 0..199 gives a traversal with both disambiguation outcomes")
+    return run_with_both_outcomes()
 
 
 @pytest.fixture(scope="module")
