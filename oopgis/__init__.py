@@ -2,48 +2,50 @@
 
 from __future__ import annotations
 
-from . import errors
+from importlib.metadata import PackageNotFoundError, version
+
+from . import datasets, errors
+from .incidence import Incidence, incidence
 from .network import Network
-from .obstacles import Composition, Incidence, ObstacleField, SensorModel, incidence, sample_field
+from .obstacles import Composition, ObstacleField, SensorModel, sample_field
 from .policies import Traversal, clairvoyant, optimistic, reset_disambiguation
 from .processes import MaternCluster, PointProcess, Poisson, Strauss, Thomas, Uniform
-from .scenario import Scenario
-from .sources.lattice import LatticeScenario, lattice, paper_scenario
+from .scenarios import LatticeScenario, Scenario, load_scenario, paper_scenario
+from .sources import lattice
 from .summaries import envelope, kest, lest
 from .window import Window
 
-__version__ = "0.1.0"
+try:
+    __version__ = version("oopgis")
+except PackageNotFoundError:  # pragma: no cover - a checkout on sys.path, not installed
+    __version__ = "0+unknown"
 
 __all__ = [
     "Composition",
-    "MaternCluster",
-    "Strauss",
-    "Thomas",
-    "envelope",
-    "kest",
-    "lest",
-    "MaternCluster",
-    "Strauss",
-    "Thomas",
-    "envelope",
-    "kest",
-    "lest",
     "Incidence",
     "LatticeScenario",
+    "MaternCluster",
     "Network",
     "ObstacleField",
     "PointProcess",
     "Poisson",
     "Scenario",
     "SensorModel",
+    "Strauss",
+    "Thomas",
     "Traversal",
     "Uniform",
     "Window",
     "__version__",
     "clairvoyant",
+    "datasets",
+    "envelope",
     "errors",
     "incidence",
+    "kest",
     "lattice",
+    "lest",
+    "load_scenario",
     "optimistic",
     "paper_scenario",
     "reset_disambiguation",

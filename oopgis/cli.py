@@ -222,7 +222,7 @@ def _scenario_dir() -> Path:
 
 def _real_scenario(args: argparse.Namespace, sensor):
     """Scenario, named placement (or None) and endpoint snaps for a real network."""
-    from .sources.cases import load_network, load_scenario, real_scenario
+    from .scenarios import load_network, load_scenario, real_scenario
     from .sources.endpoints import snap_point
 
     if args.place is not None and args.place.strip().lower() in _AUBURN and args.scenario is None:
@@ -857,7 +857,7 @@ def _json_default(value):
 def _cmd_route(args: argparse.Namespace) -> int:
     from . import io
     from .experiment import Realization, realize, rep_row, summarize, traverse, trial_rng
-    from .sources.lattice import paper_scenario
+    from .scenarios import paper_scenario
 
     # validate everything, and every output path, before any work
     sensor = _sensor_from(args)

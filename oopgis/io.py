@@ -2,15 +2,12 @@
 
 from __future__ import annotations
 
-import contextlib
 import json
 import math
 import os
 import re
-import shutil
-import tempfile
 import warnings
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Mapping
 from datetime import date, datetime, timezone
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -20,6 +17,7 @@ import pandas as pd
 import pyproj
 import shapely
 
+from ._files import atomic_path, check_writable
 from .errors import CRSError, InputFileError, InvalidParameterError, OutputError
 from .network import Network
 from .obstacles import ObstacleField
@@ -52,130 +50,7 @@ _OBSTACLE_FIELDS = ("x", "y", "radius", "truth", "p", "cost")
 
 
 # -- output paths and atomic writes ---------------------------------------------------------------
-def check_writable(path: str | os.PathLike, *, suffixes: str | Sequence[str] = (".gpkg",)) -> Path:
-    """Check that an output file can be created at ``path``, before any work is done.
-
-    The directory must exist and accept new files (tested by creating and removing a probe
-    there), ``path`` must not be a directory and must end in one of ``suffixes``. An existing
-    file at ``path`` is fine: writers replace it atomically.
-
-    Parameters
-    ----------
-    path : str or os.PathLike
-        Output file (``~`` is expanded).
-    suffixes : str or sequence of str
-        Accepted file extensions, compared case-insensitively (``".gpkg"``, ``".png"``...).
-
-    Returns
-    -------
-    pathlib.Path
-        The absolute output path.
-
-    Raises
-    ------
-    oopgis.errors.OutputError
-        When the file cannot be written there, naming the path and the reason.
-    """
-    dest = Path(os.path.abspath(Path(path).expanduser()))
-    allowed = (suffixes,) if isinstance(suffixes, str) else tuple(suffixes)
-    if dest.suffix.lower() not in {s.lower() for s in allowed}:
-        msg = f"output file {str(dest)!r} must end in {' or '.join(map(repr, allowed))}"
-        raise OutputError(msg)
-    if dest.is_dir():
-        msg = f"output path {str(dest)!r} is a directory, not a file"
-        raise OutputError(msg)
-    parent = dest.parent
-    if not parent.exists():
-        msg = f"cannot write {str(dest)!r}: directory {str(parent)!r} does not exist"
-        raise OutputError(msg)
-    if not parent.is_dir():
-        msg = f"cannot write {str(dest)!r}: {str(parent)!r} is not a directory"
-        raise OutputError(msg)
-    try:
-        probe = tempfile.mkdtemp(prefix=f".{dest.name}.probe-", dir=parent)
-    except OSError as exc:
-        msg = f"cannot write {str(dest)!r}: directory {str(parent)!r} is not writable ({exc})"
-        raise OutputError(msg) from None
-    os.rmdir(probe)
-    return dest
-
-
-@contextlib.contextmanager
-def _atomic_output(dest: Path) -> Iterator[Path]:
-    """Yield a temporary path next to ``dest``; move it onto ``dest`` only if the block succeeds.
-
-    The temporary file lives in a private directory ``.{name}.tmp-XXXX`` in ``dest``'s directory
-    (same file system, so the final :func:`os.replace` is atomic; SQLite journals land there too).
-    Whatever happens, that directory is removed: a failure leaves ``dest`` untouched.
-    """
-    try:
-        tmpdir = Path(tempfile.mkdtemp(prefix=f".{dest.name}.tmp-", dir=dest.parent))
-    except OSError as exc:
-        msg = f"cannot write {str(dest)!r}: {exc}"
-        raise OutputError(msg) from None
-    tmp = tmpdir / dest.name
-    try:
-        yield tmp
-        if not tmp.is_file():
-            msg = f"writing {str(dest)!r} produced no file"
-            raise OutputError(msg)
-        with open(tmp, "rb") as fh:
-            os.fsync(fh.fileno())
-        try:
-            os.replace(tmp, dest)
-        except OSError as exc:
-            msg = f"cannot move the finished file onto {str(dest)!r}: {exc}"
-            raise OutputError(msg) from None
-    finally:
-        shutil.rmtree(tmpdir, ignore_errors=True)
-
-
 # -- geometry helpers -----------------------------------------------------------------------------
-def _walk_edges(network: Network, vertices: np.ndarray) -> np.ndarray:
-    """Edge index of each step ``vertices[i] -> vertices[i + 1]`` (smallest id among parallels)."""
-    vertices = np.asarray(vertices, dtype=np.int64)
-    if len(vertices) < 2:
-        return np.zeros(0, np.int64)
-    a, b = vertices[:-1], vertices[1:]
-    n = network.n_nodes
-    src = np.repeat(np.arange(n, dtype=np.int64), np.diff(network.indptr))
-    keys = src * n + network.indices  # CSR rows are sorted by (src, dst, edge): keys ascend
-    want = a * n + b
-    pos = np.searchsorted(keys, want)
-    ok = pos < len(keys)
-    ok[ok] = keys[pos[ok]] == want[ok]
-    if not ok.all():
-        i = int(np.flatnonzero(~ok)[0])
-        msg = (
-            f"the walk steps from node {int(a[i])} to node {int(b[i])}, which is not an edge of "
-            f"network {network.name!r}: the traversal does not belong to this network"
-        )
-        raise InvalidParameterError(msg)
-    return network.adj_edge[pos]
-
-
-def _walk_coordinates(network: Network, vertices: np.ndarray) -> np.ndarray:
-    """``(m, 2)`` coordinates of a walk: node positions, or the real edge shapes when present.
-
-    A single-vertex walk gives that vertex twice (a degenerate two-point line).
-    """
-    vertices = np.asarray(vertices, dtype=np.int64)
-    if len(vertices) == 0:
-        return np.zeros((0, 2))
-    if len(vertices) == 1:
-        return network.xy[[vertices[0], vertices[0]]]
-    if network.geometry is None:
-        _walk_edges(network, vertices)  # validates that every step is an edge
-        return network.xy[vertices]
-    parts = [network.xy[vertices[:1]]]
-    for u, e in zip(vertices[:-1], _walk_edges(network, vertices), strict=True):
-        c = shapely.get_coordinates(network.geometry[e])
-        if u != network.edges[e, 0]:
-            c = c[::-1]
-        parts.append(c[1:])
-    return np.concatenate(parts)
-
-
 def _line(coords: np.ndarray) -> shapely.LineString:
     return shapely.linestrings(np.asarray(coords, dtype=np.float64).reshape(-1, 2))
 
@@ -295,7 +170,7 @@ def _obstacles_layer(
 
 
 def _route_layer(network: Network, traversal: Traversal) -> gpd.GeoDataFrame:
-    coords = _walk_coordinates(network, traversal.walk)
+    coords = network.walk_coordinates(traversal.walk)
     return _gdf(
         {
             "policy": [str(traversal.policy)],
@@ -315,8 +190,8 @@ def _route_layer(network: Network, traversal: Traversal) -> gpd.GeoDataFrame:
 
 def _legs_layer(network: Network, traversal: Traversal) -> gpd.GeoDataFrame:
     legs = traversal.legs()
-    geoms = np.array([_line(_walk_coordinates(network, leg)) for leg in legs], dtype=object)
-    lengths = [float(network.length[_walk_edges(network, leg)].sum()) for leg in legs]
+    geoms = np.array([_line(network.walk_coordinates(leg)) for leg in legs], dtype=object)
+    lengths = [float(network.length[network.walk_edges(leg)].sum()) for leg in legs]
     return _gdf(
         {
             "leg": np.arange(len(legs), dtype=np.int64),
@@ -510,7 +385,7 @@ def _write_layers(dest: Path, layers: list, crs: pyproj.CRS | None, description:
     import pyogrio
 
     spatial_opts = {"SRID": "-1"} if crs is None and _gdal_at_least(3, 9) else {}
-    with _atomic_output(dest) as tmp:
+    with atomic_path(dest) as tmp:
         try:
             for i, (name, df, gtype) in enumerate(layers):
                 opts = {"DESCRIPTION": description} if description else {}
@@ -641,7 +516,7 @@ def write_table(table: pd.DataFrame, path: str | os.PathLike) -> Path:
         msg = f"table must be a pandas.DataFrame, got {type(table).__name__}"
         raise InvalidParameterError(msg)
     dest = check_writable(path, suffixes=(".parquet", ".csv"))
-    with _atomic_output(dest) as tmp:
+    with atomic_path(dest) as tmp:
         try:
             if dest.suffix.lower() == ".csv":
                 table.to_csv(tmp, index=False)

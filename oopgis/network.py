@@ -11,20 +11,10 @@ import numpy as np
 import pyproj
 import shapely
 
-from .errors import CRSError, NetworkError
+from ._crs import as_crs
+from .errors import CRSError, InvalidParameterError, NetworkError
 
 HEURISTICS = ("euclidean", "octile", "none")
-
-
-def _as_crs(crs: Any) -> pyproj.CRS | None:
-    """Return ``crs`` as a :class:`pyproj.CRS`; ``None`` stays ``None`` (local Cartesian frame)."""
-    if crs is None or isinstance(crs, pyproj.CRS):
-        return crs
-    try:
-        return pyproj.CRS.from_user_input(crs)
-    except pyproj.exceptions.CRSError as exc:
-        msg = f"crs {crs!r} is not a known coordinate reference system: {exc}"
-        raise CRSError(msg) from None
 
 
 @dataclass(frozen=True, eq=False)
@@ -110,7 +100,7 @@ class Network:
             if geometry.shape != (len(edges),):
                 msg = f"geometry has {geometry.shape} entries for {len(edges)} edges"
                 raise NetworkError(msg)
-        crs = _as_crs(self.crs)
+        crs = as_crs(self.crs)
         if crs is not None and crs.is_geographic:
             msg = (
                 f"network CRS {crs.name!r} is geographic (degrees); project it to a metric CRS "
@@ -362,6 +352,118 @@ class Network:
         d = np.hypot(self.xy[:, 0] - x, self.xy[:, 1] - y)
         i = int(np.argmin(d))
         return i, float(d[i])
+
+    def walk_edges(self, vertices: np.ndarray) -> np.ndarray:
+        """Return the edge index of each step ``vertices[i] -> vertices[i + 1]``.
+
+        Parameters
+        ----------
+        vertices : array_like of int
+            A walk: node indices, consecutive ones joined by an edge.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(len(vertices) - 1,)`` edge indices (the smallest id among parallel edges).
+
+        Raises
+        ------
+        oopgis.errors.InvalidParameterError
+            A step that is not an edge of this network.
+        """
+        vertices = np.asarray(vertices, dtype=np.int64)
+        if len(vertices) < 2:
+            return np.zeros(0, np.int64)
+        a, b = vertices[:-1], vertices[1:]
+        n = self.n_nodes
+        src = np.repeat(np.arange(n, dtype=np.int64), np.diff(self.indptr))
+        keys = src * n + self.indices  # CSR rows are sorted by (src, dst, edge): keys ascend
+        want = a * n + b
+        pos = np.searchsorted(keys, want)
+        ok = pos < len(keys)
+        ok[ok] = keys[pos[ok]] == want[ok]
+        if not ok.all():
+            i = int(np.flatnonzero(~ok)[0])
+            msg = (
+                f"the walk steps from node {int(a[i])} to node {int(b[i])}, which is not an "
+                f"edge of network {self.name!r}: the traversal does not belong to this network"
+            )
+            raise InvalidParameterError(msg)
+        return self.adj_edge[pos]
+
+    def walk_coordinates(self, vertices: np.ndarray) -> np.ndarray:
+        """Return the ``(m, 2)`` coordinates of a walk, following the real edge shapes.
+
+        A single-vertex walk gives that vertex twice (a degenerate two-point line).
+
+        Parameters
+        ----------
+        vertices : array_like of int
+            A walk (see :meth:`walk_edges`).
+
+        Returns
+        -------
+        numpy.ndarray
+        """
+        vertices = np.asarray(vertices, dtype=np.int64)
+        if len(vertices) == 0:
+            return np.zeros((0, 2))
+        if len(vertices) == 1:
+            return self.xy[[vertices[0], vertices[0]]]
+        if self.geometry is None:
+            self.walk_edges(vertices)  # validates that every step is an edge
+            return self.xy[vertices]
+        parts = [self.xy[vertices[:1]]]
+        for u, e in zip(vertices[:-1], self.walk_edges(vertices), strict=True):
+            c = shapely.get_coordinates(self.geometry[e])
+            if u != self.edges[e, 0]:
+                c = c[::-1]
+            parts.append(c[1:])
+        return np.concatenate(parts)
+
+    def shortest_path(self, source: int, target: int) -> np.ndarray:
+        """Return the least-length ``source → target`` walk (plain Dijkstra, scipy).
+
+        No obstacle enters; lengths are :attr:`length`. Among parallel edges the shortest
+        counts. Ties between equally short paths follow scipy's Dijkstra, deterministically.
+
+        Parameters
+        ----------
+        source, target : int
+            Node indices.
+
+        Returns
+        -------
+        numpy.ndarray
+            The walk's node indices, ``source`` first and ``target`` last.
+
+        Raises
+        ------
+        oopgis.errors.NetworkError
+            When ``target`` cannot be reached from ``source``.
+        """
+        from scipy.sparse import csr_matrix
+        from scipy.sparse.csgraph import dijkstra
+
+        n = self.n_nodes
+        for name, v in (("source", source), ("target", target)):
+            if not 0 <= int(v) < n:
+                msg = f"{name} = {v} is not a node of {self.name!r} (0..{n - 1})"
+                raise NetworkError(msg)
+        # one entry per (row, column): the shortest of parallel edges (CSR keys ascend)
+        src = np.repeat(np.arange(n, dtype=np.int64), np.diff(self.indptr))
+        keys = src * n + self.indices
+        first = np.flatnonzero(np.r_[True, keys[1:] != keys[:-1]])
+        weight = np.minimum.reduceat(self.length[self.adj_edge], first)
+        graph = csr_matrix((weight, (src[first], self.indices[first])), shape=(n, n))
+        dist, pred = dijkstra(graph, indices=int(source), return_predecessors=True)
+        if not np.isfinite(dist[int(target)]):
+            msg = f"target node {target} cannot be reached from source node {source}"
+            raise NetworkError(msg)
+        walk = [int(target)]
+        while walk[-1] != int(source):
+            walk.append(int(pred[walk[-1]]))
+        return np.array(walk[::-1], dtype=np.int64)
 
     def bounds(self) -> tuple[float, float, float, float]:
         """Return ``(xmin, ymin, xmax, ymax)`` of the node coordinates."""

@@ -9,8 +9,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 import shapely
 
+from ._files import atomic_path, check_writable
 from .errors import InvalidParameterError, OutputError
-from .io import _atomic_output, _walk_coordinates, check_writable
 from .network import Network
 from .obstacles import ObstacleField
 from .policies.base import Traversal
@@ -144,7 +144,7 @@ def plot_traversal(
                 Patch(facecolor="none", edgecolor="black", lw=2.2, label="disambiguated (thick)")
             )
 
-    route = _walk_coordinates(network, traversal.walk)
+    route = network.walk_coordinates(traversal.walk)
     ax.plot(route[:, 0], route[:, 1], color=_ROUTE_COLOR, lw=2.0, zorder=4)
     handles.append(Line2D([], [], color=_ROUTE_COLOR, lw=2.0, label="route"))
 
@@ -245,7 +245,7 @@ def save_png(fig: Figure, path: str | os.PathLike, *, dpi: int = 150) -> Path:
         msg = f"dpi must be a positive number, got {dpi!r}"
         raise InvalidParameterError(msg)
     dest = check_writable(path, suffixes=(".png",))
-    with _atomic_output(dest) as tmp:
+    with atomic_path(dest) as tmp:
         try:
             with open(tmp, "wb") as fh:
                 fig.savefig(fh, format="png", dpi=dpi)

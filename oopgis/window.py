@@ -12,8 +12,8 @@ import pyproj
 import shapely
 from shapely.geometry.base import BaseGeometry
 
+from ._crs import as_crs, crs_name, same_crs, utm_crs_for
 from .errors import CRSError, InputFileError, WindowError
-from .network import _as_crs
 
 
 @dataclass(frozen=True, eq=False)
@@ -36,7 +36,7 @@ class Window:
     def __post_init__(self) -> None:
         geom = self.geometry
         _check_geometry(geom)
-        crs = _as_crs(self.crs)
+        crs = as_crs(self.crs)
         if crs is not None and crs.is_geographic:
             msg = (
                 f"window CRS {crs.name!r} is geographic (degrees); sampling needs metres: "
@@ -72,7 +72,7 @@ class Window:
             When ``crs`` is geographic, project the window to its local UTM zone instead of
             raising :class:`~oopgis.errors.CRSError`.
         """
-        crs = _as_crs(crs)
+        crs = as_crs(crs)
         if crs is not None and crs.is_geographic and project:
             _check_geometry(geometry)
             return _project_to_utm(geometry, crs)
@@ -162,12 +162,12 @@ class Window:
             raise InputFileError(msg)
         geom = shapely.make_valid(shapely.union_all(polys.values))
         geom = _polygonal(geom)
-        src = _as_crs(df.crs)
+        src = as_crs(df.crs)
         if to_crs is not None:
             return (
                 cls(geom, crs=src).to_crs(to_crs)
                 if src is not None and not src.is_geographic
-                else _reproject(geom, src, _as_crs(to_crs))
+                else reproject(geom, src, as_crs(to_crs))
             )
         if src is not None and src.is_geographic:
             return _project_to_utm(geom, src)
@@ -209,13 +209,13 @@ class Window:
 
     def to_crs(self, crs: Any) -> Window:
         """Reproject to ``crs`` (must be projected)."""
-        target = _as_crs(crs)
+        target = as_crs(crs)
         if self.crs is None or target is None:
             if self.crs == target:
                 return self
             msg = "cannot reproject a window without a CRS (or to no CRS)"
             raise CRSError(msg)
-        return _reproject(self.geometry, self.crs, target)
+        return reproject(self.geometry, self.crs, target)
 
     def __repr__(self) -> str:
         crs = self.crs.to_string() if self.crs is not None else "local"
@@ -248,7 +248,8 @@ def _polygonal(geom: BaseGeometry) -> BaseGeometry:
     return geom
 
 
-def _reproject(geom: BaseGeometry, src: pyproj.CRS, dst: pyproj.CRS) -> Window:
+def reproject(geom: BaseGeometry, src: pyproj.CRS, dst: pyproj.CRS) -> Window:
+    """A window from ``geom`` in ``src``, densified and reprojected to the projected ``dst``."""
     if dst.is_geographic:
         msg = f"target CRS {dst.name!r} is geographic; windows need a projected CRS"
         raise CRSError(msg)
@@ -259,25 +260,11 @@ def _reproject(geom: BaseGeometry, src: pyproj.CRS, dst: pyproj.CRS) -> Window:
     return Window(shapely.make_valid(out), crs=dst)
 
 
-def utm_crs_for(lon: float, lat: float) -> pyproj.CRS:
-    """The WGS 84 / UTM zone CRS containing ``(lon, lat)``."""
-    from pyproj.aoi import AreaOfInterest
-    from pyproj.database import query_utm_crs_info
-
-    info = query_utm_crs_info(
-        datum_name="WGS 84", area_of_interest=AreaOfInterest(lon, lat, lon, lat)
-    )
-    if not info:
-        msg = f"no UTM zone found for lon={lon}, lat={lat}"
-        raise CRSError(msg)
-    return pyproj.CRS.from_epsg(info[0].code)
-
-
 def _project_to_utm(geom: BaseGeometry, src: pyproj.CRS) -> Window:
     to_ll = pyproj.Transformer.from_crs(src, "EPSG:4326", always_xy=True)
     c = geom.centroid
     lon, lat = to_ll.transform(c.x, c.y)
-    return _reproject(geom, src, utm_crs_for(lon, lat))
+    return reproject(geom, src, utm_crs_for(lon, lat))
 
 
 # -- obstacle centres on the network --------------------------------------------------------------
@@ -362,10 +349,10 @@ class LineSupport(Window):
             xmin, ymin, xmax, ymax = network.bounds()
             window = Window.rectangle(xmin - 1e-3, ymin - 1e-3, xmax + 1e-3, ymax + 1e-3,
                                       crs=network.crs)  # fmt: skip
-        if not _same_crs(window.crs, network.crs):
+        if not same_crs(window.crs, network.crs):
             msg = (
-                f"window CRS ({_crs_name(window.crs)}) differs from the network's "
-                f"({_crs_name(network.crs)}); reproject the window first"
+                f"window CRS ({crs_name(window.crs)}) differs from the network's "
+                f"({crs_name(network.crs)}); reproject the window first"
             )
             raise WindowError(msg)
         return cls._clip(window, network.edge_geometries())
@@ -462,16 +449,6 @@ class LineSupport(Window):
     def __repr__(self) -> str:
         crs = self.crs.to_string() if self.crs is not None else "local"
         return f"LineSupport(length={self.length:.6g}, area={self.area:.6g}, crs={crs})"
-
-
-def _same_crs(a: pyproj.CRS | None, b: pyproj.CRS | None) -> bool:
-    if a is None or b is None:
-        return a is None and b is None
-    return a.equals(b)
-
-
-def _crs_name(crs: pyproj.CRS | None) -> str:
-    return crs.name if crs is not None else "local frame"
 
 
 def measure(window: Window) -> float:

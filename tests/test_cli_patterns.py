@@ -128,8 +128,7 @@ def test_sample_other_patterns(capsys, tmp_path, argv, pattern_kw):
 
 
 def test_sample_window_file_is_projected_to_utm(capsys, tmp_path, lee_county):
-    # lee_county (conftest): ../shared/data/boundaries/lee_county_al.geojson next to the repo;
-    # missing, it fails when CI is set and skips otherwise
+    # lee_county (conftest): data/boundaries/lee_county_al.geojson; missing, the test fails
     src = lee_county
     out = tmp_path / "lee.gpkg"
     argv = ["sample", "--window-file", src, "--pattern", "strauss", "--n", "40", "--d", "2000",

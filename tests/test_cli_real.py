@@ -1,4 +1,4 @@
-"""``oopgis route`` on real data: OSM extracts and rasters from ../shared/data, and bad input."""
+"""``oopgis route`` on real data: OSM extracts and rasters from data/, and bad input."""
 
 from __future__ import annotations
 
@@ -11,10 +11,10 @@ import subprocess
 import pyogrio
 import pytest
 import shapely
-from conftest import _shared_file
+from helpers import data_file
 
 from oopgis.cli import main
-from oopgis.sources.cases import load_network
+from oopgis.scenarios import load_network
 
 LAYERS = {"network_edges", "window", "obstacles", "route", "route_legs", "disambiguations",
           "endpoints", "run"}  # fmt: skip
@@ -22,12 +22,12 @@ LAYERS = {"network_edges", "window", "obstacles", "route", "route_legs", "disamb
 
 @pytest.fixture(scope="module")
 def agu():
-    return _shared_file("osm/aguascalientes.osm.bz2")
+    return data_file("osm/aguascalientes.osm.bz2")
 
 
 @pytest.fixture(scope="module")
 def bay():
-    return _shared_file("rasters/mobile_bay_landmask.tif")
+    return data_file("rasters/mobile_bay_landmask.tif")
 
 
 def run(capsys, *argv):

@@ -16,7 +16,7 @@ import pyogrio
 import pyproj
 import pytest
 import shapely
-from conftest import run_with_both_outcomes
+from helpers import run_with_both_outcomes
 
 import oopgis as og
 from oopgis import io as ogio

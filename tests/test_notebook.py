@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from conftest import _shared_file
+from helpers import data_file
 
 NOTEBOOK = Path(__file__).resolve().parents[1] / "notebooks" / "case_studies.ipynb"
 
@@ -13,8 +13,8 @@ NOTEBOOK = Path(__file__).resolve().parents[1] / "notebooks" / "case_studies.ipy
 def test_case_studies_notebook_executes():
     nbformat = pytest.importorskip("nbformat")
     nbclient = pytest.importorskip("nbclient")
-    _shared_file("osm/aguascalientes.osm.bz2")
-    _shared_file("rasters/mobile_bay_landmask.tif")
+    data_file("osm/aguascalientes.osm.bz2")
+    data_file("rasters/mobile_bay_landmask.tif")
     nb = nbformat.read(NOTEBOOK, as_version=4)
     client = nbclient.NotebookClient(
         nb,

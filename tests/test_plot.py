@@ -9,7 +9,7 @@ import sys
 import numpy as np
 import pytest
 import shapely
-from conftest import run_with_both_outcomes
+from helpers import run_with_both_outcomes
 
 import oopgis as og
 from oopgis.errors import InvalidParameterError, OutputError

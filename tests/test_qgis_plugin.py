@@ -1,9 +1,10 @@
 """The QGIS Processing plugin (qgis_plugin/oopgis_qgis), run headless through ``qgis_process``.
 
 Every algorithm runs as ``qgis_process.bin run oopgis:... -- PARAM=value`` in a throw-away
-profile (HOME, XDG_RUNTIME_DIR), with ``QGIS_PLUGINPATH`` pointing at ``qgis_plugin/`` and the
-oopgis command passed through ``OOPGIS_COMMAND`` (this interpreter's ``oopgis`` script unless
-set). Without QGIS the tests skip, or fail when ``CI`` is set.
+profile (HOME, XDG_RUNTIME_DIR), with ``QGIS_PLUGINPATH`` pointing at the plugin folder that
+``qgis_plugin/build_zip.py --dir`` builds for the session (``metadata.txt`` is generated there)
+and the oopgis command passed through ``OOPGIS_COMMAND`` (this interpreter's ``oopgis`` script
+unless set). Without QGIS the tests skip, or fail when ``CI`` is set.
 """
 
 from __future__ import annotations
@@ -19,10 +20,18 @@ from pathlib import Path
 import pyogrio
 import pytest
 import shapely
-from conftest import _shared_file
+from helpers import data_file
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
 
 ROOT = Path(__file__).resolve().parents[1]
-PLUGIN_PATH = ROOT / "qgis_plugin"
+#: The plugin's sources (``oopgis_qgis/`` with ``metadata.txt.in``) and ``build_zip.py``.
+PLUGIN_SOURCE = ROOT / "qgis_plugin"
+BUILD = PLUGIN_SOURCE / "build_zip.py"
+VERSION = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["project"]["version"]
 QGIS_PROCESS = (
     os.environ.get("QGIS_PROCESS")
     or shutil.which("qgis_process.bin")
@@ -34,8 +43,19 @@ START = (-102.29, 21.877)
 END = (-102.256, 21.852)
 
 
+@pytest.fixture(scope="session")
+def plugin_path(tmp_path_factory):
+    """A ``QGIS_PLUGINPATH`` folder holding the built plugin (``build_zip.py --dir``)."""
+    root = tmp_path_factory.mktemp("qgis_plugins")
+    done = subprocess.run([sys.executable, str(BUILD), "--dir", str(root)],
+                          capture_output=True, text=True, timeout=60)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert (root / "oopgis_qgis" / "metadata.txt").is_file()
+    return root
+
+
 @pytest.fixture(scope="module")
-def qgis(tmp_path_factory):
+def qgis(tmp_path_factory, plugin_path):
     """Environment of a private QGIS profile with the plugin enabled."""
     if QGIS_PROCESS is None:
         msg = "qgis_process.bin not found (apt-get install qgis python3-qgis)"
@@ -48,7 +68,7 @@ def qgis(tmp_path_factory):
     env = {k: v for k, v in os.environ.items()
            if k not in ("PYTHONPATH", "PYTHONHOME", "VIRTUAL_ENV")}  # fmt: skip
     env.update(HOME=str(home), XDG_RUNTIME_DIR=str(runtime), QT_QPA_PLATFORM="offscreen",
-               QGIS_PLUGINPATH=str(PLUGIN_PATH), OOPGIS_COMMAND=OOPGIS)  # fmt: skip
+               QGIS_PLUGINPATH=str(plugin_path), OOPGIS_COMMAND=OOPGIS)  # fmt: skip
     done = subprocess.run([QGIS_PROCESS, "plugins", "enable", "oopgis_qgis"], env=env,
                           capture_output=True, text=True, timeout=120)  # fmt: skip
     assert done.returncode == 0, done.stdout + done.stderr
@@ -89,7 +109,7 @@ def streets(tmp_path_factory):
 
     from oopgis.sources import network_from_osm_file
 
-    net = network_from_osm_file(_shared_file("osm/aguascalientes.osm.bz2"))
+    net = network_from_osm_file(data_file("osm/aguascalientes.osm.bz2"))
     df = gpd.GeoDataFrame({"length": net.length}, geometry=list(net.geometry), crs=net.crs)
     path = tmp_path_factory.mktemp("streets") / "aguascalientes_streets.gpkg"
     pyogrio.write_dataframe(df, path, layer="streets", dataset_options={"VERSION": "1.3"})
@@ -126,7 +146,7 @@ def test_provider_lists_the_three_algorithms(qgis):
 
 
 def test_sample_obstacles_in_a_county_matches_the_cli(qgis, tmp_path):
-    lee = _shared_file("boundaries/lee_county_al.geojson")
+    lee = data_file("boundaries/lee_county_al.geojson")
     out = tmp_path / "lee_obstacles.gpkg"
     _, res, _ = qgis_run(qgis, "sample_obstacles", WINDOW=lee, PATTERN=2, N_TRUE=20,
                          N_FALSE=20, D=2000, GAMMA=0, RADIUS=500, COST=900, SEED=4,
@@ -199,7 +219,7 @@ def test_sampled_obstacle_layer_feeds_rd_route(qgis, tmp_path, streets, agu_wind
 
 
 def test_rd_route_on_a_raster(qgis, tmp_path):
-    bay = _shared_file("rasters/mobile_bay_landmask.tif")
+    bay = data_file("rasters/mobile_bay_landmask.tif")
     outs = {k: tmp_path / f"{k.lower()}.gpkg"
             for k in ("ROUTE", "LEGS", "OBSTACLES_OUT", "DISAMBIGUATIONS")}  # fmt: skip
     _, res, _ = qgis_run(qgis, "rd_route", RASTER=bay, PASSABLE="0", RADIUS=1500, COST=3000,
@@ -296,7 +316,7 @@ print("ALIVE", alive())
 """
 
 
-def test_cancelling_what_if_kills_the_process(qgis, tmp_path, streets):
+def test_cancelling_what_if_kills_the_process(qgis, tmp_path, streets, plugin_path):
     """In QGIS's own interpreter: cancel at the first progress report of a long what-if."""
     python = "/usr/bin/python3"
     probe = subprocess.run([python, "-c", "import qgis.core"], env=qgis, capture_output=True)
@@ -308,7 +328,7 @@ def test_cancelling_what_if_kills_the_process(qgis, tmp_path, streets):
     script = tmp_path / "cancel.py"
     script.write_text(CANCEL_SCRIPT)
     out = tmp_path / "cancelled.gpkg"
-    done = subprocess.run([python, str(script), str(PLUGIN_PATH), str(streets), str(out)],
+    done = subprocess.run([python, str(script), str(plugin_path), str(streets), str(out)],
                           env=qgis, capture_output=True, text=True, timeout=120)  # fmt: skip
     lines = dict(line.split(" ", 1) for line in done.stdout.splitlines() if " " in line)
     assert lines.get("RESULT", "").startswith("Cancelled"), done.stdout + done.stderr
@@ -317,25 +337,46 @@ def test_cancelling_what_if_kills_the_process(qgis, tmp_path, streets):
     assert not out.exists()
 
 
+def _check_metadata(meta: str) -> None:
+    assert "hasProcessingProvider=yes" in meta and "qgisMinimumVersion=3.22" in meta
+    assert "qgisMaximumVersion=4.99" in meta
+    assert f"\nversion={VERSION}\n" in meta and "@" not in meta  # pyproject's version
+
+
 def test_build_zip(tmp_path):
     out = tmp_path / "oopgis_qgis.zip"
-    done = subprocess.run([sys.executable, str(PLUGIN_PATH / "build_zip.py"), "--out", str(out)],
+    done = subprocess.run([sys.executable, str(BUILD), "--out", str(out)],
                           capture_output=True, text=True)  # fmt: skip
     assert done.returncode == 0, done.stderr
     names = zipfile.ZipFile(out).namelist()
     assert {"oopgis_qgis/metadata.txt", "oopgis_qgis/__init__.py",
             "oopgis_qgis/provider.py"} <= set(names)  # fmt: skip
     assert not any("__pycache__" in n for n in names)
-    meta = zipfile.ZipFile(out).read("oopgis_qgis/metadata.txt").decode()
-    assert "hasProcessingProvider=yes" in meta and "qgisMinimumVersion=3.22" in meta
-    assert "qgisMaximumVersion=4.99" in meta
+    assert "oopgis_qgis/metadata.txt.in" not in names
+    _check_metadata(zipfile.ZipFile(out).read("oopgis_qgis/metadata.txt").decode())
+
+
+def test_build_dir_is_the_unpacked_zip(tmp_path, plugin_path):
+    out = tmp_path / "oopgis_qgis.zip"
+    subprocess.run([sys.executable, str(BUILD), "--out", str(out)], check=True,
+                   capture_output=True)  # fmt: skip
+    folder = plugin_path / "oopgis_qgis"
+    files = {  # __pycache__: QGIS may have imported the plugin from there
+        p.relative_to(plugin_path).as_posix(): p.read_bytes()
+        for p in folder.rglob("*")
+        if p.is_file() and "__pycache__" not in p.parts
+    }
+    with zipfile.ZipFile(out) as zf:
+        assert files == {name: zf.read(name) for name in zf.namelist()}
+    _check_metadata(files["oopgis_qgis/metadata.txt"].decode())
+    assert not (PLUGIN_SOURCE / "oopgis_qgis" / "metadata.txt").exists()  # generated only
 
 
 def test_plugin_imports_only_qgis_and_the_standard_library():
     import ast
 
     allowed = set(sys.stdlib_module_names) | {"qgis", "processing"}
-    for path in (PLUGIN_PATH / "oopgis_qgis").glob("*.py"):
+    for path in (PLUGIN_SOURCE / "oopgis_qgis").glob("*.py"):
         tree = ast.parse(path.read_text())
         for node in ast.walk(tree):
             if isinstance(node, ast.Import):

@@ -13,21 +13,15 @@ import numpy as np
 import pyogrio
 import pytest
 import shapely
-from conftest import _shared_file
+from helpers import data_file
 
 import oopgis as og
 from oopgis import io
 from oopgis.errors import InputFileError, NetworkError, WindowError
 from oopgis.experiment import realize, traverse, trial_rng
-from oopgis.sources import (
-    cases,
-    endpoints,
-    load_network,
-    load_scenario,
-    osm,
-    real_scenario,
-    snap_point,
-)
+from oopgis import scenarios
+from oopgis.scenarios import load_network, load_scenario, real_scenario
+from oopgis.sources import endpoints, osm, snap_point
 from oopgis.window import LineSupport, Window
 
 if sys.version_info >= (3, 11):
@@ -41,23 +35,23 @@ HERE_SCENARIOS = Path(__file__).resolve().parents[1] / "data" / "scenarios"
 
 @pytest.fixture(scope="module")
 def agu():
-    return osm.network_from_osm_file(_shared_file("osm/aguascalientes.osm.bz2"))
+    return osm.network_from_osm_file(data_file("osm/aguascalientes.osm.bz2"))
 
 
 @pytest.fixture(scope="module")
 def agu_all():
-    return osm.network_from_osm_file(_shared_file("osm/aguascalientes.osm.bz2"), retain_all=True)
+    return osm.network_from_osm_file(data_file("osm/aguascalientes.osm.bz2"), retain_all=True)
 
 
 @pytest.fixture(scope="module")
 def agu_case():
-    _shared_file("osm/aguascalientes.osm.bz2")
+    data_file("osm/aguascalientes.osm.bz2")
     return load_scenario(HERE_SCENARIOS / "aguascalientes.toml")
 
 
 @pytest.fixture(scope="module")
 def bay_case():
-    _shared_file("rasters/mobile_bay_landmask.tif")
+    data_file("rasters/mobile_bay_landmask.tif")
     return load_scenario(HERE_SCENARIOS / "mobile_bay_minefield.toml")
 
 
@@ -95,7 +89,7 @@ def test_window_from_a_file_in_another_crs(tmp_path, agu):
     poly = shapely.box(-102.275, 21.866, -102.268, 21.872)
     path = tmp_path / "w.geojson"
     gpd.GeoDataFrame(geometry=[poly], crs="EPSG:4326").to_file(path)
-    win = endpoints.window_from_file(agu, path)
+    win = scenarios.window_from_file(agu, path)
     assert win.crs.equals(agu.crs)
     assert 0.45e6 < win.area < 0.51e6  # ~ 723 m x 664 m
     assert LineSupport.from_network(agu, win).length > 0
@@ -106,16 +100,16 @@ def test_window_not_meeting_the_network(agu):
     with pytest.raises(WindowError, match="does not meet") as info:
         real_scenario(agu, 0, 1, radius=20, cost=50, window=far)
     assert "\n" not in str(info.value)
-    lee = _shared_file("boundaries/lee_county_al.geojson")  # Alabama, far from Mexico
+    lee = data_file("boundaries/lee_county_al.geojson")  # Alabama, far from Mexico
     with pytest.raises(WindowError, match="does not meet"):
-        endpoints.window_from_file(agu, lee)
+        scenarios.window_from_file(agu, lee)
 
 
 def test_window_around_the_shortest_path(agu):
     s = snap_point(agu, (-102.2790, 21.8740)).node
     t = snap_point(agu, (-102.2645, 21.8640)).node
-    line = endpoints.shortest_path_line(agu, s, t)
-    win = endpoints.window_around_path(agu, s, t, 50.0)
+    line = scenarios.shortest_path_line(agu, s, t)
+    win = scenarios.window_around_path(agu, s, t, 50.0)
     assert win.geometry.buffer(1e-6).contains(line)
     ref = nx.shortest_path_length(agu.to_networkx(), int(agu.node_ids[s]), int(agu.node_ids[t]),
                                   weight="length")  # fmt: skip
@@ -174,7 +168,7 @@ def test_mobile_bay_minefield_case(bay_case):
     base = traverse(sc, og.ObstacleField.empty(crs=sc.network.crs))
     assert base.reached and 40_000 < base.cost < 80_000
     # the route crosses the mined bay mouth
-    line = endpoints.shortest_path_line(sc.network, sc.source, sc.target)
+    line = scenarios.shortest_path_line(sc.network, sc.source, sc.target)
     assert line.intersects(sc.window.geometry)
     comp = case.composition("uniform")
     real = realize(sc, comp, trial_rng(case.seed, 0))
@@ -227,7 +221,7 @@ def test_scenario_file_errors(tmp_path):
     )
     with pytest.raises(InputFileError, match="does not exist"):
         load_scenario(bad)
-    with pytest.raises(InputFileError, match="does not exist"):
+    with pytest.raises(InputFileError, match="neither a packaged scenario nor an existing file"):
         load_scenario(tmp_path / "none.toml")
     stray = tmp_path / "stray.toml"
     stray.write_text("colour = 'red'\n")
@@ -235,4 +229,4 @@ def test_scenario_file_errors(tmp_path):
         load_scenario(stray)
     with pytest.raises(og.errors.InvalidParameterError, match="exactly one"):
         load_network()
-    json.dumps(cases.SOURCES)
+    json.dumps(scenarios.SOURCES)

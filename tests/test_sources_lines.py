@@ -7,7 +7,7 @@ import networkx as nx
 import numpy as np
 import pytest
 import shapely
-from conftest import _shared_file
+from helpers import data_file
 
 import oopgis as og
 from oopgis.errors import CRSError, InputFileError
@@ -102,7 +102,7 @@ def test_bad_line_layers(tmp_path):
 
 def test_osm_network_round_trips_through_a_gpkg(tmp_path):
     # what the QGIS plugin does: an edge layer written out, read back as lines
-    net = osm.network_from_osm_file(_shared_file("osm/aguascalientes.osm.bz2"))
+    net = osm.network_from_osm_file(data_file("osm/aguascalientes.osm.bz2"))
     df = gpd.GeoDataFrame({"length": net.length}, geometry=list(net.geometry), crs=net.crs)
     path = tmp_path / "edges.gpkg"
     df.to_file(path)

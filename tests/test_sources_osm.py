@@ -1,4 +1,4 @@
-"""OpenStreetMap sources on the offline extracts in ../shared/data/osm (no network access)."""
+"""OpenStreetMap sources on the offline extracts in data/osm (no network access)."""
 
 from __future__ import annotations
 
@@ -9,22 +9,22 @@ import networkx as nx
 import numpy as np
 import pytest
 import shapely
-from conftest import _shared_file
+from helpers import data_file
 
 import oopgis as og
 from oopgis.errors import InputFileError, InvalidParameterError, SourceUnavailableError
-from oopgis.obstacles import incidence
+from oopgis.incidence import incidence
 from oopgis.sources import osm
 
 
 @pytest.fixture(scope="module")
 def agu_xml():
-    return _shared_file("osm/aguascalientes.osm.bz2")
+    return data_file("osm/aguascalientes.osm.bz2")
 
 
 @pytest.fixture(scope="module")
 def agu_pbf():
-    return _shared_file("osm/aguascalientes.osm.pbf")
+    return data_file("osm/aguascalientes.osm.pbf")
 
 
 @pytest.fixture(scope="module")
@@ -62,7 +62,7 @@ def test_aguascalientes_matches_the_data_readme(agu):
 
 
 def test_helsinki_loads(tmp_path):
-    path = _shared_file("osm/helsinki.osm.bz2")
+    path = data_file("osm/helsinki.osm.bz2")
     t0 = time.perf_counter()
     net = osm.network_from_osm_file(path, retain_all=True)
     seconds = time.perf_counter() - t0

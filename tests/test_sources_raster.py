@@ -1,11 +1,11 @@
-"""Raster sources: the coastal rasters of ../shared/data/rasters and small synthetic grids."""
+"""Raster sources: the coastal rasters of data/rasters and small synthetic grids."""
 
 from __future__ import annotations
 
 import networkx as nx
 import numpy as np
 import pytest
-from conftest import _shared_file
+from helpers import data_file
 
 import oopgis as og
 from oopgis.errors import InputFileError, InvalidParameterError, NetworkError
@@ -14,12 +14,12 @@ from oopgis.sources.raster import network_from_raster, raster_components
 
 @pytest.fixture(scope="module")
 def mobile():
-    return _shared_file("rasters/mobile_bay_landmask.tif")
+    return data_file("rasters/mobile_bay_landmask.tif")
 
 
 @pytest.fixture(scope="module")
 def salish():
-    return _shared_file("rasters/salish_sea_topobathy.tif")
+    return data_file("rasters/salish_sea_topobathy.tif")
 
 
 def _write(path, array, *, crs="EPSG:32616", transform=None, nodata=None):

@@ -13,7 +13,7 @@ from oopgis.cli import main
 from oopgis.errors import DesignError
 from oopgis.experiment import (
     Design,
-    _Runner,
+    TrialRunner,
     cell_composition,
     design_scenario,
     load_design,
@@ -100,7 +100,7 @@ def test_design_object_equals_toml(tmp_path):
 
 def test_trial_uses_trial_rng_of_cell_and_rep(tmp_path):
     d = load_design(write(tmp_path, SMALL))
-    row = _Runner(d).trial(5, 1)
+    row = TrialRunner(d).trial(5, 1)
     sc = og.paper_scenario()
     comp = og.Composition.mixed_single(og.Strauss(12, 3.0, 0.5), n_true=6)
     field = og.sample_field(sc.window, comp, trial_rng(5, 5, 1))
@@ -110,8 +110,8 @@ def test_trial_uses_trial_rng_of_cell_and_rep(tmp_path):
 
 
 def test_heterogeneous_radius_pairs_costs_and_keeps_centres():
-    het = _Runner(load_design(DESIGNS / "strauss-radius-heterogeneous.toml"))
-    fixed = _Runner(load_design(DESIGNS / "strauss-radius-fixed.toml"))
+    het = TrialRunner(load_design(DESIGNS / "strauss-radius-heterogeneous.toml"))
+    fixed = TrialRunner(load_design(DESIGNS / "strauss-radius-fixed.toml"))
     params, comp = het.cell(0)
     rs = het.radius_set
     f_het = og.sample_field(het.scenario.window, comp, trial_rng(20250301, 0, 3), radius=rs)

@@ -126,9 +126,9 @@ def load_study(path: str | os.PathLike) -> Study:
     oopgis.errors.AnalysisError
         When ``path`` is not an oopgis sweep, holds no rows, or lacks the result columns.
     """
-    from .._store import SweepStore
     from ..errors import OutputError
     from ..experiment import read_sweep
+    from ..experiment.store import SweepStore
 
     root = Path(path)
     if not root.is_dir():

@@ -6,8 +6,6 @@ from __future__ import annotations
 import html
 import json
 import os
-import shutil
-import tempfile
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -15,6 +13,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from .._files import atomic_dir
 from ..errors import AnalysisError, OutputError
 from . import figures as F
 from .data import Study, load_study, require, symbol
@@ -249,8 +248,7 @@ def build_report(
     analyses = {}
     for s in studies:
         require(s, s.regression_predictors(), what="the regression of C")
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".tmp", dir=out.parent))
-    try:
+    with atomic_dir(out) as tmp:
         w = _Writer(tmp)
         overview = []
         for s in studies:
@@ -321,10 +319,6 @@ def build_report(
         (tmp / MARKER).write_text(json.dumps(meta, indent=1, default=_json_default,
                                              ensure_ascii=False), encoding="utf-8")  # fmt: skip
         (tmp / "report.html").write_text(_html(w, meta, findings), encoding="utf-8")
-        _swap_into_place(tmp, out)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
     return out
 
 
@@ -355,16 +349,6 @@ def _models_table(a: dict) -> pd.DataFrame:
                      "lr_p": z.lr_p, "converged": z.converged,
                      "notes": "; ".join(z.notes)})  # fmt: skip
     return pd.DataFrame(rows)
-
-
-def _swap_into_place(tmp: Path, out: Path) -> None:
-    old = None
-    if out.exists():
-        old = out.with_name(f".{out.name}.old-{os.getpid()}")
-        os.replace(out, old)
-    os.replace(tmp, out)
-    if old is not None:
-        shutil.rmtree(old, ignore_errors=True)
 
 
 def _fmt_table(df: pd.DataFrame, max_rows: int = 60) -> str:

@@ -15,17 +15,17 @@ from numba import njit
 
 from .. import _validate
 from ..errors import InvalidParameterError, NetworkError, ObstacleError
-from ..network import Network
-from ..obstacles import (
+from ..incidence import (
     Incidence,
-    ObstacleField,
-    _edge_coords,
-    _edge_grid,
-    _entry_distance,
-    _grid_incidence,
-    _lattice_incidence,
+    edge_coords,
+    edge_grid,
+    entry_distance,
+    grid_incidence,
     incidence,
+    lattice_incidence,
 )
+from ..network import Network
+from ..obstacles import ObstacleField
 from .base import REACHED, UNREACHABLE, Traversal
 
 _INF = np.inf
@@ -186,7 +186,7 @@ def _grow(a, n):
 def _rd_lattice(nx, ny, diagonal, spacing, indptr, indices, adj_edge, xy, length, eu, coords,
                 offsets, centers, radius, p, cost, truth, s, t, factor, heur, sense):  # fmt: skip
     """Lattice fast path in one compiled call: analytic incidence, then the RD walk."""
-    pair_e, pair_o = _lattice_incidence(xy, nx, ny, diagonal, spacing, centers, radius)
+    pair_e, pair_o = lattice_incidence(xy, nx, ny, diagonal, spacing, centers, radius)
     return _rd_kernel(indptr, indices, adj_edge, xy, length, eu, coords, offsets, pair_e, pair_o,
                       centers, radius, p, cost, truth, s, t, factor, heur, sense)  # fmt: skip
 
@@ -198,7 +198,7 @@ def _rd_grid(gax, gay, gdx, gdy, gll, gmx, gmy, ghalf, cell_ptr, cell_edges, x0,
     """Straight-edge fast path in one compiled call: grid incidence, then the RD walk."""
     grid = (gax, gay, gdx, gdy, gll, gmx, gmy, ghalf, cell_ptr, cell_edges, x0, y0, h, ncx, ncy,
             hm)  # fmt: skip
-    pair_e, pair_o = _grid_incidence(*grid, centers, radius)
+    pair_e, pair_o = grid_incidence(*grid, centers, radius)
     return _rd_kernel(indptr, indices, adj_edge, xy, length, eu, coords, offsets, pair_e, pair_o,
                       centers, radius, p, cost, truth, s, t, factor, heur, sense)  # fmt: skip
 
@@ -317,7 +317,7 @@ def _rd_kernel(indptr, indices, adj_edge, xy, length, eu, coords, offsets, pair_
                     j = nxt[j]
                     if state[x] != 0:
                         continue
-                    d = _entry_distance(
+                    d = entry_distance(
                         coords, offsets, e, rev, centers[x, 0], centers[x, 1], radius[x] * radius[x]
                     )
                     if best < 0 or d < bestd:  # ids ascend: ties keep the smaller id
@@ -392,7 +392,7 @@ def _run(network, field, source, target, *, penalty_factor, inc, sense, policy) 
     s = _check_node(network, "source", source)
     t = _check_node(network, "target", target)
     factor = _validate.real("penalty_factor", penalty_factor, minimum=0.0)
-    coords, offsets = _edge_coords(network)
+    coords, offsets = edge_coords(network)
     common = (network.indptr, network.indices, network.adj_edge, network.xy, network.length,
               _edge_tails(network), coords, offsets)  # fmt: skip
     obstacles = (field.centers, field.radius, field.p, field.cost, field.truth)
@@ -402,7 +402,7 @@ def _run(network, field, source, target, *, penalty_factor, inc, sense, policy) 
             nx_, ny_, diag = network.grid
             out = _rd_lattice(nx_, ny_, diag, network.spacing, *common, *obstacles, *tail)
         else:
-            out = _rd_grid(*_edge_grid(network), *common, *obstacles, *tail)
+            out = _rd_grid(*edge_grid(network), *common, *obstacles, *tail)
     else:
         if inc is None:
             inc = incidence(network, field)

@@ -1,20 +1,18 @@
-"""Endpoints and insertion windows on real networks: snapping, connectivity, window builders."""
+"""Endpoints on real networks: parsing points, snapping them to nodes, checking connectivity."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pyproj
-import shapely
 
-from ..errors import InvalidParameterError, NetworkError, WindowError
-from ..network import Network, _as_crs
-from ..window import LineSupport, Window
+from .._crs import LONLAT, as_crs, crs_label
+from ..errors import InvalidParameterError, NetworkError
+from ..network import Network
 
-_LONLAT = pyproj.CRS.from_epsg(4326)
+__all__ = ["Snap", "check_connected", "components", "parse_point", "snap_point"]
 
 
 @dataclass(frozen=True)
@@ -113,7 +111,7 @@ def snap_point(
     if not (xmin - grow <= x <= xmax + grow and ymin - grow <= y <= ymax + grow):
         msg = (
             f"{shown} lies outside the extent of network {network.name!r} "
-            f"(x {xmin:.1f}..{xmax:.1f}, y {ymin:.1f}..{ymax:.1f} in {_crs_name(network.crs)})"
+            f"(x {xmin:.1f}..{xmax:.1f}, y {ymin:.1f}..{ymax:.1f} in {crs_label(network.crs)})"
         )
         raise NetworkError(msg)
     if largest_only:
@@ -167,95 +165,15 @@ def check_connected(network: Network, source: int, target: int) -> None:
         raise NetworkError(msg)
 
 
-# -- insertion windows ----------------------------------------------------------------------------
-def window_from_file(network: Network, path: str | Path, *, layer: str | int | None = None):
-    """Insertion window from the polygons of a vector file (any CRS), in the network's CRS.
-
-    Raises :class:`~oopgis.errors.WindowError` when it does not meet the network.
-    """
-    win = Window.from_file(path, layer=layer, to_crs=network.crs)
-    return check_window(network, win)
-
-
-def window_homothetic(network: Network, factor: float) -> Window:
-    """The bounding box of the network's nodes scaled by ``factor`` in (0, 1] about its centre."""
-    xmin, ymin, xmax, ymax = network.bounds()
-    if not (xmax > xmin and ymax > ymin):
-        msg = f"network {network.name!r} has a degenerate extent; give the window explicitly"
-        raise WindowError(msg)
-    return check_window(
-        network, Window.homothetic((xmin, ymin, xmax, ymax), factor, crs=network.crs)
-    )
-
-
-def shortest_path_line(network: Network, source: int, target: int) -> shapely.LineString:
-    """The obstacle-free shortest ``source → target`` path as a line (real edge shapes)."""
-    from ..io import _walk_coordinates
-    from ..obstacles import ObstacleField
-    from ..policies.rd import reset_disambiguation
-
-    check_connected(network, source, target)
-    trav = reset_disambiguation(network, ObstacleField.empty(crs=network.crs), source, target)
-    coords = _walk_coordinates(network, trav.walk)
-    return shapely.LineString(coords)
-
-
-def window_around_path(
-    network: Network, source: int, target: int, distance: float, *, quad_segs: int = 16
-) -> Window:
-    """The obstacle-free shortest path buffered by ``distance`` (metres): a corridor window."""
-    if not (np.isfinite(distance) and distance > 0):
-        msg = f"path buffer distance must be > 0, got {distance!r}"
-        raise WindowError(msg)
-    line = shortest_path_line(network, source, target)
-    return check_window(
-        network, Window(line.buffer(float(distance), quad_segs=quad_segs), crs=network.crs)
-    )
-
-
-def check_window(network: Network, window: Window) -> Window:
-    """Return ``window`` after checking its CRS is the network's and that it meets an edge.
-
-    Raises
-    ------
-    oopgis.errors.WindowError
-        In another CRS, or not meeting the network.
-    """
-    wc, nc = window.crs, network.crs
-    if (wc is None) != (nc is None) or (wc is not None and not wc.equals(nc)):
-        msg = (
-            f"window CRS ({_crs_name(wc)}) differs from the network's ({_crs_name(nc)}); "
-            "reproject it first"
-        )
-        raise WindowError(msg)
-    from ..obstacles import _strtree
-
-    hits = _strtree(network).query(window.geometry, predicate="intersects")
-    if not len(hits):
-        b = tuple(round(v, 1) for v in window.bounds)
-        msg = f"the window (bounds {b}) does not meet network {network.name!r}"
-        raise WindowError(msg)
-    return window
-
-
-def on_network(network: Network, window: Window) -> LineSupport:
-    """The support "obstacle centres on the network": the network's lines inside ``window``."""
-    return LineSupport.from_network(network, window)
-
-
 def _point_crs(network: Network, a: float, b: float, crs: Any) -> pyproj.CRS | None:
     if isinstance(crs, str) and crs == "auto":
         if network.crs is None:
             return None
-        return _LONLAT if abs(a) <= 180 and abs(b) <= 90 else network.crs
+        return LONLAT if abs(a) <= 180 and abs(b) <= 90 else network.crs
     if crs is None:
         return network.crs
-    src = _as_crs(crs)
+    src = as_crs(crs)
     if network.crs is None:
         msg = f"network {network.name!r} has no CRS: give points in its own coordinates"
         raise InvalidParameterError(msg)
     return src
-
-
-def _crs_name(crs: pyproj.CRS | None) -> str:
-    return crs.to_string() if crs is not None else "a local frame"

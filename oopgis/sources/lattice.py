@@ -1,4 +1,4 @@
-"""The paper's discretised domain: an 8-adjacency integer lattice and its default scenario."""
+"""The paper's discretised domain: an 8-adjacency integer lattice (a :class:`Network`)."""
 
 from __future__ import annotations
 
@@ -9,9 +9,6 @@ import numpy as np
 from .. import _validate
 from ..errors import InvalidParameterError, NetworkError
 from ..network import Network
-from ..obstacles import SensorModel
-from ..scenario import Scenario
-from ..window import Window
 
 
 def lattice(
@@ -83,70 +80,4 @@ def lattice(
         spacing=spacing,
         name=f"lattice {nx}x{ny}",
         grid=(nx, ny, bool(diagonal)),
-    )
-
-
-#: The paper's scenario is a :class:`~oopgis.scenario.Scenario` on a lattice.
-LatticeScenario = Scenario
-
-
-def paper_scenario(
-    *,
-    size: int = 101,
-    spacing: float = 1.0,
-    source: tuple[float, float] = (50.0, 100.0),
-    target: tuple[float, float] = (50.0, 1.0),
-    window: tuple[float, float, float, float] | Window = (10.0, 10.0, 90.0, 90.0),
-    radius: float = 4.5,
-    cost: float = 5.0,
-    sensor: SensorModel | None = None,
-    penalty_factor: float = 0.5,
-    crs: Any = None,
-) -> Scenario:
-    """The paper's lattice scenario (every value a default, none a constant).
-
-    Parameters
-    ----------
-    size : int
-        Grid points per side.
-    spacing : float
-        Grid spacing.
-    source, target : tuple of float
-        Endpoint coordinates; each must be a grid point.
-    window : tuple or Window
-        Insertion window bounds ``(xmin, ymin, xmax, ymax)`` or any :class:`Window`.
-    radius, cost : float
-        Obstacle radius and disambiguation cost.
-    sensor : SensorModel, optional
-        Sensor marks; default Beta(6, 2) for true and Beta(2, 6) for false obstacles.
-    penalty_factor : float
-        The ½ of eq. (2.1).
-    crs : pyproj.CRS-like, optional
-        Projected CRS for the lattice coordinates; default local.
-
-    Returns
-    -------
-    Scenario
-    """
-    net = lattice(size, spacing=spacing, crs=crs)
-    ends = []
-    for name, (x, y) in (("source", source), ("target", target)):
-        i, d = net.nearest_node(x, y)
-        if d > 1e-9 * max(1.0, spacing):
-            msg = f"{name} ({x}, {y}) is not a lattice point"
-            raise InvalidParameterError(msg)
-        ends.append(i)
-    win = window if isinstance(window, Window) else Window.rectangle(*window, crs=net.crs)
-    radius = _validate.real("radius", radius, positive=True)
-    cost = _validate.real("cost", cost, minimum=0.0)
-    penalty_factor = _validate.real("penalty_factor", penalty_factor, minimum=0.0)
-    return Scenario(
-        network=net,
-        source=ends[0],
-        target=ends[1],
-        window=win,
-        radius=float(radius),
-        cost=float(cost),
-        sensor=sensor or SensorModel(),
-        penalty_factor=float(penalty_factor),
     )

@@ -12,8 +12,9 @@ import pyproj
 import shapely
 import shapely.ops
 
+from .._crs import as_crs, utm_crs_for
 from ..errors import CRSError, InputFileError, InvalidParameterError
-from ..network import Network, _as_crs
+from ..network import Network
 
 #: Values of a one-way field read as "one-way" (OSM and common GIS conventions).
 ONEWAY_TRUE = frozenset({"1", "yes", "true", "t", "y", "-1", "reverse", "ft", "tf", "oneway"})
@@ -120,7 +121,7 @@ def network_from_lines(
         msg = f"line layer {shown!r} has no line features"
         raise InputFileError(msg)
     df = df.explode(index_parts=False, ignore_index=True)
-    src = _as_crs(df.crs) if df.crs is not None else _as_crs(crs)
+    src = as_crs(df.crs) if df.crs is not None else as_crs(crs)
     if src is None:
         msg = f"line layer {shown!r} declares no CRS; give its CRS (crs=...)"
         raise CRSError(msg)
@@ -247,15 +248,13 @@ def _numeric(series) -> bool:
 
 def _target_crs(df, src: pyproj.CRS, to_crs: Any) -> pyproj.CRS:
     if to_crs is not None:
-        target = _as_crs(to_crs)
+        target = as_crs(to_crs)
         if target.is_geographic:
             msg = f"target CRS {target.name!r} is geographic; networks need a metric CRS"
             raise CRSError(msg)
         return target
     if not src.is_geographic:
         return src
-    from ..window import utm_crs_for
-
     xmin, ymin, xmax, ymax = df.to_crs("EPSG:4326").total_bounds
     return utm_crs_for(0.5 * (xmin + xmax), 0.5 * (ymin + ymax))
 

@@ -9,8 +9,9 @@ from typing import Any
 import numpy as np
 import pyproj
 
+from .._crs import as_crs, utm_crs_for
 from ..errors import CRSError, InputFileError, InvalidParameterError, NetworkError
-from ..network import Network, _as_crs
+from ..network import Network
 
 #: Largest raster (cells) turned into a network; larger grids should be cropped or coarsened.
 MAX_CELLS = 25_000_000
@@ -115,7 +116,7 @@ def network_from_raster(
                 raise InputFileError(msg)
             data = src.read(int(band), masked=True)
             transform = src.transform
-            src_crs = _as_crs(src.crs) if src.crs is not None else _as_crs(crs)
+            src_crs = as_crs(src.crs) if src.crs is not None else as_crs(crs)
     except InputFileError:
         raise
     except Exception as exc:  # rasterio raises RasterioIOError and friends
@@ -254,15 +255,13 @@ def _largest(n: int, pairs: np.ndarray) -> np.ndarray:
 
 def _target(src: pyproj.CRS, to_crs: Any, x: np.ndarray, y: np.ndarray) -> pyproj.CRS:
     if to_crs is not None:
-        target = _as_crs(to_crs)
+        target = as_crs(to_crs)
         if target.is_geographic:
             msg = f"target CRS {target.name!r} is geographic; networks need a metric CRS"
             raise CRSError(msg)
         return target
     if not src.is_geographic:
         return src
-    from ..window import utm_crs_for
-
     tr = pyproj.Transformer.from_crs(src, "EPSG:4326", always_xy=True)
     lon, lat = tr.transform(0.5 * (x.min() + x.max()), 0.5 * (y.min() + y.max()))
     return utm_crs_for(lon, lat)

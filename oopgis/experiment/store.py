@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import platform
 import re
-import tempfile
+import shutil
 from collections.abc import Iterator
 from datetime import datetime, timezone
 from pathlib import Path
@@ -14,8 +15,9 @@ from pathlib import Path
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from ._design import Design
-from .errors import DesignError, OutputError
+from .._files import atomic_path, is_temporary, write_bytes
+from ..errors import DesignError, OutputError
+from .design import Design
 
 FORMAT = "oopgis-sweep/1"
 MANIFEST = "manifest.json"
@@ -23,7 +25,7 @@ TRIALS = "trials"
 _CHUNK_RE = re.compile(r"^part-(\d{6,})\.parquet$")
 
 
-def _now() -> str:
+def now() -> str:
     return datetime.now(timezone.utc).isoformat(timespec="seconds")
 
 
@@ -31,7 +33,7 @@ def _versions() -> dict:
     import numba
     import numpy
 
-    from . import __version__
+    from .. import __version__
 
     return {
         "oopgis": __version__,
@@ -40,28 +42,6 @@ def _versions() -> dict:
         "pyarrow": pa.__version__,
         "python": platform.python_version(),
     }
-
-
-def _atomic_bytes(dest: Path, data: bytes) -> None:
-    fd, tmp = tempfile.mkstemp(prefix=f".{dest.name}.", suffix=".tmp", dir=dest.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, dest)
-    except BaseException:
-        with _suppress():
-            os.unlink(tmp)
-        raise
-
-
-class _suppress:
-    def __enter__(self) -> None:
-        return None
-
-    def __exit__(self, *exc) -> bool:
-        return exc[0] is not None and issubclass(exc[0], OSError)
 
 
 class SweepStore:
@@ -123,7 +103,7 @@ class SweepStore:
                 "rng": "numpy.random.default_rng(SeedSequence(seed, spawn_key=(cell, rep)))",
                 "cell_order": "itertools.product over the grid keys in order, last fastest",
                 "versions": _versions(),
-                "created": _now(),
+                "created": now(),
                 "complete": False,
                 "runs": [],
             }
@@ -216,22 +196,17 @@ class SweepStore:
     def write_chunk(self, chunk: int, table: pa.Table) -> None:
         """Commit one chunk atomically (temporary file, fsync, rename)."""
         dest = self.chunk_path(chunk)
-        fd, tmp = tempfile.mkstemp(prefix=f".{dest.name}.", suffix=".tmp", dir=self.trials_dir)
-        try:
-            with os.fdopen(fd, "wb") as fh:
-                pq.write_table(table, fh, compression="zstd")
-                fh.flush()
-                os.fsync(fh.fileno())
-            os.replace(tmp, dest)
-        except BaseException:
-            with _suppress():
-                os.unlink(tmp)
-            raise
+        with atomic_path(dest) as tmp:
+            pq.write_table(table, tmp, compression="zstd")
 
     def _clean_temporaries(self) -> None:
         for entry in os.scandir(self.trials_dir):
-            if entry.name.startswith(".") and entry.name.endswith(".tmp"):
-                with _suppress():
+            if not is_temporary(entry.name):
+                continue
+            if entry.is_dir():
+                shutil.rmtree(entry.path, ignore_errors=True)
+            else:
+                with contextlib.suppress(OSError):
                     os.unlink(entry.path)
 
     def iter_tables(self, columns: list[str] | None = None) -> Iterator[pa.Table]:
@@ -242,11 +217,11 @@ class SweepStore:
     # -- manifest -----------------------------------------------------------------------------
     def write_manifest(self) -> None:
         text = json.dumps(self.manifest, indent=2, default=str) + "\n"
-        _atomic_bytes(self.root / MANIFEST, text.encode())
+        write_bytes(self.root / MANIFEST, text.encode())
 
     def record_run(self, run: dict, *, complete: bool) -> None:
         self.manifest["runs"].append(run)
         self.manifest["complete"] = complete
         if complete:
-            self.manifest.setdefault("completed", _now())
+            self.manifest.setdefault("completed", now())
         self.write_manifest()

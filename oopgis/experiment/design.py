@@ -10,25 +10,22 @@ import numbers
 import os
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from .errors import DesignError, OopgisError
+from ..datasets import design_file
+from ..errors import DesignError, InputFileError, OopgisError
+from ..processes.registry import CLUSTER_PATTERNS
+from ..processes.registry import PATTERNS as _REGISTRY
 
-PATTERNS = ("uniform", "poisson", "strauss", "matern", "thomas")
+#: Pattern names a design may use (the registry's).
+PATTERNS = tuple(_REGISTRY)
 COMPOSITIONS = ("false", "true", "mixed")
-CLUSTER = ("matern", "thomas")
+CLUSTER = CLUSTER_PATTERNS
 
-#: Parameters of each pattern (besides the counts).
-PATTERN_PARAMS = {
-    "uniform": (),
-    "poisson": (),
-    "strauss": ("d", "gamma", "proposals"),
-    "matern": ("kappa", "r0", "mu"),
-    "thomas": ("kappa", "sigma", "mu"),
-}
+#: Parameters of each pattern (besides the counts), from the registry.
+PATTERN_PARAMS = {name: spec.parameter_names for name, spec in _REGISTRY.items()}
 #: Count parameters and the compositions they apply to (counted patterns).
 COUNT_PARAMS = {
     "false": ("n_false",),
@@ -36,7 +33,7 @@ COUNT_PARAMS = {
     "mixed": ("n", "n_true", "n_false", "true_share"),
 }
 #: Kind of every parameter: integer counts, and reals with their range.
-_INT = {"n", "n_true", "n_false", "proposals"}
+INTEGER_KEYS = {"n", "n_true", "n_false", "proposals"}
 _RANGE = {
     "d": (0.0, None, False),
     "gamma": (0.0, 1.0, False),
@@ -84,7 +81,7 @@ def _is_real(v: Any) -> bool:
 
 def _param_value(key: str, name: str, v: Any) -> int | float:
     """Check one value of parameter ``name`` (reported as design key ``key``)."""
-    if name in _INT:
+    if name in INTEGER_KEYS:
         if isinstance(v, float) and v.is_integer():
             v = int(v)
         if not _is_int(v):
@@ -379,15 +376,10 @@ def _validate(d: dict) -> dict:
                     "a mixed design needs n with n_true or true_share, or "
                     f"n_true with n_false; got {sorted(have) or 'none'}",
                 )
-    if pattern == "strauss":
-        for k in ("d", "gamma"):
-            if k not in given:
-                raise _fail(f"grid.{k}", "missing: a strauss design needs d and gamma")
-    if pattern in CLUSTER:
-        need = ("kappa", "r0") if pattern == "matern" else ("kappa", "sigma")
-        for k in need:
-            if k not in given:
-                raise _fail(f"grid.{k}", f"missing: a {pattern} design needs {' and '.join(need)}")
+    need = _REGISTRY[pattern].required
+    for k in need:
+        if k not in given:
+            raise _fail(f"grid.{k}", f"missing: a {pattern} design needs {' and '.join(need)}")
     n_trials = math.prod(len(v) for v in out_grid.values()) * d["replications"]
     if n_trials > MAX_TRIALS:
         raise _fail("replications", f"the design has {n_trials} trials, over {MAX_TRIALS}")
@@ -456,12 +448,13 @@ def _validate(d: dict) -> dict:
 
 
 def load_design(path: str | os.PathLike) -> Design:
-    """Read and validate a design TOML file.
+    """Read and validate a design by name (``oopgis.datasets.designs()``) or TOML file.
 
     Parameters
     ----------
     path : str or os.PathLike
-        The TOML file (see ``data/designs/`` for the paper's designs).
+        A shipped design's name (``"strauss-false"``) or a TOML file (see ``data/designs/``
+        for the paper's designs).
 
     Returns
     -------
@@ -478,7 +471,10 @@ def load_design(path: str | os.PathLike) -> Design:
     except ModuleNotFoundError:  # Python 3.10
         import tomli as tomllib  # type: ignore[no-redef]
 
-    p = Path(path).expanduser()
+    try:
+        p = design_file(path)
+    except InputFileError as exc:
+        raise DesignError(str(exc)) from None
     try:
         data = tomllib.loads(p.read_text(encoding="utf-8"))
     except OSError as exc:

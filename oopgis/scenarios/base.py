@@ -4,19 +4,21 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from .network import Network
-from .obstacles import SensorModel
-from .window import Window
+from ..network import Network
+from ..obstacles import SensorModel
+from ..window import Window
+
+__all__ = ["Scenario"]
 
 
 @dataclass(frozen=True)
 class Scenario:
     """Everything a realization needs besides the obstacle pattern.
 
-    The paper's lattice defaults come from :func:`oopgis.sources.lattice.paper_scenario`
+    The paper's lattice defaults come from :func:`oopgis.scenarios.paper_scenario`
     (101 × 101 8-adjacency grid, ``s = (50, 100)``, ``t = (50, 1)``, window [10, 90]²,
     ``r = 4.5``, ``c = 5``, marks Beta(6, 2) / Beta(2, 6), penalty factor ½); real networks
-    build theirs in :mod:`oopgis.sources`.
+    build theirs with :func:`oopgis.scenarios.real_scenario`.
 
     Attributes
     ----------

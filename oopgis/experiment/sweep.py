@@ -1,209 +1,22 @@
-"""Trials and seeding: realizations, what-if repetitions, and resumable Monte Carlo sweeps."""
+"""Resumable Monte Carlo sweeps: designs run trial by trial on serial, process or Dask backends."""
 
 from __future__ import annotations
 
 import json
 import os
-import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from .errors import CRSError, InvalidParameterError
-from .obstacles import Composition, ObstacleField, SensorModel, sample_field
-from .policies import POLICIES, Traversal
-from .sources.lattice import LatticeScenario
-
-
-def trial_rng(seed: int, *key: int) -> np.random.Generator:
-    """The Generator of the trial ``key`` under root ``seed``.
-
-    ``SeedSequence(seed, spawn_key=key)`` is what ``SeedSequence(seed).spawn`` would hand the
-    trial, but computed from the key alone, so any trial can be recomputed in isolation, in any
-    order, by any worker.
-    """
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        msg = f"seed must be a non-negative integer, got {seed!r}"
-        raise InvalidParameterError(msg)
-    return np.random.default_rng(np.random.SeedSequence(int(seed), spawn_key=tuple(key)))
-
-
-@dataclass(frozen=True)
-class Realization:
-    """One sampled obstacle field and its traversal."""
-
-    field: ObstacleField
-    traversal: Traversal
-    seconds: float
-
-
-def realize(
-    scenario: LatticeScenario,
-    composition: Composition,
-    rng: np.random.Generator,
-    *,
-    policy: str = "rd",
-    sensor: SensorModel | None = None,
-    radius: float | None = None,
-    cost: float | None = None,
-) -> Realization:
-    """Sample a field in the scenario's window and traverse it with ``policy``.
-
-    Parameters
-    ----------
-    scenario : LatticeScenario
-        Network, endpoints, window and defaults (radius, cost, sensor, penalty factor).
-    composition : Composition
-        Obstacle types, counts and processes.
-    rng : numpy.random.Generator
-        The realization's only source of randomness.
-    policy : {"rd", "optimistic", "clairvoyant"}
-        Traversal policy.
-    sensor, radius, cost : optional
-        Overrides of the scenario's defaults.
-
-    Returns
-    -------
-    Realization
-    """
-    _check_policy(policy)
-    t0 = time.perf_counter()
-    field = sample_field(
-        scenario.window,
-        composition,
-        rng,
-        radius=scenario.radius if radius is None else radius,
-        cost=scenario.cost if cost is None else cost,
-        sensor=sensor or scenario.sensor,
-    )
-    trav = traverse(scenario, field, policy=policy)
-    return Realization(field, trav, time.perf_counter() - t0)
-
-
-def _check_policy(policy: str) -> None:
-    if policy not in POLICIES:
-        msg = f"unknown policy {policy!r}; choose one of {sorted(POLICIES)}"
-        raise InvalidParameterError(msg)
-
-
-def traverse(scenario: LatticeScenario, field: ObstacleField, *, policy: str = "rd") -> Traversal:
-    """Traverse a given obstacle field from the scenario's source to its target with ``policy``."""
-    _check_policy(policy)
-    if (field.crs is None) != (scenario.network.crs is None) or (
-        field.crs is not None and not field.crs.equals(scenario.network.crs)
-    ):
-        name = field.crs.name if field.crs is not None else "no CRS (local frame)"
-        net = scenario.network.crs.name if scenario.network.crs is not None else "a local frame"
-        msg = f"obstacles are in {name} but the network is in {net}"
-        raise CRSError(msg)
-    kwargs = {"penalty_factor": scenario.penalty_factor} if policy == "rd" else {}
-    run = POLICIES[policy]
-    return run(scenario.network, field, scenario.source, scenario.target, **kwargs)
-
-
-def iter_reps(
-    scenario: LatticeScenario,
-    composition: Composition,
-    *,
-    reps: int,
-    seed: int,
-    policy: str = "rd",
-    sensor: SensorModel | None = None,
-    radius: float | None = None,
-    cost: float | None = None,
-) -> Iterator[tuple[int, Realization]]:
-    """Yield ``(rep, Realization)`` for ``rep = 0..reps-1``, seeded by ``trial_rng(seed, rep)``."""
-    if isinstance(reps, bool) or int(reps) != reps or reps < 1:
-        msg = f"reps must be a positive integer, got {reps!r}"
-        raise InvalidParameterError(msg)
-    for i in range(int(reps)):
-        yield (
-            i,
-            realize(
-                scenario,
-                composition,
-                trial_rng(seed, i),
-                policy=policy,
-                sensor=sensor,
-                radius=radius,
-                cost=cost,
-            ),
-        )
-
-
-def rep_row(rep: int, seed: int, real: Realization) -> dict:
-    """One what-if table row (deterministic columns only)."""
-    row = {"rep": rep, "seed": seed, "n_true": real.field.n_true, "n_false": real.field.n_false}
-    row.update(real.traversal.summary())
-    row["policy"] = real.traversal.policy
-    return row
-
-
-def what_if(
-    scenario: LatticeScenario,
-    composition: Composition,
-    *,
-    reps: int,
-    seed: int,
-    policy: str = "rd",
-    sensor: SensorModel | None = None,
-    radius: float | None = None,
-    cost: float | None = None,
-    progress: Callable[[int, int], None] | None = None,
-) -> pd.DataFrame:
-    """Run ``reps`` independent realizations; one row per realization.
-
-    Columns: ``rep``, ``seed``, ``n_true``, ``n_false``, ``cost``, ``length``,
-    ``disambiguation_cost``, ``n_disambiguations``, ``replans``, ``status``, ``policy``.
-    ``progress(done, total)`` is called after each realization.
-    """
-    rows = []
-    for i, real in iter_reps(
-        scenario,
-        composition,
-        reps=reps,
-        seed=seed,
-        policy=policy,
-        sensor=sensor,
-        radius=radius,
-        cost=cost,
-    ):
-        rows.append(rep_row(i, seed, real))
-        if progress is not None:
-            progress(i + 1, reps)
-    return pd.DataFrame(rows)
-
-
-def _stats(x: np.ndarray) -> dict:
-    x = np.asarray(x, dtype=np.float64)
-    return {
-        "mean": float(x.mean()),
-        "sd": float(x.std(ddof=1)) if len(x) > 1 else 0.0,
-        "median": float(np.median(x)),
-        "q05": float(np.quantile(x, 0.05)),
-        "q95": float(np.quantile(x, 0.95)),
-    }
-
-
-def summarize(table: pd.DataFrame) -> dict:
-    """Summary of a what-if table: ``reps``, stats (mean, sd, median, q05, q95) of ``cost``,
-    ``n_disambiguations``, ``length`` and ``disambiguation_cost``, and ``unreachable`` (count).
-
-    Unreachable realizations count with their cost so far.
-    """
-    out: dict = {"reps": len(table)}
-    for col in ("cost", "n_disambiguations", "length", "disambiguation_cost"):
-        out[col] = _stats(table[col].to_numpy())
-    out["unreachable"] = int((table["status"] == "unreachable").sum())
-    return out
-
-
-# -- sweeps ---------------------------------------------------------------------------------------
-from ._design import Design, load_design  # noqa: E402
-from ._store import SweepStore  # noqa: E402
+from ..errors import InvalidParameterError
+from ..obstacles import Composition, SensorModel
+from ..scenarios import Scenario
+from .design import Design, load_design
+from .store import SweepStore, now
+from .trials import realize, trial_rng
 
 #: Largest default chunk (trials); smaller designs get at least ``16`` chunks of >= 10 trials.
 DEFAULT_CHUNK = 1000
@@ -231,9 +44,9 @@ def default_chunk_size(design: Design) -> int:
     return min(DEFAULT_CHUNK, max(10, -(-design.n_trials // 16)))
 
 
-def design_scenario(design: Design) -> LatticeScenario:
-    """The lattice scenario of a design (:func:`~oopgis.sources.lattice.paper_scenario`)."""
-    from .sources.lattice import paper_scenario
+def design_scenario(design: Design) -> Scenario:
+    """The lattice scenario of a design (:func:`~oopgis.scenarios.paper_scenario`)."""
+    from ..scenarios import paper_scenario
 
     ob = design.obstacles
     kw = {k: v for k, v in design.network.items() if k != "kind"}
@@ -243,7 +56,7 @@ def design_scenario(design: Design) -> LatticeScenario:
 
 def cell_composition(design: Design, cell: dict, window) -> Composition:
     """The :class:`~oopgis.obstacles.Composition` of one cell's parameters."""
-    from .obstacles import build_composition
+    from ..obstacles import build_composition
 
     pat = {
         k: cell[k] for k in ("d", "gamma", "proposals", "kappa", "r0", "sigma", "mu") if k in cell
@@ -272,10 +85,10 @@ def cell_composition(design: Design, cell: dict, window) -> Composition:
 def _schema(design: Design):
     import pyarrow as pa
 
-    from ._design import _INT
+    from .design import INTEGER_KEYS
 
     fields = [pa.field("cell", pa.int64()), pa.field("rep", pa.int64())]
-    fields += [pa.field(k, pa.int64() if k in _INT else pa.float64()) for k in design.columns]
+    fields += [pa.field(k, pa.int64() if k in INTEGER_KEYS else pa.float64()) for k in design.columns]
     fields += [
         pa.field(k, pa.string() if t == "string" else pa.from_numpy_dtype(np.dtype(t)))
         for k, t in _RESULT_COLUMNS
@@ -286,11 +99,11 @@ def _schema(design: Design):
     return pa.schema(fields)
 
 
-class _Runner:
+class TrialRunner:
     """A design, its scenario and per-cell compositions, ready to run trials (one per process)."""
 
     def __init__(self, design: Design) -> None:
-        from .obstacles import RadiusSet
+        from ..obstacles import RadiusSet
 
         self.design = design
         self.scenario = design_scenario(design)
@@ -313,7 +126,7 @@ class _Runner:
         """One trial's row; its only randomness is ``trial_rng(seed, cell, rep)``."""
         import warnings
 
-        from .errors import HardCoreWarning
+        from ..errors import HardCoreWarning
 
         params, comp = self.cell(cell)
         radius = self.radius_set if self.radius_set is not None else params.get("radius")
@@ -360,13 +173,13 @@ class _Runner:
 _WORKER: dict = {}
 
 
-def _worker_runner(design_data: dict) -> _Runner:
+def _worker_runner(design_data: dict) -> TrialRunner:
     """This process's runner for a design, built and warmed once (not per trial or chunk)."""
     key = json.dumps(design_data, sort_keys=True)
     runner = _WORKER.get(key)
     if runner is None:
         _WORKER.clear()
-        runner = _Runner(Design.from_dict(design_data))
+        runner = TrialRunner(Design.from_dict(design_data))
         runner.warm()
         _WORKER[key] = runner
     return runner
@@ -494,7 +307,7 @@ def run_sweep(
         "backend": backend,
         "workers": n_workers if scheduler is None else None,
         "scheduler": scheduler,
-        "started": _now(),
+        "started": now(),
         "chunks_before": len(done),
     }
     computed = 0
@@ -509,18 +322,12 @@ def run_sweep(
     finally:
         seconds = _time.perf_counter() - t0
         complete = computed == len(todo)
-        run.update(finished=_now(), chunks_computed=computed, seconds=round(seconds, 3))
+        run.update(finished=now(), chunks_computed=computed, seconds=round(seconds, 3))
         store.record_run(run, complete=complete)
     computed_trials = sum(b - a for a, b in map(store.chunk_range, todo))
     return SweepResult(
         store.root, total, computed_trials, computed, len(done), seconds, sweep_summary(store.root)
     )
-
-
-def _now() -> str:
-    from ._store import _now as now
-
-    return now()
 
 
 def _validate_chunk(chunk_size) -> int:
@@ -689,7 +496,7 @@ def estimate_sweep(
             SweepStore._check_same(store.root, manifest, design, manifest["chunk_size"])
             chunk = manifest["chunk_size"]
             done = sum(b - a for a, b in map(store.chunk_range, store.done()))
-    runner = _Runner(design)
+    runner = TrialRunner(design)
     runner.warm()
     k = max(1, min(int(calibration_trials), design.n_cells))
     cells = np.unique(np.linspace(0, design.n_cells - 1, k).round().astype(int))

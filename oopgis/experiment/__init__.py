@@ -1,0 +1,62 @@
+"""Experiments: trials and seeding, what-if repetitions, designs and resumable sweeps.
+
+:mod:`.trials` (one realization, what-if tables and their summaries), :mod:`.design` (sweep
+designs from TOML or Python, shipped designs by name), :mod:`.store` (the resumable Parquet
+store) and :mod:`.sweep` (running a design on a backend, reading its rows).
+"""
+
+from __future__ import annotations
+
+from .design import Design, Obstacles, load_design
+from .store import SweepStore
+from .sweep import (
+    BACKENDS,
+    DEFAULT_CHUNK,
+    SweepResult,
+    TrialRunner,
+    cell_composition,
+    default_chunk_size,
+    design_scenario,
+    estimate_sweep,
+    read_sweep,
+    run_chunk,
+    run_sweep,
+    sweep_summary,
+)
+from .trials import (
+    Realization,
+    iter_reps,
+    realize,
+    rep_row,
+    summarize,
+    traverse,
+    trial_rng,
+    what_if,
+)
+
+__all__ = [
+    "BACKENDS",
+    "DEFAULT_CHUNK",
+    "Design",
+    "Obstacles",
+    "Realization",
+    "SweepResult",
+    "SweepStore",
+    "TrialRunner",
+    "cell_composition",
+    "default_chunk_size",
+    "design_scenario",
+    "estimate_sweep",
+    "iter_reps",
+    "load_design",
+    "read_sweep",
+    "realize",
+    "rep_row",
+    "run_chunk",
+    "run_sweep",
+    "summarize",
+    "sweep_summary",
+    "traverse",
+    "trial_rng",
+    "what_if",
+]

@@ -1,0 +1,150 @@
+"""The built wheel: installed alone in a fresh venv, it carries its data and runs from anywhere.
+
+The wheel is built from a copy of the checkout (so no ``build/`` folder is left in it), installed
+with ``--no-deps`` in a venv without system site packages, and its dependencies are borrowed
+from this interpreter's site-packages through a ``.pth`` file, which puts them *after* the
+venv's own site-packages: ``oopgis`` itself is imported from the wheel (asserted), never from
+the checkout or from the editable install.
+"""
+
+from __future__ import annotations
+
+import importlib.metadata
+import json
+import os
+import shutil
+import site
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import pytest
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+pytestmark = pytest.mark.slow
+
+ROOT = Path(__file__).resolve().parents[1]
+#: Largest accepted wheel (the data folder is about 1 MB).
+MAX_WHEEL_BYTES = 2.5e6
+_NOT_SOURCES = shutil.ignore_patterns(
+    ".git", ".venv", "build", "dist", "*.egg-info", "__pycache__", ".*_cache", ".hypothesis",
+    "*.gpkg", "*.png", "*.parquet",
+)  # fmt: skip
+
+
+def _run(argv, **kwargs):
+    done = subprocess.run(argv, capture_output=True, text=True, timeout=600, **kwargs)
+    assert done.returncode == 0, f"{argv}\n{done.stdout}\n{done.stderr}"
+    return done
+
+
+def _has_build_requirements() -> bool:
+    """Whether this environment already satisfies ``[build-system] requires``."""
+    try:
+        version = importlib.metadata.version("setuptools")
+        importlib.metadata.version("wheel")
+    except importlib.metadata.PackageNotFoundError:
+        return False
+    return int(version.split(".")[0]) >= 68
+
+
+@pytest.fixture(scope="module")
+def wheel(tmp_path_factory) -> Path:
+    """The wheel built from a copy of the checkout."""
+    tmp = tmp_path_factory.mktemp("wheel")
+    src = tmp / "src"
+    shutil.copytree(ROOT, src, ignore=_NOT_SOURCES)
+    argv = [sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", str(tmp / "dist")]
+    if _has_build_requirements():
+        argv.append("--no-build-isolation")  # else pip fetches setuptools from the index
+    _run([*argv, str(src)])
+    (path,) = (tmp / "dist").glob("oopgis-*.whl")
+    return path
+
+
+@pytest.fixture(scope="module")
+def venv(tmp_path_factory, wheel) -> Path:
+    """A fresh venv (no system site packages) with the wheel installed: its interpreter."""
+    root = tmp_path_factory.mktemp("venv") / "venv"
+    _run([sys.executable, "-m", "venv", "--without-pip", str(root)])
+    python = root / "bin" / "python"
+    _run([sys.executable, "-m", "pip", "--python", str(python), "install", "--no-deps", "-q",
+          str(wheel)])  # fmt: skip
+    purelib = _run([str(python), "-c", "import sysconfig; print(sysconfig.get_path('purelib'))"])
+    deps = [p for p in site.getsitepackages() if Path(p).is_dir()]
+    Path(purelib.stdout.strip(), "_oopgis_test_dependencies.pth").write_text(
+        "".join(f"{p}\n" for p in deps), encoding="utf-8"
+    )
+    return python
+
+
+@pytest.fixture
+def run_venv(venv, tmp_path):
+    """Run the venv's interpreter in ``tmp_path`` (outside the checkout), checkout-free env."""
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("PYTHONPATH", "PYTHONHOME", "VIRTUAL_ENV", "PYTHONSAFEPATH")}  # fmt: skip
+    env["MPLBACKEND"] = "Agg"
+
+    def run(*args: str):
+        return _run([str(venv), *args], cwd=tmp_path, env=env)
+
+    return run
+
+
+def test_wheel_is_small_and_carries_data_and_types(wheel):
+    assert wheel.stat().st_size < MAX_WHEEL_BYTES
+    names = set(zipfile.ZipFile(wheel).namelist())
+    assert {"oopgis/data/osm/aguascalientes.osm.bz2", "oopgis/py.typed",
+            "oopgis/datasets.py", "oopgis/data/__init__.py"} <= names  # fmt: skip
+    data = {p.relative_to(ROOT).as_posix() for p in (ROOT / "data").rglob("*")
+            if p.is_file() and "__pycache__" not in p.parts}  # fmt: skip
+    assert {f"oopgis/{p}" for p in data} <= names  # every file of data/, as oopgis/data/...
+    code = {p.relative_to(ROOT).as_posix() for p in (ROOT / "oopgis").rglob("*.py")
+            if "__pycache__" not in p.parts}  # fmt: skip
+    assert code <= names  # every module of every package
+    assert not any(n.startswith(("data/", "tests/", "benchmarks/")) for n in names)
+
+
+def test_installed_package_and_data_come_from_the_wheel(run_venv, venv):
+    script = """
+import importlib.metadata, json
+import oopgis, oopgis.datasets as ds
+print(json.dumps({
+    "file": oopgis.__file__,
+    "data_dir": str(ds.data_dir()),
+    "sample": str(ds.sample("aguascalientes")),
+    "sample_exists": ds.sample("aguascalientes").is_file(),
+    "designs": ds.designs(),
+    "scenarios": ds.scenarios(),
+    "samples": sorted(ds.samples()),
+    "version": importlib.metadata.version("oopgis"),
+}))
+"""
+    out = json.loads(run_venv("-c", script).stdout)
+    prefix = str(venv.parent.parent) + os.sep
+    for key in ("file", "data_dir", "sample"):
+        assert out[key].startswith(prefix), (key, out[key])
+    assert out["sample_exists"]
+    assert len(out["designs"]) == 10 and "strauss-false" in out["designs"]
+    assert {"aguascalientes", "auburn", "mobile_bay_minefield"} <= set(out["scenarios"])
+    assert {"aguascalientes", "mobile-bay", "lee-county", "helsinki"} <= set(out["samples"])
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["project"]
+    assert out["version"] == project["version"]
+
+
+def test_route_runs_a_packaged_scenario_by_name(run_venv):
+    done = run_venv("-m", "oopgis", "route", "--scenario", "aguascalientes", "--placement",
+                    "regular", "--seed", "5", "--json", "--progress", "none")  # fmt: skip
+    summary = json.loads(done.stdout)
+    assert summary["status"] == "reached" and summary["cost"] > 0
+
+
+def test_sweep_dry_run_of_a_packaged_design_by_name(run_venv, tmp_path):
+    out = tmp_path / "out"
+    done = run_venv("-m", "oopgis", "sweep", "strauss-false", "--out", str(out), "--dry-run")
+    assert "330000" in done.stdout.replace(",", "")  # the trial count of the design
