@@ -2,9 +2,8 @@
 
 from __future__ import annotations
 
-from importlib.metadata import PackageNotFoundError, version
-
 from . import datasets, errors
+from ._version import __version__
 from .incidence import Incidence, incidence
 from .network import Network
 from .obstacles import Composition, ObstacleField, SensorModel, sample_field
@@ -14,11 +13,6 @@ from .scenarios import LatticeScenario, Scenario, load_scenario, paper_scenario
 from .sources import lattice
 from .summaries import envelope, kest, lest
 from .window import Window
-
-try:
-    __version__ = version("oopgis")
-except PackageNotFoundError:  # pragma: no cover - a checkout on sys.path, not installed
-    __version__ = "0+unknown"
 
 __all__ = [
     "Composition",

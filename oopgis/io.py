@@ -27,6 +27,20 @@ from .window import Window
 if TYPE_CHECKING:
     import geopandas as gpd
 
+__all__ = [
+    "LAYERS",
+    "RUN_RESERVED",
+    "RUN_TABLE",
+    "SPATIAL_LAYERS",
+    "read_crs",
+    "read_layers",
+    "read_obstacles",
+    "write_gpkg",
+    "write_obstacles",
+    "write_table",
+]
+
+
 #: The spatial layers of a run file, in the order they are written.
 SPATIAL_LAYERS = (
     "network_edges",
@@ -228,7 +242,7 @@ def _endpoints_layer(network: Network, traversal: Traversal) -> gpd.GeoDataFrame
 
 
 def _run_table(run: Mapping | None, network: Network | None) -> pd.DataFrame:
-    from . import __version__
+    from ._version import __version__
 
     run = dict(run or {})
     reserved = {name.lower() for name in (*RUN_RESERVED, "fid")}

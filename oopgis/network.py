@@ -14,6 +14,12 @@ import shapely
 from ._crs import as_crs
 from .errors import CRSError, InvalidParameterError, NetworkError
 
+__all__ = [
+    "HEURISTICS",
+    "Network",
+]
+
+
 HEURISTICS = ("euclidean", "octile", "none")
 
 

@@ -15,6 +15,17 @@ from .processes import CLUSTER_PATTERNS, PointProcess, Uniform, get_pattern
 from .processes.registry import PARAMETERS
 from .window import Window
 
+__all__ = [
+    "MAX_OBSTACLES",
+    "Composition",
+    "ObstacleField",
+    "RadiusSet",
+    "SensorModel",
+    "build_composition",
+    "sample_field",
+]
+
+
 #: Upper bound on the number of obstacles in one field (memory guard for user input).
 MAX_OBSTACLES = 1_000_000
 

@@ -20,6 +20,12 @@ if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
+__all__ = [
+    "plot_traversal",
+    "save_png",
+]
+
+
 _EDGE_COLOR = "#c8c8c8"
 _ROUTE_COLOR = "#1f5fd1"
 _TRUE_COLOR = "#d62728"

@@ -17,6 +17,20 @@ from . import _validate
 from .errors import InvalidParameterError
 from .window import Window
 
+__all__ = [
+    "MAX_EDGE_WEIGHT",
+    "N_R",
+    "close_pairs",
+    "envelope",
+    "k_matern_cluster",
+    "k_poisson",
+    "k_thomas",
+    "kest",
+    "lest",
+    "pcf",
+]
+
+
 #: Number of distance values in the default ``r`` grid (spatstat's default).
 N_R = 513
 

@@ -15,6 +15,13 @@ from shapely.geometry.base import BaseGeometry
 from ._crs import as_crs, crs_name, same_crs, utm_crs_for
 from .errors import CRSError, InputFileError, WindowError
 
+__all__ = [
+    "LineSupport",
+    "Window",
+    "measure",
+    "reproject",
+]
+
 
 @dataclass(frozen=True, eq=False)
 class Window:

@@ -373,3 +373,21 @@ def test_lattice_nan_size_raises_network_error():
 def test_errors_share_a_base_class():
     for exc in (CRSError, InvalidParameterError, NetworkError):
         assert issubclass(exc, OopgisError)
+
+
+def test_error_hierarchy_mixes_in_the_builtin_that_fits():
+    from oopgis import errors
+
+    assert OopgisError.__mro__[1] is Exception
+    for exc in (errors.InvalidParameterError, errors.WindowError, errors.CRSError,
+                errors.NetworkError, errors.ObstacleError, errors.DesignError,
+                errors.AnalysisError, errors.HardCoreError):  # fmt: skip
+        assert issubclass(exc, OopgisError) and issubclass(exc, ValueError), exc
+    for exc in (errors.OutputError, errors.InputFileError, errors.SourceUnavailableError,
+                errors.ExecutionError):  # fmt: skip
+        assert issubclass(exc, OopgisError) and issubclass(exc, OSError), exc
+        assert str(exc("the message")) == "the message"
+    assert issubclass(errors.HardCoreWarning, errors.OopgisWarning)
+    assert set(errors.__all__) == {
+        n for n in dir(errors) if isinstance(getattr(errors, n), type) and not n.startswith("_")
+    }

@@ -11,6 +11,19 @@ import pandas as pd
 
 from ..errors import AnalysisError
 
+__all__ = [
+    "SHAPE_PARAMETERS",
+    "SYMBOLS",
+    "Study",
+    "check_varying",
+    "load_study",
+    "make_study",
+    "require",
+    "subsample",
+    "symbol",
+]
+
+
 #: Sweep columns → the paper's symbols (for tables and figure labels).
 SYMBOLS = {
     "gamma": "γ",

@@ -10,6 +10,14 @@ from ..errors import AnalysisError
 from .data import symbol
 from .ordering import dkw_epsilon, ecdf
 
+__all__ = [
+    "contour",
+    "corr_vs",
+    "ecdfs",
+    "importance",
+    "mean_vs",
+]
+
 
 def _figure(size=(6.4, 4.4)) -> tuple[Figure, object]:
     fig = Figure(figsize=size, layout="constrained")

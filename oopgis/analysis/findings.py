@@ -9,6 +9,14 @@ import pandas as pd
 from .data import Study
 from .ordering import dominance_chain, prob_less
 
+__all__ = [
+    "NOT_HERE",
+    "PAPER_A1",
+    "TOLERANCE",
+    "findings_table",
+]
+
+
 NOT_HERE = "not in these results"
 #: Relative tolerance for "agrees" on a numeric claim.
 TOLERANCE = 0.25

@@ -9,6 +9,11 @@ import pandas as pd
 
 from ..errors import AnalysisError
 
+__all__ = [
+    "ForestResult",
+    "random_forest",
+]
+
 
 @dataclass(frozen=True)
 class ForestResult:

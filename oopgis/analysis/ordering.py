@@ -11,6 +11,17 @@ from scipy import stats
 
 from ..errors import AnalysisError
 
+__all__ = [
+    "Dominance",
+    "ProbLess",
+    "dkw_epsilon",
+    "dominance",
+    "dominance_chain",
+    "ecdf",
+    "prob_less",
+    "variability",
+]
+
 
 def _sample(x, name: str) -> np.ndarray:
     x = np.asarray(x, dtype=np.float64).ravel()

@@ -12,6 +12,15 @@ import pandas as pd
 from ..errors import AnalysisError
 from .data import check_varying, subsample
 
+__all__ = [
+    "Z_CRIT",
+    "RegressionResult",
+    "Term",
+    "robust_regression",
+    "second_order_terms",
+]
+
+
 #: Two-sided 5 % normal critical value used by the elimination rule.
 Z_CRIT = 1.959963984540054
 

@@ -23,6 +23,13 @@ from .ordering import dominance_chain, prob_less, variability
 from .regression import robust_regression
 from .zinb import zinb
 
+__all__ = [
+    "MARKER",
+    "analyse_study",
+    "build_report",
+]
+
+
 MARKER = "report.json"
 
 

@@ -12,6 +12,12 @@ from scipy import stats
 from ..errors import AnalysisError
 from .data import check_varying, subsample
 
+__all__ = [
+    "ALPHA_MIN",
+    "ZINBResult",
+    "zinb",
+]
+
 
 @dataclass(frozen=True)
 class ZINBResult:

@@ -19,6 +19,20 @@ from ..errors import DesignError, InputFileError, OopgisError
 from ..processes.registry import CLUSTER_PATTERNS
 from ..processes.registry import PATTERNS as _REGISTRY
 
+__all__ = [
+    "CLUSTER",
+    "COMPOSITIONS",
+    "COUNT_PARAMS",
+    "INTEGER_KEYS",
+    "MAX_TRIALS",
+    "PATTERNS",
+    "PATTERN_PARAMS",
+    "Design",
+    "Obstacles",
+    "load_design",
+]
+
+
 #: Pattern names a design may use (the registry's).
 PATTERNS = tuple(_REGISTRY)
 COMPOSITIONS = ("false", "true", "mixed")

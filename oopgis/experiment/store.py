@@ -19,6 +19,15 @@ from .._files import atomic_path, is_temporary, write_bytes
 from ..errors import DesignError, OutputError
 from .design import Design
 
+__all__ = [
+    "FORMAT",
+    "MANIFEST",
+    "TRIALS",
+    "SweepStore",
+    "now",
+]
+
+
 FORMAT = "oopgis-sweep/1"
 MANIFEST = "manifest.json"
 TRIALS = "trials"
@@ -33,7 +42,7 @@ def _versions() -> dict:
     import numba
     import numpy
 
-    from .. import __version__
+    from .._version import __version__
 
     return {
         "oopgis": __version__,

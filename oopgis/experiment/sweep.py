@@ -11,12 +11,29 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ..errors import InvalidParameterError
+from ..errors import ExecutionError, InvalidParameterError
 from ..obstacles import Composition, SensorModel
 from ..scenarios import Scenario
 from .design import Design, load_design
 from .store import SweepStore, now
 from .trials import realize, trial_rng
+
+__all__ = [
+    "BACKENDS",
+    "DASK_CONNECT_TIMEOUT",
+    "DEFAULT_CHUNK",
+    "SweepResult",
+    "TrialRunner",
+    "cell_composition",
+    "default_chunk_size",
+    "design_scenario",
+    "estimate_sweep",
+    "read_sweep",
+    "run_chunk",
+    "run_sweep",
+    "sweep_summary",
+]
+
 
 #: Largest default chunk (trials); smaller designs get at least ``16`` chunks of >= 10 trials.
 DEFAULT_CHUNK = 1000
@@ -88,7 +105,9 @@ def _schema(design: Design):
     from .design import INTEGER_KEYS
 
     fields = [pa.field("cell", pa.int64()), pa.field("rep", pa.int64())]
-    fields += [pa.field(k, pa.int64() if k in INTEGER_KEYS else pa.float64()) for k in design.columns]
+    fields += [
+        pa.field(k, pa.int64() if k in INTEGER_KEYS else pa.float64()) for k in design.columns
+    ]
     fields += [
         pa.field(k, pa.string() if t == "string" else pa.from_numpy_dtype(np.dtype(t)))
         for k, t in _RESULT_COLUMNS
@@ -384,7 +403,7 @@ def _execute_processes(data, store, todo, n_workers):
                     "worker processes keep dying; the finished chunks are saved, rerun the "
                     "same command to resume"
                 )
-                raise RuntimeError(msg) from None
+                raise ExecutionError(msg) from None
         finally:
             pool.shutdown(wait=True, cancel_futures=True)
 

@@ -14,6 +14,17 @@ from ..obstacles import Composition, ObstacleField, SensorModel, sample_field
 from ..policies import POLICIES, Traversal
 from ..scenarios import Scenario
 
+__all__ = [
+    "Realization",
+    "iter_reps",
+    "realize",
+    "rep_row",
+    "summarize",
+    "traverse",
+    "trial_rng",
+    "what_if",
+]
+
 
 def trial_rng(seed: int, *key: int) -> np.random.Generator:
     """The Generator of the trial ``key`` under root ``seed``.

@@ -6,6 +6,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+__all__ = [
+    "REACHED",
+    "UNREACHABLE",
+    "Traversal",
+]
+
+
 REACHED = "reached"
 UNREACHABLE = "unreachable"
 

@@ -28,6 +28,13 @@ from ..network import Network
 from ..obstacles import ObstacleField
 from .base import REACHED, UNREACHABLE, Traversal
 
+__all__ = [
+    "clairvoyant",
+    "optimistic",
+    "reset_disambiguation",
+]
+
+
 _INF = np.inf
 _SQRT2M1 = np.sqrt(2.0) - 1.0
 _HEUR = {"none": 0, "euclidean": 1, "octile": 2}

@@ -10,6 +10,10 @@ from .. import _validate
 from ..errors import InvalidParameterError, NetworkError
 from ..network import Network
 
+__all__ = [
+    "lattice",
+]
+
 
 def lattice(
     nx: int = 101,

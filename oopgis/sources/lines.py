@@ -13,8 +13,17 @@ import shapely
 import shapely.ops
 
 from .._crs import as_crs, utm_crs_for
-from ..errors import CRSError, InputFileError, InvalidParameterError
+from ..errors import CRSError, InputFileError, InvalidParameterError, OopgisWarning
 from ..network import Network
+
+__all__ = [
+    "COST_MODES",
+    "ONEWAY_MODES",
+    "ONEWAY_TRUE",
+    "OnewayWarning",
+    "network_from_lines",
+]
+
 
 #: Values of a one-way field read as "one-way" (OSM and common GIS conventions).
 ONEWAY_TRUE = frozenset({"1", "yes", "true", "t", "y", "-1", "reverse", "ft", "tf", "oneway"})
@@ -25,7 +34,7 @@ ONEWAY_MODES = ("warn", "ignore", "error")
 COST_MODES = ("weight", "factor")
 
 
-class OnewayWarning(UserWarning):
+class OnewayWarning(OopgisWarning):
     """One-way features were read as two-way (oopgis networks are undirected)."""
 
 

@@ -24,6 +24,20 @@ from ..errors import (
 )
 from ..network import Network
 
+__all__ = [
+    "NETWORK_TYPES",
+    "OSM_ATTRIBUTION",
+    "OSM_SUFFIXES",
+    "graph_to_network",
+    "network_from_bbox",
+    "network_from_graphml",
+    "network_from_osm_file",
+    "network_from_place",
+    "network_from_point",
+    "network_from_polygon",
+]
+
+
 #: Attribution every layer built from OpenStreetMap data must carry.
 OSM_ATTRIBUTION = "© OpenStreetMap contributors, ODbL 1.0"
 

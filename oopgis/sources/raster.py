@@ -13,6 +13,13 @@ from .._crs import as_crs, utm_crs_for
 from ..errors import CRSError, InputFileError, InvalidParameterError, NetworkError
 from ..network import Network
 
+__all__ = [
+    "MAX_CELLS",
+    "network_from_raster",
+    "raster_components",
+]
+
+
 #: Largest raster (cells) turned into a network; larger grids should be cropped or coarsened.
 MAX_CELLS = 25_000_000
 
