@@ -66,7 +66,7 @@ def check_writable(path: str | os.PathLike, *, suffixes: str | Sequence[str] = (
 
 
 def is_temporary(name: str) -> bool:
-    """Whether a directory entry is a leftover temporary (hidden; ``.tmp-`` in it or ``.tmp`` last)."""
+    """Whether a directory entry is a leftover temporary (hidden, ``.tmp-`` or ``.tmp``)."""
     return name.startswith(".") and (_TMP in name or name.endswith(".tmp"))
 
 
