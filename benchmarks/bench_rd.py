@@ -3,7 +3,7 @@
 Prints one JSON object. For n = 10, 50, 100 obstacles (half true, one uniform pattern with n/2
 chosen as true), it times ``incidence + reset_disambiguation`` on pre-sampled fields ("excluding
 sampling") and ``sample_field + incidence + reset_disambiguation`` ("including sampling"), and
-the pure-Python reference RD of ``tests/reference_rd.py`` (networkx Dijkstra, brute-force
+the pure-Python reference RD of ``oopgis.testing`` (networkx Dijkstra, brute-force
 incidence) on a few of the same fields, in the same run, to report the speed ratio.
 
 Usage: python benchmarks/bench_rd.py [--reps 300] [--ref-reps 3]
@@ -14,17 +14,13 @@ from __future__ import annotations
 import argparse
 import json
 import platform
-import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
 import oopgis as og
 from oopgis.experiment import trial_rng
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
-from reference_rd import reference_rd  # noqa: E402
+from oopgis.testing import reference_rd
 
 
 def _fields(sc, n, reps, seed):

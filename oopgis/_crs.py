@@ -48,12 +48,12 @@ def same_crs(a: pyproj.CRS | None, b: pyproj.CRS | None) -> bool:
 
 
 def crs_name(crs: pyproj.CRS | None) -> str:
-    """The CRS's name for messages (``"local frame"`` for ``None``)."""
+    """Return the CRS's name for messages (``"local frame"`` for ``None``)."""
     return crs.name if crs is not None else "local frame"
 
 
 def crs_label(crs: pyproj.CRS | None) -> str:
-    """The CRS's short label for messages, e.g. ``EPSG:32613`` (``"a local frame"``)."""
+    """Return the CRS's short label for messages, e.g. ``EPSG:32613`` (``"a local frame"``)."""
     return crs.to_string() if crs is not None else "a local frame"
 
 

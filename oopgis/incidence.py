@@ -8,6 +8,7 @@ kernels are public here because the policies call them directly.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numba import njit
@@ -66,8 +67,11 @@ class Incidence:
         return np.column_stack([edge, self.obstacle])
 
     def entry_distances(self, network: Network, field: ObstacleField):
-        """Per pair (edge-major order): distances along the edge from ``edges[e, 0]`` and from
-        ``edges[e, 1]`` to the first point of the disk (0 when that end is inside it)."""
+        """Return, per pair (edge-major order), the entry distances from both ends.
+
+        The distances along the edge from ``edges[e, 0]`` and from ``edges[e, 1]`` to the
+        first point of the disk (0 when that end is inside it).
+        """
         coords, offsets = edge_coords(network)
         pairs = self.pairs()
         ea = np.empty(self.nnz)
@@ -117,7 +121,9 @@ def _assemble(n_edges, n_obstacles, edge, obstacle):
 
 @njit(cache=True, inline="always")
 def _seg_meets(ax, ay, dx, dy, ll, cx, cy, r2):
-    """Closed disk (centre ``c``, squared radius ``r2``) meets segment ``a + t·d``, t ∈ [0, 1]?
+    """Tell whether the closed disk (centre ``c``, squared radius ``r2``) meets a segment.
+
+    The segment is ``a + t·d``, t ∈ [0, 1].
 
     Either end inside decides at once; otherwise the squared distance from ``c`` to the
     segment's closest point ``a + clamp((c−a)·d / |d|², 0, 1)·d`` is compared with ``r2``.
@@ -142,8 +148,11 @@ def _seg_meets(ax, ay, dx, dy, ll, cx, cy, r2):
 
 @njit(cache=True)
 def entry_distance(coords, offsets, e, reverse, cx, cy, r2):
-    """Distance along edge ``e``'s polyline (from its start, or its end when ``reverse``) to the
-    first point of the closed disk; ``inf`` when they do not meet."""
+    """Return the distance along edge ``e`` to the first point of the closed disk.
+
+    Measured on its polyline from its start, or from its end when ``reverse``; ``inf`` when
+    they do not meet.
+    """
     s0 = offsets[e]
     s1 = offsets[e + 1]
     run = 0.0
@@ -243,9 +252,15 @@ def _fl(v, lo, hi):
     return int(np.floor(v))
 
 
+# One compiled loop on purpose (complexity 16): rows, columns and both diagonals share the
+# chord arithmetic inline; it is the lattice hot path of every realization.
 @njit(cache=True)
-def lattice_incidence(xy, nx, ny, diagonal, spacing, centers, radius):
-    """Lattice fast path: each disk's chord on every grid row, column and diagonal line gives
+def lattice_incidence(  # noqa: C901
+    xy, nx, ny, diagonal, spacing, centers, radius
+):
+    """Find the disk–edge pairs of a lattice analytically.
+
+    Each disk's chord on every grid row, column and diagonal line gives
     the few candidate edges analytically (widened by one edge at each end); each candidate is
     then decided by the same exact test as every other path, so results are identical.
 
@@ -443,7 +458,8 @@ def edge_grid(network: Network) -> tuple:
     return grid
 
 
-def edge_tree(network: Network):
+def edge_tree(network: Network) -> Any:
+    """Return the shapely STRtree of the network's edge geometries (built once, cached)."""
     tree = network._cache.get("strtree")
     if tree is None:
         import shapely
@@ -501,7 +517,7 @@ def incidence(network: Network, field: ObstacleField, *, method: str = "auto") -
         if empty:
             e = o = np.zeros(0, np.int64)
         else:
-            e, o = grid_incidence(*edge_grid(network), centers, radius)
+            e, o = grid_incidence(*edge_grid(network), centers, radius)  # type: ignore[call-arg]  # numba Dispatcher stub
     elif method == "strtree":
         if empty:
             e = o = np.zeros(0, np.int64)

@@ -71,7 +71,7 @@ def _line(coords: np.ndarray) -> shapely.LineString:
 
 # -- value helpers --------------------------------------------------------------------------------
 def _scalar(value: Any) -> Any:
-    """A GeoPackage-storable scalar: numbers, text, bools and None pass; anything else is JSON."""
+    """Return a GeoPackage-storable scalar: numbers, text, bools, None; anything else as JSON."""
     if isinstance(value, np.generic):
         value = value.item()
     if value is None or value is pd.NA or value is pd.NaT:
@@ -366,7 +366,6 @@ def write_gpkg(
     oopgis.errors.InvalidParameterError
         When the traversal does not fit the network or field, or ``run``/``tables`` are invalid.
     """
-
     dest = check_writable(path)
     crs = network.crs
     _check_crs("obstacle field", field.crs, crs)

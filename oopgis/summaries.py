@@ -308,7 +308,7 @@ def pcf(
 
 
 def close_pairs(points: np.ndarray, d: float) -> int:
-    """Number of unordered pairs strictly closer than ``d`` (the Strauss interaction count).
+    """Return number of unordered pairs strictly closer than ``d`` (the Strauss interaction count).
 
     Points exactly ``d`` apart (by ``numpy.hypot`` of the coordinate differences) are not close.
 
@@ -487,7 +487,7 @@ def _correction(correction: Any) -> str:
 
 
 def _r_values(r: Any, window: Window, n: int | None) -> np.ndarray:
-    """The user's distances (validated) or the default grid for ``window`` and ``n`` points."""
+    """Return the given distances (validated) or the default grid for ``window`` and ``n``."""
     if r is None:
         xmin, ymin, xmax, ymax = window.bounds
         rmax = min(xmax - xmin, ymax - ymin) / 4.0
@@ -527,7 +527,7 @@ def _pairs(xy: np.ndarray, rmax: float) -> tuple[np.ndarray, np.ndarray, np.ndar
 
 
 def _translation_weights(dx: np.ndarray, dy: np.ndarray, window: Window) -> np.ndarray:
-    """Translation weights ``|W| / |W ∩ (W + (dx, dy))|``, clipped at :data:`MAX_EDGE_WEIGHT`."""
+    """Return translation weights ``|W| / |W ∩ (W + (dx, dy))|``, clipped at the maximum."""
     if window.is_rectangle:
         xmin, ymin, xmax, ymax = window.bounds
         return _translation_weights_rect(dx, dy, xmax - xmin, ymax - ymin)
@@ -535,7 +535,7 @@ def _translation_weights(dx: np.ndarray, dy: np.ndarray, window: Window) -> np.n
 
 
 def _translation_weights_rect(dx: np.ndarray, dy: np.ndarray, a: float, b: float) -> np.ndarray:
-    """Closed form ``ab / ((a − |dx|)(b − |dy|))`` on an ``a × b`` rectangle."""
+    """Return closed form ``ab / ((a − |dx|)(b − |dy|))`` on an ``a × b`` rectangle."""
     overlap = np.clip(a - np.abs(dx), 0.0, None) * np.clip(b - np.abs(dy), 0.0, None)
     with np.errstate(divide="ignore"):
         w = a * b / overlap
@@ -612,7 +612,7 @@ def _k_border(xy: np.ndarray, window: Window, rr: np.ndarray, lam: float | None)
 
 
 def _estimate_column(df: pd.DataFrame, fun: Any) -> np.ndarray:
-    """The one column of a summary table that is neither ``r`` nor ``theo``."""
+    """Return the one column of a summary table that is neither ``r`` nor ``theo``."""
     cols = [c for c in df.columns if c not in ("r", "theo")]
     if len(cols) != 1:
         name = getattr(fun, "__name__", repr(fun))

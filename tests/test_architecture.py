@@ -94,3 +94,19 @@ def test_every_public_module_has_a_correct_all(name):
     assert len(names) == len(set(names)), f"{name}.__all__ lists a name twice"
     missing = [n for n in names if not hasattr(module, n)]
     assert not missing, f"{name}.__all__ names what it does not define: {missing}"
+
+
+def test_the_reference_rd_shares_no_code_with_oopgis():
+    """``oopgis.testing`` is the tests' independent oracle: it imports nothing else of oopgis."""
+    tree = ast.parse((PACKAGE / "testing.py").read_text(encoding="utf-8"))
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom):
+            assert node.level == 0 and not (node.module or "").startswith("oopgis"), node.lineno
+        elif isinstance(node, ast.Import):
+            assert not any(a.name.startswith("oopgis") for a in node.names), node.lineno
+
+
+def test_benchmarks_never_import_the_tests():
+    for path in sorted((ROOT / "benchmarks").glob("*.py")):
+        text = path.read_text(encoding="utf-8")
+        assert '"tests"' not in text and "from tests" not in text and "conftest" not in text, path

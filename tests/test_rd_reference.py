@@ -1,6 +1,6 @@
 """Compare the fast Reset Disambiguation implementation with the pure-Python oracle.
 
-The oracle is :func:`tests.reference_rd.reference_rd` (networkx Dijkstra, brute-force incidence).
+The oracle is :func:`oopgis.testing.reference_rd` (networkx Dijkstra, brute-force incidence).
 Random small instances (jittered 8-adjacency grids with deleted edges, Delaunay graphs, and
 grids cut by a wall of disks) are drawn from fixed seeds; every instance on which each
 shortest-path query of the oracle had a unique answer must give identical walks, events and
@@ -10,8 +10,6 @@ costs in both implementations.
 from __future__ import annotations
 
 import math
-import sys
-from pathlib import Path
 
 import networkx as nx
 import numpy as np
@@ -21,9 +19,7 @@ from scipy.spatial import Delaunay
 from oopgis.network import Network
 from oopgis.obstacles import ObstacleField
 from oopgis.policies import reset_disambiguation
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from reference_rd import reference_rd  # noqa: E402
+from oopgis.testing import reference_rd
 
 SEED = 20240611
 N_COMPARED = 300  # instances with a unique oracle run that must be compared

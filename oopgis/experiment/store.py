@@ -35,6 +35,7 @@ _CHUNK_RE = re.compile(r"^part-(\d{6,})\.parquet$")
 
 
 def now() -> str:
+    """Return the current UTC time, ISO 8601 to the second (manifest timestamps)."""
     return datetime.now(timezone.utc).isoformat(timespec="seconds")
 
 
@@ -128,7 +129,7 @@ class SweepStore:
 
     @staticmethod
     def read_manifest(root: str | os.PathLike) -> dict | None:
-        """The manifest of a sweep directory, or None when there is none."""
+        """Return the manifest of a sweep directory, or None when there is none."""
         path = Path(root) / MANIFEST
         if not path.is_file():
             return None
@@ -172,9 +173,11 @@ class SweepStore:
     # -- chunks -------------------------------------------------------------------------------
     @property
     def trials_dir(self) -> Path:
+        """The folder of the chunk files."""
         return self.root / TRIALS
 
     def chunk_path(self, chunk: int) -> Path:
+        """Return the Parquet file of chunk ``chunk``."""
         return self.trials_dir / f"part-{chunk:06d}.parquet"
 
     def chunk_range(self, chunk: int) -> tuple[int, int]:
@@ -219,16 +222,18 @@ class SweepStore:
                     os.unlink(entry.path)
 
     def iter_tables(self, columns: list[str] | None = None) -> Iterator[pa.Table]:
-        """Committed chunks one at a time, in chunk order (bounded memory)."""
+        """Return committed chunks one at a time, in chunk order (bounded memory)."""
         for k in sorted(self.done()):
             yield pq.read_table(self.chunk_path(k), columns=columns)
 
     # -- manifest -----------------------------------------------------------------------------
     def write_manifest(self) -> None:
+        """Write ``manifest.json`` atomically."""
         text = json.dumps(self.manifest, indent=2, default=str) + "\n"
         write_bytes(self.root / MANIFEST, text.encode())
 
     def record_run(self, run: dict, *, complete: bool) -> None:
+        """Append one run's record (backend, times, chunks) to the manifest and write it."""
         self.manifest["runs"].append(run)
         self.manifest["complete"] = complete
         if complete:

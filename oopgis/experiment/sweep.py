@@ -7,11 +7,12 @@ import os
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pandas as pd
 
-from ..errors import ExecutionError, InvalidParameterError
+from ..errors import ExecutionError, InvalidParameterError, OutputError
 from ..obstacles import Composition, SensorModel
 from ..scenarios import Scenario
 from .design import Design, load_design
@@ -62,7 +63,7 @@ def default_chunk_size(design: Design) -> int:
 
 
 def design_scenario(design: Design) -> Scenario:
-    """The lattice scenario of a design (:func:`~oopgis.scenarios.paper_scenario`)."""
+    """Return the lattice scenario of a design (:func:`~oopgis.scenarios.paper_scenario`)."""
     from ..scenarios import paper_scenario
 
     ob = design.obstacles
@@ -72,7 +73,7 @@ def design_scenario(design: Design) -> Scenario:
 
 
 def cell_composition(design: Design, cell: dict, window) -> Composition:
-    """The :class:`~oopgis.obstacles.Composition` of one cell's parameters."""
+    """Return the :class:`~oopgis.obstacles.Composition` of one cell's parameters."""
     from ..obstacles import build_composition
 
     pat = {
@@ -127,11 +128,13 @@ class TrialRunner:
         self.design = design
         self.scenario = design_scenario(design)
         ob = design.obstacles
-        self.radius_set = RadiusSet(ob.radii, ob.costs) if ob.radii is not None else None
+        # the design's validation pairs radii with costs; RadiusSet refuses a lone list
+        self.radius_set = RadiusSet(ob.radii, ob.costs or ()) if ob.radii is not None else None
         self.schema = _schema(design)
         self._comps: dict[int, tuple[dict, Composition]] = {}
 
     def cell(self, index: int) -> tuple[dict, Composition]:
+        """Return cell ``index``'s parameters and composition (cached)."""
         hit = self._comps.get(index)
         if hit is None:
             if len(self._comps) > 4096:
@@ -193,7 +196,7 @@ _WORKER: dict = {}
 
 
 def _worker_runner(design_data: dict) -> TrialRunner:
-    """This process's runner for a design, built and warmed once (not per trial or chunk)."""
+    """Return this process's runner for a design, built and warmed once (not per trial or chunk)."""
     key = json.dumps(design_data, sort_keys=True)
     runner = _WORKER.get(key)
     if runner is None:
@@ -231,6 +234,7 @@ class SweepResult:
     summary: dict
 
     def to_dict(self) -> dict:
+        """Return the result as plain data (JSON-serialisable)."""
         return {
             "out": str(self.out),
             "trials": self.n_trials,
@@ -322,7 +326,7 @@ def run_sweep(
     if progress is not None:
         progress(finished, total)
     t0 = _time.perf_counter()
-    run = {
+    run: dict[str, Any] = {
         "backend": backend,
         "workers": n_workers if scheduler is None else None,
         "scheduler": scheduler,
@@ -467,6 +471,9 @@ def read_sweep(out: str | os.PathLike, *, columns: list[str] | None = None) -> p
 def sweep_summary(out: str | os.PathLike) -> dict:
     """Streaming summary of a sweep's rows: counts, mean/sd of cost and N_dis, unreachable."""
     manifest = SweepStore.read_manifest(out)
+    if manifest is None:
+        msg = f"{str(out)!r} is not an oopgis sweep (no manifest.json)"
+        raise OutputError(msg)
     store = SweepStore(Path(out), manifest)
     n = 0
     sums = {"cost": [0.0, 0.0], "n_disambiguations": [0.0, 0.0], "runtime": [0.0, 0.0]}

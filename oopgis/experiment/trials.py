@@ -5,12 +5,13 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import pandas as pd
 
 from ..errors import CRSError, InvalidParameterError
-from ..obstacles import Composition, ObstacleField, SensorModel, sample_field
+from ..obstacles import Composition, ObstacleField, RadiusSet, SensorModel, sample_field
 from ..policies import POLICIES, Traversal
 from ..scenarios import Scenario
 
@@ -27,7 +28,7 @@ __all__ = [
 
 
 def trial_rng(seed: int, *key: int) -> np.random.Generator:
-    """The Generator of the trial ``key`` under root ``seed``.
+    """Return the Generator of the trial ``key`` under root ``seed``.
 
     ``SeedSequence(seed, spawn_key=key)`` is what ``SeedSequence(seed).spawn`` would hand the
     trial, but computed from the key alone, so any trial can be recomputed in isolation, in any
@@ -55,7 +56,7 @@ def realize(
     *,
     policy: str = "rd",
     sensor: SensorModel | None = None,
-    radius: float | None = None,
+    radius: float | RadiusSet | None = None,
     cost: float | None = None,
 ) -> Realization:
     """Sample a field in the scenario's window and traverse it with ``policy``.
@@ -107,7 +108,7 @@ def traverse(scenario: Scenario, field: ObstacleField, *, policy: str = "rd") ->
         net = scenario.network.crs.name if scenario.network.crs is not None else "a local frame"
         msg = f"obstacles are in {name} but the network is in {net}"
         raise CRSError(msg)
-    kwargs = {"penalty_factor": scenario.penalty_factor} if policy == "rd" else {}
+    kwargs: dict[str, Any] = {"penalty_factor": scenario.penalty_factor} if policy == "rd" else {}
     run = POLICIES[policy]
     return run(scenario.network, field, scenario.source, scenario.target, **kwargs)
 
@@ -144,7 +145,8 @@ def iter_reps(
 
 def rep_row(rep: int, seed: int, real: Realization) -> dict:
     """One what-if table row (deterministic columns only)."""
-    row = {"rep": rep, "seed": seed, "n_true": real.field.n_true, "n_false": real.field.n_false}
+    row: dict[str, Any] = {"rep": rep, "seed": seed, "n_true": real.field.n_true,
+                           "n_false": real.field.n_false}  # fmt: skip
     row.update(real.traversal.summary())
     row["policy"] = real.traversal.policy
     return row
@@ -197,7 +199,9 @@ def _stats(x: np.ndarray) -> dict:
 
 
 def summarize(table: pd.DataFrame) -> dict:
-    """Summary of a what-if table: ``reps``, stats (mean, sd, median, q05, q95) of ``cost``,
+    """Summarise a what-if table.
+
+    The summary holds ``reps``, the stats (mean, sd, median, q05, q95) of ``cost``,
     ``n_disambiguations``, ``length`` and ``disambiguation_cost``, and ``unreachable`` (count).
 
     Unreachable realizations count with their cost so far.

@@ -105,8 +105,11 @@ class Traversal:
         )
 
     def summary(self) -> dict:
-        """The JSON summary: ``cost``, ``length``, ``disambiguation_cost``, ``n_disambiguations``,
-        ``replans``, ``status``."""
+        """Return the JSON summary of the traversal.
+
+        Its keys: ``cost``, ``length``, ``disambiguation_cost``, ``n_disambiguations``,
+        ``replans``, ``status``.
+        """
         return {
             "cost": float(self.cost),
             "length": float(self.length),

@@ -210,9 +210,12 @@ def _rd_grid(gax, gay, gdx, gdy, gll, gmx, gmy, ghalf, cell_ptr, cell_edges, x0,
                       centers, radius, p, cost, truth, s, t, factor, heur, sense)  # fmt: skip
 
 
+# One compiled loop on purpose (complexity 26): the walk, the A* search and the sensing share
+# their state arrays; split into calls, numba pays a reference-count round trip per call.
 @njit(cache=True)
-def _rd_kernel(indptr, indices, adj_edge, xy, length, eu, coords, offsets, pair_e, pair_o,
-               centers, radius, p, cost, truth, s, t, factor, heur, sense):  # fmt: skip
+def _rd_kernel(  # noqa: C901
+    indptr, indices, adj_edge, xy, length, eu, coords, offsets, pair_e, pair_o,
+    centers, radius, p, cost, truth, s, t, factor, heur, sense):  # fmt: skip
     """RD walk over the (edge, disk) pairs ``pair_e``/``pair_o`` (ascending disk id).
 
     ``sense=False`` gives the clairvoyant lower bound (true disks known, nothing sensed).
@@ -409,7 +412,7 @@ def _run(network, field, source, target, *, penalty_factor, inc, sense, policy) 
             nx_, ny_, diag = network.grid
             out = _rd_lattice(nx_, ny_, diag, network.spacing, *common, *obstacles, *tail)
         else:
-            out = _rd_grid(*edge_grid(network), *common, *obstacles, *tail)
+            out = _rd_grid(*edge_grid(network), *common, *obstacles, *tail)  # type: ignore[call-arg]  # numba stub
     else:
         if inc is None:
             inc = incidence(network, field)

@@ -164,7 +164,7 @@ def _unlink(q, head, nxt, prv, cell):
 
 @njit(cache=True)
 def _mh_brute(st, xs, ys, n_prop, gamma, d2, s, thin, x0, y0, sx, sy, rect, coords, ring_ptr):
-    """The MH shift loop, neighbours counted by scanning every point (small n)."""
+    """Return the MH shift loop, neighbours counted by scanning every point (small n)."""
     n = len(xs)
     trace = np.empty(n_prop // thin + 2, np.int64)
     trace[0] = s
@@ -211,7 +211,7 @@ def _mh_brute(st, xs, ys, n_prop, gamma, d2, s, thin, x0, y0, sx, sy, rect, coor
 @njit(cache=True)
 def _mh_cells(st, xs, ys, head, nxt, prv, cell, n_prop, gamma, d2, s, thin, x0, y0, sx, sy,
               rect, coords, ring_ptr, h, ncx, ncy):  # fmt: skip
-    """The MH shift loop, neighbours counted from cell lists (large n)."""
+    """Return the MH shift loop, neighbours counted from cell lists (large n)."""
     n = len(xs)
     trace = np.empty(n_prop // thin + 2, np.int64)
     trace[0] = s
@@ -276,8 +276,10 @@ def _cover(cov, px, py, d2, gx0, gy0, c, gx, gy, delta):
 @njit(cache=True)
 def _hard_move(xs, ys, head, nxt, prv, cell, cov, i, vx, vy, d2, x0, y0, c, gx, gy, h, ncx, ncy,
                brute):  # fmt: skip
-    """Move point ``i`` to ``v`` if no other point is closer than √d2 to it; return the close
-    pairs it leaves (-1: not moved)."""
+    """Move point ``i`` to ``v`` if no other point is closer than √d2 to it.
+
+    Returns the close pairs it leaves (-1: not moved).
+    """
     n = len(xs)
     if _count(xs, ys, n, head, nxt, vx, vy, i, d2, x0, y0, h, ncx, ncy, brute) != 0:
         return -1
@@ -295,7 +297,7 @@ def _hard_move(xs, ys, head, nxt, prv, cell, cov, i, vx, vy, d2, x0, y0, c, gx, 
 @njit(cache=True)
 def _mh_hard(st, xs, ys, head, nxt, prv, cell, n_prop, d, s, thin, x0, y0, sx, sy, rect, coords,
              ring_ptr, h, ncx, ncy, brute):  # fmt: skip
-    """The MH shift loop for the hard core (γ = 0): a move is accepted iff its spot is free.
+    """Return the MH shift loop for the hard core (γ = 0): a move is accepted iff its spot is free.
 
     Most spots are rejected; a raster of cells wholly inside some point's disk settles those
     at once (a spot in a cell covered by another point has that point closer than d), and
@@ -430,7 +432,7 @@ def strauss_kernel(n, d, gamma, n_prop, tries, repair, seed, x0, y0, sx, sy, rec
 
 @njit(cache=True, inline="always")
 def _line_spot(st, cum, a, dv, seglen):
-    """A uniform spot (by length) on the pieces ``a + t·dv``, ``t ∈ [0, 1]``."""
+    """Draw a uniform spot (by length) on the pieces ``a + t·dv``, ``t ∈ [0, 1]``."""
     m = len(cum)
     u = _unif(st) * cum[m - 1]
     lo = 0
@@ -446,9 +448,12 @@ def _line_spot(st, cum, a, dv, seglen):
     return a[lo, 0] + f * dv[lo, 0], a[lo, 1] + f * dv[lo, 1]
 
 
+# One compiled loop on purpose (complexity 18): start, repair and MH chain share the cell
+# lists; helpers that take the state arrays cost a reference-count round trip per proposal.
 @njit(cache=True)
-def strauss_lines_kernel(n, d, gamma, n_prop, tries, repair, seed, cum, a, dv, seglen, x0, y0,
-                          h, ncx, ncy, thin, brute):  # fmt: skip
+def strauss_lines_kernel(  # noqa: C901
+    n, d, gamma, n_prop, tries, repair, seed, cum, a, dv, seglen, x0, y0,
+    h, ncx, ncy, thin, brute):  # fmt: skip
     """Fixed-n Strauss MH with every spot uniform on line pieces (centres on the network).
 
     The same start (random sequential adsorption, then a repair pass), proposal and acceptance

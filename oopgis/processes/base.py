@@ -31,6 +31,7 @@ class Pattern(np.ndarray):
     info: dict
 
     def __new__(cls, xy: np.ndarray, info: dict | None = None) -> Pattern:
+        """Return ``xy`` as a ``(k, 2)`` float pattern carrying ``info``."""
         obj = np.asarray(xy, dtype=np.float64).reshape(-1, 2).view(cls)
         obj.info = dict(info or {})
         return obj
@@ -183,7 +184,7 @@ class Poisson(PointProcess):
 
 
 def poisson_count(mean: float, rng: np.random.Generator, what: str) -> int:
-    """A Poisson(``mean``) count of ``what``, refused above :data:`MAX_POINTS` expected."""
+    """Draw a Poisson(``mean``) count of ``what``, refused above :data:`MAX_POINTS` expected."""
     if mean > MAX_POINTS:
         msg = f"expected {what} {mean:g} exceed the maximum of {MAX_POINTS}"
         raise InvalidParameterError(msg)

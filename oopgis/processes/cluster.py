@@ -222,8 +222,11 @@ def _cluster_on_lines(
 
 
 def _parents(window: Window, kappa: float, reach: float, mu: float, rng: np.random.Generator):
-    """Poisson parents on the window dilated by ``reach`` and their Poisson(mu) offspring counts
-    (draw order: parent count, parent positions, offspring counts)."""
+    """Draw Poisson parents on the window dilated by ``reach`` and their offspring counts.
+
+    Offspring counts are Poisson(mu); the draw order is: parent count, parent positions,
+    offspring counts.
+    """
     big = window.dilate(reach)
     n_par = poisson_count(kappa * big.area, rng, "parents")
     par = uniform_points(big, n_par, rng)

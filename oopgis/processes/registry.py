@@ -181,7 +181,7 @@ def process_from_name(name: str, **params: Any) -> PointProcess:
 
 
 def registry_json() -> list[dict]:
-    """The registry as plain data (the QGIS plugin's generated ``patterns.json``)."""
+    """Return the registry as plain data (the QGIS plugin's generated ``patterns.json``)."""
     return [
         {
             "name": s.name,

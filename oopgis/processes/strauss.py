@@ -99,8 +99,11 @@ class Strauss(PointProcess):
             object.__setattr__(self, "thin", thin)
 
     def default_proposals(self, window: Window) -> int:
-        """The default proposal budget: ``STRAUSS_SWEEPS · n`` (``STRAUSS_SWEEPS_HARD_CORE · n``
-        when γ = 0); proposals always land inside the window, whatever its shape."""
+        """Return the default proposal budget for ``window``.
+
+        It is ``STRAUSS_SWEEPS · n`` (``STRAUSS_SWEEPS_HARD_CORE · n`` when γ = 0); proposals
+        always land inside the window, whatever its shape.
+        """
         sweeps = STRAUSS_SWEEPS_HARD_CORE if self.gamma == 0.0 else STRAUSS_SWEEPS
         return sweeps * self.n
 
@@ -134,12 +137,12 @@ class Strauss(PointProcess):
         # once or more); sparse patterns accept most moves and are cheaper without it
         raster = gamma == 0.0 and n * np.pi * d * d > window.area
         thin = self.thin or n
-        if lines:
+        if isinstance(window, LineSupport):
             # on the network: proposals are uniform spots on the lines (a symmetric proposal,
             # so the chain targets γ^s with respect to length measure); distances Euclidean
             xy, s, accepted, failed, trace = strauss_lines_kernel(
-                n, d, gamma, n_prop, 20, 20 * n, seed, window._cum, window._a, window._d,
-                window._seglen, xmin, ymin, h, ncx, ncy, thin, n <= BRUTE_MAX,
+                n, d, gamma, n_prop, 20, 20 * n, seed, *window.pieces,
+                xmin, ymin, h, ncx, ncy, thin, n <= BRUTE_MAX,
             )  # fmt: skip
         else:
             coords, ring_ptr = _rings(window)

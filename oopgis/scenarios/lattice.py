@@ -31,7 +31,7 @@ def paper_scenario(
     penalty_factor: float = 0.5,
     crs: Any = None,
 ) -> Scenario:
-    """The paper's lattice scenario (every value a default, none a constant).
+    """Return the paper's lattice scenario (every value a default, none a constant).
 
     Parameters
     ----------

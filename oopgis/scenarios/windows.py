@@ -25,7 +25,7 @@ __all__ = [
 
 
 def window_from_file(network: Network, path: str | Path, *, layer: str | int | None = None):
-    """Insertion window from the polygons of a vector file (any CRS), in the network's CRS.
+    """Return insertion window from the polygons of a vector file (any CRS), in the network's CRS.
 
     Raises :class:`~oopgis.errors.WindowError` when it does not meet the network.
     """
@@ -34,7 +34,7 @@ def window_from_file(network: Network, path: str | Path, *, layer: str | int | N
 
 
 def window_homothetic(network: Network, factor: float) -> Window:
-    """The bounding box of the network's nodes scaled by ``factor`` in (0, 1] about its centre."""
+    """Return the nodes' bounding box scaled by ``factor`` in (0, 1] about its centre."""
     xmin, ymin, xmax, ymax = network.bounds()
     if not (xmax > xmin and ymax > ymin):
         msg = f"network {network.name!r} has a degenerate extent; give the window explicitly"
@@ -45,7 +45,7 @@ def window_homothetic(network: Network, factor: float) -> Window:
 
 
 def shortest_path_line(network: Network, source: int, target: int) -> shapely.LineString:
-    """The shortest ``source → target`` path by length as a line (real edge shapes; Dijkstra)."""
+    """Return the shortest ``source → target`` path by length as a line (Dijkstra)."""
     check_connected(network, source, target)
     walk = network.shortest_path(source, target)
     return shapely.LineString(network.walk_coordinates(walk))
@@ -54,7 +54,7 @@ def shortest_path_line(network: Network, source: int, target: int) -> shapely.Li
 def window_around_path(
     network: Network, source: int, target: int, distance: float, *, quad_segs: int = 16
 ) -> Window:
-    """The obstacle-free shortest path buffered by ``distance`` (metres): a corridor window."""
+    """Return the shortest path buffered by ``distance`` metres: a corridor window."""
     if not (np.isfinite(distance) and distance > 0):
         msg = f"path buffer distance must be > 0, got {distance!r}"
         raise WindowError(msg)
@@ -88,5 +88,5 @@ def check_window(network: Network, window: Window) -> Window:
 
 
 def on_network(network: Network, window: Window) -> LineSupport:
-    """The support "obstacle centres on the network": the network's lines inside ``window``."""
+    """Return the network's lines inside ``window``: obstacle centres "on the network"."""
     return LineSupport.from_network(network, window)

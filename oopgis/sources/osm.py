@@ -110,8 +110,9 @@ def network_from_point(
     retain_all: bool = False,
     cache_folder: str | Path | None = None,
 ) -> Network:
-    """Street network within ``dist`` metres of ``center = (lat, lon)`` (osmnx
-    ``graph_from_point``), in its UTM zone.
+    """Download the street network within ``dist`` metres of ``center = (lat, lon)``.
+
+    Through osmnx ``graph_from_point``; projected to its UTM zone.
 
     Parameters
     ----------
@@ -148,8 +149,10 @@ def network_from_bbox(
     retain_all: bool = False,
     cache_folder: str | Path | None = None,
 ) -> Network:
-    """Street network in ``bbox = (west, south, east, north)`` degrees (osmnx
-    ``graph_from_bbox``; the CLI's ``--bbox W,S,E,N``), in its UTM zone.
+    """Download the street network in ``bbox = (west, south, east, north)`` degrees.
+
+    Through osmnx ``graph_from_bbox`` (the CLI's ``--bbox W,S,E,N``); projected to its UTM
+    zone.
 
     Parameters
     ----------
@@ -212,6 +215,9 @@ def network_from_polygon(
     if not isinstance(geom, (shapely.Polygon, shapely.MultiPolygon)) or geom.is_empty:
         msg = f"polygon must be a non-empty Polygon or MultiPolygon, got {geom.geom_type}"
         raise InvalidParameterError(msg)
+    if src is None:
+        msg = f"polygon {polygon!r} has no CRS; give it one (lon/lat or projected)"
+        raise InvalidParameterError(msg)
     if not src.equals(pyproj.CRS.from_epsg(4326)):
         tr = pyproj.Transformer.from_crs(src, "EPSG:4326", always_xy=True)
         geom = shapely.transform(geom, lambda xy: np.column_stack(tr.transform(*xy.T)))
@@ -228,8 +234,10 @@ def network_from_osm_file(
     simplify: bool = True,
     retain_all: bool = False,
 ) -> Network:
-    """Street network of an OSM extract: ``.osm``/``.osm.bz2`` (osmnx ``graph_from_xml``) or
-    ``.osm.pbf`` (pyosmium, converted to XML in a temporary file: the same graph).
+    """Read the street network of an OSM extract.
+
+    ``.osm``/``.osm.bz2`` through osmnx ``graph_from_xml``; ``.osm.pbf`` through pyosmium,
+    converted to XML in a temporary file (the same graph).
 
     Parameters
     ----------
@@ -274,8 +282,9 @@ def network_from_osm_file(
 
 
 def network_from_graphml(path: str | Path) -> Network:
-    """Street network from an osmnx GraphML file (``osmnx.save_graphml``), in its UTM zone
-    unless already projected.
+    """Read the street network of an osmnx GraphML file (``osmnx.save_graphml``).
+
+    Projected to its UTM zone unless already projected.
 
     Parameters
     ----------
@@ -512,8 +521,11 @@ def _parse_filter(text: str) -> list[tuple[str, str | None, re.Pattern | None]]:
 
 
 def _keep(data: dict, flt) -> bool:
-    """Overpass semantics: ``["k"]`` needs the tag; ``!~`` passes when absent or not matching;
-    ``~`` needs a matching value (regexes search, unanchored)."""
+    """Tell whether a way's tags pass an Overpass filter.
+
+    Overpass semantics: ``["k"]`` needs the tag; ``!~`` passes when absent or not matching;
+    ``~`` needs a matching value (regexes search, unanchored).
+    """
     for key, op, rx in flt:
         value = data.get(key)
         values = [] if value is None else [str(v) for v in np.atleast_1d(value)]
@@ -528,7 +540,7 @@ def _keep(data: dict, flt) -> bool:
     return True
 
 
-def _polygon_file(path: Path) -> tuple[BaseGeometry, pyproj.CRS]:
+def _polygon_file(path: Path) -> tuple[BaseGeometry, pyproj.CRS | None]:
     from ..window import Window
 
     win = Window.from_file(path, to_crs=None)  # validates and reprojects to a metric CRS

@@ -1,10 +1,9 @@
-"""Test oracle: a deliberately simple, pure-Python reference implementation of Reset
-Disambiguation (RD) routing among uncertain disk obstacles.
+"""A pure-Python reference implementation of Reset Disambiguation (RD): the tests' oracle.
 
-This module is *not* part of the ``oopgis`` package and shares no code with it. It exists only
-so that the tests can compare the fast implementation (:func:`oopgis.policies.reset_disambiguation`)
-against an independent, obviously-correct one. Speed is irrelevant here; every step is written
-out plainly:
+This module imports nothing else of oopgis and shares no code with it (a test checks that). It
+exists so that the tests and the benchmarks can compare the fast implementation
+(:func:`oopgis.policies.reset_disambiguation`) against an independent, obviously-correct one,
+as ``numpy.testing`` serves numpy. Speed is irrelevant here; every step is written out plainly:
 
 * The incidence (which disk meets which edge) is computed by brute force, every edge against
   every disk, with the closed point-segment test ``d2 <= r * r``.
@@ -34,13 +33,22 @@ import math
 import networkx as nx
 import numpy as np
 
+__all__ = [
+    "TIE_RTOL",
+    "brute_force_incidence",
+    "entry_distance",
+    "reference_rd",
+    "segment_meets_disk",
+]
+
+
 #: Relative tolerance under which two path weights are considered tied.
 TIE_RTOL = 1e-9
 
 
 # -- geometry -------------------------------------------------------------------------------------
 def segment_meets_disk(a, b, c, r) -> bool:
-    """True iff the closed disk (centre ``c``, radius ``r``) meets the segment ``a``--``b``.
+    """Tell whether the closed disk (centre ``c``, radius ``r``) meets the segment ``a``--``b``.
 
     Exactly: ``t_ = clamp(((c - a) . (b - a)) / |b - a|^2, 0, 1)``, ``q = a + t_ (b - a)``,
     ``d2 = |c - q|^2``; the disk meets the segment iff ``d2 <= r * r``.
@@ -99,7 +107,7 @@ def brute_force_incidence(xy, edges, centers, radii) -> list[list[int]]:
 
 # -- shortest paths ----------------------------------------------------------------------------
 def _edge_weight(e, length, meets, state, p, cost, penalty_factor) -> float:
-    """Current RD weight of edge ``e`` (``inf`` when unusable).
+    """Return the current RD weight of edge ``e`` (``inf`` when unusable).
 
     ``state[x]`` is ``None`` (unresolved), ``True`` (known true) or ``False`` (known false).
     """
@@ -115,7 +123,7 @@ def _edge_weight(e, length, meets, state, p, cost, penalty_factor) -> float:
 
 
 def _build_graph(n_nodes, edges, weights) -> nx.Graph:
-    """A fresh networkx graph with every node and only the edges of finite weight."""
+    """Return a fresh networkx graph with every node and only the edges of finite weight."""
     G = nx.Graph()
     G.add_nodes_from(range(n_nodes))
     for (u, v), w in zip(edges, weights, strict=True):
@@ -125,7 +133,7 @@ def _build_graph(n_nodes, edges, weights) -> nx.Graph:
 
 
 def _query_is_unique(G, path, dist_from_u, dist_to_t) -> bool:
-    """Is ``path`` the only least-weight ``u -> t`` path of ``G`` (up to ``TIE_RTOL``)?
+    """Tell whether ``path`` is the only least-weight ``u -> t`` path of ``G`` (to ``TIE_RTOL``).
 
     With ``D* = dist_from_u[t]`` and ``tol = TIE_RTOL * max(1, D*)``:
 
