@@ -7,7 +7,7 @@ case's window, the RD traversal alone on pre-sampled fields ("rd", incidence inc
 sampling + RD ("realization"). Also reported: the incidence time alone and the mean number of
 shortest-path queries, to say where the time goes. Targets: load <= 10 s, RD <= 50 ms.
 
-Usage: python benchmarks/bench_real.py [--reps 100] [--data ../shared/data]
+Usage: python benchmarks/bench_real.py [--reps 100] [--data DIR]  (default: the repository's data/)
 """
 
 from __future__ import annotations
@@ -22,10 +22,12 @@ import numpy as np
 
 import oopgis as og
 from oopgis.experiment import trial_rng
-from oopgis.obstacles import incidence
-from oopgis.sources import osm, raster, real_scenario, snap_point
+from oopgis.incidence import incidence
+from oopgis.scenarios import real_scenario
+from oopgis.sources import osm, raster, snap_point
 
-DATA = Path(__file__).resolve().parents[2] / "shared" / "data"
+#: The repository's data folder (``osm/``, ``rasters/``).
+DATA = Path(__file__).resolve().parents[1] / "data"
 
 
 def _case(name: str, load, ends, radius: float, cost: float, reps: int, seed: int) -> dict:

@@ -59,7 +59,7 @@ _SAMPLES: dict[str, tuple[str, str]] = {
 
 
 def data_dir() -> Path:
-    """The folder of the installed data (the package ``oopgis.data``).
+    """Return the folder of the installed data (the package ``oopgis.data``).
 
     Returns
     -------
@@ -83,12 +83,13 @@ def data_dir() -> Path:
 
 
 def sample(name: str) -> Path:
-    """The path of a named sample file (see :func:`samples`).
+    """Return the path of a named sample file (see :func:`samples`).
 
     Parameters
     ----------
     name : str
-        A sample name such as ``"aguascalientes"`` or ``"mobile-bay"``.
+        A sample name such as ``"aguascalientes"`` or ``"mobile-bay"`` (``-`` and ``_``
+        alike).
 
     Returns
     -------
@@ -100,10 +101,11 @@ def sample(name: str) -> Path:
     oopgis.errors.InputFileError
         An unknown name (the message lists the known ones), or a missing file.
     """
-    if name not in _SAMPLES:
+    key = str(name).lower().replace("_", "-")
+    if key not in _SAMPLES:
         msg = f"unknown sample {name!r}; the samples are {', '.join(_SAMPLES)}"
         raise InputFileError(msg)
-    path = data_dir() / _SAMPLES[name][0]
+    path = data_dir() / _SAMPLES[key][0]
     if not path.is_file():
         msg = f"sample {name!r} is missing from the installed data: {path}"
         raise InputFileError(msg)
@@ -111,7 +113,7 @@ def sample(name: str) -> Path:
 
 
 def samples() -> dict[str, str]:
-    """The sample files: name → one-line description with the data licence.
+    """Describe the sample files: name → one-line description with the data licence.
 
     Returns
     -------
@@ -121,7 +123,7 @@ def samples() -> dict[str, str]:
 
 
 def scenario_file(name_or_path: str | os.PathLike[str]) -> Path:
-    """A case-study scenario file, by name (see :func:`scenarios`) or path.
+    """Find a case-study scenario file, by name (see :func:`scenarios`) or path.
 
     Parameters
     ----------
@@ -142,7 +144,7 @@ def scenario_file(name_or_path: str | os.PathLike[str]) -> Path:
 
 
 def scenarios() -> list[str]:
-    """The names of the packaged case-study scenarios (file stems in ``scenarios/``).
+    """List the packaged case-study scenarios (file stems in ``scenarios/``).
 
     Returns
     -------
@@ -153,7 +155,7 @@ def scenarios() -> list[str]:
 
 
 def design_file(name_or_path: str | os.PathLike[str]) -> Path:
-    """A sweep design file, by name (see :func:`designs`) or path.
+    """Find a sweep design file, by name (see :func:`designs`) or path.
 
     Parameters
     ----------
@@ -173,7 +175,7 @@ def design_file(name_or_path: str | os.PathLike[str]) -> Path:
 
 
 def designs() -> list[str]:
-    """The names of the packaged sweep designs (the paper's studies; file stems in ``designs/``).
+    """List the packaged sweep designs, the paper's studies (file stems in ``designs/``).
 
     Returns
     -------

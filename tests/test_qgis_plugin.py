@@ -219,7 +219,8 @@ def test_sampled_obstacle_layer_feeds_rd_route(qgis, tmp_path, streets, agu_wind
 
 
 def test_rd_route_on_a_raster(qgis, tmp_path):
-    bay = data_file("rasters/mobile_bay_landmask.tif")
+    bay = tmp_path / "mobile_bay_landmask.tif"  # a copy: QGIS writes a .aux.xml beside it
+    shutil.copy(data_file("rasters/mobile_bay_landmask.tif"), bay)
     outs = {k: tmp_path / f"{k.lower()}.gpkg"
             for k in ("ROUTE", "LEGS", "OBSTACLES_OUT", "DISAMBIGUATIONS")}  # fmt: skip
     _, res, _ = qgis_run(qgis, "rd_route", RASTER=bay, PASSABLE="0", RADIUS=1500, COST=3000,

@@ -31,6 +31,8 @@ pytestmark = pytest.mark.slow
 ROOT = Path(__file__).resolve().parents[1]
 #: Largest accepted wheel (the data folder is about 1 MB).
 MAX_WHEEL_BYTES = 2.5e6
+#: The kinds of file of data/ (pyproject's package-data), and its __init__.py.
+DATA_SUFFIXES = {".toml", ".md", ".bz2", ".pbf", ".tif", ".geojson", ".py"}
 _NOT_SOURCES = shutil.ignore_patterns(
     ".git", ".venv", "build", "dist", "*.egg-info", "__pycache__", ".*_cache", ".hypothesis",
     "*.gpkg", "*.png", "*.parquet",
@@ -102,7 +104,8 @@ def test_wheel_is_small_and_carries_data_and_types(wheel):
     assert {"oopgis/data/osm/aguascalientes.osm.bz2", "oopgis/py.typed",
             "oopgis/datasets.py", "oopgis/data/__init__.py"} <= names  # fmt: skip
     data = {p.relative_to(ROOT).as_posix() for p in (ROOT / "data").rglob("*")
-            if p.is_file() and "__pycache__" not in p.parts}  # fmt: skip
+            if p.suffix in DATA_SUFFIXES and "__pycache__" not in p.parts}  # fmt: skip
+    assert len(data) >= 23  # 10 designs, 3 scenarios, 7 samples, 2 READMEs, __init__.py
     assert {f"oopgis/{p}" for p in data} <= names  # every file of data/, as oopgis/data/...
     code = {p.relative_to(ROOT).as_posix() for p in (ROOT / "oopgis").rglob("*.py")
             if "__pycache__" not in p.parts}  # fmt: skip

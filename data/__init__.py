@@ -1,0 +1,1 @@
+"""Sample geodata, case-study scenarios and sweep designs installed with oopgis."""
