@@ -1,8 +1,14 @@
-"""notebooks/lattice_study.ipynb runs end to end (sweep → analysis → figures) with nbclient."""
+"""notebooks/lattice_study.ipynb: committed with its figures, and runs end to end (sweep → analysis
+→ figures) with nbclient.
+
+The execution test runs an in-memory copy of the notebook in a kernel whose working directory is
+an empty temporary folder, with ``OOPGIS_NOTEBOOK_OUT`` pointing at another one: every output
+file must land there, nothing in the working directory or beside the committed notebook.
+"""
 
 from __future__ import annotations
 
-import shutil
+import hashlib
 from pathlib import Path
 
 import pytest
@@ -12,24 +18,69 @@ nbclient = pytest.importorskip("nbclient")
 
 NOTEBOOK = Path(__file__).resolve().parents[1] / "notebooks" / "lattice_study.ipynb"
 
+#: Code cells (by cell id) that show figures → the fewest ``image/png`` outputs each must hold.
+FIGURE_CELLS = {"report-figures": 8, "route-example": 1}
 
-def test_lattice_study_notebook_executes(tmp_path):
-    nb_path = tmp_path / NOTEBOOK.name
-    shutil.copy(NOTEBOOK, nb_path)
-    nb = nbformat.read(nb_path, as_version=4)
+
+def _code_cells(nb) -> dict:
+    return {c.get("id"): c for c in nb.cells if c.cell_type == "code"}
+
+
+def _pngs(cell) -> int:
+    return sum("image/png" in o.get("data", {}) for o in cell.get("outputs", []))
+
+
+def _errors(nb) -> list:
+    return [o for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", [])
+            if o.output_type == "error"]  # fmt: skip
+
+
+def _check_figures(nb) -> None:
+    cells = _code_cells(nb)
+    for cell_id, least in FIGURE_CELLS.items():
+        assert cell_id in cells, f"figure cell {cell_id!r} is missing from {NOTEBOOK.name}"
+        n = _pngs(cells[cell_id])
+        assert n >= least, f"cell {cell_id!r} shows {n} figure(s), expected at least {least}"
+    assert not _errors(nb)
+
+
+def test_lattice_study_notebook_is_committed_with_outputs():
+    nb = nbformat.read(NOTEBOOK, as_version=4)
+    _check_figures(nb)
+    counts = [c.execution_count for c in nb.cells if c.cell_type == "code"]
+    assert counts == list(range(1, len(counts) + 1)), "not executed top to bottom"
+    source = "\n".join(c.source for c in nb.cells)
+    assert "%matplotlib inline" in source
+    assert "matplotlib.use(" not in source and "../shared" not in source
+
+
+@pytest.mark.slow
+def test_lattice_study_notebook_executes(tmp_path, monkeypatch):
+    committed = hashlib.sha256(NOTEBOOK.read_bytes()).hexdigest()
+    beside = sorted(p.name for p in NOTEBOOK.parent.iterdir())
+    cwd, out = tmp_path / "cwd", tmp_path / "out"
+    cwd.mkdir()
+    monkeypatch.setenv("OOPGIS_NOTEBOOK_OUT", str(out))
+    nb = nbformat.read(NOTEBOOK, as_version=4)
+    for cell in nb.cells:  # start from a stripped copy, as a fresh checkout would run it
+        if cell.cell_type == "code":
+            cell.outputs, cell.execution_count = [], None
     client = nbclient.NotebookClient(
-        nb, timeout=300, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}
+        nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(cwd)}}
     )
     client.execute()
-    out = tmp_path / "lattice_study_out"
+    _check_figures(nb)
+
     report = out / "report"
-    assert (report / "report.html").is_file()
     html = (report / "report.html").read_text(encoding="utf-8")
     pngs = list((report / "figures").glob("*.png"))
     assert len(pngs) >= 8 and all(f"figures/{p.name}" in html for p in pngs)
+    # every figure of the report is shown in the notebook
+    assert _pngs(_code_cells(nb)["report-figures"]) == len(pngs)
     assert (out / "route_example.png").stat().st_size > 0
     text = (report / "tables" / "findings.csv").read_text(encoding="utf-8")
     assert "true share" in text and "regular" in text
-    errors = [o for c in nb.cells if c.cell_type == "code" for o in c.outputs
-              if o.output_type == "error"]  # fmt: skip
-    assert not errors
+
+    assert not list(cwd.iterdir()), "the notebook wrote into its working directory"
+    assert hashlib.sha256(NOTEBOOK.read_bytes()).hexdigest() == committed
+    assert sorted(p.name for p in NOTEBOOK.parent.iterdir()) == beside

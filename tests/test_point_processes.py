@@ -27,6 +27,7 @@ import pytest
 import shapely
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from strategies import windows
 
 import oopgis as og
 from oopgis import summaries as S
@@ -352,55 +353,6 @@ def test_convergence_check_detects_a_short_chain():
 
 
 # == support: holes and several parts ==========================================================
-@st.composite
-def windows(draw):
-    """A (Window, inside(xy) -> mask) pair: box minus box, annulus, or two disjoint boxes."""
-    kind = draw(st.sampled_from(["holed", "annulus", "multi"]))
-    x0, y0 = draw(st.floats(-1e3, 1e3)), draw(st.floats(-1e3, 1e3))
-    w, h = draw(st.floats(5.0, 200.0)), draw(st.floats(5.0, 200.0))
-    if kind == "holed":
-        fx0, fx1 = sorted(draw(st.lists(st.floats(0.05, 0.95), min_size=2, max_size=2)))
-        fy0, fy1 = sorted(draw(st.lists(st.floats(0.05, 0.95), min_size=2, max_size=2)))
-        hx0, hx1 = x0 + fx0 * w, x0 + max(fx1, fx0 + 0.02) * w
-        hy0, hy1 = y0 + fy0 * h, y0 + max(fy1, fy0 + 0.02) * h
-        outer = shapely.box(x0, y0, x0 + w, y0 + h)
-        hole = shapely.box(hx0, hy0, hx1, hy1)
-        win = og.Window.from_geometry(
-            shapely.Polygon(outer.exterior.coords, [hole.exterior.coords])
-        )
-
-        def inside(xy):
-            x, y = xy[:, 0], xy[:, 1]
-            box = (x >= x0) & (x <= x0 + w) & (y >= y0) & (y <= y0 + h)
-            return box & ~((x > hx0) & (x < hx1) & (y > hy0) & (y < hy1))
-
-    elif kind == "annulus":
-        r_in = draw(st.floats(0.1, 0.8)) * w
-        quad = 16
-        win = og.Window.annulus((x0, y0), r_in, w, quad_segs=quad)
-        # inscribed polygons: inside the outer circle, outside the inner polygon's apothem
-        apothem = r_in * math.cos(math.pi / (4 * quad))
-
-        def inside(xy):
-            dist = np.hypot(xy[:, 0] - x0, xy[:, 1] - y0)
-            return (dist <= w * (1 + 1e-12)) & (dist >= apothem * (1 - 1e-12))
-
-    else:
-        gap, w2 = draw(st.floats(0.5, 100.0)), draw(st.floats(2.0, 50.0))
-        bx0 = x0 + w + gap
-        win = og.Window.from_geometry(
-            shapely.MultiPolygon(
-                [shapely.box(x0, y0, x0 + w, y0 + h), shapely.box(bx0, y0, bx0 + w2, y0 + w2)]
-            )
-        )
-
-        def inside(xy):
-            x, y = xy[:, 0], xy[:, 1]
-            in_a = (x >= x0) & (x <= x0 + w) & (y >= y0) & (y <= y0 + h)
-            in_b = (x >= bx0) & (x <= bx0 + w2) & (y >= y0) & (y <= y0 + w2)
-            return in_a | in_b
-
-    return win, inside
 
 
 def _check_inside(win, inside, pts):
@@ -414,7 +366,7 @@ def _check_inside(win, inside, pts):
 
 @SETTINGS
 @given(
-    windows(),
+    windows(min_side=5.0),
     st.integers(2, 150),
     st.floats(0.05, 1.0),
     st.sampled_from([0.0, 0.3, 0.8]),
@@ -433,7 +385,7 @@ def test_strauss_points_are_inside(win_inside, n, dfrac, gamma, proposals, seed)
 
 @SETTINGS
 @given(
-    windows(),
+    windows(min_side=5.0),
     st.floats(0.0, 15.0),
     st.floats(0.02, 0.5),
     st.floats(0.0, 15.0),
