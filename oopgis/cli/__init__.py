@@ -1,0 +1,92 @@
+"""The ``oopgis`` command: one module per subcommand, one-line errors, exit code 2 for users'."""
+
+from __future__ import annotations
+
+import argparse
+import re
+import sys
+
+from .. import __version__
+from ..errors import OopgisError
+from . import analyze, catalog, route, sample, sweep
+from ._common import EXIT_USAGE, Parser
+
+__all__ = ["EXIT_USAGE", "build_parser", "main"]
+
+#: The subcommand modules, in the order ``oopgis --help`` lists them.
+_COMMANDS = (route, sample, sweep, analyze, catalog)
+
+#: Options whose value is a comma-separated list of numbers that may start with a minus sign.
+_COORD_OPTIONS = ("--from", "--to", "--point", "--bbox", "--source", "--target", "--window")
+_NUMBERS = re.compile(r"^-\d*\.?\d+(e[-+]?\d+)?(,-?\d*\.?\d+(e[-+]?\d+)?)*$", re.IGNORECASE)
+
+#: Exit code after Ctrl-C.
+_EXIT_INTERRUPTED = 130
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Build the ``oopgis`` parser, each subcommand module adding its own.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        Parsed arguments carry ``func``, the subcommand's ``run``.
+    """
+    parser = Parser(
+        prog="oopgis",
+        description="Adversarial obstacle placement and Reset Disambiguation routing.",
+    )
+    parser.add_argument("--version", action="version", version=f"oopgis {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
+    sub.required = True
+    for command in _COMMANDS:
+        command.add_parser(sub)
+    return parser
+
+
+def _glue_negative_values(argv: list[str]) -> list[str]:
+    """``--from -85.48,32.6`` → ``--from=-85.48,32.6`` (argparse would take it for an option)."""
+    out: list[str] = []
+    i = 0
+    while i < len(argv):
+        a = argv[i]
+        if a in _COORD_OPTIONS and i + 1 < len(argv) and _NUMBERS.match(argv[i + 1]):
+            out.append(f"{a}={argv[i + 1]}")
+            i += 2
+            continue
+        out.append(a)
+        i += 1
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the ``oopgis`` command.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit code: 0, 2 for a user error (one ``oopgis: error: ...`` line on stderr), 130
+        after Ctrl-C.
+    """
+    import warnings
+
+    # library warnings (e.g. an unreachable hard core) as one line each, not a source dump
+    warnings.formatwarning = lambda message, category, *a, **k: f"oopgis: warning: {message}\n"
+    parser = build_parser()
+    try:
+        args = parser.parse_args(_glue_negative_values(sys.argv[1:] if argv is None else argv))
+    except SystemExit as exc:  # usage errors (already printed in one line), --help, --version
+        return int(exc.code or 0)
+    try:
+        return int(args.func(args))
+    except OopgisError as exc:
+        sys.stderr.write(f"oopgis: error: {exc}\n")
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        sys.stderr.write("oopgis: interrupted\n")
+        return _EXIT_INTERRUPTED

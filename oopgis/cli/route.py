@@ -1,0 +1,639 @@
+"""``oopgis route``: sample obstacles (or read them) and traverse them from s to t."""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+from ..errors import InvalidParameterError
+from ._common import (
+    Progress,
+    add_pattern_options,
+    add_progress_option,
+    bounds,
+    composition_from,
+    floats,
+    pair,
+    pattern_given,
+    pattern_info,
+    sensor_from,
+)
+
+__all__ = ["add_parser", "run"]
+
+#: ``--place`` values that run the paper's Auburn case study (the shipped scenario ``auburn``).
+_AUBURN = {"auburn, al", "auburn al", "auburn, alabama", "auburn alabama"}
+
+#: Options of the lattice only.
+_LATTICE_KEYS = ("size", "window", "source", "target")
+
+
+# -- parser ----------------------------------------------------------------------------------------
+
+
+def add_parser(subparsers: Any) -> argparse.ArgumentParser:
+    """Add ``oopgis route`` to the top-level subparsers.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        The ``oopgis`` command's subparsers.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The subcommand's parser.
+    """
+    r = subparsers.add_parser(
+        "route",
+        help="sample obstacles and route across them with RD (default: the paper's lattice)",
+        description=(
+            "Sample an obstacle field in the insertion window and traverse it from s to t. "
+            "Without options this is the paper's lattice scenario: 101x101 8-adjacency grid, "
+            "s=(50,100), t=(50,1), window [10,90]^2, r=4.5, c=5, Beta(6,2)/Beta(2,6) marks."
+        ),
+    )
+    g = _add_obstacle_options(r)
+    _add_lattice_options(r)
+    _add_real_options(r)
+    _add_run_options(r)
+    _add_obstacles_file_options(g)
+    _add_output_options(r)
+    r.set_defaults(func=run)
+    return r
+
+
+def _add_obstacle_options(r: argparse.ArgumentParser) -> argparse._ArgumentGroup:
+    """Add the pattern, the disks and the sensor marks; return their group."""
+    g = add_pattern_options(r)
+    g.add_argument("--radius", type=float, default=None, help="disk radius (default: 4.5)")
+    g.add_argument(
+        "--cost", type=float, default=None, help="disambiguation cost per disk (default: 5)"
+    )
+    g.add_argument(
+        "--true-beta",
+        default="6,2",
+        metavar="A,B",
+        help="Beta law of the marks of true obstacles (default: 6,2)",
+    )
+    g.add_argument(
+        "--false-beta",
+        default="2,6",
+        metavar="A,B",
+        help="Beta law of the marks of false obstacles (default: 2,6)",
+    )
+    return g
+
+
+def _add_obstacles_file_options(g: argparse._ArgumentGroup) -> None:
+    """Add ``--obstacles`` and its layer (in the obstacle group, listed after the runs)."""
+    g.add_argument(
+        "--obstacles",
+        type=Path,
+        metavar="FILE",
+        help="route across the obstacles of a vector layer (fields x, y, radius, truth, p, "
+        "cost, e.g. the obstacles layer of an oopgis GeoPackage) instead of sampling them",
+    )
+    g.add_argument(
+        "--obstacles-layer", default="obstacles", help="layer of --obstacles (default: obstacles)"
+    )
+
+
+def _add_lattice_options(r: argparse.ArgumentParser) -> None:
+    """Add the paper's lattice: size, window and endpoints."""
+    n = r.add_argument_group("lattice")
+    n.add_argument("--size", type=int, default=None, help="grid points per side (default: 101)")
+    n.add_argument(
+        "--window",
+        default=None,
+        metavar="XMIN,YMIN,XMAX,YMAX",
+        help="insertion window (default: 10,10,90,90)",
+    )
+    n.add_argument("--source", default=None, metavar="X,Y", help="start point (50,100)")
+    n.add_argument("--target", default=None, metavar="X,Y", help="target point (50,1)")
+
+
+def _add_real_options(r: argparse.ArgumentParser) -> None:
+    """Add a real network: its source, a shipped scenario, endpoints and the window."""
+    rn = r.add_argument_group(
+        "real network (instead of the lattice; everything is projected to the local UTM zone)"
+    )
+    _add_source_options(rn)
+    rn.add_argument(
+        "--scenario",
+        type=Path,
+        metavar="NAME_OR_FILE",
+        help="a shipped case-study scenario by name (see oopgis scenarios), e.g. "
+        "aguascalientes, or a scenario file (.toml)",
+    )
+    rn.add_argument("--placement", help="named placement of --scenario (default: regular)")
+    _add_endpoint_and_window_options(rn)
+
+
+def _add_source_options(rn: argparse._ArgumentGroup) -> None:
+    """Add the network sources (exactly one) and their options."""
+    rn.add_argument(
+        "--place",
+        help="OpenStreetMap place name (online); 'Auburn, AL' runs the "
+        "paper's downtown Auburn scenario (data/scenarios/auburn.toml)",
+    )
+    rn.add_argument("--point", metavar="LAT,LON", help="OpenStreetMap around a point (online)")
+    rn.add_argument("--dist", type=float, help="--point: half-side in metres (default 1000)")
+    rn.add_argument("--bbox", metavar="W,S,E,N", help="OpenStreetMap bounding box (online)")
+    rn.add_argument("--polygon", type=Path, metavar="FILE", help="OSM inside a polygon file")
+    rn.add_argument("--osm-file", type=Path, metavar="FILE", help=".osm, .osm.bz2 or .osm.pbf")
+    rn.add_argument("--graphml", type=Path, metavar="FILE", help="osmnx GraphML file")
+    rn.add_argument("--lines", type=Path, metavar="FILE", help="any OGR line layer")
+    rn.add_argument("--lines-layer", help="layer of --lines (default: the first)")
+    rn.add_argument(
+        "--snap-tolerance",
+        type=float,
+        default=0.5,
+        help="--lines: endpoint snapping tolerance in metres (default 0.5)",
+    )
+    rn.add_argument("--cost-field", help="--lines: numeric field whose value replaces the length")
+    rn.add_argument(
+        "--oneway-field",
+        help="--lines: one-way field (networks are undirected: one-way edges are kept two-way, "
+        "with a warning)",
+    )
+    rn.add_argument("--raster", type=Path, metavar="FILE", help="GeoTIFF grid of cells")
+    rn.add_argument("--passable", metavar="V[,V...]", help="--raster: passable cell values")
+    rn.add_argument("--below", type=float, help="--raster: cells with value below this pass")
+    rn.add_argument("--above", type=float, help="--raster: cells with value above this pass")
+    rn.add_argument(
+        "--cost-surface",
+        action="store_true",
+        help="--raster: values are costs; edge weight = length x mean cost",
+    )
+    rn.add_argument(
+        "--corner-cutting",
+        action="store_true",
+        help="--raster: allow diagonals between two blocked cells",
+    )
+    rn.add_argument("--network-type", help="OSM network type (drive, walk, all, ...)")
+
+
+def _add_endpoint_and_window_options(rn: argparse._ArgumentGroup) -> None:
+    """Add the endpoints on a real network and its insertion window."""
+    rn.add_argument(
+        "--from",
+        dest="from_",
+        metavar="A,B",
+        help="start: lon,lat or x,y in the network CRS (default: north-west corner)",
+    )
+    rn.add_argument(
+        "--to", metavar="A,B", help="target: lon,lat or x,y (default: south-east corner)"
+    )
+    rn.add_argument("--max-snap", type=float, help="largest endpoint snap distance (metres)")
+    rn.add_argument(
+        "--window-file", type=Path, metavar="FILE", help="insertion window polygons (any CRS)"
+    )
+    rn.add_argument(
+        "--window-factor", type=float, help="window = the network's extent scaled by this factor"
+    )
+    rn.add_argument(
+        "--path-buffer",
+        type=float,
+        help="window = the obstacle-free shortest path buffered by these metres",
+    )
+    rn.add_argument(
+        "--on-network",
+        action="store_true",
+        help="obstacle centres on the network's lines (length-weighted)",
+    )
+    rn.add_argument(
+        "--keep-clear", type=float, help="no obstacle centre within these metres of either endpoint"
+    )
+
+
+def _add_run_options(r: argparse.ArgumentParser) -> None:
+    """Add the policy, its risk factor, the seed and the what-if repetitions."""
+    p = r.add_argument_group("policy and runs")
+    p.add_argument(
+        "--policy",
+        default="rd",
+        choices=["rd", "optimistic", "clairvoyant"],
+        help="traversal policy (default: rd)",
+    )
+    p.add_argument(
+        "--penalty-factor",
+        type=float,
+        default=0.5,
+        help="factor of the risk term of eq. (2.1) (default: 0.5)",
+    )
+    p.add_argument("--seed", type=int, default=0, help="root seed (default: 0)")
+    p.add_argument(
+        "--reps",
+        type=int,
+        default=None,
+        help="what-if: N independent realizations (rep i is seeded by (seed, i); "
+        "a single run is rep 0)",
+    )
+
+
+def _add_output_options(r: argparse.ArgumentParser) -> None:
+    """Add the GeoPackage, PNG and table outputs, JSON and progress."""
+    o = r.add_argument_group("output")
+    o.add_argument("--out", type=Path, help="GeoPackage of the run (rep 0 with --reps)")
+    o.add_argument("--png", type=Path, help="PNG map of the route (rep 0 with --reps)")
+    o.add_argument("--table", type=Path, help="per-rep table, .parquet or .csv (with --reps)")
+    o.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    add_progress_option(o, "progress on stderr (default: a bar on terminals)")
+
+
+# -- run -------------------------------------------------------------------------------------------
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``oopgis route``.
+
+    Every option and every output path is checked before any work.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed options.
+
+    Returns
+    -------
+    int
+        The exit code (0).
+    """
+    from ..experiment import summarize
+
+    sensor = sensor_from(args)
+    _check_options(args)
+    scenario, placement, snaps = _scenario(args, sensor)
+    if placement is not None and not pattern_given(args):
+        composition = placement
+    else:
+        composition = composition_from(args, scenario.window)
+    _check_disks(scenario)
+    for role, snap in zip(("source", "target"), snaps, strict=False):
+        sys.stderr.write(
+            f"oopgis: {role} snapped to node {snap.node} ({snap.distance:.1f} m away)\n"
+        )
+    run_info = _run_info(args, scenario, sensor)
+    table, first = _realizations(args, scenario, composition, run_info)
+    _write_outputs(args, scenario, table, first, run_info)
+    result: dict[str, Any] = first.traversal.summary() if args.reps is None else summarize(table)
+    if args.json:
+        print(json.dumps(result))
+    else:
+        _print_human(result, args)
+    return 0
+
+
+def _check_options(args: argparse.Namespace) -> None:
+    """Refuse inconsistent run options and unwritable outputs."""
+    from .._files import check_writable
+
+    if args.reps is not None and args.reps < 1:
+        msg = f"--reps must be >= 1, got {args.reps}"
+        raise InvalidParameterError(msg)
+    if args.seed < 0:
+        msg = f"--seed must be >= 0, got {args.seed}"
+        raise InvalidParameterError(msg)
+    if args.table is not None and args.reps is None:
+        msg = "--table needs --reps"
+        raise InvalidParameterError(msg)
+    if args.obstacles is not None and args.reps is not None:
+        msg = "--reps samples new obstacles each time; it cannot be combined with --obstacles"
+        raise InvalidParameterError(msg)
+    if args.out is not None:
+        check_writable(args.out, suffixes=(".gpkg",))
+    if args.png is not None:
+        check_writable(args.png, suffixes=(".png",))
+    if args.table is not None:
+        check_writable(args.table, suffixes=(".parquet", ".csv"))
+
+
+def _check_disks(scenario: Any) -> None:
+    """Validate radius and cost on a field (a zero-size field would not check them)."""
+    import numpy as np
+
+    from ..obstacles import ObstacleField
+
+    ObstacleField(
+        centers=np.array([[0.0, 0.0]]),
+        radius=scenario.radius,
+        truth=np.array([False]),
+        p=np.array([0.5]),
+        cost=scenario.cost,
+    )
+
+
+def _run_info(args: argparse.Namespace, scenario: Any, sensor: Any) -> dict[str, Any]:
+    """Return the run metadata written to the GeoPackage."""
+    return {
+        "command": "route",
+        "scenario": scenario.name,
+        "network": scenario.network.name,
+        **pattern_info(args),
+        "radius": scenario.radius,
+        "cost": scenario.cost,
+        "true_beta": list(sensor.true_beta),
+        "false_beta": list(sensor.false_beta),
+        "penalty_factor": args.penalty_factor,
+        "policy": args.policy,
+        "seed": args.seed,
+        "reps": args.reps or 1,
+        "rng": "SeedSequence(seed, spawn_key=(rep,))",
+    }
+
+
+# -- scenario --------------------------------------------------------------------------------------
+
+
+def _scenario(args: argparse.Namespace, sensor: Any) -> tuple[Any, Any, list[Any]]:
+    """Return the scenario, a named placement's composition (or None) and the snaps."""
+    if _real_requested(args):
+        return _real_scenario(args, sensor)
+    return _lattice_scenario(args, sensor), None, []
+
+
+def _lattice_scenario(args: argparse.Namespace, sensor: Any) -> Any:
+    """Build the paper's lattice scenario, with the lattice options given."""
+    from ..scenarios import paper_scenario
+
+    return paper_scenario(
+        size=101 if args.size is None else args.size,
+        source=pair("--source", args.source or "50,100"),
+        target=pair("--target", args.target or "50,1"),
+        window=bounds("--window", args.window or "10,10,90,90"),
+        radius=4.5 if args.radius is None else args.radius,
+        cost=5.0 if args.cost is None else args.cost,
+        sensor=sensor,
+        penalty_factor=args.penalty_factor,
+    )
+
+
+def _real_keys() -> tuple[str, ...]:
+    """Return the options selecting a real network: its sources and ``scenario``."""
+    from ..scenarios import SOURCES
+
+    return (*SOURCES, "scenario")
+
+
+def _real_requested(args: argparse.Namespace) -> bool:
+    """Tell whether a real network is asked for (refusing lattice options with it)."""
+    real = [k for k in _real_keys() if getattr(args, k, None) is not None]
+    if real:
+        lattice = [k for k in _LATTICE_KEYS if getattr(args, k) is not None]
+        if lattice:
+            msg = (
+                f"--{lattice[0]} is a lattice option; on a real network use --from/--to and "
+                "--window-file/--window-factor/--path-buffer"
+            )
+            raise InvalidParameterError(msg)
+    return bool(real)
+
+
+def _real_scenario(args: argparse.Namespace, sensor: Any) -> tuple[Any, Any, list[Any]]:
+    """Load a case study (shipped or a file), or build a scenario on the options' network."""
+    if args.place is not None and args.place.strip().lower() in _AUBURN and args.scenario is None:
+        from ..datasets import scenario_file
+
+        args.scenario = scenario_file("auburn")
+        args.place = None
+    if args.scenario is not None:
+        return _case_study(args)
+    return _network_scenario(args, sensor)
+
+
+def _case_study(args: argparse.Namespace) -> tuple[Any, Any, list[Any]]:
+    """Load ``--scenario`` (radius and cost overridable) and its placement."""
+    from ..scenarios import load_scenario
+
+    others = [k for k in _real_keys() if k != "scenario" and getattr(args, k) is not None]
+    if others:
+        msg = f"--scenario brings its own network; drop --{others[0].replace('_', '-')}"
+        raise InvalidParameterError(msg)
+    case = load_scenario(args.scenario)
+    scenario = case.scenario
+    if args.radius is not None or args.cost is not None:
+        scenario = dataclasses.replace(
+            scenario,
+            radius=scenario.radius if args.radius is None else args.radius,
+            cost=scenario.cost if args.cost is None else args.cost,
+        )
+    name = _placement_name(args, case)
+    return scenario, _placement_composition(case, name), list(case.snaps)
+
+
+def _placement_name(args: argparse.Namespace, case: Any) -> str | None:
+    """Pick ``--placement``, else ``regular``, else the first placement with obstacles."""
+    placements = case.placements
+    name = args.placement or ("regular" if "regular" in placements else None)
+    if name is None:
+        name = next((k for k, v in placements.items() if v.get("pattern") != "none"), None)
+    if name is not None and name not in placements:
+        msg = (
+            f"--placement {name!r} is not in {args.scenario}; choose one of {', '.join(placements)}"
+        )
+        raise InvalidParameterError(msg)
+    return name
+
+
+def _placement_composition(case: Any, name: str | None) -> Any:
+    """Build a named placement's composition; no obstacles for ``pattern = "none"``."""
+    if name is None:
+        return None
+    composition = case.composition(name)
+    if composition is None:  # the obstacle-free baseline
+        from ..obstacles import Composition
+        from ..processes import Uniform
+
+        composition = Composition.false_only(Uniform(0))
+    return composition
+
+
+def _network_scenario(args: argparse.Namespace, sensor: Any) -> tuple[Any, None, list[Any]]:
+    """Build a scenario on the network of ``--place`` … ``--raster``."""
+    from ..scenarios import load_network, real_scenario
+
+    if args.radius is None or args.cost is None:
+        msg = "on a real network give --radius and --cost (both in metres)"
+        raise InvalidParameterError(msg)
+    network = load_network(**_network_options(args))
+    src, dst = _endpoints(network, args)
+    scenario = real_scenario(
+        network,
+        src,
+        dst,
+        radius=args.radius,
+        cost=args.cost,
+        window_file=args.window_file,
+        factor=args.window_factor,
+        path_buffer=args.path_buffer,
+        on_network=args.on_network,
+        keep_clear=args.keep_clear,
+        sensor=sensor,
+        penalty_factor=args.penalty_factor,
+    )
+    return scenario, None, [src, dst]
+
+
+def _network_options(args: argparse.Namespace) -> dict[str, Any]:
+    """Return the keywords of :func:`oopgis.scenarios.load_network` the options give."""
+    passable = None
+    if args.passable is not None:
+        passable = floats("--passable", args.passable, len(args.passable.split(",")))
+    point = floats("--point", args.point, 2)
+    bbox = floats("--bbox", args.bbox, 4)
+    return {
+        "place": args.place,
+        "point": point,
+        "dist": args.dist,
+        "bbox": bbox,
+        "polygon": args.polygon,
+        "osm_file": args.osm_file,
+        "graphml": args.graphml,
+        "lines": args.lines,
+        "raster": args.raster,
+        "network_type": args.network_type,
+        "layer": args.lines_layer,
+        "cost_field": args.cost_field,
+        "oneway_field": args.oneway_field,
+        "tolerance": args.snap_tolerance,
+        "passable": passable,
+        "below": args.below,
+        "above": args.above,
+        "cost": args.cost_surface,
+        "corner_cutting": args.corner_cutting,
+        "largest_component": args.raster is not None or args.lines is not None,
+    }
+
+
+def _endpoints(network: Any, args: argparse.Namespace) -> tuple[Any, Any]:
+    """Snap ``--from`` and ``--to`` (default: the north-west and south-east corners)."""
+    xmin, ymin, xmax, ymax = network.bounds()
+    corner = max(xmax - xmin, ymax - ymin)
+    src = _snap(network, "--from", args.from_, (xmin, ymax), args.max_snap, corner)
+    dst = _snap(network, "--to", args.to, (xmax, ymin), args.max_snap, corner)
+    return src, dst
+
+
+def _snap(
+    network: Any,
+    name: str,
+    text: str | None,
+    default: tuple[float, float],
+    max_snap: float | None,
+    corner: float,
+) -> Any:
+    """Snap an endpoint option (or its default corner, accepted at any distance)."""
+    from ..sources.endpoints import snap_point
+
+    given = floats(name, text, 2)
+    return snap_point(
+        network,
+        (given[0], given[1]) if given else default,
+        name=name,
+        max_distance=max_snap if text else corner,
+        largest_only=True,
+    )
+
+
+# -- realizations and outputs ----------------------------------------------------------------------
+
+
+def _realizations(
+    args: argparse.Namespace, scenario: Any, composition: Any, run_info: dict[str, Any]
+) -> tuple[Any, Any]:
+    """Run the reps: the per-rep table and rep 0 (or one run across ``--obstacles``)."""
+    import pandas as pd
+
+    reps = args.reps or 1
+    progress = Progress(args.progress, desc="route", unit="rep", total=reps)
+    try:
+        if args.obstacles is not None:
+            rows, first = _route_file_obstacles(args, scenario, run_info)
+        else:
+            rows, first = _route_sampled(args, scenario, composition, reps, progress)
+    finally:
+        progress.close()
+    return pd.DataFrame(rows), first
+
+
+def _route_file_obstacles(
+    args: argparse.Namespace, scenario: Any, run_info: dict[str, Any]
+) -> tuple[list[dict[str, Any]], Any]:
+    """Traverse the obstacles of ``--obstacles`` once."""
+    from .. import io
+    from ..experiment import Realization, rep_row, traverse
+
+    field = io.read_obstacles(args.obstacles, layer=args.obstacles_layer)
+    run_info.update(obstacles=str(args.obstacles), pattern="file")
+    t0 = time.perf_counter()
+    trav = traverse(scenario, field, policy=args.policy)
+    first = Realization(field, trav, time.perf_counter() - t0)
+    return [rep_row(0, args.seed, first)], first
+
+
+def _route_sampled(
+    args: argparse.Namespace, scenario: Any, composition: Any, reps: int, progress: Progress
+) -> tuple[list[dict[str, Any]], Any]:
+    """Sample and traverse ``reps`` realizations, rep ``i`` seeded by ``(seed, i)``."""
+    from ..experiment import realize, rep_row, trial_rng
+
+    rows, first = [], None
+    for i in range(reps):
+        real = realize(scenario, composition, trial_rng(args.seed, i), policy=args.policy)
+        if first is None:
+            first = real
+        rows.append(rep_row(i, args.seed, real))
+        progress(i + 1, reps)
+    return rows, first
+
+
+def _write_outputs(
+    args: argparse.Namespace, scenario: Any, table: Any, first: Any, run_info: dict[str, Any]
+) -> None:
+    """Write the GeoPackage (rep 0), the PNG map (rep 0) and the per-rep table."""
+    from .. import io
+
+    if args.out is not None:
+        io.write_gpkg(
+            args.out,
+            network=scenario.network,
+            field=first.field,
+            traversal=first.traversal,
+            window=scenario.window,
+            run=run_info,
+            tables={"reps": table} if args.reps is not None else None,
+        )
+    if args.png is not None:
+        from ..plot import plot_traversal, save_png
+
+        fig = plot_traversal(scenario.network, first.field, first.traversal, window=scenario.window)
+        save_png(fig, args.png)
+    if args.table is not None:
+        io.write_table(table, args.table)
+
+
+def _print_human(result: dict[str, Any], args: argparse.Namespace) -> None:
+    """Print the summary for people, and the files written."""
+    if "reps" in result:
+        c, d = result["cost"], result["n_disambiguations"]
+        print(
+            f"{result['reps']} realizations: cost mean {c['mean']:.3f} (sd {c['sd']:.3f}, "
+            f"median {c['median']:.3f}, 90% [{c['q05']:.3f}, {c['q95']:.3f}]); "
+            f"disambiguations mean {d['mean']:.3f}; unreachable {result['unreachable']}"
+        )
+    else:
+        print(
+            f"{result['status']}: cost {result['cost']:.3f} = length {result['length']:.3f} "
+            f"+ disambiguation {result['disambiguation_cost']:.3f} "
+            f"({result['n_disambiguations']} disambiguations, {result['replans']} replans)"
+        )
+    for name in ("out", "png", "table"):
+        path = getattr(args, name, None)
+        if path is not None:
+            print(f"wrote {path}")

@@ -1,0 +1,174 @@
+"""``oopgis sweep``: run (or resume) every trial of a design into a Parquet dataset."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from pathlib import Path
+from typing import Any
+
+from ..errors import InvalidParameterError
+from ._common import Progress, add_progress_option, duration
+
+__all__ = ["add_parser", "run"]
+
+#: Exit code after Ctrl-C (finished chunks are kept).
+_EXIT_INTERRUPTED = 130
+
+
+def add_parser(subparsers: Any) -> argparse.ArgumentParser:
+    """Add ``oopgis sweep`` to the top-level subparsers.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        The ``oopgis`` command's subparsers.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The subcommand's parser.
+    """
+    sw = subparsers.add_parser(
+        "sweep",
+        help="run (or resume) a Monte Carlo sweep of a design into a Parquet dataset",
+        description=(
+            "Run every trial of a design (a TOML file: pattern, parameter grid, composition, "
+            "obstacles, replications, seed) and write one Parquet row per trial under "
+            "OUT/trials/ with OUT/manifest.json. Chunks are committed atomically: rerun the "
+            "same command after an interruption to compute only what is missing. Rows are "
+            "identical for every backend, worker count and chunk size."
+        ),
+    )
+    sw.add_argument(
+        "design",
+        type=Path,
+        help="a shipped design by name (see oopgis designs), e.g. strauss-false, or a design "
+        "TOML file",
+    )
+    sw.add_argument("--out", type=Path, help="output directory (required unless --dry-run)")
+    sw.add_argument(
+        "--backend",
+        choices=["serial", "processes", "dask"],
+        default=None,
+        help="serial, local processes (default) or Dask distributed (default with --scheduler; "
+        "a LocalCluster without one)",
+    )
+    sw.add_argument("--workers", type=int, help="worker processes (default: all cores)")
+    sw.add_argument(
+        "--scheduler", metavar="tcp://HOST:PORT", help="address of a running Dask scheduler"
+    )
+    sw.add_argument("--chunk-size", type=int, help="trials per chunk (default: up to 1000)")
+    sw.add_argument(
+        "--dry-run",
+        action="store_true",
+        help="print the trial count and an estimated time from a short calibration; no output",
+    )
+    sw.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    add_progress_option(sw, "progress on stderr (default: a bar with ETA on terminals)")
+    sw.set_defaults(func=run)
+    return sw
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``oopgis sweep``.
+
+    The design, the options and the output directory are all checked before any work.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed options.
+
+    Returns
+    -------
+    int
+        The exit code: 0, or 130 after an interruption.
+    """
+    from ..experiment import load_design
+
+    design = load_design(args.design)
+    backend = _check_options(args)
+    if args.dry_run:
+        workers = 1 if backend == "serial" else (args.workers or os.cpu_count() or 1)
+        _dry_run(design, args, workers)
+        return 0
+    return _run(design, args, backend)
+
+
+def _check_options(args: argparse.Namespace) -> str:
+    """Refuse inconsistent options; return the backend."""
+    backend: str = args.backend or ("dask" if args.scheduler else "processes")
+    if args.scheduler is not None and backend != "dask":
+        msg = f"--scheduler needs --backend dask, not {backend}"
+        raise InvalidParameterError(msg)
+    if args.workers is not None and args.workers < 1:
+        msg = f"--workers must be >= 1, got {args.workers}"
+        raise InvalidParameterError(msg)
+    if args.chunk_size is not None and args.chunk_size < 1:
+        msg = f"--chunk-size must be >= 1, got {args.chunk_size}"
+        raise InvalidParameterError(msg)
+    if args.out is None and not args.dry_run:
+        msg = "the following arguments are required: --out"
+        raise InvalidParameterError(msg)
+    return backend
+
+
+def _dry_run(design: Any, args: argparse.Namespace, workers: int) -> None:
+    """Print the trial count and the estimated time."""
+    from ..experiment import estimate_sweep
+
+    est = estimate_sweep(design, workers=workers, out=args.out)
+    if args.json:
+        print(json.dumps(est))
+        return
+    print(
+        f"{est['name']}: {est['trials']} trials ({est['cells']} cells x "
+        f"{est['replications']} replications) in {est['chunks']} chunks of "
+        f"{est['chunk_size']}; {est['done']} done, {est['remaining']} to run"
+    )
+    print(
+        f"estimated {duration(est['estimated_seconds'])} on {workers} worker(s) "
+        f"({est['seconds_per_trial'] * 1e3:.2f} ms per trial over "
+        f"{est['calibration_trials']} calibration trials)"
+    )
+
+
+def _run(design: Any, args: argparse.Namespace, backend: str) -> int:
+    """Run the sweep with progress; print its summary."""
+    from ..experiment import run_sweep
+
+    progress = Progress(args.progress, desc="sweep", unit="trial")
+    try:
+        result = run_sweep(
+            design,
+            args.out,
+            backend=backend,
+            workers=args.workers,
+            scheduler=args.scheduler,
+            chunk_size=args.chunk_size,
+            progress=progress,
+        )
+    except KeyboardInterrupt:
+        progress.close()
+        sys.stderr.write(
+            "oopgis: interrupted; finished chunks are saved, rerun the same command to resume\n"
+        )
+        return _EXIT_INTERRUPTED
+    finally:
+        progress.close()
+    res = result.to_dict()
+    if args.json:
+        print(json.dumps(res))
+        return 0
+    c = res["cost"]
+    print(
+        f"{res['rows']} rows ({res['computed']} computed in {duration(res['seconds'])}, "
+        f"{res['resumed_chunks']} chunks resumed); cost mean {c['mean']:.3f} "
+        f"(sd {c['sd']:.3f}); disambiguations mean {res['n_disambiguations']['mean']:.3f}; "
+        f"unreachable {res['unreachable']}"
+    )
+    print(f"wrote {result.out}")
+    return 0
