@@ -51,7 +51,8 @@ def test_lattice_study_notebook_is_committed_with_outputs():
     assert counts == list(range(1, len(counts) + 1)), "not executed top to bottom"
     source = "\n".join(c.source for c in nb.cells)
     assert "%matplotlib inline" in source
-    assert "matplotlib.use(" not in source and "../shared" not in source
+    # every path stays inside the repository or the installed package
+    assert "matplotlib.use(" not in source and "\"../" not in source and "'../" not in source
 
 
 @pytest.mark.slow

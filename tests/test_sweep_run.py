@@ -193,10 +193,8 @@ def _committed(out: Path) -> int:
     return len(list(d.glob("part-*.parquet"))) if d.is_dir() else 0
 
 
-def _start(cmd: list[str]) -> subprocess.Popen:
-    return subprocess.Popen(
-        cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True
-    )
+def _start(cmd: list[str], *, stderr: int = subprocess.DEVNULL) -> subprocess.Popen:
+    return subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=stderr, start_new_session=True)
 
 
 def _stop_group(proc: subprocess.Popen, sig: int) -> None:
@@ -254,13 +252,14 @@ def test_ctrl_c_stops_cleanly_and_resumes(tmp_path):
     design = tmp_path / "kill.toml"
     design.write_text(KILL)
     out = tmp_path / "o"
-    proc = _start(_sweep_cmd(design, out))
+    proc = _start(_sweep_cmd(design, out), stderr=subprocess.PIPE)
     deadline = time.monotonic() + 120
     while _committed(out) < 3 and proc.poll() is None and time.monotonic() < deadline:
         time.sleep(0.005)
     assert proc.poll() is None
-    _stop_group(proc, signal.SIGINT)
-    err = proc.stderr.read().decode()
+    os.killpg(proc.pid, signal.SIGINT)
+    _, err_bytes = proc.communicate(timeout=60)  # waits, and closes the pipe
+    err = err_bytes.decode()
     assert proc.returncode == 130 and "rerun the same command to resume" in err
     manifest = json.loads((out / "manifest.json").read_text())
     assert not manifest["complete"] and manifest["runs"][-1]["chunks_computed"] >= 3
