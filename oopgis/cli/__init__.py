@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import argparse
+import os
 import re
 import sys
 
-from .. import __version__
+from .._version import __version__
 from ..errors import OopgisError
 from . import analyze, catalog, route, sample, sweep
 from ._common import EXIT_USAGE, Parser
@@ -90,3 +91,8 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         sys.stderr.write("oopgis: interrupted\n")
         return _EXIT_INTERRUPTED
+    except BrokenPipeError:
+        # the reader went away (``oopgis designs | head``): stop quietly, as Unix tools do
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 0
