@@ -52,7 +52,7 @@ def test_lattice_study_notebook_is_committed_with_outputs():
     source = "\n".join(c.source for c in nb.cells)
     assert "%matplotlib inline" in source
     # every path stays inside the repository or the installed package
-    assert "matplotlib.use(" not in source and "\"../" not in source and "'../" not in source
+    assert "matplotlib.use(" not in source and '"../' not in source and "'../" not in source
 
 
 @pytest.mark.slow

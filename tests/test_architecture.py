@@ -1,4 +1,4 @@
-"""The house rules that import-linter cannot see: private names, ``__all__``, the plugin's isolation.
+"""House rules that import-linter cannot see: private names, ``__all__``, plugin isolation.
 
 The layer contracts themselves are checked by ``lint-imports`` (``[tool.importlinter]`` in
 ``pyproject.toml``); these tests check the rest of DESIGN.md's "Rooms" on the source text.
@@ -49,8 +49,8 @@ def test_no_private_names_imported_across_packages(path):
         target = _resolve(path, node)
         if not target.startswith("oopgis"):
             continue
-        target_pkg = target if (ROOT / Path(*target.split("."))).is_dir() else (
-            target.rpartition(".")[0]
+        target_pkg = (
+            target if (ROOT / Path(*target.split("."))).is_dir() else (target.rpartition(".")[0])
         )
         for alias in node.names:
             name = alias.name

@@ -169,6 +169,28 @@ def test_sample_obstacles_in_a_county_matches_the_cli(qgis, tmp_path):
     assert json.loads(res["results"]["JSON"])["n"] == 40
 
 
+def test_a_cluster_pattern_matches_the_cli(qgis, tmp_path):
+    """matern (kind ``cluster`` in patterns.json): random counts, so no --n-true/--n-false."""
+    from oopgis.processes.registry import PATTERNS
+
+    lee = data_file("boundaries/lee_county_al.geojson")
+    out = tmp_path / "lee_matern.gpkg"
+    _, res, _ = qgis_run(qgis, "sample_obstacles", WINDOW=lee,
+                         PATTERN=list(PATTERNS).index("matern"), KAPPA=6, R0=3000, MU=4,
+                         TRUE_SHARE=0.25, RADIUS=300, SEED=7, OUTPUT=out)  # fmt: skip
+    ref = tmp_path / "ref.gpkg"
+    done = subprocess.run([OOPGIS, "sample", "--window-file", str(lee), "--pattern", "matern",
+                           "--kappa", "6", "--r0", "3000", "--mu", "4", "--true-share", "0.25",
+                           "--radius", "300", "--seed", "7", "--out", str(ref), "--json"],
+                          capture_output=True, text=True, timeout=300)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert json.loads(res["results"]["JSON"]) == json.loads(done.stdout)
+    df = pyogrio.read_dataframe(out)
+    expected = pyogrio.read_dataframe(ref, layer="obstacles")
+    assert res["results"]["COUNT"] == len(expected) > 0
+    assert list(df["x"]) == list(expected["x"]) and list(df["truth"]) == list(expected["truth"])
+
+
 def test_rd_route_matches_oopgis_route(qgis, tmp_path, streets):
     outs = {k: tmp_path / f"{k.lower()}.gpkg"
             for k in ("ROUTE", "LEGS", "OBSTACLES_OUT", "DISAMBIGUATIONS")}  # fmt: skip

@@ -16,10 +16,9 @@ import shapely
 from helpers import data_file
 
 import oopgis as og
-from oopgis import io
+from oopgis import io, scenarios
 from oopgis.errors import InputFileError, NetworkError, WindowError
 from oopgis.experiment import realize, traverse, trial_rng
-from oopgis import scenarios
 from oopgis.scenarios import load_network, load_scenario, real_scenario
 from oopgis.sources import endpoints, osm, snap_point
 from oopgis.window import LineSupport, Window
