@@ -110,3 +110,12 @@ def test_benchmarks_never_import_the_tests():
     for path in sorted((ROOT / "benchmarks").glob("*.py")):
         text = path.read_text(encoding="utf-8")
         assert '"tests"' not in text and "from tests" not in text and "conftest" not in text, path
+
+
+def test_the_analysis_knows_every_registered_pattern_parameter():
+    """A parameter added to the registry must be a predictor the analysis models can use."""
+    from oopgis.analysis.data import SHAPE_PARAMETERS
+    from oopgis.processes.registry import PARAMETERS
+
+    # proposals is a sampler budget, not a shape of the pattern
+    assert set(PARAMETERS) - {"proposals"} <= set(SHAPE_PARAMETERS)

@@ -1,5 +1,8 @@
-"""Analysis of sweep results: robust regression, random forests, ZINB, stochastic ordering,
-figures, the paper-findings table and the report (paper §4.5, §6, Appendix A1)."""
+"""Analysis of sweep results (paper §4.5, §6, Appendix A1).
+
+Robust regression, random forests, ZINB, stochastic ordering, figures, the paper-findings table
+and the report.
+"""
 
 from __future__ import annotations
 

@@ -10,6 +10,7 @@ import numpy as np
 import pandas as pd
 
 from ..errors import AnalysisError
+from ..processes import CLUSTER_PATTERNS
 
 __all__ = [
     "SHAPE_PARAMETERS",
@@ -48,7 +49,18 @@ _REQUIRED = ("cell", "rep", "cost", "n_disambiguations", "status")
 
 
 def symbol(name: str) -> str:
-    """The paper's symbol for a column (the column name itself when it has none)."""
+    """Return the paper's symbol for a column (the column name itself when it has none).
+
+    Parameters
+    ----------
+    name : str
+        A sweep column, e.g. ``gamma``.
+
+    Returns
+    -------
+    str
+        Its symbol in :data:`SYMBOLS`, e.g. ``γ``, or ``name``.
+    """
     return SYMBOLS.get(name, name)
 
 
@@ -89,7 +101,7 @@ class Study:
         return [k for k, v in self.grid.items() if len(v) > 1 and k in self.rows]
 
     @property
-    def count_column(self) -> str | None:
+    def count_column(self) -> str:
         """The column holding the obstacle count the paper uses for this composition."""
         if self.composition == "false":
             return "n_false" if "n_false" in self.grid else "n_F"
@@ -98,8 +110,16 @@ class Study:
         return "n" if "n" in self.grid else "n_o"
 
     def regression_predictors(self) -> list[str]:
-        """Predictors of the paper's cost models: the varying grid parameters; for mixed
-        studies also the realised false count ``n_F`` (paper eq. A9: n_o and n_F)."""
+        """Return the predictors of the paper's cost models.
+
+        They are the varying grid parameters except ``true_share``; for mixed studies in which
+        neither ``n_false`` nor ``n_true`` varies, also the realised false count ``n_F`` when it
+        varies (paper eq. A9: n_o and n_F).
+
+        Returns
+        -------
+        list of str
+        """
         preds = [k for k in self.varying if k != "true_share"]
         if self.composition == "mixed" and "n_false" not in preds and "n_true" not in preds:
             if self.rows["n_F"].nunique() > 1:
@@ -108,15 +128,23 @@ class Study:
         return preds
 
     def zinb_predictors(self) -> tuple[list[str], list[str]]:
-        """``(count part, zero-inflation part)`` as in the paper (§4.5.3, Appendix A1): the
-        pattern's shape parameters (plus n_F for mixed studies) in the count part and the
-        obstacle count in the zero-inflation part."""
+        """Return the predictors of the paper's ZINB model of N_dis (§4.5.3, Appendix A1).
+
+        The count part has the varying shape parameters of the pattern (plus ``n_F`` for
+        mixed studies, when it varies); the zero-inflation part has the obstacle count
+        (:attr:`count_column`; ``n_T`` for mixed cluster patterns), when it varies.
+
+        Returns
+        -------
+        count, inflation : list of str
+            Predictors of the count part and of the zero-inflation part.
+        """
         count = [k for k in self.varying if k in SHAPE_PARAMETERS]
         infl_col = self.count_column
         if self.composition == "mixed":
             if self.rows["n_F"].nunique() > 1:
                 count.append("n_F")
-            if self.pattern in ("matern", "thomas"):
+            if self.pattern in CLUSTER_PATTERNS:
                 infl_col = "n_T"
         infl = [infl_col] if infl_col in self.rows and self.rows[infl_col].nunique() > 1 else []
         return count, infl
@@ -188,9 +216,27 @@ def make_study(
     radius: float | None = 4.5,
     source: str = "",
 ) -> Study:
-    """A :class:`Study` from trial rows in memory (adds ``n_F``, ``n_T``, ``n_o``).
+    """Make a :class:`Study` from trial rows in memory.
 
-    ``grid`` defaults to the distinct values of the known parameter columns.
+    Parameters
+    ----------
+    rows : pandas.DataFrame
+        One row per trial, with at least ``cost`` (cast to float). When it has
+        ``realised_n_false`` and ``realised_n_true``, the realised counts ``n_F``, ``n_T``
+        and ``n_o = n_F + n_T`` are added. The frame is copied, not modified.
+    name, pattern, composition : str
+        Design name, point process and composition (``false``, ``true`` or ``mixed``).
+    grid : dict, optional
+        Parameter → levels; defaults to the distinct values of the known parameter columns
+        (counts, ``true_share`` and the shape parameters) present in ``rows``.
+    radius : float or None
+        Scalar obstacle radius (default 4.5, the paper's).
+    source : str
+        Where the rows come from.
+
+    Returns
+    -------
+    Study
     """
     rows = rows.copy()
     if "realised_n_false" in rows:
@@ -208,7 +254,22 @@ def make_study(
 
 
 def require(study: Study, columns: list[str], *, what: str) -> None:
-    """Raise :class:`AnalysisError` unless ``columns`` exist and vary in the study."""
+    """Raise :class:`AnalysisError` unless ``columns`` exist and vary in the study.
+
+    Parameters
+    ----------
+    study : Study
+        The study whose rows are checked (its source or name starts the message).
+    columns : list of str
+        Columns that must be present and take at least two values; an empty list fails.
+    what : str
+        What needs them, for the message (e.g. ``"the regression of C"``).
+
+    Raises
+    ------
+    oopgis.errors.AnalysisError
+        When ``columns`` is empty or a column is missing or constant.
+    """
     if not columns:
         msg = (
             f"{study.source or study.name}: {what} needs at least one predictor that varies "
@@ -226,7 +287,22 @@ def require(study: Study, columns: list[str], *, what: str) -> None:
 
 
 def check_varying(frame: pd.DataFrame, predictors: list[str], *, what: str) -> None:
-    """Raise :class:`AnalysisError` unless ``predictors`` is non-empty and each one varies."""
+    """Raise :class:`AnalysisError` unless ``predictors`` is non-empty and each one varies.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        Rows holding every predictor column.
+    predictors : list of str
+        Columns that must take at least two values.
+    what : str
+        What needs them, for the message (e.g. ``"robust regression"``).
+
+    Raises
+    ------
+    oopgis.errors.AnalysisError
+        When ``predictors`` is empty or one is constant.
+    """
     if not predictors:
         msg = f"{what} needs at least one varying predictor"
         raise AnalysisError(msg)
@@ -239,7 +315,24 @@ def check_varying(frame: pd.DataFrame, predictors: list[str], *, what: str) -> N
 def subsample(
     frame: pd.DataFrame, max_rows: int | None, seed: int
 ) -> tuple[pd.DataFrame, list[str]]:
-    """A seeded uniform subsample of at most ``max_rows`` rows (row order kept), and a note."""
+    """Draw a seeded uniform subsample of at most ``max_rows`` rows, keeping the row order.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        Rows to sample.
+    max_rows : int or None
+        Most rows kept; ``None``: no cap.
+    seed : int
+        Seed of the draw (without replacement).
+
+    Returns
+    -------
+    sample : pandas.DataFrame
+        The subsample, or ``frame`` itself when it has at most ``max_rows`` rows.
+    notes : list of str
+        One note saying how the subsample was drawn, or none when ``frame`` is returned.
+    """
     n_total = len(frame)
     if max_rows is None or n_total <= max_rows:
         return frame, []

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from typing import TYPE_CHECKING
+
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
@@ -9,6 +12,11 @@ from matplotlib.figure import Figure
 from ..errors import AnalysisError
 from .data import symbol
 from .ordering import dkw_epsilon, ecdf
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
+    from .forest import ForestResult
 
 __all__ = [
     "contour",
@@ -19,7 +27,7 @@ __all__ = [
 ]
 
 
-def _figure(size=(6.4, 4.4)) -> tuple[Figure, object]:
+def _figure(size: tuple[float, float] = (6.4, 4.4)) -> tuple[Figure, Axes]:
     fig = Figure(figsize=size, layout="constrained")
     return fig, fig.add_subplot()
 
@@ -41,9 +49,33 @@ def _levels_cmap(n: int):
 def mean_vs(
     rows: pd.DataFrame, x: str, by: str, *, response: str = "cost", max_lines: int = 12
 ) -> Figure:
-    """Interaction plot: the mean of ``response`` (over all other factors) against ``x``, one
-    line per level of ``by`` (paper Figs. 3a, 4, 6a). Many levels are thinned to
-    ``max_lines`` evenly spaced ones."""
+    """Plot the mean of ``response`` against ``x``, one line per level of ``by``.
+
+    An interaction plot (paper Figs. 3a, 4, 6a): each point is the mean over all other
+    factors. Many levels of ``by`` are thinned to ``max_lines`` evenly spaced ones.
+
+    Parameters
+    ----------
+    rows : pandas.DataFrame
+        Trial rows.
+    x : str
+        Column on the horizontal axis.
+    by : str
+        Column with one line per level.
+    response : str
+        Column averaged (default ``cost``, i.e. C).
+    max_lines : int
+        Most lines drawn.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    oopgis.errors.AnalysisError
+        When a column is missing.
+    """
     _check(rows, [x, by, response], "interaction")
     m = rows.groupby([by, x])[response].mean().unstack(by)
     levels = list(m.columns)
@@ -66,9 +98,33 @@ def mean_vs(
 def corr_vs(
     rows: pd.DataFrame, x: str = "d", by: str = "gamma", *, count: str | None = None
 ) -> Figure:
-    """Corr(C̄, ``by``) against ``x`` (paper Fig. 3b): at each ``x`` the correlation, across the
-    levels of ``by``, of the cell means C̄; one thin line per level of ``count`` (the
-    obstacle count) and a thick line for C̄ averaged over counts."""
+    """Plot Corr(C̄, ``by``) against ``x`` (paper Fig. 3b).
+
+    At each ``x``, the correlation across the levels of ``by`` of the mean costs C̄: a thick
+    line for C̄ averaged over counts and, when ``count`` varies, one thin line per level of
+    ``count``. A constant row of means has no correlation (a gap in the line).
+
+    Parameters
+    ----------
+    rows : pandas.DataFrame
+        Trial rows.
+    x : str
+        Column on the horizontal axis (default ``d``).
+    by : str
+        Column correlated with C̄ (default ``gamma``).
+    count : str, optional
+        Obstacle-count column with one thin line per level; ignored when it is missing or
+        constant.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    oopgis.errors.AnalysisError
+        When ``x``, ``by`` or ``cost`` is missing.
+    """
     _check(rows, [x, by, "cost"], "correlation")
     fig, ax = _figure()
 
@@ -96,7 +152,28 @@ def corr_vs(
 
 
 def contour(rows: pd.DataFrame, x: str, y: str, *, response: str = "cost") -> Figure:
-    """Filled contours of C̄ over the (``x``, ``y``) grid (paper Figs. 5, 6b)."""
+    """Draw filled contours of the mean ``response`` over the (``x``, ``y``) grid.
+
+    Paper Figs. 5 and 6b.
+
+    Parameters
+    ----------
+    rows : pandas.DataFrame
+        Trial rows.
+    x, y : str
+        Columns on the horizontal and vertical axes.
+    response : str
+        Column averaged (default ``cost``, i.e. C).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    oopgis.errors.AnalysisError
+        When a column is missing or ``x`` or ``y`` has fewer than two levels.
+    """
     _check(rows, [x, y, response], "contour")
     m = rows.groupby([y, x])[response].mean().unstack(x)
     if m.shape[0] < 2 or m.shape[1] < 2:
@@ -112,9 +189,25 @@ def contour(rows: pd.DataFrame, x: str, y: str, *, response: str = "cost") -> Fi
     return fig
 
 
-def importance(result, *, title: str = "Random-forest permutation importance") -> Figure:
-    """Bar chart of a :class:`~oopgis.analysis.forest.ForestResult`'s permutation importance
-    (increase in MSE, ± sd over permutations), most important on top (paper Fig. 7)."""
+def importance(
+    result: ForestResult, *, title: str = "Random-forest permutation importance"
+) -> Figure:
+    """Draw a bar chart of a random forest's permutation importance (paper Fig. 7).
+
+    One bar per predictor, most important on top: the increase in MSE when it is permuted,
+    with ± its sd over the permutations as error bars.
+
+    Parameters
+    ----------
+    result : ForestResult
+        A fitted forest, as :func:`~oopgis.analysis.forest.random_forest` returns it.
+    title : str
+        First line of the title (the second gives the OOB R² and MSE).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     imp = result.importance.iloc[::-1]
     fig, ax = _figure((6.0, 0.6 + 0.5 * len(imp)))
     ax.barh([symbol(p) for p in imp["predictor"]], imp["perm_mean"], xerr=imp["perm_sd"],
@@ -126,9 +219,28 @@ def importance(result, *, title: str = "Random-forest permutation importance") -
 
 
 def ecdfs(
-    samples: dict[str, np.ndarray], *, alpha: float = 0.05, xlabel: str = "traversal cost C"
+    samples: Mapping[str, np.ndarray], *, alpha: float = 0.05, xlabel: str = "traversal cost C"
 ) -> Figure:
-    """ECDFs of several cost samples with their DKW (1 − ``alpha``) bands (paper §6)."""
+    """Plot the ECDFs of several cost samples with their DKW (1 − ``alpha``) bands (paper §6).
+
+    Parameters
+    ----------
+    samples : mapping of str to numpy.ndarray
+        Sample name (legend label) → values, in legend order.
+    alpha : float
+        One minus the confidence level of each band.
+    xlabel : str
+        Label of the horizontal axis.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    oopgis.errors.AnalysisError
+        When ``samples`` is empty or a sample has fewer than two finite values.
+    """
     if not samples:
         msg = "an ECDF figure needs at least one sample"
         raise AnalysisError(msg)

@@ -1,5 +1,8 @@
-"""The paper's quantitative claims (abstract, Table "optimal strategies", §4.1–§4.6, §6) held
-against measured studies: the paper's value, ours, and a verdict."""
+"""The paper's quantitative claims held against measured studies.
+
+The claims of the abstract, Table "optimal strategies", §4.1–§4.6 and §6, each with the paper's
+value, ours, and a verdict.
+"""
 
 from __future__ import annotations
 
@@ -313,26 +316,10 @@ def _regression_rows(s: Study, analyses: dict, label: str) -> list[dict]:
     return rows
 
 
-def findings_table(studies: list[Study], analyses: dict[str, dict]) -> pd.DataFrame:
-    """Every quantitative claim of the abstract, Table "optimal strategies", §4.1–§4.6 and §6
-    against the given studies; claims no study can answer say ``not in these results``.
-
-    Parameters
-    ----------
-    studies : list of Study
-    analyses : dict
-        Per study name, the fitted models (``regression``, ``forest``, ``forest_ndis``,
-        ``zinb``), as :func:`oopgis.analysis.report.analyse_study` returns them.
-
-    Returns
-    -------
-    pandas.DataFrame
-        Columns ``source``, ``claim``, ``paper``, ``ours``, ``verdict``, ``study``, ``note``.
-    """
+def _strauss_findings(strauss: dict[str, Study | None], analyses: dict[str, dict]) -> list[dict]:
+    """Return the Strauss rows of each composition found, then the claims no study answers."""
     rows: list[dict] = []
-    strauss = {c: _find(studies, "strauss", c, need=("d", "gamma")) for c in
-               ("false", "true", "mixed")}  # fmt: skip
-    for _comp, s in strauss.items():
+    for s in strauss.values():
         if s is not None:
             rows += _strauss_rows(s, s.name, s.radius or 4.5)
             rows += _regression_rows(s, analyses.get(s.name, {}), s.name)
@@ -356,96 +343,111 @@ def findings_table(studies: list[Study], analyses: dict[str, dict]) -> pd.DataFr
                 NOT_HERE,
             )
         )
-    # clustering vs dispersed
-    mat = [s for s in studies if s.pattern == "matern" and {"kappa", "r0"} <= set(s.varying)]
+    return rows
+
+
+def _matern_rows(s: Study) -> list[dict]:
+    """Return the rows of the clustering claims (abstract, §4.2, §6.4 (iii)) of a Matérn study."""
+    rows = []
+    m = _means(s, ["kappa", "r0"]).unstack("r0")
+    red = (1.0 - m[m.columns.min()] / m[m.columns.max()]) * 100
+    rows.append(
+        _row(
+            "abstract",
+            "clustering lowers traversal cost by up to 25 % (vs uniform)",
+            "−25 %",
+            f"tight (r0 = {m.columns.min():g}) vs dispersed (r0 = "
+            f"{m.columns.max():g}) clusters, same κ: up to −{red.max():.1f} % at κ = "
+            f"{red.idxmax():g}",
+            _num_verdict(red.max(), 25.0, unit=" pp"),
+            s.name,
+            "baseline: the most dispersed clusters of the same study (no uniform study)",
+        )
+    )
+    k_opt, r_opt = m.stack().idxmax()
+    ok = k_opt == m.index.max() and r_opt >= np.median(m.columns)
+    rows.append(
+        _row(
+            "Table optimal strategies; §4.2",
+            f"{s.composition}, Matérn: larger r0, high κ (peak near κ ≈ 12, r0 ≈ 50)",
+            "κ ≈ 12, r0 ≈ 50",
+            f"argmax C̄: κ = {k_opt:g}, r0 = {r_opt:g}",
+            "agrees" if ok else f"differs (κ* = {k_opt:g}, r0* = {r_opt:g})",
+            s.name,
+        )
+    )
+    lo, hi = m.columns.min(), m.columns.max()
+    pl = prob_less(s.rows.loc[s.rows["r0"] == lo, "cost"],
+                   s.rows.loc[s.rows["r0"] == hi, "cost"],
+                   labels=(f"r0={lo:g}", f"r0={hi:g}"))  # fmt: skip
+    rows.append(_row("§6.4 conjecture", "(iii) P(W^r0 ≤ W^r0') > 0.5 for r0 < r0'",
+                     "> 0.5", f"{pl.estimate:.3f} [{pl.low:.3f}, {pl.high:.3f}] "
+                     f"(r0 = {lo:g} vs {hi:g}; ties {pl.p_tie:.3f})",
+                     "agrees" if pl.low > 0.5 else "differs", s.name))  # fmt: skip
+    return rows
+
+
+def _matern_findings(mat: list[Study]) -> list[dict]:
+    """Return the clustering rows of every Matérn study, or the claims no study answers."""
     if mat:
-        for s in mat:
-            m = _means(s, ["kappa", "r0"]).unstack("r0")
-            red = (1.0 - m[m.columns.min()] / m[m.columns.max()]) * 100
-            rows.append(
-                _row(
-                    "abstract",
-                    "clustering lowers traversal cost by up to 25 % (vs uniform)",
-                    "−25 %",
-                    f"tight (r0 = {m.columns.min():g}) vs dispersed (r0 = "
-                    f"{m.columns.max():g}) clusters, same κ: up to −{red.max():.1f} % at κ = "
-                    f"{red.idxmax():g}",
-                    _num_verdict(red.max(), 25.0, unit=" pp"),
-                    s.name,
-                    "baseline: the most dispersed clusters of the same study (no uniform study)",
-                )
-            )
-            k_opt, r_opt = m.stack().idxmax()
-            ok = k_opt == m.index.max() and r_opt >= np.median(m.columns)
-            rows.append(
-                _row(
-                    "Table optimal strategies; §4.2",
-                    f"{s.composition}, Matérn: larger r0, high κ (peak near κ ≈ 12, r0 ≈ 50)",
-                    "κ ≈ 12, r0 ≈ 50",
-                    f"argmax C̄: κ = {k_opt:g}, r0 = {r_opt:g}",
-                    "agrees" if ok else f"differs (κ* = {k_opt:g}, r0* = {r_opt:g})",
-                    s.name,
-                )
-            )
-            lo, hi = m.columns.min(), m.columns.max()
-            pl = prob_less(s.rows.loc[s.rows["r0"] == lo, "cost"],
-                           s.rows.loc[s.rows["r0"] == hi, "cost"],
-                           labels=(f"r0={lo:g}", f"r0={hi:g}"))  # fmt: skip
-            rows.append(_row("§6.4 conjecture", "(iii) P(W^r0 ≤ W^r0') > 0.5 for r0 < r0'",
-                             "> 0.5", f"{pl.estimate:.3f} [{pl.low:.3f}, {pl.high:.3f}] "
-                             f"(r0 = {lo:g} vs {hi:g}; ties {pl.p_tie:.3f})",
-                             "agrees" if pl.low > 0.5 else "differs", s.name))  # fmt: skip
-    else:
+        return [row for s in mat for row in _matern_rows(s)]
+    return [
+        _row(
+            "abstract",
+            "clustering lowers traversal cost by up to 25 % (vs uniform)",
+            "−25 %",
+            NOT_HERE,
+            NOT_HERE,
+        ),
+        _row(
+            "Table optimal strategies",
+            "Matérn (false/true/mixed): larger r0, high κ",
+            "κ ≈ 12, r0 ≈ 50",
+            NOT_HERE,
+            NOT_HERE,
+        ),
+    ]
+
+
+def _true_share_rows(s: Study) -> list[dict]:
+    """Return the rows of the true-share claims (abstract, §6.2 Corollary) of one study.
+
+    There are none unless the study has the true shares 0.3 and 0.7.
+    """
+    rows: list[dict] = []
+    m = _means(s, ["true_share"])
+    if 0.3 in m.index and 0.7 in m.index:
+        f = m[0.7] / m[0.3]
+        extra = (m[0.7] - 99.0) / (m[0.3] - 99.0)
+        rows.append(_row("abstract", "raising the true share from 30 % to 70 % nearly "
+                         "doubles the traversal cost", "×≈2",
+                         f"C̄ ×{f:.2f} ({m[0.3]:.2f} → {m[0.7]:.2f}); the cost above the "
+                         f"straight route (99) ×{extra:.2f}",
+                         ("agrees" if 1.7 <= f <= 2.2 else "differs") + f" (×{f:.2f} vs ×2)",
+                         s.name))  # fmt: skip
+        samples = {f"share {v:g}": s.rows.loc[s.rows["true_share"] == v, "cost"].to_numpy()
+                   for v in sorted(s.rows["true_share"].unique())}  # fmt: skip
+        ch = dominance_chain(samples)
         rows.append(
             _row(
-                "abstract",
-                "clustering lowers traversal cost by up to 25 % (vs uniform)",
-                "−25 %",
-                NOT_HERE,
-                NOT_HERE,
+                "§6.2 Corollary",
+                "W^ρ ≤st W^ρ' for ρ < ρ' (true share)",
+                "ordered",
+                "; ".join(
+                    f"{a}→{b}: {v}"
+                    for a, b, v in zip(ch["a"], ch["b"], ch["verdict"], strict=False)
+                ),
+                "agrees" if ch["holds"].all() else "differs",
+                s.name,
             )
         )
-        rows.append(
-            _row(
-                "Table optimal strategies",
-                "Matérn (false/true/mixed): larger r0, high κ",
-                "κ ≈ 12, r0 ≈ 50",
-                NOT_HERE,
-                NOT_HERE,
-            )
-        )
-    # true share 30 % → 70 %
-    ratio = [s for s in studies if "true_share" in s.varying]
-    shares_done = False
-    for s in ratio:
-        m = _means(s, ["true_share"])
-        if 0.3 in m.index and 0.7 in m.index:
-            shares_done = True
-            f = m[0.7] / m[0.3]
-            extra = (m[0.7] - 99.0) / (m[0.3] - 99.0)
-            rows.append(_row("abstract", "raising the true share from 30 % to 70 % nearly "
-                             "doubles the traversal cost", "×≈2",
-                             f"C̄ ×{f:.2f} ({m[0.3]:.2f} → {m[0.7]:.2f}); the cost above the "
-                             f"straight route (99) ×{extra:.2f}",
-                             ("agrees" if 1.7 <= f <= 2.2 else "differs") + f" (×{f:.2f} vs ×2)",
-                             s.name))  # fmt: skip
-            samples = {f"share {v:g}": s.rows.loc[s.rows["true_share"] == v, "cost"].to_numpy()
-                       for v in sorted(s.rows["true_share"].unique())}  # fmt: skip
-            ch = dominance_chain(samples)
-            rows.append(
-                _row(
-                    "§6.2 Corollary",
-                    "W^ρ ≤st W^ρ' for ρ < ρ' (true share)",
-                    "ordered",
-                    "; ".join(
-                        f"{a}→{b}: {v}"
-                        for a, b, v in zip(ch["a"], ch["b"], ch["verdict"], strict=False)
-                    ),
-                    "agrees" if ch["holds"].all() else "differs",
-                    s.name,
-                )
-            )
-    if not shares_done:
+    return rows
+
+
+def _true_share_findings(ratio: list[Study]) -> list[dict]:
+    """Return the true-share rows of every study varying it, or the claim no study answers."""
+    rows = [row for s in ratio for row in _true_share_rows(s)]
+    if not rows:
         rows.append(
             _row(
                 "abstract",
@@ -455,14 +457,18 @@ def findings_table(studies: list[Study], analyses: dict[str, dict]) -> pd.DataFr
                 NOT_HERE,
             )
         )
-    # composition ordering F ≤st M ≤st T for one pattern
+    return rows
+
+
+def _composition_findings(studies: list[Study]) -> list[dict]:
+    """Return the row of the ordering F ≤st M ≤st T of the first pattern with two compositions."""
     for pat in ("strauss", "matern", "uniform"):
         comps = {c: next((s for s in studies if s.pattern == pat and s.composition == c), None)
                  for c in ("false", "mixed", "true")}  # fmt: skip
         have = {c: s for c, s in comps.items() if s is not None}
         if len(have) >= 2:
             ch = dominance_chain({c: s.rows["cost"].to_numpy() for c, s in have.items()})
-            rows.append(
+            return [
                 _row(
                     "§6.2 Prop.; §6.5",
                     f"C^F ≤st C^M ≤st C^T ({pat})",
@@ -474,19 +480,24 @@ def findings_table(studies: list[Study], analyses: dict[str, dict]) -> pd.DataFr
                     "agrees" if ch["holds"].all() else "differs",
                     ", ".join(s.name for s in have.values()),
                 )
-            )
-            break
-    else:
-        rows.append(
-            _row(
-                "§6.2 Prop.; §6.5",
-                "C^F ≤st C^M ≤st C^T",
-                "ordered",
-                NOT_HERE,
-                NOT_HERE,
-                note="needs false-only, mixed and true-only studies",
-            )
+            ]
+    return [
+        _row(
+            "§6.2 Prop.; §6.5",
+            "C^F ≤st C^M ≤st C^T",
+            "ordered",
+            NOT_HERE,
+            NOT_HERE,
+            note="needs false-only, mixed and true-only studies",
         )
+    ]
+
+
+def _unanswered_findings(
+    mat: list[Study], mixed_strauss: Study | None, ratio: list[Study]
+) -> list[dict]:
+    """Return the remaining claims no study answers (they need a Matérn or a mixed study)."""
+    rows = []
     if not mat:
         rows.append(
             _row(
@@ -498,7 +509,7 @@ def findings_table(studies: list[Study], analyses: dict[str, dict]) -> pd.DataFr
                 note="needs a Matérn study",
             )
         )
-    if strauss["mixed"] is None and not ratio:
+    if mixed_strauss is None and not ratio:
         rows.append(
             _row(
                 "Table optimal strategies; §4.6",
@@ -508,4 +519,42 @@ def findings_table(studies: list[Study], analyses: dict[str, dict]) -> pd.DataFr
                 NOT_HERE,
             )
         )
+    return rows
+
+
+def findings_table(studies: list[Study], analyses: dict[str, dict]) -> pd.DataFrame:
+    """Hold the paper's quantitative claims against the given studies.
+
+    Every quantitative claim of the abstract, Table "optimal strategies", §4.1–§4.6 and §6
+    gets a row with the paper's value, ours and a verdict; claims that no study can answer
+    say ``not in these results``.
+
+    Parameters
+    ----------
+    studies : list of Study
+        The studies of the report. The Strauss claims use the first Strauss study of each
+        composition that varies ``d`` and ``gamma``; the clustering claims every Matérn study
+        that varies ``kappa`` and ``r0``; the true-share claims every study that varies
+        ``true_share``; the composition ordering the first pattern with at least two
+        compositions.
+    analyses : dict
+        Per study name, the fitted models (``regression``, ``forest``, ``forest_ndis``,
+        ``zinb``), as :func:`oopgis.analysis.report.analyse_study` returns them.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``source``, ``claim``, ``paper``, ``ours``, ``verdict``, ``study``, ``note``.
+    """
+    strauss = {c: _find(studies, "strauss", c, need=("d", "gamma")) for c in
+               ("false", "true", "mixed")}  # fmt: skip
+    mat = [s for s in studies if s.pattern == "matern" and {"kappa", "r0"} <= set(s.varying)]
+    ratio = [s for s in studies if "true_share" in s.varying]
+    rows = [
+        *_strauss_findings(strauss, analyses),
+        *_matern_findings(mat),
+        *_true_share_findings(ratio),
+        *_composition_findings(studies),
+        *_unanswered_findings(mat, strauss["mixed"], ratio),
+    ]
     return pd.DataFrame(rows)

@@ -50,6 +50,7 @@ class ForestResult:
         return self.importance["predictor"].tolist()
 
     def summary(self) -> dict:
+        """Return a JSON-ready summary of the fit and its settings (without the importance)."""
         return {
             "predictors": list(self.predictors),
             "oob_r2": self.oob_r2,

@@ -1,8 +1,12 @@
-"""Stochastic ordering of traversal costs: ECDFs, DKW bands, one-sided KS dominance verdicts,
-variability ordering and P(W_A ≤ W_B) with confidence intervals (paper §6)."""
+"""Stochastic ordering of traversal costs (paper §6).
+
+ECDFs, DKW bands, one-sided KS dominance verdicts, variability ordering and P(W_A ≤ W_B) with
+confidence intervals.
+"""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -33,14 +37,45 @@ def _sample(x, name: str) -> np.ndarray:
 
 
 def ecdf(x) -> tuple[np.ndarray, np.ndarray]:
-    """The empirical CDF of ``x`` as ``(sorted distinct values, F at those values)``."""
+    """Compute the empirical CDF of ``x``.
+
+    Parameters
+    ----------
+    x : array_like
+        Sample; non-finite values are dropped.
+
+    Returns
+    -------
+    values : numpy.ndarray
+        The sorted distinct values.
+    cdf : numpy.ndarray
+        F̂ at those values: the share of the sample at or below each.
+
+    Raises
+    ------
+    oopgis.errors.AnalysisError
+        When ``x`` has fewer than two finite values.
+    """
     x = np.sort(_sample(x, "an ECDF"))
     vals, counts = np.unique(x, return_counts=True)
     return vals, np.cumsum(counts) / len(x)
 
 
 def dkw_epsilon(n: int, *, alpha: float = 0.05) -> float:
-    """Half-width of the Dvoretzky–Kiefer–Wolfowitz band: P(sup|F̂ − F| > ε) ≤ α."""
+    """Return the half-width ε of the Dvoretzky–Kiefer–Wolfowitz band: P(sup|F̂ − F| > ε) ≤ α.
+
+    Parameters
+    ----------
+    n : int
+        Sample size.
+    alpha : float
+        One minus the confidence level of the band.
+
+    Returns
+    -------
+    float
+        ε = √(log(2 / α) / (2 n)).
+    """
     return float(np.sqrt(np.log(2.0 / alpha) / (2.0 * n)))
 
 
@@ -86,6 +121,7 @@ class Dominance:
     median_b: float
 
     def as_dict(self) -> dict:
+        """Return the fields as a dict (a table row), in declaration order."""
         return dict(self.__dict__)
 
 
@@ -131,12 +167,22 @@ def dominance(a, b, *, labels: tuple[str, str] = ("A", "B"), alpha: float = 0.05
     )  # fmt: skip
 
 
-def dominance_chain(samples: dict[str, np.ndarray], *, alpha: float = 0.05) -> pd.DataFrame:
-    """Verdicts for every consecutive pair of an intended order, e.g. F ≤st M ≤st T.
+def dominance_chain(samples: Mapping[str, np.ndarray], *, alpha: float = 0.05) -> pd.DataFrame:
+    """Test every consecutive pair of an intended order, e.g. F ≤st M ≤st T.
 
-    ``samples`` is ordered from the (conjectured) smallest to the largest; one row per pair
-    (consecutive pairs first, then the ends), with ``holds`` = the verdict is the conjectured
-    ``A ≤st B``.
+    Parameters
+    ----------
+    samples : mapping of str to numpy.ndarray
+        Sample name → values, ordered from the (conjectured) smallest to the largest.
+    alpha : float
+        Level of each test, as in :func:`dominance`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per pair (consecutive pairs first, then, with more than two samples, the
+        first against the last): the fields of :class:`Dominance` and ``holds``, whether the
+        verdict is the conjectured ``A ≤st B``.
     """
     names = list(samples)
     pairs = list(zip(names[:-1], names[1:], strict=False))
@@ -151,9 +197,11 @@ def dominance_chain(samples: dict[str, np.ndarray], *, alpha: float = 0.05) -> p
 
 @dataclass(frozen=True)
 class ProbLess:
-    """An estimate of P(W_A ≤ W_B) for independent samples, with a normal CI; ``p_tie`` is
-    P̂(W_A = W_B) (costs tie often, e.g. on the straight route, so P(W_A ≤ W_B) > ½ can come
-    from ties alone: compare ``estimate - p_tie / 2`` with ½ as well)."""
+    """An estimate of P(W_A ≤ W_B) for independent samples, with a normal CI.
+
+    ``p_tie`` is P̂(W_A = W_B): costs tie often, e.g. on the straight route, so
+    P(W_A ≤ W_B) > ½ can come from ties alone; compare ``estimate - p_tie / 2`` with ½ as well.
+    """
 
     a: str
     b: str
@@ -166,6 +214,7 @@ class ProbLess:
     p_tie: float = 0.0
 
     def as_dict(self) -> dict:
+        """Return the fields as a dict (a table row), in declaration order."""
         return dict(self.__dict__)
 
 
@@ -202,9 +251,27 @@ def prob_less(a, b, *, labels: tuple[str, str] = ("A", "B"), level: float = 0.95
                     se, len(x), len(y), tie)  # fmt: skip
 
 
-def variability(samples: dict[str, np.ndarray]) -> pd.DataFrame:
-    """Range, variance, sd and IQR per sample, with the order of each (1 = largest), and the
-    Brown–Forsythe test of equal variances between consecutive samples."""
+def variability(samples: Mapping[str, np.ndarray]) -> pd.DataFrame:
+    """Compare the spread of several samples.
+
+    Parameters
+    ----------
+    samples : mapping of str to numpy.ndarray
+        Sample name → values, in the order of the consecutive comparisons.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per sample: ``sample``, ``n``, ``mean``, ``range``, ``variance``, ``sd`` and
+        ``iqr`` (of the finite values); ``range_rank`` and ``variance_rank`` (1 = largest);
+        and ``bf_p_vs_previous``, the p-value of the Brown–Forsythe test of equal variances
+        against the previous sample (NaN for the first).
+
+    Raises
+    ------
+    oopgis.errors.AnalysisError
+        When a sample has fewer than two finite values.
+    """
     rows = []
     names = list(samples)
     for k in names:

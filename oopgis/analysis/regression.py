@@ -1,5 +1,7 @@
-"""Second-order robust regression (Huber M-estimation, the MASS::rlm analogue) with backward
-elimination, against OLS (paper §4.5.1, Appendix A1 eqs. A1–A12)."""
+"""Second-order robust regression with backward elimination, against OLS.
+
+Huber M-estimation, the ``MASS::rlm`` analogue (paper §4.5.1, Appendix A1 eqs. A1–A12).
+"""
 
 from __future__ import annotations
 
@@ -33,6 +35,7 @@ class Term:
 
     @property
     def name(self) -> str:
+        """Name of the term in tables: ``d``, ``d^2`` or ``d:gamma``."""
         f = self.factors
         if len(f) == 1:
             return f[0]
@@ -41,6 +44,7 @@ class Term:
         return ":".join(f)
 
     def values(self, frame: pd.DataFrame) -> np.ndarray:
+        """Return the term's values on the rows of ``frame`` (the product of its columns)."""
         out = np.ones(len(frame))
         for c in self.factors:
             out = out * frame[c].to_numpy(dtype=np.float64)
@@ -52,7 +56,19 @@ class Term:
 
 
 def second_order_terms(predictors: list[str]) -> list[Term]:
-    """Linear terms, squares and all two-way interactions of ``predictors`` (paper eq. 4.1)."""
+    """List the terms of the full second-order model of ``predictors`` (paper eq. 4.1).
+
+    Parameters
+    ----------
+    predictors : list of str
+        Predictor columns.
+
+    Returns
+    -------
+    list of Term
+        The linear terms, then the squares, then every two-way interaction (in the order of
+        ``predictors``); no intercept.
+    """
     lin = [Term((p,)) for p in predictors]
     sq = [Term((p, p)) for p in predictors]
     inter = [Term((a, b)) for a, b in itertools.combinations(predictors, 2)]
@@ -97,7 +113,18 @@ class RegressionResult:
     notes: list[str] = field(default_factory=list)
 
     def equation(self, *, digits: int = 4) -> str:
-        """The fitted model as a formula, e.g. ``C = 99.27 - 4.21 γ + ...``."""
+        """Format the fitted model as a formula, e.g. ``C = 99.27 − 4.21 γ + ...``.
+
+        Parameters
+        ----------
+        digits : int
+            Significant digits of each coefficient.
+
+        Returns
+        -------
+        str
+            ``C = ...`` (``log C = ...`` for a log response) with the paper's symbols.
+        """
         from .data import symbol
 
         parts = []
@@ -117,7 +144,7 @@ class RegressionResult:
         return f"{lhs} = " + " ".join(parts)
 
     def summary(self) -> dict:
-        """A JSON-ready summary."""
+        """Return a JSON-ready summary of the fit: its terms and equation, not the coefficients."""
         return {
             "response": self.response,
             "predictors": list(self.predictors),

@@ -1,5 +1,8 @@
-"""``oopgis analyze``: every model, table and figure of a set of sweeps, written as one report
-directory (report.html, figures/*.png, tables/*.csv and *.json), atomically."""
+"""``oopgis analyze``: every model, table and figure of a set of sweeps.
+
+They are written atomically as one report directory: report.html, figures/*.png, tables/*.csv
+and *.json, and report.json.
+"""
 
 from __future__ import annotations
 
@@ -9,6 +12,7 @@ import os
 import time
 from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
@@ -22,6 +26,9 @@ from .forest import random_forest
 from .ordering import dominance_chain, prob_less, variability
 from .regression import robust_regression
 from .zinb import zinb
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 __all__ = [
     "MARKER",
@@ -43,8 +50,27 @@ def analyse_study(
 ) -> dict:
     """Fit the paper's models to one study.
 
-    Returns a dict with ``regression`` (C, or log C with ``log=True``), ``regression_ndis``
-    (with N_dis as a predictor), ``forest``, ``forest_ndis`` and ``zinb``.
+    Parameters
+    ----------
+    study : Study
+        The study; its :meth:`~Study.regression_predictors` are the cost models' predictors.
+    log : bool
+        Model log C instead of C in the robust regressions.
+    max_rows : int or None
+        Row cap of each model fit (seeded uniform subsample; ``None``: all rows; the ZINB is
+        capped at 60,000).
+    seed : int
+        Seed of the subsamples and forests.
+    progress : callable, optional
+        ``progress(message)`` before each fit.
+
+    Returns
+    -------
+    dict
+        ``predictors`` (list of str) and the fitted models: ``regression`` (of C, or log C
+        with ``log=True``) and ``forest``; ``regression_ndis`` and ``forest_ndis`` (with N_dis
+        as a further predictor) when N_dis varies; ``zinb`` (of N_dis) when the study has ZINB
+        predictors and N_dis has both zeros and positive counts.
 
     Raises
     ------
@@ -82,9 +108,9 @@ def analyse_study(
     return out
 
 
-def _study_figures(study: Study) -> dict[str, object]:
-    """The paper's figures that this study's predictors allow, by file stem."""
-    figs: dict[str, object] = {}
+def _study_figures(study: Study) -> dict[str, Figure]:
+    """Draw the paper's figures that this study's predictors allow, by file stem."""
+    figs: dict[str, Figure] = {}
     r, v = study.rows, set(study.varying)
     n_col = study.count_column if study.count_column in r else None
     if {"gamma", "d"} <= v:
@@ -102,10 +128,10 @@ def _study_figures(study: Study) -> dict[str, object]:
     return figs
 
 
-def _ordering(study: Study) -> tuple[dict[str, pd.DataFrame], dict[str, object]]:
+def _ordering(study: Study) -> tuple[dict[str, pd.DataFrame], dict[str, Figure]]:
     """Within-study ordering tables and ECDF figures (γ levels, true shares)."""
     tables: dict[str, pd.DataFrame] = {}
-    figs: dict[str, object] = {}
+    figs: dict[str, Figure] = {}
     r = study.rows
     radius = study.radius or 4.5
     if "gamma" in study.varying and "d" in study.varying:
@@ -178,7 +204,7 @@ class _Writer:
         self.figures: list[tuple[str, str, str]] = []  # (section, file, caption)
         self.tables: list[tuple[str, str, pd.DataFrame]] = []
 
-    def figure(self, section: str, stem: str, fig, caption: str = "") -> None:
+    def figure(self, section: str, stem: str, fig: Figure, caption: str = "") -> None:
         from ..plot import save_png
 
         name = f"figures/{stem}.png"
@@ -243,73 +269,18 @@ def build_report(
     out = Path(os.path.abspath(Path(out).expanduser()))
     _check_out(out)
     t0 = time.perf_counter()
-    studies = []
-    for p in paths:
-        say(f"reading {p}")
-        studies.append(load_study(p))
-    names = [s.name for s in studies]
-    for i, s in enumerate(studies):  # unique names
-        if names.count(s.name) > 1:
-            studies[i] = Study(f"{s.name}-{i + 1}", s.pattern, s.composition, s.rows, s.grid,
-                               s.radius, s.source)  # fmt: skip
-    analyses = {}
-    for s in studies:
-        require(s, s.regression_predictors(), what="the regression of C")
+    studies = _read_studies(paths, say)
     with atomic_dir(out) as tmp:
         w = _Writer(tmp)
+        analyses: dict[str, dict] = {}
         overview = []
         for s in studies:
             a = analyse_study(s, log=log, max_rows=max_rows, seed=seed, progress=say)
             analyses[s.name] = a
-            sec = s.name
-            overview.append({
-                "study": s.name, "pattern": s.pattern, "composition": s.composition,
-                "rows": len(s.rows), "cells": int(s.rows["cell"].nunique()),
-                "predictors": ", ".join(symbol(p) for p in a["predictors"]),
-                "mean_cost": float(s.rows["cost"].mean()),
-                "mean_ndis": float(s.rows["n_disambiguations"].mean()),
-                "unreachable": int((s.rows["status"] == "unreachable").sum()),
-                "source": s.source,
-            })  # fmt: skip
-            for key in ("regression", "regression_ndis"):
-                if key in a:
-                    w.table(sec, f"{s.name}_{key}", a[key].coefficients)
-            w.table(sec, f"{s.name}_models", _models_table(a))
-            for key in ("forest", "forest_ndis"):
-                if key in a:
-                    w.table(sec, f"{s.name}_{key}_importance", a[key].importance)
-                    w.figure(
-                        sec,
-                        f"{s.name}_{key}_importance",
-                        F.importance(a[key]),
-                        f"RF importance, C ~ {', '.join(map(symbol, a[key].predictors))}",
-                    )
-            if "zinb" in a:
-                w.table(sec, f"{s.name}_zinb", a["zinb"].coefficients)
-            say(f"{s.name}: figures and stochastic ordering")
-            for stem, fig in _study_figures(s).items():
-                w.figure(sec, f"{s.name}_{stem}", fig)
-            tabs, figs = _ordering(s)
-            for stem, df in tabs.items():
-                w.table(sec, f"{s.name}_{stem}", df)
-            for stem, fig in figs.items():
-                w.figure(sec, f"{s.name}_{stem}", fig)
+            overview.append(_overview_row(s, a))
+            _write_study(w, s, a, say)
         w.table("Overview", "studies", pd.DataFrame(overview))
-        comps = {s.composition: s for s in studies}
-        if len(comps) >= 2:
-            order = [c for c in ("false", "mixed", "true") if c in comps]
-            samples = {c: comps[c].rows["cost"].to_numpy() for c in order}
-            w.table("Across studies", "dominance_composition", dominance_chain(samples))
-            w.figure(
-                "Across studies", "ecdf_composition", F.ecdfs(samples), "ECDFs of C by composition"
-            )
-        pats = {s.pattern: s for s in studies}
-        if len(pats) >= 2:
-            w.table(
-                "Across studies",
-                "variability_pattern",
-                variability({p: s.rows["cost"].to_numpy() for p, s in pats.items()}),
-            )
+        _write_across_studies(w, studies)
         say("findings table")
         findings = findings_table(studies, analyses)
         w.table("Paper findings", "findings", findings)
@@ -323,10 +294,91 @@ def build_report(
             "tables": [t for _, t, _ in w.tables],
             "seconds": round(time.perf_counter() - t0, 2),
         }  # fmt: skip
-        (tmp / MARKER).write_text(json.dumps(meta, indent=1, default=_json_default,
-                                             ensure_ascii=False), encoding="utf-8")  # fmt: skip
-        (tmp / "report.html").write_text(_html(w, meta, findings), encoding="utf-8")
+        _write_meta_and_html(tmp, w, meta, findings)
     return out
+
+
+def _read_studies(paths: list[str | os.PathLike], say: Callable[[str], None]) -> list[Study]:
+    """Read every sweep, make the study names unique and check each has cost predictors."""
+    studies = []
+    for p in paths:
+        say(f"reading {p}")
+        studies.append(load_study(p))
+    names = [s.name for s in studies]
+    for i, s in enumerate(studies):  # unique names
+        if names.count(s.name) > 1:
+            studies[i] = Study(f"{s.name}-{i + 1}", s.pattern, s.composition, s.rows, s.grid,
+                               s.radius, s.source)  # fmt: skip
+    for s in studies:
+        require(s, s.regression_predictors(), what="the regression of C")
+    return studies
+
+
+def _overview_row(s: Study, a: dict) -> dict:
+    """Return the study's row of the overview table (and of ``report.json``)."""
+    return {
+        "study": s.name, "pattern": s.pattern, "composition": s.composition,
+        "rows": len(s.rows), "cells": int(s.rows["cell"].nunique()),
+        "predictors": ", ".join(symbol(p) for p in a["predictors"]),
+        "mean_cost": float(s.rows["cost"].mean()),
+        "mean_ndis": float(s.rows["n_disambiguations"].mean()),
+        "unreachable": int((s.rows["status"] == "unreachable").sum()),
+        "source": s.source,
+    }  # fmt: skip
+
+
+def _write_study(w: _Writer, s: Study, a: dict, say: Callable[[str], None]) -> None:
+    """Write a study's model tables, figures and stochastic-ordering tables to its section."""
+    sec = s.name
+    for key in ("regression", "regression_ndis"):
+        if key in a:
+            w.table(sec, f"{s.name}_{key}", a[key].coefficients)
+    w.table(sec, f"{s.name}_models", _models_table(a))
+    for key in ("forest", "forest_ndis"):
+        if key in a:
+            w.table(sec, f"{s.name}_{key}_importance", a[key].importance)
+            w.figure(
+                sec,
+                f"{s.name}_{key}_importance",
+                F.importance(a[key]),
+                f"RF importance, C ~ {', '.join(map(symbol, a[key].predictors))}",
+            )
+    if "zinb" in a:
+        w.table(sec, f"{s.name}_zinb", a["zinb"].coefficients)
+    say(f"{s.name}: figures and stochastic ordering")
+    for stem, fig in _study_figures(s).items():
+        w.figure(sec, f"{s.name}_{stem}", fig)
+    tabs, figs = _ordering(s)
+    for stem, df in tabs.items():
+        w.table(sec, f"{s.name}_{stem}", df)
+    for stem, fig in figs.items():
+        w.figure(sec, f"{s.name}_{stem}", fig)
+
+
+def _write_across_studies(w: _Writer, studies: list[Study]) -> None:
+    """Write the cross-study orderings: by composition (F ≤st M ≤st T) and by pattern."""
+    comps = {s.composition: s for s in studies}
+    if len(comps) >= 2:
+        order = [c for c in ("false", "mixed", "true") if c in comps]
+        samples: dict[str, np.ndarray] = {c: comps[c].rows["cost"].to_numpy() for c in order}
+        w.table("Across studies", "dominance_composition", dominance_chain(samples))
+        w.figure(
+            "Across studies", "ecdf_composition", F.ecdfs(samples), "ECDFs of C by composition"
+        )
+    pats = {s.pattern: s for s in studies}
+    if len(pats) >= 2:
+        w.table(
+            "Across studies",
+            "variability_pattern",
+            variability({p: s.rows["cost"].to_numpy() for p, s in pats.items()}),
+        )
+
+
+def _write_meta_and_html(tmp: Path, w: _Writer, meta: dict, findings: pd.DataFrame) -> None:
+    """Write ``report.json`` (the marker) and ``report.html`` into the report directory."""
+    (tmp / MARKER).write_text(json.dumps(meta, indent=1, default=_json_default,
+                                         ensure_ascii=False), encoding="utf-8")  # fmt: skip
+    (tmp / "report.html").write_text(_html(w, meta, findings), encoding="utf-8")
 
 
 def _models_table(a: dict) -> pd.DataFrame:

@@ -52,13 +52,14 @@ class ZINBResult:
     notes: list[str] = field(default_factory=list)
 
     def coef(self, part: str, term: str) -> float:
-        """One estimate, e.g. ``coef("count", "gamma")``."""
+        """Return one estimate, e.g. ``coef("count", "gamma")``."""
         row = self.coefficients[
             (self.coefficients["part"] == part) & (self.coefficients["term"] == term)
         ]
         return float(row["estimate"].iloc[0])
 
     def summary(self) -> dict:
+        """Return a JSON-ready summary of the fit (without the coefficient table)."""
         return {
             "count": list(self.count),
             "inflation": list(self.inflation),
@@ -132,13 +133,18 @@ def _fit(y, x_count, x_infl, *, maxiter: int):
 
         k = ki + x_count.shape[1] + 1
         bounds = [(None, None)] * (k - 1) + [(ALPHA_MIN, 1e4)]
-        best = None
-        for c0, a0 in ((-2.0, alpha0), (0.0, 0.5)):
-            start = np.r_[c0, np.zeros(ki - 1), beta0, a0]
-            r = optimize.minimize(f, start, jac=g, method="L-BFGS-B", bounds=bounds,
-                                  options={"maxiter": maxiter})  # fmt: skip
-            if best is None or r.fun < best.fun:
-                best = r
+        fits = [
+            optimize.minimize(
+                f,
+                np.r_[c0, np.zeros(ki - 1), beta0, a0],
+                jac=g,
+                method="L-BFGS-B",
+                bounds=bounds,
+                options={"maxiter": maxiter},
+            )
+            for c0, a0 in ((-2.0, alpha0), (0.0, 0.5))
+        ]
+        best = min(fits, key=lambda r: r.fun)  # the first of equal optima
         params = best.x
         at_boundary = params[-1] <= ALPHA_MIN * 10
         free = slice(0, k - 1) if at_boundary else slice(0, k)

@@ -14,6 +14,7 @@ import pandas as pd
 
 from ..errors import ExecutionError, InvalidParameterError, OutputError
 from ..obstacles import Composition, SensorModel
+from ..processes import get_pattern
 from ..scenarios import Scenario
 from .design import Design, load_design
 from .store import SweepStore, now
@@ -76,11 +77,10 @@ def cell_composition(design: Design, cell: dict, window) -> Composition:
     """Return the :class:`~oopgis.obstacles.Composition` of one cell's parameters."""
     from ..obstacles import build_composition
 
-    pat = {
-        k: cell[k] for k in ("d", "gamma", "proposals", "kappa", "r0", "sigma", "mu") if k in cell
-    }
+    spec = get_pattern(design.pattern)
+    pat = {k: cell[k] for k in spec.parameter_names if k in cell}
     comp = design.composition
-    if design.pattern in ("matern", "thomas"):
+    if spec.kind == "cluster":
         share = {"false": 0.0, "true": 1.0}.get(comp, cell.get("true_share", 0.5))
         return build_composition(design.pattern, window, true_share=share, **pat)
     if comp == "false":
@@ -113,8 +113,7 @@ def _schema(design: Design):
         pa.field(k, pa.string() if t == "string" else pa.from_numpy_dtype(np.dtype(t)))
         for k, t in _RESULT_COLUMNS
     ]
-    if design.pattern == "strauss":
-        fields.append(pa.field("close_pairs", pa.int64()))
+    fields += [pa.field(k, pa.int64()) for k in get_pattern(design.pattern).diagnostics]
     fields.append(pa.field("runtime", pa.float64()))
     return pa.schema(fields)
 
@@ -172,9 +171,9 @@ class TrialRunner:
             "realised_n_false": real.field.n_false,
             **real.traversal.summary(),
         }
-        if self.design.pattern == "strauss":
-            diag = real.field.meta.get("diagnostics", {})
-            row["close_pairs"] = int(sum(v for k, v in diag.items() if k.endswith("close_pairs")))
+        diag = real.field.meta.get("diagnostics", {})
+        for key in get_pattern(self.design.pattern).diagnostics:
+            row[key] = int(sum(v for k, v in diag.items() if k.endswith(key)))
         row["runtime"] = real.seconds
         return row
 

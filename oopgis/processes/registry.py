@@ -76,6 +76,9 @@ class PatternSpec:
         Its parameters besides the counts, in display order.
     summary : str
         One line describing it.
+    diagnostics : tuple of str
+        Integer sampler diagnostics that sweeps record per trial (a column each, summed over
+        the field's patterns), e.g. Strauss's residual ``close_pairs``.
     """
 
     name: str
@@ -83,6 +86,7 @@ class PatternSpec:
     kind: str
     parameters: tuple[Parameter, ...]
     summary: str
+    diagnostics: tuple[str, ...] = ()
 
     @property
     def parameter_names(self) -> tuple[str, ...]:
@@ -125,7 +129,8 @@ PATTERNS: dict[str, PatternSpec] = {
         PatternSpec("uniform", Uniform, "count", (), "binomial: n independent uniform points"),
         PatternSpec("poisson", Poisson, "count", (), "homogeneous Poisson (counts are expected)"),
         PatternSpec("strauss", Strauss, "count", _params("d", "gamma", "proposals"),
-                    "Strauss conditioned on n points (regular; gamma = 0 is a hard core)"),
+                    "Strauss conditioned on n points (regular; gamma = 0 is a hard core)",
+                    diagnostics=("close_pairs",)),
         PatternSpec("matern", MaternCluster, "cluster", _params("kappa", "r0", "mu"),
                     "Matérn cluster (clustered; uniform offspring in a disk of radius r0)"),
         PatternSpec("thomas", Thomas, "cluster", _params("kappa", "sigma", "mu"),
