@@ -3,16 +3,27 @@
 Writes ``dist/oopgis_qgis.zip`` (one top-level folder ``oopgis_qgis/``, as QGIS's
 Plugins > Manage and Install Plugins > Install from ZIP expects), or with ``--dir DIR`` the
 unpacked plugin folder ``DIR/oopgis_qgis/`` (point ``QGIS_PLUGINPATH`` at ``DIR``); both when
-both options are given. Prints the path of each. ``metadata.txt`` is generated from
-``oopgis_qgis/metadata.txt.in`` with the ``[project]`` version of ``pyproject.toml``, so
-building needs neither QGIS nor oopgis installed.
+both options are given. Prints the path of each. Two files are generated into the build, not
+kept in the source folder:
+
+* ``metadata.txt``, from ``oopgis_qgis/metadata.txt.in`` with the ``[project]`` version of
+  ``pyproject.toml``;
+* ``patterns.json``, the mirror of the pattern registry the plugin reads its pattern choices
+  and per-pattern parameters from: ``oopgis.processes.registry.registry_json()``, printed by
+  this interpreter (``sys.executable``) run in the repository root, so the checkout's own
+  ``oopgis`` package is the one read. The plugin never imports oopgis; this script does so
+  only in that child process.
+
+Building needs oopgis importable by this interpreter (its dependencies installed), not QGIS.
 """
 
 from __future__ import annotations
 
 import argparse
 import configparser
+import json
 import shutil
+import subprocess
 import sys
 import zipfile
 from pathlib import Path
@@ -29,8 +40,11 @@ TEMPLATE = PLUGIN / "metadata.txt.in"
 TOKEN = "@VERSION@"
 SKIP_DIRS = {"__pycache__"}
 SKIP_SUFFIXES = {".pyc", ".pyo"}
-#: Source files not copied as they are: the template, and a stale generated metadata.txt.
-SKIP_FILES = {"metadata.txt.in", "metadata.txt"}
+PATTERNS = "patterns.json"
+#: Source files not copied as they are: the template, and stale generated files.
+SKIP_FILES = {"metadata.txt.in", "metadata.txt", PATTERNS}
+#: Prints the registry as JSON (run in a child interpreter: this script imports no oopgis).
+REGISTRY_CODE = "import json, oopgis.processes.registry as r; print(json.dumps(r.registry_json()))"
 REQUIRED = ("name", "qgisMinimumVersion", "description", "version", "author")
 
 
@@ -60,6 +74,40 @@ def metadata(version: str | None = None) -> str:
     return text
 
 
+def patterns_json(python: str | None = None) -> str:
+    """The text of ``patterns.json``: the oopgis pattern registry, read by ``python``."""
+    python = python or sys.executable
+    try:
+        done = subprocess.run([python, "-c", REGISTRY_CODE], cwd=HERE.parent,
+                              capture_output=True, text=True, encoding="utf-8",
+                              timeout=300)  # fmt: skip
+    except (OSError, subprocess.TimeoutExpired) as exc:
+        raise SystemExit(
+            f"cannot run {python} to read the oopgis pattern registry: {exc}"
+        ) from None
+    if done.returncode != 0:
+        lines = done.stderr.strip().splitlines() or [f"exit status {done.returncode}"]
+        raise SystemExit(
+            f"cannot read the oopgis pattern registry with {python} (is oopgis installed "
+            f"there?): {lines[-1]}"
+        )
+    try:
+        registry = json.loads(done.stdout)
+    except ValueError as exc:
+        raise SystemExit(f"the oopgis pattern registry is not JSON: {exc}") from None
+    keys = {"name", "kind", "summary", "parameters"}
+    if not (isinstance(registry, list) and registry):
+        raise SystemExit("the oopgis pattern registry is empty or not a list")
+    if not all(isinstance(s, dict) and keys <= s.keys() for s in registry):
+        raise SystemExit(f"every pattern of the oopgis registry needs {sorted(keys)}")
+    return json.dumps(registry, indent=2, ensure_ascii=False) + "\n"
+
+
+def _generated() -> dict[str, str]:
+    """The generated files of the plugin (``metadata.txt``, ``patterns.json``) and their text."""
+    return {"metadata.txt": metadata(), PATTERNS: patterns_json()}
+
+
 def _sources() -> list[tuple[Path, str]]:
     """The plugin's files to ship, with their paths inside ``oopgis_qgis/``."""
     files = []
@@ -74,20 +122,21 @@ def _sources() -> list[tuple[Path, str]]:
 
 def build(out: Path) -> Path:
     """Write the plugin zip ``out`` (atomically) and return it."""
-    text = metadata()
+    generated = _generated()
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.with_name(out.name + ".part")
     with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as zf:
         for path, rel in _sources():
             zf.write(path, f"oopgis_qgis/{rel}")
-        zf.writestr("oopgis_qgis/metadata.txt", text)
+        for name, text in generated.items():
+            zf.writestr(f"oopgis_qgis/{name}", text)
     tmp.replace(out)
     return out
 
 
 def build_dir(root: Path) -> Path:
     """Write the unpacked plugin folder ``root/oopgis_qgis`` (replacing one) and return it."""
-    text = metadata()
+    generated = _generated()
     dest = root / "oopgis_qgis"
     tmp = root / ".oopgis_qgis.part"
     shutil.rmtree(tmp, ignore_errors=True)
@@ -96,7 +145,8 @@ def build_dir(root: Path) -> Path:
         target = tmp / rel
         target.parent.mkdir(parents=True, exist_ok=True)
         shutil.copy2(path, target)
-    (tmp / "metadata.txt").write_text(text, encoding="utf-8")
+    for name, text in generated.items():
+        (tmp / name).write_text(text, encoding="utf-8")
     shutil.rmtree(dest, ignore_errors=True)
     tmp.replace(dest)
     return dest

@@ -1,7 +1,9 @@
 """The three algorithms: sample_obstacles, rd_route, what_if.
 
 Each one writes its inputs where the oopgis command can read them (GeoPackages), runs it in
-a temporary folder, and copies the layers it wrote into the algorithm's feature sinks.
+a temporary folder, and copies the layers it wrote into the algorithm's feature sinks. The
+pattern choices and the per-pattern parameters come from the generated registry mirror
+(:mod:`.registry`, ``patterns.json``).
 """
 
 import os
@@ -35,11 +37,11 @@ from qgis.core import (
     QgsWkbTypes,
 )
 
-from . import runner
+from . import registry, runner
 
 
 def _enum(scoped, legacy_owner, legacy_name):
-    """A scoped enum member of newer QGIS (``Qgis.X.Y``), else the 3.22 unscoped one."""
+    """Return the scoped enum member of newer QGIS (``Qgis.X.Y``), else the 3.22 unscoped one."""
     owner, _, member = scoped.partition(".")
     value = getattr(getattr(Qgis, owner, None), member, None)
     return value if value is not None else getattr(legacy_owner, legacy_name)
@@ -62,13 +64,13 @@ OPTIONAL = _enum(
 NO_GEOMETRY = _enum("WkbType.NoGeometry", QgsWkbTypes, "NoGeometry")
 FAST_INSERT = getattr(QgsFeatureSink, "Flag", QgsFeatureSink).FastInsert
 
-PATTERNS = ["uniform", "poisson", "strauss", "matern", "thomas"]
 COMPOSITIONS = ["independent", "single"]
 POLICIES = ["rd", "optimistic", "clairvoyant"]
 WGS84 = "EPSG:4326"
 
 
 def _filled(value):
+    """Whether ``value`` is a given parameter value (not None, '' or NaN)."""
     return value is not None and value != "" and not (isinstance(value, float) and value != value)
 
 
@@ -101,25 +103,31 @@ class _OopgisAlgorithm(QgsProcessingAlgorithm):
     _help = ""
 
     def createInstance(self):  # noqa: N802
+        """Return a new instance of this algorithm (QGIS runs each one on its own copy)."""
         return type(self)()
 
     def name(self):
+        """Return the algorithm's id within the provider (``oopgis:<name>``)."""
         return self._name
 
     def displayName(self):  # noqa: N802
+        """Return the algorithm's name as the Processing toolbox shows it."""
         return self._display
 
     def group(self):
+        """Return the toolbox group the algorithm is listed in: ``oopgis``."""
         return "oopgis"
 
     def groupId(self):  # noqa: N802
+        """Return the id of the toolbox group: ``oopgis``."""
         return "oopgis"
 
     def shortHelpString(self):  # noqa: N802
-        return self._help
+        """Return the algorithm's help, the registry's pattern names filled in."""
+        return self._help.replace("{patterns}", ", ".join(registry.names()))
 
     def flags(self):
-        # the work runs in a child process: safe in a background thread
+        """Return QGIS's default flags: the work runs in a child process, safe in a thread."""
         return super().flags()
 
     # -- parameters ----------------------------------------------------------------------
@@ -136,6 +144,7 @@ class _OopgisAlgorithm(QgsProcessingAlgorithm):
         help_text="",
         advanced=False,
     ):
+        """Add a number parameter (integer or real, optional range, help, advanced flag)."""
         p = QgsProcessingParameterNumber(
             name, label, INTEGER if integer else DOUBLE, defaultValue=default, optional=optional
         )
@@ -146,6 +155,7 @@ class _OopgisAlgorithm(QgsProcessingAlgorithm):
         self._finish(p, help_text, advanced)
 
     def _finish(self, p, help_text, advanced=False):
+        """Set parameter ``p``'s help (QGIS >= 3.16) and advanced flag, and add it."""
         if help_text and hasattr(p, "setHelp"):
             p.setHelp(help_text)
         if advanced:
@@ -153,15 +163,32 @@ class _OopgisAlgorithm(QgsProcessingAlgorithm):
         self.addParameter(p)
 
     def _pattern_parameters(self, *, default_radius=25.0, default_cost=60.0):
-        p = QgsProcessingParameterEnum("PATTERN", "Point process", options=PATTERNS, defaultValue=0)
-        self._finish(p, "Point process placing the disk centres (--pattern).")
+        """Add the obstacle pattern, count, per-pattern, disk, mark and seed parameters."""
+        self._pattern_choice()
+        self._count_parameters()
+        for spec in registry.parameters():
+            self._registry_number(spec)
+        self._disk_parameters(default_radius, default_cost)
+
+    def _pattern_choice(self):
+        """Add ``PATTERN``: the registry's patterns, in its order (0 is the first)."""
+        choices = "; ".join(f"{s['name']} - {s['summary']}" for s in registry.patterns())
+        p = QgsProcessingParameterEnum(
+            "PATTERN", "Point process", options=registry.names(), defaultValue=0
+        )
+        self._finish(p, f"Point process placing the disk centres (--pattern). {choices}.")
+
+    def _count_parameters(self):
+        """Add the counts (``N_TRUE``, ``N_FALSE`` or ``N``), ``TRUE_SHARE``, ``COMPOSITION``."""
+        cluster = ", ".join(registry.names("cluster"))
         self._number(
             "N_TRUE",
             "True (blocking) obstacles",
             10,
             integer=True,
             minimum=0,
-            help_text="Number of true obstacles (--n-true; expected count for poisson).",
+            help_text="Number of true obstacles (--n-true; expected count for poisson; "
+            f"not used by the cluster patterns {cluster}).",
         )
         self._number(
             "N_FALSE",
@@ -169,7 +196,8 @@ class _OopgisAlgorithm(QgsProcessingAlgorithm):
             10,
             integer=True,
             minimum=0,
-            help_text="Number of false obstacles (--n-false; expected for poisson).",
+            help_text="Number of false obstacles (--n-false; expected for poisson; "
+            f"not used by {cluster}).",
         )
         self._number(
             "N",
@@ -178,7 +206,7 @@ class _OopgisAlgorithm(QgsProcessingAlgorithm):
             integer=True,
             optional=True,
             minimum=0,
-            help_text="One pattern of N points, TRUE_SHARE of them true (--n).",
+            help_text=f"One pattern of N points, TRUE_SHARE of them true (--n; not {cluster}).",
             advanced=True,
         )
         self._number(
@@ -189,7 +217,7 @@ class _OopgisAlgorithm(QgsProcessingAlgorithm):
             minimum=0,
             maximum=1,
             advanced=True,
-            help_text="Share of true obstacles in one pattern (--n, matern, thomas; default 0.5).",
+            help_text=f"Share of true obstacles in one pattern (--n, {cluster}; default 0.5).",
         )
         p = QgsProcessingParameterEnum(
             "COMPOSITION", "Composition", options=COMPOSITIONS, defaultValue=0
@@ -199,55 +227,25 @@ class _OopgisAlgorithm(QgsProcessingAlgorithm):
             "independent: one pattern per type; single: one pattern of "
             "n-true + n-false points, n-true picked at random as true.",
         )
+
+    def _registry_number(self, spec):
+        """Add the optional number parameter of registry parameter ``spec`` (``d`` as ``D``)."""
+        name, text = spec["name"], spec["help"]
+        required = "; required" if spec.get("required") else ""
+        label = text.split(" (")[0]  # "strauss: interaction distance"; details in the help
         self._number(
-            "D",
-            "Strauss interaction distance (m)",
-            None,
+            name.upper(),
+            f"{label[:1].upper()}{label[1:]} ({name})",
+            None,  # the oopgis command applies the registry's default
+            integer=bool(spec.get("integer")),
             optional=True,
-            minimum=0,
-            help_text="strauss: interaction distance d (--d), in metres.",
+            minimum=spec.get("minimum"),
+            maximum=spec.get("maximum"),
+            help_text=f"{text} ({registry.option(name)}{required}).",
         )
-        self._number(
-            "GAMMA",
-            "Strauss interaction parameter",
-            None,
-            optional=True,
-            minimum=0,
-            maximum=1,
-            help_text="strauss: gamma in [0, 1]; 0 is a hard core (--gamma).",
-        )
-        self._number(
-            "KAPPA",
-            "Expected parents in the window",
-            None,
-            optional=True,
-            minimum=0,
-            help_text="matern/thomas: expected number of parents in the window (--kappa).",
-        )
-        self._number(
-            "R0",
-            "Matern cluster radius (m)",
-            None,
-            optional=True,
-            minimum=0,
-            help_text="matern: cluster radius r0 (--r0), in metres.",
-        )
-        self._number(
-            "SIGMA",
-            "Thomas offspring sd (m)",
-            None,
-            optional=True,
-            minimum=0,
-            help_text="thomas: offspring standard deviation (--sigma), in metres.",
-        )
-        self._number(
-            "MU",
-            "Mean offspring per parent",
-            None,
-            optional=True,
-            minimum=0,
-            help_text="matern/thomas: mean offspring per parent (--mu; default 10).",
-        )
+
+    def _disk_parameters(self, default_radius, default_cost):
+        """Add ``RADIUS``, ``COST``, the Beta laws of the marks and ``SEED``."""
         self._number(
             "RADIUS",
             "Disk radius (m)",
@@ -280,35 +278,42 @@ class _OopgisAlgorithm(QgsProcessingAlgorithm):
         )
 
     def _pattern_args(self, parameters, context):
+        """Return the oopgis options of the pattern, count, disk, mark and seed parameters."""
+        pattern = registry.patterns()[self.parameterAsEnum(parameters, "PATTERN", context)]
         args = [
-            "--pattern=" + PATTERNS[self.parameterAsEnum(parameters, "PATTERN", context)],
+            "--pattern=" + pattern["name"],
             "--composition="
             + COMPOSITIONS[self.parameterAsEnum(parameters, "COMPOSITION", context)],
         ]
-        if _is_set(parameters, "N", self):
-            args.append(f"--n={self.parameterAsInt(parameters, 'N', context)}")
-        else:
-            args.append(f"--n-true={self.parameterAsInt(parameters, 'N_TRUE', context)}")
-            args.append(f"--n-false={self.parameterAsInt(parameters, 'N_FALSE', context)}")
-        for name, flag in (
-            ("TRUE_SHARE", "true-share"),
-            ("D", "d"),
-            ("GAMMA", "gamma"),
-            ("KAPPA", "kappa"),
-            ("R0", "r0"),
-            ("SIGMA", "sigma"),
-            ("MU", "mu"),
-            ("RADIUS", "radius"),
-            ("COST", "cost"),
-        ):
-            if _is_set(parameters, name, self):
-                args.append(f"--{flag}={self.parameterAsDouble(parameters, name, context)!r}")
+        if pattern.get("kind") != "cluster":  # cluster patterns have random counts
+            args += self._count_args(parameters, context)
+        numbers = [("true_share", False)]
+        numbers += [(spec["name"], bool(spec.get("integer"))) for spec in registry.parameters()]
+        numbers += [("radius", False), ("cost", False)]
+        for name, integer in numbers:
+            key = name.upper()
+            if not _is_set(parameters, key, self):
+                continue
+            if integer:
+                value = self.parameterAsInt(parameters, key, context)
+            else:
+                value = repr(self.parameterAsDouble(parameters, key, context))
+            args.append(f"{registry.option(name)}={value}")
         for name, flag in (("TRUE_BETA", "true-beta"), ("FALSE_BETA", "false-beta")):
             text = self.parameterAsString(parameters, name, context).strip()
             if text:
                 args.append(f"--{flag}={text.replace(' ', '')}")
         args.append(f"--seed={self.parameterAsInt(parameters, 'SEED', context)}")
         return args
+
+    def _count_args(self, parameters, context):
+        """Return ``--n`` if ``N`` is given, else ``--n-true`` and ``--n-false``."""
+        if _is_set(parameters, "N", self):
+            return [f"--n={self.parameterAsInt(parameters, 'N', context)}"]
+        return [
+            f"--n-true={self.parameterAsInt(parameters, 'N_TRUE', context)}",
+            f"--n-false={self.parameterAsInt(parameters, 'N_FALSE', context)}",
+        ]
 
     def _layer_file(self, parameters, name, context, feedback):
         """``(path, layer name)`` of an input vector layer as a file oopgis can read."""
@@ -356,11 +361,13 @@ class _OopgisAlgorithm(QgsProcessingAlgorithm):
         return dest, count
 
     def _gpkg_layer(self, gpkg, layer, parameters, name, context, feedback):
+        """Copy layer ``layer`` of the GeoPackage ``gpkg`` into the sink ``name``."""
         return self._copy_layer(
             f"{gpkg}|layername={layer}", "ogr", parameters, name, context, feedback
         )
 
     def _keep_file(self, path, parameters, name, context):
+        """Copy ``path`` to the file destination ``name`` if one is given; return it or None."""
         if _is_set(parameters, name, self):
             target = self.parameterAsFileOutput(parameters, name, context)
             if target:
@@ -370,17 +377,20 @@ class _OopgisAlgorithm(QgsProcessingAlgorithm):
 
 
 class SampleObstacles(_OopgisAlgorithm):
+    """``oopgis:sample_obstacles``: an obstacle field in a window polygon (``oopgis sample``)."""
+
     _name = "sample_obstacles"
     _display = "Sample obstacles"
     _help = (
-        "Samples an obstacle field in a window polygon with a spatial point process (uniform, "
-        "Poisson, Strauss, Matern cluster, Thomas): each disk is true (blocking) or a false "
-        "alarm and carries a Beta sensor mark p. Runs <i>oopgis sample --window-file</i>; the "
+        "Samples an obstacle field in a window polygon with a spatial point process "
+        "({patterns}): each disk is true (blocking) or a false alarm and carries a Beta "
+        "sensor mark p. Runs <i>oopgis sample --window-file</i>; the "
         "window is projected to its local UTM zone, so distances are in metres. The output "
         "layer (fields x, y, radius, truth, p, cost) can be the obstacles of <i>RD route</i>."
     )
 
     def initAlgorithm(self, config=None):  # noqa: N802
+        """Declare the window, the pattern parameters, the obstacle sink and the outputs."""
         p = QgsProcessingParameterVectorLayer("WINDOW", "Insertion window", [POLYGON])
         self._finish(p, "Polygon layer: the obstacle centres fall inside its polygons.")
         self._pattern_parameters(default_radius=25.0, default_cost=60.0)
@@ -403,6 +413,7 @@ class SampleObstacles(_OopgisAlgorithm):
         self.addOutput(QgsProcessingOutputString("JSON", "oopgis JSON summary"))
 
     def processAlgorithm(self, parameters, context, feedback):  # noqa: N802
+        """Run ``oopgis sample`` and copy its obstacles layer into ``OUTPUT``."""
         window, window_layer = self._layer_file(parameters, "WINDOW", context, feedback)
         with tempfile.TemporaryDirectory(prefix="oopgis_qgis_") as tmp:
             out = os.path.join(tmp, "sample.gpkg")
@@ -429,6 +440,7 @@ class _RouteInputs(_OopgisAlgorithm):
     """Network (lines or raster), endpoints, window, obstacles: shared by route and what-if."""
 
     def _route_parameters(self):
+        """Add the network, endpoint, window, obstacle, pattern and policy parameters."""
         p = QgsProcessingParameterVectorLayer(
             "NETWORK", "Network line layer", [LINE], optional=True
         )
@@ -501,6 +513,7 @@ class _RouteInputs(_OopgisAlgorithm):
         )
 
     def _point_arg(self, parameters, name, context):
+        """Return point parameter ``name`` as ``x,y`` (lon,lat when it has a CRS)."""
         crs = self.parameterAsPointCrs(parameters, name, context)
         if crs.isValid():
             point = self.parameterAsPoint(
@@ -511,33 +524,61 @@ class _RouteInputs(_OopgisAlgorithm):
         return f"{point.x()!r},{point.y()!r}"
 
     def _route_args(self, parameters, context, feedback):
-        args = ["route"]
+        """Return the ``oopgis route`` arguments of the parameters (without the outputs)."""
+        return [
+            "route",
+            *self._network_args(parameters, context, feedback),
+            *self._endpoint_args(parameters, context),
+            *self._field_args(parameters, context, feedback),
+            *self._obstacle_args(parameters, context, feedback),
+            *self._policy_args(parameters, context),
+        ]
+
+    def _network_args(self, parameters, context, feedback):
+        """Return ``--lines ...`` or ``--raster ...``: exactly one of the two must be given."""
         has_lines = _is_set(parameters, "NETWORK", self)
-        has_raster = _is_set(parameters, "RASTER", self)
-        if has_lines == has_raster:
+        if has_lines == _is_set(parameters, "RASTER", self):
             raise QgsProcessingException("Give either a network line layer or a raster grid.")
         if has_lines:
-            path, layer = self._layer_file(parameters, "NETWORK", context, feedback)
-            args.append(f"--lines={path}")
-            if layer:
-                args.append(f"--lines-layer={layer}")
-            if _is_set(parameters, "SNAP_TOLERANCE", self):
-                tol = self.parameterAsDouble(parameters, "SNAP_TOLERANCE", context)
-                args.append(f"--snap-tolerance={tol!r}")
-        else:
-            raster = self.parameterAsRasterLayer(parameters, "RASTER", context)
-            if raster is None:
-                raise QgsProcessingException("Could not read the raster layer")
-            source = raster.source().split("|")[0]
-            if not os.path.isfile(source):
-                raise QgsProcessingException(f"The raster must be a file (got {source!r})")
-            args.append(f"--raster={source}")
-            passable = self.parameterAsString(parameters, "PASSABLE", context).strip()
-            if passable:
-                args.append(f"--passable={passable.replace(' ', '')}")
-        for name, flag in (("START", "from"), ("END", "to")):
-            if _is_set(parameters, name, self):
-                args.append(f"--{flag}={self._point_arg(parameters, name, context)}")
+            return self._lines_args(parameters, context, feedback)
+        return self._raster_args(parameters, context)
+
+    def _lines_args(self, parameters, context, feedback):
+        """Return ``--lines``, ``--lines-layer`` and ``--snap-tolerance`` of the line layer."""
+        path, layer = self._layer_file(parameters, "NETWORK", context, feedback)
+        args = [f"--lines={path}"]
+        if layer:
+            args.append(f"--lines-layer={layer}")
+        if _is_set(parameters, "SNAP_TOLERANCE", self):
+            tol = self.parameterAsDouble(parameters, "SNAP_TOLERANCE", context)
+            args.append(f"--snap-tolerance={tol!r}")
+        return args
+
+    def _raster_args(self, parameters, context):
+        """Return ``--raster`` (the raster layer's file) and ``--passable``."""
+        raster = self.parameterAsRasterLayer(parameters, "RASTER", context)
+        if raster is None:
+            raise QgsProcessingException("Could not read the raster layer")
+        source = raster.source().split("|")[0]
+        if not os.path.isfile(source):
+            raise QgsProcessingException(f"The raster must be a file (got {source!r})")
+        args = [f"--raster={source}"]
+        passable = self.parameterAsString(parameters, "PASSABLE", context).strip()
+        if passable:
+            args.append(f"--passable={passable.replace(' ', '')}")
+        return args
+
+    def _endpoint_args(self, parameters, context):
+        """Return ``--from`` and ``--to`` of the start and end points that are given."""
+        return [
+            f"--{flag}={self._point_arg(parameters, name, context)}"
+            for name, flag in (("START", "from"), ("END", "to"))
+            if _is_set(parameters, name, self)
+        ]
+
+    def _field_args(self, parameters, context, feedback):
+        """Return ``--window-file``, ``--on-network`` and ``--keep-clear``."""
+        args = []
         if _is_set(parameters, "WINDOW", self):
             path, layer = self._layer_file(parameters, "WINDOW", context, feedback)
             args.append(f"--window-file={path}")
@@ -548,19 +589,26 @@ class _RouteInputs(_OopgisAlgorithm):
         if _is_set(parameters, "KEEP_CLEAR", self):
             clear = self.parameterAsDouble(parameters, "KEEP_CLEAR", context)
             args.append(f"--keep-clear={clear!r}")
-        if _is_set(parameters, "OBSTACLES", self):
-            path, layer = self._layer_file(parameters, "OBSTACLES", context, feedback)
-            args.append(f"--obstacles={path}")
-            if layer:
-                args.append(f"--obstacles-layer={layer}")
-            args += [
-                a
-                for a in self._pattern_args(parameters, context)
-                if a.startswith(("--seed=", "--radius=", "--cost="))
-            ]
-        else:
-            args += self._pattern_args(parameters, context)
-        args.append("--policy=" + POLICIES[self.parameterAsEnum(parameters, "POLICY", context)])
+        return args
+
+    def _obstacle_args(self, parameters, context, feedback):
+        """Return ``--obstacles`` with seed, radius and cost, or the sampled pattern's options."""
+        if not _is_set(parameters, "OBSTACLES", self):
+            return self._pattern_args(parameters, context)
+        path, layer = self._layer_file(parameters, "OBSTACLES", context, feedback)
+        args = [f"--obstacles={path}"]
+        if layer:
+            args.append(f"--obstacles-layer={layer}")
+        args += [
+            a
+            for a in self._pattern_args(parameters, context)
+            if a.startswith(("--seed=", "--radius=", "--cost="))
+        ]
+        return args
+
+    def _policy_args(self, parameters, context):
+        """Return ``--policy`` and ``--penalty-factor``."""
+        args = ["--policy=" + POLICIES[self.parameterAsEnum(parameters, "POLICY", context)]]
         if _is_set(parameters, "PENALTY_FACTOR", self):
             f = self.parameterAsDouble(parameters, "PENALTY_FACTOR", context)
             args.append(f"--penalty-factor={f!r}")
@@ -568,6 +616,8 @@ class _RouteInputs(_OopgisAlgorithm):
 
 
 class RdRoute(_RouteInputs):
+    """``oopgis:rd_route``: one Reset Disambiguation route (``oopgis route --out``)."""
+
     _name = "rd_route"
     _display = "RD route"
     _help = (
@@ -587,6 +637,7 @@ class RdRoute(_RouteInputs):
     )
 
     def initAlgorithm(self, config=None):  # noqa: N802
+        """Declare the route inputs, the four layer sinks, the GeoPackage and the summary."""
         self._route_parameters()
         for key, _layer, label in self.LAYERS:
             p = QgsProcessingParameterFeatureSink(
@@ -613,6 +664,7 @@ class RdRoute(_RouteInputs):
         self.addOutput(QgsProcessingOutputString("JSON", "oopgis JSON summary"))
 
     def processAlgorithm(self, parameters, context, feedback):  # noqa: N802
+        """Run ``oopgis route --out`` and copy its layers and JSON summary into the outputs."""
         args = self._route_args(parameters, context, feedback)
         with tempfile.TemporaryDirectory(prefix="oopgis_qgis_") as tmp:
             out = os.path.join(tmp, "route.gpkg")
@@ -641,6 +693,8 @@ class RdRoute(_RouteInputs):
 
 
 class WhatIf(_RouteInputs):
+    """``oopgis:what_if``: N realizations of the route (``oopgis route --reps N --table``)."""
+
     _name = "what_if"
     _display = "What-if study (N realizations)"
     _help = (
@@ -655,6 +709,7 @@ class WhatIf(_RouteInputs):
     STATS = ("mean", "sd", "median", "q05", "q95")
 
     def initAlgorithm(self, config=None):  # noqa: N802
+        """Declare the route inputs, ``REPS``, the table sink and the statistics outputs."""
         self._route_parameters()
         self._number(
             "REPS",
@@ -675,6 +730,7 @@ class WhatIf(_RouteInputs):
         self.addOutput(QgsProcessingOutputString("JSON", "oopgis JSON summary"))
 
     def processAlgorithm(self, parameters, context, feedback):  # noqa: N802
+        """Run ``oopgis route --reps --table``; return its table and summary statistics."""
         args = self._route_args(parameters, context, feedback)
         reps = self.parameterAsInt(parameters, "REPS", context)
         with tempfile.TemporaryDirectory(prefix="oopgis_qgis_") as tmp:

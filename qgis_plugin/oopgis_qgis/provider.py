@@ -23,18 +23,23 @@ class OopgisProvider(QgsProcessingProvider):
     """Obstacle sampling, RD routing and what-if studies through the oopgis command."""
 
     def id(self):
+        """Return the provider id, the prefix of its algorithms: ``oopgis``."""
         return "oopgis"
 
     def name(self):
+        """Return the provider's short name as the toolbox shows it: ``oopgis``."""
         return "oopgis"
 
     def longName(self):  # noqa: N802
+        """Return the provider's descriptive name."""
         return "oopgis (obstacle placement and Reset Disambiguation routing)"
 
     def icon(self):
+        """Return the default Processing provider icon."""
         return QgsProcessingProvider.icon(self)
 
     def load(self):
+        """Register the ``OOPGIS_COMMAND`` setting and load the algorithms."""
         config, setting = _config()
         if config is not None:
             config.settingIcons[self.name()] = self.icon()
@@ -53,6 +58,7 @@ class OopgisProvider(QgsProcessingProvider):
         return True
 
     def unload(self):
+        """Remove the ``OOPGIS_COMMAND`` setting."""
         config, _ = _config()
         if config is not None:
             try:
@@ -61,10 +67,12 @@ class OopgisProvider(QgsProcessingProvider):
                 pass
 
     def loadAlgorithms(self):  # noqa: N802
+        """Add the three algorithms: sample_obstacles, rd_route, what_if."""
         from .algorithms import RdRoute, SampleObstacles, WhatIf
 
         for alg in (SampleObstacles(), RdRoute(), WhatIf()):
             self.addAlgorithm(alg)
 
     def versionInfo(self):  # noqa: N802
+        """Return the oopgis command in use (``OOPGIS_COMMAND``, else ``oopgis``)."""
         return os.environ.get(SETTING, "") or "oopgis"

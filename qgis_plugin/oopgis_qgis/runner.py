@@ -18,6 +18,7 @@ SETTING = "OOPGIS_COMMAND"
 
 
 def _setting_value():
+    """Return the Processing setting ``OOPGIS_COMMAND`` ('' when Processing lacks it)."""
     try:
         from processing.core.ProcessingConfig import ProcessingConfig
     except ImportError:
@@ -29,7 +30,7 @@ def _setting_value():
 
 
 def oopgis_command():
-    """The oopgis command as an argv prefix.
+    """Return the oopgis command as an argv prefix, and where it was found.
 
     Order: the environment variable ``OOPGIS_COMMAND``, the Processing setting of the same
     name (Processing > Options > Providers > oopgis), then ``oopgis`` on ``PATH``.
@@ -63,6 +64,7 @@ def oopgis_command():
 
 
 def _pump(stream, tag, sink):
+    """Put each line of ``stream`` on ``sink`` as ``(tag, line)``, then ``(tag, None)``."""
     for line in iter(stream.readline, ""):
         sink.put((tag, line.rstrip("\n")))
     sink.put((tag, None))
@@ -81,18 +83,36 @@ def run(args, feedback, *, progress=True):
         argv.append("--progress=json")
     if feedback is not None:
         feedback.pushCommandInfo(" ".join(shlex.quote(a) for a in argv))
-    kwargs = {}
-    if os.name == "nt":
-        kwargs["creationflags"] = getattr(subprocess, "CREATE_NO_WINDOW", 0)
-    else:
-        kwargs["start_new_session"] = True  # cancel kills the whole process group
+    proc = _start(argv, prefix, origin)
+    out, errors, cancelled = _collect(proc, feedback)
+    code = proc.wait()
+    if cancelled:
+        raise QgsProcessingException("Cancelled: the oopgis process was stopped; nothing written.")
+    if code != 0:
+        detail = "; ".join(errors) or f"exit status {code}"
+        raise QgsProcessingException(f"oopgis failed: {detail}")
+    return "\n".join(out)
+
+
+def _child_environment():
+    """Return the oopgis process's environment: unbuffered, without QGIS's Python settings."""
     env = dict(os.environ)
     env.setdefault("PYTHONUNBUFFERED", "1")
     # QGIS's own Python settings must not leak into the engine's interpreter
     for var in ("PYTHONHOME", "PYTHONPATH"):
         env.pop(var, None)
+    return env
+
+
+def _start(argv, prefix, origin):
+    """Start ``argv`` with piped text stdout/stderr; a failure to start raises."""
+    kwargs = {}
+    if os.name == "nt":
+        kwargs["creationflags"] = getattr(subprocess, "CREATE_NO_WINDOW", 0)
+    else:
+        kwargs["start_new_session"] = True  # cancel kills the whole process group
     try:
-        proc = subprocess.Popen(
+        return subprocess.Popen(
             argv,
             stdin=subprocess.DEVNULL,
             stdout=subprocess.PIPE,
@@ -100,13 +120,24 @@ def run(args, feedback, *, progress=True):
             text=True,
             encoding="utf-8",
             errors="replace",
-            env=env,
+            env=_child_environment(),
             **kwargs,
         )
     except OSError as exc:
         raise QgsProcessingException(
             f"Could not start the oopgis command {prefix[0]!r} (from the {origin}): {exc}"
         ) from None
+
+
+def _collect(proc, feedback):
+    """Read ``proc``'s output to its end, killing it on cancel.
+
+    Returns
+    -------
+    tuple
+        ``(stdout lines, error lines of stderr, whether it was cancelled)``; the process
+        has exited and its pipes are closed.
+    """
     lines = queue.Queue()
     threads = [
         threading.Thread(target=_pump, args=(proc.stdout, "out", lines), daemon=True),
@@ -129,17 +160,12 @@ def run(args, feedback, *, progress=True):
             out.append(line)
         else:
             _stderr_line(line, feedback, errors)
-    code = proc.wait()
+    proc.wait()
     for t in threads:
         t.join(timeout=1)
     for stream in (proc.stdout, proc.stderr):
         stream.close()
-    if cancelled:
-        raise QgsProcessingException("Cancelled: the oopgis process was stopped; nothing written.")
-    if code != 0:
-        detail = "; ".join(errors) or f"exit status {code}"
-        raise QgsProcessingException(f"oopgis failed: {detail}")
-    return "\n".join(out)
+    return out, errors, cancelled
 
 
 def _kill(proc):
@@ -157,6 +183,7 @@ def _kill(proc):
 
 
 def _stderr_line(line, feedback, errors):
+    """Route one stderr line: progress to ``feedback``, errors to ``errors`` and the log."""
     text = line.strip()
     if not text:
         return
@@ -181,7 +208,7 @@ def _stderr_line(line, feedback, errors):
 
 
 def parse_json(text, feedback=None):
-    """The last JSON object printed on stdout."""
+    """Return the last JSON object printed on stdout (else all of stdout as JSON)."""
     for line in reversed(text.splitlines()):
         line = line.strip()
         if line.startswith("{"):
