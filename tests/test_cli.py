@@ -203,3 +203,17 @@ def test_real_command_runs_the_default(tmp_path):
     assert proc.returncode == 0, proc.stderr
     res = json.loads(proc.stdout)
     assert set(res) == SINGLE_KEYS and np.isfinite(res["cost"]) and res["cost"] >= 99.0
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["route", "--source", "nan,nan"],
+        ["route", "--target", "50,inf"],
+        ["route", "--window", "10,10,nan,90"],
+    ],
+)
+def test_non_finite_coordinates_are_refused_in_one_line(argv, capsys):
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "must be finite numbers" in err[0]

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 import time
 from typing import Any, NoReturn
@@ -52,8 +53,24 @@ class Parser(argparse.ArgumentParser):
 # -- numbers ---------------------------------------------------------------------------------------
 
 
+def _numbers(name: str, text: str, count: int, shape: str) -> tuple[float, ...]:
+    """Parse ``count`` comma-separated finite numbers; the message shows ``shape``."""
+    parts = str(text).split(",")
+    try:
+        if len(parts) != count:
+            raise ValueError
+        values = tuple(float(p) for p in parts)
+    except ValueError:
+        msg = f"{name} must be {shape}, got {text!r}"
+        raise InvalidParameterError(msg) from None
+    if not all(math.isfinite(v) for v in values):
+        msg = f"{name} must be finite numbers, got {text!r}"
+        raise InvalidParameterError(msg)
+    return values
+
+
 def pair(name: str, text: str) -> tuple[float, float]:
-    """Parse ``'A,B'`` into two numbers.
+    """Parse ``'A,B'`` into two finite numbers.
 
     Parameters
     ----------
@@ -69,21 +86,14 @@ def pair(name: str, text: str) -> tuple[float, float]:
     Raises
     ------
     oopgis.errors.InvalidParameterError
-        Not two comma-separated numbers.
+        Not two comma-separated finite numbers.
     """
-    parts = text.split(",")
-    try:
-        if len(parts) != 2:
-            raise ValueError
-        a, b = (float(p) for p in parts)
-    except ValueError:
-        msg = f"{name} must be two numbers 'A,B', got {text!r}"
-        raise InvalidParameterError(msg) from None
+    a, b = _numbers(name, text, 2, "two numbers 'A,B'")
     return a, b
 
 
 def bounds(name: str, text: str) -> tuple[float, float, float, float]:
-    """Parse ``'XMIN,YMIN,XMAX,YMAX'`` into four numbers.
+    """Parse ``'XMIN,YMIN,XMAX,YMAX'`` into four finite numbers.
 
     Parameters
     ----------
@@ -99,21 +109,14 @@ def bounds(name: str, text: str) -> tuple[float, float, float, float]:
     Raises
     ------
     oopgis.errors.InvalidParameterError
-        Not four comma-separated numbers.
+        Not four comma-separated finite numbers.
     """
-    parts = text.split(",")
-    try:
-        if len(parts) != 4:
-            raise ValueError
-        xmin, ymin, xmax, ymax = (float(p) for p in parts)
-    except ValueError:
-        msg = f"{name} must be four numbers 'XMIN,YMIN,XMAX,YMAX', got {text!r}"
-        raise InvalidParameterError(msg) from None
+    xmin, ymin, xmax, ymax = _numbers(name, text, 4, "four numbers 'XMIN,YMIN,XMAX,YMAX'")
     return xmin, ymin, xmax, ymax
 
 
 def floats(name: str, text: str | None, count: int) -> tuple[float, ...] | None:
-    """Parse ``count`` comma-separated numbers (``None`` stays ``None``).
+    """Parse ``count`` comma-separated finite numbers (``None`` stays ``None``).
 
     Parameters
     ----------
@@ -131,18 +134,11 @@ def floats(name: str, text: str | None, count: int) -> tuple[float, ...] | None:
     Raises
     ------
     oopgis.errors.InvalidParameterError
-        Not ``count`` comma-separated numbers.
+        Not ``count`` comma-separated finite numbers.
     """
     if text is None:
         return None
-    parts = text.split(",")
-    try:
-        if len(parts) != count:
-            raise ValueError
-        return tuple(float(p) for p in parts)
-    except ValueError:
-        msg = f"{name} must be {count} comma-separated numbers, got {text!r}"
-        raise InvalidParameterError(msg) from None
+    return _numbers(name, text, count, f"{count} comma-separated numbers")
 
 
 def duration(seconds: float) -> str:
