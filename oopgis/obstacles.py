@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -11,7 +12,16 @@ import pyproj
 from . import _validate
 from ._crs import as_crs
 from .errors import InvalidParameterError, ObstacleError
-from .processes import CLUSTER_PATTERNS, PointProcess, Uniform, get_pattern
+from .processes import (
+    CLUSTER_PATTERNS,
+    MaternCluster,
+    PointProcess,
+    Poisson,
+    Strauss,
+    Thomas,
+    Uniform,
+    get_pattern,
+)
 from .processes.registry import PARAMETERS
 from .window import Window
 
@@ -119,7 +129,17 @@ class ObstacleField:
 
     @classmethod
     def empty(cls, *, crs: Any = None) -> ObstacleField:
-        """Return a field with no obstacles."""
+        """Return a field with no obstacles.
+
+        Parameters
+        ----------
+        crs : pyproj.CRS-like, optional
+            CRS of the (absent) centres.
+
+        Returns
+        -------
+        ObstacleField
+        """
         z = np.zeros(0)
         return cls(np.zeros((0, 2)), z, z.astype(bool), z, z, crs=crs)
 
@@ -142,14 +162,31 @@ class ObstacleField:
         return len(self) - self.n_true
 
     def disks(self, *, quad_segs: int = 16) -> np.ndarray:
-        """Return the disks as shapely polygons (for display and output only; routing is exact)."""
+        """Return the disks as shapely polygons (for display and output only; routing is exact).
+
+        Parameters
+        ----------
+        quad_segs : int
+            Segments per quarter circle of each polygon.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(k,)`` shapely Polygons, in id order.
+        """
         import shapely
 
         pts = shapely.points(self.centers)
         return shapely.buffer(pts, self.radius, quad_segs=quad_segs)
 
     def to_frame(self):
-        """Return the field as a :class:`pandas.DataFrame` (one row per obstacle)."""
+        """Return the field as a :class:`pandas.DataFrame` (one row per obstacle).
+
+        Returns
+        -------
+        pandas.DataFrame
+            Columns ``id``, ``x``, ``y``, ``radius``, ``truth``, ``p`` and ``cost``.
+        """
         import pandas as pd
 
         return pd.DataFrame(
@@ -195,7 +232,20 @@ class SensorModel:
             object.__setattr__(self, name, (a, b))
 
     def sample(self, truth: np.ndarray, rng: np.random.Generator) -> np.ndarray:
-        """Draw a mark for each obstacle, in id order (one Beta draw per obstacle)."""
+        """Draw a mark for each obstacle, in id order (one Beta draw per obstacle).
+
+        Parameters
+        ----------
+        truth : numpy.ndarray
+            ``(k,)`` bool: the obstacles' true status.
+        rng : numpy.random.Generator
+            The source of randomness.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(k,)`` marks in [0, 1].
+        """
         truth = np.asarray(truth, dtype=bool)
         a = np.where(truth, self.true_beta[0], self.false_beta[0])
         b = np.where(truth, self.true_beta[1], self.false_beta[1])
@@ -244,8 +294,20 @@ class RadiusSet:
         object.__setattr__(self, "costs", costs)
 
     def sample(self, k: int, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
-        """Draw ``k`` (radius, cost) pairs uniformly from the set (one integer draw per obstacle,
-        in id order); returns ``(radius, cost)`` arrays."""
+        """Draw ``k`` (radius, cost) pairs uniformly from the set.
+
+        Parameters
+        ----------
+        k : int
+            Number of obstacles.
+        rng : numpy.random.Generator
+            The source of randomness: one integer draw per obstacle, in id order.
+
+        Returns
+        -------
+        radius, cost : numpy.ndarray
+            ``(k,)`` radii and their paired costs.
+        """
         idx = rng.integers(0, len(self.radii), size=k)
         return np.asarray(self.radii)[idx], np.asarray(self.costs)[idx]
 
@@ -280,19 +342,49 @@ class Composition:
 
     @classmethod
     def false_only(cls, process: PointProcess | int) -> Composition:
-        """Only false alarms, placed by ``process`` (an int ``n`` means ``Uniform(n)``)."""
+        """Build a composition of false alarms only.
+
+        Parameters
+        ----------
+        process : PointProcess or int
+            Their point process; an int ``n`` means ``Uniform(n)``.
+
+        Returns
+        -------
+        Composition
+        """
         return cls(mode="independent", false_process=_proc(process))
 
     @classmethod
     def true_only(cls, process: PointProcess | int) -> Composition:
-        """Only true obstacles, placed by ``process`` (an int ``n`` means ``Uniform(n)``)."""
+        """Build a composition of true obstacles only.
+
+        Parameters
+        ----------
+        process : PointProcess or int
+            Their point process; an int ``n`` means ``Uniform(n)``.
+
+        Returns
+        -------
+        Composition
+        """
         return cls(mode="independent", true_process=_proc(process))
 
     @classmethod
     def mixed(
         cls, true_process: PointProcess | int, false_process: PointProcess | int
     ) -> Composition:
-        """Independent patterns for the true and the false obstacles."""
+        """Build a composition of independent patterns for the true and the false obstacles.
+
+        Parameters
+        ----------
+        true_process, false_process : PointProcess or int
+            The two point processes; an int ``n`` means ``Uniform(n)``.
+
+        Returns
+        -------
+        Composition
+        """
         return cls(
             mode="independent", true_process=_proc(true_process), false_process=_proc(false_process)
         )
@@ -305,7 +397,26 @@ class Composition:
         n_true: int | None = None,
         true_fraction: float | None = None,
     ) -> Composition:
-        """One pattern; exactly ``n_true`` (or ``true_fraction`` of) its points are true."""
+        """Build a composition of one pattern, ``n_true`` (or ``true_fraction`` of) its points true.
+
+        Parameters
+        ----------
+        process : PointProcess or int
+            The point process; an int ``n`` means ``Uniform(n)``.
+        n_true : int, optional
+            Exact number of true points.
+        true_fraction : float, optional
+            Share of the points chosen as true, in [0, 1] (rounded half up).
+
+        Returns
+        -------
+        Composition
+
+        Raises
+        ------
+        oopgis.errors.InvalidParameterError
+            Not exactly one of ``n_true`` and ``true_fraction``, or a bad value.
+        """
         if (n_true is None) == (true_fraction is None):
             msg = "give exactly one of n_true and true_fraction"
             raise InvalidParameterError(msg)
@@ -326,44 +437,83 @@ class Composition:
     def sample_centers(
         self, window: Window, rng: np.random.Generator
     ) -> tuple[np.ndarray, np.ndarray, dict]:
-        """Sample centres and truth; returns ``(centers, truth, diagnostics)``.
+        """Sample centres and truth.
 
         Independent mode draws the true pattern, then the false one; ids list the true obstacles
         first. Single mode draws the pattern, then a uniform random subset of ``n_true`` points.
+
+        Parameters
+        ----------
+        window : Window
+            Insertion window (or a :class:`~oopgis.window.LineSupport`).
+        rng : numpy.random.Generator
+            The only source of randomness.
+
+        Returns
+        -------
+        centers : numpy.ndarray
+            ``(k, 2)`` centres.
+        truth : numpy.ndarray
+            ``(k,)`` bool, True for the true obstacles.
+        diagnostics : dict
+            The samplers' ``info`` (prefixed ``true_`` / ``false_`` in independent mode).
+
+        Raises
+        ------
+        oopgis.errors.InvalidParameterError
+            An unknown mode, or more true points asked for than the pattern has.
         """
-        diag: dict = {}
         if self.mode == "independent":
-            parts, truth = [], []
-            for label, proc, is_true in (
-                ("true", self.true_process, True),
-                ("false", self.false_process, False),
-            ):
-                if proc is None:
-                    continue
-                pts = proc.sample(window, rng)
-                diag.update({f"{label}_{k}": v for k, v in getattr(pts, "info", {}).items()})
-                parts.append(np.asarray(pts, dtype=np.float64).reshape(-1, 2))
-                truth.append(np.full(len(parts[-1]), is_true))
-            if not parts:
-                return np.zeros((0, 2)), np.zeros(0, dtype=bool), diag
-            return np.concatenate(parts), np.concatenate(truth), diag
+            return self._sample_independent(window, rng)
         if self.mode == "single":
-            pts = self.process.sample(window, rng)
-            diag.update(getattr(pts, "info", {}))
-            pts = np.asarray(pts, dtype=np.float64).reshape(-1, 2)
-            k = len(pts)
-            # round half up: a 0.25 share of 10 points gives 3 true ones
-            n_t = self.n_true
-            if n_t is None:
-                n_t = int(np.floor(self.true_fraction * k + 0.5))
-            if n_t > k:
-                msg = f"n_true = {n_t} exceeds the {k} points of the pattern"
-                raise InvalidParameterError(msg)
-            truth = np.zeros(k, dtype=bool)
-            truth[rng.choice(k, size=n_t, replace=False)] = True
-            return pts, truth, diag
+            return self._sample_single(window, rng)
         msg = f"composition mode must be 'independent' or 'single', got {self.mode!r}"
         raise InvalidParameterError(msg)
+
+    def _sample_independent(
+        self, window: Window, rng: np.random.Generator
+    ) -> tuple[np.ndarray, np.ndarray, dict]:
+        diag: dict = {}
+        parts: list[np.ndarray] = []
+        truth: list[np.ndarray] = []
+        for label, proc, is_true in (
+            ("true", self.true_process, True),
+            ("false", self.false_process, False),
+        ):
+            if proc is None:
+                continue
+            pts = proc.sample(window, rng)
+            diag.update({f"{label}_{k}": v for k, v in getattr(pts, "info", {}).items()})
+            parts.append(np.asarray(pts, dtype=np.float64).reshape(-1, 2))
+            truth.append(np.full(len(parts[-1]), is_true))
+        if not parts:
+            return np.zeros((0, 2)), np.zeros(0, dtype=bool), diag
+        return np.concatenate(parts), np.concatenate(truth), diag
+
+    def _sample_single(
+        self, window: Window, rng: np.random.Generator
+    ) -> tuple[np.ndarray, np.ndarray, dict]:
+        if self.process is None:
+            msg = "a single-pattern composition needs a process: use Composition.mixed_single"
+            raise InvalidParameterError(msg)
+        diag: dict = {}
+        pattern = self.process.sample(window, rng)
+        diag.update(getattr(pattern, "info", {}))
+        pts = np.asarray(pattern, dtype=np.float64).reshape(-1, 2)
+        k = len(pts)
+        # round half up: a 0.25 share of 10 points gives 3 true ones
+        n_t = self.n_true
+        if n_t is None:
+            if self.true_fraction is None:
+                msg = "give exactly one of n_true and true_fraction"
+                raise InvalidParameterError(msg)
+            n_t = int(np.floor(self.true_fraction * k + 0.5))
+        if n_t > k:
+            msg = f"n_true = {n_t} exceeds the {k} points of the pattern"
+            raise InvalidParameterError(msg)
+        truth = np.zeros(k, dtype=bool)
+        truth[rng.choice(k, size=n_t, replace=False)] = True
+        return pts, truth, diag
 
 
 def _proc(process: PointProcess | int) -> PointProcess:
@@ -416,10 +566,10 @@ def sample_field(
         radius, cost = radius.sample(len(centers), rng)
     return ObstacleField(
         centers=centers,
-        radius=radius,
+        radius=np.asarray(radius, dtype=np.float64),
         truth=truth,
         p=p,
-        cost=cost,
+        cost=np.asarray(cost, dtype=np.float64),
         crs=window.crs,
         meta={"diagnostics": diag},
     )
@@ -443,7 +593,7 @@ def build_composition(
     sigma: float | None = None,
     mu: float | None = None,
 ) -> Composition:
-    """A composition from a pattern name and its parameters, as the command line gives them.
+    """Build a composition from a pattern name and its parameters, as the command line gives them.
 
     Counted patterns (``uniform``, ``poisson`` — counts are expected counts —, ``strauss``):
 
@@ -474,9 +624,13 @@ def build_composition(
     Returns
     -------
     Composition
-    """
-    from .processes import MaternCluster, Poisson, Strauss, Thomas
 
+    Raises
+    ------
+    oopgis.errors.InvalidParameterError
+        An unknown pattern or mode, parameters the pattern does not take, a missing required
+        parameter, bad values, or counts that do not add up.
+    """
     spec = get_pattern(pattern)
     pattern = spec.name
     given = {
@@ -505,52 +659,106 @@ def build_composition(
             what = ", ".join(f"{k} ({PARAMETERS[k].help.split(': ', 1)[-1]})" for k in missing)
             msg = f"pattern {pattern!r} needs {what}"
             raise InvalidParameterError(msg)
-        kappa = _validate.real("kappa", kappa, minimum=0.0)
-        mu = PARAMETERS["mu"].default if mu is None else mu
-        if pattern == "matern":
-            proc: PointProcess = MaternCluster(r0=r0, mu=mu, parents=kappa)
-        else:
-            proc = Thomas(sigma=sigma, mu=mu, parents=kappa)
-        share = 0.5 if true_share is None else true_share
-        return Composition.mixed_single(proc, true_fraction=share)
+        return _cluster_composition(pattern, kappa, r0, sigma, mu, true_share)
 
     if missing:
         msg = "pattern 'strauss' needs d (interaction distance) and gamma (interaction, 0..1)"
         raise InvalidParameterError(msg)
+    proc_for = _counted_process(pattern, window, d, gamma, proposals)
+    if n is not None:
+        return _composition_of_n(proc_for, pattern, n, n_true, n_false, true_share)
+    if true_share is not None:
+        msg = "true_share needs n (one pattern of n points)"
+        raise InvalidParameterError(msg)
+    return _composition_by_type(proc_for, pattern, mode, n_true, n_false)
 
-    def proc_for(k: int):
+
+def _given(name: str, value: float | None) -> float:
+    """Return a parameter that :func:`build_composition` has checked is given."""
+    if value is None:  # not reached: the pattern registry's required parameters are checked
+        msg = f"parameter {name} is missing"
+        raise InvalidParameterError(msg)
+    return value
+
+
+def _cluster_composition(
+    pattern: str,
+    kappa: float | None,
+    r0: float | None,
+    sigma: float | None,
+    mu: float | None,
+    true_share: float | None,
+) -> Composition:
+    """One cluster pattern (``matern`` or ``thomas``), a ``true_share`` of its points true."""
+    kappa = _validate.real("kappa", kappa, minimum=0.0)
+    mu = _given("mu", PARAMETERS["mu"].default if mu is None else mu)
+    if pattern == "matern":
+        proc: PointProcess = MaternCluster(r0=_given("r0", r0), mu=mu, parents=kappa)
+    else:
+        proc = Thomas(sigma=_given("sigma", sigma), mu=mu, parents=kappa)
+    share = 0.5 if true_share is None else true_share
+    return Composition.mixed_single(proc, true_fraction=share)
+
+
+def _counted_process(
+    pattern: str, window: Window, d: float | None, gamma: float | None, proposals: int | None
+) -> Callable[[int], PointProcess]:
+    """Return the maker of a counted pattern (``uniform``, ``poisson``, ``strauss``) of k points."""
+
+    def proc_for(k: int) -> PointProcess:
         if pattern == "uniform":
             return Uniform(k)
         if pattern == "poisson":
             return Poisson.with_mean(k, window)
-        return Strauss(k, d, gamma, proposals=proposals)
+        return Strauss(k, _given("d", d), _given("gamma", gamma), proposals=proposals)
 
-    if n is not None:
-        n = _validate.count("n", n)
-        if n_true is None:
-            if n_false is not None:
-                n_true = n - _validate.count("n_false", n_false)
-            else:
-                n_true = int(np.floor((0.5 if true_share is None else true_share) * n + 0.5))
-        n_true = _validate.count("n_true", n_true)
-        if n_true > n or (n_false is not None and n_true + n_false != n):
-            msg = f"n_true = {n_true} and n_false = {n_false} do not add up to n = {n}"
-            raise InvalidParameterError(msg)
-        if pattern == "poisson":
-            share = n_true / n if n else 0.0
-            return Composition.mixed_single(proc_for(n), true_fraction=share)
-        return Composition.mixed_single(proc_for(n), n_true=n_true)
-    if true_share is not None:
-        msg = "true_share needs n (one pattern of n points)"
+    return proc_for
+
+
+def _single_pattern(
+    proc_for: Callable[[int], PointProcess], pattern: str, total: int, n_true: int
+) -> Composition:
+    """One pattern of ``total`` points, ``n_true`` of them true (a share of them for Poisson)."""
+    if pattern == "poisson":
+        share = n_true / total if total else 0.0
+        return Composition.mixed_single(proc_for(total), true_fraction=share)
+    return Composition.mixed_single(proc_for(total), n_true=n_true)
+
+
+def _composition_of_n(
+    proc_for: Callable[[int], PointProcess],
+    pattern: str,
+    n: int,
+    n_true: int | None,
+    n_false: int | None,
+    true_share: float | None,
+) -> Composition:
+    """One pattern of ``n`` points: ``n_true`` given, or ``n - n_false``, or a share of ``n``."""
+    n = _validate.count("n", n)
+    if n_true is None:
+        if n_false is not None:
+            n_true = n - _validate.count("n_false", n_false)
+        else:
+            n_true = int(np.floor((0.5 if true_share is None else true_share) * n + 0.5))
+    n_true = _validate.count("n_true", n_true)
+    if n_true > n or (n_false is not None and n_true + n_false != n):
+        msg = f"n_true = {n_true} and n_false = {n_false} do not add up to n = {n}"
         raise InvalidParameterError(msg)
+    return _single_pattern(proc_for, pattern, n, n_true)
+
+
+def _composition_by_type(
+    proc_for: Callable[[int], PointProcess],
+    pattern: str,
+    mode: str,
+    n_true: int | None,
+    n_false: int | None,
+) -> Composition:
+    """``n_true`` true and ``n_false`` false points (default 25 each), as ``mode`` says."""
     n_true = _validate.count("n_true", 25 if n_true is None else n_true)
     n_false = _validate.count("n_false", 25 if n_false is None else n_false)
     if mode == "single":
-        total = n_true + n_false
-        if pattern == "poisson":
-            share = n_true / total if total else 0.0
-            return Composition.mixed_single(proc_for(total), true_fraction=share)
-        return Composition.mixed_single(proc_for(total), n_true=n_true)
+        return _single_pattern(proc_for, pattern, n_true + n_false, n_true)
     if n_true and n_false:
         return Composition.mixed(proc_for(n_true), proc_for(n_false))
     if n_true:

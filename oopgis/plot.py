@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, overload
 
 import numpy as np
 import shapely
@@ -18,7 +19,7 @@ from .window import Window
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
-    from matplotlib.figure import Figure
+    from matplotlib.figure import Figure, SubFigure
 
 __all__ = [
     "plot_traversal",
@@ -33,10 +34,11 @@ _FALSE_COLOR = "#7f7f7f"
 _FALSE_EVENT_COLOR = "#2ca02c"
 
 
-def _edge_segments(network: Network) -> list[np.ndarray] | np.ndarray:
-    """Edge polylines for a LineCollection: an ``(E, 2, 2)`` array for straight edges."""
+def _edge_segments(network: Network) -> Sequence[np.ndarray]:
+    """Return the edge polylines for a LineCollection (``(2, 2)`` arrays for straight edges)."""
     if network.geometry is None:
-        return np.stack([network.xy[network.edges[:, 0]], network.xy[network.edges[:, 1]]], axis=1)
+        ends = [network.xy[network.edges[:, 0]], network.xy[network.edges[:, 1]]]
+        return list(np.stack(ends, axis=1))
     coords, index = shapely.get_coordinates(network.geometry, return_index=True)
     cuts = np.flatnonzero(np.diff(index)) + 1
     return np.split(coords, cuts)
@@ -53,6 +55,28 @@ def _disk_collection(field: ObstacleField, mask: np.ndarray, **style):
     return PatchCollection(circles, match_original=False, **style)
 
 
+@overload
+def plot_traversal(
+    network: Network,
+    field: ObstacleField,
+    traversal: Traversal,
+    *,
+    window: Window | None = ...,
+    ax: None = ...,
+    title: str | None = ...,
+    show_edges: bool = ...,
+) -> Figure: ...
+@overload
+def plot_traversal(
+    network: Network,
+    field: ObstacleField,
+    traversal: Traversal,
+    *,
+    window: Window | None = ...,
+    ax: Axes,
+    title: str | None = ...,
+    show_edges: bool = ...,
+) -> Figure | SubFigure: ...
 def plot_traversal(
     network: Network,
     field: ObstacleField,
@@ -62,7 +86,7 @@ def plot_traversal(
     ax: Axes | None = None,
     title: str | None = None,
     show_edges: bool = True,
-) -> Figure:
+) -> Figure | SubFigure:
     """Draw a traversal on its network: a route map.
 
     Network edges are light grey, the window is outlined in black, true disks are filled red,
@@ -91,15 +115,14 @@ def plot_traversal(
     Returns
     -------
     matplotlib.figure.Figure
-        The figure holding the map.
+        The figure holding the map (``ax``'s :class:`~matplotlib.figure.SubFigure` when it
+        belongs to one).
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.collections import LineCollection
-    from matplotlib.colors import to_rgba
     from matplotlib.figure import Figure
     from matplotlib.lines import Line2D
-    from matplotlib.patches import Patch
 
+    fig: Figure | SubFigure
     if ax is None:
         fig = Figure(figsize=(9.0, 6.5), layout="constrained")
         FigureCanvasAgg(fig)
@@ -107,63 +130,94 @@ def plot_traversal(
     else:
         fig = ax.figure
     handles: list = []
-
     if show_edges and network.n_edges:
-        lw = 0.5 if network.n_edges < 20_000 else 0.3
-        ax.add_collection(
-            LineCollection(_edge_segments(network), colors=_EDGE_COLOR, linewidths=lw, zorder=1)
-        )
-        handles.append(Line2D([], [], color=_EDGE_COLOR, lw=1.0, label="network"))
-
+        _draw_edges(ax, network, handles)
     if window is not None:
-        geoms = getattr(window.geometry, "geoms", [window.geometry])
-        for poly in geoms:
-            for ring in (poly.exterior, *poly.interiors):
-                xy = np.asarray(ring.coords)
-                ax.plot(xy[:, 0], xy[:, 1], color="black", lw=1.0, zorder=2)
-        handles.append(Line2D([], [], color="black", lw=1.0, label="window"))
-
-    k = len(field)
-    if k:
-        dis = np.zeros(k, dtype=bool)
-        dis[np.asarray(traversal.event_obstacle, dtype=np.int64)] = True
-        truth = field.truth.astype(bool)
-        for is_true in (True, False):
-            for emph in (False, True):
-                mask = (truth == is_true) & (dis == emph)
-                if not mask.any():
-                    continue
-                lw = 2.2 if emph else 0.9
-                if is_true:
-                    style = dict(facecolor=to_rgba(_TRUE_COLOR, 0.35), edgecolor="#8b0000")
-                else:
-                    style = dict(facecolor="none", edgecolor=_FALSE_COLOR, linestyle="--")
-                ax.add_collection(_disk_collection(field, mask, linewidths=lw, zorder=3, **style))
-        handles.append(
-            Patch(facecolor=to_rgba(_TRUE_COLOR, 0.35), edgecolor="#8b0000", label="true obstacle")
-        )
-        handles.append(
-            Patch(facecolor="none", edgecolor=_FALSE_COLOR, linestyle="--", label="false obstacle")
-        )
-        if dis.any():
-            handles.append(
-                Patch(facecolor="none", edgecolor="black", lw=2.2, label="disambiguated (thick)")
-            )
-
+        _draw_window(ax, window, handles)
+    if len(field):
+        _draw_disks(ax, field, traversal, handles)
     route = network.walk_coordinates(traversal.walk)
     ax.plot(route[:, 0], route[:, 1], color=_ROUTE_COLOR, lw=2.0, zorder=4)
     handles.append(Line2D([], [], color=_ROUTE_COLOR, lw=2.0, label="route"))
+    _draw_events(ax, network, traversal, handles)
+    _draw_endpoints(ax, network, traversal, handles)
+    _set_limits(ax, network, field, route)
+    _set_labels(ax, network, traversal, title, handles)
+    return fig
+
+
+def _draw_edges(ax: Axes, network: Network, handles: list) -> None:
+    """Draw the network edges as one LineCollection."""
+    from matplotlib.collections import LineCollection
+    from matplotlib.lines import Line2D
+
+    lw = 0.5 if network.n_edges < 20_000 else 0.3
+    ax.add_collection(
+        LineCollection(_edge_segments(network), colors=_EDGE_COLOR, linewidths=lw, zorder=1)
+    )
+    handles.append(Line2D([], [], color=_EDGE_COLOR, lw=1.0, label="network"))
+
+
+def _draw_window(ax: Axes, window: Window, handles: list) -> None:
+    """Outline every ring of the window."""
+    from matplotlib.lines import Line2D
+
+    geoms = getattr(window.geometry, "geoms", [window.geometry])
+    for poly in geoms:
+        for ring in (poly.exterior, *poly.interiors):
+            xy = np.asarray(ring.coords)
+            ax.plot(xy[:, 0], xy[:, 1], color="black", lw=1.0, zorder=2)
+    handles.append(Line2D([], [], color="black", lw=1.0, label="window"))
+
+
+def _draw_disks(ax: Axes, field: ObstacleField, traversal: Traversal, handles: list) -> None:
+    """Draw the disks: true ones filled, false ones dashed, disambiguated ones thick."""
+    from matplotlib.colors import to_rgba
+    from matplotlib.patches import Patch
+
+    dis = np.zeros(len(field), dtype=bool)
+    dis[np.asarray(traversal.event_obstacle, dtype=np.int64)] = True
+    truth = field.truth.astype(bool)
+    for is_true in (True, False):
+        for emph in (False, True):
+            mask = (truth == is_true) & (dis == emph)
+            if not mask.any():
+                continue
+            lw = 2.2 if emph else 0.9
+            if is_true:
+                style = dict(facecolor=to_rgba(_TRUE_COLOR, 0.35), edgecolor="#8b0000")
+            else:
+                style = dict(facecolor="none", edgecolor=_FALSE_COLOR, linestyle="--")
+            ax.add_collection(_disk_collection(field, mask, linewidths=lw, zorder=3, **style))
+    handles.append(
+        Patch(facecolor=to_rgba(_TRUE_COLOR, 0.35), edgecolor="#8b0000", label="true obstacle")
+    )
+    handles.append(
+        Patch(facecolor="none", edgecolor=_FALSE_COLOR, linestyle="--", label="false obstacle")
+    )
+    if dis.any():
+        handles.append(
+            Patch(facecolor="none", edgecolor="black", lw=2.2, label="disambiguated (thick)")
+        )
+
+
+def _draw_events(ax: Axes, network: Network, traversal: Traversal, handles: list) -> None:
+    """Mark each disambiguation where it happened: a red cross if true, a green circle if not."""
+    from matplotlib.lines import Line2D
 
     ev_xy = network.xy[np.asarray(traversal.event_vertex, dtype=np.int64)]
     ev_true = np.asarray(traversal.event_true, dtype=bool)
     if ev_true.any():
-        ax.scatter(*ev_xy[ev_true].T, marker="x", s=70, c=_TRUE_COLOR, linewidths=2.0, zorder=6)
+        x, y = ev_xy[ev_true].T
+        ax.scatter(x, y, marker="x", s=70, c=_TRUE_COLOR, linewidths=2.0, zorder=6)
         handles.append(
             Line2D([], [], ls="", marker="x", ms=8, mew=2, color=_TRUE_COLOR, label="sensed: true")
         )
     if (~ev_true).any():
+        x, y = ev_xy[~ev_true].T
         ax.scatter(
-            *ev_xy[~ev_true].T,
+            x,
+            y,
             marker="o",
             s=55,
             facecolors="none",
@@ -185,14 +239,22 @@ def plot_traversal(
             )
         )
 
+
+def _draw_endpoints(ax: Axes, network: Network, traversal: Traversal, handles: list) -> None:
+    """Mark the source (black triangle) and the target (black star)."""
+    from matplotlib.lines import Line2D
+
     s_xy, t_xy = network.xy[int(traversal.source)], network.xy[int(traversal.target)]
     ax.scatter([s_xy[0]], [s_xy[1]], marker="^", s=110, c="black", zorder=7)
     ax.scatter([t_xy[0]], [t_xy[1]], marker="*", s=180, c="black", zorder=7)
     handles.append(Line2D([], [], ls="", marker="^", ms=9, color="black", label="source"))
     handles.append(Line2D([], [], ls="", marker="*", ms=12, color="black", label="target"))
 
+
+def _set_limits(ax: Axes, network: Network, field: ObstacleField, route: np.ndarray) -> None:
+    """Fit the axes to the nodes, the route and the disks, with equal aspect."""
     pts = [network.xy, route]
-    if k:
+    if len(field):
         r = field.radius[:, None]
         pts += [field.centers - r, field.centers + r]
     allxy = np.concatenate(pts)
@@ -202,6 +264,11 @@ def plot_traversal(
     ax.set_ylim(lo[1] - pad, hi[1] + pad)
     ax.set_aspect("equal")
 
+
+def _set_labels(
+    ax: Axes, network: Network, traversal: Traversal, title: str | None, handles: list
+) -> None:
+    """Set the two-line title, the legend and the axis labels (with the CRS unit)."""
     head = title if title is not None else f"{traversal.policy}: {traversal.status}"
     stats = (
         f"C = {traversal.cost:.2f}, L = {traversal.length:.2f}, "
@@ -217,7 +284,6 @@ def plot_traversal(
         unit = network.crs.axis_info[0].unit_name if network.crs.axis_info else ""
         ax.set_xlabel(f"x ({unit})" if unit else "x")
         ax.set_ylabel(f"y ({unit})" if unit else "y")
-    return fig
 
 
 def save_png(fig: Figure, path: str | os.PathLike, *, dpi: int = 150) -> Path:

@@ -59,15 +59,34 @@ class Window:
     def rectangle(
         cls, xmin: float, ymin: float, xmax: float, ymax: float, *, crs: Any = None
     ) -> Window:
-        """Axis-aligned rectangle ``[xmin, xmax] × [ymin, ymax]``."""
+        """Build the axis-aligned rectangle ``[xmin, xmax] × [ymin, ymax]``.
+
+        Parameters
+        ----------
+        xmin, ymin, xmax, ymax : float
+            Finite bounds with ``xmin < xmax`` and ``ymin < ymax``.
+        crs : pyproj.CRS-like, optional
+            Its CRS (projected); default a local frame.
+
+        Returns
+        -------
+        Window
+
+        Raises
+        ------
+        oopgis.errors.WindowError
+            Non-finite or empty bounds.
+        """
         if not (np.isfinite([xmin, ymin, xmax, ymax]).all() and xmax > xmin and ymax > ymin):
             msg = f"rectangle bounds ({xmin}, {ymin}, {xmax}, {ymax}) need xmin < xmax, ymin < ymax"
             raise WindowError(msg)
         return cls(shapely.box(xmin, ymin, xmax, ymax), crs=crs)
 
     @classmethod
-    def from_geometry(cls, geometry: BaseGeometry, *, crs: Any = None, project: bool = False):
-        """Window from any shapely (Multi)Polygon.
+    def from_geometry(
+        cls, geometry: BaseGeometry, *, crs: Any = None, project: bool = False
+    ) -> Window:
+        """Build a window from any shapely (Multi)Polygon.
 
         Parameters
         ----------
@@ -78,6 +97,17 @@ class Window:
         project : bool
             When ``crs`` is geographic, project the window to its local UTM zone instead of
             raising :class:`~oopgis.errors.CRSError`.
+
+        Returns
+        -------
+        Window
+
+        Raises
+        ------
+        oopgis.errors.WindowError
+            Not a valid (Multi)Polygon of positive area.
+        oopgis.errors.CRSError
+            A geographic ``crs`` without ``project``.
         """
         crs = as_crs(crs)
         if crs is not None and crs.is_geographic and project:
@@ -95,7 +125,28 @@ class Window:
         crs: Any = None,
         quad_segs: int = 64,
     ) -> Window:
-        """Ring between radii ``r_inner`` (>= 0) and ``r_outer`` around ``center``."""
+        """Build the ring between radii ``r_inner`` (>= 0) and ``r_outer`` around ``center``.
+
+        Parameters
+        ----------
+        center : tuple of float
+            ``(x, y)`` centre.
+        r_inner, r_outer : float
+            Radii, ``0 <= r_inner < r_outer``; ``r_inner = 0`` gives a disk.
+        crs : pyproj.CRS-like, optional
+            Its CRS (projected); default a local frame.
+        quad_segs : int
+            Segments per quarter circle of the polygonal approximation.
+
+        Returns
+        -------
+        Window
+
+        Raises
+        ------
+        oopgis.errors.WindowError
+            Bad radii.
+        """
         if not (0 <= r_inner < r_outer and np.isfinite(r_outer)):
             msg = f"annulus needs 0 <= r_inner < r_outer, got {r_inner}, {r_outer}"
             raise WindowError(msg)
@@ -119,7 +170,23 @@ class Window:
     ) -> Window:
         """Scale a region about its centroid by ``factor`` in (0, 1] (a homothetic subregion).
 
-        ``bounds`` is ``(xmin, ymin, xmax, ymax)`` or a polygon (e.g. a network's hull).
+        Parameters
+        ----------
+        bounds : sequence of float or shapely geometry
+            ``(xmin, ymin, xmax, ymax)`` or a polygon (e.g. a network's hull).
+        factor : float
+            Scale factor in (0, 1].
+        crs : pyproj.CRS-like, optional
+            Its CRS (projected); default a local frame.
+
+        Returns
+        -------
+        Window
+
+        Raises
+        ------
+        oopgis.errors.WindowError
+            A factor outside (0, 1], or bad bounds.
         """
         if not 0 < factor <= 1:
             msg = f"homothetic factor must lie in (0, 1], got {factor}"
@@ -140,7 +207,7 @@ class Window:
     def from_file(
         cls, path: str | Path, *, layer: str | int | None = None, to_crs: Any = None
     ) -> Window:
-        """Union of the polygons of a vector layer, reprojected to ``to_crs`` (or local UTM).
+        """Read the union of the polygons of a vector layer, in ``to_crs`` (or local UTM).
 
         Parameters
         ----------
@@ -151,6 +218,17 @@ class Window:
         to_crs : pyproj.CRS-like, optional
             Target CRS (e.g. the network's). Default: the layer's CRS, or its local UTM zone when
             that is geographic.
+
+        Returns
+        -------
+        Window
+
+        Raises
+        ------
+        oopgis.errors.InputFileError
+            Missing or unreadable file, or no polygon features.
+        oopgis.errors.CRSError
+            A geographic ``to_crs``, or a ``to_crs`` for a layer that declares no CRS.
         """
         import pyogrio
 
@@ -171,11 +249,18 @@ class Window:
         geom = _polygonal(geom)
         src = as_crs(df.crs)
         if to_crs is not None:
-            return (
-                cls(geom, crs=src).to_crs(to_crs)
-                if src is not None and not src.is_geographic
-                else reproject(geom, src, as_crs(to_crs))
-            )
+            if src is not None and not src.is_geographic:
+                return cls(geom, crs=src).to_crs(to_crs)
+            dst = as_crs(to_crs)
+            assert dst is not None  # as_crs maps only None to None
+            _check_projected(dst)
+            if src is None:
+                msg = (
+                    f"window file {str(path)!r} declares no CRS, so it cannot be reprojected "
+                    f"to {crs_name(dst)}"
+                )
+                raise CRSError(msg)
+            return reproject(geom, src, dst)
         if src is not None and src.is_geographic:
             return _project_to_utm(geom, src)
         return cls(geom, crs=src)
@@ -203,19 +288,56 @@ class Window:
     @property
     def bounds(self) -> tuple[float, float, float, float]:
         """``(xmin, ymin, xmax, ymax)``."""
-        return tuple(float(v) for v in self.geometry.bounds)
+        xmin, ymin, xmax, ymax = self.geometry.bounds
+        return float(xmin), float(ymin), float(xmax), float(ymax)
 
     def contains(self, xy: np.ndarray) -> np.ndarray:
-        """Boolean mask of the points ``xy`` (``(k, 2)``) inside the closed window."""
+        """Return the boolean mask of the points ``xy`` inside the closed window.
+
+        Parameters
+        ----------
+        xy : numpy.ndarray
+            ``(k, 2)`` points.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(k,)`` bool.
+        """
         xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
         return shapely.intersects_xy(self.geometry, xy[:, 0], xy[:, 1])
 
     def dilate(self, distance: float) -> Window:
-        """Window grown by ``distance`` (spatstat ``dilation``)."""
+        """Grow the window by ``distance`` (spatstat ``dilation``).
+
+        Parameters
+        ----------
+        distance : float
+            Buffer distance in CRS units.
+
+        Returns
+        -------
+        Window
+        """
         return Window(self.geometry.buffer(distance), crs=self.crs)
 
     def to_crs(self, crs: Any) -> Window:
-        """Reproject to ``crs`` (must be projected)."""
+        """Reproject to ``crs`` (must be projected).
+
+        Parameters
+        ----------
+        crs : pyproj.CRS-like or None
+            Target CRS; ``None`` only for a window already without CRS.
+
+        Returns
+        -------
+        Window
+
+        Raises
+        ------
+        oopgis.errors.CRSError
+            Reprojecting from or to no CRS, or to a geographic CRS.
+        """
         target = as_crs(crs)
         if self.crs is None or target is None:
             if self.crs == target:
@@ -256,15 +378,37 @@ def _polygonal(geom: BaseGeometry) -> BaseGeometry:
 
 
 def reproject(geom: BaseGeometry, src: pyproj.CRS, dst: pyproj.CRS) -> Window:
-    """A window from ``geom`` in ``src``, densified and reprojected to the projected ``dst``."""
-    if dst.is_geographic:
-        msg = f"target CRS {dst.name!r} is geographic; windows need a projected CRS"
-        raise CRSError(msg)
+    """Build a window from ``geom`` in ``src``, densified and reprojected to the projected ``dst``.
+
+    Parameters
+    ----------
+    geom : shapely geometry
+        A (Multi)Polygon in ``src`` coordinates.
+    src, dst : pyproj.CRS
+        Source CRS, and the projected target CRS.
+
+    Returns
+    -------
+    Window
+
+    Raises
+    ------
+    oopgis.errors.CRSError
+        A geographic ``dst``.
+    """
+    _check_projected(dst)
     tr = pyproj.Transformer.from_crs(src, dst, always_xy=True)
     # densify first so straight edges in one CRS stay faithful in the other
     dens = shapely.segmentize(geom, max(geom.length / 1000.0, 1e-9))
     out = shapely.transform(dens, lambda xy: np.column_stack(tr.transform(xy[:, 0], xy[:, 1])))
     return Window(shapely.make_valid(out), crs=dst)
+
+
+def _check_projected(dst: pyproj.CRS) -> None:
+    """Raise CRSError when the target CRS ``dst`` is geographic."""
+    if dst.is_geographic:
+        msg = f"target CRS {dst.name!r} is geographic; windows need a projected CRS"
+        raise CRSError(msg)
 
 
 def _project_to_utm(geom: BaseGeometry, src: pyproj.CRS) -> Window:
@@ -305,6 +449,11 @@ class LineSupport(Window):
 
     def __post_init__(self) -> None:
         super().__post_init__()
+        # straight pieces a + t·d of the lines, set once here (frozen)
+        self._a: np.ndarray
+        self._d: np.ndarray
+        self._seglen: np.ndarray
+        self._cum: np.ndarray
         lines = self.lines
         if lines is None or not isinstance(lines, (shapely.LineString, shapely.MultiLineString)):
             kind = getattr(lines, "geom_type", type(lines).__name__)
@@ -334,7 +483,7 @@ class LineSupport(Window):
 
     @classmethod
     def from_network(cls, network: Any, window: Window | None = None) -> LineSupport:
-        """The edges of ``network`` (their real geometry) clipped to ``window``.
+        """Clip the edges of ``network`` (their real geometry) to ``window``.
 
         Parameters
         ----------
@@ -389,19 +538,45 @@ class LineSupport(Window):
         return float(self._cum[-1])
 
     @property
+    def pieces(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The straight pieces ``a + t·d`` of the lines: ``(cum, a, d, seglen)`` arrays.
+
+        ``cum`` is the cumulative length at each piece's end; compiled samplers take these.
+        """
+        return self._cum, self._a, self._d, self._seglen
+
+    @property
     def is_rectangle(self) -> bool:
         """Always False: spots are drawn on the lines, never in the rectangle."""
         return False
 
     def window(self) -> Window:
-        """The insertion window alone, as a plain :class:`Window`."""
+        """Return the insertion window alone, as a plain :class:`Window`.
+
+        Returns
+        -------
+        Window
+            The polygon and CRS, without the lines.
+        """
         return Window(self.geometry, crs=self.crs)
 
     def sample_uniform(self, n: int, rng: np.random.Generator) -> np.ndarray:
-        """``n`` independent points uniform by length on the lines (``(n, 2)``).
+        """Draw ``n`` independent points uniform by length on the lines.
 
         One ``rng.random(n)`` draw: point ``i`` sits at arc length ``u_i · length`` along the
         concatenated pieces.
+
+        Parameters
+        ----------
+        n : int
+            Number of points.
+        rng : numpy.random.Generator
+            The source of randomness.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(n, 2)`` points.
         """
         if n == 0:
             return np.zeros((0, 2))
@@ -414,13 +589,42 @@ class LineSupport(Window):
         return self._a[k] + frac[:, None] * self._d[k]
 
     def contains(self, xy: np.ndarray, *, tolerance: float = 1e-6) -> np.ndarray:
-        """Boolean mask of the points ``xy`` lying on the lines (within ``tolerance``)."""
+        """Return the boolean mask of the points ``xy`` lying on the lines.
+
+        Parameters
+        ----------
+        xy : numpy.ndarray
+            ``(k, 2)`` points.
+        tolerance : float
+            Largest distance to the lines (CRS units).
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(k,)`` bool: within ``tolerance`` of the lines and inside the window.
+        """
         xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
         pts = shapely.points(xy)
         return shapely.dwithin(self.lines, pts, tolerance) & super().contains(xy)
 
     def dilate(self, distance: float) -> LineSupport:
-        """The support on the window grown by ``distance``: the source lines clipped again."""
+        """Grow the window by ``distance`` and clip the source lines to it again.
+
+        Parameters
+        ----------
+        distance : float
+            Buffer distance in CRS units.
+
+        Returns
+        -------
+        LineSupport
+            Cached per distance.
+
+        Raises
+        ------
+        oopgis.errors.WindowError
+            When the support keeps no source lines.
+        """
         if self.source_lines is None:
             msg = "this line support keeps no source lines, so it cannot be dilated"
             raise WindowError(msg)
@@ -434,9 +638,22 @@ class LineSupport(Window):
     def pieces_in_disk(
         self, center: tuple[float, float], radius: float
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The parts of the lines inside the closed disk: ``(start, vector, length)`` arrays.
+        """Return the parts of the lines inside the closed disk.
 
         Each straight piece meets a disk in at most one sub-segment (the disk is convex).
+
+        Parameters
+        ----------
+        center : tuple of float
+            ``(x, y)`` centre of the disk.
+        radius : float
+            Its radius.
+
+        Returns
+        -------
+        start, vector, length : numpy.ndarray
+            ``(m, 2)`` starts and ``(m, 2)`` vectors of the sub-segments, and their ``(m,)``
+            lengths.
         """
         a, d, ll = self._a, self._d, self._seglen
         f = a - np.asarray(center, dtype=np.float64)
@@ -459,5 +676,15 @@ class LineSupport(Window):
 
 
 def measure(window: Window) -> float:
-    """The sampling measure of a support: length for a :class:`LineSupport`, else area."""
+    """Return the sampling measure of a support: length for a :class:`LineSupport`, else area.
+
+    Parameters
+    ----------
+    window : Window
+        A window or a line support.
+
+    Returns
+    -------
+    float
+    """
     return window.length if isinstance(window, LineSupport) else window.area

@@ -8,6 +8,7 @@ import json
 import math
 import numbers
 import os
+import sys
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -217,7 +218,24 @@ class Design:
     # -- construction and identity ----------------------------------------------------------------
     @classmethod
     def from_dict(cls, data: Mapping) -> Design:
-        """Build a design from a mapping shaped like the TOML file (validated)."""
+        """Build a design from a mapping shaped like the TOML file (validated).
+
+        Parameters
+        ----------
+        data : Mapping
+            The design's keys: ``pattern``, ``composition``, ``grid``, ``replications`` and
+            ``seed`` (required), and the optional ones of the TOML format; the ``obstacles``
+            table holds the :class:`Obstacles` fields (lists are read as tuples).
+
+        Returns
+        -------
+        Design
+
+        Raises
+        ------
+        oopgis.errors.DesignError
+            Not a table, unknown or missing keys, or bad values; the message names the key.
+        """
         if not isinstance(data, Mapping):
             raise DesignError(f"a design must be a table of keys, got {type(data).__name__}")
         _unknown("", data, _TOP_KEYS)
@@ -231,11 +249,21 @@ class Design:
             raise _fail("obstacles", "must be a table")
         _unknown("obstacles", obs, _OBSTACLE_KEYS)
         kw = {k: data[k] for k in data if k != "obstacles"}
-        ob = Obstacles(**{k: (tuple(v) if isinstance(v, list) else v) for k, v in obs.items()})
+        ob_kw: dict[str, Any] = {
+            k: (tuple(v) if isinstance(v, list) else v) for k, v in obs.items()
+        }
+        ob = Obstacles(**ob_kw)
         return cls(obstacles=ob, **kw)
 
     def to_dict(self) -> dict:
-        """The design as plain data (the TOML file's shape; JSON-serialisable)."""
+        """Return the design as plain data (the TOML file's shape; JSON-serialisable).
+
+        Returns
+        -------
+        dict
+            Top-level keys, with ``grid``, ``parameters``, ``obstacles`` and ``network``
+            tables of lists and numbers; :meth:`from_dict` reads it back.
+        """
         ob = self.obstacles
         obs = {
             "radius": ob.radius,
@@ -265,8 +293,10 @@ class Design:
 
     @property
     def fingerprint(self) -> str:
-        """SHA-256 of everything that determines the rows (not the name, description or chunk
-        size)."""
+        """SHA-256 of everything that determines the rows.
+
+        The name, the description and the chunk size do not enter it.
+        """
         d = self.to_dict()
         for k in ("name", "description", "chunk_size"):
             d.pop(k, None)
@@ -290,7 +320,23 @@ class Design:
         return (*self.grid, *(k for k in self.parameters if k not in self.grid))
 
     def cell(self, index: int) -> dict:
-        """Parameters of cell ``index`` (canonical order), fixed parameters included."""
+        """Return the parameters of cell ``index`` (canonical order), fixed parameters included.
+
+        Parameters
+        ----------
+        index : int
+            Cell index, ``0 <= index < n_cells``.
+
+        Returns
+        -------
+        dict
+            Parameter name → value, in :attr:`columns` order.
+
+        Raises
+        ------
+        oopgis.errors.DesignError
+            When ``index`` is outside the grid.
+        """
         if not 0 <= index < self.n_cells:
             msg = f"cell index {index} is outside 0..{self.n_cells - 1}"
             raise DesignError(msg)
@@ -303,7 +349,13 @@ class Design:
         return {k: out[k] for k in self.columns}
 
     def cells(self) -> Iterator[dict]:
-        """Every cell's parameters, in canonical order."""
+        """Yield every cell's parameters, in canonical order.
+
+        Yields
+        ------
+        dict
+            Parameter name → value: the grid's combination, then the fixed parameters.
+        """
         fixed = {k: v for k, v in self.parameters.items() if k not in self.grid}
         for combo in itertools.product(*self.grid.values()):
             yield {**dict(zip(self.grid, combo, strict=True)), **fixed}
@@ -315,10 +367,29 @@ def _listify(v: Any) -> Any:
 
 def _validate(d: dict) -> dict:
     """Check a design's plain-data form; return normalised grid, parameters, obstacles, network."""
+    pattern, comp = _check_choices(d)
+    _check_run(d)
+    grid, params = d["grid"], d["parameters"]
+    _check_tables(grid, params)
+    allowed = _allowed(pattern, comp)
+    hint = f"{pattern} with composition {comp!r} takes {', '.join(allowed)}"
+    out_grid = _check_grid(grid, allowed, hint)
+    out_params = _check_parameters(params, allowed, hint, out_grid)
+    _check_counts(pattern, comp, out_grid, out_params, d["replications"])
+    given = set(out_grid) | set(out_params)
+    return {
+        "grid": out_grid,
+        "parameters": out_params,
+        "obstacles": _check_obstacles(d["obstacles"], given),
+        "network": _check_network(d["network"]),
+    }
+
+
+def _check_choices(d: dict) -> tuple[str, str]:
+    """Check the pattern, composition, mode and policy; return the pattern and composition."""
     pattern = d["pattern"]
     if not isinstance(pattern, str) or pattern.lower() not in PATTERNS:
         raise _fail("pattern", f"unknown pattern {pattern!r}; choose one of {', '.join(PATTERNS)}")
-    pattern = pattern.lower()
     comp = d["composition"]
     if comp not in COMPOSITIONS:
         raise _fail("composition", f"must be one of {', '.join(COMPOSITIONS)}, got {comp!r}")
@@ -326,6 +397,11 @@ def _validate(d: dict) -> dict:
         raise _fail("mode", f"must be 'single' or 'independent', got {d['mode']!r}")
     if d["policy"] not in _POLICIES:
         raise _fail("policy", f"must be one of {', '.join(_POLICIES)}, got {d['policy']!r}")
+    return pattern.lower(), comp
+
+
+def _check_run(d: dict) -> None:
+    """Check the replications, seed, chunk size and labels."""
     for key, lo in (("replications", 1), ("seed", 0)):
         v = d[key]
         if not _is_int(v) or v < lo:
@@ -336,18 +412,27 @@ def _validate(d: dict) -> dict:
         if not isinstance(d[key], str):
             raise _fail(key, f"must be a string, got {d[key]!r}")
 
-    counts = () if pattern in CLUSTER else COUNT_PARAMS[comp]
-    if pattern in CLUSTER and comp == "mixed":
-        counts = ("true_share",)
-    allowed = (*PATTERN_PARAMS[pattern], *counts, "radius", "cost")
-    grid, params = d["grid"], d["parameters"]
+
+def _check_tables(grid: Any, params: Any) -> None:
+    """Check that the grid and the fixed parameters are tables, and the grid is not empty."""
     if not isinstance(grid, Mapping):
         raise _fail("grid", "must be a table of parameter = [values]")
     if not isinstance(params, Mapping):
         raise _fail("parameters", "must be a table of parameter = value")
     if not grid:
         raise _fail("grid", "is empty; give at least one parameter with a list of values")
-    hint = f"{pattern} with composition {comp!r} takes {', '.join(allowed)}"
+
+
+def _allowed(pattern: str, comp: str) -> tuple[str, ...]:
+    """Return the parameters a design of ``pattern`` and composition ``comp`` may set."""
+    counts = () if pattern in CLUSTER else COUNT_PARAMS[comp]
+    if pattern in CLUSTER and comp == "mixed":
+        counts = ("true_share",)
+    return (*PATTERN_PARAMS[pattern], *counts, "radius", "cost")
+
+
+def _check_grid(grid: Mapping, allowed: tuple[str, ...], hint: str) -> dict[str, tuple]:
+    """Check the grid's keys and values; return it with a tuple of checked values per key."""
     out_grid = {}
     for k, vals in grid.items():
         if k not in allowed:
@@ -361,6 +446,13 @@ def _validate(d: dict) -> dict:
         if len(set(vals)) != len(vals):
             raise _fail(f"grid.{k}", f"repeats a value: {vals}")
         out_grid[k] = tuple(vals)
+    return out_grid
+
+
+def _check_parameters(
+    params: Mapping, allowed: tuple[str, ...], hint: str, out_grid: Mapping
+) -> dict[str, int | float]:
+    """Check the fixed parameters (none may also be a grid key); return their checked values."""
     out_params = {}
     for k, v in params.items():
         if k not in allowed:
@@ -368,70 +460,96 @@ def _validate(d: dict) -> dict:
         if k in out_grid:
             raise _fail(f"parameters.{k}", "is also a grid parameter")
         out_params[k] = _param_value(f"parameters.{k}", k, v)
-    given = set(out_grid) | set(out_params)
+    return out_params
 
-    # counts: exactly what the composition needs
-    where = lambda k: f"grid.{k}" if k in out_grid else f"parameters.{k}"  # noqa: E731
+
+def _check_counts(
+    pattern: str, comp: str, out_grid: Mapping, out_params: Mapping, replications: int
+) -> None:
+    """Check the counts, the required parameters and the trial count of checked grid values."""
+    given = set(out_grid) | set(out_params)
     if pattern not in CLUSTER:
-        if comp == "false" and "n_false" not in given:
-            raise _fail("grid.n_false", "missing: a false-only design needs n_false")
-        if comp == "true" and "n_true" not in given:
-            raise _fail("grid.n_true", "missing: a true-only design needs n_true")
-        if comp == "mixed":
-            ok = {
-                frozenset({"n", "n_true"}),
-                frozenset({"n", "true_share"}),
-                frozenset({"n_true", "n_false"}),
-            }
-            have = frozenset(given & {"n", "n_true", "n_false", "true_share"})
-            if have not in ok:
-                raise _fail(
-                    "grid.n",
-                    "a mixed design needs n with n_true or true_share, or "
-                    f"n_true with n_false; got {sorted(have) or 'none'}",
-                )
+        _check_composition_counts(comp, given)
     need = _REGISTRY[pattern].required
     for k in need:
         if k not in given:
             raise _fail(f"grid.{k}", f"missing: a {pattern} design needs {' and '.join(need)}")
-    n_trials = math.prod(len(v) for v in out_grid.values()) * d["replications"]
+    n_trials = math.prod(len(v) for v in out_grid.values()) * replications
     if n_trials > MAX_TRIALS:
         raise _fail("replications", f"the design has {n_trials} trials, over {MAX_TRIALS}")
     if "n" in given and "n_true" in given:
-        for n in out_grid.get("n", (out_params.get("n"),)):
-            for nt in out_grid.get("n_true", (out_params.get("n_true"),)):
-                if nt > n:
-                    raise _fail(where("n_true"), f"n_true = {nt} exceeds n = {n}")
+        _check_n_true(out_grid, out_params)
 
-    # obstacles
-    ob = d["obstacles"]
+
+def _check_composition_counts(comp: str, given: set) -> None:
+    """Check that a counted pattern's design gives exactly the counts its composition needs."""
+    if comp == "false" and "n_false" not in given:
+        raise _fail("grid.n_false", "missing: a false-only design needs n_false")
+    if comp == "true" and "n_true" not in given:
+        raise _fail("grid.n_true", "missing: a true-only design needs n_true")
+    if comp == "mixed":
+        ok = {
+            frozenset({"n", "n_true"}),
+            frozenset({"n", "true_share"}),
+            frozenset({"n_true", "n_false"}),
+        }
+        have = frozenset(given & {"n", "n_true", "n_false", "true_share"})
+        if have not in ok:
+            raise _fail(
+                "grid.n",
+                "a mixed design needs n with n_true or true_share, or "
+                f"n_true with n_false; got {sorted(have) or 'none'}",
+            )
+
+
+def _check_n_true(out_grid: Mapping, out_params: Mapping) -> None:
+    """Check that no combination of ``n`` and ``n_true`` has ``n_true > n``."""
+    where = "grid.n_true" if "n_true" in out_grid else "parameters.n_true"
+    for n in out_grid.get("n", (out_params.get("n"),)):
+        for nt in out_grid.get("n_true", (out_params.get("n_true"),)):
+            if nt > n:
+                raise _fail(where, f"n_true = {nt} exceeds n = {n}")
+
+
+def _check_obstacles(ob: Mapping, given: set) -> Obstacles:
+    """Check the obstacles table against the parameters ``given``; return it as Obstacles."""
     radius = _param_value("obstacles.radius", "radius", ob["radius"])
     cost = _param_value("obstacles.cost", "cost", ob["cost"])
-    radii, costs = ob.get("radii"), ob.get("costs")
+    radii, costs = _check_radii(ob.get("radii"), ob.get("costs"), given)
+    return Obstacles(
+        radius=radius,
+        cost=cost,
+        radii=radii,
+        costs=costs,
+        true_beta=_pair("obstacles.true_beta", ob["true_beta"]),
+        false_beta=_pair("obstacles.false_beta", ob["false_beta"]),
+    )
+
+
+def _check_radii(
+    radii: Any, costs: Any, given: set
+) -> tuple[tuple[float, ...] | None, tuple[float, ...] | None]:
+    """Check a radius set and its paired costs (both ``None``, or one cost per radius)."""
     if (radii is None) != (costs is None):
         raise _fail(
             "obstacles.costs" if costs is None else "obstacles.radii",
             "radii and costs go together (one cost per radius)",
         )
-    if radii is not None:
-        if not isinstance(radii, (list, tuple)) or not radii:
-            raise _fail("obstacles.radii", f"must be a non-empty list, got {radii!r}")
-        if not isinstance(costs, (list, tuple)) or len(costs) != len(radii):
-            raise _fail("obstacles.costs", f"must list one cost per radius ({len(radii)})")
-        radii = tuple(_param_value("obstacles.radii", "radius", v) for v in radii)
-        costs = tuple(_param_value("obstacles.costs", "cost", v) for v in costs)
-        if "radius" in given or "cost" in given:
-            raise _fail("obstacles.radii", "cannot be combined with a radius or cost parameter")
-    obstacles = {
-        "radius": radius,
-        "cost": cost,
-        "radii": radii,
-        "costs": costs,
-        "true_beta": _pair("obstacles.true_beta", ob["true_beta"]),
-        "false_beta": _pair("obstacles.false_beta", ob["false_beta"]),
-    }
+    if radii is None:
+        return None, None
+    if not isinstance(radii, (list, tuple)) or not radii:
+        raise _fail("obstacles.radii", f"must be a non-empty list, got {radii!r}")
+    if not isinstance(costs, (list, tuple)) or len(costs) != len(radii):
+        raise _fail("obstacles.costs", f"must list one cost per radius ({len(radii)})")
+    out_radii = tuple(_param_value("obstacles.radii", "radius", v) for v in radii)
+    out_costs = tuple(_param_value("obstacles.costs", "cost", v) for v in costs)
+    if "radius" in given or "cost" in given:
+        raise _fail("obstacles.radii", "cannot be combined with a radius or cost parameter")
+    return out_radii, out_costs
 
-    net = d["network"]
+
+def _check_network(net: Any) -> dict:
+    """Check the network table (a lattice and its keywords); return it normalised."""
     if not isinstance(net, Mapping):
         raise _fail("network", "must be a table")
     _unknown("network", net, _NETWORK_KEYS)
@@ -453,12 +571,7 @@ def _validate(d: dict) -> dict:
             if not _is_real(net[key]) or not net[key] >= 0:
                 raise _fail(f"network.{key}", f"must be a number >= 0, got {net[key]!r}")
             net[key] = float(net[key])
-    return {
-        "grid": out_grid,
-        "parameters": out_params,
-        "obstacles": Obstacles(**obstacles),
-        "network": net,
-    }
+    return net
 
 
 def load_design(path: str | os.PathLike) -> Design:
@@ -480,10 +593,10 @@ def load_design(path: str | os.PathLike) -> Design:
         Unreadable or invalid TOML, unknown keys, missing fields or bad values; the one-line
         message names the key.
     """
-    try:
+    if sys.version_info >= (3, 11):
         import tomllib
-    except ModuleNotFoundError:  # Python 3.10
-        import tomli as tomllib  # type: ignore[no-redef]
+    else:  # Python 3.10
+        import tomli as tomllib
 
     try:
         p = design_file(path)

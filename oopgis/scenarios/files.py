@@ -24,6 +24,19 @@ else:  # pragma: no cover
 
 __all__ = ["CaseStudy", "load_scenario"]
 
+#: The top-level keys of a scenario file.
+_KNOWN_KEYS = {
+    "name",
+    "description",
+    "seed",
+    "network",
+    "route",
+    "window",
+    "obstacles",
+    "placements",
+    "reference",
+}
+
 
 @dataclass(frozen=True)
 class CaseStudy:
@@ -58,7 +71,24 @@ class CaseStudy:
     path: Path | None = None
 
     def composition(self, placement: str) -> Composition | None:
-        """The composition of a placement (``None`` for the obstacle-free baseline)."""
+        """Build the composition of a placement (``None`` for the obstacle-free baseline).
+
+        Parameters
+        ----------
+        placement : str
+            A key of :attr:`placements`.
+
+        Returns
+        -------
+        Composition or None
+            The placement's :func:`~oopgis.obstacles.build_composition` on the scenario's
+            window; ``None`` for ``pattern = "none"``.
+
+        Raises
+        ------
+        oopgis.errors.InvalidParameterError
+            Unknown placement, or parameters the pattern does not take.
+        """
         if placement not in self.placements:
             msg = f"unknown placement {placement!r}; the file has {sorted(self.placements)}"
             raise InvalidParameterError(msg)
@@ -79,9 +109,8 @@ def load_scenario(path: str | Path, *, data_dir: str | Path | None = None) -> Ca
     nodes, ``crs``, ``max_snap``), ``[window]`` (``file`` | ``bbox`` + ``crs`` |
     ``path_buffer`` | ``factor``, and ``on_network``, ``keep_clear``), ``[obstacles]``
     (``radius``, ``cost``, ``penalty_factor``, ``sensor = [a_T, b_T, a_F, b_F]``),
-    ``[placements.NAME]``
-    (``pattern`` and its parameters), ``[reference]`` (free-form), ``name``, ``description``,
-    ``seed``.
+    ``[placements.NAME]`` (``pattern`` and its parameters), ``[reference]`` (free-form),
+    ``name``, ``description``, ``seed``.
 
     Parameters
     ----------
@@ -93,49 +122,22 @@ def load_scenario(path: str | Path, *, data_dir: str | Path | None = None) -> Ca
     Returns
     -------
     CaseStudy
+
+    Raises
+    ------
+    oopgis.errors.InputFileError
+        Missing or unreadable file, unknown keys, a missing table, a bad ``[network]`` key or
+        a placement without a pattern.
+    oopgis.errors.OopgisError
+        Errors of the network, the endpoints, the window or a placement (e.g.
+        :class:`~oopgis.errors.NetworkError`, :class:`~oopgis.errors.WindowError`).
     """
     path = scenario_file(path)
-    try:
-        spec = tomllib.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        msg = f"scenario file {str(path)!r} does not exist"
-        raise InputFileError(msg) from None
-    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
-        msg = f"cannot read scenario file {str(path)!r}: {exc}"
-        raise InputFileError(msg) from None
+    spec = _read_spec(path)
     base = Path(data_dir) if data_dir is not None else path.parent
-    known = {"name", "description", "seed", "network", "route", "window", "obstacles",
-             "placements", "reference"}  # fmt: skip
-    stray = sorted(set(spec) - known)
-    if stray:
-        msg = f"scenario file {str(path)!r}: unknown key(s) {', '.join(stray)}"
-        raise InputFileError(msg)
-    try:
-        net_spec = dict(spec["network"])
-        route = dict(spec["route"])
-    except KeyError as exc:
-        msg = f"scenario file {str(path)!r} lacks the [{exc.args[0]}] table"
-        raise InputFileError(msg) from None
-    for key in ("polygon", "osm_file", "graphml", "lines", "raster"):
-        if key in net_spec:
-            net_spec[key] = _resolve(base, net_spec[key])
-    for key in ("point", "bbox"):
-        if key in net_spec:
-            net_spec[key] = tuple(net_spec[key])
-    try:
-        network = load_network(**net_spec)
-    except TypeError as exc:
-        msg = f"scenario file {str(path)!r}: bad [network] key: {exc}"
-        raise InputFileError(msg) from None
-    crs = route.get("crs", "auto")
-    max_snap = route.get("max_snap")
-    snaps = []
-    for key in ("from", "to"):
-        if key not in route:
-            msg = f"scenario file {str(path)!r}: [route] needs {key!r}"
-            raise InputFileError(msg)
-        snaps.append(snap_point(network, tuple(route[key]), crs=crs, max_distance=max_snap,
-                                name=f"route.{key}"))  # fmt: skip
+    net_spec, route = _tables(spec, path)
+    network = _network(net_spec, base, path)
+    snaps = _snaps(network, route, path)
     win_spec = dict(spec.get("window", {}))
     window = None
     if "bbox" in win_spec:
@@ -161,11 +163,7 @@ def load_scenario(path: str | Path, *, data_dir: str | Path | None = None) -> Ca
         penalty_factor=obst.get("penalty_factor", 0.5),
         name=spec.get("name", path.stem),
     )
-    placements = {str(k): dict(v) for k, v in spec.get("placements", {}).items()}
-    for k, v in placements.items():
-        if "pattern" not in v:
-            msg = f"scenario file {str(path)!r}: placement {k!r} needs a pattern"
-            raise InputFileError(msg)
+    placements = _placements(spec, path)
     case = CaseStudy(
         name=str(spec.get("name", path.stem)),
         description=str(spec.get("description", "")),
@@ -179,6 +177,76 @@ def load_scenario(path: str | Path, *, data_dir: str | Path | None = None) -> Ca
     for k in placements:  # validate every placement now, not at the first realization
         case.composition(k)
     return case
+
+
+def _read_spec(path: Path) -> dict[str, Any]:
+    """Parse a scenario file and refuse unknown top-level keys."""
+    try:
+        spec = tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        msg = f"scenario file {str(path)!r} does not exist"
+        raise InputFileError(msg) from None
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
+        msg = f"cannot read scenario file {str(path)!r}: {exc}"
+        raise InputFileError(msg) from None
+    stray = sorted(set(spec) - _KNOWN_KEYS)
+    if stray:
+        msg = f"scenario file {str(path)!r}: unknown key(s) {', '.join(stray)}"
+        raise InputFileError(msg)
+    return spec
+
+
+def _tables(spec: dict[str, Any], path: Path) -> tuple[dict[str, Any], dict[str, Any]]:
+    """Return copies of the required ``[network]`` and ``[route]`` tables."""
+    try:
+        net_spec = dict(spec["network"])
+        route = dict(spec["route"])
+    except KeyError as exc:
+        msg = f"scenario file {str(path)!r} lacks the [{exc.args[0]}] table"
+        raise InputFileError(msg) from None
+    return net_spec, route
+
+
+def _network(net_spec: dict[str, Any], base: Path, path: Path) -> Network:
+    """Load the ``[network]`` table's network, its file paths resolved against ``base``."""
+    for key in ("polygon", "osm_file", "graphml", "lines", "raster"):
+        if key in net_spec:
+            net_spec[key] = _resolve(base, net_spec[key])
+    for key in ("point", "bbox"):
+        if key in net_spec:
+            net_spec[key] = tuple(net_spec[key])
+    try:
+        return load_network(**net_spec)
+    except TypeError as exc:
+        msg = f"scenario file {str(path)!r}: bad [network] key: {exc}"
+        raise InputFileError(msg) from None
+
+
+def _snaps(network: Network, route: dict[str, Any], path: Path) -> list[Snap]:
+    """Snap the ``[route]`` table's ``from`` and ``to`` points onto the network."""
+    crs = route.get("crs", "auto")
+    max_snap = route.get("max_snap")
+    snaps = []
+    for key in ("from", "to"):
+        if key not in route:
+            msg = f"scenario file {str(path)!r}: [route] needs {key!r}"
+            raise InputFileError(msg)
+        snaps.append(
+            snap_point(
+                network, tuple(route[key]), crs=crs, max_distance=max_snap, name=f"route.{key}"
+            )
+        )
+    return snaps
+
+
+def _placements(spec: dict[str, Any], path: Path) -> dict[str, dict]:
+    """Return the ``[placements]`` tables by name, each checked to name a pattern."""
+    placements = {str(k): dict(v) for k, v in spec.get("placements", {}).items()}
+    for k, v in placements.items():
+        if "pattern" not in v:
+            msg = f"scenario file {str(path)!r}: placement {k!r} needs a pattern"
+            raise InputFileError(msg)
+    return placements
 
 
 def _resolve(base: Path, value: str) -> Path:

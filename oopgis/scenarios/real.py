@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import Any, TypedDict
 
 import numpy as np
 
@@ -26,6 +26,15 @@ __all__ = ["SOURCES", "load_network", "real_scenario"]
 
 #: The network sources of :func:`load_network` (exactly one per call); the CLI options.
 SOURCES = ("place", "point", "bbox", "polygon", "osm_file", "graphml", "lines", "raster")
+
+
+class _OnlineOptions(TypedDict):
+    """Keywords shared by the online OpenStreetMap sources of :mod:`oopgis.sources.osm`."""
+
+    simplify: bool
+    retain_all: bool
+    cache_folder: str | Path | None
+    network_type: str
 
 
 def load_network(
@@ -54,8 +63,10 @@ def load_network(
     corner_cutting: bool = False,
     largest_component: bool = False,
 ) -> Network:
-    """Build a network from exactly one source (the CLI's ``--place``, ``--point``/``--dist``,
-    ``--bbox``, ``--polygon``, ``--osm-file``, ``--graphml``, ``--lines``, ``--raster``).
+    """Build a network from exactly one source.
+
+    The sources are the CLI's ``--place``, ``--point``/``--dist``, ``--bbox``, ``--polygon``,
+    ``--osm-file``, ``--graphml``, ``--lines`` and ``--raster``.
 
     Parameters
     ----------
@@ -83,6 +94,13 @@ def load_network(
     Returns
     -------
     Network
+
+    Raises
+    ------
+    oopgis.errors.InvalidParameterError
+        When not exactly one source is given.
+    oopgis.errors.OopgisError
+        The source's own errors (see each ``network_from_*`` function).
     """
     from ..sources import lines as _lines
     from ..sources import osm
@@ -96,8 +114,12 @@ def load_network(
         opts = ", ".join("--" + k.replace("_", "-") for k in SOURCES)
         msg = f"give exactly one network source ({opts}), got {len(given)}"
         raise InvalidParameterError(msg)
-    online = {"simplify": simplify, "retain_all": retain_all, "cache_folder": cache_folder,
-              "network_type": network_type or "all"}  # fmt: skip
+    online: _OnlineOptions = {
+        "simplify": simplify,
+        "retain_all": retain_all,
+        "cache_folder": cache_folder,
+        "network_type": network_type or "all",
+    }
     if place is not None:
         return osm.network_from_place(place, **online)
     if point is not None:
@@ -121,6 +143,7 @@ def load_network(
             cost_field=cost_field,
             largest_component=largest_component,
         )
+    assert raster is not None  # the one source given
     return _raster.network_from_raster(
         raster,
         passable=passable,
@@ -151,7 +174,7 @@ def real_scenario(
     point_crs: Any = "auto",
     name: str | None = None,
 ) -> Scenario:
-    """A :class:`~oopgis.scenarios.Scenario` on a real network.
+    """Build a :class:`~oopgis.scenarios.Scenario` on a real network.
 
     Parameters
     ----------
@@ -242,5 +265,3 @@ def _node(network: Network, v: Any, name: str, crs: Any, max_snap: float | None)
             raise InvalidParameterError(msg)
         return int(v)
     return snap_point(network, v, crs=crs, max_distance=max_snap, name=name).node
-
-

@@ -106,6 +106,38 @@ def network_from_lines(
     """
     import geopandas as gpd
 
+    tolerance = _check_options(tolerance, oneway, cost_mode)
+    if isinstance(path, gpd.GeoDataFrame):
+        df, shown = path, name or "line layer"
+    else:
+        df, shown = _read(Path(path), layer), str(path)
+    for field in (oneway_field, cost_field):
+        if field is not None and field not in df.columns:
+            msg = f"line layer {shown!r} has no field {field!r} (fields: {list(df.columns)})"
+            raise InputFileError(msg)
+    df, geoms, target = _metric_lines(df, shown, crs, to_crs)
+    if oneway_field is not None:
+        _check_oneway(df, shown, oneway_field, oneway)
+    cost = None if cost_field is None else _edge_costs(df, shown, cost_field)
+    G = _graph(geoms, tolerance, cost, cost_mode)
+    if G.number_of_edges() == 0:
+        msg = f"line layer {shown!r} gives no edge (every line closes on itself)"
+        raise InputFileError(msg)
+    G.remove_nodes_from([n for n in list(G.nodes) if G.degree(n) == 0])
+    if largest_component:
+        G = G.subgraph(max(nx.connected_components(G), key=len)).copy()
+    return Network.from_networkx(
+        G,
+        length="length",
+        crs=target,
+        name=name or Path(shown).name,
+        attribution=attribution,
+        heuristic="euclidean" if _straight_ok(G) else "none",
+    )
+
+
+def _check_options(tolerance: float, oneway: str, cost_mode: str) -> float:
+    """Check the scalar options of :func:`network_from_lines`; return the tolerance as a float."""
     tolerance = float(tolerance)
     if not (np.isfinite(tolerance) and tolerance >= 0):
         msg = f"tolerance must be a non-negative number of metres, got {tolerance!r}"
@@ -116,14 +148,14 @@ def network_from_lines(
     if cost_mode not in COST_MODES:
         msg = f"cost_mode must be one of {', '.join(COST_MODES)}, got {cost_mode!r}"
         raise InvalidParameterError(msg)
-    if isinstance(path, gpd.GeoDataFrame):
-        df, shown = path, name or "line layer"
-    else:
-        df, shown = _read(Path(path), layer), str(path)
-    for field in (oneway_field, cost_field):
-        if field is not None and field not in df.columns:
-            msg = f"line layer {shown!r} has no field {field!r} (fields: {list(df.columns)})"
-            raise InputFileError(msg)
+    return tolerance
+
+
+def _metric_lines(df: Any, shown: str, crs: Any, to_crs: Any) -> tuple[Any, np.ndarray, pyproj.CRS]:
+    """Keep the single-part lines of positive length, in the metric target CRS.
+
+    Returns the filtered frame, its 2D geometries and the target CRS.
+    """
     df = df[df.geometry.notna() & ~df.geometry.is_empty]
     df = df[df.geometry.geom_type.isin(["LineString", "MultiLineString"])]
     if df.empty:
@@ -145,31 +177,40 @@ def network_from_lines(
     if not len(geoms):
         msg = f"line layer {shown!r} has no line of positive length"
         raise InputFileError(msg)
+    return df, geoms, target
 
-    if oneway_field is not None:
-        flags = df[oneway_field].astype(str).str.strip().str.lower().isin(ONEWAY_TRUE)
-        k = int(flags.sum())
-        if k and oneway == "error":
-            msg = (
-                f"line layer {shown!r} has {k} one-way features ({oneway_field!r}); oopgis "
-                "networks are undirected: drop the one-way field to read them as two-way"
-            )
-            raise InputFileError(msg)
-        if k and oneway == "warn":
-            warnings.warn(
-                f"{k} one-way features of {shown!r} read as two-way: oopgis networks are "
-                "undirected",
-                OnewayWarning,
-                stacklevel=2,
-            )
 
-    cost = None
-    if cost_field is not None:
-        cost = np.asarray(df[cost_field], dtype=np.float64) if _numeric(df[cost_field]) else None
-        if cost is None or not (np.isfinite(cost).all() and cost.min() > 0):
-            msg = f"cost field {cost_field!r} of {shown!r} must hold finite numbers > 0"
-            raise InputFileError(msg)
+def _check_oneway(df: Any, shown: str, oneway_field: str, oneway: str) -> None:
+    """Refuse or warn about one-way features, as ``oneway`` says (they are read as two-way)."""
+    flags = df[oneway_field].astype(str).str.strip().str.lower().isin(ONEWAY_TRUE)
+    k = int(flags.sum())
+    if k and oneway == "error":
+        msg = (
+            f"line layer {shown!r} has {k} one-way features ({oneway_field!r}); oopgis "
+            "networks are undirected: drop the one-way field to read them as two-way"
+        )
+        raise InputFileError(msg)
+    if k and oneway == "warn":
+        warnings.warn(
+            f"{k} one-way features of {shown!r} read as two-way: oopgis networks are undirected",
+            OnewayWarning,
+            stacklevel=3,  # the caller of network_from_lines
+        )
 
+
+def _edge_costs(df: Any, shown: str, cost_field: str) -> np.ndarray:
+    """Return the cost field as floats, checked finite and > 0."""
+    cost = np.asarray(df[cost_field], dtype=np.float64) if _numeric(df[cost_field]) else None
+    if cost is None or not (np.isfinite(cost).all() and cost.min() > 0):
+        msg = f"cost field {cost_field!r} of {shown!r} must hold finite numbers > 0"
+        raise InputFileError(msg)
+    return cost
+
+
+def _graph(
+    geoms: np.ndarray, tolerance: float, cost: np.ndarray | None, cost_mode: str
+) -> nx.Graph:
+    """Snap the lines' endpoints into nodes and join them by the lines (rings dropped)."""
     # snap endpoints: single-linkage clusters within the tolerance
     first = shapely.get_coordinates(shapely.get_point(geoms, 0))
     last = shapely.get_coordinates(shapely.get_point(geoms, -1))
@@ -198,7 +239,17 @@ def network_from_lines(
         if cost is not None:
             w = cost[i] if cost_mode == "weight" else line.length * cost[i]
         best.setdefault((a, b), []).append((float(w), line))
-    new = n_nodes
+    _add_edges(G, best, n_nodes)
+    return G
+
+
+def _add_edges(
+    G: nx.Graph, best: dict[tuple[int, int], list[tuple[float, shapely.LineString]]], new: int
+) -> None:
+    """Add the lines between each pair of nodes: the lightest as an edge, the others split.
+
+    Every line but the lightest is split at its midpoint by a new node (numbered from ``new``).
+    """
     for (a, b), cands in best.items():
         cands.sort(key=lambda c: c[0])
         for j, (w, line) in enumerate(cands):
@@ -212,26 +263,18 @@ def network_from_lines(
             G.add_edge(a, new, geometry=first_half, length=w / 2)
             G.add_edge(new, b, geometry=second_half, length=w / 2)
             new += 1
-    if G.number_of_edges() == 0:
-        msg = f"line layer {shown!r} gives no edge (every line closes on itself)"
-        raise InputFileError(msg)
-    G.remove_nodes_from([n for n in list(G.nodes) if G.degree(n) == 0])
-    if largest_component:
-        G = G.subgraph(max(nx.connected_components(G), key=len)).copy()
-    # the Euclidean A* heuristic needs every weight >= the straight line between its ends
-    straight_ok = all(
+
+
+def _straight_ok(G: nx.Graph) -> bool:
+    """Whether every edge weight is >= the straight line between its ends.
+
+    The Euclidean A* heuristic needs it.
+    """
+    return all(
         d["length"]
         >= np.hypot(G.nodes[a]["x"] - G.nodes[b]["x"], G.nodes[a]["y"] - G.nodes[b]["y"])
         * (1 - 1e-9)
         for a, b, d in G.edges(data=True)
-    )
-    return Network.from_networkx(
-        G,
-        length="length",
-        crs=target,
-        name=name or Path(shown).name,
-        attribution=attribution,
-        heuristic="euclidean" if straight_ok else "none",
     )
 
 
@@ -258,6 +301,7 @@ def _numeric(series) -> bool:
 def _target_crs(df, src: pyproj.CRS, to_crs: Any) -> pyproj.CRS:
     if to_crs is not None:
         target = as_crs(to_crs)
+        assert target is not None  # as_crs maps only None to None
         if target.is_geographic:
             msg = f"target CRS {target.name!r} is geographic; networks need a metric CRS"
             raise CRSError(msg)
@@ -269,8 +313,10 @@ def _target_crs(df, src: pyproj.CRS, to_crs: Any) -> pyproj.CRS:
 
 
 def _clusters(points: np.ndarray, tolerance: float) -> np.ndarray:
-    """Labels ``0..k-1`` of the single-linkage clusters of points within ``tolerance``
-    (exact duplicates always merge), numbered by first appearance."""
+    """Label the single-linkage clusters of points within ``tolerance``.
+
+    Labels are ``0..k-1``, numbered by first appearance; exact duplicates always merge.
+    """
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import connected_components
     from scipy.spatial import cKDTree

@@ -98,15 +98,61 @@ def network_from_raster(
     oopgis.errors.NetworkError
         No passable cell.
     """
-    import rasterio
-
     path = Path(path)
+    _check_rule(passable, below, above, cost)
+    data, transform, src_crs = _read_band(path, band, crs)
+    values = np.asarray(data.filled(np.nan) if data.dtype.kind == "f" else data.data)
+    valid = ~np.ma.getmaskarray(data)
+    if values.dtype.kind == "f":
+        valid &= np.isfinite(values)
+    mask = _passable(values, valid, passable, below, above, cost)
+    rule = _rule_text(passable, below, above, cost)
+    if not mask.any():
+        msg = f"raster {str(path)!r} has no passable cell ({rule}, nodata excluded)"
+        raise NetworkError(msg)
+
+    height, width = mask.shape
+    rows, cols = np.nonzero(mask)
+    cell_id = rows.astype(np.int64) * width + cols
+    index = np.full(mask.shape, -1, dtype=np.int64)
+    index[rows, cols] = np.arange(len(rows))
+    pairs = _adjacency(mask, index, corner_cutting)
+    xy, target = _centres(transform, rows, cols, src_crs, to_crs)
+    length = np.hypot(*(xy[pairs[:, 1]] - xy[pairs[:, 0]]).T)
+    heuristic = "euclidean"
+    if cost:
+        c = values[rows, cols].astype(np.float64)
+        length = length * 0.5 * (c[pairs[:, 0]] + c[pairs[:, 1]])
+        if c.min() < 1:
+            heuristic = "none"
+    if largest_component:
+        xy, pairs, length, cell_id = _keep_largest(xy, pairs, length, cell_id)
+    return Network.from_arrays(
+        xy,
+        pairs,
+        length=length,
+        crs=target,
+        node_ids=cell_id,
+        heuristic=heuristic,
+        name=name or path.name,
+        attribution=attribution,
+    )
+
+
+def _check_rule(passable: Any, below: float | None, above: float | None, cost: bool) -> None:
+    """Refuse a missing passability rule, and passable values with a cost surface."""
     if passable is None and below is None and above is None and not cost:
         msg = "give a passability rule: passable values, below/above thresholds, or cost=True"
         raise InvalidParameterError(msg)
     if passable is not None and cost:
         msg = "passable values and cost=True exclude each other (a cost surface has values)"
         raise InvalidParameterError(msg)
+
+
+def _read_band(path: Path, band: int, crs: Any) -> tuple[np.ma.MaskedArray, Any, pyproj.CRS]:
+    """Read one band as a masked array; return it, the affine transform and the raster's CRS."""
+    import rasterio
+
     if not path.is_file():
         msg = f"raster file {str(path)!r} does not exist"
         raise InputFileError(msg)
@@ -133,25 +179,13 @@ def network_from_raster(
     if src_crs is None:
         msg = f"raster {str(path)!r} declares no CRS; give its CRS (crs=...)"
         raise CRSError(msg)
-    values = np.asarray(data.filled(np.nan) if data.dtype.kind == "f" else data.data)
-    valid = ~np.ma.getmaskarray(data)
-    if values.dtype.kind == "f":
-        valid &= np.isfinite(values)
-    mask = _passable(values, valid, passable, below, above, cost)
-    rule = _rule_text(passable, below, above, cost)
-    if not mask.any():
-        msg = f"raster {str(path)!r} has no passable cell ({rule}, nodata excluded)"
-        raise NetworkError(msg)
+    return data, transform, src_crs
 
-    height, width = mask.shape
-    rows, cols = np.nonzero(mask)
-    cell_id = rows.astype(np.int64) * width + cols
-    index = np.full(mask.shape, -1, dtype=np.int64)
-    index[rows, cols] = np.arange(len(rows))
-    pairs = _adjacency(mask, index, corner_cutting)
 
-    # cell centres, projected when the raster is geographic
-    t = transform
+def _centres(
+    t: Any, rows: np.ndarray, cols: np.ndarray, src_crs: pyproj.CRS, to_crs: Any
+) -> tuple[np.ndarray, pyproj.CRS]:
+    """Return the ``(n, 2)`` cell centres in the target CRS (projected if geographic), and it."""
     cc, rr = cols + 0.5, rows + 0.5
     x = t.a * cc + t.b * rr + t.c
     y = t.d * cc + t.e * rr + t.f
@@ -159,37 +193,35 @@ def network_from_raster(
     if not target.equals(src_crs):
         tr = pyproj.Transformer.from_crs(src_crs, target, always_xy=True)
         x, y = tr.transform(x, y)
-    xy = np.column_stack([x, y])
-    length = np.hypot(*(xy[pairs[:, 1]] - xy[pairs[:, 0]]).T)
-    heuristic = "euclidean"
-    if cost:
-        c = values[rows, cols].astype(np.float64)
-        length = length * 0.5 * (c[pairs[:, 0]] + c[pairs[:, 1]])
-        if c.min() < 1:
-            heuristic = "none"
-    if largest_component and len(pairs):
-        keep = _largest(len(xy), pairs)
-        remap = np.full(len(xy), -1, dtype=np.int64)
-        remap[keep] = np.arange(len(keep))
-        ok = (remap[pairs[:, 0]] >= 0) & (remap[pairs[:, 1]] >= 0)
-        pairs, length = remap[pairs[ok]], length[ok]
-        xy, cell_id = xy[keep], cell_id[keep]
-    elif largest_component:
-        xy, cell_id = xy[:1], cell_id[:1]
-    return Network.from_arrays(
-        xy,
-        pairs,
-        length=length,
-        crs=target,
-        node_ids=cell_id,
-        heuristic=heuristic,
-        name=name or path.name,
-        attribution=attribution,
-    )
+    return np.column_stack([x, y]), target
+
+
+def _keep_largest(
+    xy: np.ndarray, pairs: np.ndarray, length: np.ndarray, cell_id: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Restrict the nodes and edges to the largest connected component (renumbered)."""
+    if not len(pairs):
+        return xy[:1], pairs, length, cell_id[:1]
+    keep = _largest(len(xy), pairs)
+    remap = np.full(len(xy), -1, dtype=np.int64)
+    remap[keep] = np.arange(len(keep))
+    ok = (remap[pairs[:, 0]] >= 0) & (remap[pairs[:, 1]] >= 0)
+    return xy[keep], remap[pairs[ok]], length[ok], cell_id[keep]
 
 
 def raster_components(network: Network) -> np.ndarray:
-    """Sizes of the connected components of a network, largest first."""
+    """Return the sizes of the connected components of a network, largest first.
+
+    Parameters
+    ----------
+    network : Network
+        Any network (e.g. from :func:`network_from_raster`, before ``largest_component``).
+
+    Returns
+    -------
+    numpy.ndarray
+        Component sizes (node counts), in decreasing order.
+    """
     from scipy.sparse.csgraph import connected_components
 
     _, labels = connected_components(
@@ -263,6 +295,7 @@ def _largest(n: int, pairs: np.ndarray) -> np.ndarray:
 def _target(src: pyproj.CRS, to_crs: Any, x: np.ndarray, y: np.ndarray) -> pyproj.CRS:
     if to_crs is not None:
         target = as_crs(to_crs)
+        assert target is not None  # as_crs maps only None to None
         if target.is_geographic:
             msg = f"target CRS {target.name!r} is geographic; networks need a metric CRS"
             raise CRSError(msg)
