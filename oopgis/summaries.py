@@ -308,7 +308,7 @@ def pcf(
 
 
 def close_pairs(points: np.ndarray, d: float) -> int:
-    """Return number of unordered pairs strictly closer than ``d`` (the Strauss interaction count).
+    """Count the unordered pairs strictly closer than ``d`` (the Strauss interaction count).
 
     Points exactly ``d`` apart (by ``numpy.hypot`` of the coordinate differences) are not close.
 
@@ -535,7 +535,7 @@ def _translation_weights(dx: np.ndarray, dy: np.ndarray, window: Window) -> np.n
 
 
 def _translation_weights_rect(dx: np.ndarray, dy: np.ndarray, a: float, b: float) -> np.ndarray:
-    """Return closed form ``ab / ((a − |dx|)(b − |dy|))`` on an ``a × b`` rectangle."""
+    """Return the closed form ``ab / ((a − |dx|)(b − |dy|))`` on an ``a × b`` rectangle."""
     overlap = np.clip(a - np.abs(dx), 0.0, None) * np.clip(b - np.abs(dy), 0.0, None)
     with np.errstate(divide="ignore"):
         w = a * b / overlap

@@ -222,7 +222,7 @@ class SweepStore:
                     os.unlink(entry.path)
 
     def iter_tables(self, columns: list[str] | None = None) -> Iterator[pa.Table]:
-        """Return committed chunks one at a time, in chunk order (bounded memory)."""
+        """Yield the committed chunks one at a time, in chunk order (bounded memory)."""
         for k in sorted(self.done()):
             yield pq.read_table(self.chunk_path(k), columns=columns)
 

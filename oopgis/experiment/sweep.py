@@ -195,7 +195,7 @@ _WORKER: dict = {}
 
 
 def _worker_runner(design_data: dict) -> TrialRunner:
-    """Return this process's runner for a design, built and warmed once (not per trial or chunk)."""
+    """Return this process's runner for a design, built and warmed once per process."""
     key = json.dumps(design_data, sort_keys=True)
     runner = _WORKER.get(key)
     if runner is None:

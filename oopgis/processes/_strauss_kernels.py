@@ -164,7 +164,7 @@ def _unlink(q, head, nxt, prv, cell):
 
 @njit(cache=True)
 def _mh_brute(st, xs, ys, n_prop, gamma, d2, s, thin, x0, y0, sx, sy, rect, coords, ring_ptr):
-    """Return the MH shift loop, neighbours counted by scanning every point (small n)."""
+    """Run the MH shift loop, neighbours counted by scanning every point (small n)."""
     n = len(xs)
     trace = np.empty(n_prop // thin + 2, np.int64)
     trace[0] = s
@@ -211,7 +211,7 @@ def _mh_brute(st, xs, ys, n_prop, gamma, d2, s, thin, x0, y0, sx, sy, rect, coor
 @njit(cache=True)
 def _mh_cells(st, xs, ys, head, nxt, prv, cell, n_prop, gamma, d2, s, thin, x0, y0, sx, sy,
               rect, coords, ring_ptr, h, ncx, ncy):  # fmt: skip
-    """Return the MH shift loop, neighbours counted from cell lists (large n)."""
+    """Run the MH shift loop, neighbours counted from cell lists (large n)."""
     n = len(xs)
     trace = np.empty(n_prop // thin + 2, np.int64)
     trace[0] = s
@@ -297,7 +297,7 @@ def _hard_move(xs, ys, head, nxt, prv, cell, cov, i, vx, vy, d2, x0, y0, c, gx, 
 @njit(cache=True)
 def _mh_hard(st, xs, ys, head, nxt, prv, cell, n_prop, d, s, thin, x0, y0, sx, sy, rect, coords,
              ring_ptr, h, ncx, ncy, brute):  # fmt: skip
-    """Return the MH shift loop for the hard core (γ = 0): a move is accepted iff its spot is free.
+    """Run the MH shift loop for the hard core (γ = 0): a move is accepted iff its spot is free.
 
     Most spots are rejected; a raster of cells wholly inside some point's disk settles those
     at once (a spot in a cell covered by another point has that point closer than d), and

@@ -25,7 +25,7 @@ __all__ = [
 
 
 def window_from_file(network: Network, path: str | Path, *, layer: str | int | None = None):
-    """Return insertion window from the polygons of a vector file (any CRS), in the network's CRS.
+    """Build the insertion window from a vector file's polygons (any CRS), in the network's CRS.
 
     Raises :class:`~oopgis.errors.WindowError` when it does not meet the network.
     """
