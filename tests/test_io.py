@@ -8,7 +8,10 @@ import re
 import shutil
 import sqlite3
 import subprocess
+import sys
+import tempfile
 from datetime import datetime
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -364,16 +367,45 @@ def test_bad_output_paths(tmp_path, local_run):
     assert ogio.check_writable(tmp_path / "ok.png", suffixes=".png").name == "ok.png"
 
 
-@pytest.mark.skipif(os.name != "posix" or os.geteuid() == 0, reason="needs a non-root POSIX user")
+def _as_nobody(code: str, home: Path) -> subprocess.CompletedProcess:
+    """Run ``python -c code`` as the unprivileged user ``nobody`` (root ignores permission bits)."""
+    setpriv = shutil.which("setpriv")
+    assert setpriv, "setpriv (util-linux) is needed to drop root privileges"
+    env = dict(os.environ, HOME=str(home))  # numba's cache falls back to the user's home
+    return subprocess.run(
+        [setpriv, "--reuid=65534", "--regid=65534", "--clear-groups", sys.executable, "-c", code],
+        capture_output=True, text=True, env=env, timeout=300, check=False,
+    )  # fmt: skip
+
+
+@pytest.mark.skipif(os.name != "posix", reason="POSIX permission bits")
 def test_unwritable_directory(tmp_path, local_run):
-    locked = tmp_path / "locked"
-    locked.mkdir()
-    locked.chmod(0o500)
+    if os.geteuid() != 0:
+        locked = tmp_path / "locked"
+        locked.mkdir()
+        locked.chmod(0o500)
+        try:
+            with pytest.raises(OutputError, match="not writable"):
+                _write(locked / "run.gpkg", local_run)
+        finally:
+            locked.chmod(0o700)
+        return
+    # as root (CI), the same check through the command line, run as nobody
+    base = Path(tempfile.mkdtemp(prefix="oopgis-perm-"))
     try:
-        with pytest.raises(OutputError, match="not writable"):
-            _write(locked / "run.gpkg", local_run)
+        base.chmod(0o755)
+        (base / "locked").mkdir(mode=0o555)
+        (base / "home").mkdir(mode=0o777)
+        (base / "home").chmod(0o777)
+        out = base / "locked" / "run.gpkg"
+        code = f"import sys, oopgis.cli as c; sys.exit(c.main(['route', '--out', {str(out)!r}]))"
+        done = _as_nobody(code, base / "home")
+        assert done.returncode == 2, done.stderr[-2000:]
+        lines = done.stderr.strip().splitlines()
+        assert len(lines) == 1 and "not writable" in lines[0], done.stderr
+        assert not any((base / "locked").iterdir())
     finally:
-        locked.chmod(0o700)
+        shutil.rmtree(base, ignore_errors=True)
 
 
 def _fail_on_third_layer(monkeypatch):
