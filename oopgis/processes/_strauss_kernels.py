@@ -1,6 +1,12 @@
 """Compiled Strauss Metropolis–Hastings kernels (numba): area windows and line supports.
 
 Private to :mod:`oopgis.processes`; the pure-Python reference chains live in the tests.
+
+The shift loops are specialised copies on purpose (scan / cell lists / hard-core raster, and
+the line-support twin). One generic loop, with a spot helper for areas and lines and one
+neighbour counter for both strategies, gave bit-identical patterns but was measured 3-5 times
+slower (Strauss(100, 7, 0) 1.9 -> 9.4 ms, Strauss(100, 7, 0.5) 2.1 -> 7.5 ms, on lines
+8.1 -> 10.9 ms), so the copies stay.
 """
 
 from __future__ import annotations
