@@ -38,11 +38,6 @@ def test_sweep_rows_unchanged(name, tmp_path):
         assert got == want
 
 
-def _scenario_arg(value: str) -> str:
-    # the pins were computed with the scenario files' paths; today they are addressed by name
-    return Path(value).stem if value.endswith(".toml") else value
-
-
 @pytest.mark.parametrize("case", sorted(PINNED["cli"]))
 def test_route_costs_unchanged(case):
     args = {
