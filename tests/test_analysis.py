@@ -166,6 +166,7 @@ EXPECTED_FIGURES = {
 }
 
 
+@pytest.mark.slow
 def test_report_has_every_figure_table_and_reference(tiny_report):
     html = (tiny_report / "report.html").read_text(encoding="utf-8")
     meta = json.loads((tiny_report / "report.json").read_text(encoding="utf-8"))

@@ -22,6 +22,9 @@ import pytest
 import shapely
 from helpers import data_file
 
+#: every test here starts QGIS (qgis_process) at least once
+pytestmark = pytest.mark.slow
+
 if sys.version_info >= (3, 11):
     import tomllib
 else:  # pragma: no cover

@@ -61,6 +61,7 @@ def test_aguascalientes_matches_the_data_readme(agu):
     np.testing.assert_allclose(agu.length, shapely.length(agu.geometry))
 
 
+@pytest.mark.slow
 def test_helsinki_loads(tmp_path):
     path = data_file("osm/helsinki.osm.bz2")
     t0 = time.perf_counter()

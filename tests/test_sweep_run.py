@@ -212,6 +212,7 @@ def _stop_group(proc: subprocess.Popen, sig: int) -> None:
         pass
 
 
+@pytest.mark.slow
 def test_sigkill_at_random_points_then_resume_gives_identical_rows(tmp_path):
     design = tmp_path / "kill.toml"
     design.write_text(KILL)
