@@ -391,3 +391,20 @@ def test_error_hierarchy_mixes_in_the_builtin_that_fits():
     assert set(errors.__all__) == {
         n for n in dir(errors) if isinstance(getattr(errors, n), type) and not n.startswith("_")
     }
+
+
+def test_plain_shortest_path_takes_the_shorter_parallel_edge_and_matches_networkx():
+    xy = np.array([[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [5.0, 5.0]])
+    # two parallel 0-1 edges (the second one long, like a curved street), then 1-2
+    net = og.Network.from_arrays(xy, [[0, 1], [0, 1], [1, 2]], length=[1.0, 7.5, 1.0])
+    walk = net.shortest_path(0, 2)
+    assert walk.tolist() == [0, 1, 2]
+    lat = og.lattice(21)
+    walk = lat.shortest_path(0, lat.n_nodes - 1)
+    length = lat.length[lat.walk_edges(walk)].sum()
+    G = lat.to_networkx()
+    assert length == pytest.approx(nx.shortest_path_length(G, 0, lat.n_nodes - 1, weight="length"))
+    with pytest.raises(NetworkError, match="cannot be reached"):
+        net.shortest_path(0, 3)
+    with pytest.raises(NetworkError, match="not a node"):
+        net.shortest_path(0, 9)
