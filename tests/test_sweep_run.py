@@ -15,7 +15,7 @@ import pandas as pd
 import pytest
 
 from oopgis.cli import main
-from oopgis.errors import DesignError
+from oopgis.errors import DesignError, OutputError
 from oopgis.experiment import load_design, read_sweep, run_sweep
 
 SMALL = """
@@ -266,3 +266,21 @@ def test_ctrl_c_stops_cleanly_and_resumes(tmp_path):
     assert not manifest["complete"] and manifest["runs"][-1]["chunks_computed"] >= 3
     res = run_sweep(design, out, backend="serial")
     assert res.skipped_chunks >= 3 and res.summary["rows"] == 240
+
+
+def test_a_damaged_chunk_is_refused_by_readers_kept_on_disk_and_recomputed(small, tmp_path):
+    path, ref = small
+    out = tmp_path / "o"
+    run_sweep(path, out, backend="serial", chunk_size=5)
+    part = sorted((out / "trials").glob("part-*.parquet"))[2]
+    part.write_bytes(b"not parquet at all")
+    before = sorted(p.name for p in (out / "trials").iterdir())
+    with pytest.raises(OutputError, match="damaged chunk"):
+        read_sweep(out)
+    assert main(["analyze", str(out), "--out", str(tmp_path / "rep")]) == 2
+    # readers never change their input: the damaged file is still there, nothing removed
+    assert sorted(p.name for p in (out / "trials").iterdir()) == before
+    assert part.read_bytes() == b"not parquet at all"
+    res = run_sweep(path, out, backend="serial")  # the writer recomputes it
+    assert res.computed_chunks == 1
+    pd.testing.assert_frame_equal(rows(out), ref)

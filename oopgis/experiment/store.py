@@ -185,9 +185,10 @@ class SweepStore:
         size = self.manifest["chunk_size"]
         return chunk * size, min((chunk + 1) * size, self.manifest["n_trials"])
 
-    def done(self) -> set[int]:
-        """Chunks already committed (complete files with the expected row count)."""
-        out = set()
+    def _scan(self) -> tuple[set[int], list[Path]]:
+        """Find the committed chunks and the damaged chunk files (deleting nothing)."""
+        good: set[int] = set()
+        bad: list[Path] = []
         n_chunks = self.manifest["n_chunks"]
         for entry in os.scandir(self.trials_dir):
             m = _CHUNK_RE.match(entry.name)
@@ -200,10 +201,22 @@ class SweepStore:
             except (OSError, pa.ArrowException):
                 rows = -1
             if rows == stop - start:
-                out.add(k)
+                good.add(k)
             else:  # cannot happen with atomic renames, but never trust a bad file
-                os.unlink(entry.path)
-        return out
+                bad.append(Path(entry.path))
+        return good, sorted(bad)
+
+    def done(self) -> set[int]:
+        """Return the chunks already committed (complete files with the expected row count).
+
+        A damaged chunk file counts as not done: the next run recomputes it and replaces the
+        file atomically. Nothing is deleted here, so readers never change their input.
+        """
+        return self._scan()[0]
+
+    def damaged(self) -> list[Path]:
+        """Return the chunk files that are unreadable or hold the wrong number of rows."""
+        return self._scan()[1]
 
     def write_chunk(self, chunk: int, table: pa.Table) -> None:
         """Commit one chunk atomically (temporary file, fsync, rename)."""
@@ -222,8 +235,23 @@ class SweepStore:
                     os.unlink(entry.path)
 
     def iter_tables(self, columns: list[str] | None = None) -> Iterator[pa.Table]:
-        """Yield the committed chunks one at a time, in chunk order (bounded memory)."""
-        for k in sorted(self.done()):
+        """Yield the committed chunks one at a time, in chunk order (bounded memory).
+
+        Raises
+        ------
+        oopgis.errors.OutputError
+            When a chunk file is damaged: its rows would be missing without a word. Rerunning
+            the sweep recomputes it.
+        """
+        good, bad = self._scan()
+        if bad:
+            names = ", ".join(p.name for p in bad[:3]) + (" ..." if len(bad) > 3 else "")
+            msg = (
+                f"sweep {str(self.root)!r} has {len(bad)} damaged chunk file(s) ({names}); "
+                "rerun the same `oopgis sweep` command to recompute them"
+            )
+            raise OutputError(msg)
+        for k in sorted(good):
             yield pq.read_table(self.chunk_path(k), columns=columns)
 
     # -- manifest -----------------------------------------------------------------------------
