@@ -63,12 +63,6 @@ _NAME_RE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 _OBSTACLE_FIELDS = ("x", "y", "radius", "truth", "p", "cost")
 
 
-# -- output paths and atomic writes ---------------------------------------------------------------
-# -- geometry helpers -----------------------------------------------------------------------------
-def _line(coords: np.ndarray) -> shapely.LineString:
-    return shapely.linestrings(np.asarray(coords, dtype=np.float64).reshape(-1, 2))
-
-
 # -- value helpers --------------------------------------------------------------------------------
 def _scalar(value: Any) -> Any:
     """Return a GeoPackage-storable scalar: numbers, text, bools, None; anything else as JSON."""
@@ -165,71 +159,12 @@ def _obstacles_layer(
     order_field[~dis] = pd.NA  # NULL in the file: "not disambiguated" is no position at all
     outcome = np.full(k, None, dtype=object)
     outcome[ev_obs] = np.where(ev_true, "true", "false")
-    return _gdf(
-        {
-            "id": np.arange(k, dtype=np.int64),
-            "x": field.centers[:, 0],
-            "y": field.centers[:, 1],
-            "radius": field.radius,
-            "truth": field.truth.astype(bool),
-            "p": field.p,
-            "cost": field.cost,
-            "disambiguated": dis,
-            "order": order_field,
-            "outcome": outcome,
-        },
-        field.disks() if k else np.zeros(0, dtype=object),
-        crs,
-    )
-
-
-def _route_layer(network: Network, traversal: Traversal) -> gpd.GeoDataFrame:
-    coords = network.walk_coordinates(traversal.walk)
-    return _gdf(
-        {
-            "policy": [str(traversal.policy)],
-            "status": [str(traversal.status)],
-            "cost": [float(traversal.cost)],
-            "length": [float(traversal.length)],
-            "disambiguation_cost": [float(traversal.disambiguation_cost)],
-            "n_disambiguations": np.array([traversal.n_disambiguations], dtype=np.int64),
-            "replans": np.array([traversal.replans], dtype=np.int64),
-            "source": np.array([traversal.source], dtype=np.int64),
-            "target": np.array([traversal.target], dtype=np.int64),
-        },
-        np.array([_line(coords)], dtype=object),
-        network.crs,
-    )
-
-
-def _legs_layer(network: Network, traversal: Traversal) -> gpd.GeoDataFrame:
-    legs = traversal.legs()
-    geoms = np.array([_line(network.walk_coordinates(leg)) for leg in legs], dtype=object)
-    lengths = [float(network.length[network.walk_edges(leg)].sum()) for leg in legs]
-    return _gdf(
-        {
-            "leg": np.arange(len(legs), dtype=np.int64),
-            "start_vertex": np.array([int(leg[0]) for leg in legs], dtype=np.int64),
-            "end_vertex": np.array([int(leg[-1]) for leg in legs], dtype=np.int64),
-            "length": np.array(lengths, dtype=np.float64),
-        },
-        geoms,
-        network.crs,
-    )
-
-
-def _events_layer(network: Network, traversal: Traversal) -> gpd.GeoDataFrame:
-    ev = traversal.events
-    cols = {
-        "order": ev["order"].to_numpy(np.int64),
-        "step": ev["step"].to_numpy(np.int64),
-        "vertex": ev["vertex"].to_numpy(np.int64),
-        "obstacle": ev["obstacle"].to_numpy(np.int64),
-        "outcome": ev["outcome"].to_numpy(object),
-        "cost": ev["cost"].to_numpy(np.float64),
-        "cumulative_cost": ev["cumulative_cost"].to_numpy(np.float64),
-    }
-    return _gdf(cols, shapely.points(network.xy[cols["vertex"]]), network.crs)
+    layer = field.to_gdf().set_crs(crs, allow_override=True)
+    geometry = layer.geometry.name
+    layer["disambiguated"] = dis
+    layer["order"] = order_field
+    layer["outcome"] = outcome
+    return layer[[c for c in layer.columns if c != geometry] + [geometry]]
 
 
 def _endpoints_layer(network: Network, traversal: Traversal) -> gpd.GeoDataFrame:
@@ -376,13 +311,17 @@ def write_gpkg(
         if not 0 <= node < network.n_nodes:
             msg = f"traversal {role} {node} is not a node of network {network.name!r}"
             raise InvalidParameterError(msg)
+    edges_layer = _edges_layer(network)
+    window_layer = _window_layer(window, crs)
+    obstacles_layer = _obstacles_layer(field, traversal, crs)
+    frames = traversal.to_gdf(network)
     layers: list[tuple[str, Any, str | None]] = [
-        ("network_edges", _edges_layer(network), "LineString"),
-        ("window", _window_layer(window, crs), _window_type(window)),
-        ("obstacles", _obstacles_layer(field, traversal, crs), "Polygon"),
-        ("route", _route_layer(network, traversal), "LineString"),
-        ("route_legs", _legs_layer(network, traversal), "LineString"),
-        ("disambiguations", _events_layer(network, traversal), "Point"),
+        ("network_edges", edges_layer, "LineString"),
+        ("window", window_layer, _window_type(window)),
+        ("obstacles", obstacles_layer, "Polygon"),
+        ("route", frames.route, "LineString"),
+        ("route_legs", frames.legs, "LineString"),
+        ("disambiguations", frames.events, "Point"),
         ("endpoints", _endpoints_layer(network, traversal), "Point"),
         (RUN_TABLE, _run_table(run, network), None),
     ]
@@ -612,21 +551,8 @@ def read_obstacles(path: str | os.PathLike, *, layer: str = "obstacles") -> Obst
     except Exception as exc:
         msg = f"cannot read layer {layer!r} of {str(src)!r}: {exc}"
         raise InputFileError(msg) from None
-    if "id" in df.columns:
-        df = df.sort_values("id", kind="stable")
-    for f in _OBSTACLE_FIELDS:
-        if df[f].isna().any():
-            msg = f"field {f!r} of layer {layer!r} in {str(src)!r} has empty (NULL) values"
-            raise InputFileError(msg)
     try:
-        return ObstacleField(
-            centers=np.column_stack([df["x"].to_numpy(float), df["y"].to_numpy(float)]),
-            radius=df["radius"].to_numpy(float),
-            truth=df["truth"].to_numpy(),
-            p=df["p"].to_numpy(float),
-            cost=df["cost"].to_numpy(float),
-            crs=_read_crs(info.get("crs")),
-        )
+        return ObstacleField.from_gdf(df, crs=_read_crs(info.get("crs")))
     except Exception as exc:
         msg = f"layer {layer!r} of {str(src)!r} is not a valid obstacle field: {exc}"
         raise InputFileError(msg) from None

@@ -4,23 +4,35 @@ from __future__ import annotations
 
 from collections.abc import Hashable, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import networkx as nx
 import numpy as np
+import pandas as pd
 import pyproj
 import shapely
+import shapely.ops
 
 from ._crs import as_crs
 from .errors import CRSError, InvalidParameterError, NetworkError
 
+if TYPE_CHECKING:
+    import geopandas as gpd
+
 __all__ = [
     "HEURISTICS",
+    "OSM_ATTRIBUTION",
     "Network",
 ]
 
 
 HEURISTICS = ("euclidean", "octile", "none")
+
+#: Attribution of OpenStreetMap data, the default of :meth:`Network.from_osmnx`.
+OSM_ATTRIBUTION = "© OpenStreetMap contributors, ODbL 1.0"
+
+# edge columns of Network.to_gdfs that are not source attributes
+_EDGE_COLUMNS = ("u", "v", "key", "length", "geometry")
 
 
 @dataclass(frozen=True, eq=False)
@@ -56,6 +68,9 @@ class Network:
     grid : tuple or None
         ``(nx, ny, diagonal)`` when nodes and edges follow :func:`oopgis.sources.lattice`'s
         layout exactly; enables the analytic lattice incidence path.
+    edge_data : pandas.DataFrame or None
+        The edges' source attributes (OSM ``osmid``, ``name``, ``highway``, ``oneway``...), one
+        row per edge in edge order; ``None`` when the source has none. Routing ignores them.
     indptr, indices, adj_edge : numpy.ndarray
         CSR adjacency: the neighbours of node ``u`` are ``indices[indptr[u]:indptr[u+1]]`` in
         ascending order, reached through edges ``adj_edge[indptr[u]:indptr[u+1]]``.
@@ -72,6 +87,7 @@ class Network:
     name: str = "network"
     attribution: str = ""
     grid: tuple | None = None
+    edge_data: pd.DataFrame | None = field(default=None, repr=False)
     indptr: np.ndarray = field(init=False, repr=False)
     indices: np.ndarray = field(init=False, repr=False)
     adj_edge: np.ndarray = field(init=False, repr=False)
@@ -106,6 +122,14 @@ class Network:
             if geometry.shape != (len(edges),):
                 msg = f"geometry has {geometry.shape} entries for {len(edges)} edges"
                 raise NetworkError(msg)
+        edge_data = self.edge_data
+        if edge_data is not None:
+            if not isinstance(edge_data, pd.DataFrame) or len(edge_data) != len(edges):
+                rows = len(edge_data) if isinstance(edge_data, pd.DataFrame) else "no"
+                msg = f"edge_data needs one DataFrame row per edge ({len(edges)}), got {rows}"
+                raise NetworkError(msg)
+            edge_data = edge_data.reset_index(drop=True)
+        object.__setattr__(self, "edge_data", edge_data)
         crs = as_crs(self.crs)
         if crs is not None and crs.is_geographic:
             msg = (
@@ -139,6 +163,7 @@ class Network:
         name: str = "network",
         attribution: str = "",
         grid: tuple | None = None,
+        edge_data: pd.DataFrame | None = None,
     ) -> Network:
         """Build a network from node coordinates and an edge list.
 
@@ -164,6 +189,8 @@ class Network:
             Description and data attribution carried into output files.
         grid : tuple, optional
             ``(nx, ny, diagonal)`` for :func:`oopgis.sources.lattice`'s exact layout.
+        edge_data : pandas.DataFrame, optional
+            Source attributes of the edges, one row per edge.
 
         Returns
         -------
@@ -197,6 +224,7 @@ class Network:
             name=name,
             attribution=attribution,
             grid=grid,
+            edge_data=edge_data,
         )
 
     @classmethod
@@ -212,6 +240,7 @@ class Network:
         name: str | None = None,
         attribution: str | None = None,
         heuristic: str = "euclidean",
+        attributes: bool = False,
     ) -> Network:
         """Build a network from a networkx graph whose nodes carry coordinates.
 
@@ -239,6 +268,9 @@ class Network:
         heuristic : {"euclidean", "none"}
             A* heuristic; ``"none"`` when edge weights may be shorter than the straight line
             between their ends.
+        attributes : bool
+            Keep the other edge attributes (those of the edge kept for each node pair) as
+            :attr:`edge_data`.
 
         Returns
         -------
@@ -254,7 +286,7 @@ class Network:
         except KeyError as exc:
             msg = f"graph node lacks coordinate attribute {exc.args[0]!r}"
             raise NetworkError(msg) from None
-        best: dict[tuple[int, int], tuple[float, Any]] = {}
+        best: dict[tuple[int, int], tuple[float, Any, dict]] = {}
         for u, v, data in G.edges(data=True):
             i, j = index[u], index[v]
             if i == j:
@@ -270,7 +302,7 @@ class Network:
             if geom is not None:
                 geom = _orient(geom, xy[key[0]], xy[key[1]])
             if key not in best or ell < best[key][0]:
-                best[key] = (ell, geom)
+                best[key] = (ell, geom, data)
         keys = sorted(best)
         edges = np.array(keys, dtype=np.int64).reshape(-1, 2)
         lengths = np.array([best[k][0] for k in keys], dtype=np.float64)
@@ -283,6 +315,12 @@ class Network:
             geom_arr = np.asarray(geoms, dtype=object)
         else:
             geom_arr = None
+        edge_data = None
+        if attributes:
+            skip = {length, geometry}
+            rows = [{k: v for k, v in best[k][2].items() if k not in skip} for k in keys]
+            if any(rows):
+                edge_data = pd.DataFrame(rows, index=pd.RangeIndex(len(rows)))
         return cls.from_arrays(
             xy,
             edges,
@@ -295,6 +333,7 @@ class Network:
             if attribution is not None
             else str(G.graph.get("attribution", "")),
             heuristic=heuristic,
+            edge_data=edge_data,
         )
 
     def to_networkx(self) -> nx.Graph:
@@ -316,6 +355,267 @@ class Network:
             ua = ids[a].item() if hasattr(ids[a], "item") else ids[a]
             ub = ids[b].item() if hasattr(ids[b], "item") else ids[b]
             G.add_edge(ua, ub, **data)
+        return G
+
+    @classmethod
+    def from_osmnx(
+        cls,
+        G: nx.MultiDiGraph,
+        *,
+        name: str | None = None,
+        attribution: str = OSM_ATTRIBUTION,
+    ) -> Network:
+        """Build an undirected network from an osmnx graph, in UTM when it is in degrees.
+
+        The graph is projected to its local UTM zone (``osmnx.project_graph``) when it is in
+        degrees. The two directions of a street (identical geometry, reversed) become one edge;
+        one-way tags are ignored (the networks of oopgis are undirected, as the paper's routing).
+        Distinct parallel edges between two nodes are all kept: each but the shortest is split at
+        its midpoint by a new node (id ``-1, -2, ...``), so no alternative street is lost.
+        Self-loops are dropped. ``ℓ(e)`` is the length of the projected edge geometry (it differs
+        from osmnx's great-circle ``length`` by the UTM scale factor, under 0.1 %), so it is never
+        shorter than the straight line between its projected ends and the Euclidean A* heuristic
+        stays admissible. The other edge attributes (``osmid``, ``name``, ``highway``,
+        ``oneway``...) of the first direction met are kept as :attr:`edge_data` (both halves of
+        a split edge carry its attributes).
+
+        Parameters
+        ----------
+        G : networkx.MultiDiGraph
+            An osmnx graph (nodes with ``x``/``y``, graph attribute ``crs``: default lon/lat,
+            ``None`` a local frame).
+        name : str, optional
+            Network name; default ``G.graph["name"]`` or ``"OpenStreetMap"``.
+        attribution : str
+            Data attribution (default OpenStreetMap's ODbL notice).
+
+        Returns
+        -------
+        Network
+        """
+        if G.number_of_nodes() == 0:
+            msg = f"the OpenStreetMap graph {name or ''} has no nodes".replace("  ", " ")
+            raise NetworkError(msg)
+        # no "crs": osmnx's default lon/lat; "crs" None: a local frame (to_osmnx of a lattice)
+        crs = as_crs(G.graph.get("crs", "EPSG:4326"))
+        if crs is not None and crs.is_geographic:
+            import osmnx
+
+            G = osmnx.project_graph(G)
+            crs = as_crs(G.graph["crs"])
+        xy = {n: (float(d["x"]), float(d["y"])) for n, d in G.nodes(data=True)}
+        H = nx.Graph(crs=crs)
+        H.add_nodes_from((n, {"x": p[0], "y": p[1]}) for n, p in xy.items())
+        new_id = -1
+        for (u, v), found in _osmnx_pairs(G, xy).items():
+            lines = sorted(
+                ((shapely.LineString(c), data) for c, data in found), key=lambda g: g[0].length
+            )
+            H.add_edge(u, v, **{**lines[0][1], "geometry": lines[0][0]})
+            for line, data in lines[1:]:
+                mid = line.interpolate(0.5, normalized=True)
+                H.add_node(new_id, x=mid.x, y=mid.y)
+                first = shapely.ops.substring(line, 0.0, 0.5, normalized=True)
+                second = shapely.ops.substring(line, 0.5, 1.0, normalized=True)
+                H.add_edge(u, new_id, **{**data, "geometry": first})
+                H.add_edge(new_id, v, **{**data, "geometry": second})
+                new_id -= 1
+        return cls.from_networkx(
+            H,
+            length=None,
+            crs=crs,
+            name=name or str(G.graph.get("name", "OpenStreetMap")),
+            attribution=attribution,
+            attributes=True,
+        )
+
+    @classmethod
+    def from_gdfs(
+        cls,
+        nodes: gpd.GeoDataFrame,
+        edges: gpd.GeoDataFrame,
+        *,
+        name: str | None = None,
+        attribution: str | None = None,
+        heuristic: str | None = None,
+    ) -> Network:
+        """Build a network from node and edge GeoDataFrames (the inverse of :meth:`to_gdfs`).
+
+        Accepts :meth:`to_gdfs`'s frames and osmnx's ``graph_to_gdfs`` frames alike: nodes
+        indexed by their id (``osmid``), with ``x``/``y`` columns or point geometries; edges with
+        ``u``/``v`` node ids as columns or index levels (osmnx's ``(u, v, key)`` index), an
+        optional ``length`` and LineString geometries (missing ones are straight). Geometries
+        are oriented from ``u`` to ``v``; when every one is the straight segment between its
+        ends the network keeps no geometry. Columns other than ``u``, ``v``, ``key``,
+        ``length`` and the geometry become :attr:`edge_data`. Frames in degrees are projected
+        to their UTM zone, and lengths then come from the projected geometries.
+
+        Parameters
+        ----------
+        nodes, edges : geopandas.GeoDataFrame
+            The nodes (row order = node index) and the undirected edges (one row each).
+        name, attribution : str, optional
+            Default: those :meth:`to_gdfs` recorded in the frames' ``attrs``, else ``"network"``
+            and none.
+        heuristic : {"euclidean", "octile", "none"}, optional
+            Default: the recorded one when the frames still hold exactly the network
+            :meth:`to_gdfs` wrote, else ``"euclidean"``.
+
+        Returns
+        -------
+        Network
+
+        Raises
+        ------
+        oopgis.errors.CRSError
+            When the two frames' CRSs differ.
+        oopgis.errors.NetworkError
+            Missing columns, duplicate node ids, or edges naming nodes that are not in ``nodes``.
+        """
+        crs = _frames_crs(nodes, edges)
+        projected = crs is not None and crs.is_geographic
+        if projected:
+            crs = nodes.estimate_utm_crs()
+            nodes, edges = nodes.to_crs(crs), edges.to_crs(crs)
+        ids = nodes.index
+        if not ids.is_unique:
+            msg = "the nodes GeoDataFrame has duplicate ids in its index"
+            raise NetworkError(msg)
+        xy = _node_xy(nodes, use_columns=not projected)
+        pair = np.column_stack([ids.get_indexer(_edge_ends(edges, end)) for end in ("u", "v")])
+        if len(pair) and (pair < 0).any():
+            bad = _edge_ends(edges, "u" if (pair[:, 0] < 0).any() else "v")[pair.min(axis=1) < 0]
+            msg = f"edges refer to node ids not in the nodes GeoDataFrame: {list(bad[:5])}"
+            raise NetworkError(msg)
+        pair = pair.astype(np.int64).reshape(-1, 2)
+        geometry = _edge_geometry(edges, xy, pair)
+        if not projected and "length" in edges.columns:
+            length = edges["length"].to_numpy(np.float64)
+        else:
+            length = None
+        extra = [c for c in edges.columns if c not in _EDGE_COLUMNS and c != edges.geometry.name]
+        edge_data = edges[extra].reset_index(drop=True) if extra else None
+        meta = dict(edges.attrs.get("oopgis") or nodes.attrs.get("oopgis") or {})
+        trusted = meta.get("fingerprint") == _fingerprint(xy, pair)
+        default_ids = ids.name in (None, "node") and np.array_equal(ids, np.arange(len(ids)))
+        return cls.from_arrays(
+            xy,
+            pair,
+            length=length,
+            crs=crs,
+            geometry=geometry,
+            node_ids=None if default_ids else ids.to_numpy(),
+            heuristic=heuristic or (meta.get("heuristic", "euclidean") if trusted else "euclidean"),
+            spacing=float(meta.get("spacing", 1.0)) if trusted else 1.0,
+            name=name or str(meta.get("name", "network")),
+            attribution=attribution
+            if attribution is not None
+            else str(meta.get("attribution", "")),
+            grid=meta.get("grid") if trusted else None,
+            edge_data=edge_data,
+        )
+
+    def to_gdfs(
+        self, *, nodes: bool = True, edges: bool = True
+    ) -> tuple[gpd.GeoDataFrame, gpd.GeoDataFrame] | gpd.GeoDataFrame:
+        """Return the network as node and edge GeoDataFrames, osmnx's ``graph_to_gdfs`` style.
+
+        - nodes: indexed by ``osmid`` (the source ids) when the network has them, else by
+          ``node`` (``0..N-1``), in node order; columns ``x``, ``y`` and point ``geometry``.
+        - edges: indexed by ``(u, v, key)`` (node ids as in the nodes' index, ``key``
+          numbering parallel edges from 0), one row per undirected edge in edge order; the
+          source attributes (:attr:`edge_data`) when the network carries them, ``length`` and
+          the real ``geometry`` oriented from ``u`` to ``v`` (straight segments otherwise).
+
+        Both have the network's CRS; their ``attrs["oopgis"]`` record the name, attribution,
+        heuristic and lattice layout for :meth:`from_gdfs`.
+
+        Parameters
+        ----------
+        nodes, edges : bool
+            Which frames to return.
+
+        Returns
+        -------
+        geopandas.GeoDataFrame or tuple of geopandas.GeoDataFrame
+            ``(nodes, edges)``, or the one asked for.
+        """
+        import geopandas as gpd
+
+        if not (nodes or edges):
+            msg = "to_gdfs needs nodes=True, edges=True or both"
+            raise InvalidParameterError(msg)
+        ids = self.node_ids if self.node_ids is not None else np.arange(self.n_nodes)
+        meta = {
+            "name": self.name,
+            "attribution": self.attribution,
+            "heuristic": self.heuristic,
+            "spacing": self.spacing,
+            "grid": self.grid,
+            "fingerprint": _fingerprint(self.xy, self.edges),
+        }
+        frames = []
+        if nodes:
+            index = pd.Index(ids, name="osmid" if self.node_ids is not None else "node")
+            geom = gpd.GeoSeries(shapely.points(self.xy), index=index, crs=self.crs)
+            gdf = gpd.GeoDataFrame(
+                {"x": self.xy[:, 0], "y": self.xy[:, 1]}, index=index, geometry=geom, crs=self.crs
+            )
+            gdf.attrs["oopgis"] = dict(meta)
+            frames.append(gdf)
+        if edges:
+            key = pd.DataFrame(self.edges).groupby([0, 1], sort=False).cumcount().to_numpy()
+            index = pd.MultiIndex.from_arrays(
+                [ids[self.edges[:, 0]], ids[self.edges[:, 1]], key], names=["u", "v", "key"]
+            )
+            cols: dict[str, Any] = {}
+            if self.edge_data is not None:
+                cols = {c: self.edge_data[c].to_numpy() for c in self.edge_data.columns}
+            cols["length"] = self.length
+            geom = gpd.GeoSeries(self.edge_geometries(), index=index, crs=self.crs)
+            gdf = gpd.GeoDataFrame(cols, index=index, geometry=geom, crs=self.crs)
+            gdf.attrs["oopgis"] = dict(meta)
+            frames.append(gdf)
+        return frames[0] if len(frames) == 1 else (frames[0], frames[1])
+
+    def to_osmnx(self, *, bidirectional: bool = True) -> nx.MultiDiGraph:
+        """Return the network as an osmnx-style :class:`networkx.MultiDiGraph`.
+
+        What osmnx functions expect (``osmnx.graph_to_gdfs``, ``osmnx.plot_graph``...): graph
+        attributes ``crs`` and ``name``; nodes keyed by their source ids (or ``0..N-1``) with
+        ``x``/``y``; arcs keyed ``(u, v, key)`` carrying the source attributes, ``length`` and,
+        for real shapes, ``geometry`` running from ``u`` to ``v``.
+
+        Parameters
+        ----------
+        bidirectional : bool
+            Give each undirected edge both arcs (``u → v`` and ``v → u``, the reverse arc with
+            the reversed geometry), as osmnx stores two-way streets; ``False``: one arc each.
+
+        Returns
+        -------
+        networkx.MultiDiGraph
+        """
+        G = nx.MultiDiGraph(crs=self.crs, name=self.name)
+        if self.attribution:
+            G.graph["attribution"] = self.attribution
+        ids = [
+            _py(v) for v in (self.node_ids if self.node_ids is not None else range(self.n_nodes))
+        ]
+        G.add_nodes_from(
+            (ids[i], {"x": float(p[0]), "y": float(p[1])}) for i, p in enumerate(self.xy)
+        )
+        rows = self.edge_data.to_dict("records") if self.edge_data is not None else None
+        for e, (a, b) in enumerate(self.edges):
+            data = {} if rows is None else {k: v for k, v in rows[e].items() if not _missing(v)}
+            data["length"] = float(self.length[e])
+            if self.geometry is not None:
+                data["geometry"] = self.geometry[e]
+            G.add_edge(ids[a], ids[b], **data)
+            if bidirectional:
+                if self.geometry is not None:
+                    data = {**data, "geometry": self.geometry[e].reverse()}
+                G.add_edge(ids[b], ids[a], **data)
         return G
 
     # -- queries ------------------------------------------------------------------------------
@@ -480,6 +780,118 @@ class Network:
     def __repr__(self) -> str:
         crs = self.crs.to_string() if self.crs is not None else "local"
         return f"Network({self.name!r}, nodes={self.n_nodes}, edges={self.n_edges}, crs={crs})"
+
+
+# -- GeoDataFrame and osmnx helpers ---------------------------------------------------------------
+def _py(value: Any) -> Any:
+    """Return a numpy scalar as the Python scalar (networkx node keys)."""
+    return value.item() if isinstance(value, np.generic) else value
+
+
+def _missing(value: Any) -> bool:
+    """Whether a scalar attribute value is absent (None or NaN); lists are present."""
+    if value is None:
+        return True
+    return isinstance(value, float) and np.isnan(value)
+
+
+def _fingerprint(xy: np.ndarray, edges: np.ndarray) -> str:
+    """Return a digest of the node coordinates and edges (is a frame still the network?)."""
+    import hashlib
+
+    h = hashlib.sha256(np.ascontiguousarray(xy, dtype=np.float64).tobytes())
+    h.update(np.ascontiguousarray(edges, dtype=np.int64).tobytes())
+    return h.hexdigest()
+
+
+def _osmnx_pairs(G: nx.MultiDiGraph, xy: dict) -> dict[tuple, list[tuple[np.ndarray, dict]]]:
+    """Distinct shapes (and the first arc's attributes) of each undirected node pair of ``G``."""
+    pairs: dict[tuple, list[tuple[np.ndarray, dict]]] = {}
+    for u, v, data in G.edges(data=True):
+        if u == v:
+            continue
+        geom = data.get("geometry")
+        coords = (
+            np.asarray(geom.coords, dtype=np.float64)
+            if geom is not None
+            else np.array([xy[u], xy[v]], dtype=np.float64)
+        )
+        if _rank(u) > _rank(v):
+            u, v, coords = v, u, coords[::-1]
+        # osmnx geometries run u -> v; pin the ends on the nodes exactly
+        coords = coords.copy()
+        coords[0], coords[-1] = xy[u], xy[v]
+        known = pairs.setdefault((u, v), [])
+        if not any(len(c) == len(coords) and np.allclose(c, coords, atol=1e-6) for c, _ in known):
+            attrs = {k: val for k, val in data.items() if k not in ("geometry", "length")}
+            known.append((coords, attrs))
+    return pairs
+
+
+def _rank(node: Any) -> tuple:
+    return (0, node) if isinstance(node, (int, np.integer)) else (1, str(node))
+
+
+def _frames_crs(nodes: Any, edges: Any) -> pyproj.CRS | None:
+    """Return the common CRS of two GeoDataFrames; raise a CRSError naming both."""
+    import geopandas as gpd
+
+    for what, frame in (("nodes", nodes), ("edges", edges)):
+        if not isinstance(frame, gpd.GeoDataFrame):
+            msg = f"{what} must be a geopandas.GeoDataFrame, got {type(frame).__name__}"
+            raise NetworkError(msg)
+    # GeoPackage's undefined SRSs (a local frame) read back as "Undefined Cartesian SRS"
+    a, b = (
+        None if c is None or c.name.startswith("Undefined") else c
+        for c in (as_crs(nodes.crs), as_crs(edges.crs))
+    )
+    if (a is None) != (b is None) or (a is not None and b is not None and not a.equals(b)):
+        na = a.name if a is not None else "local frame"
+        nb = b.name if b is not None else "local frame"
+        msg = f"the nodes CRS ({na}) differs from the edges CRS ({nb})"
+        raise CRSError(msg)
+    return a
+
+
+def _node_xy(nodes: Any, *, use_columns: bool) -> np.ndarray:
+    """``(N, 2)`` node coordinates: the ``x``/``y`` columns, else the point geometries."""
+    if use_columns and {"x", "y"} <= set(nodes.columns):
+        return np.column_stack([nodes["x"].to_numpy(np.float64), nodes["y"].to_numpy(np.float64)])
+    geom = nodes.geometry.to_numpy()
+    if len(geom) and not (shapely.get_type_id(geom) == 0).all():
+        msg = "the nodes GeoDataFrame needs x/y columns or point geometries"
+        raise NetworkError(msg)
+    return shapely.get_coordinates(geom).reshape(-1, 2)
+
+
+def _edge_ends(edges: Any, end: str) -> np.ndarray:
+    """Return the ``u`` or ``v`` node ids of an edges frame: a column, else an index level."""
+    if end in edges.columns:
+        return edges[end].to_numpy()
+    if end in (edges.index.names or []):
+        return edges.index.get_level_values(end).to_numpy()
+    msg = f"the edges GeoDataFrame has no {end!r} column or index level"
+    raise NetworkError(msg)
+
+
+def _edge_geometry(edges: Any, xy: np.ndarray, pair: np.ndarray) -> np.ndarray | None:
+    """Edge shapes oriented along ``pair``; ``None`` when every one is the straight segment."""
+    geom = np.asarray(edges.geometry.to_numpy(), dtype=object)
+    straight = shapely.linestrings(np.stack([xy[pair[:, 0]], xy[pair[:, 1]]], axis=1))
+    absent = shapely.is_missing(geom) | shapely.is_empty(geom)
+    geom = np.where(absent, straight, geom)
+    if len(geom) and not (shapely.get_type_id(geom) == 1).all():
+        msg = "edge geometries must be LineStrings"
+        raise NetworkError(msg)
+    if not len(geom) or bool(shapely.equals_exact(geom, straight, tolerance=0.0).all()):
+        return None
+    first = shapely.get_coordinates(shapely.get_point(geom, 0))
+    flip = ~np.all(first == xy[pair[:, 0]], axis=1)
+    if flip.any():
+        geom[flip] = [
+            _orient(g, xy[a], xy[b]) for g, (a, b) in zip(geom[flip], pair[flip], strict=True)
+        ]
+    return geom
 
 
 def _edge_array(edges) -> np.ndarray:

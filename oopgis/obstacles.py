@@ -11,7 +11,7 @@ import pyproj
 
 from . import _validate
 from ._crs import as_crs
-from .errors import InvalidParameterError, ObstacleError
+from .errors import CRSError, InvalidParameterError, ObstacleError
 from .processes import (
     CLUSTER_PATTERNS,
     MaternCluster,
@@ -200,6 +200,142 @@ class ObstacleField:
                 "cost": self.cost,
             }
         )
+
+    def to_gdf(self, *, quad_segs: int = 16):
+        """Return the field as a GeoDataFrame of disk polygons in its CRS.
+
+        Parameters
+        ----------
+        quad_segs : int
+            Segments per quarter circle of each disk polygon (display only; the exact centres
+            and radii are the columns).
+
+        Returns
+        -------
+        geopandas.GeoDataFrame
+            Columns ``id``, ``x``, ``y``, ``radius``, ``truth``, ``p``, ``cost`` and the disk
+            ``geometry``, one row per obstacle in id order; :meth:`from_gdf` reads it back.
+        """
+        import geopandas as gpd
+
+        cols = self.to_frame()
+        cols["truth"] = self.truth.astype(bool)
+        disks = self.disks(quad_segs=quad_segs) if len(self) else np.zeros(0, dtype=object)
+        geom = gpd.GeoSeries(np.asarray(disks, dtype=object), crs=self.crs)
+        return gpd.GeoDataFrame(cols, geometry=geom, crs=self.crs)
+
+    @classmethod
+    def from_gdf(
+        cls,
+        gdf: Any,
+        *,
+        radius: Any = None,
+        truth: Any = None,
+        p: Any = None,
+        cost: Any = None,
+        crs: Any = None,
+    ) -> ObstacleField:
+        """Build a field from a (Geo)DataFrame: points, disk polygons or ``x``/``y`` columns.
+
+        Centres are the ``x``/``y`` columns when present (exact, as :meth:`to_gdf` and the
+        GeoPackage layers write them), else the point geometries, else the polygons' centroids.
+        Each of ``radius``, ``truth``, ``p`` and ``cost`` is the argument when given (a scalar
+        or one value per row), else the column of that name; a missing ``radius`` of disk
+        polygons is their circumradius (exact for :meth:`disks`' polygons). Rows are ordered
+        by ``id`` when that column exists.
+
+        Parameters
+        ----------
+        gdf : geopandas.GeoDataFrame or pandas.DataFrame
+            The obstacles, one row each.
+        radius, truth, p, cost : scalar or array_like, optional
+            Values overriding (or standing in for) the columns.
+        crs : pyproj.CRS-like, optional
+            CRS of a plain DataFrame; a GeoDataFrame's own CRS must agree with it.
+
+        Returns
+        -------
+        ObstacleField
+
+        Raises
+        ------
+        oopgis.errors.ObstacleError
+            A missing column, empty (NULL) values, or invalid values.
+        oopgis.errors.CRSError
+            When ``crs`` differs from the GeoDataFrame's CRS.
+        """
+        import pandas as pd
+
+        if not isinstance(gdf, pd.DataFrame):
+            msg = f"obstacles must be a GeoDataFrame or DataFrame, got {type(gdf).__name__}"
+            raise ObstacleError(msg)
+        crs = _frame_crs(gdf, crs)
+        if "id" in gdf.columns:
+            gdf = gdf.sort_values("id", kind="stable")
+        centers, circumradius = _frame_centers(gdf)
+        given = {"radius": radius, "truth": truth, "p": p, "cost": cost}
+        if given["radius"] is None and "radius" not in gdf.columns:
+            given["radius"] = circumradius
+        values: dict[str, Any] = {}
+        missing = []
+        for name, value in given.items():
+            if value is not None:
+                values[name] = value
+            elif name in gdf.columns:
+                values[name] = _frame_column(gdf, name)
+            else:
+                missing.append(name)
+        if missing:
+            have = ", ".join(str(c) for c in gdf.columns) or "none"
+            msg = f"obstacles lack the column(s) {', '.join(missing)} (has: {have})"
+            raise ObstacleError(msg)
+        return cls(centers=centers, crs=crs, **values)
+
+
+# -- frames ---------------------------------------------------------------------------------------
+def _frame_crs(frame: Any, crs: Any) -> pyproj.CRS | None:
+    """Return the CRS of an obstacle frame: ``crs``, or the GeoDataFrame's (they must agree)."""
+    own = as_crs(getattr(frame, "crs", None)) if hasattr(frame, "geometry") else None
+    if own is not None and own.name.startswith("Undefined"):  # GeoPackage's local SRS
+        own = None
+    given = as_crs(crs)
+    if given is not None and own is not None and not given.equals(own):
+        msg = f"the obstacles' CRS ({own.name}) differs from crs ({given.name})"
+        raise CRSError(msg)
+    return given if given is not None else own
+
+
+def _frame_column(frame: Any, name: str) -> np.ndarray:
+    col = frame[name]
+    if col.isna().any():
+        msg = f"column {name!r} of the obstacles has empty (NULL) values"
+        raise ObstacleError(msg)
+    return col.to_numpy()
+
+
+def _frame_centers(frame: Any) -> tuple[np.ndarray, np.ndarray | None]:
+    """Return the centres of an obstacle frame and, for disk polygons, their circumradii."""
+    import shapely
+
+    if {"x", "y"} <= set(frame.columns):
+        xy = np.column_stack([_frame_column(frame, "x"), _frame_column(frame, "y")])
+        return xy.astype(np.float64), None
+    geom = getattr(frame, "geometry", None) if hasattr(frame, "geometry") else None
+    if geom is None:
+        msg = "obstacles need x/y columns or point or polygon geometries"
+        raise ObstacleError(msg)
+    geom = np.asarray(geom.to_numpy(), dtype=object)
+    if len(geom) and (shapely.is_missing(geom) | shapely.is_empty(geom)).any():
+        msg = "obstacles have empty geometries"
+        raise ObstacleError(msg)
+    kinds = shapely.get_type_id(geom)
+    if (kinds == 0).all():
+        return shapely.get_coordinates(geom).reshape(-1, 2), None
+    if (kinds == 3).all():
+        centres = shapely.get_coordinates(shapely.centroid(geom)).reshape(-1, 2)
+        return centres, shapely.minimum_bounding_radius(geom)
+    msg = "obstacle geometries must all be points or all (disk) polygons"
+    raise ObstacleError(msg)
 
 
 # -- sensor ---------------------------------------------------------------------------------------
@@ -584,7 +720,7 @@ def build_composition(
     n_false: int | None = None,
     n: int | None = None,
     true_share: float | None = None,
-    mode: str = "independent",
+    mode: str = "single",
     d: float | None = None,
     gamma: float | None = None,
     proposals: int | None = None,
@@ -599,9 +735,12 @@ def build_composition(
 
     - ``n`` given: one pattern of ``n`` points, ``n_true`` of them true (default
       ``true_share`` = ½ of them, rounded half up);
-    - else ``n_true`` and ``n_false`` (default 25 each): independent patterns per type
-      (``mode="independent"``), or one pattern of ``n_true + n_false`` points with ``n_true``
-      chosen at random as true (``mode="single"``).
+    - else ``n_true`` and ``n_false`` (default 25 each): one pattern of ``n_true + n_false``
+      points with ``n_true`` chosen uniformly at random as true (``mode="single"``, the
+      default: the paper's mixed case), or independent patterns per type
+      (``mode="independent"``, an explicit choice). For interacting or clustered processes
+      the two differ (one Strauss(100, 7, 0) pattern is more regular than two independent
+      ones of 50).
 
     Cluster patterns (``matern``, ``thomas``) have random counts: one pattern, a ``true_share``
     (default ½) of its points chosen as true. ``kappa`` is the paper's κ, the expected number

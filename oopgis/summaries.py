@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import numbers
+import sys
 import warnings
 from collections.abc import Callable
 from typing import Any
@@ -14,7 +15,8 @@ import shapely
 from scipy.spatial import cKDTree
 
 from . import _validate
-from .errors import InvalidParameterError
+from ._crs import as_crs, crs_name
+from .errors import CRSError, InvalidParameterError
 from .window import Window
 
 __all__ = [
@@ -153,7 +155,7 @@ def k_thomas(r: float | np.ndarray, *, kappa: float, sigma: float) -> float | np
 
 # -- estimators -------------------------------------------------------------------------------
 def kest(
-    points: np.ndarray,
+    points: Any,
     window: Window,
     *,
     r: np.ndarray | None = None,
@@ -181,8 +183,10 @@ def kest(
 
     Parameters
     ----------
-    points : array_like
-        ``(n, 2)`` coordinates, all inside ``window`` (the closed polygon).
+    points : array_like, geopandas.GeoSeries, geopandas.GeoDataFrame or shapely geometry
+        ``(n, 2)`` coordinates, all inside ``window`` (the closed polygon); or point
+        geometries (a GeoSeries or GeoDataFrame of Points/MultiPoints whose CRS must be the
+        window's, a shapely Point or MultiPoint).
     window : Window
         The observation window the pattern was sampled in.
     r : array_like, optional
@@ -217,13 +221,13 @@ def kest(
     return out
 
 
-def lest(points: np.ndarray, window: Window, **kw: Any) -> pd.DataFrame:
+def lest(points: Any, window: Window, **kw: Any) -> pd.DataFrame:
     """Besag's L function ``L(r) = sqrt(K(r) / π)`` (spatstat ``Lest``).
 
     Parameters
     ----------
-    points : array_like
-        ``(n, 2)`` coordinates inside ``window``.
+    points : array_like, geopandas.GeoSeries, geopandas.GeoDataFrame or shapely geometry
+        ``(n, 2)`` coordinates inside ``window``, or point geometries as in :func:`kest`.
     window : Window
         The observation window.
     **kw
@@ -239,7 +243,7 @@ def lest(points: np.ndarray, window: Window, **kw: Any) -> pd.DataFrame:
 
 
 def pcf(
-    points: np.ndarray,
+    points: Any,
     window: Window,
     *,
     r: np.ndarray | None = None,
@@ -256,8 +260,8 @@ def pcf(
 
     Parameters
     ----------
-    points : array_like
-        ``(n, 2)`` coordinates inside ``window``.
+    points : array_like, geopandas.GeoSeries, geopandas.GeoDataFrame or shapely geometry
+        ``(n, 2)`` coordinates inside ``window``, or point geometries as in :func:`kest`.
     window : Window
         The observation window.
     r : array_like, optional
@@ -307,15 +311,15 @@ def pcf(
     return out
 
 
-def close_pairs(points: np.ndarray, d: float) -> int:
+def close_pairs(points: Any, d: float) -> int:
     """Count the unordered pairs strictly closer than ``d`` (the Strauss interaction count).
 
     Points exactly ``d`` apart (by ``numpy.hypot`` of the coordinate differences) are not close.
 
     Parameters
     ----------
-    points : array_like
-        ``(n, 2)`` coordinates.
+    points : array_like, geopandas.GeoSeries, geopandas.GeoDataFrame or shapely geometry
+        ``(n, 2)`` coordinates, or point geometries as in :func:`kest`.
     d : float
         Interaction distance (>= 0).
 
@@ -341,7 +345,7 @@ def envelope(
     fun: Callable[..., pd.DataFrame] = kest,
     r: np.ndarray | None = None,
     alpha: float = 0.05,
-    observed: np.ndarray | None = None,
+    observed: Any = None,
     savefuns: bool = False,
     **kw: Any,
 ) -> pd.DataFrame:
@@ -371,8 +375,9 @@ def envelope(
         Pointwise level in (0, 1): the band holds the central ``1 − alpha`` of the simulated
         values at each ``r``. spatstat's default (``nrank = 1``: simulated minimum and maximum)
         corresponds to ``alpha = 2 / (nsim + 1)`` up to the quantile interpolation.
-    observed : array_like, optional
-        A data pattern in ``window``; its summary is added as column ``obs``.
+    observed : array_like, geopandas.GeoSeries, geopandas.GeoDataFrame or shapely geometry
+        A data pattern in ``window`` (coordinates or point geometries as in :func:`kest`);
+        its summary is added as column ``obs``.
     savefuns : bool
         Also keep the ``(nsim, len(r))`` simulated values in ``result.attrs["simfuns"]``.
     **kw
@@ -452,8 +457,52 @@ def _distances(name: str, values: Any) -> np.ndarray:
     return arr
 
 
+def _geometry_points(points: Any, window: Window | None) -> np.ndarray | None:
+    """Coordinates of point geometries (geopandas or shapely), ``None`` for anything else.
+
+    A GeoSeries or GeoDataFrame with a CRS must be in the window's CRS.
+    """
+    if "geopandas" in sys.modules:
+        import geopandas as gpd
+
+        if isinstance(points, (gpd.GeoSeries, gpd.GeoDataFrame)):
+            crs = as_crs(points.crs)
+            if crs is not None and crs.name.startswith("Undefined"):  # GeoPackage's local SRS
+                crs = None
+            wcrs = getattr(window, "crs", None)
+            if window is not None and crs is not None and not _same(crs, wcrs):
+                msg = (
+                    f"the points' CRS ({crs_name(crs)}) differs from the window's CRS "
+                    f"({crs_name(wcrs)}); bring the points into the window's CRS first"
+                )
+                raise CRSError(msg)
+            points = points.geometry.to_numpy()
+            if len(points) and shapely.is_missing(points).any():
+                msg = "the points GeoSeries has missing (None) geometries"
+                raise InvalidParameterError(msg)
+    if isinstance(points, shapely.Geometry):
+        points = np.array([points], dtype=object)
+    if not (isinstance(points, np.ndarray) and points.dtype == object and points.size):
+        return None
+    if not all(isinstance(g, shapely.Geometry) for g in points.flat):
+        return None
+    geoms = points.reshape(-1)
+    kinds = shapely.get_type_id(geoms)
+    if shapely.is_empty(geoms).any() or not np.isin(kinds, (0, 4)).all():
+        msg = "point geometries must be non-empty Points or MultiPoints"
+        raise InvalidParameterError(msg)
+    return shapely.get_coordinates(geoms).reshape(-1, 2)
+
+
+def _same(a: Any, b: Any) -> bool:
+    return b is not None and bool(a.equals(b))
+
+
 def _points(points: Any, window: Window | None) -> np.ndarray:
     """``points`` as an ``(n, 2)`` float array (inside ``window`` when given), or raise."""
+    geo = _geometry_points(points, window)
+    if geo is not None:
+        points = geo
     try:
         xy = np.asarray(points, dtype=np.float64)
     except (TypeError, ValueError):

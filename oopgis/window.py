@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -109,11 +110,50 @@ class Window:
         oopgis.errors.CRSError
             A geographic ``crs`` without ``project``.
         """
+        if _is_geopandas(geometry):
+            own, crs = as_crs(geometry.crs), as_crs(crs)
+            if own is not None and crs is not None and not same_crs(own, crs):
+                msg = f"the geometries' CRS ({crs_name(own)}) differs from crs ({crs_name(crs)})"
+                raise CRSError(msg)
+            crs = crs if crs is not None else own
+            geometry = _union_polygons(geometry.geometry, "the GeoSeries", WindowError)
         crs = as_crs(crs)
         if crs is not None and crs.is_geographic and project:
             _check_geometry(geometry)
             return _project_to_utm(geometry, crs)
         return cls(geometry, crs=crs)
+
+    @classmethod
+    def from_gdf(cls, gdf: Any, *, to_crs: Any = None) -> Window:
+        """Build the window of the union of the polygons of a GeoDataFrame or GeoSeries.
+
+        The same rules as :meth:`from_file`: in ``to_crs`` when given, else in the frame's CRS,
+        or in its local UTM zone when that is geographic; a frame without CRS is a local frame.
+
+        Parameters
+        ----------
+        gdf : geopandas.GeoDataFrame or geopandas.GeoSeries
+            Polygons (other geometry types are ignored).
+        to_crs : pyproj.CRS-like, optional
+            Target (projected) CRS, e.g. the network's.
+
+        Returns
+        -------
+        Window
+
+        Raises
+        ------
+        oopgis.errors.WindowError
+            Not a GeoDataFrame or GeoSeries, or no polygon in it.
+        oopgis.errors.CRSError
+            A geographic ``to_crs``, or a ``to_crs`` for a frame that declares no CRS.
+        """
+        if not _is_geopandas(gdf):
+            msg = f"gdf must be a geopandas GeoDataFrame or GeoSeries, got {type(gdf).__name__}"
+            raise WindowError(msg)
+        return _from_polygons(
+            gdf.geometry, as_crs(gdf.crs), to_crs, "the GeoDataFrame", WindowError
+        )
 
     @classmethod
     def annulus(
@@ -241,29 +281,9 @@ class Window:
         except Exception as exc:  # pyogrio raises several DataSource errors
             msg = f"cannot read window file {str(path)!r}: {exc}"
             raise InputFileError(msg) from None
-        polys = df.geometry[df.geometry.geom_type.isin(["Polygon", "MultiPolygon"])]
-        if polys.empty:
-            msg = f"window file {str(path)!r} has no polygon features"
-            raise InputFileError(msg)
-        geom = shapely.make_valid(shapely.union_all(polys.values))
-        geom = _polygonal(geom)
-        src = as_crs(df.crs)
-        if to_crs is not None:
-            if src is not None and not src.is_geographic:
-                return cls(geom, crs=src).to_crs(to_crs)
-            dst = as_crs(to_crs)
-            assert dst is not None  # as_crs maps only None to None
-            _check_projected(dst)
-            if src is None:
-                msg = (
-                    f"window file {str(path)!r} declares no CRS, so it cannot be reprojected "
-                    f"to {crs_name(dst)}"
-                )
-                raise CRSError(msg)
-            return reproject(geom, src, dst)
-        if src is not None and src.is_geographic:
-            return _project_to_utm(geom, src)
-        return cls(geom, crs=src)
+        return _from_polygons(
+            df.geometry, as_crs(df.crs), to_crs, f"window file {str(path)!r}", InputFileError
+        )
 
     # -- queries ------------------------------------------------------------------------------
     @property
@@ -366,6 +386,44 @@ def _check_geometry(geom: Any) -> None:
     if not geom.area > 0:
         msg = "window has zero area"
         raise WindowError(msg)
+
+
+def _is_geopandas(value: Any) -> bool:
+    """Tell whether ``value`` is a geopandas GeoSeries or GeoDataFrame."""
+    if "geopandas" not in sys.modules:
+        return False
+    import geopandas as gpd
+
+    return isinstance(value, (gpd.GeoSeries, gpd.GeoDataFrame))
+
+
+def _union_polygons(geoms: Any, what: str, error: type[Exception]) -> BaseGeometry:
+    """Return the valid union of the (Multi)Polygons of a GeoSeries, or raise ``error``."""
+    polys = geoms[geoms.geom_type.isin(["Polygon", "MultiPolygon"])]
+    if polys.empty:
+        msg = f"{what} has no polygon features"
+        raise error(msg)
+    return _polygonal(shapely.make_valid(shapely.union_all(polys.values)))
+
+
+def _from_polygons(
+    geoms: Any, src: pyproj.CRS | None, to_crs: Any, what: str, error: type[Exception]
+) -> Window:
+    """Window of the union of polygons in ``src``: in ``to_crs``, ``src`` or local UTM."""
+    geom = _union_polygons(geoms, what, error)
+    if to_crs is not None:
+        if src is not None and not src.is_geographic:
+            return Window(geom, crs=src).to_crs(to_crs)
+        dst = as_crs(to_crs)
+        assert dst is not None  # as_crs maps only None to None
+        _check_projected(dst)
+        if src is None:
+            msg = f"{what} declares no CRS, so it cannot be reprojected to {crs_name(dst)}"
+            raise CRSError(msg)
+        return reproject(geom, src, dst)
+    if src is not None and src.is_geographic:
+        return _project_to_utm(geom, src)
+    return Window(geom, crs=src)
 
 
 def _polygonal(geom: BaseGeometry) -> BaseGeometry:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from .base import REACHED, UNREACHABLE, Traversal
+from .base import REACHED, UNREACHABLE, Traversal, TraversalFrames
 from .rd import clairvoyant, optimistic, reset_disambiguation
 
 POLICIES = {"rd": reset_disambiguation, "optimistic": optimistic, "clairvoyant": clairvoyant}
@@ -12,6 +12,7 @@ __all__ = [
     "REACHED",
     "UNREACHABLE",
     "Traversal",
+    "TraversalFrames",
     "clairvoyant",
     "optimistic",
     "reset_disambiguation",

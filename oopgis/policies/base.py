@@ -3,18 +3,45 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
+import shapely
+
+if TYPE_CHECKING:
+    import geopandas as gpd
+    import pyproj
+
+    from ..network import Network
 
 __all__ = [
     "REACHED",
     "UNREACHABLE",
     "Traversal",
+    "TraversalFrames",
 ]
 
 
 REACHED = "reached"
 UNREACHABLE = "unreachable"
+
+
+class TraversalFrames(NamedTuple):
+    """The GeoDataFrames of a traversal (:meth:`Traversal.to_gdf`).
+
+    Attributes
+    ----------
+    route : geopandas.GeoDataFrame
+        The walk: one LineString with its costs (the GeoPackage layer ``route``).
+    legs : geopandas.GeoDataFrame
+        The walk split at each replan (layer ``route_legs``).
+    events : geopandas.GeoDataFrame
+        The disambiguations, points at their vertices (layer ``disambiguations``).
+    """
+
+    route: gpd.GeoDataFrame
+    legs: gpd.GeoDataFrame
+    events: gpd.GeoDataFrame
 
 
 @dataclass(frozen=True, eq=False)
@@ -118,3 +145,100 @@ class Traversal:
             "replans": int(self.replans),
             "status": self.status,
         }
+
+    def to_gdf(self, network: Network) -> TraversalFrames:
+        """Return the walk, its legs and its events as GeoDataFrames in the network's CRS.
+
+        The same content as the GeoPackage layers ``route``, ``route_legs`` and
+        ``disambiguations`` of :func:`oopgis.io.write_gpkg` (which writes these frames):
+
+        - ``route``: one LineString following the real edge shapes, with ``policy``,
+          ``status``, ``cost`` (C), ``length`` (L), ``disambiguation_cost``,
+          ``n_disambiguations``, ``replans``, ``source`` and ``target``; a walk of a single
+          vertex is a degenerate two-point line on that vertex.
+        - ``legs``: one LineString per leg of :meth:`legs`, with ``leg``, ``start_vertex``,
+          ``end_vertex`` and ``length``.
+        - ``events``: one point per disambiguation at its vertex, the columns of
+          :attr:`events`.
+
+        Parameters
+        ----------
+        network : Network
+            The network the traversal walked.
+
+        Returns
+        -------
+        TraversalFrames
+            ``(route, legs, events)``, a named tuple.
+
+        Raises
+        ------
+        oopgis.errors.InvalidParameterError
+            When the walk does not follow edges of ``network``.
+        """
+        return TraversalFrames(
+            route=_route_frame(network, self),
+            legs=_legs_frame(network, self),
+            events=_events_frame(network, self),
+        )
+
+
+# -- GeoDataFrame builders (shared with the GeoPackage layers of oopgis.io) -----------------------
+def _frame(columns: dict, geometry: Any, crs: pyproj.CRS | None) -> gpd.GeoDataFrame:
+    import geopandas as gpd
+
+    geom = gpd.GeoSeries(np.asarray(geometry, dtype=object), crs=crs)
+    return gpd.GeoDataFrame(columns, geometry=geom, crs=crs)
+
+
+def _line(coords: np.ndarray) -> shapely.LineString:
+    return shapely.linestrings(np.asarray(coords, dtype=np.float64).reshape(-1, 2))
+
+
+def _route_frame(network: Network, traversal: Traversal) -> gpd.GeoDataFrame:
+    coords = network.walk_coordinates(traversal.walk)
+    return _frame(
+        {
+            "policy": [str(traversal.policy)],
+            "status": [str(traversal.status)],
+            "cost": [float(traversal.cost)],
+            "length": [float(traversal.length)],
+            "disambiguation_cost": [float(traversal.disambiguation_cost)],
+            "n_disambiguations": np.array([traversal.n_disambiguations], dtype=np.int64),
+            "replans": np.array([traversal.replans], dtype=np.int64),
+            "source": np.array([traversal.source], dtype=np.int64),
+            "target": np.array([traversal.target], dtype=np.int64),
+        },
+        np.array([_line(coords)], dtype=object),
+        network.crs,
+    )
+
+
+def _legs_frame(network: Network, traversal: Traversal) -> gpd.GeoDataFrame:
+    legs = traversal.legs()
+    geoms = np.array([_line(network.walk_coordinates(leg)) for leg in legs], dtype=object)
+    lengths = [float(network.length[network.walk_edges(leg)].sum()) for leg in legs]
+    return _frame(
+        {
+            "leg": np.arange(len(legs), dtype=np.int64),
+            "start_vertex": np.array([int(leg[0]) for leg in legs], dtype=np.int64),
+            "end_vertex": np.array([int(leg[-1]) for leg in legs], dtype=np.int64),
+            "length": np.array(lengths, dtype=np.float64),
+        },
+        geoms,
+        network.crs,
+    )
+
+
+def _events_frame(network: Network, traversal: Traversal) -> gpd.GeoDataFrame:
+    ev = traversal.events
+    cols = {
+        "order": ev["order"].to_numpy(np.int64),
+        "step": ev["step"].to_numpy(np.int64),
+        "vertex": ev["vertex"].to_numpy(np.int64),
+        "obstacle": ev["obstacle"].to_numpy(np.int64),
+        "outcome": ev["outcome"].to_numpy(object),
+        "cost": ev["cost"].to_numpy(np.float64),
+        "cumulative_cost": ev["cumulative_cost"].to_numpy(np.float64),
+    }
+    return _frame(cols, shapely.points(network.xy[cols["vertex"]]), network.crs)
