@@ -1,4 +1,4 @@
-"""Route maps: network, window, obstacles, the walked route and its disambiguations (matplotlib)."""
+"""Maps (matplotlib): routes with their network, window, obstacles and disambiguations; fields."""
 
 from __future__ import annotations
 
@@ -22,6 +22,7 @@ if TYPE_CHECKING:
     from matplotlib.figure import Figure, SubFigure
 
 __all__ = [
+    "plot_obstacles",
     "plot_traversal",
     "save_png",
 ]
@@ -172,11 +173,16 @@ def _draw_window(ax: Axes, window: Window, handles: list) -> None:
 
 def _draw_disks(ax: Axes, field: ObstacleField, traversal: Traversal, handles: list) -> None:
     """Draw the disks: true ones filled, false ones dashed, disambiguated ones thick."""
+    dis = np.zeros(len(field), dtype=bool)
+    dis[np.asarray(traversal.event_obstacle, dtype=np.int64)] = True
+    _draw_marked_disks(ax, field, dis, handles)
+
+
+def _draw_marked_disks(ax: Axes, field: ObstacleField, dis: np.ndarray, handles: list) -> None:
+    """Draw the disks to scale: true filled red, false dashed grey, those in ``dis`` thick."""
     from matplotlib.colors import to_rgba
     from matplotlib.patches import Patch
 
-    dis = np.zeros(len(field), dtype=bool)
-    dis[np.asarray(traversal.event_obstacle, dtype=np.int64)] = True
     truth = field.truth.astype(bool)
     for is_true in (True, False):
         for emph in (False, True):
@@ -284,6 +290,129 @@ def _set_labels(
         unit = network.crs.axis_info[0].unit_name if network.crs.axis_info else ""
         ax.set_xlabel(f"x ({unit})" if unit else "x")
         ax.set_ylabel(f"y ({unit})" if unit else "y")
+
+
+@overload
+def plot_obstacles(
+    field: ObstacleField,
+    window: Window | None = ...,
+    *,
+    ax: None = ...,
+    title: str | None = ...,
+) -> Figure: ...
+@overload
+def plot_obstacles(
+    field: ObstacleField,
+    window: Window | None = ...,
+    *,
+    ax: Axes,
+    title: str | None = ...,
+) -> Figure | SubFigure: ...
+def plot_obstacles(
+    field: ObstacleField,
+    window: Window | None = None,
+    *,
+    ax: Axes | None = None,
+    title: str | None = None,
+) -> Figure | SubFigure:
+    """Draw a sampled obstacle field in its window: a map of the disks, to scale.
+
+    True disks are filled red, false ones are dashed grey outlines, each centre is a small
+    dot, and the window is outlined in black. The axes have equal aspect, so every disk is
+    drawn with its real radius in the field's units; the axis labels give the CRS unit.
+
+    Parameters
+    ----------
+    field : ObstacleField
+        The obstacles (e.g. from :func:`oopgis.sample_field`).
+    window : Window, optional
+        Insertion window to outline (and to frame the map).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; default a new figure (no pyplot, no display needed).
+    title : str, optional
+        First title line (default: ``obstacle field``); a second line always gives the
+        counts and the radius.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure holding the map (``ax``'s :class:`~matplotlib.figure.SubFigure` when it
+        belongs to one).
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    from matplotlib.lines import Line2D
+
+    fig: Figure | SubFigure
+    if ax is None:
+        fig = Figure(figsize=_field_figsize(field, window), layout="constrained")
+        FigureCanvasAgg(fig)
+        ax = fig.add_subplot()
+    else:
+        fig = ax.figure
+    handles: list = []
+    if window is not None:
+        _draw_window(ax, window, handles)
+    if len(field):
+        _draw_marked_disks(ax, field, np.zeros(len(field), dtype=bool), handles)
+        ax.scatter(field.centers[:, 0], field.centers[:, 1], s=4, c="black", zorder=4)
+        handles.append(Line2D([], [], ls="", marker="o", ms=2, color="black", label="centre"))
+    _set_field_limits(ax, field, window)
+    ax.ticklabel_format(useOffset=False, style="plain")
+    crs = field.crs if field.crs is not None else getattr(window, "crs", None)
+    unit = _set_axis_units(ax, crs)
+    stats = f"{len(field)} obstacles ({field.n_true} true, {field.n_false} false)"
+    if len(field):
+        radii = np.unique(field.radius)
+        size = f"radius {radii[0]:g}" if len(radii) == 1 else f"radii {radii[0]:g}-{radii[-1]:g}"
+        stats += f", {size}{' ' + unit if unit else ''}"
+    ax.set_title(f"{title or 'obstacle field'}\n{stats}", fontsize=10)
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
+    return fig
+
+
+def _field_figsize(field: ObstacleField, window: Window | None) -> tuple[float, float]:
+    """Return a figure size fitting the map's aspect: 6.5 inches of map wide, plus the legend."""
+    if window is not None:
+        xmin, ymin, xmax, ymax = window.geometry.bounds
+    elif len(field):
+        (xmin, ymin), (xmax, ymax) = field.centers.min(axis=0), field.centers.max(axis=0)
+    else:
+        return (10.0, 7.0)
+    ratio = (ymax - ymin) / max(xmax - xmin, 1e-9)
+    return (10.0, float(np.clip(6.5 * ratio + 1.3, 3.5, 9.0)))
+
+
+def _set_field_limits(ax: Axes, field: ObstacleField, window: Window | None) -> None:
+    """Fit the axes to the window and the disks, with equal aspect."""
+    pts = []
+    if window is not None:
+        xmin, ymin, xmax, ymax = window.geometry.bounds
+        pts.append(np.array([[xmin, ymin], [xmax, ymax]], dtype=np.float64))
+    if len(field):
+        r = field.radius[:, None]
+        pts += [field.centers - r, field.centers + r]
+    if not pts:
+        return
+    allxy = np.concatenate(pts)
+    lo, hi = allxy.min(axis=0), allxy.max(axis=0)
+    pad = 0.02 * max(float((hi - lo).max()), 1e-9)
+    ax.set_xlim(lo[0] - pad, hi[0] + pad)
+    ax.set_ylim(lo[1] - pad, hi[1] + pad)
+    ax.set_aspect("equal")
+
+
+def _set_axis_units(ax: Axes, crs: object) -> str:
+    """Label the axes with the CRS's unit (``local frame`` without a CRS); return the unit."""
+    if crs is None:
+        ax.set_xlabel("x (local frame)")
+        ax.set_ylabel("y (local frame)")
+        return ""
+    info = getattr(crs, "axis_info", None)
+    unit = str(info[0].unit_name) if info else ""
+    ax.set_xlabel(f"x ({unit})" if unit else "x")
+    ax.set_ylabel(f"y ({unit})" if unit else "y")
+    return unit
 
 
 def save_png(fig: Figure, path: str | os.PathLike, *, dpi: int = 150) -> Path:

@@ -15,7 +15,8 @@ import oopgis as og
 from oopgis.cli import main
 from oopgis.experiment import trial_rng
 
-SINGLE_KEYS = {"cost", "length", "disambiguation_cost", "n_disambiguations", "replans", "status"}
+SINGLE_KEYS = {"cost", "length", "disambiguation_cost", "n_disambiguations", "replans", "status",
+               "composition"}  # fmt: skip
 STAT_KEYS = {"mean", "sd", "median", "q05", "q95"}
 
 
@@ -29,13 +30,21 @@ def test_single_json_matches_the_api(capsys):
     code, out, err = run(capsys, "route", "--json", "--seed", "11")
     assert code == 0
     res = json.loads(out)
-    assert set(res) == SINGLE_KEYS
-    # the same realization through the Python API: rep 0 of seed 11, independent 25 + 25
+    assert set(res) == SINGLE_KEYS and res.pop("composition") == "single"
+    # the same realization through the Python API: rep 0 of seed 11, one pattern of 50 with
+    # 25 chosen true (the paper's mixed case, the default)
     sc = og.paper_scenario()
-    comp = og.Composition.mixed(og.Uniform(25), og.Uniform(25))
+    comp = og.Composition.mixed_single(og.Uniform(50), n_true=25)
     field = og.sample_field(sc.window, comp, trial_rng(11, 0))
     trav = og.reset_disambiguation(sc.network, field, sc.source, sc.target)
     assert res == trav.summary()
+    # --composition independent is the explicit alternative: independent 25 + 25
+    code, out, err = run(capsys, "route", "--json", "--seed", "11", "--composition", "independent")
+    res = json.loads(out)
+    assert res.pop("composition") == "independent"
+    comp = og.Composition.mixed(og.Uniform(25), og.Uniform(25))
+    field = og.sample_field(sc.window, comp, trial_rng(11, 0))
+    assert res == og.reset_disambiguation(sc.network, field, sc.source, sc.target).summary()
     assert res["cost"] == pytest.approx(res["length"] + res["disambiguation_cost"], abs=1e-12)
 
 
@@ -100,9 +109,11 @@ def test_obstacles_from_file_reproduce_the_run(capsys, tmp_path):
         "--n-true", "60", "--n-false", "40",
     )  # fmt: skip
     first = json.loads(out)
+    assert first.pop("composition") == "single"
     code, out, _ = run(capsys, "route", "--obstacles", str(gpkg), "--json")
     assert code == 0
-    assert json.loads(out) == first
+    again = json.loads(out)
+    assert again.pop("composition") is None and again == first
 
 
 def test_policies_are_ordered(capsys):

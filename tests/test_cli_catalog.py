@@ -181,10 +181,13 @@ def test_route_runs_a_shipped_scenario_by_name(capsys, tmp_path, monkeypatch):
     # the same realization through the API: rep 0 of seed 5 on the case study's placement
     case = load_scenario("aguascalientes")
     real = realize(case.scenario, case.composition("regular"), trial_rng(5, 0))
+    assert res.pop("composition") == "single"  # one Strauss pattern, 6 of its 12 points true
+    snaps = res.pop("snaps")
     assert res == real.traversal.summary()
-    assert [line.split(" snapped to node ")[0] for line in err.strip().splitlines()] == [
-        "oopgis: source",
-        "oopgis: target",
+    assert [snaps[r]["node"] for r in ("source", "target")] == [s.node for s in case.snaps]
+    assert [line.split(":")[1].strip() for line in err.strip().splitlines()] == [
+        "source",
+        "target",
     ]
     assert f"node {case.snaps[0].node} " in err and f"node {case.snaps[1].node} " in err
 

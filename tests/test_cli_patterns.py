@@ -26,7 +26,9 @@ from oopgis.errors import HardCoreWarning
 from oopgis.experiment import realize, summarize, traverse, trial_rng
 from oopgis.obstacles import build_composition
 
-SINGLE_KEYS = {"cost", "length", "disambiguation_cost", "n_disambiguations", "replans", "status"}
+SINGLE_KEYS = {"cost", "length", "disambiguation_cost", "n_disambiguations", "replans", "status",
+               "composition"}  # fmt: skip
+TRAVERSAL_KEYS = SINGLE_KEYS - {"composition"}
 STAT_KEYS = {"mean", "sd", "median", "q05", "q95"}
 STRAUSS_DIAG = {"proposals", "accepted", "acceptance", "close_pairs", "start", "start_failures"}
 SAMPLE_LAYERS = {"points", "obstacles", "window", "run"}
@@ -102,10 +104,15 @@ def test_sample_human_output(capsys, tmp_path):
         (["--pattern", "thomas", "--kappa", "4", "--sigma", "3"],
          {"pattern": "thomas", "kappa": 4.0, "sigma": 3.0}),
         (["--pattern", "strauss", "--n-true", "20", "--n-false", "30", "--d", "6", "--gamma",
+          "0.4", "--composition", "independent"],
+         {"pattern": "strauss", "n_true": 20, "n_false": 30, "d": 6.0, "gamma": 0.4,
+          "mode": "independent"}),
+        (["--pattern", "strauss", "--n-true", "20", "--n-false", "30", "--d", "6", "--gamma",
           "0.4"],
-         {"pattern": "strauss", "n_true": 20, "n_false": 30, "d": 6.0, "gamma": 0.4}),
+         {"pattern": "strauss", "n_true": 20, "n_false": 30, "d": 6.0, "gamma": 0.4,
+          "mode": "single"}),
     ],
-    ids=["matern", "thomas", "strauss-independent"],
+    ids=["matern", "thomas", "strauss-independent", "strauss-single-default"],
 )  # fmt: skip
 def test_sample_other_patterns(capsys, tmp_path, argv, pattern_kw):
     out = tmp_path / "c.gpkg"
@@ -122,9 +129,12 @@ def test_sample_other_patterns(capsys, tmp_path, argv, pattern_kw):
         # round half up of the share; the cluster diagnostics are reported
         assert res["n_true"] == int(np.floor(0.3 * res["n"] + 0.5))
         assert {"parents", "offspring"} <= set(res) and res["offspring"] >= res["n"]
-    if "n_true" in pattern_kw:  # independent patterns: diagnostics per type
+    if pattern_kw.get("mode") == "independent":  # independent patterns: diagnostics per type
         assert res["n_true"] == 20 and res["n_false"] == 30
         assert {"true_close_pairs", "false_close_pairs", "true_proposals"} <= set(res)
+    if pattern_kw.get("mode") == "single":  # the default: one pattern of 50, 20 of them true
+        assert res["n_true"] == 20 and res["n_false"] == 30
+        assert "close_pairs" in res and "true_close_pairs" not in res
 
 
 def test_sample_window_file_is_projected_to_utm(capsys, tmp_path, lee_county):
@@ -132,7 +142,8 @@ def test_sample_window_file_is_projected_to_utm(capsys, tmp_path, lee_county):
     src = lee_county
     out = tmp_path / "lee.gpkg"
     argv = ["sample", "--window-file", src, "--pattern", "strauss", "--n", "40", "--d", "2000",
-            "--gamma", "0", "--radius", "300", "--seed", 2, "--out", out, "--json"]  # fmt: skip
+            "--gamma", "0", "--radius", "300", "--cost", "600", "--seed", 2, "--out", out,
+            "--json"]  # fmt: skip
     code, stdout, err = run(capsys, *argv)
     assert code == 0, err
     res = json.loads(stdout)
@@ -165,9 +176,11 @@ def test_sample_round_trips_through_route(capsys, tmp_path):
     assert code == 0, err
     from_file = json.loads(stdout)
     assert set(from_file) == SINGLE_KEYS and from_file["status"] == "reached"
+    assert from_file.pop("composition") is None  # obstacles from a file: nothing sampled
     # route samples the same field for the same seed (rep 0 of trial_rng(seed)) ...
     code, stdout, _ = run(capsys, "route", *STRAUSS_60, "--seed", 3, "--json")
-    assert code == 0 and json.loads(stdout) == from_file
+    sampled = json.loads(stdout)
+    assert code == 0 and sampled.pop("composition") == "single" and sampled == from_file
     # ... and the Python API traverses it to the same result
     sc = og.paper_scenario()
     field = _api_field(sc.window, 3, {"pattern": "strauss", "n": 60, "d": 9.0, "gamma": 0.0})

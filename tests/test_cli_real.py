@@ -49,7 +49,8 @@ def test_osm_file_route_writes_every_layer_in_utm(capsys, tmp_path, agu):
     assert code == 0, err
     summary = json.loads(res)
     assert summary["status"] in ("reached", "unreachable") and summary["cost"] > 0
-    assert "snapped to node" in err
+    assert "oopgis: source: default, node " in err and " 0.0 m away" in err
+    assert summary["snaps"]["source"]["default"] and summary["snaps"]["source"]["distance"] == 0
     assert {name for name, _ in pyogrio.list_layers(out)} == LAYERS
     for layer in LAYERS - {"run"}:
         assert _epsg(out, layer) == "EPSG:32613"  # Aguascalientes: UTM zone 13N
@@ -72,12 +73,9 @@ def test_obstacle_free_cost_matches_networkx(capsys, agu):
     )  # fmt: skip
     assert code == 0
     net = load_network(osm_file=agu)
-    xmin, ymin, xmax, ymax = net.bounds()
-    from oopgis.sources.endpoints import snap_point
+    from oopgis.sources.endpoints import default_endpoints
 
-    corner = max(xmax - xmin, ymax - ymin)
-    s = snap_point(net, (xmin, ymax), max_distance=corner, largest_only=True).node
-    t = snap_point(net, (xmax, ymin), max_distance=corner, largest_only=True).node
+    s, t = (snap.node for snap in default_endpoints(net))
     G = net.to_networkx()
     ids = net.node_ids
     want = nx.shortest_path_length(G, ids[s].item(), ids[t].item(), weight="length")

@@ -5,6 +5,11 @@ and three replications), every column of every row but ``runtime`` (floats as ``
 and the ``--json`` output of five ``oopgis route`` runs (lattice, Aguascalientes, Mobile Bay).
 It was computed on the code before the package was re-organised; the same seeds must give the
 same rows, bit for bit. Regenerate it only for a deliberate, documented change of behaviour.
+
+Two such changes touched the ``route`` pins (``cli``; the 0.1.0 outputs stay in ``cli_0.1.0``):
+the what-if summary reports reached and unreachable runs apart, its statistics over reached
+runs only, and ``--n-true/--n-false`` draw one pattern by default (``--composition single``),
+with ``composition`` in the JSON. The tests below check that nothing else changed.
 """
 
 from __future__ import annotations
@@ -38,9 +43,7 @@ def test_sweep_rows_unchanged(name, tmp_path):
         assert got == want
 
 
-@pytest.mark.parametrize("case", sorted(PINNED["cli"]))
-def test_route_costs_unchanged(case):
-    args = {
+ROUTE_ARGS = {
         "lattice-uniform": ["route", "--seed", "3"],
         "lattice-strauss-reps": ["route", "--pattern", "strauss", "--n", "60", "--d", "7",
                                  "--gamma", "0", "--reps", "5", "--seed", "11"],
@@ -49,7 +52,13 @@ def test_route_costs_unchanged(case):
         "aguascalientes-regular": ["route", "--scenario", "aguascalientes", "--placement",
                                    "regular", "--seed", "5"],
         "mobile-bay": ["route", "--scenario", "mobile_bay_minefield", "--seed", "6"],
-    }[case]  # fmt: skip
+}  # fmt: skip
+#: Keys the what-if summary gained over 0.1.0 (the statistics themselves kept their names).
+NEW_REPS_KEYS = {"reached", "reached_share", "reached_share_ci", "over", "unreachable_cost"}
+STATS = ("cost", "length", "disambiguation_cost", "n_disambiguations")
+
+
+def _route(*args):
     proc = subprocess.run(
         [sys.executable, "-m", "oopgis", *args, "--json", "--progress", "none"],
         capture_output=True,
@@ -58,4 +67,58 @@ def test_route_costs_unchanged(case):
         check=False,
     )
     assert proc.returncode == 0, proc.stderr[-2000:]
-    assert json.loads(proc.stdout) == PINNED["cli"][case]
+    return json.loads(proc.stdout)
+
+
+@pytest.mark.parametrize("case", sorted(PINNED["cli"]))
+def test_route_costs_unchanged(case):
+    assert _route(*ROUTE_ARGS[case]) == PINNED["cli"][case]
+
+
+#: the pinned routes on real networks and the max_snap (m) their scenario files set
+SCENARIO_CASES = {"aguascalientes-regular": 150.0, "mobile-bay": 1500.0}
+
+
+@pytest.mark.parametrize("case", sorted(PINNED["cli"]))
+def test_route_pins_changed_only_as_intended(case):
+    """Old and new pins differ only by the new keys; every 0.1.0 value is kept."""
+    old, new = PINNED["cli_0.1.0"][case], PINNED["cli"][case]
+    assert new["composition"] == "single"  # the new default (one pattern)
+    added = set(new) - set(old)
+    assert set(old) <= set(new)
+    if "reps" in old:
+        assert added == NEW_REPS_KEYS | {"composition"}
+        # (a) no unreachable run: the old all-run statistics are the new reached-only ones
+        assert old["unreachable"] == new["unreachable"] == 0
+        assert new["reached"] == new["reps"] == old["reps"] and new["reached_share"] == 1.0
+        assert new["unreachable_cost"] is None and new["over"] == "reached runs"
+    elif case in SCENARIO_CASES:
+        # real networks also report where each endpoint snapped
+        assert added == {"composition", "snaps"}
+        assert all(s["distance"] <= SCENARIO_CASES[case] for s in new["snaps"].values())
+    else:
+        assert added == {"composition"}
+    assert {k: new[k] for k in old} == old
+
+
+@pytest.mark.parametrize("case", ["lattice-strauss-reps", "lattice-matern-reps"])
+def test_reps_reached_mean_equals_all_run_mean_without_unreachable(case, tmp_path):
+    """(a) recomputed: the per-rep table's all-run statistics (0.1.0's) equal the new ones."""
+    import pandas as pd
+
+    table = tmp_path / "reps.csv"
+    res = _route(*ROUTE_ARGS[case], "--table", str(table))
+    df = pd.read_csv(table)
+    assert (df["status"] == "reached").all() and res["unreachable"] == 0
+    for key in STATS:
+        x = df[key].to_numpy(dtype=float)  # every run: the 0.1.0 definition
+        assert res[key]["mean"] == pytest.approx(x.mean(), rel=1e-12)
+        assert res[key]["median"] == pytest.approx(float(pd.Series(x).median()), rel=1e-12)
+        assert res[key]["mean"] == PINNED["cli_0.1.0"][case][key]["mean"]
+
+
+def test_lattice_uniform_independent_reproduces_0_1_0():
+    """(b) the 0.1.0 default (two independent patterns) is ``--composition independent``."""
+    res = _route(*ROUTE_ARGS["lattice-uniform"], "--composition", "independent")
+    assert res.pop("composition") == "independent"
+    assert res == PINNED["cli_0.1.0"]["lattice-uniform"]

@@ -41,9 +41,10 @@ QGIS_PROCESS = (
     or ("/usr/bin/qgis_process.bin" if Path("/usr/bin/qgis_process.bin").exists() else None)
 )
 OOPGIS = os.environ.get("OOPGIS_COMMAND") or str(Path(sys.executable).parent / "oopgis")
-# endpoints inside the Aguascalientes extract (lon, lat)
-START = (-102.29, 21.877)
-END = (-102.256, 21.852)
+# endpoints on the Aguascalientes streets (lon, lat; those of data/scenarios/aguascalientes.toml,
+# 43 m and 79 m from their nodes, within the default 250 m snap limit)
+START = (-102.2790, 21.8740)
+END = (-102.2645, 21.8640)
 
 
 @pytest.fixture(scope="session")
@@ -180,11 +181,12 @@ def test_a_cluster_pattern_matches_the_cli(qgis, tmp_path):
     out = tmp_path / "lee_matern.gpkg"
     _, res, _ = qgis_run(qgis, "sample_obstacles", WINDOW=lee,
                          PATTERN=list(PATTERNS).index("matern"), KAPPA=6, R0=3000, MU=4,
-                         TRUE_SHARE=0.25, RADIUS=300, SEED=7, OUTPUT=out)  # fmt: skip
+                         TRUE_SHARE=0.25, RADIUS=300, COST=60, SEED=7, OUTPUT=out)  # fmt: skip
     ref = tmp_path / "ref.gpkg"
     done = subprocess.run([OOPGIS, "sample", "--window-file", str(lee), "--pattern", "matern",
                            "--kappa", "6", "--r0", "3000", "--mu", "4", "--true-share", "0.25",
-                           "--radius", "300", "--seed", "7", "--out", str(ref), "--json"],
+                           "--radius", "300", "--cost", "60", "--seed", "7", "--out", str(ref),
+                           "--json"],
                           capture_output=True, text=True, timeout=300)  # fmt: skip
     assert done.returncode == 0, done.stderr
     assert json.loads(res["results"]["JSON"]) == json.loads(done.stdout)
@@ -275,7 +277,8 @@ def test_what_if_table_and_statistics(qgis, tmp_path, streets):
     assert results["REPS_DONE"] == 25 and results["UNREACHABLE"] == ref["unreachable"]
     assert results["COST_MEAN"] == pytest.approx(ref["cost"]["mean"], rel=1e-12)
     assert results["COST_Q95"] == pytest.approx(ref["cost"]["q95"], rel=1e-12)
-    assert df["cost"].mean() == pytest.approx(ref["cost"]["mean"], rel=1e-9)
+    reached = df["status"] == "reached"  # the statistics are over the reached runs
+    assert df.loc[reached, "cost"].mean() == pytest.approx(ref["cost"]["mean"], rel=1e-9)
     assert (df["status"] == "unreachable").sum() == ref["unreachable"]
     assert any(line.startswith("cost: mean") for line in res["log"]["info"])
 

@@ -77,14 +77,17 @@ class Study:
     composition : str
         ``false``, ``true`` or ``mixed``.
     rows : pandas.DataFrame
-        One row per trial (as :func:`oopgis.experiment.read_sweep` returns them), with the
-        derived count columns ``n_F``, ``n_T`` and ``n_o`` (realised counts).
+        One row per trial that reached the target (as :func:`oopgis.experiment.read_sweep`
+        returns them), with the derived count columns ``n_F``, ``n_T`` and ``n_o`` (realised
+        counts). Unreachable trials are set aside: their partial costs are not comparable.
     grid : dict
         The design's grid (parameter → levels).
     radius : float or None
         Scalar obstacle radius of the design, when it has one.
     source : str
         The results directory.
+    unreachable : int
+        Trials set aside before the models because they ended ``unreachable``.
     """
 
     name: str
@@ -94,6 +97,18 @@ class Study:
     grid: dict = field(default_factory=dict)
     radius: float | None = None
     source: str = ""
+    unreachable: int = 0
+
+    @property
+    def notes(self) -> list[str]:
+        """What was set aside before the models (empty when nothing was)."""
+        if not self.unreachable:
+            return []
+        total = len(self.rows) + self.unreachable
+        return [
+            f"{self.name}: {self.unreachable} of {total} trials ended unreachable and are set "
+            f"aside; every model, table and figure is over the {len(self.rows)} reached trials"
+        ]
 
     @property
     def varying(self) -> list[str]:
@@ -161,11 +176,14 @@ def load_study(path: str | os.PathLike) -> Study:
     Returns
     -------
     Study
+        Its rows are the trials that reached the target; the unreachable ones are set aside
+        and counted in :attr:`Study.unreachable`.
 
     Raises
     ------
     oopgis.errors.AnalysisError
-        When ``path`` is not an oopgis sweep, holds no rows, or lacks the result columns.
+        When ``path`` is not an oopgis sweep, holds no rows (or only unreachable ones), or
+        lacks the result columns.
     """
     from ..errors import OutputError
     from ..experiment import read_sweep
@@ -195,7 +213,7 @@ def load_study(path: str | os.PathLike) -> Study:
         msg = f"{root} lacks the result column(s) {', '.join(missing)}"
         raise AnalysisError(msg)
     design = manifest.get("design", {})
-    return make_study(
+    study = make_study(
         rows,
         name=design.get("name", root.name),
         pattern=design.get("pattern", "unknown"),
@@ -204,6 +222,10 @@ def load_study(path: str | os.PathLike) -> Study:
         radius=(design.get("obstacles") or {}).get("radius"),
         source=str(root),
     )
+    if len(study.rows) == 0:
+        msg = f"every one of the {study.unreachable} trials of {root} ended unreachable"
+        raise AnalysisError(msg)
+    return study
 
 
 def make_study(
@@ -223,7 +245,9 @@ def make_study(
     rows : pandas.DataFrame
         One row per trial, with at least ``cost`` (cast to float). When it has
         ``realised_n_false`` and ``realised_n_true``, the realised counts ``n_F``, ``n_T``
-        and ``n_o = n_F + n_T`` are added. The frame is copied, not modified.
+        and ``n_o = n_F + n_T`` are added. When it has ``status``, the ``unreachable`` rows
+        are set aside (counted in :attr:`Study.unreachable`). The frame is copied, not
+        modified.
     name, pattern, composition : str
         Design name, point process and composition (``false``, ``true`` or ``mixed``).
     grid : dict, optional
@@ -238,7 +262,13 @@ def make_study(
     -------
     Study
     """
-    rows = rows.copy()
+    unreachable = 0
+    if "status" in rows:
+        keep = (rows["status"] != "unreachable").to_numpy()
+        unreachable = int((~keep).sum())
+        rows = rows.loc[keep].reset_index(drop=True)
+    else:
+        rows = rows.copy()
     if "realised_n_false" in rows:
         rows["n_F"] = rows["realised_n_false"].astype(np.int64)
         rows["n_T"] = rows["realised_n_true"].astype(np.int64)
@@ -250,7 +280,7 @@ def make_study(
             if k in rows
         }
     rows["cost"] = rows["cost"].astype(np.float64)
-    return Study(name, pattern, composition, rows, dict(grid), radius, source)
+    return Study(name, pattern, composition, rows, dict(grid), radius, source, unreachable)
 
 
 def require(study: Study, columns: list[str], *, what: str) -> None:

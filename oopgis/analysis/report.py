@@ -290,6 +290,8 @@ def build_report(
             "models": {s: {k: v.summary() for k, v in a.items() if hasattr(v, "summary")}
                        for s, a in analyses.items()},
             "options": {"log": log, "max_rows": max_rows, "seed": seed},
+            "unreachable": {s.name: s.unreachable for s in studies},
+            "notes": _notes(studies),
             "figures": [f for _, f, _ in w.figures],
             "tables": [t for _, t, _ in w.tables],
             "seconds": round(time.perf_counter() - t0, 2),
@@ -308,10 +310,16 @@ def _read_studies(paths: list[str | os.PathLike], say: Callable[[str], None]) ->
     for i, s in enumerate(studies):  # unique names
         if names.count(s.name) > 1:
             studies[i] = Study(f"{s.name}-{i + 1}", s.pattern, s.composition, s.rows, s.grid,
-                               s.radius, s.source)  # fmt: skip
+                               s.radius, s.source, s.unreachable)  # fmt: skip
     for s in studies:
         require(s, s.regression_predictors(), what="the regression of C")
     return studies
+
+
+def _notes(studies: list[Study]) -> list[str]:
+    """Return the report's notes: what each study set aside before the models."""
+    notes = [n for s in studies for n in s.notes]
+    return notes or ["no trial ended unreachable: every model is over all the trials"]
 
 
 def _overview_row(s: Study, a: dict) -> dict:
@@ -322,7 +330,7 @@ def _overview_row(s: Study, a: dict) -> dict:
         "predictors": ", ".join(symbol(p) for p in a["predictors"]),
         "mean_cost": float(s.rows["cost"].mean()),
         "mean_ndis": float(s.rows["n_disambiguations"].mean()),
-        "unreachable": int((s.rows["status"] == "unreachable").sum()),
+        "over": "reached runs", "unreachable": s.unreachable,
         "source": s.source,
     }  # fmt: skip
 
@@ -432,6 +440,7 @@ def _html(w: _Writer, meta: dict, findings: pd.DataFrame) -> str:
         f"<p class='note'>{len(meta['studies'])} study(ies); built in {meta['seconds']} s; "
         f"options {e(json.dumps(meta['options']))}. Every table is in <code>tables/</code> as "
         "CSV and JSON.</p>",
+        *(f"<p class='note'>{e(n)}</p>" for n in meta["notes"]),
         "<h2>Paper findings</h2>",
         "<p class='note'><a href='tables/findings.csv'>CSV</a> · "
         "<a href='tables/findings.json'>JSON</a></p>",

@@ -262,10 +262,11 @@ def _add_count_options(g: argparse._ArgumentGroup) -> None:
     )
     g.add_argument(
         "--composition",
-        default="independent",
-        choices=["independent", "single"],
-        help="independent patterns per type, or one pattern of n-true + n-false "
-        "points with n-true chosen at random as true (default: independent)",
+        default="single",
+        choices=["single", "independent"],
+        help="with --n-true/--n-false: one pattern of n-true + n-false points with n-true "
+        "chosen at random as true (the paper's mixed case; default: single), or independent "
+        "patterns per type (--n and matern/thomas are always one pattern)",
     )
 
 

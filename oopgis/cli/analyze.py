@@ -111,6 +111,7 @@ def run(args: argparse.Namespace) -> int:
             "figures": meta["figures"],
             "tables": meta["tables"],
             "seconds": meta["seconds"],
+            "unreachable": meta["unreachable"],
         }
         print(json.dumps(summary))
     else:
@@ -118,6 +119,8 @@ def run(args: argparse.Namespace) -> int:
             f"{len(meta['figures'])} figures, {len(meta['tables'])} tables in "
             f"{duration(meta['seconds'])}"
         )
+        for note in meta["notes"]:
+            print(f"note: {note}")
         print(f"wrote {out / 'report.html'}")
     return 0
 

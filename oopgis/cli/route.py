@@ -162,6 +162,25 @@ def _add_source_options(rn: argparse._ArgumentGroup) -> None:
         help="--lines: one-way field (networks are undirected: one-way edges are kept two-way, "
         "with a warning)",
     )
+    rn.add_argument(
+        "--lines-where",
+        metavar="SQL",
+        help='--lines: OGR SQL filter of the features, e.g. "highway IS NOT NULL" for the '
+        "lines layer of an .osm.pbf",
+    )
+    rn.add_argument(
+        "--no-node",
+        dest="node",
+        action="store_false",
+        help="--lines: trust the layer's topology (join lines only at their end points; by "
+        "default lines are noded where they cross or touch, except across OSM "
+        "bridge/tunnel/layer tags or --level-field levels)",
+    )
+    rn.add_argument(
+        "--level-field",
+        help="--lines: field of the features' levels; features of different levels join only "
+        "at shared end points",
+    )
     rn.add_argument("--raster", type=Path, metavar="FILE", help="GeoTIFF grid of cells")
     rn.add_argument("--passable", metavar="V[,V...]", help="--raster: passable cell values")
     rn.add_argument("--below", type=float, help="--raster: cells with value below this pass")
@@ -185,12 +204,21 @@ def _add_endpoint_and_window_options(rn: argparse._ArgumentGroup) -> None:
         "--from",
         dest="from_",
         metavar="A,B",
-        help="start: lon,lat or x,y in the network CRS (default: north-west corner)",
+        help="start: lon,lat or x,y in the network CRS (default: the node of the largest "
+        "component nearest the north-west corner)",
     )
     rn.add_argument(
-        "--to", metavar="A,B", help="target: lon,lat or x,y (default: south-east corner)"
+        "--to",
+        metavar="A,B",
+        help="target: lon,lat or x,y (default: the node nearest the south-east corner)",
     )
-    rn.add_argument("--max-snap", type=float, help="largest endpoint snap distance (metres)")
+    rn.add_argument(
+        "--max-snap",
+        type=float,
+        metavar="M",
+        help="largest distance from --from/--to to their nodes, in metres (default: 250 on "
+        "street networks, two cells' diagonal on rasters; inf accepts any distance)",
+    )
     rn.add_argument(
         "--window-file", type=Path, metavar="FILE", help="insertion window polygons (any CRS)"
     )
@@ -233,7 +261,7 @@ def _add_run_options(r: argparse.ArgumentParser) -> None:
         type=int,
         default=None,
         help="what-if: N independent realizations (rep i is seeded by (seed, i); "
-        "a single run is rep 0)",
+        "a single run is rep 0); statistics over the reached runs, unreachable ones apart",
     )
 
 
@@ -265,8 +293,6 @@ def run(args: argparse.Namespace) -> int:
     int
         The exit code (0).
     """
-    from ..experiment import summarize
-
     sensor = sensor_from(args)
     _check_options(args)
     scenario, placement, snaps = _scenario(args, sensor)
@@ -275,14 +301,15 @@ def run(args: argparse.Namespace) -> int:
     else:
         composition = composition_from(args, scenario.window)
     _check_disks(scenario)
-    for role, snap in zip(("source", "target"), snaps, strict=False):
-        sys.stderr.write(
-            f"oopgis: {role} snapped to node {snap.node} ({snap.distance:.1f} m away)\n"
-        )
-    run_info = _run_info(args, scenario, sensor)
+    roles = ("source", "target")
+    for role, snap in zip(roles, snaps, strict=False):
+        sys.stderr.write(f"oopgis: {snap.describe(role)}\n")
+    run_info = _run_info(args, scenario, sensor, composition)
     table, first = _realizations(args, scenario, composition, run_info)
+    result = _result(args, table, first, run_info)
+    if snaps:  # real networks: where each endpoint landed, and how far it moved
+        result["snaps"] = {r: s.to_dict() for r, s in zip(roles, snaps, strict=False)}
     _write_outputs(args, scenario, table, first, run_info)
-    result: dict[str, Any] = first.traversal.summary() if args.reps is None else summarize(table)
     if args.json:
         print(json.dumps(result))
     else:
@@ -329,13 +356,21 @@ def _check_disks(scenario: Any) -> None:
     )
 
 
-def _run_info(args: argparse.Namespace, scenario: Any, sensor: Any) -> dict[str, Any]:
-    """Return the run metadata written to the GeoPackage."""
+def _run_info(
+    args: argparse.Namespace, scenario: Any, sensor: Any, composition: Any
+) -> dict[str, Any]:
+    """Return the run metadata written to the GeoPackage.
+
+    ``composition`` is the mode used (``single``: one pattern, ``n_true`` of its points
+    true; ``independent``: one pattern per type), whatever ``--composition`` said (cluster
+    patterns and ``--n`` are always one pattern); ``None`` for ``--obstacles``.
+    """
     return {
         "command": "route",
         "scenario": scenario.name,
         "network": scenario.network.name,
         **pattern_info(args),
+        "composition": None if args.obstacles is not None else _mode(args, composition),
         "radius": scenario.radius,
         "cost": scenario.cost,
         "true_beta": list(sensor.true_beta),
@@ -346,6 +381,14 @@ def _run_info(args: argparse.Namespace, scenario: Any, sensor: Any) -> dict[str,
         "reps": args.reps or 1,
         "rng": "SeedSequence(seed, spawn_key=(rep,))",
     }
+
+
+def _mode(args: argparse.Namespace, composition: Any) -> str:
+    """Return the composition mode used; for one type only (the modes coincide), the asked one."""
+    one_type = composition.true_process is None or composition.false_process is None
+    if composition.mode == "independent" and one_type:
+        return str(args.composition)
+    return str(composition.mode)
 
 
 # -- scenario --------------------------------------------------------------------------------------
@@ -502,6 +545,10 @@ def _network_options(args: argparse.Namespace) -> dict[str, Any]:
         "cost_field": args.cost_field,
         "oneway_field": args.oneway_field,
         "tolerance": args.snap_tolerance,
+        "where": args.lines_where,
+        "node": args.node,
+        "level_field": args.level_field,
+        "note": lambda text: sys.stderr.write(f"oopgis: {text}\n"),
         "passable": passable,
         "below": args.below,
         "above": args.above,
@@ -512,32 +559,28 @@ def _network_options(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def _endpoints(network: Any, args: argparse.Namespace) -> tuple[Any, Any]:
-    """Snap ``--from`` and ``--to`` (default: the north-west and south-east corners)."""
-    xmin, ymin, xmax, ymax = network.bounds()
-    corner = max(xmax - xmin, ymax - ymin)
-    src = _snap(network, "--from", args.from_, (xmin, ymax), args.max_snap, corner)
-    dst = _snap(network, "--to", args.to, (xmax, ymin), args.max_snap, corner)
+    """Snap ``--from`` and ``--to`` within ``--max-snap`` (default: the corner nodes)."""
+    from ..sources.endpoints import default_endpoints
+
+    if args.max_snap is not None and not args.max_snap >= 0:
+        msg = f"--max-snap must be >= 0 metres (inf accepts any distance), got {args.max_snap}"
+        raise InvalidParameterError(msg)
+    corners = default_endpoints(network)
+    src = _snap(network, "--from", args.from_, corners[0], args.max_snap)
+    dst = _snap(network, "--to", args.to, corners[1], args.max_snap)
     return src, dst
 
 
-def _snap(
-    network: Any,
-    name: str,
-    text: str | None,
-    default: tuple[float, float],
-    max_snap: float | None,
-    corner: float,
-) -> Any:
-    """Snap an endpoint option (or its default corner, accepted at any distance)."""
+def _snap(network: Any, name: str, text: str | None, default: Any, max_snap: float | None) -> Any:
+    """Snap an endpoint option, or return its default (a node of the largest component)."""
     from ..sources.endpoints import snap_point
 
+    if text is None:
+        return default
     given = floats(name, text, 2)
+    assert given is not None  # text is not None
     return snap_point(
-        network,
-        (given[0], given[1]) if given else default,
-        name=name,
-        max_distance=max_snap if text else corner,
-        largest_only=True,
+        network, (given[0], given[1]), name=name, max_distance=max_snap, largest_only=True
     )
 
 
@@ -618,22 +661,82 @@ def _write_outputs(
         io.write_table(table, args.table)
 
 
+def _result(
+    args: argparse.Namespace, table: Any, first: Any, run_info: dict[str, Any]
+) -> dict[str, Any]:
+    """Return the JSON result, and add the what-if summary to the ``run`` table's items.
+
+    One run: the traversal's summary. ``--reps``: :func:`oopgis.experiment.summarize`
+    (statistics over the reached runs, unreachable runs apart). Both say the
+    ``composition`` used.
+    """
+    from ..experiment import summarize
+
+    if args.reps is None:
+        result: dict[str, Any] = first.traversal.summary()
+    else:
+        result = summarize(table)
+        run_info.update(_run_summary(result))
+    result["composition"] = run_info["composition"]
+    return result
+
+
+def _run_summary(summary: dict[str, Any]) -> dict[str, Any]:
+    """Flatten a what-if summary into ``run`` table fields (statistics over reached runs)."""
+    lo, hi = summary["reached_share_ci"]
+    row: dict[str, Any] = {
+        "reached": summary["reached"],
+        "reached_share": summary["reached_share"],
+        "reached_share_lo": lo,
+        "reached_share_hi": hi,
+        "unreachable": summary["unreachable"],
+        "stats_over": summary["over"],
+    }
+    for key in ("cost", "length", "disambiguation_cost", "n_disambiguations", "unreachable_cost"):
+        stats = summary[key] or {}
+        row[f"{key}_mean"] = stats.get("mean")
+        row[f"{key}_sd"] = stats.get("sd")
+    return row
+
+
 def _print_human(result: dict[str, Any], args: argparse.Namespace) -> None:
     """Print the summary for people, and the files written."""
     if "reps" in result:
-        c, d = result["cost"], result["n_disambiguations"]
-        print(
-            f"{result['reps']} realizations: cost mean {c['mean']:.3f} (sd {c['sd']:.3f}, "
-            f"median {c['median']:.3f}, 90% [{c['q05']:.3f}, {c['q95']:.3f}]); "
-            f"disambiguations mean {d['mean']:.3f}; unreachable {result['unreachable']}"
-        )
+        _print_reps(result)
     else:
         print(
             f"{result['status']}: cost {result['cost']:.3f} = length {result['length']:.3f} "
             f"+ disambiguation {result['disambiguation_cost']:.3f} "
             f"({result['n_disambiguations']} disambiguations, {result['replans']} replans)"
         )
+    if result.get("composition") is not None:
+        print(f"composition: {result['composition']}")
     for name in ("out", "png", "table"):
         path = getattr(args, name, None)
         if path is not None:
             print(f"wrote {path}")
+
+
+def _print_reps(result: dict[str, Any]) -> None:
+    """Print a what-if summary: reached share, statistics over reached runs, unreachable apart."""
+    n, k = result["reps"], result["reached"]
+    lo, hi = result["reached_share_ci"]
+    print(
+        f"{n} realizations: {k} reached the target ({result['reached_share']:.1%}, "
+        f"Wilson 95% [{lo:.1%}, {hi:.1%}]), {result['unreachable']} unreachable"
+    )
+    c, d, ln = result["cost"], result["n_disambiguations"], result["length"]
+    if c is None:
+        print(f"over 0 reached runs of {n}: no cost statistics (no run reached the target)")
+    else:
+        print(
+            f"over {k} reached runs of {n}: cost mean {c['mean']:.3f} (sd {c['sd']:.3f}, "
+            f"median {c['median']:.3f}, 90% [{c['q05']:.3f}, {c['q95']:.3f}]); "
+            f"length mean {ln['mean']:.3f}; disambiguations mean {d['mean']:.3f}"
+        )
+    u = result["unreachable_cost"]
+    if u is not None:
+        print(
+            f"apart, {result['unreachable']} unreachable runs: partial cost mean "
+            f"{u['mean']:.3f} (sd {u['sd']:.3f}, median {u['median']:.3f})"
+        )

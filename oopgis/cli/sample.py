@@ -44,8 +44,19 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     )
     add_pattern_options(smp)
     m = smp.add_argument_group("marks and disks")
-    m.add_argument("--radius", type=float, default=4.5, help="disk radius (default: 4.5)")
-    m.add_argument("--cost", type=float, default=5.0, help="disambiguation cost (default: 5)")
+    m.add_argument(
+        "--radius",
+        type=float,
+        default=None,
+        help="disk radius (default: the lattice's 4.5; required, in metres, with --window-file)",
+    )
+    m.add_argument(
+        "--cost",
+        type=float,
+        default=None,
+        help="disambiguation cost (default: the lattice's 5; required, in metres, with "
+        "--window-file)",
+    )
     m.add_argument("--true-beta", default="6,2", metavar="A,B", help="marks of true obstacles")
     m.add_argument("--false-beta", default="2,6", metavar="A,B", help="marks of false obstacles")
     w = smp.add_argument_group("window")
@@ -66,6 +77,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     o = smp.add_argument_group("output")
     o.add_argument("--seed", type=int, default=0, help="seed (default: 0)")
     o.add_argument("--out", type=Path, required=True, help="output GeoPackage")
+    o.add_argument("--png", type=Path, help="PNG map of the sampled disks in the window, to scale")
     o.add_argument("--json", action="store_true", help="print one JSON summary on stdout")
     smp.set_defaults(func=run)
     return smp
@@ -94,7 +106,10 @@ def run(args: argparse.Namespace) -> int:
         msg = f"--seed must be >= 0, got {args.seed}"
         raise InvalidParameterError(msg)
     check_writable(args.out, suffixes=(".gpkg",))
+    if args.png is not None:
+        check_writable(args.png, suffixes=(".png",))
     window = _window(args)
+    _disk_defaults(args, window)
     composition = composition_from(args, window)
     field = sample_field(
         window,
@@ -107,6 +122,11 @@ def run(args: argparse.Namespace) -> int:
     diag = {k: v for k, v in field.meta.get("diagnostics", {}).items() if not k.endswith("trace")}
     run_info = _run_info(args, sensor, window, diag)
     io.write_obstacles(args.out, field=field, window=window, run=run_info)
+    if args.png is not None:
+        from ..plot import plot_obstacles, save_png
+
+        title = f"{run_info['pattern']} obstacles, seed {args.seed}"
+        save_png(plot_obstacles(field, window, title=title), args.png)
     if args.json:
         summary = {"n": len(field), "n_true": field.n_true, "n_false": field.n_false, **diag}
         print(json.dumps(summary, default=json_default))
@@ -114,6 +134,8 @@ def run(args: argparse.Namespace) -> int:
         extra = ", ".join(f"{k} {v}" for k, v in diag.items())
         print(f"{len(field)} obstacles ({field.n_true} true){'; ' + extra if extra else ''}")
         print(f"wrote {args.out}")
+        if args.png is not None:
+            print(f"wrote {args.png}")
     return 0
 
 
@@ -124,6 +146,21 @@ def _window(args: argparse.Namespace) -> Any:
     if args.window_file is not None:
         return Window.from_file(args.window_file, layer=args.window_layer)
     return Window.rectangle(*bounds("--window", args.window))
+
+
+def _disk_defaults(args: argparse.Namespace, window: Any) -> None:
+    """Fill the lattice's radius 4.5 and cost 5; a window in a CRS needs both given."""
+    if window.crs is not None:
+        missing = [f"--{k}" for k in ("radius", "cost") if getattr(args, k) is None]
+        if missing:
+            msg = (
+                f"a --window-file in {window.crs.name} is not the lattice: give "
+                f"{' and '.join(missing)} in metres (the lattice's radius 4.5 and cost 5 do "
+                "not apply)"
+            )
+            raise InvalidParameterError(msg)
+    args.radius = 4.5 if args.radius is None else args.radius
+    args.cost = 5.0 if args.cost is None else args.cost
 
 
 def _run_info(

@@ -163,12 +163,19 @@ def _run(design: Any, args: argparse.Namespace, backend: str) -> int:
     if args.json:
         print(json.dumps(res))
         return 0
-    c = res["cost"]
     print(
         f"{res['rows']} rows ({res['computed']} computed in {duration(res['seconds'])}, "
-        f"{res['resumed_chunks']} chunks resumed); cost mean {c['mean']:.3f} "
-        f"(sd {c['sd']:.3f}); disambiguations mean {res['n_disambiguations']['mean']:.3f}; "
-        f"unreachable {res['unreachable']}"
+        f"{res['resumed_chunks']} chunks resumed); {res['reached']} reached, "
+        f"{res['unreachable']} unreachable"
     )
+    c, d = res["cost"], res["n_disambiguations"]
+    if c is not None:
+        print(
+            f"over {res['reached']} reached runs of {res['rows']}: cost mean {c['mean']:.3f} "
+            f"(sd {c['sd']:.3f}); disambiguations mean {d['mean']:.3f}"
+        )
+    u = res["unreachable_cost"]
+    if u is not None:
+        print(f"apart, {res['unreachable']} unreachable runs: partial cost mean {u['mean']:.3f}")
     print(f"wrote {result.out}")
     return 0

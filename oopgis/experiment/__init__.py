@@ -32,6 +32,7 @@ from .trials import (
     traverse,
     trial_rng,
     what_if,
+    wilson_interval,
 )
 
 __all__ = [
@@ -59,4 +60,5 @@ __all__ = [
     "traverse",
     "trial_rng",
     "what_if",
+    "wilson_interval",
 ]

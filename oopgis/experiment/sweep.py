@@ -18,7 +18,7 @@ from ..processes import get_pattern
 from ..scenarios import Scenario
 from .design import Design, load_design
 from .store import SweepStore, now
-from .trials import realize, trial_rng
+from .trials import SUMMARY_OVER, realize, trial_rng, wilson_interval
 
 __all__ = [
     "BACKENDS",
@@ -83,10 +83,11 @@ def cell_composition(design: Design, cell: dict, window) -> Composition:
     if spec.kind == "cluster":
         share = {"false": 0.0, "true": 1.0}.get(comp, cell.get("true_share", 0.5))
         return build_composition(design.pattern, window, true_share=share, **pat)
+    one_type = {"window": window, "mode": "independent", **pat}  # one pattern of one type
     if comp == "false":
-        return build_composition(design.pattern, window, n_true=0, n_false=cell["n_false"], **pat)
+        return build_composition(design.pattern, n_true=0, n_false=cell["n_false"], **one_type)
     if comp == "true":
-        return build_composition(design.pattern, window, n_true=cell["n_true"], n_false=0, **pat)
+        return build_composition(design.pattern, n_true=cell["n_true"], n_false=0, **one_type)
     if "n" in cell:
         n = cell["n"]
         n_true = cell.get("n_true")
@@ -468,30 +469,74 @@ def read_sweep(out: str | os.PathLike, *, columns: list[str] | None = None) -> p
 
 
 def sweep_summary(out: str | os.PathLike) -> dict:
-    """Streaming summary of a sweep's rows: counts, mean/sd of cost and N_dis, unreachable."""
+    """Streaming summary of a sweep's rows, reached and unreachable trials apart.
+
+    Parameters
+    ----------
+    out : str or os.PathLike
+        A sweep directory.
+
+    Returns
+    -------
+    dict
+        ``rows`` (trials written), ``complete`` (all the design's trials are there),
+        ``reached`` with ``reached_share`` and its Wilson 95 % interval ``reached_share_ci``,
+        ``over`` = ``"reached runs"``; ``cost`` and ``n_disambiguations``: ``mean`` and ``sd``
+        over the **reached** trials only (``None`` when none reached); ``unreachable`` (count)
+        and ``unreachable_cost`` (mean and sd of their partial costs, ``None`` when there is
+        none); ``runtime``: mean and sd over all rows.
+
+    Raises
+    ------
+    oopgis.errors.OutputError
+        ``out`` is not an oopgis sweep.
+    """
     manifest = SweepStore.read_manifest(out)
     if manifest is None:
         msg = f"{str(out)!r} is not an oopgis sweep (no manifest.json)"
         raise OutputError(msg)
     store = SweepStore(Path(out), manifest)
+    # [count, sum, sum of squares] per statistic
+    acc = {k: [0, 0.0, 0.0] for k in ("cost", "n_disambiguations", "runtime", "unreachable_cost")}
     n = 0
-    sums = {"cost": [0.0, 0.0], "n_disambiguations": [0.0, 0.0], "runtime": [0.0, 0.0]}
-    unreachable = 0
     for t in store.iter_tables(["cost", "n_disambiguations", "status", "runtime"]):
         n += t.num_rows
-        for k, acc in sums.items():
-            x = t.column(k).to_numpy().astype(np.float64)
-            acc[0] += float(x.sum())
-            acc[1] += float((x * x).sum())
-        unreachable += int(
-            np.sum(t.column("status").to_numpy(zero_copy_only=False) == "unreachable")
-        )
-    out_d: dict = {"rows": n, "complete": n == manifest["n_trials"], "unreachable": unreachable}
-    for k, (s1, s2) in sums.items():
-        mean = s1 / n if n else float("nan")
-        var = (s2 - n * mean * mean) / (n - 1) if n > 1 else 0.0
-        out_d[k] = {"mean": mean, "sd": float(np.sqrt(max(var, 0.0)))}
+        status = t.column("status").to_numpy(zero_copy_only=False)
+        reached = status == "reached"
+        cost = t.column("cost").to_numpy().astype(np.float64)
+        parts = {
+            "cost": cost[reached],
+            "n_disambiguations": t.column("n_disambiguations").to_numpy()[reached],
+            "runtime": t.column("runtime").to_numpy(),
+            "unreachable_cost": cost[status == "unreachable"],
+        }
+        for k, x in parts.items():
+            x = np.asarray(x, dtype=np.float64)
+            acc[k][0] += len(x)
+            acc[k][1] += float(x.sum())
+            acc[k][2] += float((x * x).sum())
+    k_reached = int(acc["cost"][0])
+    out_d: dict = {
+        "rows": n,
+        "complete": n == manifest["n_trials"],
+        "reached": k_reached,
+        "reached_share": k_reached / n if n else None,
+        "reached_share_ci": list(wilson_interval(k_reached, n)) if n else None,
+        "over": SUMMARY_OVER,
+        "unreachable": int(acc["unreachable_cost"][0]),
+    }
+    for k, (m, s1, s2) in acc.items():
+        out_d[k] = _mean_sd(int(m), s1, s2)
     return out_d
+
+
+def _mean_sd(m: int, s1: float, s2: float) -> dict | None:
+    """Mean and sd (ddof 1; 0 for one value) from a count, a sum and a sum of squares."""
+    if m == 0:
+        return None
+    mean = s1 / m
+    var = (s2 - m * mean * mean) / (m - 1) if m > 1 else 0.0
+    return {"mean": mean, "sd": float(np.sqrt(max(var, 0.0)))}
 
 
 def estimate_sweep(

@@ -20,10 +20,13 @@ __all__ = [
     "iter_reps",
     "realize",
     "rep_row",
+    "SUMMARY_COLUMNS",
+    "SUMMARY_OVER",
     "summarize",
     "traverse",
     "trial_rng",
     "what_if",
+    "wilson_interval",
 ]
 
 
@@ -166,9 +169,32 @@ def what_if(
 ) -> pd.DataFrame:
     """Run ``reps`` independent realizations; one row per realization.
 
-    Columns: ``rep``, ``seed``, ``n_true``, ``n_false``, ``cost``, ``length``,
-    ``disambiguation_cost``, ``n_disambiguations``, ``replans``, ``status``, ``policy``.
-    ``progress(done, total)`` is called after each realization.
+    Parameters
+    ----------
+    scenario : Scenario
+        Network, endpoints, window and defaults.
+    composition : Composition
+        Obstacle types, counts and processes.
+    reps : int
+        Number of realizations; realization ``i`` is seeded by ``trial_rng(seed, i)``.
+    seed : int
+        Root seed.
+    policy : {"rd", "optimistic", "clairvoyant"}
+        Traversal policy.
+    sensor, radius, cost : optional
+        Overrides of the scenario's defaults.
+    progress : callable, optional
+        ``progress(done, total)``, called after each realization.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``rep``, ``seed``, ``n_true``, ``n_false``, ``cost``, ``length``,
+        ``disambiguation_cost``, ``n_disambiguations``, ``replans``, ``status``, ``policy``.
+        Every row is one realization, reached or not: an unreachable one keeps its partial
+        cost (paid until the target became unreachable) with ``status == "unreachable"``.
+        :func:`summarize` gives statistics over the reached rows and reports the unreachable
+        ones apart.
     """
     rows = []
     for i, real in iter_reps(
@@ -187,8 +213,67 @@ def what_if(
     return pd.DataFrame(rows)
 
 
-def _stats(x: np.ndarray) -> dict:
+#: The result columns :func:`summarize` describes, over reached runs only.
+SUMMARY_COLUMNS = ("cost", "length", "disambiguation_cost", "n_disambiguations")
+
+#: What the statistics of :func:`summarize` are computed over (said in every summary).
+SUMMARY_OVER = "reached runs"
+
+
+def wilson_interval(successes: int, trials: int, *, level: float = 0.95) -> tuple[float, float]:
+    """Return the Wilson score interval of a binomial proportion.
+
+    ``(p̂ + z²/2n ± z √(p̂(1 − p̂)/n + z²/4n²)) / (1 + z²/n)`` with ``p̂ = successes / trials``
+    and ``z`` the ``(1 + level) / 2`` normal quantile; it stays inside [0, 1] and is not
+    degenerate at 0 or ``trials`` successes (as statsmodels'
+    ``proportion_confint(method="wilson")``).
+
+    Parameters
+    ----------
+    successes : int
+        Number of successes, ``0 <= successes <= trials``.
+    trials : int
+        Number of trials, ``>= 1``.
+    level : float
+        Confidence level in (0, 1) (default 0.95).
+
+    Returns
+    -------
+    lo, hi : float
+        The interval's bounds.
+
+    Raises
+    ------
+    oopgis.errors.InvalidParameterError
+        Counts that are not integers with ``0 <= successes <= trials >= 1``, or a level
+        outside (0, 1).
+    """
+    from scipy.stats import norm
+
+    counts = (successes, trials)
+    ok = all(not isinstance(v, bool) and isinstance(v, (int, np.integer)) for v in counts)
+    if not ok or trials < 1 or not 0 <= successes <= trials:
+        msg = f"need integers 0 <= successes <= trials >= 1, got {successes!r} of {trials!r}"
+        raise InvalidParameterError(msg)
+    if not 0.0 < float(level) < 1.0:
+        msg = f"level must lie in (0, 1), got {level!r}"
+        raise InvalidParameterError(msg)
+    n = float(trials)
+    phat = successes / n
+    z = float(norm.ppf(0.5 + level / 2.0))
+    z2 = z * z
+    centre = (phat + z2 / (2.0 * n)) / (1.0 + z2 / n)
+    half = z * np.sqrt(phat * (1.0 - phat) / n + z2 / (4.0 * n * n)) / (1.0 + z2 / n)
+    lo = 0.0 if successes == 0 else max(0.0, float(centre - half))  # exact at the ends
+    hi = 1.0 if successes == trials else min(1.0, float(centre + half))
+    return lo, hi
+
+
+def _stats(x: np.ndarray) -> dict | None:
+    """Mean, sd (ddof 1; 0 for one value), median, 5 % and 95 % quantiles; None when empty."""
     x = np.asarray(x, dtype=np.float64)
+    if len(x) == 0:
+        return None
     return {
         "mean": float(x.mean()),
         "sd": float(x.std(ddof=1)) if len(x) > 1 else 0.0,
@@ -199,15 +284,52 @@ def _stats(x: np.ndarray) -> dict:
 
 
 def summarize(table: pd.DataFrame) -> dict:
-    """Summarise a what-if table.
+    """Summarise a what-if table, reached and unreachable runs apart.
 
-    The summary holds ``reps``, the stats (mean, sd, median, q05, q95) of ``cost``,
-    ``n_disambiguations``, ``length`` and ``disambiguation_cost``, and ``unreachable`` (count).
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        One row per run, with ``status`` and the :data:`SUMMARY_COLUMNS` (as
+        :func:`what_if` returns it), at least one row.
 
-    Unreachable realizations count with their cost so far.
+    Returns
+    -------
+    dict
+        - ``reps``: the number of runs;
+        - ``reached``: runs that reached the target, ``reached_share`` = reached / reps, and
+          ``reached_share_ci``: its Wilson 95 % score interval ``[lo, hi]``;
+        - ``over``: ``"reached runs"``, what the statistics below are over;
+        - ``cost``, ``length``, ``disambiguation_cost``, ``n_disambiguations``: each a dict
+          of ``mean``, ``sd`` (ddof 1; 0 for one run), ``median``, ``q05`` and ``q95``
+          (linear quantiles) **over the reached runs only**; ``None`` when no run reached;
+        - ``unreachable``: runs that ended with status ``unreachable``, and
+          ``unreachable_cost``: the same statistics of their partial costs (the cost paid
+          until the target became unreachable), ``None`` when there is none.
+
+        Partial costs of unreachable runs are never averaged with the costs of reached runs.
+
+    Raises
+    ------
+    oopgis.errors.InvalidParameterError
+        An empty table.
     """
-    out: dict = {"reps": len(table)}
-    for col in ("cost", "n_disambiguations", "length", "disambiguation_cost"):
-        out[col] = _stats(table[col].to_numpy())
-    out["unreachable"] = int((table["status"] == "unreachable").sum())
+    if len(table) == 0:
+        msg = "cannot summarise an empty what-if table"
+        raise InvalidParameterError(msg)
+    status = table["status"].to_numpy()
+    reached = status == "reached"
+    unreachable = status == "unreachable"
+    k, n = int(reached.sum()), len(table)
+    lo, hi = wilson_interval(k, n)
+    out: dict = {
+        "reps": n,
+        "reached": k,
+        "reached_share": k / n,
+        "reached_share_ci": [lo, hi],
+        "over": SUMMARY_OVER,
+    }
+    for col in SUMMARY_COLUMNS:
+        out[col] = _stats(table[col].to_numpy()[reached])
+    out["unreachable"] = int(unreachable.sum())
+    out["unreachable_cost"] = _stats(table["cost"].to_numpy()[unreachable])
     return out

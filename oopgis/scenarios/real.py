@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any, TypedDict
 
@@ -11,7 +12,7 @@ from .. import _validate
 from ..errors import InvalidParameterError, WindowError
 from ..network import Network
 from ..obstacles import SensorModel
-from ..sources.endpoints import Snap, check_connected, snap_point
+from ..sources.endpoints import Snap, check_connected, default_endpoints, snap_point
 from ..window import Window
 from . import windows
 from .base import Scenario
@@ -56,6 +57,10 @@ def load_network(
     tolerance: float = 0.5,
     oneway_field: str | None = None,
     cost_field: str | None = None,
+    where: str | None = None,
+    node: bool = True,
+    level_field: str | None = None,
+    note: Callable[[str], None] | None = None,
     passable: Any = None,
     below: float | None = None,
     above: float | None = None,
@@ -83,8 +88,9 @@ def load_network(
         OSM network type; default ``"all"`` online (osmnx's) and every way of a file.
     simplify, retain_all, cache_folder
         OSM options.
-    layer, tolerance, oneway_field, cost_field
-        Line-layer options.
+    layer, tolerance, oneway_field, cost_field, where, node, level_field, note
+        Line-layer options (``node=False`` trusts the layer's topology; ``note`` receives the
+        one-line noding report).
     passable, below, above, cost, corner_cutting
         Raster options.
     largest_component : bool
@@ -138,10 +144,14 @@ def load_network(
         return _lines.network_from_lines(
             lines,
             layer=layer,
+            where=where,
             tolerance=tolerance,
+            node=node,
+            level_field=level_field,
             oneway_field=oneway_field,
             cost_field=cost_field,
             largest_component=largest_component,
+            note=note,
         )
     assert raster is not None  # the one source given
     return _raster.network_from_raster(
@@ -157,8 +167,8 @@ def load_network(
 
 def real_scenario(
     network: Network,
-    source: int | Snap | tuple[float, float] | str,
-    target: int | Snap | tuple[float, float] | str,
+    source: int | Snap | tuple[float, float] | str | None = None,
+    target: int | Snap | tuple[float, float] | str | None = None,
     *,
     radius: float,
     cost: float,
@@ -180,9 +190,12 @@ def real_scenario(
     ----------
     network : Network
         The network (metric CRS).
-    source, target : int, Snap, tuple or str
+    source, target : int, Snap, tuple or str, optional
         Node indices, or points snapped with :func:`~oopgis.sources.endpoints.snap_point`
-        (``(lon, lat)`` or ``(x, y)`` in the network CRS, see ``point_crs``).
+        (``(lon, lat)`` or ``(x, y)`` in the network CRS, see ``point_crs``) within
+        ``max_snap``. Default: the nodes of the largest component nearest the north-west and
+        the south-east corners of the network's extent
+        (:func:`~oopgis.sources.endpoints.default_endpoints`, 0 m away by construction).
     radius, cost : float
         Disk radius and disambiguation cost, in metres (both are lengths on real data).
     window, window_file, factor, path_buffer : optional
@@ -200,7 +213,9 @@ def real_scenario(
     sensor, penalty_factor
         As in :class:`~oopgis.scenarios.Scenario`.
     max_snap : float, optional
-        Largest accepted endpoint snap distance (metres).
+        Largest accepted endpoint snap distance (metres); default
+        :func:`~oopgis.sources.endpoints.default_max_snap` (250 m on street networks, two
+        cells' diagonal on rasters); ``math.inf`` accepts any distance.
     point_crs : pyproj.CRS-like or "auto"
         CRS of point endpoints (see :func:`~oopgis.sources.endpoints.snap_point`).
     name : str, optional
@@ -217,6 +232,10 @@ def real_scenario(
     oopgis.errors.WindowError
         A window not meeting the network.
     """
+    if source is None or target is None:
+        defaults = default_endpoints(network)
+        source = defaults[0] if source is None else source
+        target = defaults[1] if target is None else target
     s = _node(network, source, "source", point_crs, max_snap)
     t = _node(network, target, "target", point_crs, max_snap)
     check_connected(network, s, t)

@@ -2,7 +2,11 @@
 
 from __future__ import annotations
 
+import dataclasses
 import warnings
+import weakref
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
@@ -20,8 +24,10 @@ __all__ = [
     "COST_MODES",
     "ONEWAY_MODES",
     "ONEWAY_TRUE",
+    "NodingReport",
     "OnewayWarning",
     "network_from_lines",
+    "noding_report",
 ]
 
 
@@ -33,16 +39,95 @@ ONEWAY_MODES = ("warn", "ignore", "error")
 
 COST_MODES = ("weight", "factor")
 
+#: Values of an OSM ``bridge``/``tunnel`` tag that mean "not a bridge/tunnel".
+_NOT_STRUCTURE = frozenset({"", "no", "0", "false", "f", "n", "nan", "none"})
+
+#: Distance (metres) under which two vertices are one shared vertex (an OSM node).
+_SAME = 1e-6
+
 
 class OnewayWarning(OopgisWarning):
     """One-way features were read as two-way (oopgis networks are undirected)."""
+
+
+@dataclass(frozen=True)
+class NodingReport:
+    """What :func:`network_from_lines` did to the layer's topology.
+
+    Attributes
+    ----------
+    noded : bool
+        Whether the layer was noded (``node=True``) or taken as it is.
+    levels : str
+        What kept crossing lines apart: ``"none"`` (every crossing is a junction),
+        ``"osm"`` (OSM ``bridge``/``tunnel``/``layer`` tags, from fields of those names or
+        GDAL's ``other_tags``) or ``"field:NAME"`` (the ``level_field``).
+    features : int
+        Single-part lines of positive length read.
+    pieces : int
+        Lines after noding (``features`` when not noded).
+    nodes_before : int
+        Nodes the features' end points alone give (after snapping within ``tolerance``).
+    nodes_added : int
+        New nodes noding made inside the features, where they cross or touch (a line ending
+        on another joins it at its own end point's node: no new node).
+    crossings_kept_apart : int
+        Distinct points where features of different levels cross or touch but are not joined.
+    """
+
+    noded: bool
+    levels: str
+    features: int
+    pieces: int
+    nodes_before: int
+    nodes_added: int
+    crossings_kept_apart: int
+
+    def as_dict(self) -> dict[str, Any]:
+        """Return the report as a JSON-ready dict."""
+        return asdict(self)
+
+    def summary(self) -> str:
+        """Return the report in one line (what the CLI prints)."""
+        if not self.noded:
+            return f"noding off: {self.features} lines joined only at their end points"
+        why = {"none": "", "osm": " (OSM bridge/tunnel/layer)"}.get(
+            self.levels, f" ({self.levels.removeprefix('field:')!r} levels)"
+        )
+        return (
+            f"noding: {self.features} lines -> {self.pieces} pieces, {self.nodes_added} nodes "
+            f"added, {self.crossings_kept_apart} crossings kept apart{why}"
+        )
+
+
+#: The noding reports of the networks built here (networks are immutable: keyed by identity).
+_REPORTS: weakref.WeakKeyDictionary[Network, NodingReport] = weakref.WeakKeyDictionary()
+
+
+def noding_report(network: Network) -> NodingReport | None:
+    """Return the :class:`NodingReport` of a network built by :func:`network_from_lines`.
+
+    Parameters
+    ----------
+    network : Network
+        Any network.
+
+    Returns
+    -------
+    NodingReport or None
+        ``None`` for networks not built from a line layer.
+    """
+    return _REPORTS.get(network)
 
 
 def network_from_lines(
     path: str | Path | Any,
     *,
     layer: str | int | None = None,
+    where: str | None = None,
     tolerance: float = 0.5,
+    node: bool = True,
+    level_field: str | None = None,
     crs: Any = None,
     to_crs: Any = None,
     oneway_field: str | None = None,
@@ -52,25 +137,45 @@ def network_from_lines(
     largest_component: bool = False,
     name: str | None = None,
     attribution: str = "",
+    note: Callable[[str], None] | None = None,
 ) -> Network:
-    """Build a network from a line layer: each feature an edge, endpoints snapped into nodes.
+    """Build a network from a line layer: lines noded where they meet, end points snapped.
 
-    Multi-part features are split into their parts. Endpoints closer than ``tolerance``
-    (metres, in the metric CRS) are merged into one node at their mean position (single
-    linkage: chains of close endpoints merge transitively), and the lines' end vertices are
-    moved onto it. Lines are joined only at their endpoints: a line crossing another (a
-    bridge) or ending at its interior is not connected there — node the layer first if it
-    should be. Closed rings (both ends in one node) are dropped; distinct lines between the
+    Multi-part features are split into their parts. With ``node=True`` (default) the lines
+    are split where they cross or touch — except where the data says they do not meet:
+
+    - OSM tags (fields ``bridge``, ``tunnel``, ``layer``, or inside GDAL's ``other_tags``,
+      as the OSM driver reads a ``.osm.pbf``): features at different ``layer`` values, and a
+      bridge or tunnel and a street at grade, are joined only at their shared vertices (the
+      OSM nodes they share), not where they merely cross;
+    - a ``level_field``: features of different levels are joined only at shared end points.
+
+    An end point within ``tolerance`` of another line of its level is joined to it too (a
+    T-junction drawn short). Then end points closer than ``tolerance`` (metres, in the
+    metric CRS) are merged into one node at their mean position (single linkage: chains of
+    close end points merge transitively), and the lines' end vertices are moved onto it.
+    Closed rings left whole (both ends in one node) are dropped; distinct lines between the
     same two nodes are all kept (each but the lightest split at its midpoint by a new node).
+    Every piece keeps its feature's fields (:attr:`Network.edge_data`); what noding did is in
+    :func:`noding_report`.
 
     Parameters
     ----------
     path : str, pathlib.Path or geopandas.GeoDataFrame
-        Any OGR vector file, or a GeoDataFrame (e.g. a QGIS layer already read).
+        Any OGR vector file (an ``.osm.pbf`` with ``layer="lines"``), or a GeoDataFrame
+        (e.g. a QGIS layer already read).
     layer : str or int, optional
         Layer name or index; default the first.
+    where : str, optional
+        OGR SQL filter of the features read (e.g. ``"highway IS NOT NULL"``); files only.
     tolerance : float
-        Endpoint snapping distance in metres (>= 0).
+        End point snapping distance in metres (>= 0).
+    node : bool
+        Node the layer (default). ``False`` trusts its topology as it is: lines are joined
+        only where their end points meet.
+    level_field : str, optional
+        Field of the features' levels (any values, compared for equality; missing values are
+        a level of their own). Replaces the OSM tags.
     crs : pyproj.CRS-like, optional
         The layer's CRS when the file declares none (else refused: lengths would be
         meaningless).
@@ -83,15 +188,18 @@ def network_from_lines(
         ``oneway="warn"`` (default) says how many with an :class:`OnewayWarning`, ``"ignore"``
         keeps quiet, ``"error"`` refuses the layer.
     cost_field : str, optional
-        Numeric field giving each edge's cost. ``cost_mode="weight"``: the cost replaces the
+        Numeric field giving each feature's cost. ``cost_mode="weight"``: the cost replaces the
         length ``ℓ(e)`` (in metre-equivalents: traversal costs and disambiguation costs then
-        share its unit); ``"factor"``: ``ℓ(e) = geometric length × cost``. Costs must be finite
-        and > 0. When some ``ℓ(e)`` falls below the edge's straight-line length, the A*
-        heuristic is switched off (``Network.heuristic = "none"``) so paths stay optimal.
+        share its unit), shared among a feature's pieces in proportion to their lengths;
+        ``"factor"``: ``ℓ(e) = geometric length × cost``. Costs must be finite and > 0. When
+        some ``ℓ(e)`` falls below the edge's straight-line length, the A* heuristic is
+        switched off (``Network.heuristic = "none"``) so paths stay optimal.
     largest_component : bool
         Keep only the largest connected component.
     name, attribution : str, optional
         Network name (default the file name) and data attribution for output files.
+    note : callable, optional
+        Called with :meth:`NodingReport.summary`, one line, once the network is built.
 
     Returns
     -------
@@ -103,15 +211,21 @@ def network_from_lines(
         Missing or unreadable file, no line features, missing fields, bad costs.
     oopgis.errors.CRSError
         No CRS, or a geographic target CRS.
+    oopgis.errors.InvalidParameterError
+        A negative ``tolerance``, an unknown ``oneway`` or ``cost_mode``, ``where`` with a
+        GeoDataFrame.
     """
     import geopandas as gpd
 
     tolerance = _check_options(tolerance, oneway, cost_mode)
     if isinstance(path, gpd.GeoDataFrame):
+        if where is not None:
+            msg = "where= filters a file as it is read; filter a GeoDataFrame before passing it"
+            raise InvalidParameterError(msg)
         df, shown = path, name or "line layer"
     else:
-        df, shown = _read(Path(path), layer), str(path)
-    for field in (oneway_field, cost_field):
+        df, shown = _read(Path(path), layer, where), str(path)
+    for field in (oneway_field, cost_field, level_field):
         if field is not None and field not in df.columns:
             msg = f"line layer {shown!r} has no field {field!r} (fields: {list(df.columns)})"
             raise InputFileError(msg)
@@ -119,14 +233,23 @@ def network_from_lines(
     if oneway_field is not None:
         _check_oneway(df, shown, oneway_field, oneway)
     cost = None if cost_field is None else _edge_costs(df, shown, cost_field)
-    G = _graph(geoms, tolerance, cost, cost_mode)
+    level, joints, levels = _levels(df, level_field)
+    if node:
+        pieces, feature, kept_apart = _node(geoms, level, joints, tolerance)
+    else:
+        pieces, feature, kept_apart = geoms, np.arange(len(geoms)), 0
+    if cost is not None:
+        cost = cost[feature]
+        if cost_mode == "weight":  # a feature's cost shared in proportion to length
+            cost = cost * shapely.length(pieces) / shapely.length(geoms)[feature]
+    G = _graph(pieces, tolerance, cost, cost_mode)
     if G.number_of_edges() == 0:
         msg = f"line layer {shown!r} gives no edge (every line closes on itself)"
         raise InputFileError(msg)
     G.remove_nodes_from([n for n in list(G.nodes) if G.degree(n) == 0])
     if largest_component:
         G = G.subgraph(max(nx.connected_components(G), key=len)).copy()
-    return Network.from_networkx(
+    net = Network.from_networkx(
         G,
         length="length",
         crs=target,
@@ -134,6 +257,22 @@ def network_from_lines(
         attribution=attribution,
         heuristic="euclidean" if _straight_ok(G) else "none",
     )
+    before = int(_clusters(_end_points(geoms), tolerance).max()) + 1
+    after = int(_clusters(_end_points(pieces), tolerance).max()) + 1 if node else before
+    report = NodingReport(
+        noded=bool(node),
+        levels=levels,
+        features=len(geoms),
+        pieces=len(pieces),
+        nodes_before=before,
+        nodes_added=after - before,
+        crossings_kept_apart=kept_apart,
+    )
+    net = dataclasses.replace(net, edge_data=_attributes(df, net, G, feature))
+    _REPORTS[net] = report
+    if note is not None:
+        note(report.summary())
+    return net
 
 
 def _check_options(tolerance: float, oneway: str, cost_mode: str) -> float:
@@ -161,7 +300,7 @@ def _metric_lines(df: Any, shown: str, crs: Any, to_crs: Any) -> tuple[Any, np.n
     if df.empty:
         msg = f"line layer {shown!r} has no line features"
         raise InputFileError(msg)
-    df = df.explode(index_parts=False, ignore_index=True)
+    df = df.explode(index_parts=False)  # parts keep their feature's index label
     src = as_crs(df.crs) if df.crs is not None else as_crs(crs)
     if src is None:
         msg = f"line layer {shown!r} declares no CRS; give its CRS (crs=...)"
@@ -207,14 +346,186 @@ def _edge_costs(df: Any, shown: str, cost_field: str) -> np.ndarray:
     return cost
 
 
+def _levels(df: Any, level_field: str | None) -> tuple[np.ndarray, str, str]:
+    """Return each feature's level code, where features of different levels may join, and why.
+
+    The second value is ``"ends"`` (shared end points only, a ``level_field``),
+    ``"vertices"`` (shared vertices, OSM tags) or ``"none"`` (one level: no exception).
+    """
+    import pandas as pd
+
+    if level_field is not None:
+        codes, _ = pd.factorize(df[level_field], use_na_sentinel=False)
+        return np.asarray(codes, dtype=np.int64), "ends", f"field:{level_field}"
+    keys = _osm_levels(df)
+    if keys is None:
+        return np.zeros(len(df), dtype=np.int64), "none", "none"
+    codes, _ = pd.factorize(keys)
+    return np.asarray(codes, dtype=np.int64), "vertices", "osm"
+
+
+def _osm_levels(df: Any) -> np.ndarray | None:
+    """Return each feature's OSM level ``"layer|structure"``, or None without OSM tags.
+
+    The tags are fields named ``bridge``, ``tunnel`` and ``layer`` where the layer has them
+    (osmnx edges), else the ``other_tags`` string of GDAL's OSM driver. A missing or
+    non-numeric ``layer`` is 0; ``structure`` is ``bridge``, ``tunnel`` or empty (at grade).
+    """
+    import pandas as pd
+
+    names = ("bridge", "tunnel", "layer")
+    if not any(k in df.columns for k in (*names, "other_tags")):
+        return None
+    other = df["other_tags"].astype("string") if "other_tags" in df.columns else None
+    tags = {}
+    for key in names:
+        value = pd.Series(pd.NA, index=df.index, dtype="string")
+        if other is not None:
+            value = other.str.extract(rf'"{key}"=>"((?:[^"\\]|\\.)*)"', expand=False)
+        if key in df.columns:
+            value = df[key].astype("string").where(df[key].notna(), value)
+        tags[key] = value.fillna("").str.strip().str.lower()
+    layer = pd.to_numeric(tags["layer"], errors="coerce").fillna(0.0).to_numpy()
+    bridge = ~tags["bridge"].isin(_NOT_STRUCTURE).to_numpy()
+    tunnel = ~tags["tunnel"].isin(_NOT_STRUCTURE).to_numpy()
+    structure = np.where(bridge, "bridge", np.where(tunnel, "tunnel", ""))
+    return np.array([f"{z:g}|{s}" for z, s in zip(layer, structure, strict=True)], dtype=object)
+
+
+def _node(
+    geoms: np.ndarray, level: np.ndarray, joints: str, tolerance: float
+) -> tuple[np.ndarray, np.ndarray, int]:
+    """Split the lines where they cross or touch, as their levels allow.
+
+    Returns the pieces, each piece's line and the number of crossings kept apart.
+    """
+    tree = shapely.STRtree(geoms)
+    line, xy, kept_apart = _crossings(geoms, tree, level, joints, tolerance)
+    near_line, near_xy = _near_ends(geoms, tree, level, tolerance)
+    line = np.concatenate([line, near_line])
+    xy = np.concatenate([xy, near_xy])
+    order = np.argsort(line, kind="stable")
+    line, xy = line[order], xy[order]
+    starts = np.searchsorted(line, np.arange(len(geoms) + 1))
+    pieces: list[Any] = []
+    feature: list[int] = []
+    for i, g in enumerate(geoms):
+        cut = xy[starts[i] : starts[i + 1]]
+        parts = _split(g, cut) if len(cut) else [g]
+        pieces.extend(parts)
+        feature.extend([i] * len(parts))
+    return np.asarray(pieces, dtype=object), np.asarray(feature, dtype=np.int64), kept_apart
+
+
+def _crossings(
+    geoms: np.ndarray, tree: Any, level: np.ndarray, joints: str, tolerance: float
+) -> tuple[np.ndarray, np.ndarray, int]:
+    """Return the cuts ``(line, xy)`` where lines meet and may join, and the points kept apart.
+
+    Lines of one level are cut wherever they meet; of different levels only at the points
+    ``joints`` allows (shared vertices, or shared end points: within ``tolerance``, as end
+    points snap).
+    """
+    a, b = tree.query(geoms, predicate="intersects")
+    keep = a < b
+    a, b = a[keep], b[keep]
+    xy, k = shapely.get_coordinates(shapely.intersection(geoms[a], geoms[b]), return_index=True)
+    a, b = a[k], b[k]
+    join = level[a] == level[b]
+    apart = np.flatnonzero(~join)
+    if len(apart):
+        pts = shapely.points(xy[apart])
+        join[apart] = _is_joint(geoms[a[apart]], pts, joints, tolerance) & _is_joint(
+            geoms[b[apart]], pts, joints, tolerance
+        )
+    kept = xy[~join]
+    n_kept = len(np.unique(np.round(kept, 3), axis=0)) if len(kept) else 0
+    return np.concatenate([a[join], b[join]]), np.concatenate([xy[join], xy[join]]), n_kept
+
+
+def _is_joint(lines: np.ndarray, pts: np.ndarray, joints: str, tolerance: float) -> np.ndarray:
+    """Tell, for each point, whether it is a vertex (``joints="vertices"``) of its line.
+
+    With ``joints="ends"``: whether it is within ``tolerance`` of an end point of its line.
+    """
+    if joints == "ends":
+        marks = shapely.union(shapely.get_point(lines, 0), shapely.get_point(lines, -1))
+        return np.asarray(shapely.distance(marks, pts) <= max(tolerance, _SAME))
+    marks = shapely.extract_unique_points(lines)
+    return np.asarray(shapely.distance(marks, pts) <= _SAME)
+
+
+def _near_ends(
+    geoms: np.ndarray, tree: Any, level: np.ndarray, tolerance: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Return the cuts ``(line, xy)`` joining end points within ``tolerance`` of a line.
+
+    Only lines of the end point's level; the cut is the closest point of the line.
+    """
+    if tolerance <= 0:
+        return np.zeros(0, dtype=np.int64), np.zeros((0, 2))
+    m = len(geoms)
+    ends = shapely.points(_end_points(geoms))
+    owner = np.concatenate([np.arange(m), np.arange(m)])
+    p, j = tree.query(ends, predicate="dwithin", distance=tolerance)
+    keep = (owner[p] != j) & (level[owner[p]] == level[j])
+    p, j = p[keep], j[keep]
+    at = shapely.line_interpolate_point(geoms[j], shapely.line_locate_point(geoms[j], ends[p]))
+    return j, shapely.get_coordinates(at).reshape(-1, 2)
+
+
+def _split(line: Any, cut: np.ndarray) -> list[Any]:
+    """Split a line at the points ``cut`` (on it), which become the pieces' exact end points."""
+    coords = shapely.get_coordinates(line)
+    along = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(coords, axis=0).T))])
+    total = along[-1]
+    t = shapely.line_locate_point(line, shapely.points(cut))
+    eps = 1e-7  # metres: a cut this close to a vertex or another cut is the same place
+    inside = (t > eps) & (t < total - eps)
+    t, cut = t[inside], cut[inside]
+    if not len(t):
+        return [line]
+    order = np.argsort(t, kind="stable")
+    t, cut = t[order], cut[order]
+    distinct = np.concatenate([[True], np.diff(t) > eps])
+    t = np.concatenate([[0.0], t[distinct], [total]])
+    cut = np.concatenate([coords[:1], cut[distinct], coords[-1:]])
+    pieces = []
+    for k in range(len(t) - 1):
+        inner = coords[(along > t[k] + eps) & (along < t[k + 1] - eps)]
+        pieces.append(
+            shapely.LineString(np.concatenate([cut[k : k + 1], inner, cut[k + 1 : k + 2]]))
+        )
+    return pieces
+
+
+def _end_points(geoms: np.ndarray) -> np.ndarray:
+    """Return the lines' first then last points as an ``(2 m, 2)`` array."""
+    first = shapely.get_coordinates(shapely.get_point(geoms, 0))
+    last = shapely.get_coordinates(shapely.get_point(geoms, -1))
+    return np.concatenate([first, last])
+
+
+def _attributes(df: Any, net: Network, G: nx.Graph, feature: np.ndarray) -> Any:
+    """Return the layer's fields (a DataFrame) for each edge of ``net``, through its pieces."""
+    import pandas as pd
+
+    ids = net.node_ids if net.node_ids is not None else np.arange(net.n_nodes)
+    piece = [G.edges[ids[a].item(), ids[b].item()]["piece"] for a, b in net.edges]
+    rows = feature[np.asarray(piece, dtype=np.int64)] if piece else np.zeros(0, np.int64)
+    fields = pd.DataFrame(df.drop(columns=df.geometry.name))
+    return fields.iloc[rows]
+
+
 def _graph(
     geoms: np.ndarray, tolerance: float, cost: np.ndarray | None, cost_mode: str
 ) -> nx.Graph:
-    """Snap the lines' endpoints into nodes and join them by the lines (rings dropped)."""
+    """Snap the lines' endpoints into nodes and join them by the lines (rings dropped).
+
+    Each edge's ``piece`` is the index of its line in ``geoms``.
+    """
     # snap endpoints: single-linkage clusters within the tolerance
-    first = shapely.get_coordinates(shapely.get_point(geoms, 0))
-    last = shapely.get_coordinates(shapely.get_point(geoms, -1))
-    ends = np.concatenate([first, last])
+    ends = _end_points(geoms)
     label = _clusters(ends, tolerance)
     n_nodes = int(label.max()) + 1
     node_xy = np.zeros((n_nodes, 2))
@@ -225,7 +536,7 @@ def _graph(
 
     G = nx.Graph()
     G.add_nodes_from((i, {"x": float(x), "y": float(y)}) for i, (x, y) in enumerate(node_xy))
-    best: dict[tuple[int, int], list[tuple[float, shapely.LineString]]] = {}
+    best: dict[tuple[int, int], list[tuple[float, shapely.LineString, int]]] = {}
     for i in range(m):
         a, b = int(u[i]), int(v[i])
         if a == b:
@@ -238,13 +549,13 @@ def _graph(
         w = line.length
         if cost is not None:
             w = cost[i] if cost_mode == "weight" else line.length * cost[i]
-        best.setdefault((a, b), []).append((float(w), line))
+        best.setdefault((a, b), []).append((float(w), line, i))
     _add_edges(G, best, n_nodes)
     return G
 
 
 def _add_edges(
-    G: nx.Graph, best: dict[tuple[int, int], list[tuple[float, shapely.LineString]]], new: int
+    G: nx.Graph, best: dict[tuple[int, int], list[tuple[float, shapely.LineString, int]]], new: int
 ) -> None:
     """Add the lines between each pair of nodes: the lightest as an edge, the others split.
 
@@ -252,16 +563,16 @@ def _add_edges(
     """
     for (a, b), cands in best.items():
         cands.sort(key=lambda c: c[0])
-        for j, (w, line) in enumerate(cands):
+        for j, (w, line, piece) in enumerate(cands):
             if j == 0:
-                G.add_edge(a, b, geometry=line, length=w)
+                G.add_edge(a, b, geometry=line, length=w, piece=piece)
                 continue
             mid = line.interpolate(0.5, normalized=True)
             G.add_node(new, x=mid.x, y=mid.y)
             first_half = shapely.ops.substring(line, 0.0, 0.5, normalized=True)
             second_half = shapely.ops.substring(line, 0.5, 1.0, normalized=True)
-            G.add_edge(a, new, geometry=first_half, length=w / 2)
-            G.add_edge(new, b, geometry=second_half, length=w / 2)
+            G.add_edge(a, new, geometry=first_half, length=w / 2, piece=piece)
+            G.add_edge(new, b, geometry=second_half, length=w / 2, piece=piece)
             new += 1
 
 
@@ -278,14 +589,14 @@ def _straight_ok(G: nx.Graph) -> bool:
     )
 
 
-def _read(path: Path, layer: str | int | None):
+def _read(path: Path, layer: str | int | None, where: str | None = None):
     import pyogrio
 
     if not path.exists():
         msg = f"line layer file {str(path)!r} does not exist"
         raise InputFileError(msg)
     try:
-        return pyogrio.read_dataframe(path, layer=layer)
+        return pyogrio.read_dataframe(path, layer=layer, where=where)
     except Exception as exc:  # pyogrio raises several DataSource/Layer errors
         text = str(exc).strip().splitlines()
         msg = f"cannot read line layer {str(path)!r}: {text[0] if text else type(exc).__name__}"

@@ -3,8 +3,14 @@
 from __future__ import annotations
 
 import contextlib
+import os
 import re
+import socket
 import tempfile
+import threading
+import time
+import urllib.parse
+import urllib.request
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -28,6 +34,8 @@ __all__ = [
     "NETWORK_TYPES",
     "OSM_ATTRIBUTION",
     "OSM_SUFFIXES",
+    "PROBE_ENV",
+    "PROBE_TIMEOUT",
     "graph_to_network",
     "network_from_bbox",
     "network_from_graphml",
@@ -46,6 +54,17 @@ NETWORK_TYPES = ("all", "all_public", "bike", "drive", "drive_service", "walk")
 
 #: Suffixes read by :func:`network_from_osm_file`.
 OSM_SUFFIXES = (".osm", ".xml", ".osm.bz2", ".xml.bz2", ".osm.pbf", ".pbf")
+
+#: Seconds the online sources wait for OpenStreetMap's hosts (Overpass, and Nominatim for a
+#: place) to accept a TCP connection before querying them; unreachable, they fail at once.
+PROBE_TIMEOUT = 3.0
+
+#: Environment variable naming the ``host:port`` pairs probed instead (comma-separated), e.g.
+#: ``127.0.0.1:9`` to force the offline path; ``off`` skips the probe.
+PROBE_ENV = "OOPGIS_OSM_PROBE"
+
+# where osmnx's requests go once the probe has failed: nothing listens there
+_NOWHERE = "http://127.0.0.1:9"
 
 _OFFLINE_HINT = (
     "work offline with --osm-file FILE (an .osm, .osm.bz2 or .osm.pbf extract) or --graphml FILE"
@@ -89,14 +108,18 @@ def network_from_place(
     Raises
     ------
     oopgis.errors.SourceUnavailableError
-        Without network access (the message names ``--osm-file``, the offline route).
+        Without network access (the message names ``--osm-file``, the offline route). Every
+        online source first probes OpenStreetMap's hosts (:data:`PROBE_TIMEOUT` seconds,
+        :data:`PROBE_ENV` overrides them); unreachable, only osmnx's cache answers and a
+        query not in it fails within seconds.
     """
     ox = _osmnx()
     _check_network_type(network_type)
     kwargs = {"network_type": network_type, "simplify": simplify, "retain_all": retain_all}
     if which_result is not None:
         kwargs["which_result"] = which_result
-    G = _online(ox.graph_from_place, (query,), kwargs, f"place {query!r}", cache_folder)
+    G = _online(ox.graph_from_place, (query,), kwargs, f"place {query!r}", cache_folder,
+                nominatim=True)  # fmt: skip
     return graph_to_network(G, name=str(query))
 
 
@@ -325,7 +348,9 @@ def graph_to_network(
     Self-loops are dropped. ``ℓ(e)`` is the length of the projected edge geometry (it differs
     from osmnx's great-circle ``length`` by the UTM scale factor, under 0.1 %), so it is never
     shorter than the straight line between its projected ends and the Euclidean A* heuristic
-    stays admissible.
+    stays admissible. The other edge attributes (OSM ``osmid``, ``name``, ``highway``,
+    ``oneway``...) are kept as ``Network.edge_data``. The conversion is
+    :meth:`Network.from_osmnx <oopgis.network.Network.from_osmnx>`.
 
     Parameters
     ----------
@@ -340,53 +365,7 @@ def graph_to_network(
     -------
     Network
     """
-    if G.number_of_nodes() == 0:
-        msg = f"the OpenStreetMap graph {name or ''} has no nodes".replace("  ", " ")
-        raise NetworkError(msg)
-    crs = pyproj.CRS.from_user_input(G.graph.get("crs", "EPSG:4326"))
-    if crs.is_geographic:
-        G = _osmnx().project_graph(G)
-        crs = pyproj.CRS.from_user_input(G.graph["crs"])
-    xy = {n: (float(d["x"]), float(d["y"])) for n, d in G.nodes(data=True)}
-    pairs: dict[tuple, list[np.ndarray]] = {}
-    for u, v, data in G.edges(data=True):
-        if u == v:
-            continue
-        geom = data.get("geometry")
-        coords = (
-            np.asarray(geom.coords, dtype=np.float64)
-            if geom is not None
-            else np.array([xy[u], xy[v]], dtype=np.float64)
-        )
-        if _rank(u) > _rank(v):
-            u, v, coords = v, u, coords[::-1]
-        # osmnx geometries run u -> v; pin the ends on the nodes exactly
-        coords = coords.copy()
-        coords[0], coords[-1] = xy[u], xy[v]
-        known = pairs.setdefault((u, v), [])
-        if not any(len(c) == len(coords) and np.allclose(c, coords, atol=1e-6) for c in known):
-            known.append(coords)
-    H = nx.Graph(crs=crs)
-    H.add_nodes_from((n, {"x": p[0], "y": p[1]}) for n, p in xy.items())
-    new_id = -1
-    for (u, v), geoms in pairs.items():
-        lines = sorted((shapely.LineString(c) for c in geoms), key=lambda g: g.length)
-        H.add_edge(u, v, geometry=lines[0])
-        for line in lines[1:]:
-            mid = line.interpolate(0.5, normalized=True)
-            H.add_node(new_id, x=mid.x, y=mid.y)
-            first = shapely.ops.substring(line, 0.0, 0.5, normalized=True)
-            second = shapely.ops.substring(line, 0.5, 1.0, normalized=True)
-            H.add_edge(u, new_id, geometry=first)
-            H.add_edge(new_id, v, geometry=second)
-            new_id -= 1
-    return Network.from_networkx(
-        H,
-        length=None,
-        crs=crs,
-        name=name or str(G.graph.get("name", "OpenStreetMap")),
-        attribution=attribution,
-    )
+    return Network.from_osmnx(G, name=name, attribution=attribution)
 
 
 # -- helpers --------------------------------------------------------------------------------------
@@ -397,10 +376,6 @@ def _osmnx():
         msg = "OpenStreetMap sources need osmnx: pip install 'osmnx>=2.0'"
         raise InputFileError(msg) from None
     return osmnx
-
-
-def _rank(node: Any) -> tuple:
-    return (0, node) if isinstance(node, (int, np.integer)) else (1, str(node))
 
 
 def _first_line(exc: BaseException) -> str:
@@ -440,20 +415,32 @@ def _settings(**values: Any) -> Iterator[None]:
             setattr(ox.settings, k, v)
 
 
-def _online(func, args: tuple, kwargs: dict, what: str, cache_folder) -> nx.MultiDiGraph:
-    """Call an osmnx downloader; network failures become one-line oopgis errors."""
+def _online(
+    func, args: tuple, kwargs: dict, what: str, cache_folder, *, nominatim: bool = False
+) -> nx.MultiDiGraph:
+    """Call an osmnx downloader; network failures become one-line oopgis errors.
+
+    The hosts are probed first (:func:`_unreachable`). When one does not answer, osmnx still
+    answers from its cache, but every request it would send goes to an address where nothing
+    listens, without Overpass's rate-limit pause (60 s when its status page is unreachable):
+    a query not in the cache fails at once.
+    """
     import requests
 
     ox = _osmnx()
-    extra = {} if cache_folder is None else {"cache_folder": str(cache_folder)}
+    extra: dict[str, Any] = {} if cache_folder is None else {"cache_folder": str(cache_folder)}
+    dead = _unreachable(_probe_targets(ox, nominatim), PROBE_TIMEOUT)
+    if dead is not None:
+        request_kw = dict(ox.settings.requests_kwargs)
+        request_kw["proxies"] = {"http": _NOWHERE, "https": _NOWHERE}
+        # requests_timeout stays: osmnx writes it into the Overpass query, the cache key
+        extra.update(overpass_rate_limit=False, requests_kwargs=request_kw)
     try:
         with _settings(**extra):
             return func(*args, **kwargs)
     except requests.exceptions.RequestException as exc:
-        msg = (
-            f"cannot reach OpenStreetMap (Nominatim/Overpass) for {what}: "
-            f"{type(exc).__name__}; {_OFFLINE_HINT}"
-        )
+        why = type(exc).__name__ if dead is None else f"{dead} does not answer"
+        msg = f"cannot reach OpenStreetMap (Nominatim/Overpass) for {what}: {why}; {_OFFLINE_HINT}"
         raise SourceUnavailableError(msg) from None
     except ox._errors.InsufficientResponseError as exc:
         msg = f"OpenStreetMap returned no street network for {what}: {_first_line(exc)}"
@@ -461,6 +448,65 @@ def _online(func, args: tuple, kwargs: dict, what: str, cache_folder) -> nx.Mult
     except (ValueError, TypeError) as exc:
         msg = f"osmnx refused the query for {what}: {_first_line(exc)}"
         raise InvalidParameterError(msg) from None
+
+
+def _probe_targets(ox: Any, nominatim: bool) -> list[tuple[str, int]]:
+    """Return the ``(host, port)`` pairs to probe before an online query.
+
+    :data:`PROBE_ENV`'s when set; else Overpass's (and Nominatim's for a place), or the proxy
+    that requests would go through.
+    """
+    env = os.environ.get(PROBE_ENV, "").strip()
+    if env.lower() == "off":
+        return []
+    if env:
+        return [_host_port(v.strip()) for v in env.split(",") if v.strip()]
+    urls = [ox.settings.overpass_url] + ([ox.settings.nominatim_url] if nominatim else [])
+    proxies = dict(urllib.request.getproxies())
+    proxies.update(ox.settings.requests_kwargs.get("proxies") or {})
+    targets = []
+    for url in urls:
+        parts = urllib.parse.urlsplit(url)
+        proxy = proxies.get(parts.scheme)
+        if proxy and not urllib.request.proxy_bypass(parts.hostname or ""):
+            parts = urllib.parse.urlsplit(proxy if "//" in proxy else "//" + proxy)
+        if parts.hostname:
+            default = 443 if parts.scheme == "https" else 80
+            targets.append((parts.hostname, parts.port or default))
+    return list(dict.fromkeys(targets))
+
+
+def _host_port(text: str) -> tuple[str, int]:
+    host, _, port = text.rpartition(":")
+    try:
+        return host.strip("[]"), int(port)
+    except ValueError:
+        msg = f"{PROBE_ENV} must be 'host:port[,host:port...]' or 'off', got {text!r}"
+        raise InvalidParameterError(msg) from None
+
+
+def _unreachable(targets: list[tuple[str, int]], timeout: float) -> str | None:
+    """Return the first ``"host:port"`` not accepting a TCP connection within ``timeout``.
+
+    The probes run in daemon threads, so a name lookup that hangs is bounded too.
+    """
+    answered: dict[tuple[str, int], bool] = {}
+
+    def probe(target: tuple[str, int]) -> None:
+        try:
+            socket.create_connection(target, timeout=timeout).close()
+        except OSError:
+            answered[target] = False
+        else:
+            answered[target] = True
+
+    threads = [threading.Thread(target=probe, args=(t,), daemon=True) for t in targets]
+    for thread in threads:
+        thread.start()
+    deadline = time.monotonic() + timeout
+    for thread in threads:
+        thread.join(max(0.0, deadline - time.monotonic()))
+    return next((f"{h}:{p}" for h, p in targets if not answered.get((h, p), False)), None)
 
 
 def _pbf_to_xml(src: Path, dest: Path) -> None:

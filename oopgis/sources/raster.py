@@ -67,6 +67,11 @@ def network_from_raster(
     distances between the projected centres (for a few degrees, within a fraction of a percent
     of the geodesic). Projected rasters keep their CRS and cell centres.
 
+    The network's ``spacing`` is the cell size in its CRS, ``√((dx² + dy²) / 2)`` for cells of
+    sides ``dx`` × ``dy`` (measured at the centre of the passable cells), so ``2·√2·spacing``
+    is two cells' diagonal: the default largest endpoint snap distance
+    (:func:`oopgis.sources.endpoints.default_max_snap`).
+
     Parameters
     ----------
     path : str or pathlib.Path
@@ -118,6 +123,7 @@ def network_from_raster(
     index[rows, cols] = np.arange(len(rows))
     pairs = _adjacency(mask, index, corner_cutting)
     xy, target = _centres(transform, rows, cols, src_crs, to_crs)
+    spacing = _cell_size(transform, rows, cols, src_crs, target)
     length = np.hypot(*(xy[pairs[:, 1]] - xy[pairs[:, 0]]).T)
     heuristic = "euclidean"
     if cost:
@@ -134,6 +140,7 @@ def network_from_raster(
         crs=target,
         node_ids=cell_id,
         heuristic=heuristic,
+        spacing=spacing,
         name=name or path.name,
         attribution=attribution,
     )
@@ -194,6 +201,23 @@ def _centres(
         tr = pyproj.Transformer.from_crs(src_crs, target, always_xy=True)
         x, y = tr.transform(x, y)
     return np.column_stack([x, y]), target
+
+
+def _cell_size(
+    t: Any, rows: np.ndarray, cols: np.ndarray, src_crs: pyproj.CRS, target: pyproj.CRS
+) -> float:
+    """Return ``√((dx² + dy²) / 2)`` of the cell at the middle of the passable cells, projected."""
+    r = 0.5 * (float(rows.min()) + float(rows.max()))
+    c = 0.5 * (float(cols.min()) + float(cols.max()))
+    cc = np.array([c + 0.5, c + 1.5, c + 0.5])
+    rr = np.array([r + 0.5, r + 0.5, r + 1.5])
+    x = t.a * cc + t.b * rr + t.c
+    y = t.d * cc + t.e * rr + t.f
+    if not target.equals(src_crs):
+        x, y = pyproj.Transformer.from_crs(src_crs, target, always_xy=True).transform(x, y)
+    dx = float(np.hypot(x[1] - x[0], y[1] - y[0]))
+    dy = float(np.hypot(x[2] - x[0], y[2] - y[0]))
+    return float(np.sqrt(0.5 * (dx * dx + dy * dy)))
 
 
 def _keep_largest(

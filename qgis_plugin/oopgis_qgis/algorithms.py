@@ -64,7 +64,7 @@ OPTIONAL = _enum(
 NO_GEOMETRY = _enum("WkbType.NoGeometry", QgsWkbTypes, "NoGeometry")
 FAST_INSERT = getattr(QgsFeatureSink, "Flag", QgsFeatureSink).FastInsert
 
-COMPOSITIONS = ["independent", "single"]
+COMPOSITIONS = ["single", "independent"]  # the first is the default (the paper's mixed case)
 POLICIES = ["rd", "optimistic", "clairvoyant"]
 WGS84 = "EPSG:4326"
 
@@ -224,8 +224,8 @@ class _OopgisAlgorithm(QgsProcessingAlgorithm):
         )
         self._finish(
             p,
-            "independent: one pattern per type; single: one pattern of "
-            "n-true + n-false points, n-true picked at random as true.",
+            "single (default, the paper's mixed case): one pattern of n-true + n-false points, "
+            "n-true picked at random as true; independent: one pattern per type.",
         )
 
     def _registry_number(self, spec):
@@ -702,8 +702,9 @@ class WhatIf(_RouteInputs):
         "obstacle layer) and the RD route for each: <i>oopgis route --reps N --table</i>. "
         "Returns a table with one row per realization (cost, length, disambiguation cost, "
         "disambiguations, replans, status) and the summary statistics (mean, sd, median, "
-        "5% and 95% quantiles; unreachable count) as outputs and in the log. Cancelling "
-        "stops the oopgis process; nothing is written."
+        "5% and 95% quantiles) over the realizations that reached the end point, with the "
+        "unreachable count apart, as outputs and in the log. Cancelling stops the oopgis "
+        "process; nothing is written."
     )
 
     STATS = ("mean", "sd", "median", "q05", "q95")
@@ -742,7 +743,11 @@ class WhatIf(_RouteInputs):
                 "REPS_DONE": summary.get("reps", reps),
                 "UNREACHABLE": summary.get("unreachable", 0),
             }
-            lines = [f"{reps} realizations, {result['UNREACHABLE']} unreachable"]
+            reached = summary.get("reached", reps - result["UNREACHABLE"])
+            lines = [
+                f"{reps} realizations, {reached} reached, {result['UNREACHABLE']} unreachable; "
+                f"statistics over the {reached} reached runs"
+            ]
             for metric in ("cost", "length", "disambiguation_cost", "n_disambiguations"):
                 stats = summary.get(metric) or {}
                 for stat in self.STATS:
