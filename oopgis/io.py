@@ -29,6 +29,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "LAYERS",
+    "NODES_LAYER",
     "RUN_RESERVED",
     "RUN_TABLE",
     "SPATIAL_LAYERS",
@@ -55,12 +56,25 @@ SPATIAL_LAYERS = (
 RUN_TABLE = "run"
 #: Every layer :func:`write_gpkg` always writes (extra ``tables`` come after these).
 LAYERS = (*SPATIAL_LAYERS, RUN_TABLE)
-#: Columns of the ``run`` table that :func:`write_gpkg` fills itself.
-RUN_RESERVED = ("oopgis_version", "created", "attribution", "crs")
+#: The nodes layer, written (after ``network_edges``) for networks from a source: those with
+#: node ids or edge attributes (OSM, line layers, rasters), not lattices.
+NODES_LAYER = "network_nodes"
+#: Columns of the ``run`` table that :func:`write_gpkg` fills itself (``edge_attributes`` only
+#: for networks with source attributes).
+RUN_RESERVED = ("oopgis_version", "created", "attribution", "crs", "edge_attributes")
 
 _GPKG_VERSION = "1.3"
 _NAME_RE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 _OBSTACLE_FIELDS = ("x", "y", "radius", "truth", "p", "cost")
+# field names a source attribute cannot take on network_edges (GeoPackage ignores case)
+_EDGE_FIELDS = ("edge", "u", "v", "length", "fid", "geom", "geometry")
+_INT64_MAX = np.iinfo(np.int64).max
+#: How network_edges stores source attributes that are not plain numbers, text or booleans.
+_ENCODING_NOTE = (
+    "Source attributes: list and dict values (e.g. osmid after simplification) are JSON text; "
+    "in a column holding such values or mixing text with other values, the non-text values "
+    "are JSON text too (a text value stays as it is); empty values are NULL"
+)
 
 
 # -- value helpers --------------------------------------------------------------------------------
@@ -115,17 +129,131 @@ def _gdf(columns: dict, geometry: np.ndarray, crs: pyproj.CRS | None) -> gpd.Geo
     return gpd.GeoDataFrame(columns, geometry=geom, crs=crs)
 
 
-def _edges_layer(network: Network) -> gpd.GeoDataFrame:
+def _edges_layer(network: Network) -> tuple[gpd.GeoDataFrame, str | None]:
+    """Return the edges layer and, for a network with source attributes, what was written."""
+    cols: dict[str, Any] = {
+        "edge": np.arange(network.n_edges, dtype=np.int64),
+        "u": network.edges[:, 0],
+        "v": network.edges[:, 1],
+        "length": network.length,
+    }
+    report = None
+    if network.edge_data is not None:
+        attrs, report = _source_attributes(network.edge_data)
+        cols.update(attrs)
+    return _gdf(cols, network.edge_geometries(), network.crs), report
+
+
+def _has_source(network: Network) -> bool:
+    """Whether the network comes from a source (node ids or edge attributes), not a lattice."""
+    return network.node_ids is not None or network.edge_data is not None
+
+
+def _nodes_layer(network: Network) -> gpd.GeoDataFrame:
+    n = network.n_nodes
+    ids = network.node_ids if network.node_ids is not None else np.arange(n, dtype=np.int64)
+    source_id, _ = _attribute_values(pd.Series(np.asarray(ids)))
+    degree = np.bincount(network.edges.ravel(), minlength=n).astype(np.int64)
     return _gdf(
         {
-            "edge": np.arange(network.n_edges, dtype=np.int64),
-            "u": network.edges[:, 0],
-            "v": network.edges[:, 1],
-            "length": network.length,
+            "node": np.arange(n, dtype=np.int64),
+            "source_id": source_id,
+            "x": network.xy[:, 0],
+            "y": network.xy[:, 1],
+            "degree": degree,
         },
-        network.edge_geometries(),
+        shapely.points(network.xy) if n else np.zeros(0, dtype=object),
         network.crs,
     )
+
+
+def _source_attributes(data: pd.DataFrame) -> tuple[dict[str, Any], str]:
+    """Return the writable columns of ``edge_data`` and a one-line account of what was written.
+
+    A name taken by the layer's own fields (or repeating another up to case) gets a
+    ``source_`` prefix; a column whose values cannot be converted is left out and named.
+    """
+    used = {name.lower() for name in _EDGE_FIELDS}
+    out: dict[str, Any] = {}
+    encoded: list[str] = []
+    notes: list[str] = []
+    for col in data.columns:
+        name = str(col)
+        new = name
+        i = 1
+        while not new or new.lower() in used:
+            new = f"source_{name}" if i == 1 else f"source_{name}_{i}"
+            i += 1
+        try:
+            values, as_json = _attribute_values(data[col])
+        except (TypeError, ValueError, OverflowError, RecursionError) as exc:
+            notes.append(f"{name!r} not written ({type(exc).__name__}: {exc})")
+            continue
+        if new != name:
+            notes.append(f"{name!r} written as {new!r} (the name is taken)")
+        used.add(new.lower())
+        out[new] = values
+        if as_json:
+            encoded.append(new)
+    total = len(data.columns)
+    head = f"all {total} written" if len(out) == total else f"{len(out)} of {total} written"
+    if encoded:
+        head += f" (with JSON text: {', '.join(encoded)})"
+    return out, "; ".join([head, *notes])
+
+
+def _is_null(value: Any) -> bool:
+    if value is None or value is pd.NA or value is pd.NaT:
+        return True
+    return isinstance(value, (float, np.floating)) and math.isnan(value)
+
+
+def _attribute_values(series: pd.Series) -> tuple[Any, bool]:
+    """Return a column GeoPackage can store and whether some values became JSON text."""
+    dtype = series.dtype
+    if pd.api.types.is_object_dtype(dtype) or isinstance(dtype, pd.CategoricalDtype):
+        return _object_values(list(series.astype(object)))
+    if pd.api.types.is_unsigned_integer_dtype(dtype) and len(series) and series.max() > _INT64_MAX:
+        return np.array([str(v) for v in series], dtype=object), False
+    if pd.api.types.is_string_dtype(dtype):
+        return np.array([None if _is_null(v) else str(v) for v in series], dtype=object), False
+    return series.to_numpy() if isinstance(dtype, np.dtype) else series.array, False
+
+
+def _object_values(values: list) -> tuple[Any, bool]:
+    """Type an object column: booleans, integers, floats, text; else text with JSON values."""
+    values = [v.item() if isinstance(v, np.generic) else v for v in values]
+    kinds = {_kind(v) for v in values if not _is_null(v)}
+    if kinds == {"bool"}:
+        return pd.array([None if _is_null(v) else v for v in values], dtype="boolean"), False
+    if kinds == {"int"} and all(_is_null(v) or abs(v) <= _INT64_MAX for v in values):
+        return pd.array([None if _is_null(v) else v for v in values], dtype="Int64"), False
+    if kinds and kinds <= {"int", "float"}:
+        return np.array([np.nan if _is_null(v) else float(v) for v in values]), False
+    if kinds <= {"str"} or kinds == {"date"}:
+        return np.array([None if _is_null(v) else v for v in values], dtype=object), False
+    text = [None if _is_null(v) else v if isinstance(v, str) else _json(v) for v in values]
+    return np.array(text, dtype=object), "json" in kinds
+
+
+def _kind(value: Any) -> str:
+    if isinstance(value, bool):
+        return "bool"
+    if isinstance(value, int):
+        return "int"
+    if isinstance(value, float):
+        return "float"
+    if isinstance(value, str):
+        return "str"
+    if isinstance(value, (date, datetime)):
+        return "date"
+    if isinstance(value, (Mapping, list, tuple, set, frozenset, np.ndarray)):
+        return "json"
+    return "other"
+
+
+def _json(value: Any) -> str:
+    return json.dumps(_jsonable(value), ensure_ascii=False, default=str)
 
 
 def _window_layer(window: Window | None, crs: pyproj.CRS | None) -> gpd.GeoDataFrame:
@@ -176,7 +304,9 @@ def _endpoints_layer(network: Network, traversal: Traversal) -> gpd.GeoDataFrame
     )
 
 
-def _run_table(run: Mapping | None, network: Network | None) -> pd.DataFrame:
+def _run_table(
+    run: Mapping | None, network: Network | None, edge_attributes: str | None = None
+) -> pd.DataFrame:
     from ._version import __version__
 
     run = dict(run or {})
@@ -200,6 +330,8 @@ def _run_table(run: Mapping | None, network: Network | None) -> pd.DataFrame:
         attribution=(network.attribution or "") if network is not None else "",
         crs=_crs_text(network.crs if network is not None else run.pop("_crs", None)),
     )
+    if edge_attributes is not None:
+        row["edge_attributes"] = edge_attributes
     # a lone None has no type: store it as a NULL text field
     return pd.DataFrame(
         {k: pd.array([v], dtype="string") if v is None else [v] for k, v in row.items()}
@@ -207,12 +339,15 @@ def _run_table(run: Mapping | None, network: Network | None) -> pd.DataFrame:
 
 
 def _extra_table(name: Any, df: Any) -> pd.DataFrame:
-    taken = {n.lower() for n in LAYERS}
+    taken = {n.lower() for n in (*LAYERS, NODES_LAYER)}
     if not isinstance(name, str) or not _NAME_RE.match(name):
         msg = f"table names must be identifiers (letters, digits, _), got {name!r}"
         raise InvalidParameterError(msg)
     if name.lower() in taken:
-        msg = f"table name {name!r} clashes with a layer of the run file ({', '.join(LAYERS)})"
+        msg = (
+            f"table name {name!r} clashes with a layer of the run file "
+            f"({', '.join((*LAYERS, NODES_LAYER))})"
+        )
         raise InvalidParameterError(msg)
     if not isinstance(df, pd.DataFrame):
         msg = f"table {name!r} must be a pandas.DataFrame, got {type(df).__name__}"
@@ -240,7 +375,22 @@ def write_gpkg(
     Layers (CRS = ``network.crs``; a network without CRS is written in GeoPackage's
     "Undefined Cartesian SRS", ``srs_id = -1``):
 
-    - ``network_edges`` (LineString): ``edge``, ``u``, ``v`` (node indices), ``length``.
+    - ``network_edges`` (LineString): ``edge`` (the row of ``network.edges``), ``u``, ``v``
+      (node indices, the ``node`` of ``network_nodes``), ``length``; then, for a network with
+      source attributes (:attr:`Network.edge_data`: OSM ``osmid``, ``name``, ``highway``,
+      ``oneway``, ``maxspeed``...; a line layer's fields), one field per attribute. Numbers,
+      booleans and text keep their type (empty values are NULL); list and dict values (OSM
+      ``osmid`` lists after simplification) are JSON text, and in a column holding such values
+      or mixing text with other values the non-text values are JSON text too (text stays as
+      it is: ``"Avenida"`` and ``'["Avenida", "Calle 5"]'``). The layer description says so.
+      An attribute named like one of the fields above (or ``fid``/``geom``/``geometry``, or
+      repeating another up to case) is written as ``source_<name>``; the ``run`` table's
+      ``edge_attributes`` says what was written, renamed or, if its values cannot be
+      converted, left out.
+    - ``network_nodes`` (Point), for networks from a source (with node ids or edge
+      attributes: OSM, line layers, rasters; not lattices): ``node`` (index into
+      ``network.xy``), ``source_id`` (:attr:`Network.node_ids`: the OSM node id, raster cell
+      id...; ``node`` when the source has none), ``x``, ``y``, ``degree`` (incident edges).
     - ``window`` (Polygon/MultiPolygon): the insertion window and its ``area``; created empty
       when ``window`` is None, so every run file has the same layers.
     - ``obstacles`` (Polygon, disks with 16 segments per quarter circle; the exact centres are
@@ -260,13 +410,15 @@ def write_gpkg(
       when nothing was disambiguated.
     - ``endpoints`` (Point): ``role`` (``"source"``/``"target"``) and ``node``.
     - ``run`` (attribute-only table, one row): the ``run`` items plus ``oopgis_version``,
-      ``created`` (UTC, ISO 8601), ``attribution`` and ``crs`` (WKT, or ``"local"``).
-      Non-scalar values are JSON-encoded.
+      ``created`` (UTC, ISO 8601), ``attribution``, ``crs`` (WKT, or ``"local"``) and, for
+      a network with source attributes, ``edge_attributes``. Non-scalar values are
+      JSON-encoded.
     - one attribute-only table per item of ``tables``.
 
     When straight edges are replaced by real geometries (OSM, rasters) the route and legs follow
     those shapes. A non-empty ``network.attribution`` is stored as every layer's description
-    (``gpkg_contents.description``) and in the ``run`` table.
+    (``gpkg_contents.description``; ``network_edges`` adds the attribute encoding) and in the
+    ``run`` table.
 
     Parameters
     ----------
@@ -311,36 +463,51 @@ def write_gpkg(
         if not 0 <= node < network.n_nodes:
             msg = f"traversal {role} {node} is not a node of network {network.name!r}"
             raise InvalidParameterError(msg)
-    edges_layer = _edges_layer(network)
+    edges_layer, edge_report = _edges_layer(network)
     window_layer = _window_layer(window, crs)
     obstacles_layer = _obstacles_layer(field, traversal, crs)
     frames = traversal.to_gdf(network)
-    layers: list[tuple[str, Any, str | None]] = [
-        ("network_edges", edges_layer, "LineString"),
+    attribution = network.attribution or ""
+    layers: list[tuple[str, Any, str | None]] = [("network_edges", edges_layer, "LineString")]
+    if _has_source(network):
+        layers.append((NODES_LAYER, _nodes_layer(network), "Point"))
+    layers += [
         ("window", window_layer, _window_type(window)),
         ("obstacles", obstacles_layer, "Polygon"),
         ("route", frames.route, "LineString"),
         ("route_legs", frames.legs, "LineString"),
         ("disambiguations", frames.events, "Point"),
         ("endpoints", _endpoints_layer(network, traversal), "Point"),
-        (RUN_TABLE, _run_table(run, network), None),
+        (RUN_TABLE, _run_table(run, network, edge_report), None),
     ]
     for name, df in (tables or {}).items():
         layers.append((name, _extra_table(name, df), None))
-
-    _write_layers(dest, layers, crs, network.attribution or "")
+    descriptions = {}
+    if edge_report is not None:
+        descriptions["network_edges"] = ". ".join(t for t in (attribution, _ENCODING_NOTE) if t)
+    _write_layers(dest, layers, crs, attribution, descriptions)
     return dest
 
 
-def _write_layers(dest: Path, layers: list, crs: pyproj.CRS | None, description: str) -> None:
-    """Write ``(name, frame, geometry type or None)`` layers to ``dest`` atomically."""
+def _write_layers(
+    dest: Path,
+    layers: list,
+    crs: pyproj.CRS | None,
+    description: str,
+    descriptions: Mapping[str, str] | None = None,
+) -> None:
+    """Write ``(name, frame, geometry type or None)`` layers to ``dest`` atomically.
+
+    Every layer gets ``description`` unless ``descriptions`` names its own.
+    """
     import pyogrio
 
     spatial_opts = {"SRID": "-1"} if crs is None and _gdal_at_least(3, 9) else {}
     with atomic_path(dest) as tmp:
         try:
             for i, (name, df, gtype) in enumerate(layers):
-                opts = {"DESCRIPTION": description} if description else {}
+                text = (descriptions or {}).get(name, description)
+                opts = {"DESCRIPTION": text} if text else {}
                 kwargs: dict[str, Any] = {}
                 if gtype is not None:
                     opts.update(spatial_opts)

@@ -16,8 +16,8 @@ from helpers import data_file
 from oopgis.cli import main
 from oopgis.scenarios import load_network
 
-LAYERS = {"network_edges", "window", "obstacles", "route", "route_legs", "disambiguations",
-          "endpoints", "run"}  # fmt: skip
+LAYERS = {"network_edges", "network_nodes", "window", "obstacles", "route", "route_legs",
+          "disambiguations", "endpoints", "run"}  # fmt: skip
 
 
 @pytest.fixture(scope="module")

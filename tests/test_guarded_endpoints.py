@@ -163,7 +163,7 @@ def test_readme_real_examples_snap_within_the_limit(capsys, tmp_path, monkeypatc
     [
         ["--place", "Auburn, AL"],
         ["--place", "Springfield, IL", "--radius", 10, "--cost", 10],
-        ["--point", "32.6066,-85.4808", "--radius", 10, "--cost", 10],
+        ["--point", "-85.4808,32.6066", "--radius", 10, "--cost", 10],
         ["--bbox", "-85.49,32.60,-85.47,32.61", "--radius", 10, "--cost", 10],
     ],
 )

@@ -142,7 +142,13 @@ def _add_source_options(rn: argparse._ArgumentGroup) -> None:
         help="OpenStreetMap place name (online); 'Auburn, AL' runs the "
         "paper's downtown Auburn scenario (data/scenarios/auburn.toml)",
     )
-    rn.add_argument("--point", metavar="LAT,LON", help="OpenStreetMap around a point (online)")
+    rn.add_argument(
+        "--point",
+        metavar="LON,LAT",
+        help="OpenStreetMap around a point (online), lon,lat like --from/--to, e.g. "
+        "-85.4808,32.6066; a LAT,LON pair is refused only when it shows (a first value within "
+        "±90 and a second beyond), not when both fit either order",
+    )
     rn.add_argument("--dist", type=float, help="--point: half-side in metres (default 1000)")
     rn.add_argument("--bbox", metavar="W,S,E,N", help="OpenStreetMap bounding box (online)")
     rn.add_argument("--polygon", type=Path, metavar="FILE", help="OSM inside a polygon file")
@@ -528,7 +534,7 @@ def _network_options(args: argparse.Namespace) -> dict[str, Any]:
     passable = None
     if args.passable is not None:
         passable = floats("--passable", args.passable, len(args.passable.split(",")))
-    point = floats("--point", args.point, 2)
+    point = _point_option(args.point)
     bbox = floats("--bbox", args.bbox, 4)
     return {
         "place": args.place,
@@ -556,6 +562,24 @@ def _network_options(args: argparse.Namespace) -> dict[str, Any]:
         "corner_cutting": args.corner_cutting,
         "largest_component": args.raster is not None or args.lines is not None,
     }
+
+
+def _point_option(text: str | None) -> tuple[float, float] | None:
+    """Parse ``--point LON,LAT`` into the ``(lat, lon)`` that :func:`load_network` takes.
+
+    A pair that can only be LAT,LON (first value within ±90, second beyond) is refused with a
+    hint; a pair valid in both orders is taken as LON,LAT (it cannot be told apart).
+    """
+    if text is None:
+        return None
+    lon, lat = floats("--point", text, 2) or (0.0, 0.0)
+    if abs(lat) > 90 and abs(lon) <= 90:
+        msg = f"--point {text} looks like LAT,LON; give --point as LON,LAT (e.g. -85.4808,32.6066)"
+        raise InvalidParameterError(msg)
+    if abs(lat) > 90 or abs(lon) > 180:
+        msg = f"--point {text} is not a lon,lat pair (lon within ±180, lat within ±90)"
+        raise InvalidParameterError(msg)
+    return (lat, lon)
 
 
 def _endpoints(network: Any, args: argparse.Namespace) -> tuple[Any, Any]:
