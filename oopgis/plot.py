@@ -119,17 +119,9 @@ def plot_traversal(
         The figure holding the map (``ax``'s :class:`~matplotlib.figure.SubFigure` when it
         belongs to one).
     """
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
     from matplotlib.lines import Line2D
 
-    fig: Figure | SubFigure
-    if ax is None:
-        fig = Figure(figsize=(9.0, 6.5), layout="constrained")
-        FigureCanvasAgg(fig)
-        ax = fig.add_subplot()
-    else:
-        fig = ax.figure
+    fig, ax = _figure_and_axes(ax, (9.0, 6.5))
     handles: list = []
     if show_edges and network.n_edges:
         _draw_edges(ax, network, handles)
@@ -145,6 +137,20 @@ def plot_traversal(
     _set_limits(ax, network, field, route)
     _set_labels(ax, network, traversal, title, handles)
     return fig
+
+
+def _figure_and_axes(
+    ax: Axes | None, figsize: tuple[float, float]
+) -> tuple[Figure | SubFigure, Axes]:
+    """Return ``ax``'s figure and ``ax``, or a new off-screen figure of ``figsize`` and its axes."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    if ax is not None:
+        return ax.figure, ax
+    fig = Figure(figsize=figsize, layout="constrained")
+    FigureCanvasAgg(fig)
+    return fig, fig.add_subplot()
 
 
 def _draw_edges(ax: Axes, network: Network, handles: list) -> None:
@@ -339,17 +345,9 @@ def plot_obstacles(
         The figure holding the map (``ax``'s :class:`~matplotlib.figure.SubFigure` when it
         belongs to one).
     """
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
     from matplotlib.lines import Line2D
 
-    fig: Figure | SubFigure
-    if ax is None:
-        fig = Figure(figsize=_field_figsize(field, window), layout="constrained")
-        FigureCanvasAgg(fig)
-        ax = fig.add_subplot()
-    else:
-        fig = ax.figure
+    fig, ax = _figure_and_axes(ax, _field_figsize(field, window))
     handles: list = []
     if window is not None:
         _draw_window(ax, window, handles)
