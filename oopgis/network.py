@@ -22,11 +22,15 @@ if TYPE_CHECKING:
 __all__ = [
     "HEURISTICS",
     "OSM_ATTRIBUTION",
+    "WEIGHTS",
     "Network",
 ]
 
 
 HEURISTICS = ("euclidean", "octile", "none")
+
+#: Edge weights and their units: ``length`` in metres (the CRS unit), ``travel_time`` in seconds.
+WEIGHTS = {"length": "m", "travel_time": "s"}
 
 #: Attribution of OpenStreetMap data, the default of :meth:`Network.from_osmnx`.
 OSM_ATTRIBUTION = "© OpenStreetMap contributors, ODbL 1.0"
@@ -34,10 +38,14 @@ OSM_ATTRIBUTION = "© OpenStreetMap contributors, ODbL 1.0"
 # edge columns of Network.to_gdfs that are not source attributes
 _EDGE_COLUMNS = ("u", "v", "key", "length", "geometry")
 
+# words of a one-way field meaning "one-way along the line" and "one-way against it"
+_FORWARD = frozenset({"1", "yes", "true", "t", "y"})
+_BACKWARD = frozenset({"-1", "reverse"})
+
 
 @dataclass(frozen=True, eq=False)
 class Network:
-    """An undirected, weighted network embedded in a metric plane.
+    """A weighted network embedded in a metric plane: undirected, or with one-way edges.
 
     Build one with :meth:`from_arrays` or :meth:`from_networkx` (or a source in
     :mod:`oopgis.sources`) rather than directly.
@@ -47,9 +55,11 @@ class Network:
     xy : numpy.ndarray
         ``(N, 2)`` float64 node coordinates in the units of ``crs`` (metres).
     edges : numpy.ndarray
-        ``(E, 2)`` int64 node indices of each undirected edge.
+        ``(E, 2)`` int64 node indices of each edge (a one-way edge runs ``edges[e, 0] →
+        edges[e, 1]``).
     length : numpy.ndarray
-        ``(E,)`` float64 edge lengths ``ℓ(e)``.
+        ``(E,)`` float64 edge weights ``ℓ(e)``: lengths in metres, or travel times in seconds
+        (see :attr:`weight` and :attr:`unit`).
     crs : pyproj.CRS or None
         Coordinate reference system; ``None`` is a local Cartesian frame in metres (the lattice).
     geometry : numpy.ndarray or None
@@ -71,9 +81,21 @@ class Network:
     edge_data : pandas.DataFrame or None
         The edges' source attributes (OSM ``osmid``, ``name``, ``highway``, ``oneway``...), one
         row per edge in edge order; ``None`` when the source has none. Routing ignores them.
+    oneway : numpy.ndarray or None
+        ``(E,)`` bool: edge ``e`` may only be walked ``edges[e, 0] → edges[e, 1]`` (reversed
+        one-ways are stored with their ends swapped and their geometry reversed). ``None``: an
+        undirected network (every edge both ways). A network with an array, even all
+        ``False``, is :attr:`directed`.
+    weight : str
+        What :attr:`length` holds: ``"length"`` or ``"travel_time"`` (:data:`WEIGHTS`).
+    unit : str
+        The unit of :attr:`length` (and so of costs and disambiguation costs on this
+        network): ``"m"`` or ``"s"``; default the weight's (:data:`WEIGHTS`).
     indptr, indices, adj_edge : numpy.ndarray
-        CSR adjacency: the neighbours of node ``u`` are ``indices[indptr[u]:indptr[u+1]]`` in
-        ascending order, reached through edges ``adj_edge[indptr[u]:indptr[u+1]]``.
+        CSR adjacency of the allowed arcs: the nodes reachable in one step from ``u`` are
+        ``indices[indptr[u]:indptr[u+1]]`` in ascending order, through edges
+        ``adj_edge[indptr[u]:indptr[u+1]]``. Undirected edges give both arcs, one-way edges
+        only ``edges[e, 0] → edges[e, 1]``.
     """
 
     xy: np.ndarray
@@ -88,6 +110,9 @@ class Network:
     attribution: str = ""
     grid: tuple | None = None
     edge_data: pd.DataFrame | None = field(default=None, repr=False)
+    oneway: np.ndarray | None = field(default=None, repr=False)
+    weight: str = "length"
+    unit: str = ""
     indptr: np.ndarray = field(init=False, repr=False)
     indices: np.ndarray = field(init=False, repr=False)
     adj_edge: np.ndarray = field(init=False, repr=False)
@@ -130,6 +155,12 @@ class Network:
                 raise NetworkError(msg)
             edge_data = edge_data.reset_index(drop=True)
         object.__setattr__(self, "edge_data", edge_data)
+        oneway = _oneway_array(self.oneway, len(edges))
+        object.__setattr__(self, "oneway", oneway)
+        if self.weight not in WEIGHTS:
+            msg = f"weight must be one of {tuple(WEIGHTS)}, got {self.weight!r}"
+            raise NetworkError(msg)
+        object.__setattr__(self, "unit", str(self.unit or WEIGHTS[self.weight]))
         crs = as_crs(self.crs)
         if crs is not None and crs.is_geographic:
             msg = (
@@ -142,7 +173,7 @@ class Network:
             object.__setattr__(self, name, value)
         object.__setattr__(self, "geometry", geometry)
         object.__setattr__(self, "crs", crs)
-        indptr, indices, adj_edge = _csr(n, edges)
+        indptr, indices, adj_edge = _csr(n, edges, oneway)
         object.__setattr__(self, "indptr", indptr)
         object.__setattr__(self, "indices", indices)
         object.__setattr__(self, "adj_edge", adj_edge)
@@ -164,6 +195,9 @@ class Network:
         attribution: str = "",
         grid: tuple | None = None,
         edge_data: pd.DataFrame | None = None,
+        oneway: np.ndarray | None = None,
+        weight: str = "length",
+        unit: str = "",
     ) -> Network:
         """Build a network from node coordinates and an edge list.
 
@@ -191,6 +225,13 @@ class Network:
             ``(nx, ny, diagonal)`` for :func:`oopgis.sources.lattice`'s exact layout.
         edge_data : pandas.DataFrame, optional
             Source attributes of the edges, one row per edge.
+        oneway : numpy.ndarray, optional
+            ``(E,)`` bools: edge ``e`` only runs ``edges[e, 0] → edges[e, 1]``. Given (even all
+            ``False``), the network is directed; default undirected.
+        weight : {"length", "travel_time"}
+            What ``length`` holds (give ``length`` for travel times: seconds per edge).
+        unit : str, optional
+            Unit of the weights; default the weight's (``"m"``, ``"s"``).
 
         Returns
         -------
@@ -225,6 +266,9 @@ class Network:
             attribution=attribution,
             grid=grid,
             edge_data=edge_data,
+            oneway=oneway,
+            weight=weight,
+            unit=unit,
         )
 
     @classmethod
@@ -241,11 +285,16 @@ class Network:
         attribution: str | None = None,
         heuristic: str = "euclidean",
         attributes: bool = False,
+        directed: bool = False,
+        weight: str = "length",
     ) -> Network:
         """Build a network from a networkx graph whose nodes carry coordinates.
 
-        Parallel edges (MultiGraph) and the two directions of a DiGraph collapse to the shortest
-        undirected edge between each node pair; self-loops are dropped.
+        Undirected (default): parallel edges (MultiGraph) and the two directions of a DiGraph
+        collapse to the shortest undirected edge between each node pair. ``directed=True``
+        with a DiGraph: parallel arcs collapse to the shortest arc of each direction; a node
+        pair joined both ways with the same length and shape gives one two-way edge, otherwise
+        each arc is a one-way edge. Self-loops are dropped.
 
         Parameters
         ----------
@@ -271,6 +320,10 @@ class Network:
         attributes : bool
             Keep the other edge attributes (those of the edge kept for each node pair) as
             :attr:`edge_data`.
+        directed : bool
+            Keep the arcs' directions (a directed network, see above).
+        weight : {"length", "travel_time"}
+            What the ``length`` attribute holds (travel times: seconds).
 
         Returns
         -------
@@ -303,7 +356,10 @@ class Network:
                 geom = _orient(geom, xy[key[0]], xy[key[1]])
             if key not in best or ell < best[key][0]:
                 best[key] = (ell, geom, data)
-        keys = sorted(best)
+        oneway = None
+        if directed:
+            best, oneway = _directed_arcs(G, index, xy, length, geometry)
+        keys = sorted(best, key=lambda k: (min(k), max(k), k[0] > k[1]))
         edges = np.array(keys, dtype=np.int64).reshape(-1, 2)
         lengths = np.array([best[k][0] for k in keys], dtype=np.float64)
         geoms = [best[k][1] for k in keys]
@@ -334,15 +390,26 @@ class Network:
             else str(G.graph.get("attribution", "")),
             heuristic=heuristic,
             edge_data=edge_data,
+            oneway=None if oneway is None else np.array([oneway[k] for k in keys], dtype=bool),
+            weight=weight,
         )
 
     def to_networkx(self) -> nx.Graph:
-        """Return the network as an undirected :class:`networkx.Graph`.
+        """Return the network as a :class:`networkx.Graph`, or a :class:`networkx.DiGraph`.
 
         Nodes are the source node ids (or ``0..N-1``) with ``x``/``y`` attributes; edges carry
-        ``length``, ``edge`` (the edge index here) and ``geometry`` when present.
+        ``length`` (the weight, :attr:`length`), ``edge`` (the edge index here) and ``geometry``
+        when present. A :attr:`directed` network gives a DiGraph with the allowed arcs (both
+        arcs of a two-way edge, the reverse with the reversed geometry); between two nodes
+        the lightest of parallel edges is kept. An undirected network gives a Graph (of
+        parallel edges, the last one).
         """
-        G = nx.Graph(crs=self.crs, name=self.name)
+        directed = self.directed
+        G: nx.Graph = (
+            nx.DiGraph(crs=self.crs, name=self.name)
+            if directed
+            else nx.Graph(crs=self.crs, name=self.name)
+        )
         ids = self.node_ids if self.node_ids is not None else np.arange(self.n_nodes)
         G.add_nodes_from(
             (ids[i].item() if hasattr(ids[i], "item") else ids[i], {"x": float(px), "y": float(py)})
@@ -354,7 +421,15 @@ class Network:
                 data["geometry"] = self.geometry[e]
             ua = ids[a].item() if hasattr(ids[a], "item") else ids[a]
             ub = ids[b].item() if hasattr(ids[b], "item") else ids[b]
-            G.add_edge(ua, ub, **data)
+            if not directed:
+                G.add_edge(ua, ub, **data)
+                continue
+            _add_lighter(G, ua, ub, data)
+            assert self.oneway is not None  # directed
+            if not self.oneway[e]:
+                if self.geometry is not None:
+                    data = {**data, "geometry": self.geometry[e].reverse()}
+                _add_lighter(G, ub, ua, data)
         return G
 
     @classmethod
@@ -364,20 +439,32 @@ class Network:
         *,
         name: str | None = None,
         attribution: str = OSM_ATTRIBUTION,
+        directed: bool = False,
+        weight: str = "length",
     ) -> Network:
-        """Build an undirected network from an osmnx graph, in UTM when it is in degrees.
+        """Build a network from an osmnx graph, in UTM when it is in degrees.
 
         The graph is projected to its local UTM zone (``osmnx.project_graph``) when it is in
         degrees. The two directions of a street (identical geometry, reversed) become one edge;
-        one-way tags are ignored (the networks of oopgis are undirected, as the paper's routing).
-        Distinct parallel edges between two nodes are all kept: each but the shortest is split at
-        its midpoint by a new node (id ``-1, -2, ...``), so no alternative street is lost.
-        Self-loops are dropped. ``ℓ(e)`` is the length of the projected edge geometry (it differs
-        from osmnx's great-circle ``length`` by the UTM scale factor, under 0.1 %), so it is never
-        shorter than the straight line between its projected ends and the Euclidean A* heuristic
-        stays admissible. The other edge attributes (``osmid``, ``name``, ``highway``,
-        ``oneway``...) of the first direction met are kept as :attr:`edge_data` (both halves of
-        a split edge carry its attributes).
+        undirected (default), one-way tags are ignored (the paper's routing walks every street
+        both ways); ``directed=True`` keeps the graph's arcs: a shape met in one direction only
+        becomes a one-way edge (stored along that direction), one met in both directions one
+        two-way edge. Distinct parallel edges between two nodes are all kept: each but the
+        shortest is split at its midpoint by a new node (id ``-1, -2, ...``), so no alternative
+        street is lost. Self-loops are dropped. ``ℓ(e)`` is the length of the projected edge
+        geometry (osmnx's ``length`` is a great circle on a sphere: it differs by the UTM scale
+        factor and the ellipsoid's curvature, e.g. -0.4 % to +0.2 % by direction at 22° N), so
+        it is never shorter than the straight line between its projected ends and
+        the Euclidean A* heuristic stays admissible. The other edge attributes (``osmid``,
+        ``name``, ``highway``, ``oneway``...) of the first direction met are kept as
+        :attr:`edge_data` (both halves of a split edge carry its attributes); directed, its
+        ``oneway`` is the edge's own flag (:attr:`oneway`).
+
+        ``weight="travel_time"``: ``ℓ(e)`` is the edge's travel time in seconds, its projected
+        length over osmnx's ``speed_kph`` (added with ``osmnx.add_edge_speeds`` when the arcs
+        lack it: ``maxspeed`` tags, else the mean of the highway type; osmnx's own
+        ``travel_time`` uses the great-circle length instead). Straight-line distance in
+        metres bounds no travel time, so the A* heuristic is ``"none"`` (plain Dijkstra).
 
         Parameters
         ----------
@@ -388,10 +475,19 @@ class Network:
             Network name; default ``G.graph["name"]`` or ``"OpenStreetMap"``.
         attribution : str
             Data attribution (default OpenStreetMap's ODbL notice).
+        directed : bool
+            Keep one-way streets one-way (the graph's arcs); default undirected.
+        weight : {"length", "travel_time"}
+            Edge weight: metres, or seconds.
 
         Returns
         -------
         Network
+
+        Raises
+        ------
+        oopgis.errors.NetworkError
+            An empty graph; travel times asked of a graph osmnx cannot give speeds to.
         """
         if G.number_of_nodes() == 0:
             msg = f"the OpenStreetMap graph {name or ''} has no nodes".replace("  ", " ")
@@ -403,31 +499,19 @@ class Network:
 
             G = osmnx.project_graph(G)
             crs = as_crs(G.graph["crs"])
-        xy = {n: (float(d["x"]), float(d["y"])) for n, d in G.nodes(data=True)}
-        H = nx.Graph(crs=crs)
-        H.add_nodes_from((n, {"x": p[0], "y": p[1]}) for n, p in xy.items())
-        new_id = -1
-        for (u, v), found in _osmnx_pairs(G, xy).items():
-            lines = sorted(
-                ((shapely.LineString(c), data) for c, data in found), key=lambda g: g[0].length
-            )
-            H.add_edge(u, v, **{**lines[0][1], "geometry": lines[0][0]})
-            for line, data in lines[1:]:
-                mid = line.interpolate(0.5, normalized=True)
-                H.add_node(new_id, x=mid.x, y=mid.y)
-                first = shapely.ops.substring(line, 0.0, 0.5, normalized=True)
-                second = shapely.ops.substring(line, 0.5, 1.0, normalized=True)
-                H.add_edge(u, new_id, **{**data, "geometry": first})
-                H.add_edge(new_id, v, **{**data, "geometry": second})
-                new_id -= 1
-        return cls.from_networkx(
-            H,
-            length=None,
-            crs=crs,
-            name=name or str(G.graph.get("name", "OpenStreetMap")),
-            attribution=attribution,
-            attributes=True,
-        )
+        if weight not in WEIGHTS:
+            msg = f"weight must be one of {tuple(WEIGHTS)}, got {weight!r}"
+            raise InvalidParameterError(msg)
+        if weight == "travel_time":
+            G = _with_speeds(G)
+        name = name or str(G.graph.get("name", "OpenStreetMap"))
+        if directed:
+            net = _from_osmnx_directed(G, crs, name, attribution)
+        else:
+            net = _from_osmnx_undirected(G, crs, name, attribution)
+        if weight == "travel_time":
+            net = _travel_times(net)
+        return net
 
     @classmethod
     def from_gdfs(
@@ -438,6 +522,7 @@ class Network:
         name: str | None = None,
         attribution: str | None = None,
         heuristic: str | None = None,
+        directed: bool | None = None,
     ) -> Network:
         """Build a network from node and edge GeoDataFrames (the inverse of :meth:`to_gdfs`).
 
@@ -460,6 +545,12 @@ class Network:
         heuristic : {"euclidean", "octile", "none"}, optional
             Default: the recorded one when the frames still hold exactly the network
             :meth:`to_gdfs` wrote, else ``"euclidean"``.
+        directed : bool, optional
+            Read the boolean ``oneway`` column as each row's one-way flag (``u → v`` only);
+            default: whether :meth:`to_gdfs` recorded a directed network. Undirected, a
+            ``oneway`` column is a source attribute like any other. The weight and its unit
+            (``length`` holds travel times in seconds for a travel-time network) are the
+            recorded ones, else length in metres.
 
         Returns
         -------
@@ -493,9 +584,17 @@ class Network:
             length = edges["length"].to_numpy(np.float64)
         else:
             length = None
-        extra = [c for c in edges.columns if c not in _EDGE_COLUMNS and c != edges.geometry.name]
-        edge_data = edges[extra].reset_index(drop=True) if extra else None
         meta = dict(edges.attrs.get("oopgis") or nodes.attrs.get("oopgis") or {})
+        directed = bool(meta.get("directed", False)) if directed is None else bool(directed)
+        skip = (*_EDGE_COLUMNS, "oneway") if directed else _EDGE_COLUMNS
+        extra = [c for c in edges.columns if c not in skip and c != edges.geometry.name]
+        edge_data = edges[extra].reset_index(drop=True) if extra else None
+        oneway = None
+        if directed:
+            if "oneway" not in edges.columns:
+                msg = "a directed network needs a boolean 'oneway' column in the edges frame"
+                raise NetworkError(msg)
+            oneway = oneway_flags(edges["oneway"].to_numpy()) != 0
         trusted = meta.get("fingerprint") == _fingerprint(xy, pair)
         default_ids = ids.name in (None, "node") and np.array_equal(ids, np.arange(len(ids)))
         return cls.from_arrays(
@@ -513,6 +612,9 @@ class Network:
             else str(meta.get("attribution", "")),
             grid=meta.get("grid") if trusted else None,
             edge_data=edge_data,
+            oneway=oneway,
+            weight=str(meta.get("weight", "length")),
+            unit=str(meta.get("unit", "")),
         )
 
     def to_gdfs(
@@ -523,12 +625,13 @@ class Network:
         - nodes: indexed by ``osmid`` (the source ids) when the network has them, else by
           ``node`` (``0..N-1``), in node order; columns ``x``, ``y`` and point ``geometry``.
         - edges: indexed by ``(u, v, key)`` (node ids as in the nodes' index, ``key``
-          numbering parallel edges from 0), one row per undirected edge in edge order; the
-          source attributes (:attr:`edge_data`) when the network carries them, ``length`` and
+          numbering parallel edges from 0), one row per edge in edge order; the
+          source attributes (:attr:`edge_data`) when the network carries them, a boolean
+          ``oneway`` (``u → v`` only) when it is :attr:`directed`, ``length`` (the weight) and
           the real ``geometry`` oriented from ``u`` to ``v`` (straight segments otherwise).
 
         Both have the network's CRS; their ``attrs["oopgis"]`` record the name, attribution,
-        heuristic and lattice layout for :meth:`from_gdfs`.
+        heuristic, lattice layout, direction, weight and unit for :meth:`from_gdfs`.
 
         Parameters
         ----------
@@ -553,6 +656,9 @@ class Network:
             "spacing": self.spacing,
             "grid": self.grid,
             "fingerprint": _fingerprint(self.xy, self.edges),
+            "directed": self.directed,
+            "weight": self.weight,
+            "unit": self.unit,
         }
         frames = []
         if nodes:
@@ -571,6 +677,8 @@ class Network:
             cols: dict[str, Any] = {}
             if self.edge_data is not None:
                 cols = {c: self.edge_data[c].to_numpy() for c in self.edge_data.columns}
+            if self.oneway is not None:
+                cols["oneway"] = self.oneway  # the routing's direction, over any source field
             cols["length"] = self.length
             geom = gpd.GeoSeries(self.edge_geometries(), index=index, crs=self.crs)
             gdf = gpd.GeoDataFrame(cols, index=index, geometry=geom, crs=self.crs)
@@ -589,8 +697,10 @@ class Network:
         Parameters
         ----------
         bidirectional : bool
-            Give each undirected edge both arcs (``u → v`` and ``v → u``, the reverse arc with
+            Give each two-way edge both arcs (``u → v`` and ``v → u``, the reverse arc with
             the reversed geometry), as osmnx stores two-way streets; ``False``: one arc each.
+            One-way edges of a :attr:`directed` network always give their one arc (and carry
+            ``oneway``).
 
         Returns
         -------
@@ -609,10 +719,12 @@ class Network:
         for e, (a, b) in enumerate(self.edges):
             data = {} if rows is None else {k: v for k, v in rows[e].items() if not _missing(v)}
             data["length"] = float(self.length[e])
+            if self.oneway is not None:
+                data["oneway"] = bool(self.oneway[e])
             if self.geometry is not None:
                 data["geometry"] = self.geometry[e]
             G.add_edge(ids[a], ids[b], **data)
-            if bidirectional:
+            if bidirectional and not (self.oneway is not None and self.oneway[e]):
                 if self.geometry is not None:
                     data = {**data, "geometry": self.geometry[e].reverse()}
                 G.add_edge(ids[b], ids[a], **data)
@@ -626,8 +738,13 @@ class Network:
 
     @property
     def n_edges(self) -> int:
-        """Number of undirected edges."""
+        """Number of edges (a two-way edge counts once)."""
         return len(self.edges)
+
+    @property
+    def directed(self) -> bool:
+        """True when the network has one-way information (:attr:`oneway` is an array)."""
+        return self.oneway is not None
 
     @property
     def straight(self) -> bool:
@@ -662,6 +779,9 @@ class Network:
     def walk_edges(self, vertices: np.ndarray) -> np.ndarray:
         """Return the edge index of each step ``vertices[i] -> vertices[i + 1]``.
 
+        On a :attr:`directed` network each step must follow an allowed arc (never a one-way
+        edge backwards).
+
         Parameters
         ----------
         vertices : array_like of int
@@ -690,9 +810,10 @@ class Network:
         ok[ok] = keys[pos[ok]] == want[ok]
         if not ok.all():
             i = int(np.flatnonzero(~ok)[0])
+            what = "an allowed arc" if self.directed else "an edge"
             msg = (
-                f"the walk steps from node {int(a[i])} to node {int(b[i])}, which is not an "
-                f"edge of network {self.name!r}: the traversal does not belong to this network"
+                f"the walk steps from node {int(a[i])} to node {int(b[i])}, which is not "
+                f"{what} of network {self.name!r}: the traversal does not belong to this network"
             )
             raise InvalidParameterError(msg)
         return self.adj_edge[pos]
@@ -728,9 +849,10 @@ class Network:
         return np.concatenate(parts)
 
     def shortest_path(self, source: int, target: int) -> np.ndarray:
-        """Return the least-length ``source → target`` walk (plain Dijkstra, scipy).
+        """Return the least-weight ``source → target`` walk (plain Dijkstra, scipy).
 
-        No obstacle enters; lengths are :attr:`length`. Among parallel edges the shortest
+        No obstacle enters; weights are :attr:`length`, along the allowed arcs only (one-way
+        edges forwards) on a :attr:`directed` network. Among parallel edges the shortest
         counts. Ties between equally short paths follow scipy's Dijkstra, deterministically.
 
         Parameters
@@ -762,7 +884,8 @@ class Network:
         first = np.flatnonzero(np.r_[True, keys[1:] != keys[:-1]])
         weight = np.minimum.reduceat(self.length[self.adj_edge], first)
         graph = csr_matrix((weight, (src[first], self.indices[first])), shape=(n, n))
-        dist, pred = dijkstra(graph, indices=int(source), return_predecessors=True)
+        # directed=True: the CSR rows hold exactly the allowed arcs (both, when undirected)
+        dist, pred = dijkstra(graph, directed=True, indices=int(source), return_predecessors=True)
         if not np.isfinite(dist[int(target)]):
             msg = f"target node {target} cannot be reached from source node {source}"
             raise NetworkError(msg)
@@ -779,10 +902,226 @@ class Network:
 
     def __repr__(self) -> str:
         crs = self.crs.to_string() if self.crs is not None else "local"
-        return f"Network({self.name!r}, nodes={self.n_nodes}, edges={self.n_edges}, crs={crs})"
+        extra = ""
+        if self.directed:
+            assert self.oneway is not None
+            extra += f", directed (one-way {int(self.oneway.sum())})"
+        if self.weight != "length":
+            extra += f", weight={self.weight} ({self.unit})"
+        size = f"nodes={self.n_nodes}, edges={self.n_edges}"
+        return f"Network({self.name!r}, {size}, crs={crs}{extra})"
 
 
 # -- GeoDataFrame and osmnx helpers ---------------------------------------------------------------
+def _directed_arcs(
+    G: nx.Graph, index: dict, xy: np.ndarray, length: str | None, geometry: str | None
+) -> tuple[dict[tuple[int, int], tuple[float, Any, dict]], dict[tuple[int, int], bool]]:
+    """Return the shortest arc of each direction of ``G``, two-way edges where they agree.
+
+    Returns the kept edges (``(i, j)`` → weight, geometry oriented ``i → j``, attributes) and
+    their one-way flags.
+    """
+    arcs: dict[tuple[int, int], tuple[float, Any, dict]] = {}
+    for u, v, data in G.edges(data=True):
+        i, j = index[u], index[v]
+        if i == j:
+            continue
+        geom = data.get(geometry) if geometry else None
+        if length and data.get(length) is not None:
+            ell = float(data[length])
+        elif geom is not None:
+            ell = float(geom.length)
+        else:
+            ell = float(np.hypot(*(xy[j] - xy[i])))
+        if geom is not None:
+            geom = _orient(geom, xy[i], xy[j])
+        for key in ((i, j),) if G.is_directed() else ((i, j), (j, i)):
+            g = geom if key == (i, j) or geom is None else geom.reverse()
+            if key not in arcs or ell < arcs[key][0]:
+                arcs[key] = (ell, g, data)
+    best: dict[tuple[int, int], tuple[float, Any, dict]] = {}
+    oneway: dict[tuple[int, int], bool] = {}
+    for (i, j), arc in arcs.items():
+        back = arcs.get((j, i))
+        if back is not None and i > j:
+            continue  # a two-way pair was merged from (j, i), or (j, i) stands alone
+        two_way = back is not None and back[0] == arc[0] and _same_shape(arc[1], back[1])
+        best[(i, j)] = arc
+        oneway[(i, j)] = not two_way
+        if back is not None and not two_way:
+            best[(j, i)] = back
+            oneway[(j, i)] = True
+    return best, oneway
+
+
+def _same_shape(a: Any, b: Any) -> bool:
+    """Whether two geometries (or ``None`` straight segments) are one shape, reversed."""
+    if a is None or b is None:
+        return a is None and b is None
+    return bool(shapely.equals_exact(a, b.reverse(), tolerance=1e-6))
+
+
+def _add_lighter(G: nx.DiGraph, u: Any, v: Any, data: dict) -> None:
+    """Add arc ``u → v`` unless a lighter (or equal, earlier) one is already there."""
+    old = G.get_edge_data(u, v)
+    if old is None or data["length"] < old["length"]:
+        G.add_edge(u, v, **data)
+
+
+def _from_osmnx_undirected(G: nx.MultiDiGraph, crs: Any, name: str, attribution: str) -> Network:
+    """Undirected conversion of a projected osmnx graph (see :meth:`Network.from_osmnx`)."""
+    xy = {n: (float(d["x"]), float(d["y"])) for n, d in G.nodes(data=True)}
+    H = nx.Graph(crs=crs)
+    H.add_nodes_from((n, {"x": p[0], "y": p[1]}) for n, p in xy.items())
+    new_id = -1
+    for (u, v), found in _osmnx_pairs(G, xy).items():
+        lines = sorted(
+            ((shapely.LineString(c), data) for c, data in found), key=lambda g: g[0].length
+        )
+        H.add_edge(u, v, **{**lines[0][1], "geometry": lines[0][0]})
+        for line, data in lines[1:]:
+            mid = line.interpolate(0.5, normalized=True)
+            H.add_node(new_id, x=mid.x, y=mid.y)
+            first = shapely.ops.substring(line, 0.0, 0.5, normalized=True)
+            second = shapely.ops.substring(line, 0.5, 1.0, normalized=True)
+            H.add_edge(u, new_id, **{**data, "geometry": first})
+            H.add_edge(new_id, v, **{**data, "geometry": second})
+            new_id -= 1
+    return Network.from_networkx(
+        H, length=None, crs=crs, name=name, attribution=attribution, attributes=True
+    )
+
+
+def _from_osmnx_directed(G: nx.MultiDiGraph, crs: Any, name: str, attribution: str) -> Network:
+    """Directed conversion of a projected osmnx graph (see :meth:`Network.from_osmnx`).
+
+    Each distinct shape between two nodes is one edge: two-way when the graph has it in both
+    directions, else one-way along its one direction (ends and geometry so oriented).
+    """
+    xy = {n: (float(d["x"]), float(d["y"])) for n, d in G.nodes(data=True)}
+    nodes = list(G.nodes)
+    extra: list[tuple[Any, float, float]] = []  # midpoint nodes of split parallel edges
+    rows: list[tuple[Any, Any, np.ndarray, dict, bool]] = []  # u, v, coords, attrs, oneway
+    new_id = -1
+    for (u, v), found in _osmnx_shapes(G, xy).items():
+        found = sorted(found, key=lambda f: shapely.LineString(f[0]).length)
+        for j, (coords, data, fwd, back) in enumerate(found):
+            a, b = u, v
+            if not fwd:  # only v -> u: store it along its direction
+                a, b, coords = v, u, coords[::-1]
+            one = not (fwd and back)
+            if j == 0:
+                rows.append((a, b, coords, data, one))
+                continue
+            line = shapely.LineString(coords)
+            mid = line.interpolate(0.5, normalized=True)
+            extra.append((new_id, mid.x, mid.y))
+            first = shapely.ops.substring(line, 0.0, 0.5, normalized=True)
+            second = shapely.ops.substring(line, 0.5, 1.0, normalized=True)
+            rows.append((a, new_id, shapely.get_coordinates(first), data, one))
+            rows.append((new_id, b, shapely.get_coordinates(second), data, one))
+            new_id -= 1
+    ids = nodes + [e[0] for e in extra]
+    index = {node: i for i, node in enumerate(ids)}
+    pts = np.array([xy[n] for n in nodes] + [(x, y) for _, x, y in extra], dtype=np.float64)
+    pair = np.array([(index[a], index[b]) for a, b, *_ in rows], dtype=np.int64).reshape(-1, 2)
+    # edge order as the undirected conversion's: by (smaller, larger) node index
+    order = np.lexsort((pair.max(axis=1), pair.min(axis=1))) if len(pair) else np.zeros(0, int)
+    rows = [rows[i] for i in order]
+    pair = pair[order]
+    geoms = np.empty(len(rows), dtype=object)
+    for e, (_, _, coords, _, _) in enumerate(rows):
+        c = np.array(coords, dtype=np.float64)
+        c[0], c[-1] = pts[pair[e, 0]], pts[pair[e, 1]]
+        geoms[e] = shapely.LineString(c)
+    # the attributes say the routing's direction (osmnx's own oneway may differ: reversed ways)
+    data_rows = [{**r[3], "oneway": bool(r[4])} for r in rows]
+    return Network.from_arrays(
+        pts,
+        pair,
+        crs=crs,
+        geometry=geoms,
+        node_ids=np.asarray(ids, dtype=np.int64 if _all_int(ids) else object),
+        name=name,
+        attribution=attribution,
+        edge_data=(
+            pd.DataFrame(data_rows, index=pd.RangeIndex(len(rows))) if any(data_rows) else None
+        ),
+        oneway=np.array([r[4] for r in rows], dtype=bool),
+    )
+
+
+def _osmnx_shapes(
+    G: nx.MultiDiGraph, xy: dict
+) -> dict[tuple, list[tuple[np.ndarray, dict, bool, bool]]]:
+    """Distinct shapes of each node pair ``(u, v)`` (ranked ends) and the directions met.
+
+    Each entry: coordinates running ``u → v``, the first arc's attributes, whether the graph
+    has the shape ``u → v`` and whether ``v → u``.
+    """
+    pairs: dict[tuple, list[list[Any]]] = {}
+    for u, v, data in G.edges(data=True):
+        if u == v:
+            continue
+        geom = data.get("geometry")
+        coords = (
+            np.asarray(geom.coords, dtype=np.float64)
+            if geom is not None
+            else np.array([xy[u], xy[v]], dtype=np.float64)
+        )
+        forward = True
+        if _rank(u) > _rank(v):
+            u, v, coords, forward = v, u, coords[::-1], False
+        coords = coords.copy()
+        coords[0], coords[-1] = xy[u], xy[v]
+        known = pairs.setdefault((u, v), [])
+        for item in known:
+            c = item[0]
+            if len(c) == len(coords) and np.allclose(c, coords, atol=1e-6):
+                item[2 if forward else 3] = True
+                break
+        else:
+            attrs = {k: val for k, val in data.items() if k not in ("geometry", "length")}
+            known.append([coords, attrs, forward, not forward])
+    return {k: [(c, a, f, b) for c, a, f, b in v] for k, v in pairs.items()}
+
+
+def _with_speeds(G: nx.MultiDiGraph) -> nx.MultiDiGraph:
+    """Return ``G`` with ``speed_kph`` on every arc (osmnx ``add_edge_speeds`` on a copy)."""
+    if all(d.get("speed_kph") is not None for _, _, d in G.edges(data=True)):
+        return G
+    import osmnx
+
+    try:
+        return osmnx.add_edge_speeds(G.copy())
+    except (ValueError, KeyError) as exc:
+        msg = (
+            f"cannot give the streets travel times ({exc}); add speeds first, e.g. "
+            "osmnx.add_edge_speeds(G, hwy_speeds={...}, fallback=30)"
+        )
+        raise NetworkError(msg) from None
+
+
+def _travel_times(net: Network) -> Network:
+    """Return ``net`` weighted by travel time: length (m) over ``speed_kph``, in seconds."""
+    import dataclasses
+
+    data = net.edge_data
+    speed = None if data is None or "speed_kph" not in data else data["speed_kph"]
+    kph = pd.to_numeric(speed, errors="coerce").to_numpy(np.float64) if speed is not None else None
+    if kph is None or not (np.isfinite(kph).all() and (kph > 0).all()):
+        bad = net.n_edges if kph is None else int((~(np.isfinite(kph) & (kph > 0))).sum())
+        msg = (
+            f"{bad} edges of network {net.name!r} have no speed (speed_kph) for travel times "
+            "(ways without a highway type?): choose a network type (e.g. drive) or add "
+            "speeds first (osmnx.add_edge_speeds(G, hwy_speeds=..., fallback=...))"
+        )
+        raise NetworkError(msg)
+    return dataclasses.replace(
+        net, length=net.length / (kph / 3.6), weight="travel_time", unit="s", heuristic="none"
+    )
+
+
 def _py(value: Any) -> Any:
     """Return a numpy scalar as the Python scalar (networkx node keys)."""
     return value.item() if isinstance(value, np.generic) else value
@@ -924,12 +1263,19 @@ def _all_int(values: list) -> bool:
     return all(isinstance(v, (int, np.integer)) for v in values)
 
 
-def _csr(n: int, edges: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Symmetric CSR adjacency with neighbours sorted ascending (the documented scan order)."""
+def _csr(
+    n: int, edges: np.ndarray, oneway: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """CSR adjacency of the allowed arcs, neighbours sorted ascending (the documented scan order).
+
+    Every edge gives its arc ``edges[e, 0] → edges[e, 1]``; the reverse arc too unless
+    ``oneway[e]`` (``None``: undirected, every edge both arcs).
+    """
     e = len(edges)
-    src = np.concatenate([edges[:, 0], edges[:, 1]])
-    dst = np.concatenate([edges[:, 1], edges[:, 0]])
-    eid = np.concatenate([np.arange(e), np.arange(e)]).astype(np.int64)
+    back = np.arange(e) if oneway is None else np.flatnonzero(~oneway)
+    src = np.concatenate([edges[:, 0], edges[back, 1]])
+    dst = np.concatenate([edges[:, 1], edges[back, 0]])
+    eid = np.concatenate([np.arange(e), back]).astype(np.int64)
     order = np.lexsort((eid, dst, src))
     src, dst, eid = src[order], dst[order], eid[order]
     indptr = np.zeros(n + 1, dtype=np.int64)
@@ -938,3 +1284,54 @@ def _csr(n: int, edges: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]
     for arr in (indptr, dst, eid):
         arr.setflags(write=False)
     return indptr, np.ascontiguousarray(dst), np.ascontiguousarray(eid)
+
+
+def _oneway_array(oneway: Any, n_edges: int) -> np.ndarray | None:
+    """``(E,)`` read-only bool one-way flags, or ``None`` (undirected)."""
+    if oneway is None:
+        return None
+    arr = np.asarray(oneway)
+    if arr.shape != (n_edges,):
+        msg = f"oneway has shape {arr.shape} for {n_edges} edges"
+        raise NetworkError(msg)
+    if arr.dtype != np.bool_:
+        if not (np.issubdtype(arr.dtype, np.integer) and np.isin(arr, (0, 1)).all()):
+            msg = f"oneway must hold booleans, got dtype {arr.dtype}"
+            raise NetworkError(msg)
+    arr = np.ascontiguousarray(arr, dtype=np.bool_)
+    arr.setflags(write=False)
+    return arr
+
+
+def oneway_flags(values: Any) -> np.ndarray:
+    """Direction of one-way field values: 1 along the line, -1 against it, 0 two-way.
+
+    ``yes``, ``true``, ``1``, ``t``, ``y`` (any case, booleans too) mean one-way along the
+    digitised direction; ``-1`` and ``reverse`` against it; anything else (``no``, missing...)
+    two-way.
+
+    Parameters
+    ----------
+    values : array_like
+        The field's values.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``int8`` codes, one per value.
+    """
+    text = pd.Series(np.asarray(values, dtype=object)).map(_oneway_text)
+    out = np.zeros(len(text), dtype=np.int8)
+    out[text.isin(_FORWARD).to_numpy()] = 1
+    out[text.isin(_BACKWARD).to_numpy()] = -1
+    return out
+
+
+def _oneway_text(value: Any) -> str:
+    if isinstance(value, (bool, np.bool_)):
+        return "yes" if value else "no"
+    if isinstance(value, (list, tuple)) or _missing(value):
+        return ""
+    if isinstance(value, (float, np.floating)) and float(value).is_integer():
+        value = int(value)
+    return str(value).strip().lower()

@@ -73,7 +73,11 @@ def _add_obstacle_options(r: argparse.ArgumentParser) -> argparse._ArgumentGroup
     g = add_pattern_options(r)
     g.add_argument("--radius", type=float, default=None, help="disk radius (default: 4.5)")
     g.add_argument(
-        "--cost", type=float, default=None, help="disambiguation cost per disk (default: 5)"
+        "--cost",
+        type=float,
+        default=None,
+        help="disambiguation cost per disk, in the weight's unit (metres; seconds with "
+        "--weight travel_time) (default: 5)",
     )
     g.add_argument(
         "--true-beta",
@@ -165,8 +169,27 @@ def _add_source_options(rn: argparse._ArgumentGroup) -> None:
     rn.add_argument("--cost-field", help="--lines: numeric field whose value replaces the length")
     rn.add_argument(
         "--oneway-field",
-        help="--lines: one-way field (networks are undirected: one-way edges are kept two-way, "
-        "with a warning)",
+        help="--lines: one-way field (yes/true/1/t/y along the line, -1/reverse against it); "
+        "with --directed one-way edges are walked one way only, without it they are kept "
+        "two-way, with a warning",
+    )
+    rn.add_argument(
+        "--directed",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="one-way streets one-way (OSM tags, or --oneway-field); default: directed for "
+        "--network-type drive/drive_service (as osmnx), undirected otherwise; a disk still "
+        "blocks both directions of a street",
+    )
+    rn.add_argument(
+        "--weight",
+        choices=("length", "travel_time"),
+        default="length",
+        help="edge weight: length (metres, default) or travel_time (seconds; OSM: osmnx "
+        "speeds, --lines: --speed-field); --cost and the reported costs are in its unit",
+    )
+    rn.add_argument(
+        "--speed-field", help="--lines with --weight travel_time: numeric speed field (km/h)"
     )
     rn.add_argument(
         "--lines-where",
@@ -386,7 +409,13 @@ def _run_info(
         "seed": args.seed,
         "reps": args.reps or 1,
         "rng": "SeedSequence(seed, spawn_key=(rep,))",
+        **_weight_info(scenario.network),
     }
+
+
+def _weight_info(network: Any) -> dict[str, Any]:
+    """Return the network's direction, weight and unit (costs and --cost are in the unit)."""
+    return {"directed": network.directed, "weight": network.weight, "unit": network.unit}
 
 
 def _mode(args: argparse.Namespace, composition: Any) -> str:
@@ -508,7 +537,10 @@ def _network_scenario(args: argparse.Namespace, sensor: Any) -> tuple[Any, None,
     from ..scenarios import load_network, real_scenario
 
     if args.radius is None or args.cost is None:
-        msg = "on a real network give --radius and --cost (both in metres)"
+        msg = (
+            "on a real network give --radius and --cost (the radius in metres, the cost in "
+            "the weight's unit: metres, or seconds with --weight travel_time)"
+        )
         raise InvalidParameterError(msg)
     network = load_network(**_network_options(args))
     src, dst = _endpoints(network, args)
@@ -550,6 +582,9 @@ def _network_options(args: argparse.Namespace) -> dict[str, Any]:
         "layer": args.lines_layer,
         "cost_field": args.cost_field,
         "oneway_field": args.oneway_field,
+        "directed": args.directed,
+        "weight": args.weight,
+        "speed_field": args.speed_field,
         "tolerance": args.snap_tolerance,
         "where": args.lines_where,
         "node": args.node,
@@ -702,6 +737,10 @@ def _result(
         result = summarize(table)
         run_info.update(_run_summary(result))
     result["composition"] = run_info["composition"]
+    if run_info["directed"] or run_info["weight"] != "length":
+        # the default (undirected, length) keeps its pinned keys; otherwise say the unit
+        result.update(directed=run_info["directed"], weight=run_info["weight"],
+                      unit=run_info["unit"])  # fmt: skip
     return result
 
 

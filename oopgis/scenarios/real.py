@@ -36,6 +36,8 @@ class _OnlineOptions(TypedDict):
     retain_all: bool
     cache_folder: str | Path | None
     network_type: str
+    directed: bool | None
+    weight: str
 
 
 def load_network(
@@ -67,6 +69,9 @@ def load_network(
     cost: bool = False,
     corner_cutting: bool = False,
     largest_component: bool = False,
+    directed: bool | None = None,
+    weight: str = "length",
+    speed_field: str | None = None,
 ) -> Network:
     """Build a network from exactly one source.
 
@@ -96,6 +101,15 @@ def load_network(
     largest_component : bool
         Keep only the largest component (line layers and rasters; OSM keeps it unless
         ``retain_all``).
+    directed : bool, optional
+        One-way streets one-way (OSM tags; a line layer's ``oneway_field``). Default: directed
+        for OSM's drive network types (osmnx's default), undirected otherwise. Rasters are
+        undirected.
+    weight : {"length", "travel_time"}
+        Edge weight: length in metres, or travel time in seconds (OSM: osmnx speeds; line
+        layers: ``speed_field``). Disambiguation costs are then in the same unit.
+    speed_field : str, optional
+        Line layers, ``weight="travel_time"``: the features' speeds in km/h.
 
     Returns
     -------
@@ -120,11 +134,14 @@ def load_network(
         opts = ", ".join("--" + k.replace("_", "-") for k in SOURCES)
         msg = f"give exactly one network source ({opts}), got {len(given)}"
         raise InvalidParameterError(msg)
+    _check_weight(weight, directed, speed_field, lines=lines, raster=raster)
     online: _OnlineOptions = {
         "simplify": simplify,
         "retain_all": retain_all,
         "cache_folder": cache_folder,
         "network_type": network_type or "all",
+        "directed": directed,
+        "weight": weight,
     }
     if place is not None:
         return osm.network_from_place(place, **online)
@@ -136,10 +153,11 @@ def load_network(
         return osm.network_from_polygon(polygon, **online)
     if osm_file is not None:
         return osm.network_from_osm_file(
-            osm_file, network_type=network_type, simplify=simplify, retain_all=retain_all
-        )
+            osm_file, network_type=network_type, simplify=simplify, retain_all=retain_all,
+            directed=directed, weight=weight,
+        )  # fmt: skip
     if graphml is not None:
-        return osm.network_from_graphml(graphml)
+        return osm.network_from_graphml(graphml, directed=bool(directed), weight=weight)
     if lines is not None:
         return _lines.network_from_lines(
             lines,
@@ -152,6 +170,8 @@ def load_network(
             cost_field=cost_field,
             largest_component=largest_component,
             note=note,
+            directed=bool(directed),
+            speed_field=speed_field,
         )
     assert raster is not None  # the one source given
     return _raster.network_from_raster(
@@ -163,6 +183,29 @@ def load_network(
         corner_cutting=corner_cutting,
         largest_component=largest_component,
     )
+
+
+def _check_weight(
+    weight: str, directed: bool | None, speed_field: str | None, *, lines: Any, raster: Any
+) -> None:
+    """Refuse weights and directions the chosen source cannot give."""
+    from ..network import WEIGHTS
+
+    if weight not in WEIGHTS:
+        msg = f"weight (--weight) must be one of {', '.join(WEIGHTS)}, got {weight!r}"
+        raise InvalidParameterError(msg)
+    if raster is not None and (directed or weight != "length"):
+        msg = "raster networks are undirected and weighted by length (no --directed, --weight)"
+        raise InvalidParameterError(msg)
+    if lines is not None and (weight == "travel_time") != (speed_field is not None):
+        msg = (
+            "travel times on a line layer need its speeds: give --weight travel_time with "
+            "--speed-field FIELD (km/h), both or neither"
+        )
+        raise InvalidParameterError(msg)
+    if lines is None and speed_field is not None:
+        msg = "--speed-field is a line-layer option (--lines); OSM speeds come from osmnx"
+        raise InvalidParameterError(msg)
 
 
 def real_scenario(

@@ -18,7 +18,7 @@ import shapely.ops
 
 from .._crs import as_crs, utm_crs_for
 from ..errors import CRSError, InputFileError, InvalidParameterError, OopgisWarning
-from ..network import Network
+from ..network import Network, oneway_flags
 
 __all__ = [
     "COST_MODES",
@@ -134,6 +134,8 @@ def network_from_lines(
     oneway: str = "warn",
     cost_field: str | None = None,
     cost_mode: str = "weight",
+    directed: bool = False,
+    speed_field: str | None = None,
     largest_component: bool = False,
     name: str | None = None,
     attribution: str = "",
@@ -183,10 +185,12 @@ def network_from_lines(
         Metric CRS of the network. Default: the layer's own when projected, else its local
         UTM zone (geographic layers).
     oneway_field : str, optional
-        Field marking one-way features (values in :data:`ONEWAY_TRUE`). oopgis networks are
-        undirected (RD walks edges both ways), so one-way features are read as two-way:
-        ``oneway="warn"`` (default) says how many with an :class:`OnewayWarning`, ``"ignore"``
-        keeps quiet, ``"error"`` refuses the layer.
+        Field marking one-way features. With ``directed=True``: ``yes``, ``true``, ``1``,
+        ``t``, ``y`` mean one-way along the digitised direction, ``-1`` and ``reverse``
+        against it, anything else two-way (other values of :data:`ONEWAY_TRUE`, such as
+        ``ft``/``tf``, are read two-way with an :class:`OnewayWarning`). Undirected (default),
+        one-way features are read as two-way: ``oneway="warn"`` (default) says how many with an
+        :class:`OnewayWarning`, ``"ignore"`` keeps quiet, ``"error"`` refuses the layer.
     cost_field : str, optional
         Numeric field giving each feature's cost. ``cost_mode="weight"``: the cost replaces the
         length ``ℓ(e)`` (in metre-equivalents: traversal costs and disambiguation costs then
@@ -194,8 +198,17 @@ def network_from_lines(
         ``"factor"``: ``ℓ(e) = geometric length × cost``. Costs must be finite and > 0. When
         some ``ℓ(e)`` falls below the edge's straight-line length, the A* heuristic is
         switched off (``Network.heuristic = "none"``) so paths stay optimal.
+    directed : bool
+        Build a directed network whose one-way edges follow ``oneway_field`` (a disk still
+        blocks both directions of a street); default undirected. Its edges' attributes gain a
+        boolean ``oneway`` (one-way along the stored edge, whose geometry a ``-1`` feature
+        reverses), replacing a field of that name.
+    speed_field : str, optional
+        Numeric field of the features' speeds in km/h (finite, > 0): the edges are weighted
+        by travel time in seconds (``Network.weight = "travel_time"``, ``unit = "s"``; the
+        A* heuristic is off, as metres bound no seconds). Excludes ``cost_field``.
     largest_component : bool
-        Keep only the largest connected component.
+        Keep only the largest (weakly) connected component.
     name, attribution : str, optional
         Network name (default the file name) and data attribution for output files.
     note : callable, optional
@@ -225,14 +238,21 @@ def network_from_lines(
         df, shown = path, name or "line layer"
     else:
         df, shown = _read(Path(path), layer, where), str(path)
-    for field in (oneway_field, cost_field, level_field):
+    for field in (oneway_field, cost_field, level_field, speed_field):
         if field is not None and field not in df.columns:
             msg = f"line layer {shown!r} has no field {field!r} (fields: {list(df.columns)})"
             raise InputFileError(msg)
+    if speed_field is not None and cost_field is not None:
+        msg = "give speed_field (travel times) or cost_field, not both"
+        raise InvalidParameterError(msg)
     df, geoms, target = _metric_lines(df, shown, crs, to_crs)
+    direction = None
     if oneway_field is not None:
-        _check_oneway(df, shown, oneway_field, oneway)
-    cost = None if cost_field is None else _edge_costs(df, shown, cost_field)
+        if directed:
+            direction = _directions(df, shown, oneway_field)
+        else:
+            _check_oneway(df, shown, oneway_field, oneway)
+    cost, cost_mode = _feature_costs(df, shown, cost_field, cost_mode, speed_field)
     level, joints, levels = _levels(df, level_field)
     if node:
         pieces, feature, kept_apart = _node(geoms, level, joints, tolerance)
@@ -242,7 +262,8 @@ def network_from_lines(
         cost = cost[feature]
         if cost_mode == "weight":  # a feature's cost shared in proportion to length
             cost = cost * shapely.length(pieces) / shapely.length(geoms)[feature]
-    G = _graph(pieces, tolerance, cost, cost_mode)
+    G = _graph(pieces, tolerance, cost, cost_mode,
+               None if direction is None else direction[feature])  # fmt: skip
     if G.number_of_edges() == 0:
         msg = f"line layer {shown!r} gives no edge (every line closes on itself)"
         raise InputFileError(msg)
@@ -255,7 +276,8 @@ def network_from_lines(
         crs=target,
         name=name or Path(shown).name,
         attribution=attribution,
-        heuristic="euclidean" if _straight_ok(G) else "none",
+        heuristic="euclidean" if speed_field is None and _straight_ok(G) else "none",
+        weight="length" if speed_field is None else "travel_time",
     )
     before = int(_clusters(_end_points(geoms), tolerance).max()) + 1
     after = int(_clusters(_end_points(pieces), tolerance).max()) + 1 if node else before
@@ -269,6 +291,8 @@ def network_from_lines(
         crossings_kept_apart=kept_apart,
     )
     net = dataclasses.replace(net, edge_data=_attributes(df, net, G, feature))
+    if directed:
+        net = _directed(net, G)
     _REPORTS[net] = report
     if note is not None:
         note(report.summary())
@@ -335,6 +359,53 @@ def _check_oneway(df: Any, shown: str, oneway_field: str, oneway: str) -> None:
             OnewayWarning,
             stacklevel=3,  # the caller of network_from_lines
         )
+
+
+def _feature_costs(
+    df: Any, shown: str, cost_field: str | None, cost_mode: str, speed_field: str | None
+) -> tuple[np.ndarray | None, str]:
+    """Return the features' costs and their mode: a cost field, or seconds per metre."""
+    if speed_field is not None:  # seconds per metre: length x 3.6 / (km/h)
+        return 3.6 / _edge_costs(df, shown, speed_field), "factor"
+    return (None if cost_field is None else _edge_costs(df, shown, cost_field)), cost_mode
+
+
+def _directions(df: Any, shown: str, oneway_field: str) -> np.ndarray:
+    """Per feature: 1 one-way along the line, -1 against it, 0 two-way (warns on unknowns)."""
+    values = df[oneway_field].to_numpy()
+    code = oneway_flags(values)
+    text = df[oneway_field].astype(str).str.strip().str.lower().isin(ONEWAY_TRUE).to_numpy()
+    unknown = int((text & (code == 0)).sum())
+    if unknown:
+        warnings.warn(
+            f"{unknown} features of {shown!r} have a one-way value ({oneway_field!r}) of no "
+            "known direction (yes/true/1/t/y along the line, -1/reverse against it); read as "
+            "two-way",
+            OnewayWarning,
+            stacklevel=3,  # the caller of network_from_lines
+        )
+    return code
+
+
+def _directed(net: Network, G: nx.Graph) -> Network:
+    """Return ``net`` directed: each edge's ``tail`` (``None``: two-way) from the graph."""
+    ids = net.node_ids if net.node_ids is not None else np.arange(net.n_nodes)
+    edges = net.edges.copy()
+    geometry = None if net.geometry is None else net.geometry.copy()
+    oneway = np.zeros(net.n_edges, dtype=bool)
+    for e, (a, b) in enumerate(net.edges):
+        tail = G.edges[ids[a].item(), ids[b].item()].get("tail")
+        if tail is None:
+            continue
+        oneway[e] = True
+        if tail != ids[a].item():  # one-way b -> a: store it along its direction
+            edges[e] = (b, a)
+            if geometry is not None:
+                geometry[e] = geometry[e].reverse()
+    edge_data = None if net.edge_data is None else net.edge_data.assign(oneway=oneway)
+    return dataclasses.replace(
+        net, edges=edges, geometry=geometry, oneway=oneway, edge_data=edge_data
+    )
 
 
 def _edge_costs(df: Any, shown: str, cost_field: str) -> np.ndarray:
@@ -518,11 +589,17 @@ def _attributes(df: Any, net: Network, G: nx.Graph, feature: np.ndarray) -> Any:
 
 
 def _graph(
-    geoms: np.ndarray, tolerance: float, cost: np.ndarray | None, cost_mode: str
+    geoms: np.ndarray,
+    tolerance: float,
+    cost: np.ndarray | None,
+    cost_mode: str,
+    direction: np.ndarray | None = None,
 ) -> nx.Graph:
     """Snap the lines' endpoints into nodes and join them by the lines (rings dropped).
 
-    Each edge's ``piece`` is the index of its line in ``geoms``.
+    Each edge's ``piece`` is the index of its line in ``geoms``; with ``direction`` (per line:
+    1 one-way along it, -1 against it, 0 two-way), a one-way edge's ``tail`` is the node it
+    leaves.
     """
     # snap endpoints: single-linkage clusters within the tolerance
     ends = _end_points(geoms)
@@ -536,44 +613,55 @@ def _graph(
 
     G = nx.Graph()
     G.add_nodes_from((i, {"x": float(x), "y": float(y)}) for i, (x, y) in enumerate(node_xy))
-    best: dict[tuple[int, int], list[tuple[float, shapely.LineString, int]]] = {}
+    best: dict[tuple[int, int], list[tuple[float, shapely.LineString, int, int]]] = {}
     for i in range(m):
         a, b = int(u[i]), int(v[i])
         if a == b:
             continue
         coords = shapely.get_coordinates(geoms[i]).copy()
         coords[0], coords[-1] = node_xy[a], node_xy[b]
+        d = 0 if direction is None else int(direction[i])
         if a > b:
-            a, b, coords = b, a, coords[::-1]
+            a, b, coords, d = b, a, coords[::-1], -d
         line = shapely.LineString(coords)
         w = line.length
         if cost is not None:
             w = cost[i] if cost_mode == "weight" else line.length * cost[i]
-        best.setdefault((a, b), []).append((float(w), line, i))
+        best.setdefault((a, b), []).append((float(w), line, i, d))
     _add_edges(G, best, n_nodes)
     return G
 
 
 def _add_edges(
-    G: nx.Graph, best: dict[tuple[int, int], list[tuple[float, shapely.LineString, int]]], new: int
+    G: nx.Graph,
+    best: dict[tuple[int, int], list[tuple[float, shapely.LineString, int, int]]],
+    new: int,
 ) -> None:
     """Add the lines between each pair of nodes: the lightest as an edge, the others split.
 
     Every line but the lightest is split at its midpoint by a new node (numbered from ``new``).
+    A one-way line (direction 1: ``a → b``, -1: ``b → a``) gives its edges a ``tail``.
     """
     for (a, b), cands in best.items():
         cands.sort(key=lambda c: c[0])
-        for j, (w, line, piece) in enumerate(cands):
+        for j, (w, line, piece, d) in enumerate(cands):
             if j == 0:
-                G.add_edge(a, b, geometry=line, length=w, piece=piece)
+                G.add_edge(a, b, geometry=line, length=w, piece=piece, tail=_tail(d, a, b))
                 continue
             mid = line.interpolate(0.5, normalized=True)
             G.add_node(new, x=mid.x, y=mid.y)
             first_half = shapely.ops.substring(line, 0.0, 0.5, normalized=True)
             second_half = shapely.ops.substring(line, 0.5, 1.0, normalized=True)
-            G.add_edge(a, new, geometry=first_half, length=w / 2, piece=piece)
-            G.add_edge(new, b, geometry=second_half, length=w / 2, piece=piece)
+            G.add_edge(a, new, geometry=first_half, length=w / 2, piece=piece,
+                       tail=_tail(d, a, new))  # fmt: skip
+            G.add_edge(new, b, geometry=second_half, length=w / 2, piece=piece,
+                       tail=_tail(d, new, b))  # fmt: skip
             new += 1
+
+
+def _tail(direction: int, a: int, b: int) -> int | None:
+    """Return the node a one-way edge ``a — b`` leaves (1: ``a``, -1: ``b``; 0: ``None``)."""
+    return a if direction > 0 else b if direction < 0 else None
 
 
 def _straight_ok(G: nx.Graph) -> bool:

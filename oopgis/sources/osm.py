@@ -31,6 +31,7 @@ from ..errors import (
 from ..network import Network
 
 __all__ = [
+    "DIRECTED_TYPES",
     "NETWORK_TYPES",
     "OSM_ATTRIBUTION",
     "OSM_SUFFIXES",
@@ -51,6 +52,9 @@ OSM_ATTRIBUTION = "© OpenStreetMap contributors, ODbL 1.0"
 
 #: osmnx's network types (``osmnx._overpass._get_network_filter``).
 NETWORK_TYPES = ("all", "all_public", "bike", "drive", "drive_service", "walk")
+
+#: The network types read directed by default (as osmnx builds them: one-way streets one-way).
+DIRECTED_TYPES = ("drive", "drive_service")
 
 #: Suffixes read by :func:`network_from_osm_file`.
 OSM_SUFFIXES = (".osm", ".xml", ".osm.bz2", ".xml.bz2", ".osm.pbf", ".pbf")
@@ -80,6 +84,8 @@ def network_from_place(
     retain_all: bool = False,
     which_result: int | None = None,
     cache_folder: str | Path | None = None,
+    directed: bool | None = None,
+    weight: str = "length",
 ) -> Network:
     """Street network of a geocoded place (osmnx ``graph_from_place``), in its UTM zone.
 
@@ -98,11 +104,17 @@ def network_from_place(
     cache_folder : str or pathlib.Path, optional
         osmnx HTTP cache folder for this call (default ``osmnx.settings.cache_folder``); cached
         responses are used without network access.
+    directed : bool, optional
+        Keep one-way streets one-way (:meth:`Network.from_osmnx
+        <oopgis.network.Network.from_osmnx>`); default: directed for the drive network types
+        (:data:`DIRECTED_TYPES`, as osmnx), undirected otherwise.
+    weight : {"length", "travel_time"}
+        Edge weight: length in metres, or travel time in seconds (osmnx speeds).
 
     Returns
     -------
     Network
-        Undirected, projected to the local UTM zone, edges with their real geometry,
+        Projected to the local UTM zone, edges with their real geometry,
         attribution :data:`OSM_ATTRIBUTION`.
 
     Raises
@@ -120,7 +132,7 @@ def network_from_place(
         kwargs["which_result"] = which_result
     G = _online(ox.graph_from_place, (query,), kwargs, f"place {query!r}", cache_folder,
                 nominatim=True)  # fmt: skip
-    return graph_to_network(G, name=str(query))
+    return graph_to_network(G, name=str(query), **_conversion(network_type, directed, weight))
 
 
 def network_from_point(
@@ -132,6 +144,8 @@ def network_from_point(
     simplify: bool = True,
     retain_all: bool = False,
     cache_folder: str | Path | None = None,
+    directed: bool | None = None,
+    weight: str = "length",
 ) -> Network:
     """Download the street network within ``dist`` metres of ``center = (lat, lon)``.
 
@@ -140,10 +154,10 @@ def network_from_point(
     Parameters
     ----------
     center : tuple of float
-        ``(lat, lon)`` in degrees, osmnx's order (the CLI's ``--point LAT,LON``).
+        ``(lat, lon)`` in degrees, osmnx's order (the CLI's ``--point LON,LAT``).
     dist : float
         Distance in metres (> 0).
-    network_type, simplify, retain_all, cache_folder
+    network_type, simplify, retain_all, cache_folder, directed, weight
         As in :func:`network_from_place`.
     dist_type : {"bbox", "network"}
         osmnx's meaning of ``dist``.
@@ -161,7 +175,8 @@ def network_from_point(
     kwargs = {"dist": float(dist), "dist_type": dist_type, "network_type": network_type,
               "simplify": simplify, "retain_all": retain_all}  # fmt: skip
     G = _online(ox.graph_from_point, ((lat, lon),), kwargs, f"point {lat},{lon}", cache_folder)
-    return graph_to_network(G, name=f"OSM {network_type} within {dist:g} m of {lat},{lon}")
+    return graph_to_network(G, name=f"OSM {network_type} within {dist:g} m of {lat},{lon}",
+                            **_conversion(network_type, directed, weight))  # fmt: skip
 
 
 def network_from_bbox(
@@ -171,6 +186,8 @@ def network_from_bbox(
     simplify: bool = True,
     retain_all: bool = False,
     cache_folder: str | Path | None = None,
+    directed: bool | None = None,
+    weight: str = "length",
 ) -> Network:
     """Download the street network in ``bbox = (west, south, east, north)`` degrees.
 
@@ -181,7 +198,7 @@ def network_from_bbox(
     ----------
     bbox : tuple of float
         ``(west, south, east, north)`` = osmnx 2's ``(left, bottom, right, top)``.
-    network_type, simplify, retain_all, cache_folder
+    network_type, simplify, retain_all, cache_folder, directed, weight
         As in :func:`network_from_place`.
 
     Returns
@@ -201,7 +218,8 @@ def network_from_bbox(
     kwargs = {"network_type": network_type, "simplify": simplify, "retain_all": retain_all}
     G = _online(ox.graph_from_bbox, ((west, south, east, north),), kwargs, f"bbox {bbox}",
                 cache_folder)  # fmt: skip
-    return graph_to_network(G, name=f"OSM {network_type} in bbox {west},{south},{east},{north}")
+    return graph_to_network(G, name=f"OSM {network_type} in bbox {west},{south},{east},{north}",
+                            **_conversion(network_type, directed, weight))  # fmt: skip
 
 
 def network_from_polygon(
@@ -212,6 +230,8 @@ def network_from_polygon(
     simplify: bool = True,
     retain_all: bool = False,
     cache_folder: str | Path | None = None,
+    directed: bool | None = None,
+    weight: str = "length",
 ) -> Network:
     """Street network inside a polygon (osmnx ``graph_from_polygon``), in its UTM zone.
 
@@ -222,7 +242,7 @@ def network_from_polygon(
         ``--polygon FILE``).
     crs : pyproj.CRS-like
         CRS of a geometry given directly (default longitude/latitude).
-    network_type, simplify, retain_all, cache_folder
+    network_type, simplify, retain_all, cache_folder, directed, weight
         As in :func:`network_from_place`.
 
     Returns
@@ -246,7 +266,8 @@ def network_from_polygon(
         geom = shapely.transform(geom, lambda xy: np.column_stack(tr.transform(*xy.T)))
     kwargs = {"network_type": network_type, "simplify": simplify, "retain_all": retain_all}
     G = _online(ox.graph_from_polygon, (geom,), kwargs, "polygon", cache_folder)
-    return graph_to_network(G, name=f"OSM {network_type} in polygon")
+    return graph_to_network(G, name=f"OSM {network_type} in polygon",
+                            **_conversion(network_type, directed, weight))  # fmt: skip
 
 
 # -- offline files --------------------------------------------------------------------------------
@@ -256,6 +277,8 @@ def network_from_osm_file(
     network_type: str | None = None,
     simplify: bool = True,
     retain_all: bool = False,
+    directed: bool | None = None,
+    weight: str = "length",
 ) -> Network:
     """Read the street network of an OSM extract.
 
@@ -272,11 +295,13 @@ def network_from_osm_file(
         as ``osmnx.graph_from_xml`` reads it.
     simplify, retain_all : bool
         As in :func:`network_from_place` (``retain_all=True`` keeps every component).
+    directed, weight
+        As in :func:`network_from_place` (directed by default for the drive types).
 
     Returns
     -------
     Network
-        Undirected, projected to the local UTM zone, with the edges' real geometry.
+        Projected to the local UTM zone, with the edges' real geometry.
 
     Raises
     ------
@@ -291,6 +316,9 @@ def network_from_osm_file(
         raise InputFileError(msg)
     name = path.name
     lower = name.lower()
+    conversion = _conversion(network_type, directed, weight)
+    # osmnx's walking networks are two-way whatever the one-way tags (directed or not)
+    both = conversion["directed"] and network_type in _osmnx().settings.bidirectional_network_types
     if not lower.endswith(OSM_SUFFIXES):
         msg = f"OSM file {str(path)!r} must end in one of {', '.join(OSM_SUFFIXES)}"
         raise InputFileError(msg)
@@ -298,13 +326,15 @@ def network_from_osm_file(
         with tempfile.TemporaryDirectory(prefix="oopgis-pbf-") as tmp:
             xml = Path(tmp) / (name[: -len(".pbf")].removesuffix(".osm") + ".osm")
             _pbf_to_xml(path, xml)
-            G = _read_xml(xml, path, network_type, simplify, retain_all)
+            G = _read_xml(xml, path, network_type, simplify, retain_all, both=both)
     else:
-        G = _read_xml(path, path, network_type, simplify, retain_all)
-    return graph_to_network(G, name=name)
+        G = _read_xml(path, path, network_type, simplify, retain_all, both=both)
+    return graph_to_network(G, name=name, **conversion)
 
 
-def network_from_graphml(path: str | Path) -> Network:
+def network_from_graphml(
+    path: str | Path, *, directed: bool = False, weight: str = "length"
+) -> Network:
     """Read the street network of an osmnx GraphML file (``osmnx.save_graphml``).
 
     Projected to its UTM zone unless already projected.
@@ -313,6 +343,10 @@ def network_from_graphml(path: str | Path) -> Network:
     ----------
     path : str or pathlib.Path
         The GraphML file (the CLI's ``--graphml``).
+    directed : bool
+        Keep its one-way arcs (default undirected).
+    weight : {"length", "travel_time"}
+        Edge weight (travel times from the file's ``speed_kph``, else osmnx's speeds).
 
     Returns
     -------
@@ -331,22 +365,30 @@ def network_from_graphml(path: str | Path) -> Network:
     if "crs" not in G.graph:
         msg = f"GraphML file {str(path)!r} has no graph 'crs' attribute (not an osmnx graph?)"
         raise InputFileError(msg)
-    return graph_to_network(G, name=path.name)
+    return graph_to_network(G, name=path.name, directed=directed, weight=weight)
 
 
 # -- conversion -----------------------------------------------------------------------------------
 def graph_to_network(
-    G: nx.MultiDiGraph, *, name: str | None = None, attribution: str = OSM_ATTRIBUTION
+    G: nx.MultiDiGraph,
+    *,
+    name: str | None = None,
+    attribution: str = OSM_ATTRIBUTION,
+    directed: bool = False,
+    weight: str = "length",
 ) -> Network:
-    """Convert an osmnx graph to an undirected :class:`~oopgis.network.Network` in UTM.
+    """Convert an osmnx graph to a :class:`~oopgis.network.Network` in UTM.
 
     The graph is projected to its local UTM zone (``osmnx.project_graph``) when it is in
     degrees. The two directions of a street (identical geometry, reversed) become one edge;
-    one-way tags are ignored (the networks of oopgis are undirected, as the paper's routing).
+    undirected (default), one-way tags are ignored (the paper's routing walks every street
+    both ways); ``directed=True`` keeps a street met in one direction only one-way.
+    ``weight="travel_time"`` weighs edges in seconds (osmnx speeds; the A* heuristic is off).
     Distinct parallel edges between two nodes are all kept: each but the shortest is split at
     its midpoint by a new node (id ``-1, -2, ...``), so no alternative street is lost.
     Self-loops are dropped. ``ℓ(e)`` is the length of the projected edge geometry (it differs
-    from osmnx's great-circle ``length`` by the UTM scale factor, under 0.1 %), so it is never
+    from osmnx's spherical great-circle ``length`` by the UTM scale factor and the ellipsoid's
+    curvature, e.g. -0.4 % to +0.2 % by direction at 22° N), so it is never
     shorter than the straight line between its projected ends and the Euclidean A* heuristic
     stays admissible. The other edge attributes (OSM ``osmid``, ``name``, ``highway``,
     ``oneway``...) are kept as ``Network.edge_data``. The conversion is
@@ -360,12 +402,28 @@ def graph_to_network(
         Network name; default ``G.graph["name"]``.
     attribution : str
         Data attribution (default OpenStreetMap's ODbL notice).
+    directed : bool
+        Keep one-way streets one-way.
+    weight : {"length", "travel_time"}
+        Edge weight: metres or seconds.
 
     Returns
     -------
     Network
     """
-    return Network.from_osmnx(G, name=name, attribution=attribution)
+    return Network.from_osmnx(
+        G, name=name, attribution=attribution, directed=directed, weight=weight
+    )
+
+
+def _conversion(network_type: str | None, directed: bool | None, weight: str) -> dict[str, Any]:
+    """Return the ``directed``/``weight`` keywords of :func:`graph_to_network`.
+
+    ``directed=None`` follows osmnx: its drive networks are directed, the others not.
+    """
+    if directed is None:
+        directed = network_type in DIRECTED_TYPES
+    return {"directed": bool(directed), "weight": weight}
 
 
 # -- helpers --------------------------------------------------------------------------------------
@@ -526,17 +584,24 @@ def _pbf_to_xml(src: Path, dest: Path) -> None:
 
 
 def _read_xml(
-    xml: Path, shown: Path, network_type: str | None, simplify: bool, retain_all: bool
+    xml: Path,
+    shown: Path,
+    network_type: str | None,
+    simplify: bool,
+    retain_all: bool,
+    *,
+    both: bool = False,
 ) -> nx.MultiDiGraph:
     ox = _osmnx()
+    extra = {"bidirectional": True} if both else {}
     try:
         if network_type is None:
-            G = ox.graph_from_xml(xml, simplify=simplify, retain_all=retain_all)
+            G = ox.graph_from_xml(xml, simplify=simplify, retain_all=retain_all, **extra)
         else:
             flt = _parse_filter(ox._overpass._get_network_filter(network_type))
             keys = sorted({k for k, _, _ in flt} | set(ox.settings.useful_tags_way))
             with _settings(useful_tags_way=keys):
-                G = ox.graph_from_xml(xml, simplify=False, retain_all=True)
+                G = ox.graph_from_xml(xml, simplify=False, retain_all=True, **extra)
             drop = [(u, v, k) for u, v, k, d in G.edges(keys=True, data=True)
                     if not _keep(d, flt)]  # fmt: skip
             G.remove_edges_from(drop)
