@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Hashable, Sequence
+from collections.abc import Hashable, Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -339,26 +339,11 @@ class Network:
         except KeyError as exc:
             msg = f"graph node lacks coordinate attribute {exc.args[0]!r}"
             raise NetworkError(msg) from None
-        best: dict[tuple[int, int], tuple[float, Any, dict]] = {}
-        for u, v, data in G.edges(data=True):
-            i, j = index[u], index[v]
-            if i == j:
-                continue
-            geom = data.get(geometry) if geometry else None
-            if length and data.get(length) is not None:
-                ell = float(data[length])
-            elif geom is not None:
-                ell = float(geom.length)
-            else:
-                ell = float(np.hypot(*(xy[j] - xy[i])))
-            key = (i, j) if i < j else (j, i)
-            if geom is not None:
-                geom = _orient(geom, xy[key[0]], xy[key[1]])
-            if key not in best or ell < best[key][0]:
-                best[key] = (ell, geom, data)
         oneway = None
         if directed:
             best, oneway = _directed_arcs(G, index, xy, length, geometry)
+        else:
+            best = _undirected_edges(G, index, xy, length, geometry)
         keys = sorted(best, key=lambda k: (min(k), max(k), k[0] > k[1]))
         edges = np.array(keys, dtype=np.int64).reshape(-1, 2)
         lengths = np.array([best[k][0] for k in keys], dtype=np.float64)
@@ -913,15 +898,14 @@ class Network:
 
 
 # -- GeoDataFrame and osmnx helpers ---------------------------------------------------------------
-def _directed_arcs(
+def _graph_edges(
     G: nx.Graph, index: dict, xy: np.ndarray, length: str | None, geometry: str | None
-) -> tuple[dict[tuple[int, int], tuple[float, Any, dict]], dict[tuple[int, int], bool]]:
-    """Return the shortest arc of each direction of ``G``, two-way edges where they agree.
+) -> Iterator[tuple[int, int, float, Any, dict]]:
+    """Yield ``(i, j, weight, geometry, attributes)`` of every non-loop edge of ``G``.
 
-    Returns the kept edges (``(i, j)`` → weight, geometry oriented ``i → j``, attributes) and
-    their one-way flags.
+    The weight is the ``length`` attribute, else the geometry's length, else the straight
+    distance between the end nodes.
     """
-    arcs: dict[tuple[int, int], tuple[float, Any, dict]] = {}
     for u, v, data in G.edges(data=True):
         i, j = index[u], index[v]
         if i == j:
@@ -933,6 +917,33 @@ def _directed_arcs(
             ell = float(geom.length)
         else:
             ell = float(np.hypot(*(xy[j] - xy[i])))
+        yield i, j, ell, geom, data
+
+
+def _undirected_edges(
+    G: nx.Graph, index: dict, xy: np.ndarray, length: str | None, geometry: str | None
+) -> dict[tuple[int, int], tuple[float, Any, dict]]:
+    """Return the shortest edge between each node pair, keyed ``(lo, hi)``, oriented lo → hi."""
+    best: dict[tuple[int, int], tuple[float, Any, dict]] = {}
+    for i, j, ell, geom, data in _graph_edges(G, index, xy, length, geometry):
+        key = (i, j) if i < j else (j, i)
+        if geom is not None:
+            geom = _orient(geom, xy[key[0]], xy[key[1]])
+        if key not in best or ell < best[key][0]:
+            best[key] = (ell, geom, data)
+    return best
+
+
+def _directed_arcs(
+    G: nx.Graph, index: dict, xy: np.ndarray, length: str | None, geometry: str | None
+) -> tuple[dict[tuple[int, int], tuple[float, Any, dict]], dict[tuple[int, int], bool]]:
+    """Return the shortest arc of each direction of ``G``, two-way edges where they agree.
+
+    Returns the kept edges (``(i, j)`` → weight, geometry oriented ``i → j``, attributes) and
+    their one-way flags.
+    """
+    arcs: dict[tuple[int, int], tuple[float, Any, dict]] = {}
+    for i, j, ell, geom, data in _graph_edges(G, index, xy, length, geometry):
         if geom is not None:
             geom = _orient(geom, xy[i], xy[j])
         for key in ((i, j),) if G.is_directed() else ((i, j), (j, i)):
