@@ -8,7 +8,15 @@ import pyproj
 
 from .errors import CRSError
 
-__all__ = ["LONLAT", "as_crs", "crs_label", "crs_name", "same_crs", "utm_crs_for"]
+__all__ = [
+    "LONLAT",
+    "as_crs",
+    "crs_label",
+    "crs_name",
+    "metric_target",
+    "same_crs",
+    "utm_crs_for",
+]
 
 #: WGS 84 longitude/latitude, the CRS of point endpoints given as ``lon,lat``.
 LONLAT = pyproj.CRS.from_epsg(4326)
@@ -79,3 +87,35 @@ def utm_crs_for(lon: float, lat: float) -> pyproj.CRS:
         msg = f"no UTM zone found for lon={lon}, lat={lat}"
         raise CRSError(msg)
     return pyproj.CRS.from_epsg(info[0].code)
+
+
+def metric_target(src: pyproj.CRS, to_crs: Any) -> pyproj.CRS | None:
+    """Return the metric CRS a source network goes to, or ``None`` for its local UTM zone.
+
+    ``to_crs`` when given (it must be projected), else ``src`` when it is projected; ``None``
+    means ``src`` is geographic and the caller picks the UTM zone of its data's centre.
+
+    Parameters
+    ----------
+    src : pyproj.CRS
+        The data's CRS.
+    to_crs : pyproj.CRS-like or None
+        The requested CRS.
+
+    Returns
+    -------
+    pyproj.CRS or None
+
+    Raises
+    ------
+    oopgis.errors.CRSError
+        A geographic ``to_crs``.
+    """
+    if to_crs is not None:
+        target = as_crs(to_crs)
+        assert target is not None  # as_crs maps only None to None
+        if target.is_geographic:
+            msg = f"target CRS {target.name!r} is geographic; networks need a metric CRS"
+            raise CRSError(msg)
+        return target
+    return None if src.is_geographic else src

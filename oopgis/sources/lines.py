@@ -16,7 +16,7 @@ import pyproj
 import shapely
 import shapely.ops
 
-from .._crs import as_crs, utm_crs_for
+from .._crs import as_crs, metric_target, utm_crs_for
 from ..errors import CRSError, InputFileError, InvalidParameterError, OopgisWarning
 from ..network import Network, oneway_flags
 
@@ -698,15 +698,9 @@ def _numeric(series) -> bool:
 
 
 def _target_crs(df, src: pyproj.CRS, to_crs: Any) -> pyproj.CRS:
-    if to_crs is not None:
-        target = as_crs(to_crs)
-        assert target is not None  # as_crs maps only None to None
-        if target.is_geographic:
-            msg = f"target CRS {target.name!r} is geographic; networks need a metric CRS"
-            raise CRSError(msg)
+    target = metric_target(src, to_crs)
+    if target is not None:
         return target
-    if not src.is_geographic:
-        return src
     xmin, ymin, xmax, ymax = df.to_crs("EPSG:4326").total_bounds
     return utm_crs_for(0.5 * (xmin + xmax), 0.5 * (ymin + ymax))
 

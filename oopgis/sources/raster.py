@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 import pyproj
 
-from .._crs import as_crs, utm_crs_for
+from .._crs import as_crs, metric_target, utm_crs_for
 from ..errors import CRSError, InputFileError, InvalidParameterError, NetworkError
 from ..network import Network
 
@@ -317,15 +317,9 @@ def _largest(n: int, pairs: np.ndarray) -> np.ndarray:
 
 
 def _target(src: pyproj.CRS, to_crs: Any, x: np.ndarray, y: np.ndarray) -> pyproj.CRS:
-    if to_crs is not None:
-        target = as_crs(to_crs)
-        assert target is not None  # as_crs maps only None to None
-        if target.is_geographic:
-            msg = f"target CRS {target.name!r} is geographic; networks need a metric CRS"
-            raise CRSError(msg)
+    target = metric_target(src, to_crs)
+    if target is not None:
         return target
-    if not src.is_geographic:
-        return src
     tr = pyproj.Transformer.from_crs(src, "EPSG:4326", always_xy=True)
     lon, lat = tr.transform(0.5 * (x.min() + x.max()), 0.5 * (y.min() + y.max()))
     return utm_crs_for(lon, lat)
