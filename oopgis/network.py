@@ -1156,26 +1156,7 @@ def _fingerprint(xy: np.ndarray, edges: np.ndarray) -> str:
 
 def _osmnx_pairs(G: nx.MultiDiGraph, xy: dict) -> dict[tuple, list[tuple[np.ndarray, dict]]]:
     """Distinct shapes (and the first arc's attributes) of each undirected node pair of ``G``."""
-    pairs: dict[tuple, list[tuple[np.ndarray, dict]]] = {}
-    for u, v, data in G.edges(data=True):
-        if u == v:
-            continue
-        geom = data.get("geometry")
-        coords = (
-            np.asarray(geom.coords, dtype=np.float64)
-            if geom is not None
-            else np.array([xy[u], xy[v]], dtype=np.float64)
-        )
-        if _rank(u) > _rank(v):
-            u, v, coords = v, u, coords[::-1]
-        # osmnx geometries run u -> v; pin the ends on the nodes exactly
-        coords = coords.copy()
-        coords[0], coords[-1] = xy[u], xy[v]
-        known = pairs.setdefault((u, v), [])
-        if not any(len(c) == len(coords) and np.allclose(c, coords, atol=1e-6) for c, _ in known):
-            attrs = {k: val for k, val in data.items() if k not in ("geometry", "length")}
-            known.append((coords, attrs))
-    return pairs
+    return {k: [(c, a) for c, a, _, _ in v] for k, v in _osmnx_shapes(G, xy).items()}
 
 
 def _rank(node: Any) -> tuple:
