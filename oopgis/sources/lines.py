@@ -34,7 +34,7 @@ __all__ = [
 #: Values of a one-way field read as "one-way" (OSM and common GIS conventions).
 ONEWAY_TRUE = frozenset({"1", "yes", "true", "t", "y", "-1", "reverse", "ft", "tf", "oneway"})
 
-#: What to do with one-way features: oopgis networks are undirected.
+#: What to do with one-way features of an undirected read (``directed=False``).
 ONEWAY_MODES = ("warn", "ignore", "error")
 
 COST_MODES = ("weight", "factor")
@@ -47,7 +47,7 @@ _SAME = 1e-6
 
 
 class OnewayWarning(OopgisWarning):
-    """One-way features were read as two-way (oopgis networks are undirected)."""
+    """One-way features were read as two-way (an undirected read; ``directed=True`` keeps them)."""
 
 
 @dataclass(frozen=True)
@@ -349,13 +349,13 @@ def _check_oneway(df: Any, shown: str, oneway_field: str, oneway: str) -> None:
     k = int(flags.sum())
     if k and oneway == "error":
         msg = (
-            f"line layer {shown!r} has {k} one-way features ({oneway_field!r}); oopgis "
-            "networks are undirected: drop the one-way field to read them as two-way"
+            f"line layer {shown!r} has {k} one-way features ({oneway_field!r}) in an "
+            "undirected read: give --directed to keep them, or drop the one-way field"
         )
         raise InputFileError(msg)
     if k and oneway == "warn":
         warnings.warn(
-            f"{k} one-way features of {shown!r} read as two-way: oopgis networks are undirected",
+            f"{k} one-way features of {shown!r} read as two-way (give --directed to keep them)",
             OnewayWarning,
             stacklevel=3,  # the caller of network_from_lines
         )
