@@ -8,6 +8,7 @@ import shutil
 import tempfile
 from collections.abc import Iterator, Sequence
 from pathlib import Path
+from typing import Any
 
 from .errors import OutputError
 
@@ -17,7 +18,12 @@ __all__ = ["atomic_dir", "atomic_path", "check_writable", "is_temporary", "write
 _TMP = ".tmp-"
 
 
-def check_writable(path: str | os.PathLike, *, suffixes: str | Sequence[str] = (".gpkg",)) -> Path:
+def check_writable(
+    path: str | os.PathLike,
+    *,
+    suffixes: str | Sequence[str] = (".gpkg",),
+    inputs: Sequence[tuple[str, Any]] = (),
+) -> Path:
     """Check that an output file can be created at ``path``, before any work is done.
 
     The directory must exist and accept new files (tested by creating and removing a probe
@@ -30,6 +36,9 @@ def check_writable(path: str | os.PathLike, *, suffixes: str | Sequence[str] = (
         Output file (``~`` is expanded).
     suffixes : str or sequence of str
         Accepted file extensions, compared case-insensitively (``".gpkg"``, ``".png"``...).
+    inputs : sequence of (str, path or None)
+        The command's input files by option name: ``path`` must be none of them (inputs are
+        never overwritten). ``None`` entries are skipped.
 
     Returns
     -------
@@ -49,6 +58,12 @@ def check_writable(path: str | os.PathLike, *, suffixes: str | Sequence[str] = (
     if dest.is_dir():
         msg = f"output path {str(dest)!r} is a directory, not a file"
         raise OutputError(msg)
+    for option, given in inputs:
+        if given is not None and _same_file(dest, Path(str(given)).expanduser()):
+            msg = (
+                f"output file {str(dest)!r} is the input of {option}; inputs are never overwritten"
+            )
+            raise OutputError(msg)
     parent = dest.parent
     if not parent.exists():
         msg = f"cannot write {str(dest)!r}: directory {str(parent)!r} does not exist"
@@ -152,3 +167,13 @@ def atomic_dir(dest: str | os.PathLike) -> Iterator[Path]:
             shutil.rmtree(old, ignore_errors=True)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _same_file(a: Path, b: Path) -> bool:
+    """Tell whether two paths name the same file (or would, for a file not there yet)."""
+    try:
+        if a.exists() and b.exists():
+            return os.path.samefile(a, b)
+    except OSError:
+        return False
+    return os.path.abspath(a) == os.path.abspath(b)

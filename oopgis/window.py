@@ -245,7 +245,12 @@ class Window:
 
     @classmethod
     def from_file(
-        cls, path: str | Path, *, layer: str | int | None = None, to_crs: Any = None
+        cls,
+        path: str | Path,
+        *,
+        layer: str | int | None = None,
+        to_crs: Any = None,
+        make_valid: bool = False,
     ) -> Window:
         """Read the union of the polygons of a vector layer, in ``to_crs`` (or local UTM).
 
@@ -258,6 +263,9 @@ class Window:
         to_crs : pyproj.CRS-like, optional
             Target CRS (e.g. the network's). Default: the layer's CRS, or its local UTM zone when
             that is geographic.
+        make_valid : bool
+            Repair invalid polygons with ``shapely.make_valid`` (a self-intersecting bow-tie
+            becomes two triangles). Default: refuse them with the GEOS reason.
 
         Returns
         -------
@@ -266,7 +274,8 @@ class Window:
         Raises
         ------
         oopgis.errors.InputFileError
-            Missing or unreadable file, or no polygon features.
+            Missing or unreadable file, no polygon features, or an invalid polygon (without
+            ``make_valid``).
         oopgis.errors.CRSError
             A geographic ``to_crs``, or a ``to_crs`` for a layer that declares no CRS.
         """
@@ -282,7 +291,12 @@ class Window:
             msg = f"cannot read window file {str(path)!r}: {exc}"
             raise InputFileError(msg) from None
         return _from_polygons(
-            df.geometry, as_crs(df.crs), to_crs, f"window file {str(path)!r}", InputFileError
+            df.geometry,
+            as_crs(df.crs),
+            to_crs,
+            f"window file {str(path)!r}",
+            InputFileError,
+            make_valid=make_valid,
         )
 
     # -- queries ------------------------------------------------------------------------------
@@ -397,20 +411,39 @@ def _is_geopandas(value: Any) -> bool:
     return isinstance(value, (gpd.GeoSeries, gpd.GeoDataFrame))
 
 
-def _union_polygons(geoms: Any, what: str, error: type[Exception]) -> BaseGeometry:
-    """Return the valid union of the (Multi)Polygons of a GeoSeries, or raise ``error``."""
+def _union_polygons(
+    geoms: Any, what: str, error: type[Exception], *, make_valid: bool = True
+) -> BaseGeometry:
+    """Return the valid union of the (Multi)Polygons of a GeoSeries, or raise ``error``.
+
+    Without ``make_valid`` an invalid polygon is refused with its GEOS reason.
+    """
     polys = geoms[geoms.geom_type.isin(["Polygon", "MultiPolygon"])]
     if polys.empty:
         msg = f"{what} has no polygon features"
         raise error(msg)
+    if not make_valid:
+        for i, g in enumerate(polys.values):
+            if not shapely.is_valid(g):
+                msg = (
+                    f"{what}: polygon {i} is invalid ({shapely.is_valid_reason(g)}); fix it, "
+                    "or repair it with --make-valid (make_valid=True)"
+                )
+                raise error(msg)
     return _polygonal(shapely.make_valid(shapely.union_all(polys.values)))
 
 
 def _from_polygons(
-    geoms: Any, src: pyproj.CRS | None, to_crs: Any, what: str, error: type[Exception]
+    geoms: Any,
+    src: pyproj.CRS | None,
+    to_crs: Any,
+    what: str,
+    error: type[Exception],
+    *,
+    make_valid: bool = True,
 ) -> Window:
     """Window of the union of polygons in ``src``: in ``to_crs``, ``src`` or local UTM."""
-    geom = _union_polygons(geoms, what, error)
+    geom = _union_polygons(geoms, what, error, make_valid=make_valid)
     if to_crs is not None:
         if src is not None and not src.is_geographic:
             return Window(geom, crs=src).to_crs(to_crs)

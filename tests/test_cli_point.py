@@ -23,8 +23,8 @@ def test_lat_lon_order_is_refused_when_it_shows(text):
 
 
 def test_an_ambiguous_pair_is_read_as_lon_lat():
-    # Toomer's Corner given as LAT,LON fits both orders: it cannot be told apart
-    assert _point_option("32.6066,-85.4808") == (-85.4808, 32.6066)
+    # 45,10 fits both orders (and both lie in UTM's latitudes): it cannot be told apart
+    assert _point_option("45,10") == (10.0, 45.0)
 
 
 @pytest.mark.parametrize("text", ["200,10", "-181,0", "100,95", "1", "a,b"])
@@ -49,3 +49,11 @@ def test_help_names_lon_lat(capsys):
     assert main(["route", "--help"]) == 0
     out = " ".join(capsys.readouterr().out.split())
     assert "--point LON,LAT" in out and "-85.4808,32.6066" in out
+
+
+def test_an_old_style_auburn_point_is_refused_with_the_lon_lat_hint(capsys):
+    from oopgis.cli import main
+
+    assert main(["route", "--point", "32.6066,-85.4808", "--radius", "20", "--cost", "40"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "outside UTM" in err[0] and "-85.4808,32.6066" in err[0]

@@ -165,13 +165,44 @@ class Study:
         return count, infl
 
 
-def load_study(path: str | os.PathLike) -> Study:
+def _check_complete(root: Path, manifest: dict, n_rows: int, allow_incomplete: bool) -> None:
+    """Refuse a sweep with missing chunks (or warn how many trials are missing)."""
+    import warnings
+
+    from ..experiment.store import SweepStore
+
+    n_trials = manifest.get("n_trials")
+    if not isinstance(n_trials, int) or n_rows >= n_trials:
+        return
+    lost = n_trials - n_rows
+    if allow_incomplete:
+        warnings.warn(
+            f"{root}: analysing {n_rows} finished trials; {lost} of {n_trials} are missing",
+            UserWarning,
+            stacklevel=3,
+        )
+        return
+    done = SweepStore(root, manifest).done()
+    gone = [k for k in range(int(manifest.get("n_chunks", 0))) if k not in done]
+    names = ", ".join(f"part-{k:06d}.parquet" for k in gone[:3]) + (" ..." if len(gone) > 3 else "")
+    msg = (
+        f"{root} is incomplete: {lost} of {n_trials} trials missing in {len(gone)} chunk(s) "
+        f"({names}); rerun the same `oopgis sweep` command to compute them, or pass "
+        "--allow-incomplete to analyse the finished ones"
+    )
+    raise AnalysisError(msg)
+
+
+def load_study(path: str | os.PathLike, *, allow_incomplete: bool = False) -> Study:
     """Read a sweep directory as a :class:`Study`.
 
     Parameters
     ----------
     path : str or os.PathLike
         A results directory (``manifest.json`` and ``trials/part-*.parquet``).
+    allow_incomplete : bool
+        Analyse the finished chunks of a sweep with missing chunks (a warning says how many
+        trials are missing). Default: refuse it, naming the missing chunks.
 
     Returns
     -------
@@ -182,8 +213,8 @@ def load_study(path: str | os.PathLike) -> Study:
     Raises
     ------
     oopgis.errors.AnalysisError
-        When ``path`` is not an oopgis sweep, holds no rows (or only unreachable ones), or
-        lacks the result columns.
+        When ``path`` is not an oopgis sweep, holds no rows (or only unreachable ones), lacks
+        the result columns, or misses chunks (without ``allow_incomplete``).
     """
     from ..errors import OutputError
     from ..experiment import read_sweep
@@ -208,6 +239,7 @@ def load_study(path: str | os.PathLike) -> Study:
     if len(rows) == 0:
         msg = f"{root} holds no finished trials yet; run the sweep first"
         raise AnalysisError(msg)
+    _check_complete(root, manifest, len(rows), allow_incomplete)
     missing = [c for c in _REQUIRED if c not in rows]
     if missing:
         msg = f"{root} lacks the result column(s) {', '.join(missing)}"

@@ -227,6 +227,7 @@ def build_report(
     max_rows: int | None = 100_000,
     seed: int = 0,
     progress: Callable[[str], None] | None = None,
+    allow_incomplete: bool = False,
 ) -> Path:
     """Analyse one or more sweep directories and write the report directory ``out``.
 
@@ -248,6 +249,9 @@ def build_report(
         Seed of the subsamples and forests.
     progress : callable, optional
         ``progress(message)`` before each slow step.
+    allow_incomplete : bool
+        Analyse sweeps with missing chunks (their finished trials; see
+        :func:`~oopgis.analysis.load_study`). Default: refuse them.
 
     Returns
     -------
@@ -269,7 +273,7 @@ def build_report(
     out = Path(os.path.abspath(Path(out).expanduser()))
     _check_out(out)
     t0 = time.perf_counter()
-    studies = _read_studies(paths, say)
+    studies = _read_studies(paths, say, allow_incomplete)
     with atomic_dir(out) as tmp:
         w = _Writer(tmp)
         analyses: dict[str, dict] = {}
@@ -300,12 +304,14 @@ def build_report(
     return out
 
 
-def _read_studies(paths: list[str | os.PathLike], say: Callable[[str], None]) -> list[Study]:
+def _read_studies(
+    paths: list[str | os.PathLike], say: Callable[[str], None], allow_incomplete: bool = False
+) -> list[Study]:
     """Read every sweep, make the study names unique and check each has cost predictors."""
     studies = []
     for p in paths:
         say(f"reading {p}")
-        studies.append(load_study(p))
+        studies.append(load_study(p, allow_incomplete=allow_incomplete))
     names = [s.name for s in studies]
     for i, s in enumerate(studies):  # unique names
         if names.count(s.name) > 1:

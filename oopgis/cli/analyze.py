@@ -63,6 +63,11 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         help="rows per model fit, a seeded uniform subsample (default 100000; 0: all rows)",
     )
     an.add_argument("--seed", type=int, default=0, help="seed of subsamples and forests (0)")
+    an.add_argument(
+        "--allow-incomplete",
+        action="store_true",
+        help="analyse the finished chunks of a sweep with missing chunks (default: refuse it)",
+    )
     an.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     an.add_argument(
         "--progress",
@@ -102,6 +107,7 @@ def run(args: argparse.Namespace) -> int:
         max_rows=args.max_rows or None,
         seed=args.seed,
         progress=_messages(args.progress),
+        allow_incomplete=args.allow_incomplete,
     )
     meta = json.loads((out / "report.json").read_text(encoding="utf-8"))
     if args.json:

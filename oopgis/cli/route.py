@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -31,6 +32,16 @@ _AUBURN = {"auburn, al", "auburn al", "auburn, alabama", "auburn alabama"}
 
 #: Options of the lattice only.
 _LATTICE_KEYS = ("size", "window", "source", "target")
+
+#: Options of real networks only, refused on the lattice: (dest, option, hint).
+_REAL_ONLY = (
+    ("from_", "--from", "on the lattice use --source X,Y"),
+    ("to", "--to", "on the lattice use --target X,Y"),
+    ("max_snap", "--max-snap", "lattice endpoints must be lattice points (--source/--target)"),
+    ("window_factor", "--window-factor", "on the lattice use --window XMIN,YMIN,XMAX,YMAX"),
+    ("path_buffer", "--path-buffer", "on the lattice use --window XMIN,YMIN,XMAX,YMAX"),
+    ("keep_clear", "--keep-clear", "the lattice window already leaves its endpoints outside"),
+)
 
 
 # -- parser ----------------------------------------------------------------------------------------
@@ -116,7 +127,8 @@ def _add_lattice_options(r: argparse.ArgumentParser) -> None:
         "--window",
         default=None,
         metavar="XMIN,YMIN,XMAX,YMAX",
-        help="insertion window (default: 10,10,90,90)",
+        help="insertion window, within the lattice's extent (default: its middle 80%%; "
+        "10,10,90,90 on the default lattice)",
     )
     n.add_argument("--source", default=None, metavar="X,Y", help="start point (50,100)")
     n.add_argument("--target", default=None, metavar="X,Y", help="target point (50,1)")
@@ -150,8 +162,9 @@ def _add_source_options(rn: argparse._ArgumentGroup) -> None:
         "--point",
         metavar="LON,LAT",
         help="OpenStreetMap around a point (online), lon,lat like --from/--to, e.g. "
-        "-85.4808,32.6066; a LAT,LON pair is refused only when it shows (a first value within "
-        "±90 and a second beyond), not when both fit either order",
+        "-85.4808,32.6066; a LAT,LON pair is refused when it shows (a first value within "
+        "±90 and a second beyond, or a latitude outside UTM's -80..84), not when both orders "
+        "fit",
     )
     rn.add_argument("--dist", type=float, help="--point: half-side in metres (default 1000)")
     rn.add_argument("--bbox", metavar="W,S,E,N", help="OpenStreetMap bounding box (online)")
@@ -249,7 +262,16 @@ def _add_endpoint_and_window_options(rn: argparse._ArgumentGroup) -> None:
         "street networks, two cells' diagonal on rasters; inf accepts any distance)",
     )
     rn.add_argument(
-        "--window-file", type=Path, metavar="FILE", help="insertion window polygons (any CRS)"
+        "--window-file",
+        type=Path,
+        metavar="FILE",
+        help="insertion window polygons (any CRS; on the lattice: a file without CRS, in lattice "
+        "coordinates, within its extent)",
+    )
+    rn.add_argument(
+        "--make-valid",
+        action="store_true",
+        help="repair invalid --window-file polygons (default: refuse them with the GEOS reason)",
     )
     rn.add_argument(
         "--window-factor", type=float, help="window = the network's extent scaled by this factor"
@@ -362,12 +384,23 @@ def _check_options(args: argparse.Namespace) -> None:
     if args.obstacles is not None and args.reps is not None:
         msg = "--reps samples new obstacles each time; it cannot be combined with --obstacles"
         raise InvalidParameterError(msg)
+    inputs = _input_files(args)
     if args.out is not None:
-        check_writable(args.out, suffixes=(".gpkg",))
+        check_writable(args.out, suffixes=(".gpkg",), inputs=inputs)
     if args.png is not None:
-        check_writable(args.png, suffixes=(".png",))
+        check_writable(args.png, suffixes=(".png",), inputs=inputs)
     if args.table is not None:
-        check_writable(args.table, suffixes=(".parquet", ".csv"))
+        check_writable(args.table, suffixes=(".parquet", ".csv"), inputs=inputs)
+
+
+def _input_files(args: argparse.Namespace) -> list[tuple[str, Any]]:
+    """Return the input files given, by option (outputs may be none of them)."""
+    names = ("obstacles", "window_file", "raster", "lines", "osm_file", "graphml", "scenario")
+    return [
+        ("--" + n.replace("_", "-"), getattr(args, n, None))
+        for n in names
+        if isinstance(getattr(args, n, None), (str, os.PathLike))
+    ]
 
 
 def _check_disks(scenario: Any) -> None:
@@ -440,16 +473,45 @@ def _lattice_scenario(args: argparse.Namespace, sensor: Any) -> Any:
     """Build the paper's lattice scenario, with the lattice options given."""
     from ..scenarios import paper_scenario
 
+    for dest, option, hint in _REAL_ONLY:
+        if getattr(args, dest) is not None:
+            msg = f"{option} is a real-network option, not used by the lattice; {hint}"
+            raise InvalidParameterError(msg)
+    if args.on_network:
+        msg = "--on-network is a real-network option, not used by the lattice"
+        raise InvalidParameterError(msg)
     return paper_scenario(
         size=101 if args.size is None else args.size,
         source=pair("--source", args.source or "50,100"),
         target=pair("--target", args.target or "50,1"),
-        window=bounds("--window", args.window or "10,10,90,90"),
+        window=_lattice_window(args),
         radius=4.5 if args.radius is None else args.radius,
         cost=5.0 if args.cost is None else args.cost,
         sensor=sensor,
         penalty_factor=args.penalty_factor,
     )
+
+
+def _lattice_window(args: argparse.Namespace) -> Any:
+    """Return the lattice window: ``--window``, a local-frame ``--window-file``, or None."""
+    from ..window import Window
+
+    if args.window_file is None:
+        if args.make_valid:
+            msg = "--make-valid repairs --window-file polygons; give --window-file"
+            raise InvalidParameterError(msg)
+        return None if args.window is None else bounds("--window", args.window)
+    if args.window is not None:
+        msg = "give --window or --window-file, not both"
+        raise InvalidParameterError(msg)
+    win = Window.from_file(args.window_file, make_valid=args.make_valid)
+    if win.crs is not None:
+        msg = (
+            f"--window-file {str(args.window_file)!r} is in {win.crs.name}, but the lattice has "
+            "no CRS: give a file without a CRS in lattice coordinates, or --window"
+        )
+        raise InvalidParameterError(msg)
+    return win
 
 
 def _real_keys() -> tuple[str, ...]:
@@ -551,6 +613,7 @@ def _network_scenario(args: argparse.Namespace, sensor: Any) -> tuple[Any, None,
         radius=args.radius,
         cost=args.cost,
         window_file=args.window_file,
+        make_valid=args.make_valid,
         factor=args.window_factor,
         path_buffer=args.path_buffer,
         on_network=args.on_network,
@@ -602,8 +665,9 @@ def _network_options(args: argparse.Namespace) -> dict[str, Any]:
 def _point_option(text: str | None) -> tuple[float, float] | None:
     """Parse ``--point LON,LAT`` into the ``(lat, lon)`` that :func:`load_network` takes.
 
-    A pair that can only be LAT,LON (first value within ±90, second beyond) is refused with a
-    hint; a pair valid in both orders is taken as LON,LAT (it cannot be told apart).
+    A pair that can only be LAT,LON (first value within ±90, second beyond), or whose latitude
+    lies outside UTM's -80..84 (where oopgis cannot project a network), is refused with a hint;
+    other pairs valid in both orders are taken as LON,LAT (they cannot be told apart).
     """
     if text is None:
         return None
@@ -613,6 +677,14 @@ def _point_option(text: str | None) -> tuple[float, float] | None:
         raise InvalidParameterError(msg)
     if abs(lat) > 90 or abs(lon) > 180:
         msg = f"--point {text} is not a lon,lat pair (lon within ±180, lat within ±90)"
+        raise InvalidParameterError(msg)
+    if not -80.0 <= lat <= 84.0:
+        # networks are projected to UTM (-80..84 degrees of latitude); an old-style LAT,LON
+        # pair such as 32.6066,-85.4808 (Auburn) lands here as latitude -85.48
+        msg = (
+            f"--point {text}: latitude {lat:g} is outside UTM's -80..84; give --point as "
+            f"LON,LAT (e.g. {lat:g},{lon:g} if you meant latitude {lon:g})"
+        )
         raise InvalidParameterError(msg)
     return (lat, lon)
 

@@ -74,6 +74,11 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "local UTM zone); overrides --window",
     )
     w.add_argument("--window-layer", help="layer of --window-file (default: the first)")
+    w.add_argument(
+        "--make-valid",
+        action="store_true",
+        help="repair invalid --window-file polygons (default: refuse them with the GEOS reason)",
+    )
     o = smp.add_argument_group("output")
     o.add_argument("--seed", type=int, default=0, help="seed (default: 0)")
     o.add_argument("--out", type=Path, required=True, help="output GeoPackage")
@@ -105,9 +110,10 @@ def run(args: argparse.Namespace) -> int:
     if args.seed < 0:
         msg = f"--seed must be >= 0, got {args.seed}"
         raise InvalidParameterError(msg)
-    check_writable(args.out, suffixes=(".gpkg",))
+    inputs = [("--window-file", args.window_file)]
+    check_writable(args.out, suffixes=(".gpkg",), inputs=inputs)
     if args.png is not None:
-        check_writable(args.png, suffixes=(".png",))
+        check_writable(args.png, suffixes=(".png",), inputs=inputs)
     window = _window(args)
     _disk_defaults(args, window)
     composition = composition_from(args, window)
@@ -144,7 +150,9 @@ def _window(args: argparse.Namespace) -> Any:
     from ..window import Window
 
     if args.window_file is not None:
-        return Window.from_file(args.window_file, layer=args.window_layer)
+        return Window.from_file(
+            args.window_file, layer=args.window_layer, make_valid=args.make_valid
+        )
     return Window.rectangle(*bounds("--window", args.window))
 
 

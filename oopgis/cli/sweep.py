@@ -104,6 +104,10 @@ def _check_options(args: argparse.Namespace) -> str:
     if args.scheduler is not None and backend != "dask":
         msg = f"--scheduler needs --backend dask, not {backend}"
         raise InvalidParameterError(msg)
+    if args.scheduler is not None:
+        from ..experiment.sweep import parse_scheduler
+
+        parse_scheduler(args.scheduler)
     if args.workers is not None and args.workers < 1:
         msg = f"--workers must be >= 1, got {args.workers}"
         raise InvalidParameterError(msg)
@@ -120,7 +124,7 @@ def _dry_run(design: Any, args: argparse.Namespace, workers: int) -> None:
     """Print the trial count and the estimated time."""
     from ..experiment import estimate_sweep
 
-    est = estimate_sweep(design, workers=workers, out=args.out)
+    est = estimate_sweep(design, workers=workers, out=args.out, chunk_size=args.chunk_size)
     if args.json:
         print(json.dumps(est))
         return

@@ -24,12 +24,15 @@ __all__ = [
     "BACKENDS",
     "DASK_CONNECT_TIMEOUT",
     "DEFAULT_CHUNK",
+    "SCHEDULER_PROBE_TIMEOUT",
     "SweepResult",
     "TrialRunner",
     "cell_composition",
+    "check_design",
     "default_chunk_size",
     "design_scenario",
     "estimate_sweep",
+    "parse_scheduler",
     "read_sweep",
     "run_chunk",
     "run_sweep",
@@ -42,6 +45,10 @@ DEFAULT_CHUNK = 1000
 BACKENDS = ("serial", "processes", "dask")
 #: Seconds to wait for a Dask scheduler given by address.
 DASK_CONNECT_TIMEOUT = 30
+
+#: Seconds to reach a scheduler's port before a sweep starts (no directory is made otherwise).
+SCHEDULER_PROBE_TIMEOUT = 3.0
+
 #: Result columns after the parameters; the realised counts are ``realised_*`` because count
 #: parameters (``n_true``, ``n_false``) may be columns too, and differ for random-count patterns.
 _RESULT_COLUMNS = (
@@ -314,10 +321,14 @@ def run_sweep(
 
     design = _as_design(design)
     n_workers = _check_backend(backend, workers, scheduler)
+    check_design(design)  # the network part and cell 0 too, before anything is written
+    if backend == "dask":
+        _check_dask(scheduler)
     existing = SweepStore.read_manifest(out) if Path(out).is_dir() else None
     if chunk_size is None:
         chunk_size = existing["chunk_size"] if existing else default_chunk_size(design)
     chunk_size = _validate_chunk(chunk_size)
+    root_existed = Path(out).exists()
     store = SweepStore.open(out, design, chunk_size=chunk_size)
     done = store.done()
     todo = [k for k in range(store.manifest["n_chunks"]) if k not in done]
@@ -335,6 +346,7 @@ def run_sweep(
     }
     computed = 0
     data = design.to_dict()
+    discarded = False
     try:
         for chunk, table in _execute(backend, data, store, todo, n_workers, scheduler):
             store.write_chunk(chunk, table)
@@ -342,15 +354,106 @@ def run_sweep(
             finished += table.num_rows
             if progress is not None:
                 progress(finished, total)
+    except Exception:
+        if existing is None and computed == 0:  # a failed start leaves what was there before
+            _discard(store.root, keep_root=root_existed)
+            discarded = True
+        raise
     finally:
         seconds = _time.perf_counter() - t0
-        complete = computed == len(todo)
-        run.update(finished=now(), chunks_computed=computed, seconds=round(seconds, 3))
-        store.record_run(run, complete=complete)
+        if not discarded:
+            complete = computed == len(todo)
+            run.update(finished=now(), chunks_computed=computed, seconds=round(seconds, 3))
+            store.record_run(run, complete=complete)
     computed_trials = sum(b - a for a, b in map(store.chunk_range, todo))
     return SweepResult(
         store.root, total, computed_trials, computed, len(done), seconds, sweep_summary(store.root)
     )
+
+
+def _discard(root: Path, *, keep_root: bool) -> None:
+    """Remove a sweep directory this run created (only its contents when it existed, empty)."""
+    import shutil
+
+    if keep_root:
+        for child in root.iterdir():
+            if child.is_dir():
+                shutil.rmtree(child, ignore_errors=True)
+            else:
+                child.unlink(missing_ok=True)
+    else:
+        shutil.rmtree(root, ignore_errors=True)
+
+
+def check_design(design: Design) -> None:
+    """Build a design's scenario and cell 0's composition, raising what a trial would raise.
+
+    Parameters
+    ----------
+    design : Design
+        The design.
+
+    Raises
+    ------
+    oopgis.errors.OOPGISError
+        A network part (size, window, endpoints), obstacle part or pattern the trials refuse.
+    """
+    TrialRunner(design).cell(0)
+
+
+def parse_scheduler(address: str) -> tuple[str, int]:
+    """Return ``(host, port)`` of a ``tcp://host:port`` scheduler address, or raise.
+
+    Parameters
+    ----------
+    address : str
+        The address.
+
+    Returns
+    -------
+    tuple
+        Host and port.
+
+    Raises
+    ------
+    oopgis.errors.InvalidParameterError
+        Not of the form ``tcp://host:port`` (or ``tls://``).
+    """
+    from urllib.parse import urlsplit
+
+    hint = f"scheduler address {address!r} is not of the form tcp://host:port"
+    try:
+        parts = urlsplit(address)
+        port = parts.port
+    except ValueError:
+        raise InvalidParameterError(hint) from None
+    if parts.scheme not in ("tcp", "tls") or not parts.hostname or port is None:
+        raise InvalidParameterError(hint)
+    if parts.path not in ("", "/") or parts.query or parts.fragment:
+        raise InvalidParameterError(hint)
+    return parts.hostname, port
+
+
+def _check_dask(scheduler: str | None) -> None:
+    """Refuse a missing dask.distributed, a malformed or an unreachable scheduler address."""
+    import importlib.util
+    import socket
+
+    if importlib.util.find_spec("distributed") is None:
+        msg = "the dask backend needs dask.distributed: pip install 'oopgis[dask]'"
+        raise InvalidParameterError(msg)
+    if scheduler is None:
+        return
+    host, port = parse_scheduler(scheduler)
+    try:
+        socket.create_connection((host, port), timeout=SCHEDULER_PROBE_TIMEOUT).close()
+    except OSError as exc:
+        reason = exc.strerror or str(exc) or type(exc).__name__
+        msg = (
+            f"cannot connect to the Dask scheduler {scheduler} within "
+            f"{SCHEDULER_PROBE_TIMEOUT:g} s: {reason}"
+        )
+        raise InvalidParameterError(msg) from None
 
 
 def _validate_chunk(chunk_size) -> int:
@@ -427,7 +530,7 @@ def _execute_dask(data, store, todo, n_workers, scheduler):
             client = Client(cluster)
         else:
             client = Client(scheduler, timeout=DASK_CONNECT_TIMEOUT)
-    except (OSError, TimeoutError) as exc:
+    except Exception as exc:  # noqa: BLE001 - refused, timed out, or not a Dask scheduler
         if cluster is not None:
             cluster.close()
         msg = f"cannot connect to the Dask scheduler {scheduler or '(local)'}: {exc}"
@@ -544,6 +647,7 @@ def estimate_sweep(
     *,
     workers: int = 1,
     out: str | os.PathLike | None = None,
+    chunk_size: int | None = None,
     calibration_trials: int = 24,
     budget_seconds: float = 10.0,
 ) -> dict:
@@ -552,18 +656,21 @@ def estimate_sweep(
     Times up to ``calibration_trials`` trials (rep 0 of cells spread evenly over the grid,
     after one warm-up trial; at most ``budget_seconds``) and scales their mean to the trials
     still missing in ``out``, divided over ``workers`` at the measured 2-process efficiency.
+    ``chunk_size`` is the one the run would use (default :func:`default_chunk_size`; a started
+    ``out`` keeps its own, and a different one is refused as the run would refuse it).
     Nothing is written.
     """
     import time as _time
 
     design = _as_design(design)
     done = 0
-    chunk = default_chunk_size(design)
+    chunk = default_chunk_size(design) if chunk_size is None else _validate_chunk(chunk_size)
     if out is not None and Path(out).is_dir():
         manifest = SweepStore.read_manifest(out)
         if manifest is not None:
             store = SweepStore(Path(out), manifest)
-            SweepStore._check_same(store.root, manifest, design, manifest["chunk_size"])
+            asked = manifest["chunk_size"] if chunk_size is None else chunk
+            SweepStore._check_same(store.root, manifest, design, asked)
             chunk = manifest["chunk_size"]
             done = sum(b - a for a, b in map(store.chunk_range, store.done()))
     runner = TrialRunner(design)

@@ -217,6 +217,7 @@ def real_scenario(
     cost: float,
     window: Window | None = None,
     window_file: str | Path | None = None,
+    make_valid: bool = False,
     factor: float | None = None,
     path_buffer: float | None = None,
     on_network: bool = False,
@@ -246,6 +247,8 @@ def real_scenario(
         polygons of a vector file (any CRS, reprojected); the obstacle-free shortest path
         buffered by ``path_buffer`` metres; the network's extent scaled by ``factor``. Default:
         the network's whole extent. It must meet the network.
+    make_valid : bool
+        Repair invalid polygons of ``window_file`` (default: refuse them with the GEOS reason).
     on_network : bool
         Obstacle centres on the network lines inside the window (a
         :class:`~oopgis.window.LineSupport`) instead of anywhere in it.
@@ -285,7 +288,7 @@ def real_scenario(
     if window is not None:
         win = check_window(network, window)
     elif window_file is not None:
-        win = window_from_file(network, window_file)
+        win = window_from_file(network, window_file, make_valid=make_valid)
     elif path_buffer is not None:
         win = window_around_path(network, s, t, path_buffer)
     else:

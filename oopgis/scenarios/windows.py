@@ -24,12 +24,19 @@ __all__ = [
 ]
 
 
-def window_from_file(network: Network, path: str | Path, *, layer: str | int | None = None):
+def window_from_file(
+    network: Network,
+    path: str | Path,
+    *,
+    layer: str | int | None = None,
+    make_valid: bool = False,
+):
     """Build the insertion window from a vector file's polygons (any CRS), in the network's CRS.
 
-    Raises :class:`~oopgis.errors.WindowError` when it does not meet the network.
+    Raises :class:`~oopgis.errors.WindowError` when it does not meet the network, and
+    :class:`~oopgis.errors.InputFileError` for an invalid polygon unless ``make_valid``.
     """
-    win = Window.from_file(path, layer=layer, to_crs=network.crs)
+    win = Window.from_file(path, layer=layer, to_crs=network.crs, make_valid=make_valid)
     return check_window(network, win)
 
 

@@ -1,0 +1,469 @@
+"""A bad-input corpus: every hostile input is one ``oopgis: error:`` line, exit 2, and no trace.
+
+Each case runs :func:`oopgis.cli.main` in an empty temporary directory holding only the case's
+input files (copies); it must exit 2 with exactly one stderr line starting ``oopgis: error:``,
+create no file or directory, and leave every input file byte-identical (sha256 before and after).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import re
+import shutil
+import warnings
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import geopandas as gpd
+import pytest
+import shapely
+from helpers import data_file
+
+from oopgis.cli import main
+from oopgis.experiment import run_sweep
+
+# -- input files -----------------------------------------------------------------------------------
+
+GOOD_DESIGN = """
+name = "tiny"
+pattern = "strauss"
+composition = "false"
+replications = 2
+seed = 11
+[grid]
+n_false = [4]
+d = [3.0]
+gamma = [0.0]
+[network]
+kind = "lattice"
+size = 21
+source = [10.0, 20.0]
+target = [10.0, 1.0]
+window = [2.0, 2.0, 18.0, 18.0]
+"""
+
+
+def _design(**replace: str) -> Callable[[Path], None]:
+    """A maker of the good design with lines replaced (``key = value`` by key)."""
+
+    def make(path: Path) -> None:
+        text = GOOD_DESIGN
+        for key, line in replace.items():
+            text = re.sub(rf"(?m)^{key} = .*$", line, text)
+        path.write_text(text)
+
+    return make
+
+
+def _text(content: str | bytes) -> Callable[[Path], None]:
+    def make(path: Path) -> None:
+        if isinstance(content, bytes):
+            path.write_bytes(content)
+        else:
+            path.write_text(content)
+
+    return make
+
+
+def _polygons(*geoms, crs=None) -> Callable[[Path], None]:
+    def make(path: Path) -> None:
+        with warnings.catch_warnings():  # a local frame on purpose: no CRS
+            warnings.filterwarnings("ignore", "'crs' was not provided", UserWarning)
+            gpd.GeoDataFrame(geometry=list(geoms), crs=crs).to_file(path)
+
+    return make
+
+
+def _copy(relative: str, *, truncate: int | None = None) -> Callable[[Path], None]:
+    def make(path: Path) -> None:
+        data = data_file(relative).read_bytes()
+        path.write_bytes(data if truncate is None else data[:truncate])
+
+    return make
+
+
+def _mkdir(*names: str) -> Callable[[Path], None]:
+    def make(path: Path) -> None:
+        path.mkdir()
+        for name in names:
+            (path / name).write_text("keep me\n")
+
+    return make
+
+
+def _copy_obstacles(path: Path) -> None:
+    """An obstacles GeoPackage written by ``oopgis sample`` (the paper's window)."""
+    assert main(["sample", "--out", str(path), "--n", "5"]) == 0
+
+
+BOWTIE = shapely.Polygon([(10, 10), (90, 90), (90, 10), (10, 90)])
+SQUARE = shapely.box(10, 10, 90, 90)
+
+
+@pytest.fixture(scope="module")
+def sweep_dir(tmp_path_factory) -> Path:
+    """A finished sweep of the good design over two values of d (four chunks of six trials)."""
+    base = tmp_path_factory.mktemp("sweep")
+    design = base / "tiny.toml"
+    # two cells, so the analysis has a predictor, and enough rows for its models
+    _design(d="d = [3.0, 5.0]", replications="replications = 12")(design)
+    run_sweep(design, base / "s", backend="serial", chunk_size=6)
+    return base / "s"
+
+
+def _sweep(damage: str | None = None) -> Callable[[Path], None]:
+    """A maker copying the finished sweep, then damaging one chunk (``truncate``/``delete``)."""
+
+    def make(path: Path, *, source: Path) -> None:
+        shutil.copytree(source, path)
+        parts = sorted((path / "trials").glob("part-*.parquet"))
+        if damage == "truncate":
+            parts[0].write_bytes(parts[0].read_bytes()[:40])
+        elif damage == "delete":
+            parts[0].unlink()
+
+    make.needs_sweep = True  # type: ignore[attr-defined]
+    return make
+
+
+# -- cases -----------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Case:
+    """A command line, its input files (name -> maker) and a pattern of the error line."""
+
+    id: str
+    category: str
+    argv: tuple[str, ...]
+    files: dict[str, Callable] = field(default_factory=dict)
+    match: str = ""
+
+
+def case(category, id, argv, files=None, match=""):
+    return Case(id, category, tuple(argv.split()), dict(files or {}), match)
+
+
+DESIGN = {"d.toml": _design()}
+
+CASES = [
+    # numbers (NaN, inf, negative, huge, malformed)
+    case("numbers", "route-source-nan", "route --source nan,nan", match="finite"),
+    case("numbers", "route-source-inf", "route --source inf,1", match="finite"),
+    case("numbers", "route-target-huge", "route --target 1e308,0"),
+    case("numbers", "route-source-off-lattice", "route --source 50.5,100", match="lattice point"),
+    case("numbers", "route-source-text", "route --source abc"),
+    case("numbers", "route-source-three", "route --source 1,2,3"),
+    case("numbers", "route-radius-nan", "route --radius nan"),
+    case("numbers", "route-radius-inf", "route --radius inf"),
+    case("numbers", "route-radius-negative", "route --radius -1"),
+    case("numbers", "route-radius-zero", "route --radius 0"),
+    case("numbers", "route-cost-nan", "route --cost nan"),
+    case("numbers", "route-cost-negative", "route --cost -1"),
+    case("numbers", "route-penalty-nan", "route --penalty-factor nan"),
+    case("numbers", "route-penalty-negative", "route --penalty-factor -2"),
+    case("numbers", "route-seed-negative", "route --seed -1", match="--seed"),
+    case("numbers", "route-reps-zero", "route --reps 0", match="--reps"),
+    case("numbers", "route-reps-negative", "route --reps -3", match="--reps"),
+    case("numbers", "route-reps-float", "route --reps 1e9"),
+    case("numbers", "route-size-negative", "route --size -5"),
+    case("numbers", "route-window-nan", "route --window nan,10,90,90"),
+    case("numbers", "route-window-inverted", "route --window 90,90,10,10"),
+    case("numbers", "route-window-three", "route --window 10,10,90"),
+    case("numbers", "route-true-beta-negative", "route --true-beta=-1,2"),
+    case("numbers", "route-false-beta-nan", "route --false-beta nan,2"),
+    case("numbers", "sample-window-nan", "sample --window nan,0,1,1 --out o.gpkg"),
+    case("numbers", "sample-window-zero-area", "sample --window 10,10,10,90 --out o.gpkg"),
+    case("numbers", "sample-radius-negative", "sample --radius -4 --out o.gpkg"),
+    case("numbers", "sample-radius-inf", "sample --radius inf --out o.gpkg"),
+    case("numbers", "sweep-chunk-size-zero", "sweep d.toml --out s --chunk-size 0", DESIGN),
+    case("numbers", "sweep-workers-zero", "sweep d.toml --out s --workers 0", DESIGN),
+    # option/source mismatches (honoured or refused, never ignored)
+    case(
+        "options",
+        "route-lattice-window-file-with-crs",
+        "route --window-file w.gpkg",
+        {"w.gpkg": _polygons(SQUARE, crs="EPSG:32616")},
+        match="the lattice has no CRS",
+    ),
+    case(
+        "options",
+        "route-lattice-window-file-outside",
+        "route --window-file w.gpkg",
+        {"w.gpkg": _polygons(shapely.box(200, 200, 300, 300))},
+        match="extent",
+    ),
+    case(
+        "geometry",
+        "route-lattice-window-file-bowtie",
+        "route --window-file w.gpkg",
+        {"w.gpkg": _polygons(BOWTIE)},
+        match="Self-intersection",
+    ),
+    case(
+        "options",
+        "route-lattice-window-and-window-file",
+        "route --window 10,10,90,90 --window-file w.gpkg",
+        {"w.gpkg": _polygons(SQUARE)},
+        match="not both",
+    ),
+    case(
+        "options",
+        "route-lattice-window-outside",
+        "route --window 200,200,300,300",
+        match=r"extent \(0, 0, 100, 100\)",
+    ),
+    case("options", "route-lattice-from", "route --from 1,2", match="--source"),
+    case("options", "route-lattice-to", "route --to 1,2", match="--target"),
+    case("options", "route-lattice-max-snap", "route --max-snap 10", match="--max-snap"),
+    case("options", "route-lattice-window-factor", "route --window-factor 0.5"),
+    case("options", "route-lattice-path-buffer", "route --path-buffer 5"),
+    case("options", "route-lattice-keep-clear", "route --keep-clear 5"),
+    case("options", "route-lattice-on-network", "route --on-network"),
+    case("options", "route-lattice-make-valid-alone", "route --make-valid", match="--window-file"),
+    case(
+        "options",
+        "route-size-on-raster",
+        "route --raster r.tif --passable 0 --size 11 --radius 100 --cost 10",
+        {"r.tif": _copy("rasters/mobile_bay_landmask.tif")},
+        match="lattice option",
+    ),
+    case("options", "route-table-without-reps", "route --table t.csv", match="--reps"),
+    case(
+        "options",
+        "sweep-scheduler-without-dask",
+        "sweep d.toml --out s --backend serial --scheduler tcp://127.0.0.1:9",
+        DESIGN,
+    ),
+    # geometry (invalid, empty, wrong kind)
+    case(
+        "geometry",
+        "sample-window-file-bowtie",
+        "sample --window-file w.gpkg --radius 4.5 --cost 5 --out o.gpkg",
+        {"w.gpkg": _polygons(BOWTIE)},
+        match="Self-intersection",
+    ),
+    case(
+        "geometry",
+        "route-raster-window-file-bowtie",
+        "route --raster r.tif --passable 0 --window-file w.gpkg --radius 100 --cost 10",
+        {"r.tif": _copy("rasters/mobile_bay_landmask.tif"), "w.gpkg": _polygons(BOWTIE)},
+    ),
+    case(
+        "geometry",
+        "sample-window-file-points",
+        "sample --window-file w.gpkg --out o.gpkg",
+        {"w.gpkg": _polygons(shapely.Point(1, 1))},
+    ),
+    # files (missing, empty, truncated, wrong format)
+    case("files", "sample-window-file-missing", "sample --window-file nope.gpkg --out o.gpkg"),
+    case(
+        "files",
+        "sample-window-file-empty",
+        "sample --window-file w.gpkg --out o.gpkg",
+        {"w.gpkg": _text(b"")},
+    ),
+    case(
+        "files",
+        "sample-window-file-garbage",
+        "sample --window-file w.geojson --out o.gpkg",
+        {"w.geojson": _text("{not json")},
+    ),
+    case(
+        "files",
+        "route-raster-missing",
+        "route --raster nope.tif --passable 0 --radius 100 --cost 10",
+    ),
+    case(
+        "files",
+        "route-raster-empty",
+        "route --raster r.tif --passable 0 --radius 100 --cost 10",
+        {"r.tif": _text(b"")},
+    ),
+    case(
+        "files",
+        "route-raster-truncated",
+        "route --raster r.tif --passable 0 --radius 100 --cost 10",
+        {"r.tif": _copy("rasters/mobile_bay_landmask.tif", truncate=300)},
+    ),
+    case(
+        "files",
+        "route-raster-text",
+        "route --raster r.tif --passable 0 --radius 100 --cost 10",
+        {"r.tif": _text("this is not a GeoTIFF\n")},
+    ),
+    case(
+        "files",
+        "route-osm-file-empty",
+        "route --osm-file m.osm.pbf --radius 10 --cost 10",
+        {"m.osm.pbf": _text(b"")},
+    ),
+    case(
+        "files",
+        "route-osm-file-truncated",
+        "route --osm-file m.osm.pbf --radius 10 --cost 10",
+        {"m.osm.pbf": _copy("osm/aguascalientes.osm.pbf", truncate=500)},
+    ),
+    case("files", "sweep-design-missing", "sweep nope.toml --out s"),
+    case("files", "sweep-design-empty", "sweep d.toml --out s", {"d.toml": _text("")}),
+    case("files", "sweep-design-not-toml", "sweep d.toml --out s", {"d.toml": _text("[[[ x")}),
+    case("files", "analyze-missing", "analyze nope --out r"),
+    case("files", "analyze-empty-dir", "analyze s --out r", {"s": _mkdir()}),
+    case("files", "analyze-not-a-sweep", "analyze s --out r", {"s": _mkdir("notes.txt")}),
+    case("files", "analyze-corrupt-chunk", "analyze s --out r", {"s": _sweep("truncate")}),
+    case(
+        "files",
+        "analyze-missing-chunk",
+        "analyze s --out r",
+        {"s": _sweep("delete")},
+        match="incomplete: 6 of 24 trials missing in 1 chunk",
+    ),
+    case(
+        "outputs",
+        "route-out-is-obstacles",
+        "route --obstacles o.gpkg --out o.gpkg",
+        {"o.gpkg": _copy_obstacles},
+        match="is the input of --obstacles",
+    ),
+    # outputs (wrong suffix, missing parent, directory, same path as an input)
+    case("outputs", "route-out-suffix", "route --out o.txt"),
+    case("outputs", "route-out-missing-parent", "route --out nodir/o.gpkg"),
+    case("outputs", "route-out-directory", "route --out o.gpkg", {"o.gpkg": _mkdir()}),
+    case("outputs", "route-png-suffix", "route --png o.jpg"),
+    case("outputs", "route-table-suffix", "route --reps 2 --table t.txt"),
+    case("outputs", "sample-out-suffix", "sample --out o.txt"),
+    case("outputs", "sample-out-missing-parent", "sample --out nodir/o.gpkg"),
+    case(
+        "outputs",
+        "sample-out-is-window-file",
+        "sample --window-file w.gpkg --radius 4.5 --cost 5 --out w.gpkg",
+        {"w.gpkg": _polygons(SQUARE)},
+        match="is the input of --window-file",
+    ),
+    case("outputs", "sweep-out-is-design", "sweep d.toml --out d.toml", DESIGN),
+    case(
+        "outputs",
+        "sweep-out-non-empty-dir",
+        "sweep d.toml --out s",
+        {**DESIGN, "s": _mkdir("notes.txt")},
+    ),
+    case("outputs", "sweep-out-missing-parent", "sweep d.toml --out nodir/s", DESIGN),
+    case(
+        "outputs",
+        "sweep-rerun-different-design",
+        "sweep d.toml --out s",
+        {"d.toml": _design(), "s": _sweep()},
+        match="different design|started",
+    ),
+    # designs (every section, the network part validated before anything is written)
+    case(
+        "designs",
+        "design-window-outside",
+        "sweep d.toml --out s",
+        {"d.toml": _design(window="window = [200.0, 200.0, 300.0, 300.0]")},
+        match="extent",
+    ),
+    case(
+        "designs",
+        "design-source-off-lattice",
+        "sweep d.toml --out s",
+        {"d.toml": _design(source="source = [10.5, 20.0]")},
+        match="lattice point",
+    ),
+    case(
+        "designs",
+        "design-size-zero",
+        "sweep d.toml --out s",
+        {"d.toml": _design(size="size = 0")},
+    ),
+    case(
+        "designs",
+        "design-unknown-pattern",
+        "sweep d.toml --out s",
+        {"d.toml": _design(pattern='pattern = "nope"')},
+    ),
+    case(
+        "designs",
+        "design-replications-zero",
+        "sweep d.toml --out s",
+        {"d.toml": _design(replications="replications = 0")},
+    ),
+    case(
+        "designs",
+        "design-seed-negative",
+        "sweep d.toml --out s",
+        {"d.toml": _design(seed="seed = -1")},
+    ),
+    case(
+        "designs",
+        "design-grid-negative-n",
+        "sweep d.toml --out s",
+        {"d.toml": _design(n_false="n_false = [-4]")},
+    ),
+    case(
+        "designs",
+        "design-window-on-dry-run",
+        "sweep d.toml --dry-run",
+        {"d.toml": _design(window="window = [200.0, 200.0, 300.0, 300.0]")},
+        match="extent",
+    ),
+    # schedulers
+    case(
+        "schedulers",
+        "scheduler-not-a-url",
+        "sweep d.toml --out s --backend dask --scheduler notaurl",
+        DESIGN,
+        match="tcp://host:port",
+    ),
+    case(
+        "schedulers",
+        "scheduler-bad-port",
+        "sweep d.toml --out s --backend dask --scheduler tcp://localhost:99999",
+        DESIGN,
+        match="tcp://host:port",
+    ),
+    case(
+        "schedulers",
+        "scheduler-unreachable",
+        "sweep d.toml --out s --backend dask --scheduler tcp://127.0.0.1:9",
+        DESIGN,
+        match="cannot connect",
+    ),
+]
+
+
+def _snapshot(root: Path) -> dict[str, str]:
+    """Every path under ``root``: a file's sha256, or ``dir``."""
+    out = {}
+    for p in sorted(root.rglob("*")):
+        rel = str(p.relative_to(root))
+        out[rel] = "dir" if p.is_dir() else hashlib.sha256(p.read_bytes()).hexdigest()
+    return out
+
+
+def test_the_corpus_is_large_and_named_uniquely():
+    ids = [c.id for c in CASES]
+    assert len(ids) == len(set(ids))
+    assert len(CASES) >= 80
+
+
+@pytest.mark.parametrize("c", CASES, ids=[c.id for c in CASES])
+def test_bad_input_is_one_line_and_touches_nothing(c, tmp_path, monkeypatch, capsys, sweep_dir):
+    for name, make in c.files.items():
+        if getattr(make, "needs_sweep", False):
+            make(tmp_path / name, source=sweep_dir)
+        else:
+            make(tmp_path / name)
+    monkeypatch.chdir(tmp_path)
+    before = _snapshot(tmp_path)
+    capsys.readouterr()
+    code = main(list(c.argv))
+    out, err = capsys.readouterr()
+    lines = err.splitlines()
+    assert code == 2, err
+    assert len(lines) == 1, err
+    assert lines[0].startswith("oopgis: error:"), err
+    assert "Traceback" not in err
+    assert re.search(c.match, lines[0]), lines[0]
+    assert _snapshot(tmp_path) == before
