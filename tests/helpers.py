@@ -38,3 +38,26 @@ def run_with_both_outcomes(crs=None):
         if trav.event_true.any() and (~trav.event_true).any():
             return sc, field, trav
     pytest.fail("no seed in 0..199 gives a traversal with both disambiguation outcomes")
+
+
+# -- executed notebooks ---------------------------------------------------------------------------
+def code_cells(nb) -> dict:
+    """The notebook's code cells by cell id."""
+    return {c.get("id"): c for c in nb.cells if c.cell_type == "code"}
+
+
+def png_count(cell) -> int:
+    """How many ``image/png`` outputs a cell holds."""
+    return sum("image/png" in o.get("data", {}) for o in cell.get("outputs", []))
+
+
+def check_figures(nb, figure_cells: dict, name: str) -> None:
+    """Fail unless each figure cell holds at least its count of PNGs and no cell errored."""
+    cells = code_cells(nb)
+    for cell_id, least in figure_cells.items():
+        assert cell_id in cells, f"figure cell {cell_id!r} is missing from {name}"
+        n = png_count(cells[cell_id])
+        assert n >= least, f"cell {cell_id!r} shows {n} figure(s), expected at least {least}"
+    errors = [o for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", [])
+              if o.output_type == "error"]  # fmt: skip
+    assert not errors, errors

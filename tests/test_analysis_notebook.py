@@ -12,6 +12,7 @@ import hashlib
 from pathlib import Path
 
 import pytest
+from helpers import check_figures, code_cells, png_count
 
 nbformat = pytest.importorskip("nbformat")
 nbclient = pytest.importorskip("nbclient")
@@ -22,31 +23,9 @@ NOTEBOOK = Path(__file__).resolve().parents[1] / "notebooks" / "lattice_study.ip
 FIGURE_CELLS = {"report-figures": 8, "route-example": 1}
 
 
-def _code_cells(nb) -> dict:
-    return {c.get("id"): c for c in nb.cells if c.cell_type == "code"}
-
-
-def _pngs(cell) -> int:
-    return sum("image/png" in o.get("data", {}) for o in cell.get("outputs", []))
-
-
-def _errors(nb) -> list:
-    return [o for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", [])
-            if o.output_type == "error"]  # fmt: skip
-
-
-def _check_figures(nb) -> None:
-    cells = _code_cells(nb)
-    for cell_id, least in FIGURE_CELLS.items():
-        assert cell_id in cells, f"figure cell {cell_id!r} is missing from {NOTEBOOK.name}"
-        n = _pngs(cells[cell_id])
-        assert n >= least, f"cell {cell_id!r} shows {n} figure(s), expected at least {least}"
-    assert not _errors(nb)
-
-
 def test_lattice_study_notebook_is_committed_with_outputs():
     nb = nbformat.read(NOTEBOOK, as_version=4)
-    _check_figures(nb)
+    check_figures(nb, FIGURE_CELLS, NOTEBOOK.name)
     counts = [c.execution_count for c in nb.cells if c.cell_type == "code"]
     assert counts == list(range(1, len(counts) + 1)), "not executed top to bottom"
     source = "\n".join(c.source for c in nb.cells)
@@ -70,14 +49,14 @@ def test_lattice_study_notebook_executes(tmp_path, monkeypatch):
         nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(cwd)}}
     )
     client.execute()
-    _check_figures(nb)
+    check_figures(nb, FIGURE_CELLS, NOTEBOOK.name)
 
     report = out / "report"
     html = (report / "report.html").read_text(encoding="utf-8")
     pngs = list((report / "figures").glob("*.png"))
     assert len(pngs) >= 8 and all(f"figures/{p.name}" in html for p in pngs)
     # every figure of the report is shown in the notebook
-    assert _pngs(_code_cells(nb)["report-figures"]) == len(pngs)
+    assert png_count(code_cells(nb)["report-figures"]) == len(pngs)
     assert (out / "route_example.png").stat().st_size > 0
     text = (report / "tables" / "findings.csv").read_text(encoding="utf-8")
     assert "true share" in text and "regular" in text

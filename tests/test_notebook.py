@@ -11,7 +11,7 @@ import hashlib
 from pathlib import Path
 
 import pytest
-from helpers import data_file
+from helpers import check_figures, data_file
 
 nbformat = pytest.importorskip("nbformat")
 nbclient = pytest.importorskip("nbclient")
@@ -20,27 +20,6 @@ NOTEBOOK = Path(__file__).resolve().parents[1] / "notebooks" / "case_studies.ipy
 
 #: Code cells (by cell id) that draw figures → the fewest ``image/png`` outputs each must hold.
 FIGURE_CELLS = {"aguascalientes-map": 1, "mobile-bay-map": 1}
-
-
-def _code_cells(nb) -> dict:
-    return {c.get("id"): c for c in nb.cells if c.cell_type == "code"}
-
-
-def _pngs(cell) -> int:
-    return sum("image/png" in o.get("data", {}) for o in cell.get("outputs", []))
-
-
-def _errors(nb) -> list:
-    return [o for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", [])
-            if o.output_type == "error"]  # fmt: skip
-
-
-def _check_figures(nb) -> None:
-    cells = _code_cells(nb)
-    for cell_id, least in FIGURE_CELLS.items():
-        assert cell_id in cells, f"figure cell {cell_id!r} is missing from {NOTEBOOK.name}"
-        assert _pngs(cells[cell_id]) >= least, f"cell {cell_id!r} shows no figure"
-    assert not _errors(nb)
 
 
 def _text(nb) -> str:
@@ -54,7 +33,7 @@ def _text(nb) -> str:
 
 def test_case_studies_notebook_is_committed_with_outputs():
     nb = nbformat.read(NOTEBOOK, as_version=4)
-    _check_figures(nb)
+    check_figures(nb, FIGURE_CELLS, NOTEBOOK.name)
     counts = [c.execution_count for c in nb.cells if c.cell_type == "code"]
     assert counts == list(range(1, len(counts) + 1)), "not executed top to bottom"
     source = "\n".join(c.source for c in nb.cells)
@@ -80,7 +59,7 @@ def test_case_studies_notebook_executes(tmp_path, monkeypatch):
         nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(cwd)}}
     )
     client.execute()
-    _check_figures(nb)
+    check_figures(nb, FIGURE_CELLS, NOTEBOOK.name)
     text = _text(nb)
     assert "aguascalientes-downtown" in text and "mobile-bay-minefield" in text
     assert "reached" in text
