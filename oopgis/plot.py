@@ -289,13 +289,7 @@ def _set_labels(
     )
     ax.set_title(f"{head}\n{stats}", fontsize=10)
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
-    if network.crs is None:
-        ax.set_xlabel("x (local frame)")
-        ax.set_ylabel("y (local frame)")
-    else:
-        unit = network.crs.axis_info[0].unit_name if network.crs.axis_info else ""
-        ax.set_xlabel(f"x ({unit})" if unit else "x")
-        ax.set_ylabel(f"y ({unit})" if unit else "y")
+    _set_axis_units(ax, network.crs)
 
 
 @overload
