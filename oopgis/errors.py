@@ -16,6 +16,7 @@ __all__ = [
     "HardCoreWarning",
     "InputFileError",
     "InvalidParameterError",
+    "MemoryLimitError",
     "NetworkError",
     "ObstacleError",
     "OopgisError",
@@ -76,6 +77,10 @@ class SourceUnavailableError(OopgisError, OSError):
 
 class ExecutionError(OopgisError, OSError):
     """A computation could not finish: worker processes keep dying, a scheduler is lost."""
+
+
+class MemoryLimitError(OopgisError, ValueError):
+    """A request would need more memory than the limit allows (estimated before any work)."""
 
 
 class OopgisWarning(UserWarning):

@@ -757,6 +757,10 @@ class Network:
 
     def nearest_node(self, x: float, y: float) -> tuple[int, float]:
         """Return the index of the node nearest to ``(x, y)`` and its distance (network units)."""
+        if not (np.isfinite(x) and np.isfinite(y)):
+            # argmin over NaN distances would silently answer node 0
+            msg = f"point ({x}, {y}) must have finite coordinates"
+            raise NetworkError(msg)
         d = np.hypot(self.xy[:, 0] - x, self.xy[:, 1] - y)
         i = int(np.argmin(d))
         return i, float(d[i])

@@ -97,6 +97,9 @@ class ObstacleField:
         p = _broadcast("p", self.p, k)
         cost = _broadcast("cost", self.cost, k)
         truth = np.asarray(self.truth)
+        if truth.ndim == 0 and truth.dtype != bool and truth.item() not in (0, 1):
+            msg = f"truth must be boolean (or 0/1), got {truth.item()!r}"
+            raise ObstacleError(msg)
         truth = np.full(k, bool(truth)) if truth.ndim == 0 else truth.reshape(-1)
         if len(truth) != k:
             msg = f"truth has {len(truth)} values for {k} obstacles"
@@ -694,6 +697,12 @@ def sample_field(
     """
     if not isinstance(rng, np.random.Generator):
         msg = f"rng must be a numpy.random.Generator, got {type(rng).__name__}"
+        raise InvalidParameterError(msg)
+    if not isinstance(composition, Composition):
+        msg = f"composition must be a Composition, got {type(composition).__name__}"
+        raise InvalidParameterError(msg)
+    if not isinstance(window, Window):
+        msg = f"window must be a Window, got {type(window).__name__}"
         raise InvalidParameterError(msg)
     sensor = sensor or SensorModel()
     centers, truth, diag = composition.sample_centers(window, rng)

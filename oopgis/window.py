@@ -124,7 +124,7 @@ class Window:
         return cls(geometry, crs=crs)
 
     @classmethod
-    def from_gdf(cls, gdf: Any, *, to_crs: Any = None) -> Window:
+    def from_gdf(cls, gdf: Any, *, to_crs: Any = None, make_valid: bool = False) -> Window:
         """Build the window of the union of the polygons of a GeoDataFrame or GeoSeries.
 
         The same rules as :meth:`from_file`: in ``to_crs`` when given, else in the frame's CRS,
@@ -136,6 +136,9 @@ class Window:
             Polygons (other geometry types are ignored).
         to_crs : pyproj.CRS-like, optional
             Target (projected) CRS, e.g. the network's.
+        make_valid : bool
+            Repair invalid polygons with ``shapely.make_valid``. Default: refuse them with the
+            GEOS reason, as :meth:`from_file` does.
 
         Returns
         -------
@@ -144,7 +147,8 @@ class Window:
         Raises
         ------
         oopgis.errors.WindowError
-            Not a GeoDataFrame or GeoSeries, or no polygon in it.
+            Not a GeoDataFrame or GeoSeries, no polygon in it, or an invalid polygon (without
+            ``make_valid``).
         oopgis.errors.CRSError
             A geographic ``to_crs``, or a ``to_crs`` for a frame that declares no CRS.
         """
@@ -152,7 +156,12 @@ class Window:
             msg = f"gdf must be a geopandas GeoDataFrame or GeoSeries, got {type(gdf).__name__}"
             raise WindowError(msg)
         return _from_polygons(
-            gdf.geometry, as_crs(gdf.crs), to_crs, "the GeoDataFrame", WindowError
+            gdf.geometry,
+            as_crs(gdf.crs),
+            to_crs,
+            "the GeoDataFrame",
+            WindowError,
+            make_valid=make_valid,
         )
 
     @classmethod
@@ -440,7 +449,7 @@ def _from_polygons(
     what: str,
     error: type[Exception],
     *,
-    make_valid: bool = True,
+    make_valid: bool,
 ) -> Window:
     """Window of the union of polygons in ``src``: in ``to_crs``, ``src`` or local UTM."""
     geom = _union_polygons(geoms, what, error, make_valid=make_valid)

@@ -16,11 +16,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import geopandas as gpd
+import numpy as np
 import pytest
 import shapely
 from helpers import data_file
 
 from oopgis.cli import main
+from oopgis.errors import OopgisError
 from oopgis.experiment import run_sweep
 
 # -- input files -----------------------------------------------------------------------------------
@@ -95,6 +97,20 @@ def _mkdir(*names: str) -> Callable[[Path], None]:
 def _copy_obstacles(path: Path) -> None:
     """An obstacles GeoPackage written by ``oopgis sample`` (the paper's window)."""
     assert main(["sample", "--out", str(path), "--n", "5"]) == 0
+
+
+def _obstacle_layer(**values: float) -> Callable[[Path], None]:
+    """A maker of a one-disk obstacles layer with the given field values."""
+
+    def make(path: Path) -> None:
+        row = {"x": 50.0, "y": 50.0, "radius": 4.5, "truth": 1, "p": 0.5, "cost": 5.0, **values}
+        with warnings.catch_warnings():  # the lattice's local frame: no CRS
+            warnings.filterwarnings("ignore", "'crs' was not provided", UserWarning)
+            gpd.GeoDataFrame(
+                {k: [v] for k, v in row.items()}, geometry=[shapely.Point(50, 50).buffer(4.5)]
+            ).to_file(path, layer="obstacles", driver="GPKG")
+
+    return make
 
 
 BOWTIE = shapely.Polygon([(10, 10), (90, 90), (90, 10), (10, 90)])
@@ -408,6 +424,108 @@ CASES = [
         {"d.toml": _design(window="window = [200.0, 200.0, 300.0, 300.0]")},
         match="extent",
     ),
+    # designs: every section, non-finite values included (TOML has nan and inf)
+    case(
+        "designs",
+        "design-grid-nan",
+        "sweep d.toml --out s",
+        {"d.toml": _design(d="d = [nan]")},
+        match="finite",
+    ),
+    case(
+        "designs",
+        "design-grid-inf",
+        "sweep d.toml --out s",
+        {"d.toml": _design(d="d = [inf]")},
+        match="finite",
+    ),
+    case(
+        "designs",
+        "design-source-nan",
+        "sweep d.toml --out s",
+        {"d.toml": _design(source="source = [nan, 20.0]")},
+        match="finite",
+    ),
+    case(
+        "designs",
+        "design-window-inf",
+        "sweep d.toml --out s",
+        {"d.toml": _design(window="window = [2.0, 2.0, inf, 18.0]")},
+        match="finite",
+    ),
+    case(
+        "designs",
+        "design-latin1",
+        "sweep d.toml --out s",
+        {"d.toml": _text(GOOD_DESIGN.replace('"tiny"', '"t\xe9ny"').encode("latin-1"))},
+        match="UTF-8",
+    ),
+    case(
+        "designs",
+        "design-beta-scalar",
+        "sweep d.toml --out s",
+        {"d.toml": _text(GOOD_DESIGN + "[obstacles]\ntrue_beta = 3\n")},
+        match="true_beta",
+    ),
+    case(
+        "designs",
+        "design-lattice-too-big",
+        "sweep d.toml --out s --max-memory 1G",
+        {"d.toml": _design(size="size = 5000")},
+        match="needs about .* over the limit of 1.0 GiB",
+    ),
+    # memory: estimated before building, refused with the estimate and the limit
+    case(
+        "memory",
+        "route-size-over-limit",
+        "route --size 3000 --max-memory 4G",
+        match="3000 x 3000 lattice needs about 7.8 GiB .* limit of 4.0 GiB",
+    ),
+    case(
+        "memory",
+        "route-size-absurd",
+        "route --size 100000",
+        match="needs about .* GiB",
+    ),
+    case("memory", "route-reps-huge", "route --reps 1000000000", match="at most|between 1 and"),
+    case("memory", "route-max-memory-text", "route --max-memory lots", match="--max-memory"),
+    case("memory", "route-max-memory-zero", "route --max-memory 0", match="--max-memory"),
+    case(
+        "memory",
+        "sweep-max-memory-negative",
+        "sweep d.toml --out s --max-memory -5G",
+        DESIGN,
+        match="--max-memory",
+    ),
+    # obstacle files with non-finite or out-of-range fields
+    case(
+        "files",
+        "obstacles-nan-centre",
+        "route --obstacles o.gpkg",
+        {"o.gpkg": _obstacle_layer(x=float("nan"))},
+        match="empty \\(NULL\\)|finite",  # GeoPackage stores NaN as NULL
+    ),
+    case(
+        "files",
+        "obstacles-inf-radius",
+        "route --obstacles o.gpkg",
+        {"o.gpkg": _obstacle_layer(radius=float("inf"))},
+        match="radius",
+    ),
+    case(
+        "files",
+        "obstacles-mark-above-one",
+        "route --obstacles o.gpkg",
+        {"o.gpkg": _obstacle_layer(p=1.5)},
+        match="marks p",
+    ),
+    case(
+        "files",
+        "obstacles-negative-cost",
+        "route --obstacles o.gpkg",
+        {"o.gpkg": _obstacle_layer(cost=-1.0)},
+        match="cost",
+    ),
     # schedulers
     case(
         "schedulers",
@@ -467,3 +585,169 @@ def test_bad_input_is_one_line_and_touches_nothing(c, tmp_path, monkeypatch, cap
     assert "Traceback" not in err
     assert re.search(c.match, lines[0]), lines[0]
     assert _snapshot(tmp_path) == before
+
+
+# -- the Python API --------------------------------------------------------------------------------
+
+NAN, INF = float("nan"), float("inf")
+
+
+def _api_cases() -> list[tuple[str, Callable[[Path], object], type, str]]:
+    """``(id, call(tmp_path), exception, pattern)``: each call must raise that exception."""
+    import geopandas as gpd
+
+    import oopgis as og
+    from oopgis import io
+    from oopgis._memory import parse_size
+    from oopgis.errors import (
+        CRSError,
+        DesignError,
+        InputFileError,
+        InvalidParameterError,
+        MemoryLimitError,
+        NetworkError,
+        ObstacleError,
+        OutputError,
+        WindowError,
+    )
+    from oopgis.experiment import load_design
+    from oopgis.experiment.design import Design
+
+    good = {
+        "pattern": "strauss",
+        "composition": "false",
+        "replications": 2,
+        "seed": 1,
+        "grid": {"n_false": [4], "d": [3.0], "gamma": [0.0]},
+    }
+
+    def design(**kw):
+        return lambda _: Design.from_dict({**good, **kw})
+
+    def field(**kw):
+        base = {"centers": [[1.0, 2.0]], "radius": 1.0, "truth": True, "p": 0.5, "cost": 1.0}
+        return lambda _: og.ObstacleField(**{**base, **kw})
+
+    rng = np.random.default_rng(0)
+    win = og.Window.rectangle(0, 0, 10, 10)
+    return [
+        ("lattice-nan-spacing", lambda _: og.lattice(11, spacing=NAN), NetworkError, "spacing"),
+        ("lattice-inf-origin", lambda _: og.lattice(11, origin=(INF, 0)), NetworkError, "finite"),
+        (
+            "lattice-over-memory",
+            lambda _: og.lattice(3000, max_memory=2**30),
+            MemoryLimitError,
+            "3000 x 3000",
+        ),
+        (
+            "scenario-size-over-memory",
+            lambda _: og.paper_scenario(size=200_000),
+            MemoryLimitError,
+            "needs about",
+        ),
+        (
+            "scenario-window-outside",
+            lambda _: og.paper_scenario(window=(200, 200, 300, 300)),
+            WindowError,
+            "extent",
+        ),
+        (
+            "scenario-source-nan",
+            lambda _: og.paper_scenario(source=(NAN, 1)),
+            OopgisError,
+            "finite|lattice",
+        ),
+        ("strauss-nan-d", lambda _: og.Strauss(10, NAN, 0.5), InvalidParameterError, "finite"),
+        (
+            "strauss-gamma-above-one",
+            lambda _: og.Strauss(10, 2.0, 1.5),
+            InvalidParameterError,
+            "gamma",
+        ),
+        (
+            "matern-inf-kappa",
+            lambda _: og.MaternCluster(kappa=INF, r0=5, mu=2),
+            InvalidParameterError,
+            "finite",
+        ),
+        ("poisson-negative", lambda _: og.Poisson(-1.0), InvalidParameterError, "intensity"),
+        ("uniform-negative", lambda _: og.Uniform(-3), InvalidParameterError, "n"),
+        (
+            "sample-no-generator",
+            lambda _: og.Uniform(3).sample(win, 42),
+            InvalidParameterError,
+            "Generator",
+        ),
+        ("window-nan", lambda _: og.Window.rectangle(0, 0, NAN, 10), WindowError, "bounds"),
+        ("window-inf", lambda _: og.Window.rectangle(0, 0, INF, 10), WindowError, "finite|bounds"),
+        (
+            "window-bowtie",
+            lambda _: og.Window.from_geometry(BOWTIE),
+            WindowError,
+            "Self-intersection",
+        ),
+        (
+            "window-gdf-bowtie",
+            lambda _: og.Window.from_gdf(gpd.GeoSeries([BOWTIE])),
+            WindowError,
+            "Self-intersection",
+        ),
+        (
+            "window-geographic",
+            lambda _: og.Window.rectangle(0, 0, 1, 1, crs="EPSG:4326"),
+            CRSError,
+            "geographic",
+        ),
+        ("field-nan-centre", field(centers=[[NAN, 1.0]]), ObstacleError, "finite"),
+        ("field-inf-radius", field(radius=INF), ObstacleError, "radius"),
+        ("field-mark-nan", field(p=NAN), ObstacleError, "marks p"),
+        ("field-negative-cost", field(cost=-1.0), ObstacleError, "cost"),
+        ("field-truth-two", field(truth=2), ObstacleError, "truth"),
+        (
+            "sensor-beta-nan",
+            lambda _: og.SensorModel(true_beta=(NAN, 2)),
+            OopgisError,
+            "beta|finite",
+        ),
+        ("design-grid-nan", design(grid={"n_false": [4], "d": [NAN]}), DesignError, "finite"),
+        ("design-beta-scalar", design(obstacles={"true_beta": 3}), DesignError, "true_beta"),
+        ("design-network-nan", design(network={"source": [NAN, 1.0]}), DesignError, "finite"),
+        ("design-spacing-inf", design(network={"spacing": INF}), DesignError, "finite"),
+        ("design-missing-file", lambda t: load_design(t / "nope.toml"), DesignError, "nope"),
+        (
+            "read-obstacles-missing",
+            lambda t: io.read_obstacles(t / "nope.gpkg"),
+            InputFileError,
+            "nope",
+        ),
+        (
+            "write-gpkg-missing-folder",
+            lambda t: io.write_obstacles(t / "no" / "o.gpkg", field=og.ObstacleField.empty()),
+            OutputError,
+            "does not exist",
+        ),
+        ("size-text", lambda _: parse_size("lots"), InvalidParameterError, "size"),
+        ("size-zero", lambda _: parse_size("0G"), InvalidParameterError, "positive"),
+        (
+            "sample-no-composition",
+            lambda _: og.sample_field(win, None, rng),
+            OopgisError,
+            "composition",
+        ),
+    ]
+
+
+API_CASES = _api_cases()
+
+
+@pytest.mark.parametrize("cid, call, exc, pattern", API_CASES, ids=[c[0] for c in API_CASES])
+def test_python_api_refuses_bad_input(cid, call, exc, pattern, tmp_path):
+    before = _snapshot(tmp_path)
+    with pytest.raises(exc, match=pattern):
+        call(tmp_path)
+    assert _snapshot(tmp_path) == before
+
+
+def test_the_api_corpus_is_named_uniquely():
+    ids = [c[0] for c in API_CASES]
+    assert len(ids) == len(set(ids)) and len(ids) >= 30

@@ -14,7 +14,13 @@ import pytest
 import shapely
 
 import oopgis as og
-from oopgis.errors import CRSError, InvalidParameterError, NetworkError, OopgisError
+from oopgis.errors import (
+    CRSError,
+    InvalidParameterError,
+    MemoryLimitError,
+    NetworkError,
+    OopgisError,
+)
 
 SQRT2 = math.sqrt(2.0)
 
@@ -303,7 +309,7 @@ def test_from_arrays_rejects_bad_input(kwargs, exc, words):
         ((3, -1), {}, NetworkError, "ny must be a positive integer"),
         ((3,), {"spacing": 0.0}, NetworkError, "spacing"),
         ((3,), {"spacing": np.nan}, NetworkError, "spacing"),
-        ((100_000,), {}, NetworkError, "too large"),
+        ((100_000,), {}, MemoryLimitError, "100000 x 100000 lattice needs about"),
         ((3,), {"crs": "EPSG:4326"}, CRSError, "geographic"),
     ],
 )

@@ -268,8 +268,8 @@ class Design:
         obs = {
             "radius": ob.radius,
             "cost": ob.cost,
-            "true_beta": list(ob.true_beta),
-            "false_beta": list(ob.false_beta),
+            "true_beta": _listify(ob.true_beta),
+            "false_beta": _listify(ob.false_beta),
         }
         if ob.radii is not None or ob.costs is not None:
             obs.update(radii=_listify(ob.radii), costs=_listify(ob.costs))
@@ -561,15 +561,19 @@ def _check_network(net: Any) -> dict:
     for key, n in (("source", 2), ("target", 2), ("window", 4)):
         if key in net:
             v = net[key]
-            if not isinstance(v, (list, tuple)) or len(v) != n or not all(_is_real(x) for x in v):
-                raise _fail(f"network.{key}", f"must be a list of {n} numbers, got {v!r}")
+            if (
+                not isinstance(v, (list, tuple))
+                or len(v) != n
+                or not all(_is_real(x) and math.isfinite(x) for x in v)
+            ):
+                raise _fail(f"network.{key}", f"must be a list of {n} finite numbers, got {v!r}")
             net[key] = tuple(float(x) for x in v)
     if "size" in net and (not _is_int(net["size"]) or net["size"] < 2):
         raise _fail("network.size", f"must be an integer >= 2, got {net['size']!r}")
     for key in ("spacing", "penalty_factor"):
         if key in net:
-            if not _is_real(net[key]) or not net[key] >= 0:
-                raise _fail(f"network.{key}", f"must be a number >= 0, got {net[key]!r}")
+            if not _is_real(net[key]) or not 0 <= net[key] < math.inf:
+                raise _fail(f"network.{key}", f"must be a finite number >= 0, got {net[key]!r}")
             net[key] = float(net[key])
     return net
 
@@ -606,6 +610,9 @@ def load_design(path: str | os.PathLike) -> Design:
         data = tomllib.loads(p.read_text(encoding="utf-8"))
     except OSError as exc:
         msg = f"cannot read design {p}: {exc.strerror or exc}"
+        raise DesignError(msg) from None
+    except UnicodeDecodeError as exc:
+        msg = f"design {p} is not UTF-8 text (byte {exc.start}): TOML files must be UTF-8"
         raise DesignError(msg) from None
     except tomllib.TOMLDecodeError as exc:
         msg = f"design {p} is not valid TOML: {exc}"

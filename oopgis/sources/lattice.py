@@ -7,12 +7,39 @@ from typing import Any
 import numpy as np
 
 from .. import _validate
+from .._memory import check_memory
 from ..errors import InvalidParameterError, NetworkError
 from ..network import Network
 
 __all__ = [
     "lattice",
+    "lattice_memory",
 ]
+
+# Peak bytes per node of building an 8-adjacency lattice and routing RD on it (measured with
+# `oopgis route --size 501/1001`: 710-810 B per node), rounded up; 4-adjacency has half the
+# edges.
+_BYTES_PER_NODE = {True: 900, False: 550}
+_BASE_BYTES = 300 * 2**20  # the interpreter, numpy, numba and the compiled kernels
+
+
+def lattice_memory(nx: int, ny: int | None = None, *, diagonal: bool = True) -> int:
+    """Estimate the peak memory (bytes) of building an ``nx`` x ``ny`` lattice and routing on it.
+
+    Parameters
+    ----------
+    nx, ny : int
+        Columns and rows (``ny`` defaults to ``nx``).
+    diagonal : bool
+        8-adjacency (else 4).
+
+    Returns
+    -------
+    int
+        Bytes, including the process's own baseline (about 300 MiB).
+    """
+    ny = nx if ny is None else ny
+    return _BASE_BYTES + _BYTES_PER_NODE[bool(diagonal)] * int(nx) * int(ny)
 
 
 def lattice(
@@ -23,6 +50,7 @@ def lattice(
     origin: tuple[float, float] = (0.0, 0.0),
     diagonal: bool = True,
     crs: Any = None,
+    max_memory: int | None = None,
 ) -> Network:
     """Build a rectangular lattice network (paper §2.2).
 
@@ -42,10 +70,21 @@ def lattice(
         Include diagonal edges (8-adjacency); False gives 4-adjacency.
     crs : pyproj.CRS-like, optional
         Projected CRS to place the lattice in; default a local Cartesian frame.
+    max_memory : int, optional
+        Memory limit in bytes for building and routing on the lattice (estimated by
+        :func:`lattice_memory` before anything is allocated); default
+        ``$OOPGIS_MAX_MEMORY`` or half the physical memory.
 
     Returns
     -------
     Network
+
+    Raises
+    ------
+    oopgis.errors.NetworkError
+        Non-positive sizes or spacing, non-finite origin.
+    oopgis.errors.MemoryLimitError
+        The estimate exceeds the memory limit (a 3000 x 3000 lattice needs about 7.8 GiB).
     """
     ny = nx if ny is None else ny
     for name, v in (("nx", nx), ("ny", ny)):
@@ -57,9 +96,9 @@ def lattice(
             msg = f"{name} must be a positive integer, got {v!r}"
             raise NetworkError(msg)
     nx, ny = int(nx), int(ny)
-    if nx * ny > 50_000_000:
-        msg = f"lattice of {nx} x {ny} nodes is too large"
-        raise NetworkError(msg)
+    check_memory(
+        f"a {nx} x {ny} lattice", lattice_memory(nx, ny, diagonal=diagonal), limit=max_memory
+    )
     spacing = _validate.real("spacing", spacing, positive=True, error=NetworkError)
     ii, jj = np.meshgrid(np.arange(nx), np.arange(ny))
     xy = np.column_stack([ii.ravel(), jj.ravel()]).astype(np.float64) * spacing

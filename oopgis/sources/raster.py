@@ -10,8 +10,10 @@ import numpy as np
 import pyproj
 
 from .._crs import as_crs, metric_target, utm_crs_for
+from .._memory import check_memory
 from ..errors import CRSError, InputFileError, InvalidParameterError, NetworkError
 from ..network import Network
+from .lattice import lattice_memory
 
 __all__ = [
     "MAX_CELLS",
@@ -116,6 +118,11 @@ def network_from_raster(
         msg = f"raster {str(path)!r} has no passable cell ({rule}, nodata excluded)"
         raise NetworkError(msg)
 
+    n_cells = int(np.count_nonzero(mask))
+    # a grid of water cells costs what a lattice of as many nodes does (8-adjacency)
+    check_memory(
+        f"the {n_cells:,} passable cells of raster {str(path)!r}", lattice_memory(n_cells, 1)
+    )
     height, width = mask.shape
     rows, cols = np.nonzero(mask)
     cell_id = rows.astype(np.int64) * width + cols
