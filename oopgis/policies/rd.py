@@ -191,23 +191,24 @@ def _grow(a, n):
 
 @njit(cache=True)
 def _rd_lattice(nx, ny, diagonal, spacing, indptr, indices, adj_edge, xy, length, eu, coords,
-                offsets, centers, radius, p, cost, truth, s, t, factor, heur, sense):  # fmt: skip
+                offsets, centers, radius, p, cost, truth, s, t, factor, heur, sense,
+                ws):  # fmt: skip
     """Lattice fast path in one compiled call: analytic incidence, then the RD walk."""
     pair_e, pair_o = lattice_incidence(xy, nx, ny, diagonal, spacing, centers, radius)
     return _rd_kernel(indptr, indices, adj_edge, xy, length, eu, coords, offsets, pair_e, pair_o,
-                      centers, radius, p, cost, truth, s, t, factor, heur, sense)  # fmt: skip
+                      centers, radius, p, cost, truth, s, t, factor, heur, sense, ws)  # fmt: skip
 
 
 @njit(cache=True)
 def _rd_grid(gax, gay, gdx, gdy, gll, gmx, gmy, ghalf, cell_ptr, cell_edges, x0, y0, h, ncx, ncy,
              hm, indptr, indices, adj_edge, xy, length, eu, coords, offsets, centers, radius, p,
-             cost, truth, s, t, factor, heur, sense):  # fmt: skip
+             cost, truth, s, t, factor, heur, sense, ws):  # fmt: skip
     """Straight-edge fast path in one compiled call: grid incidence, then the RD walk."""
     grid = (gax, gay, gdx, gdy, gll, gmx, gmy, ghalf, cell_ptr, cell_edges, x0, y0, h, ncx, ncy,
             hm)  # fmt: skip
     pair_e, pair_o = grid_incidence(*grid, centers, radius)
     return _rd_kernel(indptr, indices, adj_edge, xy, length, eu, coords, offsets, pair_e, pair_o,
-                      centers, radius, p, cost, truth, s, t, factor, heur, sense)  # fmt: skip
+                      centers, radius, p, cost, truth, s, t, factor, heur, sense, ws)  # fmt: skip
 
 
 # One compiled loop on purpose (complexity 26): the walk, the A* search and the sensing share
@@ -215,11 +216,14 @@ def _rd_grid(gax, gay, gdx, gdy, gll, gmx, gmy, ghalf, cell_ptr, cell_edges, x0,
 @njit(cache=True)
 def _rd_kernel(  # noqa: C901
     indptr, indices, adj_edge, xy, length, eu, coords, offsets, pair_e, pair_o,
-    centers, radius, p, cost, truth, s, t, factor, heur, sense):  # fmt: skip
+    centers, radius, p, cost, truth, s, t, factor, heur, sense, ws):  # fmt: skip
     """RD walk over the (edge, disk) pairs ``pair_e``/``pair_o`` (ascending disk id).
 
     ``sense=False`` gives the clairvoyant lower bound (true disks known, nothing sensed).
+    ``ws`` is the network's workspace (:func:`_workspace`): its arrays are reset here, so no
+    call allocates network-sized memory.
     """
+    acc, unres, w, head, hv, g, pred, pred_e, stamp, closed, hk, hn, pos = ws
     n = len(xy)
     k = len(p)
     npairs = len(pair_e)
@@ -232,8 +236,8 @@ def _rd_kernel(  # noqa: C901
     # initial weights accumulated over the pairs, which come in ascending disk id: the same
     # additions in the same order as _weight, so the same floats
     ne = len(length)
-    acc = np.zeros(ne, np.float64)
-    unres = np.zeros(ne, np.int32)  # unresolved disks meeting each edge
+    acc[:] = 0.0
+    unres[:] = 0  # unresolved disks meeting each edge
     obs_ptr = np.zeros(k + 1, np.int64)
     for q in range(npairs):
         e = pair_e[q]
@@ -246,23 +250,16 @@ def _rd_kernel(  # noqa: C901
             unres[e] += 1
     for x in range(k):
         obs_ptr[x + 1] += obs_ptr[x]
-    w = np.empty(ne, np.float64)
     for e in range(ne):
         w[e] = _INF if acc[e] == _INF else length[e] + factor * acc[e]
     # per-edge linked lists (ascending id), built only once a disambiguation needs them
-    head = np.empty(0, np.int64)
+    have_head = False
     nxt = np.empty(0, np.int64)
-    hv = np.empty(n, np.float64)
     for v in range(n):
         hv[v] = _h(xy, v, t, heur)
-    g = np.empty(n, np.float64)
-    pred = np.empty(n, np.int64)
-    pred_e = np.empty(n, np.int64)
-    stamp = np.full(n, -1, np.int64)
-    closed = np.full(n, -1, np.int64)
-    hk = np.empty(n, np.float64)
-    hn = np.empty(n, np.int64)
-    pos = np.full(n, -1, np.int64)
+    stamp[:] = -1
+    closed[:] = -1
+    pos[:] = -1
     path_n = np.empty(64, np.int64)
     path_e = np.empty(64, np.int64)
     walk = np.empty(256, np.int64)
@@ -314,8 +311,9 @@ def _rd_kernel(  # noqa: C901
             best = -1
             bestd = _INF
             if unres[e] > 0:
-                if len(head) == 0:
-                    head = np.full(ne, -1, np.int64)
+                if not have_head:
+                    have_head = True
+                    head[:] = -1
                     nxt = np.empty(npairs, np.int64)
                     for q in range(npairs - 1, -1, -1):
                         nxt[q] = head[pair_e[q]]
@@ -382,6 +380,26 @@ def _edge_tails(network: Network) -> np.ndarray:
     return eu
 
 
+def _workspace(network: Network) -> tuple[np.ndarray, ...]:
+    """Return the network's RD work arrays, allocated once and reset by each compiled call.
+
+    Allocating them per call made the speed depend on the call history: glibc serves these
+    sizes (hundreds of kB) by mmap or from the heap depending on its dynamic threshold, which
+    earlier calls move (measured 1.1 vs 1.4 ms per lattice realization). Sharing is safe: the
+    kernels hold the GIL (no ``nogil``), so two threads never run in the same workspace.
+    """
+    ws = network._cache.get("rd_workspace")
+    if ws is None:
+        n, ne = network.n_nodes, network.n_edges
+        f8, i8 = np.float64, np.int64
+        # acc, unres, w, head (edges); hv, g, pred, pred_e, stamp, closed, hk, hn, pos (nodes)
+        edge = (np.zeros(ne, f8), np.zeros(ne, np.int32), np.empty(ne, f8), np.empty(ne, i8))
+        kinds = (f8, f8, i8, i8, i8, i8, f8, i8, i8)
+        ws = (*edge, *(np.empty(n, k) for k in kinds))
+        network._cache["rd_workspace"] = ws
+    return ws
+
+
 def _check_node(network: Network, name: str, v: int) -> int:
     if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
         msg = f"{name} must be a node index (int), got {v!r}"
@@ -406,7 +424,7 @@ def _run(network, field, source, target, *, penalty_factor, inc, sense, policy) 
     common = (network.indptr, network.indices, network.adj_edge, network.xy, network.length,
               _edge_tails(network), coords, offsets)  # fmt: skip
     obstacles = (field.centers, field.radius, field.p, field.cost, field.truth)
-    tail = (s, t, factor, _HEUR[network.heuristic], sense)
+    tail = (s, t, factor, _HEUR[network.heuristic], sense, _workspace(network))
     if inc is None and network.straight and len(field):
         if network.grid is not None:
             nx_, ny_, diag = network.grid
