@@ -92,7 +92,50 @@ def main() -> None:
                 "reference_cost_agreement": f"{agree}/{len(ref)}",
             }
         )
+    out["call_history"] = _call_history(args.reps)
     print(json.dumps(out, indent=2))
+
+
+_HISTORY = """
+import json, sys, time
+import numpy as np
+import oopgis as og
+from oopgis.experiment import trial_rng
+sc = og.paper_scenario()
+def fields(n, reps, seed):
+    comp = og.Composition.mixed_single(og.Uniform(n), n_true=n // 2)
+    return [og.sample_field(sc.window, comp, trial_rng(seed, n, i)) for i in range(reps)]
+og.reset_disambiguation(sc.network, fields(int(sys.argv[1]), 1, 0)[0], sc.source, sc.target)
+times = []
+for f in fields(100, int(sys.argv[2]), 5):
+    t0 = time.perf_counter()
+    og.reset_disambiguation(sc.network, f, sc.source, sc.target)
+    times.append(time.perf_counter() - t0)
+print(json.dumps(1e3 * float(np.median(times))))
+"""
+
+
+def _call_history(reps: int) -> dict:
+    """Steady-state n = 100 time in fresh processes whose first call had 10 or 100 disks.
+
+    The speed once depended on the first call's size (per-call allocations of network-sized
+    arrays met glibc's moving mmap threshold); the two must agree.
+    """
+    import subprocess
+    import sys
+
+    out = {}
+    for first in (10, 100):
+        res = subprocess.run(
+            [sys.executable, "-c", _HISTORY, str(first), str(reps)],
+            capture_output=True,
+            text=True,
+            check=True,
+        )
+        out[f"median_ms_n100_after_first_call_n{first}"] = json.loads(res.stdout.strip())
+    a, b = out.values()
+    out["ratio"] = max(a, b) / min(a, b)
+    return out
 
 
 if __name__ == "__main__":

@@ -72,6 +72,7 @@ def load_network(
     directed: bool | None = None,
     weight: str = "length",
     speed_field: str | None = None,
+    network_cache: str | Path | None = None,
 ) -> Network:
     """Build a network from exactly one source.
 
@@ -110,6 +111,11 @@ def load_network(
         layers: ``speed_field``). Disambiguation costs are then in the same unit.
     speed_field : str, optional
         Line layers, ``weight="travel_time"``: the features' speeds in km/h.
+    network_cache : str or pathlib.Path, optional
+        A folder caching networks built from files (``osm_file``, ``graphml``, ``lines``,
+        ``raster``), keyed by the file's bytes and these options
+        (:func:`oopgis.sources.cache.cached_network`); online sources use osmnx's own cache
+        (``cache_folder``).
 
     Returns
     -------
@@ -143,6 +149,8 @@ def load_network(
         "directed": directed,
         "weight": weight,
     }
+    if network_cache is not None:
+        return _cached_load(network_cache, given, note, locals())
     if place is not None:
         return osm.network_from_place(place, **online)
     if point is not None:
@@ -183,6 +191,42 @@ def load_network(
         corner_cutting=corner_cutting,
         largest_component=largest_component,
     )
+
+
+#: The options of :func:`load_network` that shape a network built from a file.
+_BUILD_OPTIONS = (
+    "network_type", "simplify", "retain_all", "layer", "tolerance", "oneway_field", "cost_field",
+    "where", "node", "level_field", "passable", "below", "above", "cost", "corner_cutting",
+    "largest_component", "directed", "weight", "speed_field",
+)  # fmt: skip
+
+
+def _cached_load(
+    folder: str | Path,
+    given: dict[str, Any],
+    note: Callable[[str], None] | None,
+    arguments: dict[str, Any],
+) -> Network:
+    """:func:`load_network` through the network cache (file sources only)."""
+    from ..sources.cache import cached_network
+
+    if not set(given) & {"osm_file", "graphml", "lines", "raster"}:
+        msg = "--cache holds networks built from files (--osm-file, --graphml, --lines, --raster)"
+        raise InvalidParameterError(msg)
+    ((kind, source),) = given.items()
+    options = {"source": kind, **{k: arguments[k] for k in _BUILD_OPTIONS}}
+    lines: list[str] = []
+
+    def build() -> tuple[Network, str]:
+        kw = {k: arguments[k] for k in _BUILD_OPTIONS}
+        net = load_network(**{kind: source}, **kw, note=lines.append)
+        return net, "\n".join(lines)
+
+    net, text, _hit = cached_network(folder, source, options, build)
+    if note is not None:
+        for line in text.splitlines() if _hit else lines:
+            note(line)
+    return net
 
 
 def _check_weight(
