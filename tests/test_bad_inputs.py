@@ -99,6 +99,17 @@ def _copy_obstacles(path: Path) -> None:
     assert main(["sample", "--out", str(path), "--n", "5"]) == 0
 
 
+def _scenario(old: str, new: str) -> Callable[[Path], None]:
+    """A maker of the shipped Aguascalientes scenario file with one line edited."""
+
+    def make(path: Path) -> None:
+        text = data_file("scenarios/aguascalientes.toml").read_text()
+        assert old in text
+        path.write_text(text.replace(old, new))
+
+    return make
+
+
 def _obstacle_layer(**values: float) -> Callable[[Path], None]:
     """A maker of a one-disk obstacles layer with the given field values."""
 
@@ -474,12 +485,49 @@ CASES = [
         {"d.toml": _design(size="size = 5000")},
         match="needs about .* over the limit of 1.0 GiB",
     ),
+    # scenario files: every value finite and typed
+    case(
+        "files",
+        "scenario-radius-nan",
+        "route --scenario s.toml",
+        {"s.toml": _scenario("radius = 30.0", "radius = nan")},
+        match="radius must be finite",
+    ),
+    case(
+        "files",
+        "scenario-seed-negative",
+        "route --scenario s.toml",
+        {"s.toml": _scenario("seed = 20250604", "seed = -1")},
+        match="seed must be an integer >= 0",
+    ),
+    case(
+        "files",
+        "scenario-endpoint-nan",
+        "route --scenario s.toml",
+        {"s.toml": _scenario("from = [-102.2790, 21.8740]", "from = [nan, 21.874]")},
+        match="finite",
+    ),
+    case(
+        "files",
+        "scenario-kappa-inf",
+        "route --scenario s.toml",
+        {"s.toml": _scenario("kappa = 3.0", "kappa = inf")},
+        match="kappa must be finite",
+    ),
+    case("options", "route-lattice-cache", "route --cache c", match="--cache"),
+    case(
+        "outputs",
+        "route-cache-is-a-file",
+        "route --osm-file a.osm.bz2 --radius 20 --cost 50 --cache f/c",
+        {"a.osm.bz2": _copy("osm/aguascalientes.osm.bz2"), "f": _text("a file")},
+        match="network cache folder",
+    ),
     # memory: estimated before building, refused with the estimate and the limit
     case(
         "memory",
         "route-size-over-limit",
         "route --size 3000 --max-memory 4G",
-        match="3000 x 3000 lattice needs about 7.8 GiB .* limit of 4.0 GiB",
+        match="3000 x 3000 lattice needs about 8.7 GiB .* limit of 4.0 GiB",
     ),
     case(
         "memory",

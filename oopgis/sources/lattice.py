@@ -16,11 +16,12 @@ __all__ = [
     "lattice_memory",
 ]
 
-# Peak bytes per node of building an 8-adjacency lattice and routing RD on it (measured with
-# `oopgis route --size 501/1001`: 710-810 B per node), rounded up; 4-adjacency has half the
-# edges.
-_BYTES_PER_NODE = {True: 900, False: 550}
-_BASE_BYTES = 300 * 2**20  # the interpreter, numpy, numba and the compiled kernels
+# Peak bytes per node of building an 8-adjacency lattice and routing RD on it, rounded up:
+# measured 710-810 B per node with `oopgis route --size 501/1001`, about 1 kB with 1,000
+# disks on 501 x 501 (benchmarks/bench_scale.py), 6.7 GiB in all at --size 3000.
+# 4-adjacency has half the edges.
+_BYTES_PER_NODE = {True: 1000, False: 600}
+_BASE_BYTES = 350 * 2**20  # the interpreter, numpy, numba, geopandas and the kernels
 
 
 def lattice_memory(nx: int, ny: int | None = None, *, diagonal: bool = True) -> int:
@@ -84,7 +85,7 @@ def lattice(
     oopgis.errors.NetworkError
         Non-positive sizes or spacing, non-finite origin.
     oopgis.errors.MemoryLimitError
-        The estimate exceeds the memory limit (a 3000 x 3000 lattice needs about 7.8 GiB).
+        The estimate exceeds the memory limit (a 3000 x 3000 lattice needs about 8.7 GiB).
     """
     ny = nx if ny is None else ny
     for name, v in (("nx", nx), ("ny", ny)):
