@@ -41,9 +41,10 @@ def main() -> None:
     build = time.perf_counter() - t0
     net = sc.network
     comp = og.Composition.mixed_single(og.Uniform(args.n), n_true=args.n // 2)
-    radius = 4.5 * m / 100  # the paper's disk, scaled with the lattice
+    # the paper's disk (r = 4.5, c = 5) on the same unit spacing: 1,000 of them cover about 40 %
+    # of the 400 x 400 window, as 100 cover the paper's 80 x 80 window
     fields = [
-        og.sample_field(sc.window, comp, trial_rng(7, i), radius=radius, cost=5.0 * m / 100)
+        og.sample_field(sc.window, comp, trial_rng(7, i), radius=4.5, cost=5.0)
         for i in range(args.reps + 1)
     ]
     og.reset_disambiguation(net, fields[0], sc.source, sc.target)  # compile, not timed
