@@ -3,8 +3,8 @@
 Writes ``dist/oopgis_qgis.zip`` (one top-level folder ``oopgis_qgis/``, as QGIS's
 Plugins > Manage and Install Plugins > Install from ZIP expects), or with ``--dir DIR`` the
 unpacked plugin folder ``DIR/oopgis_qgis/`` (point ``QGIS_PLUGINPATH`` at ``DIR``); both when
-both options are given. Prints the path of each. Two files are generated into the build, not
-kept in the source folder:
+both options are given. Prints the path of each. Three kinds of file are generated into the build,
+not kept in the source folder:
 
 * ``metadata.txt``, from ``oopgis_qgis/metadata.txt.in`` with the ``[project]`` version of
   ``pyproject.toml``;
@@ -13,6 +13,8 @@ kept in the source folder:
   this interpreter (``sys.executable``) run in the repository root, so the checkout's own
   ``oopgis`` package is the one read. The plugin never imports oopgis; this script does so
   only in that child process.
+* ``styles/*.qml``, the default QGIS styles of oopgis's layers, copied from ``oopgis/styles/``
+  (generated with QGIS by ``make_styles.py``).
 
 Building needs oopgis importable by this interpreter (its dependencies installed), not QGIS.
 """
@@ -22,6 +24,7 @@ from __future__ import annotations
 import argparse
 import configparser
 import json
+import re
 import shutil
 import subprocess
 import sys
@@ -41,11 +44,18 @@ TOKEN = "@VERSION@"
 SKIP_DIRS = {"__pycache__"}
 SKIP_SUFFIXES = {".pyc", ".pyo"}
 PATTERNS = "patterns.json"
+#: The default QGIS styles of oopgis's layers, shipped as ``oopgis_qgis/styles/*.qml``.
+STYLES = HERE.parent / "oopgis" / "styles"
 #: Source files not copied as they are: the template, and stale generated files.
 SKIP_FILES = {"metadata.txt.in", "metadata.txt", PATTERNS}
 #: Prints the registry as JSON (run in a child interpreter: this script imports no oopgis).
 REGISTRY_CODE = "import json, oopgis.processes.registry as r; print(json.dumps(r.registry_json()))"
-REQUIRED = ("name", "qgisMinimumVersion", "description", "version", "author")
+#: The metadata plugins.qgis.org requires.
+REQUIRED = ("name", "qgisMinimumVersion", "description", "about", "version", "author", "email",
+            "tracker", "repository")  # fmt: skip
+#: The URL and address keys, and the placeholder domain they hold until the project is public.
+LINKS = ("homepage", "tracker", "repository")
+PLACEHOLDER = "example.org"
 
 
 def project_version(pyproject: Path = PYPROJECT) -> str:
@@ -57,8 +67,12 @@ def project_version(pyproject: Path = PYPROJECT) -> str:
     return str(version)
 
 
-def metadata(version: str | None = None) -> str:
-    """The text of ``metadata.txt``: the template with the version filled in, checked."""
+def metadata(version: str | None = None, *, release: bool = False) -> str:
+    """The text of ``metadata.txt``: the template with the version filled in, checked.
+
+    Every key plugins.qgis.org requires must be there, the links must be http(s) URLs, the
+    version ``X.Y.Z``-like; with ``release`` the placeholder links and email are refused.
+    """
     template = TEMPLATE.read_text(encoding="utf-8").splitlines(keepends=True)
     body = "".join(line for line in template if not line.startswith("#"))
     if body.count(TOKEN) != 1:
@@ -71,6 +85,20 @@ def metadata(version: str | None = None) -> str:
     for key in REQUIRED:
         if not meta.get("general", key, fallback=""):
             raise SystemExit(f"metadata.txt: [general] {key} is missing")
+    general = meta["general"]
+    for key in LINKS:
+        if not general.get(key, "").startswith(("https://", "http://")):
+            raise SystemExit(f"metadata.txt: [general] {key} must be an http(s) URL")
+    if not re.fullmatch(r"\d+(\.\d+){1,2}([.-]?\w+)?", general["version"]):
+        raise SystemExit(f"metadata.txt: version {general['version']!r} is not like 1.2.3")
+    if release:
+        held = [k for k in (*LINKS, "email") if PLACEHOLDER in general.get(k, "")]
+        if held:
+            raise SystemExit(
+                f"metadata.txt: {', '.join(held)} still hold the {PLACEHOLDER} placeholders; "
+                "set the project's real homepage, tracker, repository and email in "
+                f"{TEMPLATE.name} before a release"
+            )
     return text
 
 
@@ -103,9 +131,19 @@ def patterns_json(python: str | None = None) -> str:
     return json.dumps(registry, indent=2, ensure_ascii=False) + "\n"
 
 
-def _generated() -> dict[str, str]:
-    """The generated files of the plugin (``metadata.txt``, ``patterns.json``) and their text."""
-    return {"metadata.txt": metadata(), PATTERNS: patterns_json()}
+def _generated(release: bool = False) -> dict[str, str]:
+    """The generated files of the plugin and their text.
+
+    ``metadata.txt``, ``patterns.json`` and ``styles/*.qml``: the default QGIS styles of
+    oopgis's layers (``oopgis/styles/``, from ``make_styles.py``), which the algorithms apply
+    to their outputs.
+    """
+    files = {"metadata.txt": metadata(release=release), PATTERNS: patterns_json()}
+    for qml in sorted(STYLES.glob("*.qml")):
+        files[f"styles/{qml.name}"] = qml.read_text(encoding="utf-8")
+    if not any(name.startswith("styles/") for name in files):
+        raise SystemExit(f"no QML styles in {STYLES}: run make_styles.py")
+    return files
 
 
 def _sources() -> list[tuple[Path, str]]:
@@ -120,9 +158,9 @@ def _sources() -> list[tuple[Path, str]]:
     return files
 
 
-def build(out: Path) -> Path:
+def build(out: Path, *, release: bool = False) -> Path:
     """Write the plugin zip ``out`` (atomically) and return it."""
-    generated = _generated()
+    generated = _generated(release)
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.with_name(out.name + ".part")
     with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as zf:
@@ -146,6 +184,7 @@ def build_dir(root: Path) -> Path:
         target.parent.mkdir(parents=True, exist_ok=True)
         shutil.copy2(path, target)
     for name, text in generated.items():
+        (tmp / name).parent.mkdir(parents=True, exist_ok=True)
         (tmp / name).write_text(text, encoding="utf-8")
     shutil.rmtree(dest, ignore_errors=True)
     tmp.replace(dest)
@@ -156,11 +195,13 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, help="the zip to write (default dist/oopgis_qgis.zip)")
     parser.add_argument("--dir", type=Path, help="write the unpacked plugin folder DIR/oopgis_qgis")
+    parser.add_argument("--release", action="store_true",
+                        help="refuse placeholder homepage/tracker/repository/email")  # fmt: skip
     args = parser.parse_args(argv)
     if args.dir is not None:
         print(build_dir(args.dir))
     if args.out is not None or args.dir is None:
-        print(build(args.out or HERE.parent / "dist" / "oopgis_qgis.zip"))
+        print(build(args.out or HERE.parent / "dist" / "oopgis_qgis.zip", release=args.release))
     return 0
 
 

@@ -64,9 +64,9 @@ def test_sample_strauss_writes_the_layers_and_the_diagnostics(capsys, tmp_path):
     assert res["close_pairs"] == 0 and res["hard_core_reached"] is True
     assert 0 < res["accepted"] <= res["proposals"]
     # the layers and their feature counts
-    assert {name for name, _ in pyogrio.list_layers(out)} == SAMPLE_LAYERS
+    assert {name for name, _ in pyogrio.list_layers(out)} == SAMPLE_LAYERS | {"layer_styles"}
     counts = _features(out)
-    assert counts == {"points": 60, "obstacles": 60, "window": 1, "run": 1}
+    assert counts == {"points": 60, "obstacles": 60, "window": 1, "run": 1, "layer_styles": 3}
     pts = pyogrio.read_dataframe(out, layer="points")
     xy = shapely.get_coordinates(pts.geometry.values)
     assert S.close_pairs(xy, 9.0) == 0

@@ -51,7 +51,7 @@ def test_osm_file_route_writes_every_layer_in_utm(capsys, tmp_path, agu):
     assert summary["status"] in ("reached", "unreachable") and summary["cost"] > 0
     assert "oopgis: source: default, node " in err and " 0.0 m away" in err
     assert summary["snaps"]["source"]["default"] and summary["snaps"]["source"]["distance"] == 0
-    assert {name for name, _ in pyogrio.list_layers(out)} == LAYERS
+    assert {name for name, _ in pyogrio.list_layers(out)} == LAYERS | {"layer_styles"}
     for layer in LAYERS - {"run"}:
         assert _epsg(out, layer) == "EPSG:32613"  # Aguascalientes: UTM zone 13N
     run_table = pyogrio.read_dataframe(out, layer="run")
@@ -89,7 +89,7 @@ def test_raster_route_writes_every_layer(capsys, tmp_path, bay):
         "--n-true", 8, "--n-false", 8, "--on-network", "--out", out, "--json",
     )  # fmt: skip
     assert code == 0, err
-    assert {name for name, _ in pyogrio.list_layers(out)} == LAYERS
+    assert {name for name, _ in pyogrio.list_layers(out)} == LAYERS | {"layer_styles"}
     assert _epsg(out, "network_edges") == "EPSG:32616"
     assert json.loads(res)["cost"] > 0
 

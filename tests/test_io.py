@@ -35,6 +35,8 @@ LAYERS = [
     "endpoints",
     "run",
 ]
+#: the default QGIS styles table, written last (oopgis._styles)
+STYLES = "layer_styles"
 OSM = "© OpenStreetMap contributors, ODbL 1.0"
 
 
@@ -82,8 +84,8 @@ def _small_network(**kwargs):
 def test_layers_counts_and_fields(local_run, local_file):
     sc, field, trav = local_run
     names = list(pyogrio.list_layers(local_file)[:, 0])
-    assert names == [*LAYERS, "reps"]
-    assert len(names) == 9
+    assert names == [*LAYERS, "reps", STYLES]
+    assert len(names) == 10
     assert ogio.read_layers(local_file) == names
 
     def info(layer):
@@ -256,7 +258,7 @@ def test_ogrinfo_lists_every_layer(local_file):
         [exe, "-ro", str(local_file)], capture_output=True, text=True, check=True, timeout=60
     ).stdout
     listed = [m.group(1) for m in re.finditer(r"^\d+: (\w+)", out, flags=re.MULTILINE)]
-    assert listed == [*LAYERS, "reps"]
+    assert listed == [*LAYERS, "reps", STYLES]
 
 
 # -- attribution, empty layers, degenerate walks --------------------------------------------------
@@ -266,7 +268,7 @@ def test_attribution_in_every_description(tmp_path):
     trav = og.reset_disambiguation(net, field, 0, 8)
     path = ogio.write_gpkg(tmp_path / "osm.gpkg", network=net, field=field, traversal=trav)
     rows = _sql(path, "SELECT table_name, description FROM gpkg_contents")
-    assert {name for name, _ in rows} == set(LAYERS)
+    assert {name for name, _ in rows} == {*LAYERS, STYLES}
     assert all(desc == OSM for _, desc in rows)
     run = pyogrio.read_dataframe(path, layer="run")
     assert run.loc[0, "attribution"] == OSM
@@ -283,7 +285,7 @@ def test_empty_field_writes_every_layer(tmp_path):
     trav = og.reset_disambiguation(sc.network, field, sc.source, sc.target)
     assert trav.n_disambiguations == 0
     path = ogio.write_gpkg(tmp_path / "empty.gpkg", network=sc.network, field=field, traversal=trav)
-    assert ogio.read_layers(path) == LAYERS
+    assert ogio.read_layers(path) == [*LAYERS, STYLES]
     obs = pyogrio.read_info(path, layer="obstacles")
     assert obs["features"] == 0
     assert obs["geometry_type"] == "Polygon"
@@ -441,14 +443,14 @@ def test_failed_overwrite_keeps_the_old_file(tmp_path, local_run, monkeypatch):
         _write(dest, local_run)
     assert dest.read_bytes() == before
     assert [p.name for p in tmp_path.iterdir()] == ["run.gpkg"]
-    assert ogio.read_layers(dest) == LAYERS
+    assert ogio.read_layers(dest) == [*LAYERS, STYLES]
 
 
 def test_existing_file_is_replaced(tmp_path, local_run):
     dest = tmp_path / "run.gpkg"
     dest.write_bytes(b"not a geopackage")
     _write(dest, local_run)
-    assert ogio.read_layers(dest) == LAYERS
+    assert ogio.read_layers(dest) == [*LAYERS, STYLES]
     assert [p.name for p in tmp_path.iterdir()] == ["run.gpkg"]
 
 

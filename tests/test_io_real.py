@@ -120,7 +120,7 @@ def test_network_nodes_map_edges_to_source_ids(osm_net, osm_file):
 
 
 def test_ogrinfo_lists_every_layer_of_a_real_run(osm_file):
-    assert ogio.read_layers(osm_file) == REAL_LAYERS
+    assert ogio.read_layers(osm_file) == [*REAL_LAYERS, "layer_styles"]
     exe = shutil.which("ogrinfo")
     if exe is None:
         msg = "ogrinfo (GDAL command line tools) is not on PATH"
@@ -131,7 +131,7 @@ def test_ogrinfo_lists_every_layer_of_a_real_run(osm_file):
         [exe, "-ro", str(osm_file)], capture_output=True, text=True, check=True, timeout=60
     ).stdout
     listed = [m.group(1) for m in re.finditer(r"^\d+: (\w+)", out, flags=re.MULTILINE)]
-    assert listed == REAL_LAYERS
+    assert listed == [*REAL_LAYERS, "layer_styles"]
 
 
 class _Unprintable:

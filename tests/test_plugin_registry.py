@@ -138,7 +138,8 @@ def test_qgis_shows_the_registry_patterns_and_parameters(qgis_env, alg):
     params = json.loads(done.stdout)["parameters"]
     options = params["PATTERN"]["raw_definition"]["options"]
     assert options == list(PATTERNS)
-    assert options[params["PATTERN"]["default_value"]] == next(iter(PATTERNS))
+    default = params["PATTERN"]["default_value"]  # enums take their names (PATTERN=strauss)
+    assert (default if isinstance(default, str) else options[default]) == next(iter(PATTERNS))
     for name, spec in _registry_parameters().items():
         param = params[name.upper()]
         raw = param["raw_definition"]
@@ -149,4 +150,5 @@ def test_qgis_shows_the_registry_patterns_and_parameters(qgis_env, alg):
             assert raw["min"] == spec["minimum"], name
         if spec["maximum"] is not None:
             assert raw["max"] == spec["maximum"], name
-        assert f"--{name.replace('_', '-')}" in param["help"], name
+        # the registry's own help line, in QGIS's voice (no command-line flag)
+        assert spec["help"] in param["help"] and "--" not in param["help"], name

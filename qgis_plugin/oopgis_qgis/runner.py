@@ -1,18 +1,15 @@
-"""Run the ``oopgis`` command: locate it, stream ``--progress json`` into ``feedback``, cancel.
+"""Run the ``oopgis`` command through ``QgsBlockingProcess``: progress, log, cancel, errors.
 
 Standard library and ``qgis.core`` only: the engine runs in its own interpreter.
 """
 
 import json
 import os
-import queue
 import shlex
 import shutil
-import signal
-import subprocess
-import threading
 
-from qgis.core import QgsProcessingException
+from qgis.core import QgsBlockingProcess, QgsFeedback, QgsProcessingException
+from qgis.PyQt.QtCore import QProcess
 
 SETTING = "OOPGIS_COMMAND"
 
@@ -63,19 +60,15 @@ def oopgis_command():
     return [exe], "PATH"
 
 
-def _pump(stream, tag, sink):
-    """Put each line of ``stream`` on ``sink`` as ``(tag, line)``, then ``(tag, None)``."""
-    for line in iter(stream.readline, ""):
-        sink.put((tag, line.rstrip("\n")))
-    sink.put((tag, None))
-
-
 def run(args, feedback, *, progress=True):
     """Run ``oopgis ARGS`` and return its stdout (text).
 
-    stderr lines ``{"progress": f, ...}`` set ``feedback``'s progress; other stderr lines go
-    to the log. Cancelling through ``feedback`` kills the process. A failure raises
-    :class:`QgsProcessingException` carrying oopgis's own error line.
+    The process runs through QGIS's ``QgsBlockingProcess`` (as QGIS's own GDAL algorithms
+    do): stderr lines ``{"progress": f, ...}`` set ``feedback``'s progress, other stderr lines
+    go to the log, and cancelling through ``feedback`` kills the process. A failure raises
+    :class:`QgsProcessingException` carrying oopgis's one error line, which is not logged
+    apart, so QGIS shows it once; a command that cannot start, crashes or is cancelled is
+    reported as such.
     """
     prefix, origin = oopgis_command()
     argv = [*prefix, *[str(a) for a in args]]
@@ -83,110 +76,82 @@ def run(args, feedback, *, progress=True):
         argv.append("--progress=json")
     if feedback is not None:
         feedback.pushCommandInfo(" ".join(shlex.quote(a) for a in argv))
-    proc = _start(argv, prefix, origin)
-    out, errors, cancelled = _collect(proc, feedback)
-    code = proc.wait()
-    if cancelled:
+    out, err = _Lines(), _Lines(lambda line: _stderr_line(line, feedback))
+    program, arguments = _program(argv)
+    proc = QgsBlockingProcess(program, arguments)
+    # the handlers must stay referenced while the process runs (QGIS keeps no reference)
+    on_stdout, on_stderr = out.feed, err.feed
+    proc.setStdOutHandler(on_stdout)
+    proc.setStdErrHandler(on_stderr)
+    code = proc.run(feedback if feedback is not None else QgsFeedback())
+    out.flush()
+    err.flush()
+    if feedback is not None and feedback.isCanceled():
         raise QgsProcessingException("Cancelled: the oopgis process was stopped; nothing written.")
-    if code != 0:
-        detail = "; ".join(errors) or f"exit status {code}"
-        raise QgsProcessingException(f"oopgis failed: {detail}")
-    return "\n".join(out)
-
-
-def _child_environment():
-    """Return the oopgis process's environment: unbuffered, without QGIS's Python settings."""
-    env = dict(os.environ)
-    env.setdefault("PYTHONUNBUFFERED", "1")
-    # QGIS's own Python settings must not leak into the engine's interpreter
-    for var in ("PYTHONHOME", "PYTHONPATH"):
-        env.pop(var, None)
-    return env
-
-
-def _start(argv, prefix, origin):
-    """Start ``argv`` with piped text stdout/stderr; a failure to start raises."""
-    kwargs = {}
-    if os.name == "nt":
-        kwargs["creationflags"] = getattr(subprocess, "CREATE_NO_WINDOW", 0)
-    else:
-        kwargs["start_new_session"] = True  # cancel kills the whole process group
-    try:
-        return subprocess.Popen(
-            argv,
-            stdin=subprocess.DEVNULL,
-            stdout=subprocess.PIPE,
-            stderr=subprocess.PIPE,
-            text=True,
-            encoding="utf-8",
-            errors="replace",
-            env=_child_environment(),
-            **kwargs,
-        )
-    except OSError as exc:
+    if proc.processError() == QProcess.FailedToStart:
         raise QgsProcessingException(
-            f"Could not start the oopgis command {prefix[0]!r} (from the {origin}): {exc}"
-        ) from None
+            f"Could not start the oopgis command {prefix[0]!r} (from the {origin})."
+        )
+    detail = "; ".join(err.errors)
+    if proc.exitStatus() == QProcess.CrashExit:
+        raise QgsProcessingException(f"The oopgis process crashed: {detail or 'no message'}")
+    if code != 0:
+        raise QgsProcessingException(f"oopgis failed: {detail or f'exit status {code}'}")
+    return "\n".join(out.lines)
 
 
-def _collect(proc, feedback):
-    """Read ``proc``'s output to its end, killing it on cancel.
+def _program(argv):
+    """Return ``(program, arguments)``; on POSIX through ``env -u PYTHONHOME -u PYTHONPATH``.
+
+    QGIS's own Python settings must not leak into the engine's interpreter. ``env`` replaces
+    itself with the command (exec), so cancelling still kills the oopgis process itself.
+    """
+    env = shutil.which("env") if os.name != "nt" else None
+    if env is None:
+        return argv[0], argv[1:]
+    return env, ["-u", "PYTHONHOME", "-u", "PYTHONPATH", "PYTHONUNBUFFERED=1", *argv]
+
+
+class _Lines:
+    """Split the byte chunks a process handler receives into text lines."""
+
+    def __init__(self, handle=None):
+        self.lines, self.errors, self._tail, self._handle = [], [], "", handle
+
+    def feed(self, data):
+        """Add a chunk (``QByteArray``): keep or handle each complete line."""
+        text = self._tail + bytes(data).decode("utf-8", errors="replace")
+        *complete, self._tail = text.split("\n")
+        for line in complete:
+            self._line(line.rstrip("\r"))
+
+    def flush(self):
+        """Pass on the last, unterminated line."""
+        if self._tail:
+            self._line(self._tail)
+            self._tail = ""
+
+    def _line(self, line):
+        if self._handle is None:
+            self.lines.append(line)
+            return
+        error = self._handle(line)
+        if error:
+            self.errors.append(error)
+
+
+def _stderr_line(line, feedback):
+    """Route one stderr line: progress to ``feedback``, others to the log; return an error.
 
     Returns
     -------
-    tuple
-        ``(stdout lines, error lines of stderr, whether it was cancelled)``; the process
-        has exited and its pipes are closed.
+    str or None
+        The error text of an ``oopgis: error:`` line (or of a Python error), which the caller
+        raises; such a line is not also logged, so QGIS reports each error once.
     """
-    lines = queue.Queue()
-    threads = [
-        threading.Thread(target=_pump, args=(proc.stdout, "out", lines), daemon=True),
-        threading.Thread(target=_pump, args=(proc.stderr, "err", lines), daemon=True),
-    ]
-    for t in threads:
-        t.start()
-    out, errors, open_streams, cancelled = [], [], 2, False
-    while open_streams:
-        if feedback is not None and feedback.isCanceled() and not cancelled:
-            cancelled = True
-            _kill(proc)
-        try:
-            tag, line = lines.get(timeout=0.1)
-        except queue.Empty:
-            continue
-        if line is None:
-            open_streams -= 1
-        elif tag == "out":
-            out.append(line)
-        else:
-            _stderr_line(line, feedback, errors)
-    proc.wait()
-    for t in threads:
-        t.join(timeout=1)
-    for stream in (proc.stdout, proc.stderr):
-        stream.close()
-    return out, errors, cancelled
-
-
-def _kill(proc):
-    """Kill the oopgis process (and, on POSIX, its process group: wrapper scripts)."""
-    if os.name != "nt":
-        try:
-            os.killpg(proc.pid, signal.SIGKILL)
-            return
-        except OSError:
-            pass
-    try:
-        proc.kill()
-    except OSError:
-        pass
-
-
-def _stderr_line(line, feedback, errors):
-    """Route one stderr line: progress to ``feedback``, errors to ``errors`` and the log."""
     text = line.strip()
     if not text:
-        return
+        return None
     if text.startswith("{"):
         try:
             record = json.loads(text)
@@ -195,16 +160,14 @@ def _stderr_line(line, feedback, errors):
         if isinstance(record, dict) and "progress" in record:
             if feedback is not None:
                 feedback.setProgress(100.0 * float(record["progress"]))
-            return
+            return None
     if text.startswith("oopgis: error:"):
-        errors.append(text[len("oopgis: error:") :].strip())
-    elif text.startswith("Traceback") or text.endswith("Error") or "Error:" in text:
-        errors.append(text)
+        return text[len("oopgis: error:") :].strip()
     if feedback is not None:
-        if text.startswith("oopgis: error:"):
-            feedback.reportError(text)
-        else:
-            feedback.pushInfo(text)
+        feedback.pushInfo(text)
+    if text.startswith("Traceback") or text.endswith("Error") or "Error:" in text:
+        return text
+    return None
 
 
 def parse_json(text, feedback=None):
