@@ -19,7 +19,17 @@ nbclient = pytest.importorskip("nbclient")
 NOTEBOOK = Path(__file__).resolve().parents[1] / "notebooks" / "case_studies.ipynb"
 
 #: Code cells (by cell id) that draw figures → the fewest ``image/png`` outputs each must hold.
-FIGURE_CELLS = {"aguascalientes-map": 1, "mobile-bay-map": 1}
+FIGURE_CELLS = {
+    "aguascalientes-map": 1,
+    "aguascalientes-compare": 1,
+    "aguascalientes-reps": 1,
+    "mobile-bay-map": 1,
+    "mobile-bay-compare": 1,
+    "mobile-bay-reps": 1,
+}
+
+#: Functions of ``oopgis.plot`` the notebook must call (one map, a compare, a distribution).
+PLOT_CALLS = ("plot_traversal(", "plot_compare(", "plot_reps(")
 
 
 def _text(nb) -> str:
@@ -38,6 +48,7 @@ def test_case_studies_notebook_is_committed_with_outputs():
     assert counts == list(range(1, len(counts) + 1)), "not executed top to bottom"
     source = "\n".join(c.source for c in nb.cells)
     assert "%matplotlib inline" in source
+    assert all(call in source for call in PLOT_CALLS)
     # every path stays inside the repository or the installed package
     assert "matplotlib.use(" not in source and '"../' not in source and "'../" not in source
 

@@ -13,7 +13,7 @@ from helpers import run_with_both_outcomes
 
 import oopgis as og
 from oopgis.errors import InvalidParameterError, OutputError
-from oopgis.plot import plot_traversal, save_png
+from oopgis.plot import GIDS, plot_traversal, save_figure, save_png
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
@@ -135,3 +135,29 @@ def test_no_pyplot_needed():
         [sys.executable, "-c", code], capture_output=True, text=True, timeout=120, env=env
     )
     assert res.returncode == 0, res.stderr
+
+
+def test_lattice_legend_lists_only_what_is_drawn():
+    sc = og.paper_scenario()
+    field = og.sample_field(sc.window, og.Composition.false_only(og.Uniform(30)),
+                            np.random.default_rng(4), radius=sc.radius, cost=sc.cost)  # fmt: skip
+    trav = og.reset_disambiguation(sc.network, field, sc.source, sc.target)
+    fig = plot_traversal(sc.network, field, trav, window=sc.window, show_edges=False)
+    labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert "true obstacle" not in labels and "sensed: true" not in labels
+    assert "false obstacle" in labels and "network" not in labels
+    assert ("sensed: false" in labels) == bool(trav.n_disambiguations)
+    assert not fig.findobj(lambda a: a.get_gid() in GIDS.values())  # no map furniture
+    empty = og.ObstacleField.empty()
+    bare = plot_traversal(sc.network, empty, og.reset_disambiguation(sc.network, empty, 0, 5))
+    labels = [t.get_text() for t in bare.axes[0].get_legend().get_texts()]
+    assert not any("obstacle" in label for label in labels)
+
+
+@pytest.mark.parametrize(("suffix", "magic"), [(".svg", b"<?xml"), (".pdf", b"%PDF-")])
+def test_save_figure_by_suffix(lattice_fig, tmp_path, suffix, magic):
+    out = save_figure(lattice_fig, tmp_path / f"map{suffix.upper()}", dpi=40)
+    assert out.read_bytes()[:5] == magic
+    assert [p.name for p in tmp_path.iterdir()] == [out.name]
+    with pytest.raises(OutputError, match=r"'\.png'"):
+        save_png(lattice_fig, tmp_path / f"other{suffix}")  # save_png stays PNG-only

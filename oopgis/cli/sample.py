@@ -82,7 +82,12 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     o = smp.add_argument_group("output")
     o.add_argument("--seed", type=int, default=0, help="seed (default: 0)")
     o.add_argument("--out", type=Path, required=True, help="output GeoPackage")
-    o.add_argument("--png", type=Path, help="PNG map of the sampled disks in the window, to scale")
+    o.add_argument(
+        "--png",
+        type=Path,
+        metavar="FILE",
+        help="map of the sampled disks in the window, to scale: .png, .svg or .pdf by suffix",
+    )
     o.add_argument("--json", action="store_true", help="print one JSON summary on stdout")
     smp.set_defaults(func=run)
     return smp
@@ -113,7 +118,9 @@ def run(args: argparse.Namespace) -> int:
     inputs = [("--window-file", args.window_file)]
     check_writable(args.out, suffixes=(".gpkg",), inputs=inputs)
     if args.png is not None:
-        check_writable(args.png, suffixes=(".png",), inputs=inputs)
+        from ..plot import FIGURE_SUFFIXES
+
+        check_writable(args.png, suffixes=FIGURE_SUFFIXES, inputs=inputs)
     window = _window(args)
     _disk_defaults(args, window)
     composition = composition_from(args, window)
@@ -129,10 +136,10 @@ def run(args: argparse.Namespace) -> int:
     run_info = _run_info(args, sensor, window, diag)
     io.write_obstacles(args.out, field=field, window=window, run=run_info)
     if args.png is not None:
-        from ..plot import plot_obstacles, save_png
+        from ..plot import plot_obstacles, save_figure
 
         title = f"{run_info['pattern']} obstacles, seed {args.seed}"
-        save_png(plot_obstacles(field, window, title=title), args.png)
+        save_figure(plot_obstacles(field, window, title=title), args.png)
     if args.json:
         summary = {"n": len(field), "n_true": field.n_true, "n_false": field.n_false, **diag}
         print(json.dumps(summary, default=json_default))

@@ -29,6 +29,7 @@ _KNOWN_KEYS = {
     "name",
     "description",
     "seed",
+    "compare",  # read by oopgis.experiment.compare.load_compare (oopgis compare)
     "network",
     "route",
     "window",
@@ -99,7 +100,12 @@ class CaseStudy:
         return build_composition(pattern, self.scenario.window, **params)
 
 
-def load_scenario(path: str | Path, *, data_dir: str | Path | None = None) -> CaseStudy:
+def load_scenario(
+    path: str | Path,
+    *,
+    data_dir: str | Path | None = None,
+    network_cache: str | Path | None = None,
+) -> CaseStudy:
     """Load a case-study scenario by name (``oopgis.datasets.scenarios()``) or file (TOML).
 
     See ``data/scenarios/README.md`` for the format.
@@ -118,6 +124,8 @@ def load_scenario(path: str | Path, *, data_dir: str | Path | None = None) -> Ca
         A shipped scenario's name (``"aguascalientes"``) or a scenario file.
     data_dir : str or pathlib.Path, optional
         Folder that relative data paths are resolved against (default the file's folder).
+    network_cache : str or pathlib.Path, optional
+        Network cache folder for a file-based ``[network]`` (see :func:`load_network`).
 
     Returns
     -------
@@ -136,6 +144,8 @@ def load_scenario(path: str | Path, *, data_dir: str | Path | None = None) -> Ca
     spec = _read_spec(path)
     base = Path(data_dir) if data_dir is not None else path.parent
     net_spec, route = _tables(spec, path)
+    if network_cache is not None and "network_cache" not in net_spec:
+        net_spec["network_cache"] = network_cache
     network = _network(net_spec, base, path)
     snaps = _snaps(network, route, path)
     win_spec = dict(spec.get("window", {}))
@@ -170,7 +180,7 @@ def load_scenario(path: str | Path, *, data_dir: str | Path | None = None) -> Ca
         scenario=scenario,
         placements=placements,
         snaps=(snaps[0], snaps[1]),
-        seed=int(spec.get("seed", 0)),
+        seed=_seed(spec.get("seed", 0), path),
         reference=dict(spec.get("reference", {})),
         path=path,
     )
@@ -266,3 +276,11 @@ def _bbox_window(network: Network, bbox, crs: Any) -> Window:
     if src is not None and network.crs is not None and not src.equals(network.crs):
         return reproject(box, src, network.crs)
     return Window(box, crs=network.crs)
+
+
+def _seed(value: Any, path: Path) -> int:
+    """Return the file's root seed, an integer >= 0 (not a float, a boolean or text)."""
+    if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+        msg = f"scenario file {str(path)!r}: seed must be an integer >= 0, got {value!r}"
+        raise InputFileError(msg)
+    return value

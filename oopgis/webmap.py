@@ -1,0 +1,480 @@
+"""Interactive maps: a self-contained Leaflet page (folium) of routes, legs, obstacles and window.
+
+The page embeds everything it needs: the vector layers as GeoJSON in WGS 84 (or, for a network
+without CRS such as the paper's lattice, in its own coordinates on Leaflet's ``CRS.Simple``),
+and Leaflet's JavaScript and CSS, vendored in ``oopgis/_vendor/leaflet`` (BSD-2-Clause, see its
+``LICENSE``) and inlined, so it opens from disk with no network. folium's default CDN links
+(Leaflet, jQuery, Bootstrap, Font Awesome) are not written. Background tiles are off by
+default; ``tiles=`` adds a tile layer under the vectors, which needs the network to show and
+leaves the vectors visible without it.
+"""
+
+from __future__ import annotations
+
+import html
+import math
+import os
+from collections.abc import Mapping
+from functools import cache
+from importlib import resources
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from ._files import atomic_path, check_writable
+from .errors import InvalidParameterError, OutputError
+from .network import Network
+from .obstacles import ObstacleField
+from .policies.base import Traversal
+from .window import Window
+
+if TYPE_CHECKING:
+    import folium
+    import geopandas as gpd
+
+__all__ = ["MAX_EDGES", "compare_map", "route_map", "save_html"]
+
+#: Networks with more edges than this are not drawn as context (the map says so).
+MAX_EDGES = 20_000
+
+#: Colours: route, legs, true and false obstacles, window, start and end, streets.
+_ROUTE, _LEG, _TRUE, _FALSE = "#1f4fd1", "#f28e2b", "#d62728", "#7f7f7f"
+_WINDOW, _START, _END, _STREET = "#1b7837", "#2ca02c", "#6a3d9a", "#b0b0b0"
+#: Popup labels of the obstacle fields (id, truth, p, cost, radius, disambiguated, order, outcome).
+_OBSTACLE_ALIASES = ["obstacle", "truth", "mark p", "cost", "radius", "disambiguated", "order",
+                     "outcome"]  # fmt: skip
+#: Route colours of the placements of a compare map, in order (none of the obstacles' colours).
+_PLACEMENT_COLOURS = ("#1f4fd1", "#c51b7d", "#01857f", "#8c510a", "#6a6a00", "#000000")
+
+
+# -- public API ------------------------------------------------------------------------------------
+
+
+def route_map(
+    network: Network,
+    field: ObstacleField,
+    traversal: Traversal,
+    *,
+    window: Window | None = None,
+    title: str | None = None,
+    tiles: str | None = None,
+    max_edges: int = MAX_EDGES,
+) -> folium.Map:
+    """Build the interactive map of one traversal.
+
+    Layers (each can be switched off in the layer control): the network's edges as quiet
+    context (when it has at most ``max_edges``), the window, the obstacles (true filled red,
+    false dashed grey; popup: id, truth, mark p, cost, radius, disambiguated, order,
+    outcome), the route (popup: status, cost, length, disambiguation cost, N_dis, replans),
+    its legs (popup: leg, length), the disambiguation events and the endpoints. A box in the
+    corner holds the title, the costs, the CRS and the data attribution.
+
+    Parameters
+    ----------
+    network : Network
+        The network walked.
+    field : ObstacleField
+        The obstacles (the network's CRS).
+    traversal : Traversal
+        The traversal of ``network`` among ``field``.
+    window : Window, optional
+        The insertion window.
+    title : str, optional
+        Title of the info box (default: the network's name).
+    tiles : str, optional
+        A folium tile layer name or URL template drawn under the vectors (default: none; tiles
+        need the network, the vectors do not). Refused for a network without CRS.
+    max_edges : int
+        Draw the network only up to this many edges.
+
+    Returns
+    -------
+    folium.Map
+        Write it with :func:`save_html`.
+
+    Raises
+    ------
+    oopgis.errors.InvalidParameterError
+        Tiles on a network without CRS, or a traversal that does not fit the network/field.
+    """
+    m = _base_map(network, tiles)
+    _add_context(m, network, window, max_edges)
+    _add_run(m, network, field, traversal, name="", colour=_ROUTE, show=True, detail=True)
+    _add_endpoints(m, network, traversal)
+    bounds = _bounds(network, [(field, traversal)], window)
+    lines = [_summary_line(traversal, network.unit), _legend([(field, traversal)], window)]
+    _finish(m, network, bounds, title or network.name or "oopgis route", lines, max_edges)
+    return m
+
+
+def compare_map(
+    network: Network,
+    runs: Mapping[str, tuple[ObstacleField, Traversal]],
+    *,
+    window: Window | None = None,
+    title: str | None = None,
+    tiles: str | None = None,
+    max_edges: int = MAX_EDGES,
+) -> folium.Map:
+    """Build the interactive map of several placements on one network (one layer group each).
+
+    Every placement gets its obstacles, route, legs and events as layers named after its
+    label. Every route is shown, each in its placement's colour (earlier ones wider, so
+    routes that coincide stay visible); the obstacles and events of the first placement
+    with obstacles are shown, the others' are listed in the layer control, switched off.
+    Otherwise as :func:`route_map`.
+
+    Parameters
+    ----------
+    network : Network
+        The network every placement was routed on.
+    runs : mapping of str to (ObstacleField, Traversal)
+        Placement label → its field and traversal, in order.
+    window : Window, optional
+        The insertion window.
+    title : str, optional
+        Title of the info box.
+    tiles : str, optional
+        As :func:`route_map`.
+    max_edges : int
+        As :func:`route_map`.
+
+    Returns
+    -------
+    folium.Map
+
+    Raises
+    ------
+    oopgis.errors.InvalidParameterError
+        No placement, or as :func:`route_map`.
+    """
+    if not runs:
+        msg = "compare_map needs at least one placement"
+        raise InvalidParameterError(msg)
+    m = _base_map(network, tiles)
+    _add_context(m, network, window, max_edges)
+    lines = []
+    shown = next((lab for lab, (fld, _) in runs.items() if len(fld)), None)
+    for i, (label, (fld, trav)) in enumerate(runs.items()):
+        colour = _PLACEMENT_COLOURS[i % len(_PLACEMENT_COLOURS)]
+        weight = max(8.0 - 2.0 * i, 2.5)  # earlier routes wider, so overlaps stay visible
+        _add_run(m, network, fld, trav, name=f"{label}: ", colour=colour, show=True,
+                 detail=label == shown, weight=weight, legs=False)  # fmt: skip
+        swatch = f'<span style="color:{colour}">&#9632;</span>'
+        lines.append(f"{swatch} <b>{html.escape(label)}</b>: {_summary_line(trav, network.unit)}")
+    _add_endpoints(m, network, next(iter(runs.values()))[1])
+    lines.append(_legend([runs[shown]] if shown else [], window, route=False, legs=False))
+    bounds = _bounds(network, list(runs.values()), window)
+    _finish(m, network, bounds, title or "oopgis compare", lines, max_edges)
+    return m
+
+
+def save_html(m: folium.Map, path: str | os.PathLike) -> Path:
+    """Write a map as one self-contained HTML file, atomically.
+
+    Parameters
+    ----------
+    m : folium.Map
+        A map of :func:`route_map` or :func:`compare_map`.
+    path : str or os.PathLike
+        Output ``.html`` (or ``.htm``) file; an existing file is replaced.
+
+    Returns
+    -------
+    pathlib.Path
+        The absolute path written.
+
+    Raises
+    ------
+    oopgis.errors.OutputError
+        The file cannot be written (checked before rendering); no partial file is left.
+    """
+    dest = check_writable(path, suffixes=(".html", ".htm"))
+    text = m.get_root().render()
+    try:
+        with atomic_path(dest) as tmp:
+            tmp.write_text(text, encoding="utf-8")
+    except OSError as exc:
+        msg = f"cannot write {str(dest)!r}: {exc}"
+        raise OutputError(msg) from exc
+    return dest
+
+
+# -- building blocks -------------------------------------------------------------------------------
+
+
+@cache
+def _vendored(name: str) -> str:
+    """Return a vendored Leaflet file's text."""
+    return resources.files("oopgis").joinpath(f"_vendor/leaflet/{name}").read_text("utf-8")
+
+
+def _base_map(network: Network, tiles: str | None) -> folium.Map:
+    """Return an empty map with Leaflet inlined and no CDN links (tiles only when asked)."""
+    import folium
+    from branca.element import Element
+
+    local = network.crs is None
+    if local and tiles is not None:
+        msg = "tiles need a network with a CRS; this one is in a local frame (e.g. the lattice)"
+        raise InvalidParameterError(msg)
+    m = folium.Map(
+        tiles=None,
+        crs="Simple" if local else "EPSG3857",
+        control_scale=not local,
+        zoom_start=1,
+        zoom_snap=0.25,  # fit the extent closely, not to the nearest integer zoom
+    )
+    m.default_js = []  # no CDN: Leaflet is inlined below; jQuery/Bootstrap are not used
+    m.default_css = []
+    m.glyphicons_css = ""  # folium's marker icon font (fetched from a CDN); no icons are used
+    root: Any = m.get_root()  # a branca Figure: header, html and script sections
+    header = root.header
+    header.add_child(Element(f"<style>{_vendored('leaflet.css')}</style>"), name="leaflet_css")
+    header.add_child(Element(f"<script>{_vendored('leaflet.js')}</script>"), name="leaflet_js")
+    if tiles is not None:
+        folium.TileLayer(tiles, name="background tiles", control=True).add_to(m)
+    return m
+
+
+def _wgs84(gdf: gpd.GeoDataFrame) -> gpd.GeoDataFrame:
+    """Reproject to WGS 84 (a frame without CRS stays in its coordinates, for CRS.Simple)."""
+    return gdf if gdf.crs is None else gdf.to_crs(4326)
+
+
+def _geojson(gdf: gpd.GeoDataFrame, **kwargs: Any) -> folium.GeoJson:
+    """Return a folium GeoJson layer of a frame, its non-finite numbers as null."""
+    import folium
+
+    frame = _wgs84(gdf).copy()
+    for col in frame.columns:
+        if col != frame.geometry.name and frame[col].dtype.kind == "f":
+            frame[col] = [None if not math.isfinite(v) else round(float(v), 3) for v in frame[col]]
+    return folium.GeoJson(frame.__geo_interface__, **kwargs)
+
+
+def _add_context(m: folium.Map, network: Network, window: Window | None, max_edges: int) -> None:
+    """Add the streets (when small enough) and the window."""
+    import folium
+    import geopandas as gpd
+
+    if 0 < network.n_edges <= max_edges:
+        edges = gpd.GeoDataFrame(
+            {"edge": np.arange(network.n_edges)},
+            geometry=network.edge_geometries(),
+            crs=network.crs,
+        )
+        layer = folium.FeatureGroup(name="network", show=True)
+        _geojson(edges, style_function=lambda _: {"color": _STREET, "weight": 1.2,
+                                                  "opacity": 0.8}).add_to(layer)  # fmt: skip
+        layer.add_to(m)
+    if window is not None:
+        win = gpd.GeoDataFrame({"area_m2": [window.area]}, geometry=[window.geometry],
+                               crs=network.crs)  # fmt: skip
+        style = {"color": _WINDOW, "weight": 2, "fillColor": _WINDOW, "fillOpacity": 0.04,
+                 "dashArray": "6 4"}  # fmt: skip
+        _geojson(
+            win,
+            name="window",
+            style_function=lambda _: style,
+            tooltip=folium.GeoJsonTooltip(["area_m2"], aliases=["window area"]),
+        ).add_to(m)
+
+
+def _obstacle_frame(field: ObstacleField, traversal: Traversal) -> gpd.GeoDataFrame:
+    """Return the obstacle disks with their outcome under the traversal."""
+    ev = np.asarray(traversal.event_obstacle, dtype=np.int64)
+    k = len(field)
+    if len(ev) and (ev.min() < 0 or ev.max() >= k):
+        msg = f"the traversal disambiguates obstacle {int(ev.max())} of a field of {k}"
+        raise InvalidParameterError(msg)
+    gdf = field.to_gdf()
+    order = np.full(k, -1, dtype=np.int64)
+    order[ev] = np.arange(len(ev))
+    outcome = np.full(k, "not disambiguated", dtype=object)
+    outcome[ev] = np.where(np.asarray(traversal.event_true, bool), "true", "false")
+    gdf["truth"] = np.where(field.truth, "true", "false")
+    gdf["disambiguated"] = np.where(order >= 0, "yes", "no")
+    gdf["order"] = [int(o) if o >= 0 else None for o in order]
+    gdf["outcome"] = outcome
+    return gdf
+
+
+def _obstacle_style(feature: dict) -> dict:
+    """Style true disks filled red, false ones dashed grey; disambiguated ones bolder."""
+    props = feature["properties"]
+    true = props["truth"] == "true"
+    done = props["disambiguated"] == "yes"
+    return {
+        "color": _TRUE if true else _FALSE,
+        "weight": 2.5 if done else 1.2,
+        "fillColor": _TRUE if true else _FALSE,
+        "fillOpacity": 0.35 if true else 0.08,
+        "dashArray": None if true else "4 3",
+    }
+
+
+def _add_run(
+    m: folium.Map,
+    network: Network,
+    field: ObstacleField,
+    traversal: Traversal,
+    *,
+    name: str,
+    colour: str,
+    show: bool,
+    detail: bool,
+    weight: float = 5.0,
+    legs: bool = True,
+) -> None:
+    """Add one placement's obstacles, route, legs and events (feature groups named ``name``).
+
+    ``show``: the route is shown; ``detail``: its obstacles, legs and events are shown too
+    (else listed in the layer control, switched off); ``legs``: its legs are shown with them.
+    """
+    import folium
+
+    frames = traversal.to_gdf(network)
+    group = folium.FeatureGroup(name=f"{name}obstacles", show=detail)
+    if len(field):
+        fields = ["id", "truth", "p", "cost", "radius", "disambiguated", "order", "outcome"]
+        _geojson(
+            _obstacle_frame(field, traversal),
+            style_function=_obstacle_style,
+            smooth_factor=0.1,  # keep the disks round at every zoom
+            popup=folium.GeoJsonPopup(fields, aliases=_OBSTACLE_ALIASES),
+        ).add_to(group)
+    group.add_to(m)
+    leg_group = folium.FeatureGroup(name=f"{name}route legs", show=detail and legs)
+    _geojson(
+        frames.legs,
+        style_function=lambda _: {"color": _LEG, "weight": 2, "dashArray": "6 8"},
+        popup=folium.GeoJsonPopup(["leg", "start_vertex", "end_vertex", "length"]),
+    ).add_to(leg_group)
+    route = folium.FeatureGroup(name=f"{name}route", show=show)
+    cols = ["status", "cost", "length", "disambiguation_cost", "n_disambiguations", "replans"]
+    _geojson(
+        frames.route,
+        style_function=lambda _: {"color": colour, "weight": weight + 1, "opacity": 1.0},
+        popup=folium.GeoJsonPopup(cols, aliases=["status", "cost C", "length L",
+                                                 "disambiguation cost", "N_dis", "replans"]),
+    ).add_to(route)  # fmt: skip
+    route.add_to(m)
+    leg_group.add_to(m)
+    if traversal.n_disambiguations:
+        events = folium.FeatureGroup(name=f"{name}disambiguations", show=detail)
+        fields = ["order", "obstacle", "outcome", "cost", "cumulative_cost"]
+        _geojson(
+            frames.events,
+            marker=folium.CircleMarker(radius=6, color="black", weight=1, fill=True,
+                                       fill_opacity=1.0),
+            style_function=lambda f: {"fillColor": _TRUE if f["properties"]["outcome"] == "true"
+                                      else "white"},
+            popup=folium.GeoJsonPopup(fields, aliases=["disambiguation", "obstacle", "outcome",
+                                                       "cost", "cumulative cost"]),
+        ).add_to(events)  # fmt: skip
+        events.add_to(m)
+
+
+def _add_endpoints(m: folium.Map, network: Network, traversal: Traversal) -> None:
+    """Add the start (green) and end (purple) as circle markers."""
+    import folium
+    import geopandas as gpd
+    import shapely
+
+    nodes = [int(traversal.source), int(traversal.target)]
+    pts = _wgs84(gpd.GeoDataFrame(geometry=shapely.points(network.xy[nodes]), crs=network.crs))
+    group = folium.FeatureGroup(name="endpoints", show=True)
+    for role, colour, pt in zip(("start s", "end t"), (_START, _END), pts.geometry, strict=True):
+        folium.CircleMarker(
+            [pt.y, pt.x], radius=8, color="black", weight=1.5, fill=True, fill_color=colour,
+            fill_opacity=1.0, tooltip=role,
+        ).add_to(group)  # fmt: skip
+    group.add_to(m)
+
+
+def _bounds(network: Network, runs: list[tuple[ObstacleField, Traversal]], window: Window | None):
+    """Return the extent of the routes, obstacles and window, in the map's coordinates."""
+    import geopandas as gpd
+    import shapely
+
+    geoms = [shapely.multipoints(network.xy[np.asarray(t.walk, dtype=np.int64)])
+             for _, t in runs if len(t.walk)]  # fmt: skip
+    geoms += [shapely.box(*(f.centers.min(0) - f.radius.max()), *(f.centers.max(0) +
+              f.radius.max())) for f, _ in runs if len(f)]  # fmt: skip
+    if window is not None:
+        geoms.append(window.geometry)
+    if not geoms:
+        geoms = [shapely.multipoints(network.xy)]
+    frame = _wgs84(gpd.GeoDataFrame(geometry=geoms, crs=network.crs))
+    x0, y0, x1, y1 = frame.total_bounds
+    return [[float(y0), float(x0)], [float(y1), float(x1)]]
+
+
+def _legend(
+    runs: list[tuple[ObstacleField, Traversal]],
+    window: Window | None,
+    *,
+    route: bool = True,
+    legs: bool = True,
+) -> str:
+    """One line of symbols, listing only what the map shows when it opens."""
+    fields = [f for f, _ in runs]
+    items = []
+    if route:
+        items.append((f'<span style="color:{_ROUTE}">&#9473;</span>', "route"))
+    if legs:
+        items.append((f'<span style="color:{_LEG}">&#9476;</span>', "legs"))
+    if any(f.n_true for f in fields):
+        items.append((f'<span style="color:{_TRUE}">&#11044;</span>', "true obstacle"))
+    if any(f.n_false for f in fields):
+        items.append((f'<span style="color:{_FALSE}">&#9711;</span>', "false obstacle (dashed)"))
+    if any(t.n_disambiguations for _, t in runs):
+        items.append(("&#9673;", "disambiguation (red: true)"))
+    items.append((f'<span style="color:{_START}">&#9679;</span>', "start"))
+    items.append((f'<span style="color:{_END}">&#9679;</span>', "end"))
+    if window is not None:
+        items.append((f'<span style="color:{_WINDOW}">&#9633;</span>', "window"))
+    return " &nbsp;".join(f"{sym} {text}" for sym, text in items)
+
+
+def _summary_line(traversal: Traversal, unit: str) -> str:
+    """One line: status, cost = length + disambiguation, N_dis."""
+    return (
+        f"{traversal.status}: cost {traversal.cost:,.1f} {unit} = length {traversal.length:,.1f}"
+        f" + disambiguation {traversal.disambiguation_cost:,.1f} "
+        f"({traversal.n_disambiguations} disambiguation"
+        f"{'' if traversal.n_disambiguations == 1 else 's'})"
+    )
+
+
+def _finish(
+    m: folium.Map,
+    network: Network,
+    bounds: list,
+    title: str,
+    lines: list[str],
+    max_edges: int,
+) -> None:
+    """Fit the view, add the layer control and the info box (title, costs, CRS, credit)."""
+    import folium
+    from branca.element import Element
+
+    m.fit_bounds(bounds, padding=(20, 20))
+    folium.LayerControl(collapsed=False).add_to(m)
+    crs = network.crs.name if network.crs is not None else "local frame (no CRS)"
+    notes = [f"coordinates: WGS 84, from {html.escape(crs)}" if network.crs is not None
+             else "coordinates: local frame (no CRS)"]  # fmt: skip
+    if network.n_edges > max_edges:
+        notes.append(f"network not drawn: {network.n_edges:,} edges (more than {max_edges:,})")
+    if network.attribution:
+        notes.append(html.escape(network.attribution))
+    body = "<br>".join(lines + [f'<span style="color:#555">{n}</span>' for n in notes])
+    box = (
+        '<div style="position:fixed;bottom:22px;right:10px;z-index:9999;background:white;'
+        "padding:6px 9px;border:1px solid #999;border-radius:4px;font:12px sans-serif;"
+        f'max-width:46%;opacity:0.92"><b>{html.escape(title)}</b><br>{body}</div>'
+    )
+    root: Any = m.get_root()
+    root.html.add_child(Element(box))
