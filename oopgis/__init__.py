@@ -8,7 +8,7 @@ from .incidence import Incidence, incidence
 from .network import Network
 from .obstacles import Composition, ObstacleField, SensorModel, sample_field
 from .policies import Traversal, clairvoyant, optimistic, reset_disambiguation
-from .processes import MaternCluster, PointProcess, Poisson, Strauss, Thomas, Uniform
+from .processes import MaternCluster, PointProcess, Poisson, Strauss, Thomas, Uniform, fit
 from .scenarios import LatticeScenario, Scenario, load_scenario, paper_scenario
 from .sources import lattice
 from .summaries import envelope, kest, lest
@@ -35,6 +35,7 @@ __all__ = [
     "datasets",
     "envelope",
     "errors",
+    "fit",
     "incidence",
     "kest",
     "lattice",
