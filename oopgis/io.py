@@ -7,7 +7,7 @@ import math
 import os
 import re
 import warnings
-from collections.abc import Mapping
+from collections.abc import Iterable, Iterator, Mapping
 from datetime import date, datetime, timezone
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -18,6 +18,7 @@ import pyproj
 import shapely
 
 from ._files import atomic_path, check_writable
+from ._styles import styles_layer
 from .errors import CRSError, InputFileError, InvalidParameterError, OutputError
 from .network import Network
 from .obstacles import ObstacleField
@@ -36,7 +37,9 @@ __all__ = [
     "read_crs",
     "read_layers",
     "read_obstacles",
+    "write_compare_gpkg",
     "write_gpkg",
+    "write_layers",
     "write_obstacles",
     "write_table",
 ]
@@ -129,19 +132,54 @@ def _gdf(columns: dict, geometry: np.ndarray, crs: pyproj.CRS | None) -> gpd.Geo
     return gpd.GeoDataFrame(columns, geometry=geom, crs=crs)
 
 
-def _edges_layer(network: Network) -> tuple[gpd.GeoDataFrame, str | None]:
-    """Return the edges layer and, for a network with source attributes, what was written."""
-    cols: dict[str, Any] = {
-        "edge": np.arange(network.n_edges, dtype=np.int64),
-        "u": network.edges[:, 0],
-        "v": network.edges[:, 1],
-        "length": network.length,
-    }
+#: Rows per batch of the edges layer: the writer holds one batch of geometries at a time, so
+#: any network that fits in memory can be written (a 3000 x 3000 lattice has 36 M edges).
+EDGE_BATCH = 200_000
+#: Edge layers longer than this are written in batches, without a spatial index: appending
+#: batches to an indexed GeoPackage layer updates its R-tree row by row (measured 4-5x slower
+#: than unindexed batches for 4 M edges). The layer description says so.
+EDGE_BATCH_ABOVE = 1_000_000
+_NO_INDEX_NOTE = "No spatial index (written in batches of {batch:,} edges; {n:,} edges)"
+
+
+class _Batches:
+    """A layer written in batches: ``frame(i)`` builds rows ``[i, i + size)`` on demand."""
+
+    def __init__(self, n: int, frame: Any, size: int) -> None:
+        self.n, self._frame, self.size = n, frame, size
+
+    def __iter__(self) -> Iterator[gpd.GeoDataFrame]:
+        for start in range(0, max(self.n, 1), self.size):
+            yield self._frame(slice(start, min(start + self.size, self.n)))
+
+
+def _edges_layer(network: Network) -> tuple[gpd.GeoDataFrame | _Batches, str | None]:
+    """Return the edges layer, in batches, and what was written of the source attributes."""
+    attrs: dict[str, Any] = {}
     report = None
     if network.edge_data is not None:
         attrs, report = _source_attributes(network.edge_data)
-        cols.update(attrs)
-    return _gdf(cols, network.edge_geometries(), network.crs), report
+    stored = network.geometry
+
+    def frame(rows: slice) -> gpd.GeoDataFrame:
+        edges = network.edges[rows]
+        cols: dict[str, Any] = {
+            "edge": np.arange(network.n_edges, dtype=np.int64)[rows],
+            "u": edges[:, 0],
+            "v": edges[:, 1],
+            "length": network.length[rows],
+        }
+        cols.update({k: v[rows] for k, v in attrs.items()})
+        if stored is not None:
+            geom = stored[rows]
+        else:
+            seg = np.stack([network.xy[edges[:, 0]], network.xy[edges[:, 1]]], axis=1)
+            geom = shapely.linestrings(seg) if len(seg) else np.zeros(0, dtype=object)
+        return _gdf(cols, geom, network.crs)
+
+    if network.n_edges <= EDGE_BATCH_ABOVE:
+        return frame(slice(0, network.n_edges)), report
+    return _Batches(network.n_edges, frame, EDGE_BATCH), report
 
 
 def _has_source(network: Network) -> bool:
@@ -483,8 +521,12 @@ def write_gpkg(
     for name, df in (tables or {}).items():
         layers.append((name, _extra_table(name, df), None))
     descriptions = {}
-    if edge_report is not None:
-        descriptions["network_edges"] = ". ".join(t for t in (attribution, _ENCODING_NOTE) if t)
+    notes = [attribution, _ENCODING_NOTE if edge_report is not None else ""]
+    if isinstance(edges_layer, _Batches):
+        notes.append(_NO_INDEX_NOTE.format(batch=edges_layer.size, n=edges_layer.n))
+    if any(notes[1:]):
+        descriptions["network_edges"] = ". ".join(t for t in notes if t)
+    layers.append(styles_layer(layers))  # default QGIS styles, in the same atomic write
     _write_layers(dest, layers, crs, attribution, descriptions)
     return dest
 
@@ -512,23 +554,69 @@ def _write_layers(
                 if gtype is not None:
                     opts.update(spatial_opts)
                     kwargs["geometry_type"] = gtype
-                with warnings.catch_warnings():
-                    # pyogrio warns for every layer without CRS: that is the local frame here
-                    warnings.filterwarnings(
-                        "ignore", message=".*crs.*not provided", category=UserWarning
-                    )
-                    pyogrio.write_dataframe(
-                        df,
-                        str(tmp),
-                        layer=name,
-                        driver="GPKG",
-                        dataset_options={"VERSION": _GPKG_VERSION} if i == 0 else None,
-                        layer_options=opts or None,
-                        **kwargs,
-                    )
+                batches = df if isinstance(df, _Batches) else (df,)
+                if isinstance(df, _Batches):
+                    opts["SPATIAL_INDEX"] = "NO"
+                for j, batch in enumerate(batches):
+                    with warnings.catch_warnings():
+                        # pyogrio warns for every layer without CRS: the local frame here
+                        warnings.filterwarnings(
+                            "ignore", message=".*crs.*not provided", category=UserWarning
+                        )
+                        pyogrio.write_dataframe(
+                            batch,
+                            str(tmp),
+                            layer=name,
+                            driver="GPKG",
+                            dataset_options={"VERSION": _GPKG_VERSION} if i == j == 0 else None,
+                            layer_options=(opts or None) if j == 0 else None,
+                            append=j > 0,
+                            **kwargs,
+                        )
         except (OSError, pyogrio.errors.DataSourceError, pyogrio.errors.DataLayerError) as exc:
             msg = f"cannot write GeoPackage {str(dest)!r}: {exc}"
             raise OutputError(msg) from exc
+
+
+def write_layers(
+    path: str | os.PathLike,
+    layers: Iterable[tuple[str, Any, str | None]],
+    *,
+    crs: pyproj.CRS | None,
+    description: str = "",
+) -> Path:
+    """Write ``(name, frame, geometry type or None)`` layers to a GeoPackage, atomically.
+
+    The general writer behind :func:`write_gpkg` (for outputs with their own layers, such as
+    ``oopgis fit``): the same atomic write (temporary file, then rename), GeoPackage version
+    and CRS handling, and the default QGIS styles of the layers :mod:`oopgis._styles` knows.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        Output ``.gpkg`` file; an existing file is replaced.
+    layers : iterable of tuple
+        ``(name, GeoDataFrame or DataFrame, geometry type)``; ``None`` for attribute tables.
+    crs : pyproj.CRS or None
+        The layers' CRS (``None``: GeoPackage's undefined Cartesian SRS).
+    description : str
+        Every layer's description (``gpkg_contents.description``).
+
+    Returns
+    -------
+    pathlib.Path
+        The path written.
+
+    Raises
+    ------
+    oopgis.errors.OutputError
+        ``path`` cannot be written; no partial file is left.
+    """
+    dest = check_writable(path)
+    entries = list(layers)
+    entries.append(styles_layer(entries))
+    _write_layers(dest, entries, crs, description)
+    return dest
 
 
 def write_obstacles(
@@ -587,7 +675,123 @@ def write_obstacles(
         ("window", _window_layer(window, crs), _window_type(window)),
         (RUN_TABLE, _run_table_named(run, attribution), None),
     ]
+    layers.append(styles_layer(layers))  # default QGIS styles, in the same atomic write
     _write_layers(dest, layers, crs, attribution)
+    return dest
+
+
+#: The per-placement layers of :func:`write_compare_gpkg`, each named ``<label>_<layer>``.
+COMPARE_LAYERS = ("obstacles", "route", "route_legs", "disambiguations")
+
+
+def write_compare_gpkg(
+    path: str | os.PathLike,
+    *,
+    network: Network,
+    runs: Mapping[str, tuple[ObstacleField, Traversal]],
+    window: Window | None = None,
+    run: Mapping[str, Any] | None = None,
+    tables: Mapping[str, pd.DataFrame] | None = None,
+) -> Path:
+    """Write several placements on one network to a GeoPackage 1.3 file, atomically.
+
+    The shared layers are those of :func:`write_gpkg`: ``network_edges`` (and
+    ``network_nodes`` for networks from a source), ``window`` and ``endpoints``; then, for
+    each placement ``label``, a group of layers ``<label>_obstacles``, ``<label>_route``,
+    ``<label>_route_legs`` and ``<label>_disambiguations`` with the fields of their
+    :func:`write_gpkg` namesakes; the ``run`` table, the extra ``tables`` and the default
+    QGIS styles of every layer in ``layer_styles``.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        Output ``.gpkg`` file; an existing file is replaced.
+    network : Network
+        The network every placement was routed on.
+    runs : mapping of str to (ObstacleField, Traversal)
+        Placement label (an identifier) → its field and traversal, in layer order; every
+        traversal has the same source and target.
+    window : Window, optional
+        The insertion window shared by the placements.
+    run : mapping, optional
+        Items of the ``run`` table (as :func:`write_gpkg`).
+    tables : mapping of str to pandas.DataFrame, optional
+        Extra attribute-only tables (e.g. the compare table).
+
+    Returns
+    -------
+    pathlib.Path
+        The absolute path written.
+
+    Raises
+    ------
+    oopgis.errors.OutputError
+        ``path`` cannot be written (checked before any work) or writing fails.
+    oopgis.errors.CRSError
+        A field or the window in another CRS than the network's.
+    oopgis.errors.InvalidParameterError
+        No run, a label that is not an identifier, traversals with different endpoints or not
+        fitting the network, or invalid ``run``/``tables``.
+    """
+    from ._styles import STYLED_LAYERS, styles_table
+
+    dest = check_writable(path)
+    crs = network.crs
+    if not runs:
+        msg = "write_compare_gpkg needs at least one placement in runs"
+        raise InvalidParameterError(msg)
+    if window is not None:
+        _check_crs("window", window.crs, crs)
+    ends = {(int(t.source), int(t.target)) for _, t in runs.values()}
+    if len(ends) != 1:
+        msg = f"the placements' traversals have different endpoints {sorted(ends)}"
+        raise InvalidParameterError(msg)
+    first = next(iter(runs.values()))[1]
+    for node in ends.pop():
+        if not 0 <= node < network.n_nodes:
+            msg = f"traversal endpoint {node} is not a node of network {network.name!r}"
+            raise InvalidParameterError(msg)
+    edges_layer, edge_report = _edges_layer(network)
+    layers: list[tuple[str, Any, str | None]] = [("network_edges", edges_layer, "LineString")]
+    if _has_source(network):
+        layers.append((NODES_LAYER, _nodes_layer(network), "Point"))
+    layers += [
+        ("window", _window_layer(window, crs), _window_type(window)),
+        ("endpoints", _endpoints_layer(network, first), "Point"),
+    ]
+    styled = {name: name for name, _, _ in layers}
+    for label, (fld, trav) in runs.items():
+        if not isinstance(label, str) or not _NAME_RE.match(label):
+            msg = f"placement labels must be identifiers (letters, digits, _), got {label!r}"
+            raise InvalidParameterError(msg)
+        _check_crs(f"obstacle field of {label!r}", fld.crs, crs)
+        frames = trav.to_gdf(network)
+        group = (
+            ("obstacles", _obstacles_layer(fld, trav, crs), "Polygon"),
+            ("route", frames.route, "LineString"),
+            ("route_legs", frames.legs, "LineString"),
+            ("disambiguations", frames.events, "Point"),
+        )
+        for base, frame, gtype in group:
+            layers.append((f"{label}_{base}", frame, gtype))
+            styled[f"{label}_{base}"] = base
+    layers.append((RUN_TABLE, _run_table(run, network, edge_report), None))
+    for name, df in (tables or {}).items():
+        if name.lower() in {n.lower() for n in styled}:
+            msg = f"table name {name!r} clashes with a layer of the compare file"
+            raise InvalidParameterError(msg)
+        layers.append((name, _extra_table(name, df), None))
+    styles = styles_table(styled.values())  # one row per styled layer, in layer order
+    styles["f_table_name"] = [n for n, base in styled.items() if base in STYLED_LAYERS]
+    layers.append(("layer_styles", styles, None))
+    attribution = network.attribution or ""
+    descriptions = {}
+    notes = [attribution, _ENCODING_NOTE if edge_report is not None else ""]
+    if isinstance(edges_layer, _Batches):
+        notes.append(_NO_INDEX_NOTE.format(batch=edges_layer.size, n=edges_layer.n))
+    if any(notes[1:]):
+        descriptions["network_edges"] = ". ".join(t for t in notes if t)
+    _write_layers(dest, layers, crs, attribution, descriptions)
     return dest
 
 

@@ -60,25 +60,33 @@ def test_the_lattice_estimate_is_checked_before_building(monkeypatch):
 
 
 def test_the_estimate_covers_a_measured_route():
-    """The estimate is an upper bound of a real run's peak (measured in a fresh process)."""
+    """The estimate bounds a real run's peak (a fresh process, kernels compiled beforehand).
+
+    The peak is the kernel's high-water mark (``VmHWM``), reset through ``/proc/self/clear_refs``
+    after a warm-up run on a small lattice, so a cold numba cache's compilation does not count.
+    """
     import json
     import subprocess
     import sys
 
     code = (
-        "import resource, json, oopgis as og\n"
+        "import json, oopgis as og\n"
         "from oopgis.experiment import realize, trial_rng\n"
         "from oopgis.obstacles import Composition\n"
-        "sc = og.paper_scenario(size=401)\n"
         "comp = Composition.false_only(og.Uniform(100))\n"
+        "small = og.paper_scenario(size=41, source=(20, 40), target=(20, 0))\n"
+        "realize(small, comp, trial_rng(1, 0))\n"
+        "open('/proc/self/clear_refs', 'w').write('5')\n"
+        "sc = og.paper_scenario(size=801, source=(400, 800), target=(400, 0))\n"
         "realize(sc, comp, trial_rng(1, 0))\n"
-        "print(json.dumps(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024))\n"
+        "hwm = [l for l in open('/proc/self/status') if l.startswith('VmHWM')][0]\n"
+        "print(json.dumps(int(hwm.split()[1]) * 1024))\n"
     )
     out = subprocess.run(
         [sys.executable, "-c", code], capture_output=True, text=True, check=True
     ).stdout
     peak = json.loads(out.strip().splitlines()[-1])
-    assert peak < lattice_memory(401)
+    assert lattice_memory(801) / 3 < peak < lattice_memory(801)
 
 
 def test_the_cli_limit_option_is_honoured(capsys):

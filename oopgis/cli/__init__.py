@@ -7,15 +7,16 @@ import os
 import re
 import sys
 
+from .._memory import ENV_VAR as MEMORY_ENV
 from .._version import __version__
 from ..errors import OopgisError
-from . import analyze, catalog, route, sample, sweep
-from ._common import EXIT_USAGE, Parser
+from . import analyze, catalog, compare, fit, optimize, route, sample, sweep
+from ._common import EXIT_USAGE, Parser, apply_memory_option
 
 __all__ = ["EXIT_USAGE", "build_parser", "main"]
 
 #: The subcommand modules, in the order ``oopgis --help`` lists them.
-_COMMANDS = (route, sample, sweep, analyze, catalog)
+_COMMANDS = (route, compare, sample, sweep, optimize, analyze, catalog, fit)
 
 #: Options whose value is a comma-separated list of numbers that may start with a minus sign.
 _COORD_OPTIONS = ("--from", "--to", "--point", "--bbox", "--source", "--target", "--window")
@@ -83,7 +84,9 @@ def main(argv: list[str] | None = None) -> int:
         args = parser.parse_args(_glue_negative_values(sys.argv[1:] if argv is None else argv))
     except SystemExit as exc:  # usage errors (already printed in one line), --help, --version
         return int(exc.code or 0)
+    saved = os.environ.get(MEMORY_ENV)
     try:
+        apply_memory_option(args)
         return int(args.func(args))
     except OopgisError as exc:
         sys.stderr.write(f"oopgis: error: {exc}\n")
@@ -96,3 +99,8 @@ def main(argv: list[str] | None = None) -> int:
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
         return 0
+    finally:  # --max-memory holds for this command only (main may run in a caller's process)
+        if saved is None:
+            os.environ.pop(MEMORY_ENV, None)
+        else:
+            os.environ[MEMORY_ENV] = saved

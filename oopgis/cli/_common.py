@@ -5,10 +5,12 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
 import time
 from typing import Any, NoReturn
 
+from .. import _memory
 from ..errors import InvalidParameterError
 from ..processes.registry import PARAMETERS, PATTERNS, Parameter
 
@@ -19,7 +21,9 @@ __all__ = [
     "Parser",
     "Progress",
     "add_pattern_options",
+    "add_memory_option",
     "add_progress_option",
+    "apply_memory_option",
     "bounds",
     "composition_from",
     "duration",
@@ -347,6 +351,40 @@ def sensor_from(args: argparse.Namespace) -> Any:
 
 
 # -- progress --------------------------------------------------------------------------------------
+
+
+def add_memory_option(group: Any) -> None:
+    """Add ``--max-memory SIZE``: the limit the memory guards check estimates against.
+
+    Parameters
+    ----------
+    group : argparse.ArgumentParser or argument group
+        Where to add it.
+    """
+    group.add_argument(
+        "--max-memory",
+        metavar="SIZE",
+        help="memory limit for large networks, e.g. 32G (default: $OOPGIS_MAX_MEMORY, "
+        "else half the physical memory); requests estimated above it are refused up front",
+    )
+
+
+def apply_memory_option(args: argparse.Namespace) -> None:
+    """Make ``--max-memory`` the process's limit (worker processes inherit it).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed arguments.
+
+    Raises
+    ------
+    oopgis.errors.InvalidParameterError
+        Not a size.
+    """
+    value = getattr(args, "max_memory", None)
+    if value is not None:
+        os.environ[_memory.ENV_VAR] = str(_memory.parse_size(value, name="--max-memory"))
 
 
 def add_progress_option(group: Any, help_text: str) -> None:

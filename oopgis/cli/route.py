@@ -14,6 +14,7 @@ from typing import Any
 from ..errors import InvalidParameterError
 from ._common import (
     Progress,
+    add_memory_option,
     add_pattern_options,
     add_progress_option,
     bounds,
@@ -31,6 +32,10 @@ __all__ = ["add_parser", "run"]
 _AUBURN = {"auburn, al", "auburn al", "auburn, alabama", "auburn alabama"}
 
 #: Options of the lattice only.
+#: Upper bound of ``--reps``: its rows are kept in memory (about 1 KiB each, with the statistics
+#: computed at the end); larger studies belong to ``oopgis sweep``, which streams rows to disk.
+MAX_REPS = 100_000
+
 _LATTICE_KEYS = ("size", "window", "source", "target")
 
 #: Options of real networks only, refused on the lattice: (dest, option, hint).
@@ -41,6 +46,7 @@ _REAL_ONLY = (
     ("window_factor", "--window-factor", "on the lattice use --window XMIN,YMIN,XMAX,YMAX"),
     ("path_buffer", "--path-buffer", "on the lattice use --window XMIN,YMIN,XMAX,YMAX"),
     ("keep_clear", "--keep-clear", "the lattice window already leaves its endpoints outside"),
+    ("cache", "--cache", "the lattice is built in milliseconds; --cache is for file networks"),
 )
 
 
@@ -170,6 +176,14 @@ def _add_source_options(rn: argparse._ArgumentGroup) -> None:
     rn.add_argument("--bbox", metavar="W,S,E,N", help="OpenStreetMap bounding box (online)")
     rn.add_argument("--polygon", type=Path, metavar="FILE", help="OSM inside a polygon file")
     rn.add_argument("--osm-file", type=Path, metavar="FILE", help=".osm, .osm.bz2 or .osm.pbf")
+    rn.add_argument(
+        "--cache",
+        type=Path,
+        metavar="DIR",
+        help="cache networks built from files here (keyed by the file's bytes and the build "
+        "options; a rerun reads them in milliseconds); online queries keep osmnx's cache in "
+        "DIR/osmnx",
+    )
     rn.add_argument("--graphml", type=Path, metavar="FILE", help="osmnx GraphML file")
     rn.add_argument("--lines", type=Path, metavar="FILE", help="any OGR line layer")
     rn.add_argument("--lines-layer", help="layer of --lines (default: the first)")
@@ -312,7 +326,8 @@ def _add_run_options(r: argparse.ArgumentParser) -> None:
         type=int,
         default=None,
         help="what-if: N independent realizations (rep i is seeded by (seed, i); "
-        "a single run is rep 0); statistics over the reached runs, unreachable ones apart",
+        "a single run is rep 0); statistics over the reached runs, unreachable ones apart; "
+        f"at most {MAX_REPS:,}",
     )
 
 
@@ -320,10 +335,32 @@ def _add_output_options(r: argparse.ArgumentParser) -> None:
     """Add the GeoPackage, PNG and table outputs, JSON and progress."""
     o = r.add_argument_group("output")
     o.add_argument("--out", type=Path, help="GeoPackage of the run (rep 0 with --reps)")
-    o.add_argument("--png", type=Path, help="PNG map of the route (rep 0 with --reps)")
+    o.add_argument(
+        "--png",
+        type=Path,
+        metavar="FILE",
+        help="figure, .png, .svg or .pdf by suffix: the route map (a real network's with scale "
+        "bar, north arrow, CRS and data credit); with --reps the cost distribution over the "
+        "reached runs (ECDF, histogram, mean, median, q05-q95, reached share) and where the "
+        "disambiguations of all reps happened",
+    )
+    o.add_argument(
+        "--html",
+        type=Path,
+        metavar="FILE.html",
+        help="self-contained interactive map (Leaflet, WGS 84; rep 0 with --reps) of the "
+        "route, legs, obstacles (popups: mark, truth, cost, outcome) and window; opens "
+        "without a tile server",
+    )
+    o.add_argument(
+        "--tiles",
+        metavar="NAME_OR_URL",
+        help="--html: background tiles, e.g. OpenStreetMap (needs the network; default none)",
+    )
     o.add_argument("--table", type=Path, help="per-rep table, .parquet or .csv (with --reps)")
     o.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     add_progress_option(o, "progress on stderr (default: a bar on terminals)")
+    add_memory_option(o)
 
 
 # -- run -------------------------------------------------------------------------------------------
@@ -356,11 +393,12 @@ def run(args: argparse.Namespace) -> int:
     for role, snap in zip(roles, snaps, strict=False):
         sys.stderr.write(f"oopgis: {snap.describe(role)}\n")
     run_info = _run_info(args, scenario, sensor, composition)
-    table, first = _realizations(args, scenario, composition, run_info)
+    events: list[Any] | None = [] if args.png is not None and args.reps is not None else None
+    table, first = _realizations(args, scenario, composition, run_info, events=events)
     result = _result(args, table, first, run_info)
     if snaps:  # real networks: where each endpoint landed, and how far it moved
         result["snaps"] = {r: s.to_dict() for r, s in zip(roles, snaps, strict=False)}
-    _write_outputs(args, scenario, table, first, run_info)
+    _write_outputs(args, scenario, table, first, run_info, snaps=snaps, events=events)
     if args.json:
         print(json.dumps(result))
     else:
@@ -372,8 +410,11 @@ def _check_options(args: argparse.Namespace) -> None:
     """Refuse inconsistent run options and unwritable outputs."""
     from .._files import check_writable
 
-    if args.reps is not None and args.reps < 1:
-        msg = f"--reps must be >= 1, got {args.reps}"
+    if args.reps is not None and not 1 <= args.reps <= MAX_REPS:
+        msg = (
+            f"--reps must be between 1 and {MAX_REPS:,}, got {args.reps:,} (the per-rep rows "
+            "are kept in memory; oopgis sweep streams any number of trials to disk)"
+        )
         raise InvalidParameterError(msg)
     if args.seed < 0:
         msg = f"--seed must be >= 0, got {args.seed}"
@@ -388,9 +429,16 @@ def _check_options(args: argparse.Namespace) -> None:
     if args.out is not None:
         check_writable(args.out, suffixes=(".gpkg",), inputs=inputs)
     if args.png is not None:
-        check_writable(args.png, suffixes=(".png",), inputs=inputs)
+        from ..plot import FIGURE_SUFFIXES
+
+        check_writable(args.png, suffixes=FIGURE_SUFFIXES, inputs=inputs)
     if args.table is not None:
         check_writable(args.table, suffixes=(".parquet", ".csv"), inputs=inputs)
+    if args.html is not None:
+        check_writable(args.html, suffixes=(".html", ".htm"), inputs=inputs)
+    elif args.tiles is not None:
+        msg = "--tiles is an option of --html; give --html FILE.html"
+        raise InvalidParameterError(msg)
 
 
 def _input_files(args: argparse.Namespace) -> list[tuple[str, Any]]:
@@ -555,7 +603,7 @@ def _case_study(args: argparse.Namespace) -> tuple[Any, Any, list[Any]]:
     if others:
         msg = f"--scenario brings its own network; drop --{others[0].replace('_', '-')}"
         raise InvalidParameterError(msg)
-    case = load_scenario(args.scenario)
+    case = load_scenario(args.scenario, network_cache=_file_cache(args))
     scenario = case.scenario
     if args.radius is not None or args.cost is not None:
         scenario = dataclasses.replace(
@@ -659,7 +707,18 @@ def _network_options(args: argparse.Namespace) -> dict[str, Any]:
         "cost": args.cost_surface,
         "corner_cutting": args.corner_cutting,
         "largest_component": args.raster is not None or args.lines is not None,
+        "network_cache": _file_cache(args),
+        "cache_folder": args.cache / "osmnx" if args.cache is not None and _online(args) else None,
     }
+
+
+def _online(args: argparse.Namespace) -> bool:
+    return any(getattr(args, k, None) is not None for k in ("place", "point", "bbox", "polygon"))
+
+
+def _file_cache(args: argparse.Namespace) -> Path | None:
+    """``--cache``: built networks of file sources (online queries: osmnx's cache in it)."""
+    return None if args.cache is None or _online(args) else args.cache
 
 
 def _point_option(text: str | None) -> tuple[float, float] | None:
@@ -719,9 +778,17 @@ def _snap(network: Any, name: str, text: str | None, default: Any, max_snap: flo
 
 
 def _realizations(
-    args: argparse.Namespace, scenario: Any, composition: Any, run_info: dict[str, Any]
+    args: argparse.Namespace,
+    scenario: Any,
+    composition: Any,
+    run_info: dict[str, Any],
+    *,
+    events: list[Any] | None = None,
 ) -> tuple[Any, Any]:
-    """Run the reps: the per-rep table and rep 0 (or one run across ``--obstacles``)."""
+    """Run the reps: the per-rep table and rep 0 (or one run across ``--obstacles``).
+
+    ``events``, when given, receives each rep's disambiguation coordinates (for ``--png``).
+    """
     import pandas as pd
 
     reps = args.reps or 1
@@ -730,7 +797,7 @@ def _realizations(
         if args.obstacles is not None:
             rows, first = _route_file_obstacles(args, scenario, run_info)
         else:
-            rows, first = _route_sampled(args, scenario, composition, reps, progress)
+            rows, first = _route_sampled(args, scenario, composition, reps, progress, events=events)
     finally:
         progress.close()
     return pd.DataFrame(rows), first
@@ -752,9 +819,18 @@ def _route_file_obstacles(
 
 
 def _route_sampled(
-    args: argparse.Namespace, scenario: Any, composition: Any, reps: int, progress: Progress
+    args: argparse.Namespace,
+    scenario: Any,
+    composition: Any,
+    reps: int,
+    progress: Progress,
+    *,
+    events: list[Any] | None = None,
 ) -> tuple[list[dict[str, Any]], Any]:
-    """Sample and traverse ``reps`` realizations, rep ``i`` seeded by ``(seed, i)``."""
+    """Sample and traverse ``reps`` realizations, rep ``i`` seeded by ``(seed, i)``.
+
+    ``events``, when given, receives each rep's disambiguation coordinates.
+    """
     from ..experiment import realize, rep_row, trial_rng
 
     rows, first = [], None
@@ -763,14 +839,23 @@ def _route_sampled(
         if first is None:
             first = real
         rows.append(rep_row(i, args.seed, real))
+        if events is not None:
+            events.append(scenario.network.xy[real.traversal.event_vertex])
         progress(i + 1, reps)
     return rows, first
 
 
 def _write_outputs(
-    args: argparse.Namespace, scenario: Any, table: Any, first: Any, run_info: dict[str, Any]
+    args: argparse.Namespace,
+    scenario: Any,
+    table: Any,
+    first: Any,
+    run_info: dict[str, Any],
+    *,
+    snaps: Any = (),
+    events: list[Any] | None = None,
 ) -> None:
-    """Write the GeoPackage (rep 0), the PNG map (rep 0) and the per-rep table."""
+    """Write the GeoPackage (rep 0), the figure (map, or distribution) and the per-rep table."""
     from .. import io
 
     if args.out is not None:
@@ -784,12 +869,48 @@ def _write_outputs(
             tables={"reps": table} if args.reps is not None else None,
         )
     if args.png is not None:
-        from ..plot import plot_traversal, save_png
+        _write_figure(args, scenario, table, first, snaps, events)
+    if args.html is not None:
+        from ..webmap import route_map, save_html
 
-        fig = plot_traversal(scenario.network, first.field, first.traversal, window=scenario.window)
-        save_png(fig, args.png)
+        m = route_map(scenario.network, first.field, first.traversal, window=scenario.window,
+                      title=scenario.name, tiles=args.tiles)  # fmt: skip
+        save_html(m, args.html)
     if args.table is not None:
         io.write_table(table, args.table)
+
+
+def _write_figure(
+    args: argparse.Namespace,
+    scenario: Any,
+    table: Any,
+    first: Any,
+    snaps: Any,
+    events: list[Any] | None,
+) -> None:
+    """Draw ``--png``: rep 0's route map, or with ``--reps`` the what-if distribution."""
+    import numpy as np
+
+    from ..plot import plot_reps, plot_traversal, save_figure
+
+    if args.reps is None:
+        trav = first.traversal
+        fig = plot_traversal(scenario.network, first.field, trav, window=scenario.window,
+                             snaps=snaps or None,
+                             title=f"{scenario.name}: {trav.policy}, {trav.status}")  # fmt: skip
+    else:
+        from ..experiment import summarize
+
+        where = np.concatenate(events) if events else np.zeros((0, 2))
+        fig = plot_reps(
+            table,
+            summarize(table),
+            events=where,
+            network=scenario.network,
+            window=scenario.window,
+            title=f"{scenario.name}: what-if over {args.reps} realizations",
+        )
+    save_figure(fig, args.png)
 
 
 def _result(
@@ -846,7 +967,7 @@ def _print_human(result: dict[str, Any], args: argparse.Namespace) -> None:
         )
     if result.get("composition") is not None:
         print(f"composition: {result['composition']}")
-    for name in ("out", "png", "table"):
+    for name in ("out", "png", "html", "table"):
         path = getattr(args, name, None)
         if path is not None:
             print(f"wrote {path}")

@@ -10,7 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InvalidParameterError
-from ._common import Progress, add_progress_option, duration
+from ._common import Progress, add_memory_option, add_progress_option, duration
 
 __all__ = ["add_parser", "run"]
 
@@ -68,6 +68,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     )
     sw.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     add_progress_option(sw, "progress on stderr (default: a bar with ETA on terminals)")
+    add_memory_option(sw)
     sw.set_defaults(func=run)
     return sw
 

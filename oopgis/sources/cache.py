@@ -135,7 +135,7 @@ def write_network(network: Network, path: str | os.PathLike, *, note: str = "") 
     arrays["meta"] = np.frombuffer(json.dumps(meta).encode(), dtype=np.uint8)
     with atomic_path(path) as tmp:
         with open(tmp, "wb") as f:
-            np.savez(f, **arrays)
+            np.savez(f, **arrays)  # type: ignore[arg-type]  # numpy stubs: allow_pickle
     return path
 
 
