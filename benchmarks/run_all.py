@@ -32,7 +32,7 @@ BENCHMARKS: dict[str, tuple[list[str], list[str]]] = {
     "directed": ([], ["--reps", "5"]),
     "noding": ([], ["--runs", "2"]),
     "sweep": ([], ["--trials", "400"]),
-    "optimize": ([], []),
+    "optimize": ([], ["--only", "strauss,workers", "--seeds", "2", "--trials", "100"]),
 }
 
 
