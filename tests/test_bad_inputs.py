@@ -522,6 +522,13 @@ CASES = [
         {"a.osm.bz2": _copy("osm/aguascalientes.osm.bz2"), "f": _text("a file")},
         match="network cache folder",
     ),
+    case(
+        "outputs",
+        "sweep-cells-is-a-file",
+        "sweep d.toml --out s --cells f",
+        {**DESIGN, "f": _text("a file")},
+        match="--cells",
+    ),
     # memory: estimated before building, refused with the estimate and the limit
     case(
         "memory",

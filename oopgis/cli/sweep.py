@@ -66,6 +66,13 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         action="store_true",
         help="print the trial count and an estimated time from a short calibration; no output",
     )
+    sw.add_argument(
+        "--cells",
+        type=Path,
+        metavar="RESULTS_DIR",
+        help="also write the per-cell summary and manifest to RESULTS_DIR/<design>/ "
+        "(cells.parquet, manifest.json; compact enough for a repository)",
+    )
     sw.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     add_progress_option(sw, "progress on stderr (default: a bar with ETA on terminals)")
     add_memory_option(sw)
@@ -118,6 +125,9 @@ def _check_options(args: argparse.Namespace) -> str:
     if args.out is None and not args.dry_run:
         msg = "the following arguments are required: --out"
         raise InvalidParameterError(msg)
+    if args.cells is not None and args.cells.exists() and not args.cells.is_dir():
+        msg = f"--cells {str(args.cells)!r} is a file, not a results folder"
+        raise InvalidParameterError(msg)
     return backend
 
 
@@ -165,6 +175,10 @@ def _run(design: Any, args: argparse.Namespace, backend: str) -> int:
     finally:
         progress.close()
     res = result.to_dict()
+    if args.cells is not None:
+        from ..analysis.cells import export_cells
+
+        res["cells"] = str(export_cells(args.out, args.cells))
     if args.json:
         print(json.dumps(res))
         return 0
@@ -182,5 +196,5 @@ def _run(design: Any, args: argparse.Namespace, backend: str) -> int:
     u = res["unreachable_cost"]
     if u is not None:
         print(f"apart, {res['unreachable']} unreachable runs: partial cost mean {u['mean']:.3f}")
-    print(f"wrote {result.out}")
+    print(f"wrote {result.out}" + (f" and {res['cells']}" if args.cells is not None else ""))
     return 0
