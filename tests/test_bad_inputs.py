@@ -529,6 +529,14 @@ CASES = [
         {**DESIGN, "f": _text("a file")},
         match="--cells",
     ),
+    case(
+        "outputs",
+        "optimize-storage-missing-folder",
+        "optimize --pattern strauss --search d=0:15 gamma=0:1 --storage no/s.db --trials 4",
+        match="does not exist",
+    ),
+    case("outputs", "compare-html-suffix", "compare --html x.txt", match="must end in"),
+    case("files", "fit-missing-file", "fit nofile.gpkg --hull", match="does not exist"),
     # memory: estimated before building, refused with the estimate and the limit
     case(
         "memory",

@@ -151,6 +151,8 @@ def _check_outputs(args: argparse.Namespace) -> None:
     if args.storage is not None and args.storage.suffix not in (".db", ".sqlite", ".sqlite3"):
         msg = f"--storage {str(args.storage)!r} must be a SQLite file (.db, .sqlite, .sqlite3)"
         raise InvalidParameterError(msg)
+    if args.storage is not None:  # an existing study is resumed; its folder must be writable
+        check_writable(args.storage, suffixes=(".db", ".sqlite", ".sqlite3"), inputs=inputs)
     if args.seed < 0:
         msg = f"--seed must be >= 0, got {args.seed}"
         raise InvalidParameterError(msg)
