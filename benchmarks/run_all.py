@@ -31,6 +31,7 @@ BENCHMARKS: dict[str, tuple[list[str], list[str]]] = {
     "real": ([], ["--reps", "20"]),
     "directed": ([], ["--reps", "5"]),
     "noding": ([], ["--runs", "2"]),
+    "gpkg_batches": ([], ["--edges", "1000000"]),
     "sweep": ([], ["--trials", "400"]),
     "optimize": ([], ["--only", "strauss,workers", "--seeds", "2", "--trials", "100"]),
 }
