@@ -136,8 +136,8 @@ def _gdf(columns: dict, geometry: np.ndarray, crs: pyproj.CRS | None) -> gpd.Geo
 #: any network that fits in memory can be written (a 3000 x 3000 lattice has 36 M edges).
 EDGE_BATCH = 200_000
 #: Edge layers longer than this are written in batches, without a spatial index: appending
-#: batches to an indexed GeoPackage layer updates its R-tree row by row (4.2x slower
-#: than unindexed batches for 2 M edges, benchmarks/bench_gpkg_batches.py). The layer description says so.
+#: batches to an indexed GeoPackage layer updates its R-tree row by row (4.2x slower than
+#: unindexed batches for 2 M edges, benchmarks/bench_gpkg_batches.py). The description says so.
 EDGE_BATCH_ABOVE = 1_000_000
 _NO_INDEX_NOTE = "No spatial index (written in batches of {batch:,} edges; {n:,} edges)"
 
