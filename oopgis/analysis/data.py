@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
+import json
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -13,6 +14,7 @@ from ..errors import AnalysisError
 from ..processes import CLUSTER_PATTERNS
 
 __all__ = [
+    "NEEDS_ROWS",
     "SHAPE_PARAMETERS",
     "SYMBOLS",
     "Study",
@@ -46,6 +48,22 @@ SYMBOLS = {
 #: Parameters that shape the pattern (as opposed to obstacle counts).
 SHAPE_PARAMETERS = ("gamma", "d", "kappa", "r0", "sigma", "mu", "radius")
 _REQUIRED = ("cell", "rep", "cost", "n_disambiguations", "status")
+#: What the analysis can only do with trial rows (not with per-cell summaries).
+NEEDS_ROWS = (
+    "the robust regressions",
+    "the random forests",
+    "the ZINB of N_dis",
+    "the ECDF orderings",
+)
+#: Per-cell summary columns → the trial columns they stand for in summary mode.
+_SUMMARY_COLUMNS = {
+    "cost_mean": "cost",
+    "length_mean": "length",
+    "disambiguation_cost_mean": "disambiguation_cost",
+    "n_disambiguations_mean": "n_disambiguations",
+    "realised_n_false_mean": "n_F",
+    "realised_n_true_mean": "n_T",
+}
 
 
 def symbol(name: str) -> str:
@@ -88,6 +106,13 @@ class Study:
         The results directory.
     unreachable : int
         Trials set aside before the models because they ended ``unreachable``.
+    summary : bool
+        ``True`` when the study was read from per-cell summaries (``cells.parquet``) instead of
+        trial rows: then :attr:`rows` holds one row per cell, ``cost`` and
+        ``n_disambiguations`` are the cell means over its reached trials, and the models and
+        tests that need the trials themselves (:data:`NEEDS_ROWS`) are not run.
+    design : dict
+        The design as the sweep's manifest records it (obstacles, seed, ...).
     """
 
     name: str
@@ -98,10 +123,20 @@ class Study:
     radius: float | None = None
     source: str = ""
     unreachable: int = 0
+    summary: bool = False
+    design: dict = field(default_factory=dict)
 
     @property
     def notes(self) -> list[str]:
         """What was set aside before the models (empty when nothing was)."""
+        if self.summary:
+            return [
+                f"{self.name}: read from per-cell summaries ({len(self.rows)} cells; "
+                f"{self.unreachable} unreachable trials set aside inside them): figures and "
+                "findings average cell means with equal weight per cell; "
+                f"{', '.join(NEEDS_ROWS)} need the trial rows (rerun the sweep: "
+                "see results/README.md)"
+            ]
         if not self.unreachable:
             return []
         total = len(self.rows) + self.unreachable
@@ -224,6 +259,8 @@ def load_study(path: str | os.PathLike, *, allow_incomplete: bool = False) -> St
     if not root.is_dir():
         msg = f"{root} is not a directory (expected an oopgis sweep: manifest.json + trials/)"
         raise AnalysisError(msg)
+    if (root / "cells.parquet").is_file() and not (root / "trials").is_dir():
+        return load_summary(root)
     try:
         manifest = SweepStore.read_manifest(root)
     except OutputError as exc:
@@ -232,7 +269,7 @@ def load_study(path: str | os.PathLike, *, allow_incomplete: bool = False) -> St
         msg = f"{root} is not an oopgis sweep (no manifest.json and trials/)"
         raise AnalysisError(msg)
     try:
-        rows = read_sweep(root)
+        rows = read_sweep(root, columns=_columns(root, manifest))
     except Exception as exc:  # unreadable parquet
         msg = f"cannot read the trials of {root}: {exc}"
         raise AnalysisError(msg) from None
@@ -254,10 +291,85 @@ def load_study(path: str | os.PathLike, *, allow_incomplete: bool = False) -> St
         radius=(design.get("obstacles") or {}).get("radius"),
         source=str(root),
     )
+    study = replace(study, design=design)
     if len(study.rows) == 0:
         msg = f"every one of the {study.unreachable} trials of {root} ended unreachable"
         raise AnalysisError(msg)
     return study
+
+
+def _columns(root: Path, manifest: dict) -> list[str] | None:
+    """Columns the analysis reads (the rest of a trial row stays on disk)."""
+    import pyarrow.parquet as pq
+
+    parts = sorted((root / "trials").glob("part-*.parquet"))
+    if not parts:
+        return None
+    try:
+        names = pq.read_schema(parts[0]).names
+    except Exception:  # a damaged first chunk: let the reader name it
+        return None
+    grid = list((manifest.get("design") or {}).get("grid", {}))
+    keep = {*_REQUIRED, "length", "disambiguation_cost", "realised_n_false", "realised_n_true"}
+    keep |= {"n", "n_true", "n_false", "true_share", *SHAPE_PARAMETERS, *grid}
+    return [c for c in names if c in keep]
+
+
+def load_summary(path: str | os.PathLike) -> Study:
+    """Read per-cell summaries (``cells.parquet`` + ``manifest.json``) as a :class:`Study`.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        A directory written by ``oopgis sweep --cells`` (:func:`~oopgis.analysis.export_cells`).
+
+    Returns
+    -------
+    Study
+        With :attr:`Study.summary` set: one row per cell that has a reached trial, ``cost``
+        and ``n_disambiguations`` the means over the cell's reached trials, ``n_F``/``n_T``/
+        ``n_o`` the mean realised counts.
+
+    Raises
+    ------
+    oopgis.errors.AnalysisError
+        When the directory lacks its manifest or its summaries cannot be read.
+    """
+    root = Path(path)
+    try:
+        manifest = json.loads((root / "manifest.json").read_text(encoding="utf-8"))
+        cells = pd.read_parquet(root / "cells.parquet")
+    except FileNotFoundError:
+        msg = f"{root} has cells.parquet but no manifest.json (rerun oopgis sweep --cells)"
+        raise AnalysisError(msg) from None
+    except (ValueError, OSError) as exc:
+        msg = f"cannot read the per-cell summaries of {root}: {exc}"
+        raise AnalysisError(msg) from None
+    need = ["cell", "trials", "reached", "cost_mean", "n_disambiguations_mean"]
+    missing = [c for c in need if c not in cells]
+    if missing:
+        msg = f"{root}/cells.parquet lacks the column(s) {', '.join(missing)}"
+        raise AnalysisError(msg)
+    design = manifest.get("design", {})
+    ok = cells["reached"].to_numpy() > 0
+    rows = cells.loc[ok].rename(columns=_SUMMARY_COLUMNS).reset_index(drop=True)
+    if "n_F" in rows and "n_T" in rows:
+        rows["n_o"] = rows["n_F"] + rows["n_T"]
+    if len(rows) == 0:
+        msg = f"no cell of {root} has a reached trial"
+        raise AnalysisError(msg)
+    return Study(
+        design.get("name", root.name),
+        design.get("pattern", "unknown"),
+        design.get("composition", "mixed"),
+        rows,
+        dict(design.get("grid", {})),
+        (design.get("obstacles") or {}).get("radius"),
+        str(root),
+        int(cells["trials"].sum() - cells["reached"].sum()),
+        summary=True,
+        design=design,
+    )
 
 
 def make_study(

@@ -13,14 +13,21 @@ from .data import Study
 from .ordering import dominance_chain, prob_less
 
 __all__ = [
+    "NEEDS_TRIALS",
     "NOT_HERE",
     "PAPER_A1",
+    "PAPER_RADIUS",
     "TOLERANCE",
     "findings_table",
+    "radius_pairs",
 ]
 
 
 NOT_HERE = "not in these results"
+#: Verdict of a claim that needs trial rows when the studies were read from cell summaries.
+NEEDS_TRIALS = "needs the trial rows (per-cell summaries given)"
+#: Paper §4.3 (Fig. radius_comparison): total cost, fixed r = 4.5 vs radii {3, 4.5, 6, 7.5}.
+PAPER_RADIUS = {"fixed": 109.77, "heterogeneous": 114.63}
 #: Relative tolerance for "agrees" on a numeric claim.
 TOLERANCE = 0.25
 
@@ -176,6 +183,8 @@ def _strauss_rows(s: Study, label: str, radius: float) -> list[dict]:
             label,
         )
     )
+    if s.summary:
+        return rows + _summary_spread_rows(s, n_col, radius, g0, g1, label)
     # §6.4 conjectures (ii)-(a)/(b): P(W^γ' ≤ W^γ) for γ < γ'
     near = s.rows[s.rows["d"] <= 2 * radius]
     farr = s.rows[s.rows["d"] > 2 * radius]
@@ -211,6 +220,21 @@ def _strauss_rows(s: Study, label: str, radius: float) -> list[dict]:
             label,
         )
     )
+    return rows
+
+
+def _summary_spread_rows(s: Study, n_col: str, radius: float, g0, g1, label: str) -> list[dict]:
+    """Return the §6.4 and §6.3 rows from per-cell summaries (variances from the cell sd)."""
+    rows = [_row("§6.4 conjecture", f"(ii)-(a)/(b) P(W^γ' ≤ W^γ) for γ = {g0:g} < γ' = {g1:g}",
+                 "> 0.5", NEEDS_TRIALS, NEEDS_TRIALS, label)]  # fmt: skip
+    near = s.rows[s.rows["d"] <= 2 * radius].set_index([n_col, "d", "gamma"])["cost_sd"]
+    v0 = near.xs(g0, level="gamma") ** 2
+    v1 = near.xs(g1, level="gamma") ** 2
+    frac_var = float(np.mean(v1 >= v0))
+    rows.append(_row("§6.3", "Range(W^Unif) ≥ Range(W^Str) for d ≤ 2r, similarly for variances",
+                     "uniform ≥ regular", f"per (count, d ≤ 2r) cell, γ = {g1:g} vs {g0:g}: "
+                     f"variance ≥ in {100 * frac_var:.0f} % of cells (ranges need the trials)",
+                     "agrees" if frac_var > 0.5 else "differs", label))  # fmt: skip
     return rows
 
 
@@ -377,6 +401,10 @@ def _matern_rows(s: Study) -> list[dict]:
         )
     )
     lo, hi = m.columns.min(), m.columns.max()
+    if s.summary:
+        rows.append(_row("§6.4 conjecture", "(iii) P(W^r0 ≤ W^r0') > 0.5 for r0 < r0'",
+                         "> 0.5", NEEDS_TRIALS, NEEDS_TRIALS, s.name))  # fmt: skip
+        return rows
     pl = prob_less(s.rows.loc[s.rows["r0"] == lo, "cost"],
                    s.rows.loc[s.rows["r0"] == hi, "cost"],
                    labels=(f"r0={lo:g}", f"r0={hi:g}"))  # fmt: skip
@@ -425,6 +453,10 @@ def _true_share_rows(s: Study) -> list[dict]:
                          f"straight route (99) ×{extra:.2f}",
                          ("agrees" if 1.7 <= f <= 2.2 else "differs") + f" (×{f:.2f} vs ×2)",
                          s.name))  # fmt: skip
+        if s.summary:
+            rows.append(_row("§6.2 Corollary", "W^ρ ≤st W^ρ' for ρ < ρ' (true share)",
+                             "ordered", NEEDS_TRIALS, NEEDS_TRIALS, s.name))  # fmt: skip
+            return rows
         samples = {f"share {v:g}": s.rows.loc[s.rows["true_share"] == v, "cost"].to_numpy()
                    for v in sorted(s.rows["true_share"].unique())}  # fmt: skip
         ch = dominance_chain(samples)
@@ -463,9 +495,12 @@ def _true_share_findings(ratio: list[Study]) -> list[dict]:
 def _composition_findings(studies: list[Study]) -> list[dict]:
     """Return the row of the ordering F ≤st M ≤st T of the first pattern with two compositions."""
     for pat in ("strauss", "matern", "uniform"):
-        comps = {c: next((s for s in studies if s.pattern == pat and s.composition == c), None)
-                 for c in ("false", "mixed", "true")}  # fmt: skip
+        comps = {c: next((s for s in studies if s.pattern == pat and s.composition == c
+                          and s.varying), None) for c in ("false", "mixed", "true")}  # fmt: skip
         have = {c: s for c, s in comps.items() if s is not None}
+        if len(have) >= 2 and any(s.summary for s in have.values()):
+            return [_row("§6.2 Prop.; §6.5", f"C^F ≤st C^M ≤st C^T ({pat})", "ordered",
+                         NEEDS_TRIALS, NEEDS_TRIALS)]  # fmt: skip
         if len(have) >= 2:
             ch = dominance_chain({c: s.rows["cost"].to_numpy() for c, s in have.items()})
             return [
@@ -522,6 +557,117 @@ def _unanswered_findings(
     return rows
 
 
+def _mean_ci(x: np.ndarray) -> tuple[float, float, float]:
+    """Mean and its t-based 95 % interval."""
+    from scipy import stats
+
+    m = float(np.mean(x))
+    if len(x) < 2:
+        return m, np.nan, np.nan
+    h = float(stats.t.ppf(0.975, len(x) - 1) * np.std(x, ddof=1) / np.sqrt(len(x)))
+    return m, m - h, m + h
+
+
+def _summary_stats(s: Study) -> tuple[float, float, int]:
+    """Mean, sd and count of C over a one-cell study's reached trials (rows or summary)."""
+    if s.summary:
+        r = s.rows.iloc[0]
+        return float(r["cost"]), float(r["cost_sd"]), int(r["reached"])
+    x = s.rows["cost"].to_numpy(np.float64)
+    return float(x.mean()), float(x.std(ddof=1)), len(x)
+
+
+def _radius_record(fixed: Study, het: Study) -> dict:
+    """Compare the fixed-radius and heterogeneous-radius studies (paired by rep when possible)."""
+    from scipy import stats
+
+    (mf, sf, nf), (mh, sh, nh) = _summary_stats(fixed), _summary_stats(het)
+    rec: dict = {"fixed": fixed.name, "heterogeneous": het.name, "fixed_mean": mf,
+                 "fixed_n": nf, "heterogeneous_mean": mh, "heterogeneous_n": nh}  # fmt: skip
+    same_seed = fixed.design.get("seed") == het.design.get("seed")
+    if not fixed.summary and not het.summary and same_seed:
+        a = fixed.rows[["rep", "cost"]].merge(het.rows[["rep", "cost"]], on="rep")
+        diff = (a["cost_y"] - a["cost_x"]).to_numpy(np.float64)
+        m, lo, hi = _mean_ci(diff)
+        p = float(stats.wilcoxon(diff).pvalue) if np.any(diff != 0) else 1.0
+        rec.update(method="paired by rep (same seed)", pairs=len(diff), difference=m,
+                   difference_lo=lo, difference_hi=hi, p=p,
+                   test="Wilcoxon signed-rank")  # fmt: skip
+    else:
+        se = float(np.sqrt(sf**2 / nf + sh**2 / nh))
+        dfree = se**4 / ((sf**2 / nf) ** 2 / (nf - 1) + (sh**2 / nh) ** 2 / (nh - 1))
+        h = float(stats.t.ppf(0.975, dfree) * se)
+        m = mh - mf
+        p = float(2 * stats.t.sf(abs(m) / se, dfree)) if se > 0 else 1.0
+        rec.update(method="two independent samples (Welch)", pairs=0, difference=m,
+                   difference_lo=m - h, difference_hi=m + h, p=p, test="Welch t")  # fmt: skip
+    return rec
+
+
+def radius_pairs(studies: list[Study]) -> list[tuple[Study, Study, dict]]:
+    """Pair each one-cell fixed-radius study with its heterogeneous-radius twin (paper §4.3).
+
+    Two one-cell studies pair when they share pattern, composition and grid and one has a
+    scalar ``radius`` while the other draws ``radii``. With trial rows and the same root seed
+    (so the same point patterns and marks) the comparison is paired by replicate; otherwise it
+    is a Welch two-sample comparison of the cell means.
+
+    Parameters
+    ----------
+    studies : list of Study
+
+    Returns
+    -------
+    list of (Study, Study, dict)
+        The fixed and heterogeneous studies and the comparison's record: means, counts, the
+        mean difference (heterogeneous − fixed) with its 95 % interval, the test and p-value.
+    """
+    single = [s for s in studies if not s.varying]
+    out = []
+    for f in single:
+        if (f.design.get("obstacles") or {}).get("radius") is None:
+            continue
+        for h in single:
+            ob = h.design.get("obstacles") or {}
+            if ob.get("radii") is None or h is f:
+                continue
+            if (h.pattern, h.composition, h.grid) == (f.pattern, f.composition, f.grid):
+                out.append((f, h, _radius_record(f, h)))
+    return out
+
+
+def _radius_findings(studies: list[Study]) -> list[dict]:
+    """Return the §4.3 rows: fixed vs heterogeneous radii."""
+    pairs = radius_pairs(studies)
+    if not pairs:
+        return [_row("§4.3", "heterogeneous radii raise the cost over fixed r = 4.5 "
+                     "(114.63 vs 109.77)", "114.63 vs 109.77", NOT_HERE, NOT_HERE,
+                     note="needs the strauss-radius-fixed and -heterogeneous designs")]  # fmt: skip
+    rows = []
+    pf, ph = PAPER_RADIUS["fixed"], PAPER_RADIUS["heterogeneous"]
+    for f, h, r in pairs:
+        label = f"{f.name}, {h.name}"
+        rows.append(_row("§4.3 (Fig. radius comparison)", "fixed r = 4.5: total cost 109.77",
+                         f"{pf:g}", f"C̄ = {r['fixed_mean']:.2f} over {r['fixed_n']} reached runs",
+                         _num_verdict(r["fixed_mean"], pf), label,
+                         "the paper's figure is one realization"))  # fmt: skip
+        rows.append(_row("§4.3 (Fig. radius comparison)", "radii {3, 4.5, 6, 7.5}: total "
+                         "cost 114.63", f"{ph:g}", f"C̄ = {r['heterogeneous_mean']:.2f} over "
+                         f"{r['heterogeneous_n']} reached runs",
+                         _num_verdict(r["heterogeneous_mean"], ph), label,
+                         "the paper's figure is one realization"))  # fmt: skip
+        up = r["difference_lo"] > 0
+        rows.append(_row(
+            "§4.3", "heterogeneous radii raise the traversal cost over fixed radii",
+            f"+{ph - pf:.2f} (+{100 * (ph - pf) / pf:.1f} %)",
+            f"{r['difference']:+.2f} [{r['difference_lo']:+.2f}, {r['difference_hi']:+.2f}] "
+            f"({r['method']}; {r['test']} p = {r['p']:.2g})",
+            ("agrees" if up else "differs")
+            + f" ({100 * r['difference'] / r['fixed_mean']:+.1f} %)",
+            label))  # fmt: skip
+    return rows
+
+
 def findings_table(studies: list[Study], analyses: dict[str, dict]) -> pd.DataFrame:
     """Hold the paper's quantitative claims against the given studies.
 
@@ -556,5 +702,6 @@ def findings_table(studies: list[Study], analyses: dict[str, dict]) -> pd.DataFr
         *_true_share_findings(ratio),
         *_composition_findings(studies),
         *_unanswered_findings(mat, strauss["mixed"], ratio),
+        *_radius_findings(studies),
     ]
     return pd.DataFrame(rows)

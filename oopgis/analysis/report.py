@@ -11,6 +11,7 @@ import json
 import os
 import time
 from collections.abc import Callable
+from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -20,8 +21,8 @@ import pandas as pd
 from .._files import atomic_dir
 from ..errors import AnalysisError, OutputError
 from . import figures as F
-from .data import Study, load_study, require, symbol
-from .findings import findings_table
+from .data import NEEDS_ROWS, Study, load_study, require, symbol
+from .findings import findings_table, radius_pairs
 from .forest import random_forest
 from .ordering import dominance_chain, prob_less, variability
 from .regression import robust_regression
@@ -79,6 +80,10 @@ def analyse_study(
     """
     say = progress or (lambda _m: None)
     preds = study.regression_predictors()
+    if study.summary or not study.varying:
+        # per-cell summaries carry no trial rows; a one-cell study has nothing to regress on
+        why = "per-cell summaries" if study.summary else "one cell"
+        return {"predictors": preds, "skipped": f"{', '.join(NEEDS_ROWS)} ({why})"}
     require(study, preds, what="the regression of C")
     out: dict = {"predictors": preds}
     rows = study.rows
@@ -132,6 +137,8 @@ def _ordering(study: Study) -> tuple[dict[str, pd.DataFrame], dict[str, Figure]]
     """Within-study ordering tables and ECDF figures (γ levels, true shares)."""
     tables: dict[str, pd.DataFrame] = {}
     figs: dict[str, Figure] = {}
+    if study.summary:
+        return tables, figs
     r = study.rows
     radius = study.radius or 4.5
     if "gamma" in study.varying and "d" in study.varying:
@@ -299,6 +306,7 @@ def build_report(
             "figures": [f for _, f, _ in w.figures],
             "tables": [t for _, t, _ in w.tables],
             "seconds": round(time.perf_counter() - t0, 2),
+            "peak_rss_mb": _peak_rss_mb(),
         }  # fmt: skip
         _write_meta_and_html(tmp, w, meta, findings)
     return out
@@ -315,11 +323,21 @@ def _read_studies(
     names = [s.name for s in studies]
     for i, s in enumerate(studies):  # unique names
         if names.count(s.name) > 1:
-            studies[i] = Study(f"{s.name}-{i + 1}", s.pattern, s.composition, s.rows, s.grid,
-                               s.radius, s.source, s.unreachable)  # fmt: skip
+            studies[i] = replace(s, name=f"{s.name}-{i + 1}")
+    paired = {id(x) for f, h, _ in radius_pairs(studies) for x in (f, h)}
     for s in studies:
-        require(s, s.regression_predictors(), what="the regression of C")
+        if id(s) not in paired:  # one-cell studies enter only the two-sample comparisons
+            require(s, s.regression_predictors(), what="the regression of C")
     return studies
+
+
+def _peak_rss_mb() -> float | None:
+    """Peak resident memory of this process so far, in MiB (``None`` where unknown)."""
+    try:
+        import resource
+    except ImportError:  # not on Windows
+        return None
+    return round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0, 1)
 
 
 def _notes(studies: list[Study]) -> list[str]:
@@ -333,10 +351,12 @@ def _overview_row(s: Study, a: dict) -> dict:
     return {
         "study": s.name, "pattern": s.pattern, "composition": s.composition,
         "rows": len(s.rows), "cells": int(s.rows["cell"].nunique()),
+        "read_from": "cells" if s.summary else "trials",
         "predictors": ", ".join(symbol(p) for p in a["predictors"]),
         "mean_cost": float(s.rows["cost"].mean()),
         "mean_ndis": float(s.rows["n_disambiguations"].mean()),
-        "over": "reached runs", "unreachable": s.unreachable,
+        "over": "cell means (equal weight)" if s.summary else "reached runs",
+        "unreachable": s.unreachable,
         "source": s.source,
     }  # fmt: skip
 
@@ -371,7 +391,12 @@ def _write_study(w: _Writer, s: Study, a: dict, say: Callable[[str], None]) -> N
 
 def _write_across_studies(w: _Writer, studies: list[Study]) -> None:
     """Write the cross-study orderings: by composition (F ≤st M ≤st T) and by pattern."""
-    comps = {s.composition: s for s in studies}
+    pairs = radius_pairs(studies)
+    if pairs:
+        w.table("Across studies", "radius_comparison", pd.DataFrame([p for _, _, p in pairs]))
+    if any(s.summary for s in studies):
+        return
+    comps = {s.composition: s for s in studies if s.varying}
     if len(comps) >= 2:
         order = [c for c in ("false", "mixed", "true") if c in comps]
         samples: dict[str, np.ndarray] = {c: comps[c].rows["cost"].to_numpy() for c in order}
@@ -379,7 +404,7 @@ def _write_across_studies(w: _Writer, studies: list[Study]) -> None:
         w.figure(
             "Across studies", "ecdf_composition", F.ecdfs(samples), "ECDFs of C by composition"
         )
-    pats = {s.pattern: s for s in studies}
+    pats = {s.pattern: s for s in studies if s.varying}
     if len(pats) >= 2:
         w.table(
             "Across studies",

@@ -44,14 +44,22 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         type=Path,
         nargs="+",
         metavar="RESULTS_DIR",
-        help="sweep directories (oopgis sweep --out)",
+        help="sweep directories (oopgis sweep --out) or per-cell summaries (oopgis sweep "
+        "--cells: models that need trial rows are then skipped and named); with --markdown, "
+        "the one results folder",
     )
     an.add_argument(
         "--out",
         type=Path,
-        required=True,
         metavar="REPORT_DIR",
-        help="report directory (an earlier report there is replaced)",
+        help="report directory (an earlier report there is replaced); required without --markdown",
+    )
+    an.add_argument(
+        "--markdown",
+        type=Path,
+        metavar="FILE.md",
+        help="write the reproduction document (the paper's tables beside ours) from a results "
+        "folder: per-cell summaries, its analysis/ report and rd-variants/ (see results/README.md)",
     )
     an.add_argument(
         "--log-cost", action="store_true", help="model log C instead of C in the robust regressions"
@@ -94,6 +102,11 @@ def run(args: argparse.Namespace) -> int:
     """
     from ..analysis import build_report
 
+    if args.markdown is not None:
+        return _markdown(args)
+    if args.out is None:
+        msg = "--out REPORT_DIR is required (or --markdown FILE.md with a results folder)"
+        raise InvalidParameterError(msg)
     if args.max_rows < 0:
         msg = f"--max-rows must be >= 0, got {args.max_rows}"
         raise InvalidParameterError(msg)
@@ -128,6 +141,27 @@ def run(args: argparse.Namespace) -> int:
         for note in meta["notes"]:
             print(f"note: {note}")
         print(f"wrote {out / 'report.html'}")
+    return 0
+
+
+def _markdown(args: argparse.Namespace) -> int:
+    """Write the reproduction document from one results folder."""
+    from ..analysis.reproduction import write_reproduction
+
+    if len(args.results) != 1:
+        msg = f"--markdown takes one results folder, got {len(args.results)}"
+        raise InvalidParameterError(msg)
+    if args.out is not None:
+        msg = "--markdown writes one file; drop --out"
+        raise InvalidParameterError(msg)
+    if args.markdown.suffix.lower() != ".md":
+        msg = f"--markdown {args.markdown}: the file must end in .md"
+        raise InvalidParameterError(msg)
+    out = write_reproduction(args.results[0], args.markdown)
+    if args.json:
+        print(json.dumps({"markdown": str(out)}))
+    else:
+        print(f"wrote {out}")
     return 0
 
 
