@@ -295,7 +295,7 @@ def variance_floor(cells: pd.DataFrame) -> dict[str, float]:
 def _forest_section(meta: dict, names: set[str], designs: dict) -> list[str]:
     floor = []
     for pf in PAPER_FORESTS.values():
-        if pf.with_ndis or pf.study not in names or pf.msr is None:
+        if pf.with_ndis or pf.study not in names or pf.msr is None or pf.r2 is None:
             continue
         v = variance_floor(designs[pf.study][1])
         implied = pf.msr / (1.0 - pf.r2)
