@@ -69,6 +69,8 @@ def _read_designs(root: Path) -> dict[str, tuple[dict, pd.DataFrame]]:
         except (OSError, ValueError) as exc:
             msg = f"cannot read {folder / 'manifest.json'}: {exc}"
             raise AnalysisError(msg) from None
+        if "design" not in manifest:  # another study's summaries (e.g. the share variants)
+            continue
         out[manifest["design"]["name"]] = (manifest, pd.read_parquet(folder / "cells.parquet"))
     if not out:
         msg = (
@@ -408,13 +410,46 @@ def _variants_section(root: Path) -> list[str]:
     if (folder / "manifest.json").is_file():
         man = json.loads((folder / "manifest.json").read_text(encoding="utf-8"))
     cols = list(fit.columns)
+    var = []
+    for (comp, name), g in frame.groupby(["composition", "variant"], sort=False):
+        v = variance_floor(g)
+        var.append([comp, name, f"{v['within']:.2f}", f"{v['total']:.2f}",
+                    f"{100 * v['max_r2']:.1f} %"])  # fmt: skip
+    spread = ["", "Spread of C under each variant (the random-forest floor above): pooled "
+              "within-cell and total variance over the reduced grid.", "",
+              _md(["composition", "variant", "within-cell variance", "total variance",
+                   "largest attainable R²"], var), ""]  # fmt: skip
     return ["## RD variants: which reading of the paper reproduces its fitted models", "",
             "Each variant runs the same seeds over a reduced Strauss grid (common random "
             "numbers); its cell means are held against the paper's fitted models (false-only "
             "eq. 4.2, true-only and mixed counterparts) over the same cells. "
             + (f"Study: {man.get('reps', '?')} reps per cell, seed {man.get('seed', '?')}."
                if man else ""), "",
-            _md(cols, fit.to_numpy().tolist()), ""]  # fmt: skip
+            _md(cols, fit.to_numpy().tolist()), *spread]  # fmt: skip
+
+
+def _share_variants_section(root: Path) -> list[str]:
+    folder = root / "true-share-variants"
+    if not (folder / "cells.parquet").is_file():
+        return []
+    c = pd.read_parquet(folder / "cells.parquet")
+    man = json.loads((folder / "manifest.json").read_text(encoding="utf-8"))
+    rows = []
+    for name, g in c.groupby("variant", sort=False):
+        t = share_readings(g.drop(columns="variant")).set_index("reading")
+        main = t.iloc[0]
+        top = t[t.index.str.startswith("mean C − 99 at the largest")].iloc[0]
+        rows.append([name, f"{main['share_30']:.2f}", f"{main['share_70']:.2f}",
+                     f"×{main['ratio']:.3f}", f"×{t.iloc[2]['ratio']:.2f}",
+                     f"×{top['ratio']:.2f}"])  # fmt: skip
+    grid = ", ".join(
+        f"{k} ∈ {{{', '.join(f'{v:g}' for v in vs)}}}" for k, vs in man["grid"].items()
+    )
+    return ["### The true share under each RD variant", "",
+            f"`strauss-mixed-ratios` cut to {grid}, {man['reps']} reps per cell, the same seed "
+            "for every variant (scripts/true_share_variants.py).", "",
+            _md(["variant", "C̄ at 30 %", "C̄ at 70 %", "ratio of C̄", "ratio of C̄ − 99",
+                 "ratio of C̄ − 99 at n = 100"], rows), ""]  # fmt: skip
 
 
 def _runs_section(root: Path, designs: dict, meta: dict) -> list[str]:
@@ -569,6 +604,7 @@ def write_reproduction(
                   _md(["reading", "share 30 %", "share 70 %", "ratio"],
                       t.to_numpy().tolist()), ""]  # fmt: skip
     parts += [
+        *_share_variants_section(root),
         *_variants_section(root),
         *findings_md,
         "## Auburn, AL (requires network access)",
@@ -595,4 +631,24 @@ def write_reproduction(
 
 
 #: One-line reasons for claims that differ, by claim substring (written from the full data).
-DEFAULT_REASONS: dict[str, str] = {}
+DEFAULT_REASONS: dict[str, str] = {
+    "raise traversal cost by up to 40 %": "true-only fields at γ = 0 and d ≈ 1.8 r leave no gap "
+    "wider than a disk, so every crossing costs a detour; false-only and mixed agree with +40 %",
+    "cost is maximised at moderate d": "the optimum sits at the interval's edge, d = 8 (1.8 r): "
+    "true disks block, so the worst spacing is the one that closes the last gaps",
+    "peaks at d ≈ 1.5 r": "true-only: the peak moves to the spacing that closes the gaps between "
+    "blocking disks (d ≈ 1.8 r), as for the optimum",
+    "nearly invariant to γ": "true-only: blocking disks keep γ relevant at d = 2r (a hard core "
+    "there still shuts corridors that a uniform field leaves open)",
+    "little impact on C̄": "true-only at small d: overlapping true disks already block, and "
+    "regularity spreads the clumps; the spread (2.5 %) is small but over our 2 % threshold",
+    "Range(W^Unif) ≥ Range(W^Str)": "not confirmed on the full rows: for d ≤ 2r disks overlap "
+    "under both processes and the spread of C comes from how many disks meet the straight "
+    "route, which a hard core at d ≤ 2r does not make less variable",
+    "nearly doubles": "no reading of our runs doubles C (table below); only a much less cautious "
+    "navigator (penalty factor 0.1) doubles the cost above the obstacle-free route",
+    "mean squared residual": "the floor of any model's MSR is the within-cell variance of C "
+    "(table below): our forest sits on it, and the paper's pair (R², MSR) implies a total "
+    "variance half of ours — the spread the once-per-crossing variant gives",
+    "explains 74.5 %": "with N_dis the forest still sits on the within-cell floor; see the MSR row",
+}
