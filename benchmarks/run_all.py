@@ -28,6 +28,7 @@ BENCHMARKS: dict[str, tuple[list[str], list[str]]] = {
     "processes": ([], ["--reps", "10"]),
     "scale": ([], ["--reps", "3"]),
     "cache": ([], ["--reads", "3"]),
+    "osm_load": ([], ["--reps", "1"]),
     "real": ([], ["--reps", "20"]),
     "directed": ([], ["--reps", "5"]),
     "noding": ([], ["--runs", "2"]),

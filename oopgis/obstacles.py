@@ -26,6 +26,7 @@ from .processes.registry import PARAMETERS
 from .window import Window
 
 __all__ = [
+    "MARKS",
     "MAX_OBSTACLES",
     "Composition",
     "ObstacleField",
@@ -38,6 +39,9 @@ __all__ = [
 
 #: Upper bound on the number of obstacles in one field (memory guard for user input).
 MAX_OBSTACLES = 1_000_000
+
+#: How :func:`sample_field` gives marks: drawn from the Beta laws, or their means.
+MARKS = ("sampled", "mean")
 
 
 def _broadcast(name: str, value: Any, k: int) -> np.ndarray:
@@ -672,6 +676,7 @@ def sample_field(
     radius: float | np.ndarray | RadiusSet = 4.5,
     cost: float | np.ndarray = 5.0,
     sensor: SensorModel | None = None,
+    marks: str = "sampled",
 ) -> ObstacleField:
     """Sample an obstacle field: centres and truth from ``composition``, then sensor marks.
 
@@ -690,11 +695,19 @@ def sample_field(
         the marks, and its paired cost replaces ``cost``.
     sensor : SensorModel, optional
         Beta sensor model; default the paper's Beta(6, 2) / Beta(2, 6).
+    marks : {"sampled", "mean"}
+        Each obstacle's mark drawn from its Beta law (default), or every true obstacle given
+        ``a_T / (a_T + b_T)`` and every false one ``a_F / (a_F + b_F)``. The Beta draws are
+        made and discarded either way, so the rest of the stream (radii) and hence the field
+        but its marks are the same under both.
 
     Returns
     -------
     ObstacleField
     """
+    if not isinstance(marks, str) or marks not in MARKS:
+        msg = f"marks must be one of {', '.join(map(repr, MARKS))}, got {marks!r}"
+        raise InvalidParameterError(msg)
     if not isinstance(rng, np.random.Generator):
         msg = f"rng must be a numpy.random.Generator, got {type(rng).__name__}"
         raise InvalidParameterError(msg)
@@ -707,6 +720,9 @@ def sample_field(
     sensor = sensor or SensorModel()
     centers, truth, diag = composition.sample_centers(window, rng)
     p = sensor.sample(truth, rng)
+    if marks == "mean":
+        (at, bt), (af, bf) = sensor.true_beta, sensor.false_beta
+        p = np.where(truth, at / (at + bt), af / (af + bf))
     if isinstance(radius, RadiusSet):
         radius, cost = radius.sample(len(centers), rng)
     return ObstacleField(

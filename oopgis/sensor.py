@@ -2,17 +2,19 @@
 
 from __future__ import annotations
 
+import json
 import math
+import os
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 from scipy import special
 
-from .errors import InvalidParameterError, ObstacleError
+from .errors import InputFileError, InvalidParameterError, ObstacleError
 from .obstacles import ObstacleField, SensorModel
 
-__all__ = ["BetaFit", "SensorCalibration", "calibrate_sensor", "fit_beta"]
+__all__ = ["BetaFit", "SensorCalibration", "calibrate_sensor", "fit_beta", "read_sensor"]
 
 
 @dataclass(frozen=True)
@@ -185,3 +187,60 @@ def calibrate_sensor(
         fit_beta(p[tr], level=level, what="marks of true obstacles"),
         fit_beta(p[~tr], level=level, what="marks of false obstacles"),
     )
+
+
+def _beta_pair(path: str, data: dict[str, Any], key: str) -> tuple[float, float]:
+    """Return the ``[a, b]`` of ``key`` in a sensor file, checked (two finite numbers > 0)."""
+    if key not in data:
+        msg = f"sensor file {path!r} has no {key!r} (give [a, b], as oopgis fit --calibrate writes)"
+        raise InputFileError(msg)
+    value = data[key]
+    ok = isinstance(value, list) and len(value) == 2
+    ok = ok and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
+    if not ok or not all(math.isfinite(v) and v > 0 for v in value):
+        msg = f"sensor file {path!r}: {key} must be two finite numbers > 0 [a, b], got {value!r}"
+        raise InputFileError(msg)
+    return float(value[0]), float(value[1])
+
+
+def read_sensor(path: str | os.PathLike[str]) -> SensorModel:
+    """Read the Beta laws of a sensor from a JSON file (``oopgis fit --calibrate``'s).
+
+    The file holds an object with ``true_beta`` and ``false_beta``, each ``[a, b]`` (what
+    ``oopgis fit --calibrate --sensor-out FILE.json`` writes, :meth:`SensorCalibration.to_dict`);
+    the whole ``oopgis fit --calibrate --json`` summary, with those under ``sensor``, is read too.
+
+    Parameters
+    ----------
+    path : path-like
+        The JSON file.
+
+    Returns
+    -------
+    SensorModel
+
+    Raises
+    ------
+    oopgis.errors.InputFileError
+        The file is missing or unreadable, not JSON, or its Beta laws are missing or malformed
+        (the message names the file and what is wrong).
+    """
+    name = os.fspath(path)
+    try:
+        with open(name, encoding="utf-8") as fh:
+            data = json.load(fh)
+    except FileNotFoundError:
+        msg = f"sensor file {name!r} does not exist"
+        raise InputFileError(msg) from None
+    except (OSError, UnicodeDecodeError) as exc:
+        msg = f"cannot read sensor file {name!r}: {exc}"
+        raise InputFileError(msg) from None
+    except json.JSONDecodeError as exc:
+        msg = f"sensor file {name!r} is not JSON: {exc.msg} at line {exc.lineno}"
+        raise InputFileError(msg) from None
+    if isinstance(data, dict) and "true_beta" not in data and isinstance(data.get("sensor"), dict):
+        data = data["sensor"]  # a whole ``oopgis fit --json`` summary
+    if not isinstance(data, dict):
+        msg = f"sensor file {name!r} must hold a JSON object, got {type(data).__name__}"
+        raise InputFileError(msg)
+    return SensorModel(_beta_pair(name, data, "true_beta"), _beta_pair(name, data, "false_beta"))

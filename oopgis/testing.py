@@ -24,6 +24,15 @@ Starting at ``u = s``: plan a least-weight ``u -> t`` path; if there is none, st
 unresolved obstacle, disambiguate the one the edge enters first when travelling from ``a``
 (ties by smaller id), pay its cost, record the event, and replan from ``a``. Otherwise traverse
 the edge. Stop ("reached") at ``t``.
+
+Variants (keyword options; the defaults are the rules above):
+
+* ``penalty_mode="crossing"``: the term of obstacle ``x`` on edge ``e`` is multiplied by
+  ``k``, the number of the edge's two end points strictly outside the closed disk
+  (``(px - cx)**2 + (py - cy)**2 > r * r``); a ``p(x) == 1`` obstacle still makes ``w = inf``.
+* ``disambiguate_at="contact"``: when the disambiguated obstacle is true, ``2 * delta`` is
+  added to the length walked before the event is recorded, ``delta`` being its entry distance
+  from ``a`` along the edge; a false one adds nothing.
 """
 
 from __future__ import annotations
@@ -106,10 +115,21 @@ def brute_force_incidence(xy, edges, centers, radii) -> list[list[int]]:
 
 
 # -- shortest paths ----------------------------------------------------------------------------
-def _edge_weight(e, length, meets, state, p, cost, penalty_factor) -> float:
+def _ends_outside(a, b, c, r) -> int:
+    """Count the end points ``a``, ``b`` of a segment strictly outside the closed disk."""
+    k = 0
+    for px, py in (a, b):
+        dx, dy = float(px) - float(c[0]), float(py) - float(c[1])
+        if dx * dx + dy * dy > float(r) * float(r):
+            k += 1
+    return k
+
+
+def _edge_weight(e, length, meets, state, p, cost, penalty_factor, mult=None) -> float:
     """Return the current RD weight of edge ``e`` (``inf`` when unusable).
 
     ``state[x]`` is ``None`` (unresolved), ``True`` (known true) or ``False`` (known false).
+    ``mult``, when given, maps ``(e, x)`` to the crossing-mode multiplier of the term.
     """
     penalty = 0.0
     for x in meets[e]:  # ascending obstacle id
@@ -118,7 +138,8 @@ def _edge_weight(e, length, meets, state, p, cost, penalty_factor) -> float:
         if state[x] is None:
             if p[x] >= 1.0:
                 return math.inf  # certain obstacle: treated as blocked without sensing
-            penalty += cost[x] / (1.0 - p[x])
+            term = cost[x] / (1.0 - p[x])
+            penalty += term if mult is None else mult[(e, x)] * term
     return length[e] + penalty_factor * penalty
 
 
@@ -182,7 +203,21 @@ def _shortest_path(n_nodes, edges, weights, u, t):
 
 
 # -- the policy ---------------------------------------------------------------------------------
-def reference_rd(xy, edges, centers, radii, truth, p, cost, s, t, *, penalty_factor=0.5) -> dict:
+def reference_rd(  # noqa: C901 - written out plainly on purpose
+    xy,
+    edges,
+    centers,
+    radii,
+    truth,
+    p,
+    cost,
+    s,
+    t,
+    *,
+    penalty_factor=0.5,
+    penalty_mode="edge",
+    disambiguate_at="vertex",
+) -> dict:
     """Run Reset Disambiguation from ``s`` to ``t``; see the module docstring for the rules.
 
     Parameters
@@ -198,6 +233,12 @@ def reference_rd(xy, edges, centers, radii, truth, p, cost, s, t, *, penalty_fac
         Source and target node indices.
     penalty_factor : float
         Multiplier of the ``c(x) / (1 - p(x))`` penalty.
+    penalty_mode : {"edge", "crossing"}
+        Every edge meeting the disk pays the term, or the term times the number of the edge's
+        ends outside the disk.
+    disambiguate_at : {"vertex", "contact"}
+        Sense at ``a``, or at the disk's first point on the edge (a true disk adds twice the
+        entry distance to the length).
 
     Returns
     -------
@@ -214,6 +255,8 @@ def reference_rd(xy, edges, centers, radii, truth, p, cost, s, t, *, penalty_fac
     p = [float(v) for v in np.asarray(p, dtype=float).reshape(-1)]
     cost = [float(v) for v in np.asarray(cost, dtype=float).reshape(-1)]
     s, t = int(s), int(t)
+    assert penalty_mode in ("edge", "crossing"), penalty_mode
+    assert disambiguate_at in ("vertex", "contact"), disambiguate_at
     n_nodes = len(xy)
     k = len(centers)
     assert len(radii) == len(truth) == len(p) == len(cost) == k
@@ -224,6 +267,13 @@ def reference_rd(xy, edges, centers, radii, truth, p, cost, s, t, *, penalty_fac
 
     length = [math.hypot(xy[v][0] - xy[u][0], xy[v][1] - xy[u][1]) for u, v in edges]
     meets = brute_force_incidence(xy, edges, centers, radii)
+    mult = None
+    if penalty_mode == "crossing":
+        mult = {
+            (e, x): _ends_outside(xy[u], xy[v], centers[x], radii[x])
+            for e, (u, v) in enumerate(edges)
+            for x in meets[e]
+        }
     edge_id = {}
     for e, (u, v) in enumerate(edges):
         edge_id[(u, v)] = e
@@ -244,7 +294,7 @@ def reference_rd(xy, edges, centers, radii, truth, p, cost, s, t, *, penalty_fac
             status = "reached"
             break
         weights = [
-            _edge_weight(e, length, meets, state, p, cost, penalty_factor)
+            _edge_weight(e, length, meets, state, p, cost, penalty_factor, mult)
             for e in range(len(edges))
         ]
         path, path_unique = _shortest_path(n_nodes, edges, weights, u, t)
@@ -261,9 +311,11 @@ def reference_rd(xy, edges, centers, radii, truth, p, cost, s, t, *, penalty_fac
                 entries = [
                     (entry_distance(xy[a], xy[b], centers[x], radii[x]), x) for x in unresolved
                 ]
-                _, x = min(entries)  # first disk entered from a; ties by smaller id
+                delta, x = min(entries)  # first disk entered from a; ties by smaller id
                 D += cost[x]
                 state[x] = truth[x]
+                if disambiguate_at == "contact" and truth[x]:
+                    L += 2.0 * delta  # walked to the disk and back to a
                 events.append((a, x, truth[x], cost[x], L + D))
                 u = a
                 break  # reset: replan from a

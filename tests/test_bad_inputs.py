@@ -611,6 +611,64 @@ CASES = [
         DESIGN,
         match="cannot connect",
     ),
+    # calibrated sensors (oopgis fit --calibrate --sensor-out): malformed files, mixed options
+    case("files", "route-sensor-missing", "route --sensor s.json", match="s.json' does not exist"),
+    case(
+        "files",
+        "route-sensor-not-json",
+        "route --sensor s.json",
+        {"s.json": _text("true_beta = 6,2\n")},
+        match="s.json' is not JSON",
+    ),
+    case(
+        "files",
+        "route-sensor-no-false-beta",
+        "route --sensor s.json",
+        {"s.json": _text('{"true_beta": [6, 2]}')},
+        match="s.json' has no 'false_beta'",
+    ),
+    case(
+        "files",
+        "route-sensor-negative",
+        "route --sensor s.json",
+        {"s.json": _text('{"true_beta": [6, -2], "false_beta": [2, 6]}')},
+        match="true_beta must be two finite numbers > 0",
+    ),
+    case(
+        "files",
+        "compare-sensor-list",
+        "compare --sensor s.json --pattern uniform --pattern none",
+        {"s.json": _text("[6, 2, 2, 6]")},
+        match="s.json' must hold a JSON object",
+    ),
+    case(
+        "files",
+        "compare-sensor-nan",
+        "compare --sensor s.json --pattern uniform --pattern none",
+        {"s.json": _text('{"true_beta": [NaN, 2], "false_beta": [2, 6]}')},
+        match="true_beta must be two finite numbers",
+    ),
+    case(
+        "files",
+        "route-sensor-with-true-beta",
+        "route --sensor s.json --true-beta 6,2",
+        {"s.json": _text('{"true_beta": [6, 2], "false_beta": [2, 6]}')},
+        match="do not combine it with --true-beta",
+    ),
+    case(
+        "files",
+        "compare-sensor-with-false-beta",
+        "compare --sensor s.json --false-beta 2,6 --pattern uniform --pattern none",
+        {"s.json": _text('{"true_beta": [6, 2], "false_beta": [2, 6]}')},
+        match="do not combine it with --true-beta",
+    ),
+    case(
+        "files",
+        "fit-sensor-out-without-calibrate",
+        "fit o.gpkg --hull --sensor-out s.json",
+        {"o.gpkg": _copy_obstacles},
+        match="give --calibrate too",
+    ),
 ]
 
 

@@ -148,3 +148,28 @@ def test_human_output_of_a_clustered_pattern(capsys, tmp_path):
     assert code == 0, err
     assert "Strauss: r = " in stdout and "verdict" in stdout
     assert "no interval: the sandwich variance is not positive" in stdout  # gamma > 1 here
+
+
+def test_progress_json_reports_every_stage(capsys, sampled):
+    code, stdout, err = run(capsys, "fit", sampled, "--window", sampled, "--window-layer",
+                            "window", "--nsim", "19", "--nboot", "4", "--scenario", "lattice",
+                            "--reps", "2", "--json", "--progress", "json")  # fmt: skip
+    assert code == 0, err
+    lines = [json.loads(line) for line in err.splitlines() if line.startswith("{")]
+    stages = {}
+    for rec in lines:
+        stages.setdefault(rec["stage"], []).append(rec)
+    assert list(stages) == ["envelopes", "bootstrap", "recommendation"]
+    # 4 tests of 19 patterns and the 3 fits; 3 models x 4 replicates; verdict strauss, runner-up
+    # and uniform: reps x the distinct models
+    s = json.loads(stdout)
+    distinct = len({s["verdict"], s["runner_up"], "csr"})
+    for name, total in (("envelopes", 4 * 19 + 3), ("bootstrap", 12),
+                        ("recommendation", 2 * distinct)):  # fmt: skip
+        recs = stages[name]
+        assert {r["total"] for r in recs} == {total}
+        done = [r["done"] for r in recs]
+        assert done == sorted(done) and done[-1] == total and recs[-1]["progress"] == 1.0
+    code, _, err = run(capsys, "fit", sampled, "--window", sampled, "--window-layer", "window",
+                       "--nsim", "19", "--nboot", "2", "--progress", "none")  # fmt: skip
+    assert code == 0 and err == ""

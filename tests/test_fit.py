@@ -278,3 +278,30 @@ def test_polygon_windows_use_tile_areas_and_translation():
     assert k.attrs["correction"] == "translation"
     t = F.csr_test(xy, win, np.random.default_rng(21), nsim=19)
     assert t.correction == "translation" and t.p_value <= 0.05
+
+
+def test_the_profile_over_r_matches_one_radius_at_a_time():
+    """The vectorised Newton of the profile against the one-radius fit, at every grid radius."""
+    grid = np.linspace(1.0, 10.0, 40)
+    for xy in strauss_patterns(2, 21, gamma=0.3) + matern_patterns(1, 22):
+        prof = F.fit_strauss(xy, W, r=grid)
+        q = F._quadrature(xy, W, None)
+        counts = F._neighbour_counts(q, xy, grid)
+        ok = q.bdist >= grid[-1]
+        for k in range(0, 40, 3):
+            theta, logpl, hard = F._poisson_mpl(counts[:, k], q, ok)
+            row = prof.table.iloc[k]
+            assert row["logpl"] == pytest.approx(logpl, rel=1e-10)
+            assert row["beta"] == pytest.approx(math.exp(theta[0]), rel=1e-8)
+            assert row["gamma"] == (0.0 if hard else pytest.approx(math.exp(theta[1]), rel=1e-8))
+
+
+def test_cluster_k_functions_match_the_summaries():
+    from oopgis.summaries import k_matern_cluster, k_thomas
+
+    rr = np.linspace(0.0, 40.0, 513)
+    for scale in (0.3, 5.0, 25.0):
+        mat = k_matern_cluster(rr, kappa=1e-3, r0=scale)
+        np.testing.assert_allclose(F._matclust_k(rr, 1e-3, scale), mat, rtol=1e-12)
+        tho = k_thomas(rr, kappa=1e-3, sigma=scale)
+        np.testing.assert_allclose(F._thomas_k(rr, 1e-3, scale), tho, rtol=1e-12)

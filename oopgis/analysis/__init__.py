@@ -21,6 +21,7 @@ from .ordering import (
 )
 from .regression import RegressionResult, robust_regression, second_order_terms
 from .report import analyse_study, build_report
+from .variants import variant_fit
 from .zinb import ZINBResult, zinb
 
 __all__ = [
@@ -44,5 +45,6 @@ __all__ = [
     "robust_regression",
     "second_order_terms",
     "variability",
+    "variant_fit",
     "zinb",
 ]

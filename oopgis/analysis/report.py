@@ -396,10 +396,20 @@ def _write_across_studies(w: _Writer, studies: list[Study]) -> None:
         w.table("Across studies", "radius_comparison", pd.DataFrame([p for _, _, p in pairs]))
     if any(s.summary for s in studies):
         return
-    comps = {s.composition: s for s in studies if s.varying}
+    # the first pattern with two compositions, its first study of each (as the findings do)
+    comps: dict[str, Study] = {}
+    for pat in dict.fromkeys(s.pattern for s in studies):
+        comps = {}
+        for s in studies:
+            if s.pattern == pat and s.varying and "true_share" not in s.varying:
+                comps.setdefault(s.composition, s)
+        if len(comps) >= 2:
+            break
     if len(comps) >= 2:
         order = [c for c in ("false", "mixed", "true") if c in comps]
-        samples: dict[str, np.ndarray] = {c: comps[c].rows["cost"].to_numpy() for c in order}
+        samples: dict[str, np.ndarray] = {
+            f"{c} ({comps[c].name})": comps[c].rows["cost"].to_numpy() for c in order
+        }
         w.table("Across studies", "dominance_composition", dominance_chain(samples))
         w.figure(
             "Across studies", "ecdf_composition", F.ecdfs(samples), "ECDFs of C by composition"

@@ -457,11 +457,11 @@ def _runs_section(root: Path, designs: dict, meta: dict) -> list[str]:
     for name, (man, cells) in designs.items():
         total_t += int(man["n_trials"])
         total_s += float(man.get("wall_seconds") or 0.0)
-        rows.append([f"`{name}`", f"{int(man['n_trials']):,}", len(cells), man["seed"],
+        rows.append([f"`{name}`", f"{int(man['n_trials']):,}", f"{len(cells):,}", man["seed"],
                      f"{float(man.get('wall_seconds') or 0):.0f} s",
                      f"`{man['fingerprint'][:12]}`"])  # fmt: skip
-    parts = ["## The runs", "", _md(["design", "trials", "cells", "seed", "sweep wall time",
-                                     "fingerprint"], rows), "",
+    parts = ["## The runs", "", _md(["design", "trials", "cells", "seed",
+                                     "sweep wall time (its manifest)", "fingerprint"], rows), "",
              f"All designs: {total_t:,} trials, {total_s:.0f} s of sweeps "
              f"({total_s / 60:.1f} min). The analysis of the trial rows took "
              f"{meta.get('seconds', float('nan')):.0f} s at a peak of "
@@ -473,7 +473,9 @@ def _runs_section(root: Path, designs: dict, meta: dict) -> list[str]:
             f"Measured end to end in one run ({r.get('machine', 'this machine')}): sweeps "
             f"{r['sweep_seconds']:.0f} s + analysis {r['analysis_seconds']:.0f} s = "
             f"{(r['sweep_seconds'] + r['analysis_seconds']) / 60:.1f} min; analysis peak "
-            f"{r['analysis_peak_mb']:.0f} MiB. {r.get('note', '')}".rstrip()
+            f"{r['analysis_peak_mb']:.0f} MiB (`results/run.json`"
+            + (f"; {r['note']}" if r.get("note") else "")
+            + ")."
         )
     return [*parts, ""]
 
@@ -645,10 +647,21 @@ DEFAULT_REASONS: dict[str, str] = {
     "Range(W^Unif) ≥ Range(W^Str)": "not confirmed on the full rows: for d ≤ 2r disks overlap "
     "under both processes and the spread of C comes from how many disks meet the straight "
     "route, which a hard core at d ≤ 2r does not make less variable",
-    "nearly doubles": "no reading of our runs doubles C (table below); only a much less cautious "
-    "navigator (penalty factor 0.1) doubles the cost above the obstacle-free route",
+    "nearly doubles": "under the specification no reading doubles C (tables below); with the "
+    "penalty charged once per disk crossed (variant `crossing`) the cost above the "
+    "obstacle-free route doubles (×2.08), as does a far less cautious navigator (factor 0.1)",
     "mean squared residual": "the floor of any model's MSR is the within-cell variance of C "
     "(table below): our forest sits on it, and the paper's pair (R², MSR) implies a total "
     "variance half of ours — the spread the once-per-crossing variant gives",
     "explains 74.5 %": "with N_dis the forest still sits on the within-cell floor; see the MSR row",
+    "gamma coefficient -0.062": "our estimate is within the 95 % CI of the paper's value but not "
+    "significant on the fit's 60,000-row subsample: few runs of a false-only study disambiguate "
+    "at all, and γ moves that share little",
+    "C^F ≤st C^M ≤st C^T": "the mixed and true-only ECDFs cross (both one-sided KS tests "
+    "reject): true-only has the far heavier upper tail (sd 33.3 vs 13.6 over the study) but "
+    "not uniformly larger costs; false ≤st mixed and false ≤st true hold",
+    "W^ρ ≤st W^ρ'": "the three shares differ by at most 1.3 in mean (×1.01): 4,200 runs per "
+    "share cannot separate the ECDFs",
+    "clustering lowers traversal cost by up to 25 %": "true-only: tight clusters of blocking "
+    "disks leave whole corridors free, so the drop exceeds 25 %; false-only and mixed agree",
 }

@@ -331,7 +331,11 @@ def pattern_given(args: argparse.Namespace) -> bool:
 
 
 def sensor_from(args: argparse.Namespace) -> Any:
-    """Build the sensor model of ``--true-beta`` and ``--false-beta``.
+    """Build the sensor model of ``--sensor FILE`` or of ``--true-beta`` and ``--false-beta``.
+
+    ``--sensor`` (where a command has it) reads the Beta laws ``oopgis fit --calibrate``
+    wrote; it cannot be combined with ``--true-beta`` / ``--false-beta``, whose unset values
+    are the paper's ``6,2`` and ``2,6``.
 
     Parameters
     ----------
@@ -344,9 +348,17 @@ def sensor_from(args: argparse.Namespace) -> Any:
     """
     from ..obstacles import SensorModel
 
+    path = getattr(args, "sensor", None)
+    if path is not None:
+        if args.true_beta is not None or args.false_beta is not None:
+            msg = "--sensor gives the Beta laws: do not combine it with --true-beta/--false-beta"
+            raise InvalidParameterError(msg)
+        from ..sensor import read_sensor
+
+        return read_sensor(path)
     return SensorModel(
-        true_beta=pair("--true-beta", args.true_beta),
-        false_beta=pair("--false-beta", args.false_beta),
+        true_beta=pair("--true-beta", "6,2" if args.true_beta is None else args.true_beta),
+        false_beta=pair("--false-beta", "2,6" if args.false_beta is None else args.false_beta),
     )
 
 
@@ -417,15 +429,27 @@ class Progress:
         The units to do, when known upfront: the bar starts at 0 and the ETA counts from now.
         Without it the first report gives the total and the units already done (a resumed
         sweep), and the ETA counts from then.
+    stage : str, optional
+        For a command that runs several stages one after another, each with its own
+        ``Progress``: the stage's name, added to every JSON line as ``"stage"``.
     """
 
-    def __init__(self, mode: str, *, desc: str, unit: str, total: int | None = None) -> None:
+    def __init__(
+        self,
+        mode: str,
+        *,
+        desc: str,
+        unit: str,
+        total: int | None = None,
+        stage: str | None = None,
+    ) -> None:
         if mode == "auto":
             many = total is None or total > 1
             mode = "bar" if sys.stderr.isatty() and many else "none"
         self.mode = mode
         self.desc = desc
         self.unit = unit
+        self.stage = stage
         self._bar: Any = None
         self._first: int | None = None
         self._t0 = time.perf_counter()
@@ -471,12 +495,15 @@ class Progress:
         first = 0 if self._first is None else self._first
         rate = (done - first) / max(time.perf_counter() - self._t0, 1e-9)
         eta = (total - done) / rate if rate > 0 else None
-        return {
+        record: dict[str, Any] = {
             "progress": done / total if total else 1.0,
             "done": done,
             "total": total,
             "eta_seconds": None if eta is None else round(eta, 1),
         }
+        if self.stage is not None:
+            record["stage"] = self.stage
+        return record
 
     def close(self) -> None:
         """Close the bar (if any); safe to call twice."""

@@ -74,6 +74,13 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     s.add_argument("--cost", type=float, help="disambiguation cost for every placement")
     s.add_argument("--true-beta", metavar="A,B", help="Beta law of true marks (default 6,2)")
     s.add_argument("--false-beta", metavar="A,B", help="Beta law of false marks (default 2,6)")
+    s.add_argument(
+        "--sensor",
+        type=Path,
+        metavar="FILE.json",
+        help="the Beta laws of true and false marks from a calibration (oopgis fit --calibrate "
+        "--sensor-out FILE.json), for every placement, instead of --true-beta/--false-beta",
+    )
     r = c.add_argument_group("runs")
     r.add_argument(
         "--policy",
@@ -172,8 +179,8 @@ def run(args: argparse.Namespace) -> int:
         progress.close()
     _write_outputs(args, scenario, result, name)
     if args.json:
-        text = json.dumps(_json_result(result, name, reference), default=json_default,
-                          allow_nan=False)  # fmt: skip
+        out = {**_json_result(result, name, reference), "sensor": _sensor_info(args, scenario)}
+        text = json.dumps(out, default=json_default, allow_nan=False)
         print(text)
     else:
         _print_table(result, scenario.network.unit, name)
@@ -192,7 +199,8 @@ def _check_outputs(args: argparse.Namespace) -> None:
     from .._files import check_writable
     from ..plot import FIGURE_SUFFIXES
 
-    inputs = [("--scenario", args.scenario)] if args.scenario is not None else []
+    inputs = [(f"--{k}", getattr(args, k)) for k in ("scenario", "sensor")
+              if getattr(args, k) is not None]  # fmt: skip
     for option, suffixes in (
         ("out", (".gpkg",)),
         ("png", FIGURE_SUFFIXES),
@@ -273,7 +281,14 @@ def _override(scenario: Any, args: argparse.Namespace) -> Any:
                 msg = f"--{key} must be a finite number {bound}, got {value}"
                 raise InvalidParameterError(msg)
             changes[key] = value
-    if args.true_beta is not None or args.false_beta is not None:
+    if args.sensor is not None:
+        if args.true_beta is not None or args.false_beta is not None:
+            msg = "--sensor gives the Beta laws: do not combine it with --true-beta/--false-beta"
+            raise InvalidParameterError(msg)
+        from ..sensor import read_sensor
+
+        changes["sensor"] = read_sensor(args.sensor)
+    elif args.true_beta is not None or args.false_beta is not None:
         sensor = scenario.sensor
         changes["sensor"] = SensorModel(
             true_beta=pair("--true-beta", args.true_beta) if args.true_beta else sensor.true_beta,
@@ -298,6 +313,7 @@ def _run_info(args: argparse.Namespace, scenario: Any, result: Any, name: str) -
         "reference": result.placements[0].label,
         "radius": scenario.radius,
         "cost": scenario.cost,
+        "sensor_file": None if args.sensor is None else str(args.sensor),
         "true_beta": list(scenario.sensor.true_beta),
         "false_beta": list(scenario.sensor.false_beta),
         "penalty_factor": scenario.penalty_factor,
@@ -362,6 +378,15 @@ def _records(table: Any) -> list[dict[str, Any]]:
         {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in r.items()}
         for r in rows
     ]
+
+
+def _sensor_info(args: argparse.Namespace, scenario: Any) -> dict[str, Any]:
+    """Return the Beta laws every placement used, and the ``--sensor`` file they came from."""
+    return {
+        "file": None if args.sensor is None else str(args.sensor),
+        "true_beta": list(scenario.sensor.true_beta),
+        "false_beta": list(scenario.sensor.false_beta),
+    }
 
 
 def _json_result(result: Any, name: str, reference: dict[str, Any]) -> dict[str, Any]:

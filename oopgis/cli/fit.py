@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import warnings
+from contextlib import closing
 from pathlib import Path
 from typing import Any
 
@@ -17,7 +18,7 @@ from ..errors import (
     InvalidParameterError,
     WindowError,
 )
-from ._common import json_default
+from ._common import Progress, add_progress_option, json_default
 
 __all__ = ["add_parser", "run"]
 
@@ -76,6 +77,13 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         action="store_true",
         help="also fit the Beta laws of the marks of true and false obstacles (needs truth, p)",
     )
+    f.add_argument(
+        "--sensor-out",
+        type=Path,
+        metavar="FILE.json",
+        help="with --calibrate: write the fitted Beta laws there (true_beta, false_beta and "
+        "their fits), for oopgis route/compare --sensor FILE.json",
+    )
     r = cmd.add_argument_group("recommendation")
     r.add_argument(
         "--scenario",
@@ -90,6 +98,11 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     o.add_argument("--png-l", type=Path, metavar="FILE", help="figure: L with envelopes")
     o.add_argument("--png-profile", type=Path, metavar="FILE", help="figure: profile PL over r")
     o.add_argument("--json", action="store_true", help="print the JSON summary on stdout")
+    add_progress_option(
+        o,
+        "progress on stderr, one bar (or JSON lines with a 'stage') per stage: the envelope "
+        "simulations and fits, the bootstraps, the recommendation (default: a bar on terminals)",
+    )
     cmd.set_defaults(func=run)
     return cmd
 
@@ -211,6 +224,11 @@ def _check(args: argparse.Namespace) -> None:
         )
         raise InvalidParameterError(msg)
     inputs = [("OBSTACLES", args.obstacles), ("--window", args.window)]
+    if args.sensor_out is not None:
+        if not args.calibrate:
+            msg = "--sensor-out writes the calibrated sensor; give --calibrate too"
+            raise InvalidParameterError(msg)
+        check_writable(args.sensor_out, suffixes=(".json",), inputs=inputs)
     if args.out is not None:
         check_writable(args.out, suffixes=(".gpkg",), inputs=inputs)
     for opt in ("png_l", "png_profile"):
@@ -241,21 +259,18 @@ def run(args: argparse.Namespace) -> int:
     window, how = _window(args, xy, crs)
     note["window"] = how
     rng = trial_rng(args.seed, 0)
-    with warnings.catch_warnings():
+    bar = _stage(args, "envelopes", "pattern", 4 * args.nsim + 3)
+    with warnings.catch_warnings(), closing(bar):
         warnings.simplefilter("ignore", HardCoreWarning)
-        cmp = pfit.compare_models(xy, window, rng, nsim=args.nsim, test=args.test, r=grid)
-        strauss = pfit.fit_strauss(
-            xy, window, r=grid, nboot=args.nboot, rng=trial_rng(args.seed, 1)
+        cmp = pfit.compare_models(
+            xy, window, rng, nsim=args.nsim, test=args.test, r=grid, progress=bar
         )
-    clusters = {
-        name: pfit.fit_cluster(
-            xy, window, model=name, nboot=args.nboot, rng=trial_rng(args.seed, 2)
-        )
-        for name in ("matern", "thomas")
-    }
+    strauss, clusters = _bootstraps(args, xy, window, grid)
     summary = _summary(args, note, window, cmp, strauss, clusters)
     if args.calibrate:
         summary["sensor"] = _calibrate(marks)
+        if args.sensor_out is not None:
+            _write_sensor(args.sensor_out, summary["sensor"], note)
     if args.scenario is not None:
         summary["recommendation"] = _recommend(args, cmp, strauss, clusters, len(xy), summary)
     summary = _finite(summary)
@@ -265,6 +280,48 @@ def run(args: argparse.Namespace) -> int:
     else:
         _print(args, summary)
     return 0
+
+
+def _stage(args: argparse.Namespace, name: str, unit: str, total: int) -> Progress:
+    """Return the progress of one stage of ``oopgis fit`` (``--progress``)."""
+    return Progress(args.progress, desc=f"fit: {name}", unit=unit, total=total, stage=name)
+
+
+def _bootstraps(
+    args: argparse.Namespace, xy: np.ndarray, window: Any, grid: np.ndarray | None
+) -> tuple[Any, dict[str, Any]]:
+    """Fit Strauss and the cluster models with their bootstraps (one stage of progress)."""
+    from ..experiment import trial_rng
+    from ..processes import fit as pfit
+
+    nb = args.nboot
+    bar = _stage(args, "bootstrap", "pattern", 3 * nb) if nb else None
+
+    def part(k: int) -> Any:
+        """Report model ``k``'s replicates after those of the models before it."""
+        if bar is None:
+            return None
+        return lambda done, _: bar(k * nb + done, 3 * nb)
+
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", HardCoreWarning)
+            strauss = pfit.fit_strauss(
+                xy, window, r=grid, nboot=nb, rng=trial_rng(args.seed, 1), progress=part(0)
+            )
+        if bar is not None:  # a fit that is not resampled (gamma > 1) has its units done
+            bar(nb, 3 * nb)
+        clusters = {}
+        for k, name in enumerate(("matern", "thomas"), start=1):
+            clusters[name] = pfit.fit_cluster(
+                xy, window, model=name, nboot=nb, rng=trial_rng(args.seed, 2), progress=part(k)
+            )
+            if bar is not None:
+                bar((k + 1) * nb, 3 * nb)
+    finally:
+        if bar is not None:
+            bar.close()
+    return strauss, clusters
 
 
 def _summary(
@@ -316,6 +373,20 @@ def _calibrate(marks: Any) -> dict[str, Any]:
     return calibrate_sensor(marks[1], truth=marks[0]).to_dict()
 
 
+def _write_sensor(path: Path, sensor: dict[str, Any], note: dict[str, Any]) -> None:
+    """Write the calibrated sensor (``oopgis route/compare --sensor``), atomically."""
+    from .._files import write_bytes
+
+    data = {
+        **sensor,
+        "from": {k: note[k] for k in ("file", "layer", "features") if k in note},
+        "what": "Beta laws of the marks p of true and false obstacles, fitted by maximum "
+        "likelihood (oopgis fit --calibrate); read by oopgis route/compare --sensor",
+    }
+    text = json.dumps(_finite(data), default=json_default, allow_nan=False, indent=1)
+    write_bytes(path, (text + "\n").encode("utf-8"))
+
+
 def _scenario(args: argparse.Namespace) -> Any:
     from ..scenarios import load_scenario, paper_scenario
 
@@ -346,7 +417,9 @@ def _recommend(
         "strauss": {"d": strauss.fit.r, "gamma": strauss.fit.gamma},
         **{k: {"parents": c.kappa * scen.window.area, "r0": c.scale} for k, c in clusters.items()},
     }
-    with warnings.catch_warnings():
+    distinct = len({cmp["verdict"], cmp["runner_up"], "csr"})
+    bar = _stage(args, "recommendation", "rep", distinct * args.reps)
+    with warnings.catch_warnings(), closing(bar):
         warnings.simplefilter("ignore")  # unreachable hard cores are counted in the summaries
         return recommend(
             scen,
@@ -359,6 +432,7 @@ def _recommend(
             seed=args.seed,
             sensor=sensor,
             params=params,
+            progress=bar,
         )
 
 
@@ -578,6 +652,6 @@ def _print(args: argparse.Namespace, s: dict[str, Any]) -> None:
         )
     if "recommendation" in s:
         _print_recommendation(s["recommendation"])
-    for opt in ("out", "png_l", "png_profile"):
+    for opt in ("out", "png_l", "png_profile", "sensor_out"):
         if getattr(args, opt) is not None:
             print(f"wrote {getattr(args, opt)}")

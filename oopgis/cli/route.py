@@ -98,15 +98,22 @@ def _add_obstacle_options(r: argparse.ArgumentParser) -> argparse._ArgumentGroup
     )
     g.add_argument(
         "--true-beta",
-        default="6,2",
+        default=None,
         metavar="A,B",
         help="Beta law of the marks of true obstacles (default: 6,2)",
     )
     g.add_argument(
         "--false-beta",
-        default="2,6",
+        default=None,
         metavar="A,B",
         help="Beta law of the marks of false obstacles (default: 2,6)",
+    )
+    g.add_argument(
+        "--sensor",
+        type=Path,
+        metavar="FILE.json",
+        help="the Beta laws of true and false marks from a calibration (oopgis fit --calibrate "
+        "--sensor-out FILE.json), instead of --true-beta/--false-beta",
     )
     return g
 
@@ -176,6 +183,13 @@ def _add_source_options(rn: argparse._ArgumentGroup) -> None:
     rn.add_argument("--bbox", metavar="W,S,E,N", help="OpenStreetMap bounding box (online)")
     rn.add_argument("--polygon", type=Path, metavar="FILE", help="OSM inside a polygon file")
     rn.add_argument("--osm-file", type=Path, metavar="FILE", help=".osm, .osm.bz2 or .osm.pbf")
+    rn.add_argument(
+        "--osm-engine",
+        choices=["osmium", "osmnx"],
+        default="osmium",
+        help="--osm-file reader: pyosmium building the arrays (default; the network osmnx "
+        "gives, faster) or osmnx",
+    )
     rn.add_argument(
         "--cache",
         type=Path,
@@ -320,6 +334,7 @@ def _add_run_options(r: argparse.ArgumentParser) -> None:
         default=0.5,
         help="factor of the risk term of eq. (2.1) (default: 0.5)",
     )
+    _add_variant_options(p)
     p.add_argument("--seed", type=int, default=0, help="root seed (default: 0)")
     p.add_argument(
         "--reps",
@@ -329,6 +344,36 @@ def _add_run_options(r: argparse.ArgumentParser) -> None:
         "a single run is rep 0); statistics over the reached runs, unreachable ones apart; "
         f"at most {MAX_REPS:,}",
     )
+
+
+def _add_variant_options(p: argparse._ArgumentGroup) -> None:
+    """Add the RD variants and the marks option (defaults: the specification)."""
+    p.add_argument(
+        "--penalty-mode",
+        default="edge",
+        choices=["edge", "crossing"],
+        help="rd: every edge meeting an unresolved disk pays its penalty (edge, default), or "
+        "each crossing of a disk pays it once (crossing: an edge pays it per end outside "
+        "the disk, times the factor)",
+    )
+    p.add_argument(
+        "--disambiguate-at",
+        default="vertex",
+        choices=["vertex", "contact"],
+        help="rd: sense from the last vertex before the disk (vertex, default), or at the "
+        "disk's first point on the edge, walking back to the vertex when it is true (contact)",
+    )
+    p.add_argument(
+        "--marks",
+        default="sampled",
+        choices=["sampled", "mean"],
+        help="sensor marks drawn from the Beta laws (sampled, default) or set to their means "
+        "(mean: a_T/(a_T+b_T) for true, a_F/(a_F+b_F) for false obstacles)",
+    )
+
+
+#: ``route`` options of the RD variants and their defaults (recorded when not the default).
+_VARIANT_DEFAULTS = {"penalty_mode": "edge", "disambiguate_at": "vertex", "marks": "sampled"}
 
 
 def _add_output_options(r: argparse.ArgumentParser) -> None:
@@ -425,6 +470,7 @@ def _check_options(args: argparse.Namespace) -> None:
     if args.obstacles is not None and args.reps is not None:
         msg = "--reps samples new obstacles each time; it cannot be combined with --obstacles"
         raise InvalidParameterError(msg)
+    _check_variant_options(args)
     inputs = _input_files(args)
     if args.out is not None:
         check_writable(args.out, suffixes=(".gpkg",), inputs=inputs)
@@ -441,9 +487,27 @@ def _check_options(args: argparse.Namespace) -> None:
         raise InvalidParameterError(msg)
 
 
+def _check_variant_options(args: argparse.Namespace) -> None:
+    """Refuse RD variants with another policy, and --marks mean with --obstacles."""
+    for dest in ("penalty_mode", "disambiguate_at"):
+        if args.policy != "rd" and getattr(args, dest) != _VARIANT_DEFAULTS[dest]:
+            option = "--" + dest.replace("_", "-")
+            msg = f"{option} {getattr(args, dest)} is an option of --policy rd, not {args.policy}"
+            raise InvalidParameterError(msg)
+    if args.obstacles is not None and args.marks != "sampled":
+        msg = "--marks mean sets the marks of sampled obstacles; --obstacles has its own marks"
+        raise InvalidParameterError(msg)
+
+
+def _variant_info(args: argparse.Namespace) -> dict[str, str]:
+    """Return the RD variant options given with another value than their default."""
+    return {k: getattr(args, k) for k, v in _VARIANT_DEFAULTS.items() if getattr(args, k) != v}
+
+
 def _input_files(args: argparse.Namespace) -> list[tuple[str, Any]]:
     """Return the input files given, by option (outputs may be none of them)."""
-    names = ("obstacles", "window_file", "raster", "lines", "osm_file", "graphml", "scenario")
+    names = ("obstacles", "window_file", "raster", "lines", "osm_file", "graphml", "scenario",
+             "sensor")  # fmt: skip
     return [
         ("--" + n.replace("_", "-"), getattr(args, n, None))
         for n in names
@@ -483,15 +547,24 @@ def _run_info(
         "composition": None if args.obstacles is not None else _mode(args, composition),
         "radius": scenario.radius,
         "cost": scenario.cost,
+        **_sensor_file(args),
         "true_beta": list(sensor.true_beta),
         "false_beta": list(sensor.false_beta),
         "penalty_factor": args.penalty_factor,
+        "penalty_mode": args.penalty_mode,
+        "disambiguate_at": args.disambiguate_at,
+        "marks": args.marks,
         "policy": args.policy,
         "seed": args.seed,
         "reps": args.reps or 1,
         "rng": "SeedSequence(seed, spawn_key=(rep,))",
         **_weight_info(scenario.network),
     }
+
+
+def _sensor_file(args: argparse.Namespace) -> dict[str, str]:
+    """Return ``{"sensor_file": path}`` with ``--sensor`` (nothing without: the pinned keys)."""
+    return {} if args.sensor is None else {"sensor_file": str(args.sensor)}
 
 
 def _weight_info(network: Any) -> dict[str, Any]:
@@ -686,6 +759,7 @@ def _network_options(args: argparse.Namespace) -> dict[str, Any]:
         "bbox": bbox,
         "polygon": args.polygon,
         "osm_file": args.osm_file,
+        "osm_engine": args.osm_engine,
         "graphml": args.graphml,
         "lines": args.lines,
         "raster": args.raster,
@@ -813,7 +887,8 @@ def _route_file_obstacles(
     field = io.read_obstacles(args.obstacles, layer=args.obstacles_layer)
     run_info.update(obstacles=str(args.obstacles), pattern="file")
     t0 = time.perf_counter()
-    trav = traverse(scenario, field, policy=args.policy)
+    trav = traverse(scenario, field, policy=args.policy, penalty_mode=args.penalty_mode,
+                    disambiguate_at=args.disambiguate_at)  # fmt: skip
     first = Realization(field, trav, time.perf_counter() - t0)
     return [rep_row(0, args.seed, first)], first
 
@@ -834,8 +909,10 @@ def _route_sampled(
     from ..experiment import realize, rep_row, trial_rng
 
     rows, first = [], None
+    options = {k: getattr(args, k) for k in _VARIANT_DEFAULTS}
     for i in range(reps):
-        real = realize(scenario, composition, trial_rng(args.seed, i), policy=args.policy)
+        real = realize(scenario, composition, trial_rng(args.seed, i), policy=args.policy,
+                       **options)  # fmt: skip
         if first is None:
             first = real
         rows.append(rep_row(i, args.seed, real))
@@ -930,6 +1007,13 @@ def _result(
         result = summarize(table)
         run_info.update(_run_summary(result))
     result["composition"] = run_info["composition"]
+    result.update(_variant_info(args))  # the defaults keep the pinned keys
+    if args.sensor is not None:  # the Beta laws read from the file, as the run table has them
+        result["sensor"] = {
+            "file": str(args.sensor),
+            "true_beta": run_info["true_beta"],
+            "false_beta": run_info["false_beta"],
+        }
     if run_info["directed"] or run_info["weight"] != "length":
         # the default (undirected, length) keeps its pinned keys; otherwise say the unit
         result.update(directed=run_info["directed"], weight=run_info["weight"],

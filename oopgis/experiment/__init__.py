@@ -2,7 +2,8 @@
 
 :mod:`.trials` (one realization, what-if tables and their summaries), :mod:`.design` (sweep
 designs from TOML or Python, shipped designs by name), :mod:`.store` (the resumable Parquet
-store) and :mod:`.sweep` (running a design on a backend, reading its rows).
+store), :mod:`.sweep` (running a design on a backend, reading its rows) and :mod:`.variants`
+(the RD variant study).
 """
 
 from __future__ import annotations
@@ -34,6 +35,7 @@ from .trials import (
     what_if,
     wilson_interval,
 )
+from .variants import VARIANTS, VariantStudy, variant_design, variant_study, write_variant_study
 
 __all__ = [
     "BACKENDS",
@@ -44,6 +46,8 @@ __all__ = [
     "SweepResult",
     "SweepStore",
     "TrialRunner",
+    "VARIANTS",
+    "VariantStudy",
     "cell_composition",
     "default_chunk_size",
     "design_scenario",
@@ -59,6 +63,9 @@ __all__ = [
     "sweep_summary",
     "traverse",
     "trial_rng",
+    "variant_design",
+    "variant_study",
     "what_if",
     "wilson_interval",
+    "write_variant_study",
 ]

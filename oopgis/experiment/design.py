@@ -17,6 +17,8 @@ import numpy as np
 
 from ..datasets import design_file
 from ..errors import DesignError, InputFileError, OopgisError
+from ..obstacles import MARKS
+from ..policies.rd import DISAMBIGUATE_AT, PENALTY_MODES
 from ..processes.registry import CLUSTER_PATTERNS
 from ..processes.registry import PATTERNS as _REGISTRY
 
@@ -75,8 +77,13 @@ _TOP_KEYS = {
     "network",
     "chunk_size",
 }
-_OBSTACLE_KEYS = {"radius", "cost", "radii", "costs", "true_beta", "false_beta"}
-_NETWORK_KEYS = {"kind", "size", "spacing", "source", "target", "window", "penalty_factor"}
+_OBSTACLE_KEYS = {"radius", "cost", "radii", "costs", "true_beta", "false_beta", "marks"}
+_NETWORK_KEYS = {"kind", "size", "spacing", "source", "target", "window", "penalty_factor",
+                 "penalty_mode", "disambiguate_at"}  # fmt: skip
+#: RD options of the network table, their values and defaults (dropped when default, so a
+#: design spelling out a default keeps the fingerprint of one that leaves it out).
+RD_OPTIONS = {"penalty_mode": (tuple(PENALTY_MODES), "edge"),
+              "disambiguate_at": (tuple(DISAMBIGUATE_AT), "vertex")}  # fmt: skip
 _POLICIES = ("rd", "optimistic", "clairvoyant")
 #: Largest number of trials one design may ask for (a guard against typos).
 MAX_TRIALS = 1_000_000_000
@@ -137,7 +144,9 @@ class Obstacles:
 
     Either one ``radius`` and ``cost`` for every disk, or ``radii`` with paired ``costs``: each
     disk's radius drawn uniformly from ``radii`` (paper §4.3: (3, 4.5, 6, 7.5) with costs
-    (3, 5, 7, 9)). ``radius`` and ``cost`` may also be grid parameters.
+    (3, 5, 7, 9)). ``radius`` and ``cost`` may also be grid parameters. ``marks`` is
+    ``"sampled"`` (Beta draws, default) or ``"mean"`` (every mark its law's mean; see
+    :func:`~oopgis.obstacles.sample_field`).
     """
 
     radius: float = 4.5
@@ -146,6 +155,7 @@ class Obstacles:
     costs: tuple[float, ...] | None = None
     true_beta: tuple[float, float] = (6.0, 2.0)
     false_beta: tuple[float, float] = (2.0, 6.0)
+    marks: str = "sampled"
 
 
 @dataclass(frozen=True)
@@ -182,7 +192,9 @@ class Design:
     network : dict
         ``kind = "lattice"`` (the default and, so far, the only kind) and
         :func:`~oopgis.sources.lattice.paper_scenario` keywords: ``size``, ``spacing``,
-        ``source``, ``target``, ``window``, ``penalty_factor``.
+        ``source``, ``target``, ``window``, ``penalty_factor``; and the RD options
+        ``penalty_mode`` and ``disambiguate_at`` (:func:`~oopgis.policies.reset_disambiguation`;
+        dropped when they have their default value).
     policy : str
         Traversal policy (default ``"rd"``).
     name, description : str
@@ -273,6 +285,8 @@ class Design:
         }
         if ob.radii is not None or ob.costs is not None:
             obs.update(radii=_listify(ob.radii), costs=_listify(ob.costs))
+        if ob.marks != "sampled":  # the default stays out: fingerprints unchanged
+            obs["marks"] = ob.marks
         out = {
             "name": self.name,
             "description": self.description,
@@ -302,6 +316,11 @@ class Design:
             d.pop(k, None)
         text = json.dumps(d, sort_keys=False, separators=(",", ":"))
         return hashlib.sha256(text.encode()).hexdigest()
+
+    @property
+    def rd_options(self) -> dict[str, str]:
+        """``penalty_mode`` and ``disambiguate_at`` of the RD policy, defaults filled in."""
+        return {k: self.network.get(k, default) for k, (_, default) in RD_OPTIONS.items()}
 
     # -- cells and trials -------------------------------------------------------------------------
     @property
@@ -377,11 +396,15 @@ def _validate(d: dict) -> dict:
     out_params = _check_parameters(params, allowed, hint, out_grid)
     _check_counts(pattern, comp, out_grid, out_params, d["replications"])
     given = set(out_grid) | set(out_params)
+    network = _check_network(d["network"])
+    for key in RD_OPTIONS:
+        if key in network and d["policy"] != "rd":  # only non-default values are kept
+            raise _fail(f"network.{key}", f"is an option of the rd policy, not {d['policy']!r}")
     return {
         "grid": out_grid,
         "parameters": out_params,
         "obstacles": _check_obstacles(d["obstacles"], given),
-        "network": _check_network(d["network"]),
+        "network": network,
     }
 
 
@@ -516,6 +539,9 @@ def _check_obstacles(ob: Mapping, given: set) -> Obstacles:
     radius = _param_value("obstacles.radius", "radius", ob["radius"])
     cost = _param_value("obstacles.cost", "cost", ob["cost"])
     radii, costs = _check_radii(ob.get("radii"), ob.get("costs"), given)
+    marks = ob.get("marks", "sampled")
+    if marks not in MARKS:
+        raise _fail("obstacles.marks", f"must be one of {', '.join(MARKS)}, got {marks!r}")
     return Obstacles(
         radius=radius,
         cost=cost,
@@ -523,6 +549,7 @@ def _check_obstacles(ob: Mapping, given: set) -> Obstacles:
         costs=costs,
         true_beta=_pair("obstacles.true_beta", ob["true_beta"]),
         false_beta=_pair("obstacles.false_beta", ob["false_beta"]),
+        marks=marks,
     )
 
 
@@ -575,6 +602,13 @@ def _check_network(net: Any) -> dict:
             if not _is_real(net[key]) or not 0 <= net[key] < math.inf:
                 raise _fail(f"network.{key}", f"must be a finite number >= 0, got {net[key]!r}")
             net[key] = float(net[key])
+    for key, (allowed, default) in RD_OPTIONS.items():
+        if key in net:
+            if net[key] not in allowed:
+                raise _fail(f"network.{key}", f"must be one of {', '.join(allowed)}, got "
+                            f"{net[key]!r}")  # fmt: skip
+            if net[key] == default:
+                del net[key]
     return net
 
 

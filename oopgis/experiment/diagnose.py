@@ -133,6 +133,19 @@ def _run(
     }
 
 
+def _offset(
+    progress: Callable[[int, int], None] | None, before: int, total: int
+) -> Callable[[int, int], None] | None:
+    """``progress`` of one model's realizations, counted after the ``before`` done already."""
+    if progress is None:
+        return None
+
+    def report(done: int, _: int) -> None:
+        progress(before + done, total)
+
+    return report
+
+
 def recommend(
     scenario: Scenario,
     models: dict[str, PointProcess],
@@ -177,7 +190,9 @@ def recommend(
     params : dict, optional
         Fitted parameters per model for :func:`paper_region`.
     progress : callable, optional
-        ``progress(done, total)`` per realization.
+        ``progress(done, total)`` per realization, over every model simulated (``total`` =
+        ``reps`` times the number of distinct models among the verdict, the runner-up and
+        uniform).
 
     Returns
     -------
@@ -194,6 +209,7 @@ def recommend(
             raise InvalidParameterError(msg)
     runs: dict[str, dict[str, Any]] = {}
     done: dict[str, dict[str, Any]] = {}
+    distinct = len({verdict, runner_up, "csr"})
     for label, name in (("verdict", verdict), ("runner_up", runner_up), ("uniform", "csr")):
         if name not in done:  # the same model is simulated once
             done[name] = _run(
@@ -203,7 +219,7 @@ def recommend(
                 reps=reps,
                 seed=seed,
                 sensor=sensor,
-                progress=progress,
+                progress=_offset(progress, len(done) * reps, distinct * reps),
             )
             done[name]["model"] = name
         runs[label] = done[name]

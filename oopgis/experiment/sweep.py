@@ -16,7 +16,7 @@ from ..errors import ExecutionError, InvalidParameterError, OutputError
 from ..obstacles import Composition, SensorModel
 from ..processes import get_pattern
 from ..scenarios import Scenario
-from .design import Design, load_design
+from .design import RD_OPTIONS, Design, load_design
 from .store import SweepStore, now
 from .trials import SUMMARY_OVER, realize, trial_rng, wilson_interval
 
@@ -75,7 +75,7 @@ def design_scenario(design: Design) -> Scenario:
     from ..scenarios import paper_scenario
 
     ob = design.obstacles
-    kw = {k: v for k, v in design.network.items() if k != "kind"}
+    kw = {k: v for k, v in design.network.items() if k != "kind" and k not in RD_OPTIONS}
     sensor = SensorModel(true_beta=ob.true_beta, false_beta=ob.false_beta)
     return paper_scenario(radius=ob.radius, cost=ob.cost, sensor=sensor, **kw)
 
@@ -138,6 +138,7 @@ class TrialRunner:
         # the design's validation pairs radii with costs; RadiusSet refuses a lone list
         self.radius_set = RadiusSet(ob.radii, ob.costs or ()) if ob.radii is not None else None
         self.schema = _schema(design)
+        self._rd = design.rd_options
         self._comps: dict[int, tuple[dict, Composition]] = {}
 
     def cell(self, index: int) -> tuple[dict, Composition]:
@@ -170,6 +171,9 @@ class TrialRunner:
                 policy=self.design.policy,
                 radius=radius,
                 cost=params.get("cost"),
+                marks=self.design.obstacles.marks,
+                penalty_mode=self._rd["penalty_mode"],
+                disambiguate_at=self._rd["disambiguate_at"],
             )
         row = {
             "cell": cell,

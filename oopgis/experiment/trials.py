@@ -61,6 +61,9 @@ def realize(
     sensor: SensorModel | None = None,
     radius: float | RadiusSet | None = None,
     cost: float | None = None,
+    marks: str = "sampled",
+    penalty_mode: str = "edge",
+    disambiguate_at: str = "vertex",
 ) -> Realization:
     """Sample a field in the scenario's window and traverse it with ``policy``.
 
@@ -76,12 +79,19 @@ def realize(
         Traversal policy.
     sensor, radius, cost : optional
         Overrides of the scenario's defaults.
+    marks : {"sampled", "mean"}
+        Marks drawn from the sensor's Beta laws, or their means
+        (:func:`~oopgis.obstacles.sample_field`; the random stream is the same).
+    penalty_mode, disambiguate_at : str
+        RD options (:func:`~oopgis.policies.reset_disambiguation`); the defaults are the
+        specification, and other values need ``policy="rd"``.
 
     Returns
     -------
     Realization
     """
     _check_policy(policy)
+    _check_rd_options(policy, penalty_mode, disambiguate_at)
     t0 = time.perf_counter()
     field = sample_field(
         scenario.window,
@@ -90,8 +100,11 @@ def realize(
         radius=scenario.radius if radius is None else radius,
         cost=scenario.cost if cost is None else cost,
         sensor=sensor or scenario.sensor,
+        marks=marks,
     )
-    trav = traverse(scenario, field, policy=policy)
+    trav = traverse(
+        scenario, field, policy=policy, penalty_mode=penalty_mode, disambiguate_at=disambiguate_at
+    )
     return Realization(field, trav, time.perf_counter() - t0)
 
 
@@ -101,9 +114,34 @@ def _check_policy(policy: str) -> None:
         raise InvalidParameterError(msg)
 
 
-def traverse(scenario: Scenario, field: ObstacleField, *, policy: str = "rd") -> Traversal:
-    """Traverse a given obstacle field from the scenario's source to its target with ``policy``."""
+def _check_rd_options(policy: str, penalty_mode: str, disambiguate_at: str) -> None:
+    """Refuse RD options other than the defaults with another policy."""
+    if policy == "rd":
+        return
+    for name, value, default in (
+        ("penalty_mode", penalty_mode, "edge"),
+        ("disambiguate_at", disambiguate_at, "vertex"),
+    ):
+        if value != default:
+            msg = f"{name}={value!r} is an option of the rd policy, not of {policy!r}"
+            raise InvalidParameterError(msg)
+
+
+def traverse(
+    scenario: Scenario,
+    field: ObstacleField,
+    *,
+    policy: str = "rd",
+    penalty_mode: str = "edge",
+    disambiguate_at: str = "vertex",
+) -> Traversal:
+    """Traverse a given obstacle field from the scenario's source to its target with ``policy``.
+
+    ``penalty_mode`` and ``disambiguate_at`` are RD options
+    (:func:`~oopgis.policies.reset_disambiguation`); other policies take only the defaults.
+    """
     _check_policy(policy)
+    _check_rd_options(policy, penalty_mode, disambiguate_at)
     if (field.crs is None) != (scenario.network.crs is None) or (
         field.crs is not None and not field.crs.equals(scenario.network.crs)
     ):
@@ -111,7 +149,11 @@ def traverse(scenario: Scenario, field: ObstacleField, *, policy: str = "rd") ->
         net = scenario.network.crs.name if scenario.network.crs is not None else "a local frame"
         msg = f"obstacles are in {name} but the network is in {net}"
         raise CRSError(msg)
-    kwargs: dict[str, Any] = {"penalty_factor": scenario.penalty_factor} if policy == "rd" else {}
+    kwargs: dict[str, Any] = {}
+    if policy == "rd":
+        kwargs = {"penalty_factor": scenario.penalty_factor}
+        if penalty_mode != "edge" or disambiguate_at != "vertex":
+            kwargs.update(penalty_mode=penalty_mode, disambiguate_at=disambiguate_at)
     run = POLICIES[policy]
     return run(scenario.network, field, scenario.source, scenario.target, **kwargs)
 

@@ -29,6 +29,8 @@ from ..obstacles import ObstacleField
 from .base import REACHED, UNREACHABLE, Traversal
 
 __all__ = [
+    "DISAMBIGUATE_AT",
+    "PENALTY_MODES",
     "clairvoyant",
     "optimistic",
     "reset_disambiguation",
@@ -38,6 +40,10 @@ __all__ = [
 _INF = np.inf
 _SQRT2M1 = np.sqrt(2.0) - 1.0
 _HEUR = {"none": 0, "euclidean": 1, "octile": 2}
+#: ``penalty_mode`` values and their kernel codes (see :func:`reset_disambiguation`).
+PENALTY_MODES = {"edge": 0, "crossing": 1}
+#: ``disambiguate_at`` values and their kernel flags (see :func:`reset_disambiguation`).
+DISAMBIGUATE_AT = {"vertex": False, "contact": True}
 
 
 # -- compiled kernels -----------------------------------------------------------------------------
@@ -161,11 +167,13 @@ def _astar(indptr, indices, adj_edge, hv, w, s, t, g, pred, pred_e, stamp, close
 
 
 @njit(cache=True, inline="always")
-def _weight(e, length, head, nxt, pair_o, state, pen, factor):
+def _weight(e, length, head, nxt, pair_o, state, pen, factor, mode, pair_m):
     """Eq. (2.1): ℓ(e) + factor·Σ c/(1−p) over unresolved disks (ascending id); inf if blocked.
 
     ``pen[x] = c(x)/(1−p(x))``, ``inf`` for ``p = 1`` (blocked without sensing). The disks of
-    ``e`` are the linked list ``head[e] → nxt[...]`` over the pairs, in ascending id.
+    ``e`` are the linked list ``head[e] → nxt[...]`` over the pairs, in ascending id. With
+    ``mode == 1`` (crossing) each term is multiplied by ``pair_m[q]``, the number of the
+    edge's ends outside the disk.
     """
     acc = 0.0
     q = head[e]
@@ -177,9 +185,30 @@ def _weight(e, length, head, nxt, pair_o, state, pen, factor):
         if st == 0:
             if pen[x] == _INF:
                 return _INF
-            acc += pen[x]
+            if mode == 0:
+                acc += pen[x]
+            else:
+                acc += pair_m[q] * pen[x]
         q = nxt[q]
     return length[e] + factor * acc
+
+
+@njit(cache=True)
+def _ends_outside(coords, offsets, pair_e, pair_o, centers, radius):
+    """Per pair: how many of the edge's two ends lie strictly outside the closed disk (0–2)."""
+    out = np.empty(len(pair_e), np.float64)
+    for q in range(len(pair_e)):
+        e = pair_e[q]
+        x = pair_o[q]
+        r2 = radius[x] * radius[x]
+        k = 0.0
+        for i in (offsets[e], offsets[e + 1] - 1):
+            dx = coords[i, 0] - centers[x, 0]
+            dy = coords[i, 1] - centers[x, 1]
+            if dx * dx + dy * dy > r2:
+                k += 1.0
+        out[q] = k
+    return out
 
 
 @njit(cache=True)
@@ -191,35 +220,40 @@ def _grow(a, n):
 
 @njit(cache=True)
 def _rd_lattice(nx, ny, diagonal, spacing, indptr, indices, adj_edge, xy, length, eu, coords,
-                offsets, centers, radius, p, cost, truth, s, t, factor, heur, sense,
-                ws):  # fmt: skip
+                offsets, centers, radius, p, cost, truth, s, t, factor, heur, sense, mode,
+                contact, ws):  # fmt: skip
     """Lattice fast path in one compiled call: analytic incidence, then the RD walk."""
     pair_e, pair_o = lattice_incidence(xy, nx, ny, diagonal, spacing, centers, radius)
     return _rd_kernel(indptr, indices, adj_edge, xy, length, eu, coords, offsets, pair_e, pair_o,
-                      centers, radius, p, cost, truth, s, t, factor, heur, sense, ws)  # fmt: skip
+                      centers, radius, p, cost, truth, s, t, factor, heur, sense, mode, contact,
+                      ws)  # fmt: skip
 
 
 @njit(cache=True)
 def _rd_grid(gax, gay, gdx, gdy, gll, gmx, gmy, ghalf, cell_ptr, cell_edges, x0, y0, h, ncx, ncy,
              hm, indptr, indices, adj_edge, xy, length, eu, coords, offsets, centers, radius, p,
-             cost, truth, s, t, factor, heur, sense, ws):  # fmt: skip
+             cost, truth, s, t, factor, heur, sense, mode, contact, ws):  # fmt: skip
     """Straight-edge fast path in one compiled call: grid incidence, then the RD walk."""
     grid = (gax, gay, gdx, gdy, gll, gmx, gmy, ghalf, cell_ptr, cell_edges, x0, y0, h, ncx, ncy,
             hm)  # fmt: skip
     pair_e, pair_o = grid_incidence(*grid, centers, radius)
     return _rd_kernel(indptr, indices, adj_edge, xy, length, eu, coords, offsets, pair_e, pair_o,
-                      centers, radius, p, cost, truth, s, t, factor, heur, sense, ws)  # fmt: skip
+                      centers, radius, p, cost, truth, s, t, factor, heur, sense, mode, contact,
+                      ws)  # fmt: skip
 
 
-# One compiled loop on purpose (complexity 26): the walk, the A* search and the sensing share
+# One compiled loop on purpose (complexity 30): the walk, the A* search and the sensing share
 # their state arrays; split into calls, numba pays a reference-count round trip per call.
 @njit(cache=True)
 def _rd_kernel(  # noqa: C901
     indptr, indices, adj_edge, xy, length, eu, coords, offsets, pair_e, pair_o,
-    centers, radius, p, cost, truth, s, t, factor, heur, sense, ws):  # fmt: skip
+    centers, radius, p, cost, truth, s, t, factor, heur, sense, mode, contact,
+    ws):  # fmt: skip
     """RD walk over the (edge, disk) pairs ``pair_e``/``pair_o`` (ascending disk id).
 
     ``sense=False`` gives the clairvoyant lower bound (true disks known, nothing sensed).
+    ``mode`` is a :data:`PENALTY_MODES` code; ``contact`` senses at the disk's first point on
+    the edge (a true disk adds the walk there and back to ``L``).
     ``ws`` is the network's workspace (:func:`_workspace`): its arrays are reset here, so no
     call allocates network-sized memory.
     """
@@ -239,6 +273,10 @@ def _rd_kernel(  # noqa: C901
     acc[:] = 0.0
     unres[:] = 0  # unresolved disks meeting each edge
     obs_ptr = np.zeros(k + 1, np.int64)
+    if mode == 1:
+        pair_m = _ends_outside(coords, offsets, pair_e, pair_o, centers, radius)
+    else:
+        pair_m = np.empty(0, np.float64)
     for q in range(npairs):
         e = pair_e[q]
         x = pair_o[q]
@@ -246,7 +284,12 @@ def _rd_kernel(  # noqa: C901
         if state[x] == 1:
             acc[e] = _INF
         elif state[x] == 0:
-            acc[e] += pen[x]
+            if mode == 0:
+                acc[e] += pen[x]
+            elif pen[x] == _INF:
+                acc[e] = _INF  # 0·inf would be nan: a p = 1 disk blocks whatever k is
+            else:
+                acc[e] += pair_m[q] * pen[x]
             unres[e] += 1
     for x in range(k):
         obs_ptr[x + 1] += obs_ptr[x]
@@ -334,6 +377,8 @@ def _rd_kernel(  # noqa: C901
             if best >= 0:
                 dis_cost += cost[best]
                 state[best] = 1 if truth[best] else 2
+                if contact and truth[best]:
+                    length_walked += 2.0 * bestd  # to the disk's edge and back to a
                 ev_step[nev] = nw - 1
                 ev_vertex[nev] = a
                 ev_obs[nev] = best
@@ -344,7 +389,8 @@ def _rd_kernel(  # noqa: C901
                 for j in range(obs_ptr[best], obs_ptr[best + 1]):
                     e2 = pair_e[j]
                     unres[e2] -= 1
-                    w[e2] = _weight(e2, length, head, nxt, pair_o, state, pen, factor)
+                    w[e2] = _weight(e2, length, head, nxt, pair_o, state, pen, factor, mode,
+                                    pair_m)  # fmt: skip
                 u = a
                 reset = True
                 break
@@ -410,7 +456,16 @@ def _check_node(network: Network, name: str, v: int) -> int:
     return int(v)
 
 
-def _run(network, field, source, target, *, penalty_factor, inc, sense, policy) -> Traversal:
+def _choice(name: str, value: object, options: dict) -> object:
+    """Return ``options[value]``, or raise naming the option and its allowed values."""
+    if not isinstance(value, str) or value not in options:
+        msg = f"{name} must be one of {', '.join(map(repr, options))}, got {value!r}"
+        raise InvalidParameterError(msg)
+    return options[value]
+
+
+def _run(network, field, source, target, *, penalty_factor, inc, sense, policy,
+         penalty_mode="edge", disambiguate_at="vertex") -> Traversal:  # fmt: skip
     if not isinstance(network, Network):
         msg = f"network must be an oopgis Network, got {type(network).__name__}"
         raise NetworkError(msg)
@@ -420,11 +475,13 @@ def _run(network, field, source, target, *, penalty_factor, inc, sense, policy) 
     s = _check_node(network, "source", source)
     t = _check_node(network, "target", target)
     factor = _validate.real("penalty_factor", penalty_factor, minimum=0.0)
+    mode = _choice("penalty_mode", penalty_mode, PENALTY_MODES)
+    contact = _choice("disambiguate_at", disambiguate_at, DISAMBIGUATE_AT)
     coords, offsets = edge_coords(network)
     common = (network.indptr, network.indices, network.adj_edge, network.xy, network.length,
               _edge_tails(network), coords, offsets)  # fmt: skip
     obstacles = (field.centers, field.radius, field.p, field.cost, field.truth)
-    tail = (s, t, factor, _HEUR[network.heuristic], sense, _workspace(network))
+    tail = (s, t, factor, _HEUR[network.heuristic], sense, mode, contact, _workspace(network))
     if inc is None and network.straight and len(field):
         if network.grid is not None:
             nx_, ny_, diag = network.grid
@@ -466,6 +523,8 @@ def reset_disambiguation(
     target: int,
     *,
     penalty_factor: float = 0.5,
+    penalty_mode: str = "edge",
+    disambiguate_at: str = "vertex",
     incidence: Incidence | None = None,
 ) -> Traversal:
     """Traverse with the Reset Disambiguation policy (DESIGN.md, paper §2.2).
@@ -478,6 +537,23 @@ def reset_disambiguation(
     walk ends at ``target`` (``"reached"``) or when no finite path is left (``"unreachable"``,
     with the costs so far).
 
+    The defaults are the specification (DESIGN.md). Two readings of the paper that differ from
+    it are options:
+
+    * ``penalty_mode="crossing"``: "the penalty once per disk on the path", in edge-additive
+      form. An edge meeting disk ``x`` pays ``penalty_factor·k(e, x)·c(x)/(1−p(x))``, ``k`` the
+      number of the edge's two ends strictly outside the closed disk (0, 1 or 2). With factor
+      ½ a path crossing a disk pays one ``c/(1−p)`` per crossing however many edges it walks
+      inside it (½ entering, ½ leaving; an edge passing through with both ends outside pays
+      1). Weights stay ``>= ℓ(e)``, so the A* heuristic stays admissible.
+    * ``disambiguate_at="contact"``: the agent walks along the edge from ``u`` to the disk's
+      first point (distance ``δ`` along the edge) and senses there; a true disk sends it back
+      to ``u`` (``L += 2δ``, not part of :attr:`~Traversal.walk`), a false one lets it go on
+      (no extra length). It replans from ``u`` either way, as the specification does; the
+      event's cumulative cost includes the walk back. ``δ = 0`` (``u`` in the disk) changes
+      nothing. After a false disk the new plan rarely leaves ``u`` by an edge that misses the
+      disk; the walk back is not charged then either.
+
     Parameters
     ----------
     network : Network
@@ -488,12 +564,23 @@ def reset_disambiguation(
         Node indices.
     penalty_factor : float
         The ½ of eq. (2.1).
+    penalty_mode : {"edge", "crossing"}
+        Every edge meeting an unresolved disk pays its penalty (default, eq. 2.1), or each
+        crossing of a disk pays it once (see above).
+    disambiguate_at : {"vertex", "contact"}
+        Sense from ``u`` (default) or at the disk's first point on the edge (see above).
     incidence : Incidence, optional
         Precomputed disk–edge incidence of ``field`` on ``network``.
 
     Returns
     -------
     Traversal
+
+    Raises
+    ------
+    oopgis.errors.InvalidParameterError
+        A negative or non-finite ``penalty_factor``, or an unknown ``penalty_mode`` or
+        ``disambiguate_at``.
     """
     return _run(
         network,
@@ -504,6 +591,8 @@ def reset_disambiguation(
         inc=incidence,
         sense=True,
         policy="rd",
+        penalty_mode=penalty_mode,
+        disambiguate_at=disambiguate_at,
     )
 
 

@@ -1,12 +1,22 @@
 """Compiled Strauss Metropolis–Hastings kernels (numba): area windows and line supports.
 
-Private to :mod:`oopgis.processes`; the pure-Python reference chains live in the tests.
+Private to :mod:`oopgis.processes`; the pure-Python reference chains live in the tests
+(``tests/test_strauss_kernels.py`` replays the same draws and compares patterns bit for bit).
 
 The shift loops are specialised copies on purpose (scan / cell lists / hard-core raster, and
 the line-support twin). One generic loop, with a spot helper for areas and lines and one
 neighbour counter for both strategies, gave bit-identical patterns but was measured 3-5 times
 slower (Strauss(100, 7, 0) 1.9 -> 9.4 ms, Strauss(100, 7, 0.5) 2.1 -> 7.5 ms, on lines
-8.1 -> 10.9 ms), so the copies stay.
+8.1 -> 10.9 ms), so the copies stay. The same holds inside a loop: a helper that takes the
+state arrays and branches (a "spot is free" test, the rare accepted move as a call) was measured
+5-16 % slower in the hard-core chain, and 3 times slower in the repair pass, than the same code
+written out, so hot paths are written out.
+
+Where the hard-core chain's time goes (Strauss(100, 7, 0), 1e5 proposals; variants of the loop
+timed on fixed states): about 4 ns per proposal for its three draws, 2 ns for the raster load,
+1.5-2 ns for exact checks of the ~4.5 % of spots the raster cannot settle (~30 ns each, a scan
+of every point, plus a mispredicted branch) and 1 ns for the ~0.5 % accepted moves (two raster
+updates of ~90 ns). A finer raster trades exact checks for dearer updates: no gain at d/6, d/8.
 """
 
 from __future__ import annotations
@@ -189,9 +199,10 @@ def _mh_brute(st, xs, ys, n_prop, gamma, d2, s, thin, x0, y0, sx, sy, rect, coor
         t_new = _scan(xs, ys, n, vx, vy, d2) - ((dx * dx + dy * dy) < d2)
         t_old = 0
         if gamma == 0.0:
-            # the hard core: a move is accepted iff the new spot has no close neighbour
+            # the hard core: a move is accepted iff the new spot has no close neighbour; with
+            # no close pair left (s == 0) the old spot has none either
             accept = t_new == 0
-            if accept:
+            if accept and s > 0:
                 t_old = _scan(xs, ys, n, xs[i], ys[i], d2) - 1  # minus the point itself
         else:
             t_old = _scan(xs, ys, n, xs[i], ys[i], d2) - 1
@@ -235,7 +246,7 @@ def _mh_cells(st, xs, ys, head, nxt, prv, cell, n_prop, gamma, d2, s, thin, x0, 
         t_old = 0
         if gamma == 0.0:
             accept = t_new == 0
-            if accept:
+            if accept and s > 0:
                 t_old = _count_cells(xs, ys, head, nxt, xs[i], ys[i], i, d2, x0, y0, h, ncx, ncy)
         else:
             t_old = _count_cells(xs, ys, head, nxt, xs[i], ys[i], i, d2, x0, y0, h, ncx, ncy)
@@ -260,93 +271,118 @@ def _mh_cells(st, xs, ys, head, nxt, prv, cell, n_prop, gamma, d2, s, thin, x0, 
     return accepted, s, trace[:nt]
 
 
-@njit(cache=True)
-def _cover(cov, px, py, d2, gx0, gy0, c, gx, gy, delta):
-    """Add ``delta`` to every raster cell lying wholly inside the open disk of radius √d2."""
-    r = np.sqrt(d2)
-    i0 = max(int((px - r - gx0) / c), 0)
-    i1 = min(int((px + r - gx0) / c), gx - 1)
-    j0 = max(int((py - r - gy0) / c), 0)
-    j1 = min(int((py + r - gy0) / c), gy - 1)
-    for j in range(j0, j1 + 1):
-        ya = gy0 + j * c - py
-        yb = ya + c
-        dy2 = max(ya * ya, yb * yb)
-        for i in range(i0, i1 + 1):
-            xa = gx0 + i * c - px
-            xb = xa + c
-            if max(xa * xa, xb * xb) + dy2 < d2:  # the farthest corner is inside
-                cov[j * gx + i] += delta
+# -- the hard-core raster (γ = 0) -----------------------------------------------------------------
+# Cells lying wholly inside some point's disk settle most spots of a dense hard core with one
+# load. A cell holds the number of points covering it (high 32 bits) and the XOR of their ids
+# (low 32 bits): ``0`` is uncovered, ``_ONE | i`` covered by point ``i`` alone, anything else
+# covered by some point other than ``i``, so the moving point's own cover costs no arithmetic.
+_ONE = np.int64(1 << 32)
+#: 2⁻⁵³, the weight of the last bit of :func:`_unif`.
+_ULP = 1.0 / 9007199254740992.0
 
 
 @njit(cache=True)
-def _hard_move(xs, ys, head, nxt, prv, cell, cov, i, vx, vy, d2, x0, y0, c, gx, gy, h, ncx, ncy,
-               brute):  # fmt: skip
-    """Move point ``i`` to ``v`` if no other point is closer than √d2 to it.
+def _raster_geometry(d, x0, y0, sx, sy):
+    """Cell side, cells per row and per column, and the covering radius of the raster.
 
-    Returns the close pairs it leaves (-1: not moved).
+    A cell counts as covered when it lies wholly within ``d − margin`` of a point, the margin
+    being 1e-9 of the coordinates' magnitude (some 10⁷ rounding errors): a spot in a covered
+    cell is then closer than ``d`` in floating point too, so the raster only settles spots the
+    exact check would reject, and every decision is the exact check's.
     """
-    n = len(xs)
-    if _count(xs, ys, n, head, nxt, vx, vy, i, d2, x0, y0, h, ncx, ncy, brute) != 0:
-        return -1
-    t_old = _count(xs, ys, n, head, nxt, xs[i], ys[i], i, d2, x0, y0, h, ncx, ncy, brute)
-    _cover(cov, xs[i], ys[i], d2, x0, y0, c, gx, gy, -1)
-    _cover(cov, vx, vy, d2, x0, y0, c, gx, gy, 1)
-    if not brute:
-        _unlink(i, head, nxt, prv, cell)
-        _link(i, _cell(vy, y0, h, ncy) * ncx + _cell(vx, x0, h, ncx), head, nxt, prv, cell)
-    xs[i] = vx
-    ys[i] = vy
-    return t_old
+    c = max(d / 4.0, sx / 512.0, sy / 512.0)
+    mag = max(abs(x0), abs(y0), abs(x0 + sx), abs(y0 + sy)) + d
+    return c, int(sx / c) + 1, int(sy / c) + 1, d - 1e-9 * mag
+
+
+@njit(cache=True, inline="always")
+def _cover(cov, px, py, q, add, r, x0, y0, c, gx, gy):
+    """Add ``add`` (± one cover) for point ``q`` to every cell wholly within ``r`` of ``p``."""
+    inv_c = 1.0 / c
+    j0 = max(int((py - r - y0) * inv_c), 0)
+    j1 = min(int((py + r - y0) * inv_c), gy - 1)
+    for j in range(j0, j1 + 1):
+        ya = y0 + j * c - py
+        dy = max(-ya, ya + c)  # the row's farthest extent from p
+        w2 = r * r - dy * dy
+        if w2 <= 0.0:
+            continue
+        w = np.sqrt(w2)
+        # the cells [x0 + i c, x0 + (i + 1) c] inside (px − w, px + w), px >= x0
+        lo = (px - w - x0) * inv_c
+        i0 = int(lo) + 1 if lo >= 0.0 else 0
+        i1 = min(int((px + w - x0) * inv_c) - 1, gx - 1)
+        # unsigned indices: no negative-index wraparound, so the row update vectorises
+        for k in range(np.uint64(j * gx + i0), np.uint64(j * gx + i1 + 1)):
+            cov[k] = (cov[k] + add) ^ q
+
+
+@njit(cache=True, inline="always")
+def _covered(cov, vx, vy, skip, x0, y0, c, gx, gy):
+    """Whether a point other than ``skip`` covers the raster cell of ``v`` (closer than d)."""
+    k = cov[np.uint64(min(int((vy - y0) / c), gy - 1) * gx + min(int((vx - x0) / c), gx - 1))]
+    return k != 0 and k != (_ONE | skip)
+
+
+@njit(cache=True, inline="always")
+def _raw(st):
+    """Return the next 53-bit draw as an integer-valued double (:func:`_unif` times 2⁵³)."""
+    return float(np.int64(_next(st) >> _S11))
 
 
 @njit(cache=True)
-def _mh_hard(st, xs, ys, head, nxt, prv, cell, n_prop, d, s, thin, x0, y0, sx, sy, rect, coords,
-             ring_ptr, h, ncx, ncy, brute):  # fmt: skip
+def _mh_hard(st, xs, ys, head, nxt, prv, cell, cov, n_prop, d2, s, thin, x0, y0, sx, sy, rect,
+             coords, ring_ptr, h, ncx, ncy, brute, c, gx, gy, r):  # fmt: skip
     """Run the MH shift loop for the hard core (γ = 0): a move is accepted iff its spot is free.
 
-    Most spots are rejected; a raster of cells wholly inside some point's disk settles those
-    at once (a spot in a cell covered by another point has that point closer than d), and
-    only the remaining spots are checked point by point. Decisions are exact either way.
+    Most spots are rejected by one raster load (a cell covered by a point other than the moving
+    one); only the rest are checked point by point. Decisions are exact either way. Once no
+    close pair is left (``s == 0``) a move cannot remove any, so the old spot is not counted.
     """
     n = len(xs)
-    d2 = d * d
-    c = max(d / 4.0, sx / 512.0, sy / 512.0)
-    gx = int(sx / c) + 1
-    gy = int(sy / c) + 1
-    inv_c = 1.0 / c
-    cov = np.zeros(gx * gy, np.int32)
-    for q in range(n):
-        _cover(cov, xs[q], ys[q], d2, x0, y0, c, gx, gy, 1)
+    # k · (a · 2⁻⁵³) rounds to the same double as (k · 2⁻⁵³) · a, scaling by 2⁻⁵³ being exact:
+    # index and spot are those of ``_unif``; the raster cell is read off the draws, the spot
+    # itself is only formed when the raster cannot settle it
+    sn = n * _ULP
+    ax = sx * _ULP
+    ay = sy * _ULP
+    cx = ax / c
+    cy = ay / c
     trace = np.empty(n_prop // thin + 2, np.int64)
     trace[0] = s
     nt = 1
     since = 0
     accepted = 0
     for _ in range(n_prop):
-        i = min(int(_unif(st) * n), n - 1)
-        vx = x0 + sx * _unif(st)
-        vy = y0 + sy * _unif(st)
-        while not rect and not _pip(vx, vy, coords, ring_ptr):
-            vx = x0 + sx * _unif(st)
-            vy = y0 + sy * _unif(st)
-        ci = min(int((vx - x0) * inv_c), gx - 1)
-        cj = min(int((vy - y0) * inv_c), gy - 1)
-        k = cov[cj * gx + ci]
-        if k > 0:
-            # does the moving point itself cover this cell? (then one cover is its own)
-            xa = x0 + ci * c - xs[i]
-            xb = xa + c
-            ya = y0 + cj * c - ys[i]
-            yb = ya + c
-            if max(xa * xa, xb * xb) + max(ya * ya, yb * yb) < d2:
-                k -= 1
-        if k == 0:
-            # the rare spots the raster cannot settle: an exact check, out of the hot loop
-            moved = _hard_move(xs, ys, head, nxt, prv, cell, cov, i, vx, vy, d2, x0, y0, c, gx,
-                               gy, h, ncx, ncy, brute)  # fmt: skip
-            if moved >= 0:
-                s -= moved
+        i = min(int(_raw(st) * sn), n - 1)
+        kx = _raw(st)
+        ky = _raw(st)
+        while not rect and not _pip(x0 + kx * ax, y0 + ky * ay, coords, ring_ptr):
+            kx = _raw(st)
+            ky = _raw(st)
+        k = cov[np.uint64(min(int(ky * cy), gy - 1) * gx + min(int(kx * cx), gx - 1))]
+        if k == 0 or k == (_ONE | i):
+            vx = x0 + kx * ax
+            vy = y0 + ky * ay
+            if brute:
+                dx = xs[i] - vx
+                dy = ys[i] - vy
+                free = _scan(xs, ys, n, vx, vy, d2) - ((dx * dx + dy * dy) < d2) == 0
+            else:
+                free = _count_cells(xs, ys, head, nxt, vx, vy, i, d2, x0, y0, h, ncx, ncy) == 0
+            if free:
+                px = xs[i]
+                py = ys[i]
+                if s > 0:
+                    s -= _count(xs, ys, n, head, nxt, px, py, i, d2, x0, y0, h, ncx, ncy, brute)
+                _cover(cov, px, py, i, -_ONE, r, x0, y0, c, gx, gy)
+                _cover(cov, vx, vy, i, _ONE, r, x0, y0, c, gx, gy)
+                if not brute:
+                    _unlink(i, head, nxt, prv, cell)
+                    _link(i, _cell(vy, y0, h, ncy) * ncx + _cell(vx, x0, h, ncx), head, nxt, prv,
+                          cell)  # fmt: skip
+                xs[i] = vx
+                ys[i] = vy
                 accepted += 1
         since += 1
         if since == thin:
@@ -360,25 +396,14 @@ def _mh_hard(st, xs, ys, head, nxt, prv, cell, n_prop, d, s, thin, x0, y0, sx, s
 
 
 @njit(cache=True)
-def strauss_kernel(n, d, gamma, n_prop, tries, repair, seed, x0, y0, sx, sy, rect, coords,
-                    ring_ptr, h, ncx, ncy, thin, brute, raster):  # fmt: skip
-    """Fixed-n Strauss by Metropolis–Hastings shifts (spatstat ``rmh`` with ``p = 1``).
+def _rsa(st, xs, ys, head, nxt, prv, cell, cov, tries, d2, x0, y0, sx, sy, rect, coords,
+         ring_ptr, h, ncx, ncy, brute, raster, c, gx, gy, r):  # fmt: skip
+    """Place the points by random sequential adsorption, linking cells (and the raster).
 
-    Start: random sequential adsorption — point ``i`` takes the first of up to ``tries``
-    uniform spots with no close neighbour (else its last spot) — then a repair pass moves each
-    still-conflicting point to a free uniform spot, ``repair`` spots in all. Each proposal then
-    moves a uniformly chosen point to a uniform spot of the window, accepted with probability
-    ``min(1, gamma ** (t_new - t_old))``; for ``gamma == 0`` iff the spot has no close neighbour.
+    Point ``i`` takes the first of up to ``tries`` uniform spots with no close neighbour among
+    the points before it, else its last spot.
     """
-    st = _seed_state(seed)
-    d2 = d * d
-    xs = np.empty(n, np.float64)
-    ys = np.empty(n, np.float64)
-    head = np.full(ncx * ncy, -1, np.int64)
-    nxt = np.empty(n, np.int64)
-    prv = np.empty(n, np.int64)
-    cell = np.empty(n, np.int64)
-    for i in range(n):
+    for i in range(len(xs)):
         px = 0.0
         py = 0.0
         for _ in range(max(tries, 1)):
@@ -387,13 +412,27 @@ def strauss_kernel(n, d, gamma, n_prop, tries, repair, seed, x0, y0, sx, sy, rec
             while not rect and not _pip(px, py, coords, ring_ptr):
                 px = x0 + sx * _unif(st)
                 py = y0 + sy * _unif(st)
+            if raster and _covered(cov, px, py, -1, x0, y0, c, gx, gy):
+                continue
             if _count(xs, ys, i, head, nxt, px, py, -1, d2, x0, y0, h, ncx, ncy, brute) == 0:
                 break
         xs[i] = px
         ys[i] = py
         _link(i, _cell(py, y0, h, ncy) * ncx + _cell(px, x0, h, ncx), head, nxt, prv, cell)
+        if raster:
+            _cover(cov, px, py, i, _ONE, r, x0, y0, c, gx, gy)
+
+
+@njit(cache=True)
+def _repair(st, xs, ys, head, nxt, prv, cell, cov, budget, d2, x0, y0, sx, sy, rect, coords,
+            ring_ptr, h, ncx, ncy, brute, raster, c, gx, gy, r):  # fmt: skip
+    """Move each point with a close neighbour to a free uniform spot; return how many failed.
+
+    The ``budget`` of spots is shared by all conflicting points, so an unpackable window costs
+    little.
+    """
+    n = len(xs)
     failed = 0
-    budget = repair  # shared by all conflicting points, so an unpackable window costs little
     for i in range(n):
         if _count(xs, ys, n, head, nxt, xs[i], ys[i], i, d2, x0, y0, h, ncx, ncy, brute) == 0:
             continue
@@ -405,7 +444,12 @@ def strauss_kernel(n, d, gamma, n_prop, tries, repair, seed, x0, y0, sx, sy, rec
             while not rect and not _pip(vx, vy, coords, ring_ptr):
                 vx = x0 + sx * _unif(st)
                 vy = y0 + sy * _unif(st)
+            if raster and _covered(cov, vx, vy, i, x0, y0, c, gx, gy):
+                continue
             if _count(xs, ys, n, head, nxt, vx, vy, i, d2, x0, y0, h, ncx, ncy, brute) == 0:
+                if raster:
+                    _cover(cov, xs[i], ys[i], i, -_ONE, r, x0, y0, c, gx, gy)
+                    _cover(cov, vx, vy, i, _ONE, r, x0, y0, c, gx, gy)
                 _unlink(i, head, nxt, prv, cell)
                 xs[i] = vx
                 ys[i] = vy
@@ -415,14 +459,44 @@ def strauss_kernel(n, d, gamma, n_prop, tries, repair, seed, x0, y0, sx, sy, rec
                 break
         if not moved:
             failed += 1
+    return failed
+
+
+@njit(cache=True)
+def strauss_kernel(n, d, gamma, n_prop, tries, repair, seed, x0, y0, sx, sy, rect, coords,
+                    ring_ptr, h, ncx, ncy, thin, brute, raster):  # fmt: skip
+    """Fixed-n Strauss by Metropolis–Hastings shifts (spatstat ``rmh`` with ``p = 1``).
+
+    Start: random sequential adsorption — point ``i`` takes the first of up to ``tries``
+    uniform spots with no close neighbour (else its last spot) — then a repair pass moves each
+    still-conflicting point to a free uniform spot, ``repair`` spots in all. Each proposal then
+    moves a uniformly chosen point to a uniform spot of the window, accepted with probability
+    ``min(1, gamma ** (t_new - t_old))``; for ``gamma == 0`` iff the spot has no close neighbour.
+    With ``raster`` (γ = 0 only) start and chain settle most spots on the hard-core raster.
+    """
+    st = _seed_state(seed)
+    d2 = d * d
+    raster = raster and gamma == 0.0
+    xs = np.empty(n, np.float64)
+    ys = np.empty(n, np.float64)
+    head = np.full(ncx * ncy, -1, np.int64)
+    nxt = np.empty(n, np.int64)
+    prv = np.empty(n, np.int64)
+    cell = np.empty(n, np.int64)
+    c, gx, gy, r = _raster_geometry(d, x0, y0, sx, sy)
+    cov = np.zeros(gx * gy if raster else 1, np.int64)
+    _rsa(st, xs, ys, head, nxt, prv, cell, cov, tries, d2, x0, y0, sx, sy, rect, coords, ring_ptr,
+         h, ncx, ncy, brute, raster, c, gx, gy, r)  # fmt: skip
+    failed = _repair(st, xs, ys, head, nxt, prv, cell, cov, repair, d2, x0, y0, sx, sy, rect,
+                     coords, ring_ptr, h, ncx, ncy, brute, raster, c, gx, gy, r)  # fmt: skip
     s = 0
     for i in range(n):
         s += _count(xs, ys, n, head, nxt, xs[i], ys[i], i, d2, x0, y0, h, ncx, ncy, brute)
     s //= 2
-    if gamma == 0.0 and raster:
-        accepted, s, trace = _mh_hard(st, xs, ys, head, nxt, prv, cell, n_prop, d, s, thin, x0,
-                                      y0, sx, sy, rect, coords, ring_ptr, h, ncx, ncy,
-                                      brute)  # fmt: skip
+    if raster:
+        accepted, s, trace = _mh_hard(st, xs, ys, head, nxt, prv, cell, cov, n_prop, d2, s, thin,
+                                      x0, y0, sx, sy, rect, coords, ring_ptr, h, ncx, ncy, brute,
+                                      c, gx, gy, r)  # fmt: skip
     elif brute:
         accepted, s, trace = _mh_brute(st, xs, ys, n_prop, gamma, d2, s, thin, x0, y0, sx, sy,
                                        rect, coords, ring_ptr)  # fmt: skip
@@ -518,7 +592,7 @@ def strauss_lines_kernel(  # noqa: C901
         t_old = 0
         if gamma == 0.0:
             accept = t_new == 0
-            if accept:
+            if accept and s > 0:
                 t_old = _count(xs, ys, n, head, nxt, xs[i], ys[i], i, d2, x0, y0, h, ncx, ncy,
                                brute)  # fmt: skip
         else:

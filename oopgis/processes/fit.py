@@ -9,7 +9,8 @@ Three questions about one pattern in its window, each answered as spatstat does:
   Berman–Turner quadrature and the border correction (``ppm(X ~ 1, Strauss(r))``), the
   interaction radius profiled over a grid (``profilepl``), standard errors by the
   Coeurjolly–Rubak sandwich (``vcov.ppm``), intervals for ``r`` and ``γ`` by parametric
-  bootstrap.
+  bootstrap (:func:`bootstrap_interval`, the construction per parameter in
+  :data:`INTERVALS`).
 - **Clustered?** :func:`fit_cluster`: Matérn cluster or Thomas by minimum contrast on ``K``
   (``kppm(X ~ 1, "MatClust", method = "mincon")``), κ reported both per unit area (spatstat)
   and as the expected number of parents in the window (the paper's κ).
@@ -23,6 +24,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import warnings
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
@@ -35,17 +37,20 @@ from scipy.spatial import cKDTree
 from .. import _validate
 from .._crs import as_crs, same_crs
 from ..errors import CRSError, InvalidParameterError, WindowError
-from ..summaries import MAX_EDGE_WEIGHT, N_R, k_matern_cluster, kest
+from ..summaries import MAX_EDGE_WEIGHT, N_R, kest
 from ..window import Window
 from .base import PointProcess, Uniform
 from .cluster import MaternCluster, Thomas
 from .strauss import Strauss
 
 __all__ = [
+    "INTERVALS",
+    "INTERVAL_METHODS",
     "ClusterFit",
     "EnvelopeTest",
     "StraussFit",
     "StraussProfile",
+    "bootstrap_interval",
     "compare_models",
     "csr_test",
     "envelope_test",
@@ -198,6 +203,110 @@ def k_isotropic(points: Any, window: Window, *, r: np.ndarray | None = None) -> 
     return out
 
 
+# -- parametric-bootstrap intervals ----------------------------------------------------------------
+#: The bootstrap interval constructions :func:`bootstrap_interval` knows.
+INTERVAL_METHODS = ("percentile", "basic", "basic-log", "bc")
+
+#: The construction used for each parameter (see :func:`bootstrap_interval`; the coverage of
+#: every construction is measured by ``scripts/fit_coverage.py``, ``results/fit-coverage.json``):
+#:
+#: - the radius of a hard-core fit is the smallest distance from a kept point to another, never
+#:   below the true ``r``, and every replicate lies above the estimate in turn: a percentile
+#:   interval then misses the truth almost always; the basic interval, built on the excess
+#:   ``r* − r̂``, covers;
+#: - the minimum-contrast κ is biased upward (by about 15–20 % in the median for 6–10 parents
+#:   in the window) and its error is multiplicative: the basic interval on the log scale
+#:   corrects both, and ``μ = λ̂ / κ`` follows it;
+#: - the profiled ``r`` of a soft core, the MPLE ``γ`` and the cluster scale are close to
+#:   median-unbiased: percentile intervals.
+INTERVALS = {
+    "strauss_r": "percentile",
+    "strauss_r_hard_core": "basic",
+    "strauss_gamma": "percentile",
+    "cluster_kappa": "basic-log",
+    "cluster_scale": "percentile",
+    "cluster_mu": "basic-log",
+}
+
+
+def bootstrap_interval(
+    estimate: float, boot: Any, *, level: float = 0.95, method: str = "basic-log"
+) -> tuple[float, float]:
+    """Return a parametric-bootstrap interval from an estimate and its bootstrap replicates.
+
+    With ``Q`` the quantiles of the replicates ``θ*`` (refits of patterns simulated from the
+    fitted model) and ``a = (1 − level) / 2``:
+
+    - ``"percentile"``: ``[Q(a), Q(1 − a)]``; right only for an unbiased, symmetric
+      estimator (up to a transformation), and wrong for the biased minimum-contrast κ;
+    - ``"basic"``: ``[2θ̂ − Q(1 − a), 2θ̂ − Q(a)]``, the quantiles of ``θ* − θ̂`` standing
+      in for those of ``θ̂ − θ``; it corrects a bias that does not depend on ``θ``;
+    - ``"basic-log"``: the same on ``log θ`` (``θ̂² / Q(1 − a)``, ``θ̂² / Q(a)``) for a
+      positive parameter whose error is multiplicative (its spread grows with ``θ``);
+    - ``"bc"``: Efron's bias-corrected percentile, ``Q(Φ(2 z0 ± z))`` with ``z0`` =
+      ``Φ⁻¹(share of θ* below θ̂, ties counted half)``.
+
+    Parameters
+    ----------
+    estimate : float
+        The fitted value ``θ̂``.
+    boot : array_like
+        Bootstrap replicates (NaN dropped; at least 2).
+    level : float
+        Interval level.
+    method : {"percentile", "basic", "basic-log", "bc"}
+        Construction.
+
+    Returns
+    -------
+    tuple of float
+        ``(lo, hi)``. ``"basic-log"`` at ``θ̂ = 0`` (a hard core: every replicate of a
+        hard-core fit is one too) gives ``(0, Q(1 − a))``; a replicate at 0 makes its upper end
+        infinite.
+    """
+    if method not in INTERVAL_METHODS:
+        msg = f"unknown interval method {method!r}; choose one of {', '.join(INTERVAL_METHODS)}"
+        raise InvalidParameterError(msg)
+    level = _level(level)
+    v = np.asarray(boot, dtype=np.float64).reshape(-1)
+    v = v[~np.isnan(v)]
+    if len(v) < 2:
+        msg = f"a bootstrap interval needs at least 2 replicates, got {len(v)}"
+        raise InvalidParameterError(msg)
+    a = (1.0 - level) / 2.0
+    est = float(estimate)
+    if method == "percentile":
+        lo, hi = np.quantile(v, [a, 1.0 - a])
+        return float(lo), float(hi)
+    if method == "basic":
+        lo, hi = np.quantile(v, [a, 1.0 - a])
+        return float(2.0 * est - hi), float(2.0 * est - lo)
+    if method == "basic-log":
+        if est < 0 or (v < 0).any():
+            msg = "a log-scale interval needs a non-negative estimate and replicates"
+            raise InvalidParameterError(msg)
+        if est == 0.0:
+            return 0.0, float(np.quantile(v, 1.0 - a))
+        with np.errstate(divide="ignore"):
+            lv = np.log(v)
+        # replicates at 0 (hard cores) are −∞ here: quantiles without interpolation then
+        if np.isfinite(lv).all():
+            qlo, qhi = np.quantile(lv, [a, 1.0 - a])
+        else:
+            qlo, qhi = np.quantile(lv, [a, 1.0 - a], method="inverted_cdf")
+        le = math.log(est)
+        with np.errstate(over="ignore"):
+            return float(np.exp(2.0 * le - qhi)), float(np.exp(2.0 * le - qlo))
+    from scipy.stats import norm
+
+    share = (np.count_nonzero(v < est) + 0.5 * np.count_nonzero(v == est)) / len(v)
+    share = min(max(share, 0.5 / len(v)), 1.0 - 0.5 / len(v))
+    z0 = float(norm.ppf(share))
+    z = float(norm.ppf(1.0 - a))
+    lo, hi = np.quantile(v, [float(norm.cdf(2 * z0 - z)), float(norm.cdf(2 * z0 + z))])
+    return float(lo), float(hi)
+
+
 # -- Strauss: Berman–Turner quadrature -------------------------------------------------------------
 @dataclass(frozen=True)
 class _Quadrature:
@@ -256,7 +365,13 @@ def _quadrature(xy: np.ndarray, window: Window, nd: int | None) -> _Quadrature:
     weights = tile_area[tile] / counts[tile]
     is_data = np.zeros(len(pts), dtype=bool)
     is_data[:n] = True
-    bdist = shapely.distance(window.geometry.boundary, shapely.points(pts))
+    if window.is_rectangle:  # the same distances, without a geometry per point
+        bdist = np.minimum(
+            np.minimum(pts[:, 0] - xmin, xmax - pts[:, 0]),
+            np.minimum(pts[:, 1] - ymin, ymax - pts[:, 1]),
+        )
+    else:
+        bdist = shapely.distance(window.geometry.boundary, shapely.points(pts))
     return _Quadrature(pts, weights, is_data, np.asarray(bdist), len(dummy))
 
 
@@ -335,6 +450,93 @@ def _poisson_mpl(t: np.ndarray, q: _Quadrature, ok: np.ndarray) -> tuple[np.ndar
         if done and float(np.abs(step).max()) < 1e-9:
             break
     return theta, cur, False
+
+
+def _poisson_mpl_grid(
+    counts: np.ndarray, q: _Quadrature, ok: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`_poisson_mpl` at every column of ``counts`` at once (the profile over ``r``).
+
+    The same Newton iteration with step halving, run on all radii together (one radius's
+    step is halved only while its own pseudo-likelihood would fall): the same optimum as one
+    radius at a time, in one array pass per iteration.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``log β``, ``log γ`` (``−∞`` for a hard core) and the log PL, per column.
+    """
+    z = q.is_data[ok]
+    w = q.weights[ok]
+    tt = counts[ok]  # (n_ok, k)
+    nz = float(z.sum())
+    if nz == 0:
+        msg = "no data point lies farther than the border distance from the window's boundary"
+        raise InvalidParameterError(msg)
+    k = tt.shape[1]
+    hard = ~(tt[z] > 0).any(axis=0)
+    sum_t = tt[z].sum(axis=0)
+    a = np.full(k, math.log(nz / float(w.sum())))
+    b = np.zeros(k)
+    # a hard core: log γ = −∞, β fitted on the points with t = 0
+    free_w = (w[:, None] * (tt == 0)).sum(axis=0)
+    soft = np.flatnonzero(~hard)
+    if len(soft):
+        ts = tt[:, soft]
+
+        def loglik(aa: np.ndarray, bb: np.ndarray) -> np.ndarray:
+            with np.errstate(over="ignore"):
+                lam = w[:, None] * np.exp(aa + ts * bb)
+            return nz * aa + sum_t[soft] * bb - lam.sum(axis=0)
+
+        aa, bb = a[soft], b[soft]
+        cur = loglik(aa, bb)
+        active = np.ones(len(soft), dtype=bool)
+        for _ in range(100):
+            lam = w[:, None] * np.exp(aa + ts * bb)
+            g0 = nz - lam.sum(axis=0)
+            g1 = sum_t[soft] - (ts * lam).sum(axis=0)
+            h00 = lam.sum(axis=0)
+            h01 = (ts * lam).sum(axis=0)
+            h11 = (ts * ts * lam).sum(axis=0)
+            det = h00 * h11 - h01 * h01
+            if (det[active] <= 0).any():
+                msg = (
+                    "the Strauss pseudo-likelihood is singular here (every point has the same "
+                    "count)"
+                )
+                raise InvalidParameterError(msg)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                s0 = np.where(active, (h11 * g0 - h01 * g1) / det, 0.0)
+                s1 = np.where(active, (h00 * g1 - h01 * g0) / det, 0.0)
+            step = np.ones(len(soft))
+            new = loglik(aa + s0, bb + s1)
+            for _ in range(34):  # halve until no radius's value falls (2^-34 < 1e-10)
+                worse = new < cur - 1e-12
+                if not worse.any():
+                    break
+                step = np.where(worse, step / 2.0, step)
+                new = np.where(worse, loglik(aa + step * s0, bb + step * s1), new)
+            aa, bb = aa + step * s0, bb + step * s1
+            done = (np.abs(new - cur) < 1e-12 * (1 + np.abs(cur))) & (
+                np.maximum(np.abs(s0), np.abs(s1)) < 1e-9
+            )
+            cur = new
+            active &= ~done
+            if not active.any():
+                break
+        a[soft], b[soft] = aa, bb
+        logpl = np.empty(k)
+        logpl[soft] = cur
+    else:
+        logpl = np.empty(k)
+    hk = np.flatnonzero(hard)
+    if len(hk):
+        beta = nz / free_w[hk]
+        a[hk] = np.log(beta)
+        b[hk] = -np.inf
+        logpl[hk] = nz * np.log(beta) - beta * free_w[hk]
+    return a, b, logpl
 
 
 @dataclass(frozen=True)
@@ -546,18 +748,15 @@ def _profile(
     counts = _neighbour_counts(q, xy, grid)
     rbord = float(grid[-1])
     ok = q.bdist >= rbord
-    rows = []
-    for k, r in enumerate(grid):
-        theta, logpl, hard = _poisson_mpl(counts[:, k], q, ok)
-        rows.append(
-            {
-                "r": float(r),
-                "logpl": logpl,
-                "beta": math.exp(theta[0]),
-                "gamma": 0.0 if hard else math.exp(theta[1]),
-            }
-        )
-    table = pd.DataFrame(rows)
+    log_beta, log_gamma, logpl = _poisson_mpl_grid(counts, q, ok)
+    table = pd.DataFrame(
+        {
+            "r": grid.astype(float),
+            "logpl": logpl,
+            "beta": np.exp(log_beta),
+            "gamma": np.exp(log_gamma),  # exp(−∞) = 0: a hard core
+        }
+    )
     best = int(np.argmax(table["logpl"].to_numpy()))
     r_best = float(grid[best])
     t_best = counts[:, best]
@@ -598,7 +797,9 @@ class StraussProfile:
     table : pandas.DataFrame
         ``r``, ``logpl``, ``beta``, ``gamma`` at every grid radius.
     r_ci, gamma_boot_ci : tuple of float or None
-        Parametric-bootstrap percentile intervals of ``r`` and ``γ`` (None without bootstrap).
+        Parametric-bootstrap intervals of ``r`` and ``γ`` (None without bootstrap), built as
+        :data:`INTERVALS` says (``r``: basic for a hard core, else percentile; ``γ``:
+        percentile).
     nboot : int
         Bootstrap patterns (simulated from the fitted fixed-n Strauss and refitted).
     boot : pandas.DataFrame or None
@@ -624,6 +825,10 @@ class StraussProfile:
             "r_ci": None if self.r_ci is None else list(self.r_ci),
             "gamma_boot_ci": None if self.gamma_boot_ci is None else list(self.gamma_boot_ci),
             "nboot": self.nboot,
+            "intervals": {
+                "r": INTERVALS["strauss_r_hard_core" if self.fit.hard_core else "strauss_r"],
+                "gamma": INTERVALS["strauss_gamma"],
+            },
             "form": STRAUSS_FORM,
         }
 
@@ -637,6 +842,7 @@ def fit_strauss(
     rng: np.random.Generator | None = None,
     level: float = 0.95,
     nd: int | None = None,
+    progress: Callable[[int, int], None] | None = None,
 ) -> StraussProfile:
     """Fit the Strauss model with its interaction radius profiled over a grid.
 
@@ -647,7 +853,7 @@ def fit_strauss(
     from a kept point to another point, and that distance (not the grid value below it) is the
     estimate. With
     ``nboot > 0`` the fitted fixed-n Strauss process is simulated ``nboot`` times in the window
-    and refitted the same way, giving percentile intervals of ``r`` and ``γ`` (the Wald
+    and refitted the same way, giving intervals of ``r`` and ``γ`` (:data:`INTERVALS`; the Wald
     interval of γ in :class:`StraussFit` holds ``r`` fixed); not when ``γ̂ > 1`` (an attractive
     fit, which no Strauss process has: the pattern is not regular).
 
@@ -668,6 +874,8 @@ def fit_strauss(
         Level of the intervals.
     nd : int, optional
         Dummy grid side (default spatstat's rule).
+    progress : callable, optional
+        ``progress(done, nboot)`` after each bootstrap pattern is simulated and profiled.
 
     Returns
     -------
@@ -685,24 +893,52 @@ def fit_strauss(
     rows = []
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # an unreachable hard core is reported by the sampler
-        for _ in range(nboot):
+        for i in range(nboot):
             sim = np.asarray(proc.sample(window, rng))
             _, f = _profile(sim, window, grid, nd, level)
             rows.append({"r": f.r, "gamma": f.gamma})
+            if progress is not None:
+                progress(i + 1, nboot)
     boot = pd.DataFrame(rows)
-    a = (1.0 - level) / 2.0
-    r_ci = tuple(float(v) for v in np.quantile(boot["r"], [a, 1 - a]))
-    g_ci = tuple(float(v) for v in np.quantile(boot["gamma"], [a, 1 - a]))
-    return StraussProfile(fit, table, r_ci, g_ci, nboot, boot)  # type: ignore[arg-type]
+    how = INTERVALS["strauss_r_hard_core" if fit.hard_core else "strauss_r"]
+    r_ci = bootstrap_interval(fit.r, boot["r"], level=level, method=how)
+    g_ci = bootstrap_interval(
+        fit.gamma, boot["gamma"], level=level, method=INTERVALS["strauss_gamma"]
+    )
+    # radii and γ are not negative: neither are the ends of their intervals
+    r_ci = (max(r_ci[0], 0.0), r_ci[1])
+    g_ci = (max(g_ci[0], 0.0), g_ci[1])
+    return StraussProfile(fit, table, r_ci, g_ci, nboot, boot)
 
 
 # -- cluster models by minimum contrast ------------------------------------------------------------
+def _matclust_h(u: np.ndarray) -> np.ndarray:
+    """Return ``κ (K(r) − π r²)`` of the Matérn cluster process at ``u = r / r0`` (any shape).
+
+    The distribution function of the distance between two offspring of one parent (spatstat's
+    ``Hfun``), as :func:`oopgis.summaries.k_matern_cluster` has it, without its checks (the
+    contrast is evaluated hundreds of times per fit).
+    """
+    z = np.minimum(np.asarray(u, dtype=np.float64) / 2.0, 1.0)
+    s = np.sqrt(1.0 - z * z)
+    return 2.0 + ((8.0 * z * z - 4.0) * np.arccos(z) - 2.0 * np.arcsin(z) + (4.0 * z * s) * (s * s)
+                  - 6.0 * z * s) / np.pi  # fmt: skip
+
+
+def _thomas_h(u: np.ndarray) -> np.ndarray:
+    """Return ``κ (K(r) − π r²)`` of the Thomas process at ``u = r / σ``."""
+    return -np.expm1(-(np.asarray(u, dtype=np.float64) ** 2) / 4.0)
+
+
+_CLUSTER_H = {"matern": _matclust_h, "thomas": _thomas_h}
+
+
 def _matclust_k(r: np.ndarray, kappa: float, scale: float) -> np.ndarray:
-    return np.asarray(k_matern_cluster(r, kappa=kappa, r0=scale))
+    return np.pi * r**2 + _matclust_h(r / scale) / kappa
 
 
 def _thomas_k(r: np.ndarray, kappa: float, scale: float) -> np.ndarray:
-    return np.pi * r**2 - np.expm1(-(r**2) / (4.0 * scale**2)) / kappa
+    return np.pi * r**2 + _thomas_h(r / scale) / kappa
 
 
 _CLUSTER_K = {"matern": _matclust_k, "thomas": _thomas_k}
@@ -732,7 +968,10 @@ class ClusterFit:
     correction : str
         Edge correction of K̂ (isotropic on a rectangle, else translation).
     kappa_ci, parents_ci, scale_ci, mu_ci : tuple of float or None
-        Parametric-bootstrap percentile intervals.
+        Parametric-bootstrap intervals (:data:`INTERVALS`: basic on the log scale for κ and
+        μ, percentile for the scale).
+    boot : pandas.DataFrame or None
+        The refitted ``kappa``, ``scale`` and ``mu`` of each bootstrap pattern.
     nboot : int
         Bootstrap patterns.
     level : float
@@ -760,6 +999,7 @@ class ClusterFit:
     nboot: int = 0
     level: float = 0.95
     diameter: float = math.inf
+    boot: pd.DataFrame | None = field(default=None, repr=False, compare=False)
 
     @property
     def degenerate(self) -> bool:
@@ -791,7 +1031,10 @@ class ClusterFit:
 
     def to_dict(self) -> dict[str, Any]:
         """Plain values (for JSON), with both κ conventions named."""
-        out = asdict(self)
+        out = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.name != "boot"}
+        out["intervals"] = {
+            k.removeprefix("cluster_"): v for k, v in INTERVALS.items() if k.startswith("cluster")
+        }
         out["scale_name"] = self.scale_name
         out["degenerate"] = self.degenerate
         out["kappa_convention"] = "parents per unit area (spatstat kappa)"
@@ -819,28 +1062,65 @@ def _contrast_setup(
     return rr[sub], kdf["k"].to_numpy()[sub], str(kdf.attrs["correction"]), lo, hi
 
 
+def _power(x: np.ndarray, e: float) -> np.ndarray:
+    """``x ** e``, by square roots and products for spatstat's default exponents (faster)."""
+    if e == 0.25:
+        return np.sqrt(np.sqrt(x))
+    if e == 2.0:
+        return x * x
+    return x**e
+
+
 def _mincon(
-    rr: np.ndarray, khat: np.ndarray, model: str, n: int, area: float, q: float, p: float
+    rr: np.ndarray,
+    khat: np.ndarray,
+    model: str,
+    n: int,
+    area: float,
+    q: float,
+    p: float,
+    *,
+    polish: bool = True,
 ) -> tuple[float, float, float]:
-    """Minimise the contrast over ``(log κ, log scale)`` (grid search, then Nelder–Mead)."""
-    kfun = _CLUSTER_K[model]
-    obsq = khat**q
+    """Minimise the contrast over ``(log κ, log scale)`` (grid search, then Nelder–Mead).
+
+    ``polish=False`` (bootstrap refits) stops at a relative tolerance of 1e-7 on κ and the
+    scale, without the restart: far inside the spread of the replicates, at a third of the
+    cost.
+    """
+    hfun = _CLUSTER_H[model]
+    obsq = _power(khat, q)
+    pir2 = np.pi * rr**2
 
     def objective(par: np.ndarray) -> float:
         kappa, scale = math.exp(min(par[0], 700.0)), math.exp(min(par[1], 700.0))
         if not (kappa > 0 and scale > 0):  # underflow far out of range
             return 1e300
         with np.errstate(over="ignore", invalid="ignore"):
-            val = float(np.mean(np.abs(kfun(rr, kappa, scale) ** q - obsq) ** p))
+            val = float(
+                np.mean(_power(np.abs(_power(pir2 + hfun(rr / scale) / kappa, q) - obsq), p))
+            )
         return val if math.isfinite(val) else 1e300
 
-    # a coarse 12 x 12 grid over (log κ, log scale), then Nelder–Mead from its best
+    # a coarse 12 x 12 grid over (log κ, log scale), evaluated at once, then Nelder–Mead
     lam = n / area
     lk = np.log(lam) + np.linspace(math.log(1e-3), math.log(2.0), 12)
     ls = np.log(max(rr[-1], 1e-9)) + np.linspace(math.log(1e-3), math.log(2.0), 12)
-    pairs = [(a, b) for a in lk for b in ls]
-    vals = np.array([objective(np.array(pr)) for pr in pairs])
-    x0 = np.array(pairs[int(np.argmin(vals))])
+    hs = hfun(rr[None, :] / np.exp(ls)[:, None])  # (scale, r)
+    with np.errstate(over="ignore", invalid="ignore"):
+        model_k = pir2 + hs[None, :, :] / np.exp(lk)[:, None, None]  # (κ, scale, r)
+        vals = np.mean(_power(np.abs(_power(model_k, q) - obsq), p), axis=2)
+    vals = np.where(np.isfinite(vals), vals, 1e300)
+    ik, js = np.unravel_index(int(np.argmin(vals)), vals.shape)  # the first minimum, row-major
+    x0 = np.array([lk[ik], ls[js]])
+    if not polish:
+        fast = optimize.minimize(
+            objective,
+            x0,
+            method="Nelder-Mead",
+            options={"xatol": 1e-7, "fatol": 1e-12, "maxiter": 4000},
+        )
+        return math.exp(fast.x[0]), math.exp(fast.x[1]), float(fast.fun)
     best = optimize.minimize(
         objective,
         x0,
@@ -868,6 +1148,7 @@ def fit_cluster(
     nboot: int = 0,
     rng: np.random.Generator | None = None,
     level: float = 0.95,
+    progress: Callable[[int, int], None] | None = None,
 ) -> ClusterFit:
     """Fit a Matérn cluster or Thomas process by minimum contrast on K (spatstat ``kppm``).
 
@@ -876,7 +1157,7 @@ def fit_cluster(
     of :func:`oopgis.summaries.k_matern_cluster` or :func:`~oopgis.summaries.k_thomas`), then
     ``μ = λ̂ / κ``. spatstat runs one Nelder–Mead from its self-start; here a 12 × 12 grid
     over ``(log κ, log s)`` picks the start of a Nelder–Mead that is then restarted once. With
-    ``nboot > 0`` the fitted process is simulated and refitted ``nboot`` times (percentile
+    ``nboot > 0`` the fitted process is simulated and refitted ``nboot`` times (intervals as
     intervals).
 
     Parameters
@@ -897,6 +1178,8 @@ def fit_cluster(
         Needed when ``nboot > 0``.
     level : float
         Level of the intervals.
+    progress : callable, optional
+        ``progress(done, nboot)`` after each bootstrap pattern is refitted.
 
     Returns
     -------
@@ -934,27 +1217,30 @@ def fit_cluster(
     rng = _check_rng(rng)
     proc = fit.process()
     rows = []
-    for _ in range(nboot):
+    for i in range(nboot):
         sim = np.asarray(proc.sample(window, rng))
-        if len(sim) < 3:
-            continue
-        rs, ks, _, _, _ = _contrast_setup(sim, window, rmin, hi)
-        kb, sb, _ = _mincon(rs, ks, model, len(sim), area, q, p)
-        rows.append((kb, sb, len(sim) / area / kb))
-    boot = np.array(rows).reshape(-1, 3)
-    a = (1.0 - level) / 2.0
+        if len(sim) >= 3:  # fewer points cannot be fitted: the replicate is dropped
+            rs, ks, _, _, _ = _contrast_setup(sim, window, rmin, hi)
+            kb, sb, _ = _mincon(rs, ks, model, len(sim), area, q, p, polish=False)
+            rows.append((kb, sb, len(sim) / area / kb))
+        if progress is not None:
+            progress(i + 1, nboot)
+    boot = pd.DataFrame(np.array(rows).reshape(-1, 3), columns=["kappa", "scale", "mu"])
+    if len(boot) < 2:
+        return dataclasses.replace(fit, nboot=len(boot), boot=boot)
 
-    def ci(v: np.ndarray) -> tuple[float, float]:
-        lo_, hi_ = np.quantile(v, [a, 1 - a])
-        return float(lo_), float(hi_)
+    def ci(name: str, est: float) -> tuple[float, float]:
+        return bootstrap_interval(est, boot[name], level=level, method=INTERVALS[f"cluster_{name}"])
 
+    kappa_ci = ci("kappa", fit.kappa)
     return dataclasses.replace(
         fit,
-        kappa_ci=ci(boot[:, 0]),
-        parents_ci=ci(boot[:, 0] * area),
-        scale_ci=ci(boot[:, 1]),
-        mu_ci=ci(boot[:, 2]),
+        kappa_ci=kappa_ci,
+        parents_ci=(kappa_ci[0] * area, kappa_ci[1] * area),
+        scale_ci=ci("scale", fit.scale),
+        mu_ci=ci("mu", fit.mu),
         nboot=len(boot),
+        boot=boot,
     )
 
 
@@ -1019,6 +1305,7 @@ def envelope_test(
     use_theory: bool = False,
     alpha: float = 0.05,
     model: str | None = None,
+    progress: Callable[[int, int], None] | None = None,
 ) -> EnvelopeTest:
     """Global envelope test of a fitted model on ``L`` (spatstat's ``envelopeTest``).
 
@@ -1050,6 +1337,8 @@ def envelope_test(
         Level of the global band drawn.
     model : str, optional
         Name of the null model in the result (default the process's name).
+    progress : callable, optional
+        ``progress(done, nsim)`` after each simulated pattern.
 
     Returns
     -------
@@ -1070,9 +1359,12 @@ def envelope_test(
     )
     rr = np.linspace(0.0, hi, N_R)
     obs = _l_values(xy, window, rr)
-    sims = np.array(
-        [_l_values(np.asarray(null.sample(window, rng)), window, rr) for _ in range(nsim)]
-    )
+    curves = []
+    for i in range(nsim):
+        curves.append(_l_values(np.asarray(null.sample(window, rng)), window, rr))
+        if progress is not None:
+            progress(i + 1, nsim)
+    sims = np.array(curves)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
         mean = np.nanmean(sims, axis=0)
@@ -1123,6 +1415,7 @@ def csr_test(
     test: str = "mad",
     rmax: float | None = None,
     alpha: float = 0.05,
+    progress: Callable[[int, int], None] | None = None,
 ) -> EnvelopeTest:
     """Test complete spatial randomness with a global envelope test of ``L(r) − r``.
 
@@ -1146,6 +1439,8 @@ def csr_test(
         Largest distance (default spatstat's ``rmax.rule``).
     alpha : float
         Level of the global band.
+    progress : callable, optional
+        ``progress(done, nsim)`` after each simulated pattern.
 
     Returns
     -------
@@ -1163,6 +1458,7 @@ def csr_test(
         use_theory=True,
         alpha=alpha,
         model="csr",
+        progress=progress,
     )
 
 
@@ -1186,6 +1482,7 @@ def compare_models(
     test: str = "dclf",
     r: Any = None,
     alpha: float = 0.05,
+    progress: Callable[[int, int], None] | None = None,
 ) -> dict[str, Any]:
     """Fit CSR, Strauss, Matérn cluster and Thomas and test the fit of each by envelopes.
 
@@ -1214,6 +1511,9 @@ def compare_models(
         Strauss radius grid.
     alpha : float
         Level of the tests.
+    progress : callable, optional
+        ``progress(done, 4 nsim + 3)``: one unit per simulated pattern of the four tests and
+        per model fitted (the Strauss profile over ``r``, the two cluster fits).
 
     Returns
     -------
@@ -1224,25 +1524,52 @@ def compare_models(
     """
     xy = _pattern(points, window)
     rng = _check_rng(rng)
-    csr = csr_test(xy, window, rng, nsim=nsim, test=test, alpha=alpha)
+    nsim = _validate.count("nsim", nsim)
+    total = 4 * nsim + 3
+    done = [0]
+
+    def step(offset: int) -> Callable[[int, int], None] | None:
+        """Report a stage's ``k`` units after the ``offset`` done before it."""
+        if progress is None:
+            return None
+
+        def report(k: int, _: int) -> None:
+            done[0] = offset + k
+            progress(done[0], total)
+
+        return report
+
+    def tick() -> None:
+        if progress is not None:
+            done[0] += 1
+            progress(done[0], total)
+
+    csr = csr_test(xy, window, rng, nsim=nsim, test=test, alpha=alpha, progress=step(0))
     strauss = fit_strauss(xy, window, r=r)
+    tick()
     g = strauss.fit.gamma
     # γ > 1 is no Strauss process: the model simulated is its γ = 1 limit (CSR), said so
     label = "strauss" if g <= 1 else f"strauss (gamma {g:.3g} > 1, simulated at 1: CSR)"
     st_test = envelope_test(
-        xy, window, strauss.fit.process(), rng, nsim=nsim, test=test, alpha=alpha, model=label
-    )
+        xy, window, strauss.fit.process(), rng, nsim=nsim, test=test, alpha=alpha, model=label,
+        progress=step(done[0]),
+    )  # fmt: skip
     fits: dict[str, Any] = {"strauss": strauss}
     tests: dict[str, EnvelopeTest] = {"csr": csr, "strauss": st_test}
     for name in ("matern", "thomas"):
         cf = fit_cluster(xy, window, model=name)
         fits[name] = cf
+        tick()
         if cf.degenerate:  # the Poisson limit: its test is the CSR test
             tests[name] = dataclasses.replace(csr, model=f"{name} (degenerate: the CSR limit)")
+            if progress is not None:  # nothing to simulate: its units are done at once
+                done[0] += nsim
+                progress(done[0], total)
             continue
         tests[name] = envelope_test(
-            xy, window, cf.process(), rng, nsim=nsim, test=test, alpha=alpha, model=name
-        )
+            xy, window, cf.process(), rng, nsim=nsim, test=test, alpha=alpha, model=name,
+            progress=step(done[0]),
+        )  # fmt: skip
     pvals = {k: v.p_value for k, v in tests.items()}
     if pvals["csr"] > alpha:
         verdict = "csr"

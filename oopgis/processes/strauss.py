@@ -113,7 +113,7 @@ class Strauss(PointProcess):
         if n_prop > 1_000_000_000:
             msg = f"proposals = {n_prop} is too many (at most 1e9)"
             raise InvalidParameterError(msg)
-        xmin, ymin, xmax, ymax = window.bounds
+        xmin, ymin, xmax, ymax, area = _frame(window)
         sx, sy = xmax - xmin, ymax - ymin
         if gamma == 1.0 or d == 0.0 or n < 2:
             # no interaction: the chain's stationary law is the binomial pattern itself
@@ -125,7 +125,7 @@ class Strauss(PointProcess):
                 info["hard_core_reached"] = info["close_pairs"] == 0
             return Pattern(xy, info)
         lines = isinstance(window, LineSupport)
-        if not lines and _fill(window) < 1e-6:
+        if not lines and not window.is_rectangle and area / (sx * sy) < 1e-6:
             msg = "window fills under 1e-6 of its bounding box; uniform sampling is not practical"
             raise InvalidParameterError(msg)
         # cells at least d wide (neighbours lie in the 3 x 3 block), at most 64 per side
@@ -135,7 +135,7 @@ class Strauss(PointProcess):
         seed = int(rng.integers(0, 2**63 - 1))  # the chain's only draw from rng
         # the hard-core raster pays when most spots are blocked (disks cover the window about
         # once or more); sparse patterns accept most moves and are cheaper without it
-        raster = gamma == 0.0 and n * np.pi * d * d > window.area
+        raster = gamma == 0.0 and n * np.pi * d * d > area
         thin = self.thin or n
         if isinstance(window, LineSupport):
             # on the network: proposals are uniform spots on the lines (a symmetric proposal,
@@ -189,6 +189,10 @@ def _rings(window: Window) -> tuple[np.ndarray, np.ndarray]:
     return cached
 
 
-def _fill(window: Window) -> float:
-    xmin, ymin, xmax, ymax = window.bounds
-    return 1.0 if window.is_rectangle else window.area / ((xmax - xmin) * (ymax - ymin))
+def _frame(window: Window) -> tuple[float, float, float, float, float]:
+    """Return the window's bounds and area (its measure for a line support), cached on it."""
+    cached = window.__dict__.get("_frame")
+    if cached is None:
+        cached = (*window.bounds, float(window.area))
+        object.__setattr__(window, "_frame", cached)
+    return cached

@@ -73,6 +73,7 @@ def load_network(
     weight: str = "length",
     speed_field: str | None = None,
     network_cache: str | Path | None = None,
+    osm_engine: str = "osmium",
 ) -> Network:
     """Build a network from exactly one source.
 
@@ -116,6 +117,9 @@ def load_network(
         ``raster``), keyed by the file's bytes and these options
         (:func:`oopgis.sources.cache.cached_network`); online sources use osmnx's own cache
         (``cache_folder``).
+    osm_engine : {"osmium", "osmnx"}
+        Reader of ``osm_file`` (:func:`oopgis.sources.osm.network_from_osm_file`'s ``engine``;
+        part of the cache key).
 
     Returns
     -------
@@ -162,7 +166,7 @@ def load_network(
     if osm_file is not None:
         return osm.network_from_osm_file(
             osm_file, network_type=network_type, simplify=simplify, retain_all=retain_all,
-            directed=directed, weight=weight,
+            directed=directed, weight=weight, engine=osm_engine,
         )  # fmt: skip
     if graphml is not None:
         return osm.network_from_graphml(graphml, directed=bool(directed), weight=weight)
@@ -197,7 +201,7 @@ def load_network(
 _BUILD_OPTIONS = (
     "network_type", "simplify", "retain_all", "layer", "tolerance", "oneway_field", "cost_field",
     "where", "node", "level_field", "passable", "below", "above", "cost", "corner_cutting",
-    "largest_component", "directed", "weight", "speed_field",
+    "largest_component", "directed", "weight", "speed_field", "osm_engine",
 )  # fmt: skip
 
 

@@ -11,6 +11,7 @@ import threading
 import time
 import urllib.parse
 import urllib.request
+import warnings
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -34,6 +35,7 @@ __all__ = [
     "DIRECTED_TYPES",
     "NETWORK_TYPES",
     "OSM_ATTRIBUTION",
+    "OSM_ENGINES",
     "OSM_SUFFIXES",
     "PROBE_ENV",
     "PROBE_TIMEOUT",
@@ -58,6 +60,10 @@ DIRECTED_TYPES = ("drive", "drive_service")
 
 #: Suffixes read by :func:`network_from_osm_file`.
 OSM_SUFFIXES = (".osm", ".xml", ".osm.bz2", ".xml.bz2", ".osm.pbf", ".pbf")
+
+#: Readers of :func:`network_from_osm_file`: pyosmium building the arrays directly (the
+#: default, the same network several times faster), or osmnx's graph converted.
+OSM_ENGINES = ("osmium", "osmnx")
 
 #: Seconds the online sources wait for OpenStreetMap's hosts (Overpass, and Nominatim for a
 #: place) to accept a TCP connection before querying them; unreachable, they fail at once.
@@ -279,11 +285,18 @@ def network_from_osm_file(
     retain_all: bool = False,
     directed: bool | None = None,
     weight: str = "length",
+    engine: str = "osmium",
 ) -> Network:
     """Read the street network of an OSM extract.
 
-    ``.osm``/``.osm.bz2`` through osmnx ``graph_from_xml``; ``.osm.pbf`` through pyosmium,
-    converted to XML in a temporary file (the same graph).
+    ``engine="osmium"`` (default) reads the file with pyosmium and builds the network's arrays
+    directly, following osmnx's rules (way filter, one-way, simplification, projection) and
+    :func:`graph_to_network`'s conversion: the network ``engine="osmnx"`` gives, the same node
+    ids in the same order, edges, geometries, lengths, one-way flags and attributes. Where a
+    file holds a pattern it does not reproduce (coordinates finer than 1e-7°, a node osmnx's
+    simplification walks into a dead end, a reference to a missing node...), it warns in one
+    line and falls back to osmnx. ``engine="osmnx"``: ``.osm``/``.osm.bz2`` through osmnx
+    ``graph_from_xml``; ``.osm.pbf`` through pyosmium, converted to XML in a temporary file.
 
     Parameters
     ----------
@@ -297,6 +310,8 @@ def network_from_osm_file(
         As in :func:`network_from_place` (``retain_all=True`` keeps every component).
     directed, weight
         As in :func:`network_from_place` (directed by default for the drive types).
+    engine : {"osmium", "osmnx"}
+        The reader (:data:`OSM_ENGINES`).
 
     Returns
     -------
@@ -317,11 +332,18 @@ def network_from_osm_file(
     name = path.name
     lower = name.lower()
     conversion = _conversion(network_type, directed, weight)
-    # osmnx's walking networks are two-way whatever the one-way tags (directed or not)
-    both = conversion["directed"] and network_type in _osmnx().settings.bidirectional_network_types
     if not lower.endswith(OSM_SUFFIXES):
         msg = f"OSM file {str(path)!r} must end in one of {', '.join(OSM_SUFFIXES)}"
         raise InputFileError(msg)
+    if engine not in OSM_ENGINES:
+        msg = f"engine must be one of {', '.join(OSM_ENGINES)}, got {engine!r}"
+        raise InvalidParameterError(msg)
+    if engine == "osmium":
+        net = _read_osmium(path, network_type, simplify, retain_all, conversion)
+        if net is not None:
+            return net
+    # osmnx's walking networks are two-way whatever the one-way tags (directed or not)
+    both = conversion["directed"] and network_type in _osmnx().settings.bidirectional_network_types
     if lower.endswith(".pbf"):
         with tempfile.TemporaryDirectory(prefix="oopgis-pbf-") as tmp:
             xml = Path(tmp) / (name[: -len(".pbf")].removesuffix(".osm") + ".osm")
@@ -330,6 +352,44 @@ def network_from_osm_file(
     else:
         G = _read_xml(path, path, network_type, simplify, retain_all, both=both)
     return graph_to_network(G, name=name, **conversion)
+
+
+def _read_osmium(
+    path: Path,
+    network_type: str | None,
+    simplify: bool,
+    retain_all: bool,
+    conversion: dict[str, Any],
+) -> Network | None:
+    """:func:`network_from_osm_file` with pyosmium; ``None``: read it with osmnx instead."""
+    from . import _osm_arrays
+
+    try:
+        net = _osm_arrays.read_osm_arrays(
+            path,
+            network_type=network_type,
+            simplify=simplify,
+            retain_all=retain_all,
+            directed=conversion["directed"],
+            weight=conversion["weight"],
+            name=path.name,
+            attribution=OSM_ATTRIBUTION,
+        )
+    except _osm_arrays.Unsupported as exc:
+        msg = f"OSM file {str(path)!r}: {exc}; reading it with osmnx instead (engine='osmnx')"
+        warnings.warn(msg, UserWarning, stacklevel=3)
+        return None
+    except _osm_arrays.Unreadable as exc:
+        msg = (
+            f"cannot read OSM file {str(path)!r} (unreadable, truncated or without streets): "
+            f"{_first_line(exc)}"
+        )
+        raise InputFileError(msg) from None
+    if net is None:
+        what = f"no {network_type} street" if network_type else "no street"
+        msg = f"OSM file {str(path)!r} has {what} ways"
+        raise InputFileError(msg)
+    return net
 
 
 def network_from_graphml(
