@@ -164,13 +164,20 @@ def _design_matrix(frame: pd.DataFrame, terms: list[Term]) -> np.ndarray:
 
 
 def _fit_rlm(y: np.ndarray, x: np.ndarray, *, maxiter: int):
+    import warnings
+
     import statsmodels.api as sm
+    from statsmodels.tools.sm_exceptions import ConvergenceWarning
 
     # column scaling only conditions the IRLS; estimates are mapped back exactly
     scale = np.abs(x).max(axis=0)
     scale[scale == 0] = 1.0
     model = sm.RLM(y, x / scale, M=sm.robust.norms.HuberT(t=1.345))
-    res = model.fit(maxiter=maxiter, tol=1e-8, scale_est="mad", conv="coefs")
+    with warnings.catch_warnings():
+        # an exact fit (e.g. C = L + c·N_dis with L constant) has scale 0; its estimates are
+        # exact, and robust_regression notes it
+        warnings.simplefilter("ignore", ConvergenceWarning)
+        res = model.fit(maxiter=maxiter, tol=1e-8, scale_est="mad", conv="coefs")
     params = res.params / scale
     bse = res.bse / scale
     return params, bse, float(res.scale), int(getattr(res, "fit_history", {}).get("iteration", 0))
@@ -276,6 +283,8 @@ def robust_regression(
         _, worst = min(cands)
         dropped.append(terms[worst].name)
         terms = terms[:worst] + terms[worst + 1 :]
+    if scale == 0.0:
+        notes.append("the final fit is exact (robust scale 0): C is a linear function of the terms")
     x = _design_matrix(sub, terms)
     beta, *_ = np.linalg.lstsq(x, y, rcond=None)
     rss = float(np.sum((y - x @ beta) ** 2))
