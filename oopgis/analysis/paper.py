@@ -1,6 +1,6 @@
 """The paper's reported models and figures, as data, for side-by-side comparison.
 
-Every number here is transcribed from the paper (``../shared/paper``, §4 and the Appendix): the
+Every number here is transcribed from the paper (its §4 and Appendix): the
 second-order robust regressions of C (named by their equation labels in the source), their OLS
 and robust residual standard errors, the random-forest figures (R², mean squared residual,
 importance order) and the ZINB coefficients of N_dis. Terms use the sweep's column names:
