@@ -351,10 +351,13 @@ def run_sweep(
     computed = 0
     data = design.to_dict()
     discarded = False
+    writing: int | None = None
     try:
         for chunk, table in _execute(backend, data, store, todo, n_workers, scheduler):
+            writing = chunk
             store.write_chunk(chunk, table)
             computed += 1
+            writing = None
             finished += table.num_rows
             if progress is not None:
                 progress(finished, total)
@@ -365,6 +368,8 @@ def run_sweep(
         raise
     finally:
         seconds = _time.perf_counter() - t0
+        if writing is not None and store.chunk_path(writing).exists():
+            computed += 1  # interrupted after the rename committed it: it counts
         if not discarded:
             complete = computed == len(todo)
             run.update(finished=now(), chunks_computed=computed, seconds=round(seconds, 3))
