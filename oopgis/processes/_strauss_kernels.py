@@ -126,6 +126,23 @@ def _scan(xs, ys, m, vx, vy, d2):
 
 
 @njit(cache=True, inline="always")
+def _scan2(xs, ys, m, vx, vy, ox, oy, d2):
+    """:func:`_scan` at ``v`` and at ``o`` in one pass (the soft-core chain needs both)."""
+    t = 0
+    u = 0
+    for q in range(m):
+        x = xs[q]
+        y = ys[q]
+        dx = x - vx
+        dy = y - vy
+        t += (dx * dx + dy * dy) < d2
+        ex = x - ox
+        ey = y - oy
+        u += (ex * ex + ey * ey) < d2
+    return t, u
+
+
+@njit(cache=True, inline="always")
 def _count_cells(xs, ys, head, nxt, vx, vy, skip, d2, x0, y0, h, ncx, ncy):
     """Points (other than ``skip``) strictly closer than √d2 to ``v``, from the 3 × 3 cells."""
     ci = _cell(vx, x0, h, ncx)
@@ -187,6 +204,11 @@ def _mh_brute(st, xs, ys, n_prop, gamma, d2, s, thin, x0, y0, sx, sy, rect, coor
     nt = 1
     since = 0
     accepted = 0
+    # gamma ** k for every possible rise k (the same expression, so the same bits): a table
+    # load instead of a pow call on each uphill proposal
+    rise = np.empty(n, np.float64)
+    for k in range(n):
+        rise[k] = gamma**k
     for _ in range(n_prop):
         i = min(int(_unif(st) * n), n - 1)
         vx = x0 + sx * _unif(st)
@@ -196,19 +218,22 @@ def _mh_brute(st, xs, ys, n_prop, gamma, d2, s, thin, x0, y0, sx, sy, rect, coor
             vy = y0 + sy * _unif(st)
         dx = xs[i] - vx
         dy = ys[i] - vy
-        t_new = _scan(xs, ys, n, vx, vy, d2) - ((dx * dx + dy * dy) < d2)
         t_old = 0
         if gamma == 0.0:
+            t_new = _scan(xs, ys, n, vx, vy, d2) - ((dx * dx + dy * dy) < d2)
             # the hard core: a move is accepted iff the new spot has no close neighbour; with
             # no close pair left (s == 0) the old spot has none either
             accept = t_new == 0
             if accept and s > 0:
                 t_old = _scan(xs, ys, n, xs[i], ys[i], d2) - 1  # minus the point itself
         else:
-            t_old = _scan(xs, ys, n, xs[i], ys[i], d2) - 1
+            # both counts in one pass over the points (one load of each coordinate)
+            t_new, t_old = _scan2(xs, ys, n, vx, vy, xs[i], ys[i], d2)
+            t_new -= (dx * dx + dy * dy) < d2
+            t_old -= 1  # the point itself
             accept = t_new <= t_old
             if not accept:
-                accept = _unif(st) < gamma ** (t_new - t_old)
+                accept = _unif(st) < rise[t_new - t_old]
         if accept:
             xs[i] = vx
             ys[i] = vy
