@@ -164,6 +164,7 @@ def _design_matrix(frame: pd.DataFrame, terms: list[Term]) -> np.ndarray:
 
 
 def _fit_rlm(y: np.ndarray, x: np.ndarray, *, maxiter: int):
+    import gc
     import warnings
 
     import statsmodels.api as sm
@@ -173,14 +174,30 @@ def _fit_rlm(y: np.ndarray, x: np.ndarray, *, maxiter: int):
     scale = np.abs(x).max(axis=0)
     scale[scale == 0] = 1.0
     model = sm.RLM(y, x / scale, M=sm.robust.norms.HuberT(t=1.345))
-    with warnings.catch_warnings():
-        # an exact fit (e.g. C = L + c·N_dis with L constant) has scale 0; its estimates are
-        # exact, and robust_regression notes it
-        warnings.simplefilter("ignore", ConvergenceWarning)
-        res = model.fit(maxiter=maxiter, tol=1e-8, scale_est="mad", conv="coefs")
-    params = res.params / scale
-    bse = res.bse / scale
-    return params, bse, float(res.scale), int(getattr(res, "fit_history", {}).get("iteration", 0))
+    # Each IRLS step leaves a reference cycle (statsmodels' Bunch) over an n x p weighted copy
+    # of x, freed only by a collection, and the fit's model and results refer to each other:
+    # left to the default thresholds, a 100,000-row fit held 80 copies (1.2 GB). So the
+    # collector runs often during the fit, over this fit's objects only (the rest frozen).
+    gc.collect()
+    gc.freeze()
+    thresholds = gc.get_threshold()
+    gc.set_threshold(50, 1, 1)
+    try:
+        with warnings.catch_warnings():
+            # an exact fit (e.g. C = L + c·N_dis with L constant) has scale 0; its estimates
+            # are exact, and robust_regression notes it
+            warnings.simplefilter("ignore", ConvergenceWarning)
+            res = model.fit(maxiter=maxiter, tol=1e-8, scale_est="mad", conv="coefs")
+        params = res.params / scale
+        bse = res.bse / scale
+        iters = int(getattr(res, "fit_history", {}).get("iteration", 0))
+        out = params, bse, float(res.scale), iters
+        del model, res
+        gc.collect()
+    finally:
+        gc.set_threshold(*thresholds)
+        gc.unfreeze()
+    return out
 
 
 def robust_regression(

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import warnings
 from dataclasses import dataclass, field
 
@@ -229,6 +230,8 @@ def zinb(
     xi, mi, si = _standardise(sub, list(inflation))
     raw, cov_std, llf, converged, boundary = _fit(y, xc, xi, maxiter=maxiter)
     _, _, llf0, _, _ = _fit(y, np.ones((len(y), 1)), np.ones((len(y), 1)), maxiter=maxiter)
+    # statsmodels models and results hold reference cycles over their n-row arrays: free them
+    gc.collect()
     # statsmodels orders parameters: inflation block, count block, alpha
     ki, kc = xi.shape[1], xc.shape[1]
     a = np.zeros((ki + kc + 1, ki + kc + 1))
