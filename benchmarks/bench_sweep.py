@@ -3,18 +3,23 @@
 Prints one JSON object. The cell is Strauss(n = 100, d = 7, gamma = 0) with 50 of the 100 points
 true (the paper's mixed case) on the default lattice; each measurement is a fresh sweep
 (``oopgis.experiment.run_sweep``, processes backend, worker start-up included) into a temporary
-directory. ``--full DESIGN.toml --out DIR`` instead runs (or resumes) a whole design and reports
-its wall time, rows and peak RSS (the largest of this process and any worker).
+directory. ``--dask`` adds the Dask backend the way a cluster runs it: a ``LocalCluster`` of 1,
+then 2, single-threaded worker processes is started and warmed first (one small sweep), and the
+sweep is sent to its scheduler address, so the figure is the cluster's steady throughput, not
+its start-up (reported apart). ``--full DESIGN.toml --out DIR`` instead runs (or resumes) a
+whole design and reports its wall time, rows and peak RSS (the largest of this process and any
+worker).
 
 Usage::
 
-    python benchmarks/bench_sweep.py [--trials 2000]
+    python benchmarks/bench_sweep.py [--trials 2000] [--dask]
     python benchmarks/bench_sweep.py --full data/designs/strauss-false.toml --out /tmp/sf
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import os
 import resource
@@ -70,6 +75,44 @@ def bench(trials: int) -> dict:
     }
 
 
+def _dask_timed(design: Design, workers: int, chunk: int) -> tuple[float, float]:
+    """Seconds of a sweep sent to a warm local cluster of ``workers``, and its start-up."""
+    from distributed import Client, LocalCluster
+
+    t0 = time.perf_counter()
+    cluster = LocalCluster(
+        n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None
+    )
+    try:
+        with Client(cluster), tempfile.TemporaryDirectory() as tmp:
+            warm = dataclasses.replace(design, replications=2 * workers)
+            run_sweep(warm, os.path.join(tmp, "warm"), backend="dask",
+                      scheduler=cluster.scheduler_address, chunk_size=1)  # fmt: skip
+            start = time.perf_counter() - t0
+            t1 = time.perf_counter()
+            run_sweep(design, os.path.join(tmp, "out"), backend="dask",
+                      scheduler=cluster.scheduler_address, chunk_size=chunk)  # fmt: skip
+            return time.perf_counter() - t1, start
+    finally:
+        cluster.close()
+
+
+def bench_dask(trials: int) -> dict:
+    design = _cell_design(trials)
+    chunk = max(10, trials // 32)
+    t1, s1 = _dask_timed(design, 1, chunk)
+    t2, s2 = _dask_timed(design, 2, chunk)
+    return {
+        "trials": trials,
+        "chunk_size": chunk,
+        "seconds_1_worker": round(t1, 3),
+        "seconds_2_workers": round(t2, 3),
+        "startup_seconds_1_worker": round(s1, 3),
+        "startup_seconds_2_workers": round(s2, 3),
+        "speedup_2_over_1": round(t1 / t2, 3),
+    }
+
+
 def full(path: str, out: str, workers: int | None) -> dict:
     design = load_design(path)
     t0 = time.perf_counter()
@@ -94,13 +137,17 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--full", metavar="DESIGN", help="run a whole design instead")
     ap.add_argument("--out", help="output directory of --full")
     ap.add_argument("--workers", type=int, help="workers of --full (default: all cores)")
+    ap.add_argument("--dask", action="store_true", help="also measure the Dask backend")
     args = ap.parse_args(argv)
     if args.full:
         if not args.out:
             ap.error("--full needs --out")
         print(json.dumps(full(args.full, args.out, args.workers)))
     else:
-        print(json.dumps(bench(args.trials)))
+        out = bench(args.trials)
+        if args.dask:
+            out["dask"] = bench_dask(args.trials)
+        print(json.dumps(out))
     return 0
 
 

@@ -33,7 +33,7 @@ BENCHMARKS: dict[str, tuple[list[str], list[str]]] = {
     "directed": ([], ["--reps", "5"]),
     "noding": ([], ["--runs", "2"]),
     "gpkg_batches": ([], ["--edges", "1000000"]),
-    "sweep": ([], ["--trials", "400"]),
+    "sweep": (["--dask"], ["--trials", "1000", "--dask"]),
     "optimize": ([], ["--only", "strauss,workers", "--seeds", "2", "--trials", "100"]),
 }
 

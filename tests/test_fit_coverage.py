@@ -24,7 +24,7 @@ SCRIPT = Path(__file__).resolve().parents[1] / "scripts" / "fit_coverage.py"
 #: The constructions the docs state (fit.py's INTERVALS comment, README "oopgis fit").
 DOCUMENTED = {
     "strauss_r": "percentile",
-    "strauss_r_hard_core": "basic",
+    "strauss_r_hard_core": "inversion",
     "strauss_gamma": "percentile",
     "cluster_kappa": "basic-log",
     "cluster_scale": "percentile",
@@ -90,10 +90,11 @@ def test_the_fits_use_the_documented_constructions():
         soft = np.asarray(Strauss(100, 7.0, 0.5).sample(W, np.random.default_rng(41)))
     clus = np.asarray(MaternCluster(r0=5.0, mu=100 / 6, parents=6).sample(W,
                       np.random.default_rng(42)))  # fmt: skip
-    h = F.fit_strauss(hard, W, nboot=9, rng=np.random.default_rng(1))
-    assert h.fit.hard_core and h.to_dict()["intervals"] == {"r": "basic", "gamma": "percentile"}
-    assert h.r_ci == pytest.approx(F.bootstrap_interval(h.fit.r, h.boot["r"], method="basic"))
-    assert h.r_ci[1] <= h.fit.r  # the excess over the truth is taken off
+    h = F.fit_strauss(hard, W, nboot=19, rng=np.random.default_rng(1))
+    assert h.fit.hard_core
+    assert h.to_dict()["intervals"] == {"r": "inversion", "gamma": "percentile"}
+    lo, hi = h.r_ci
+    assert hi == pytest.approx(h.fit.r, rel=1e-8) and 5.0 < lo < hi  # r <= r̂ always
     s = F.fit_strauss(soft, W, nboot=9, rng=np.random.default_rng(2))
     assert not s.fit.hard_core and s.to_dict()["intervals"]["r"] == "percentile"
     assert s.r_ci == pytest.approx(np.quantile(s.boot["r"], [0.025, 0.975]))
@@ -110,17 +111,42 @@ def test_the_fits_use_the_documented_constructions():
     assert "boot" not in c.to_dict()
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="known gap: the basic interval of the hard-core r covers 0.85 at 40 patterns and 99 "
-    "replicates (nominal 0.95); a construction for an estimator bounded by the truth is open",
-)
+def test_hard_core_interval_inverts_the_monte_carlo_test():
+    """At the lower end the test keeps r; just below it, with the same streams, it rejects."""
+    from scipy.spatial import cKDTree
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        xy = np.asarray(Strauss(60, 6.0, 0.0).sample(W, np.random.default_rng(7)))
+    rbord = 8.0
+    lo, hi = F.hard_core_interval(xy, W, rbord=rbord, nsim=19, rng=np.random.default_rng(3))
+    kept = [i for i, (x, y) in enumerate(xy) if min(x - 10, 90 - x, y - 10, 90 - y) >= rbord]
+    t_obs = min(cKDTree(xy).query(xy[kept], k=2)[0][:, 1])
+    assert hi == t_obs and 0 < lo < hi
+    seeds = np.random.default_rng(3).integers(0, 2**63 - 1, size=19)  # the same streams
+
+    def p_value(r):
+        hits = 0
+        for seed in seeds:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                sim = np.asarray(Strauss(60, r, 0.0).sample(W, np.random.default_rng(int(seed))))
+            k = [i for i, (x, y) in enumerate(sim) if min(x - 10, 90 - x, y - 10, 90 - y) >= rbord]
+            hits += min(cKDTree(sim).query(sim[k], k=2)[0][:, 1]) >= t_obs
+        return (1 + hits) / 20
+
+    assert p_value(lo) > 0.05 and p_value(lo - 2e-3 * t_obs) <= 0.05
+    with pytest.raises(InvalidParameterError, match="no point lies 50 or more inside"):
+        F.hard_core_interval(xy, W, rbord=50.0, rng=np.random.default_rng(0))
+
+
 def test_hard_core_radius_coverage_at_a_small_count():
     """Strauss(100, 7, 0): r̂ >= 7 always, so a percentile interval (above r̂) misses 7."""
     row = _script().run_setting("strauss(100, 7, 0)", sims=40, boot=99, seed=5)
     r = row["parameters"]["r"]
-    assert r["method"] == {"basic": 40} or set(r["method"]) <= {"basic", "percentile"}
+    assert r["method"] == {"inversion": 40} or set(r["method"]) <= {"inversion", "percentile"}
     assert r["coverage"] >= 0.875  # nominal 0.95: 40 patterns, P(below 35 of 40) ≈ 0.05
+    assert r["missed_below"] == 0  # the upper end is r̂ itself, never below the truth
     assert r["coverage_by_method"]["percentile"] <= 0.5  # what the basic interval fixes
     assert row["parameters"]["gamma"]["coverage"] >= 0.875
 

@@ -51,6 +51,7 @@ __all__ = [
     "StraussFit",
     "StraussProfile",
     "bootstrap_interval",
+    "hard_core_interval",
     "compare_models",
     "csr_test",
     "envelope_test",
@@ -212,8 +213,11 @@ INTERVAL_METHODS = ("percentile", "basic", "basic-log", "bc")
 #:
 #: - the radius of a hard-core fit is the smallest distance from a kept point to another, never
 #:   below the true ``r``, and every replicate lies above the estimate in turn: a percentile
-#:   interval then misses the truth almost always; the basic interval, built on the excess
-#:   ``r* − r̂``, covers;
+#:   interval then misses the truth almost always, and the basic one, built on the excess
+#:   ``r* − r̂``, still covered only 85 % at 40 patterns (the excess shrinks as the packing
+#:   tightens, so replicates at ``r̂ > r`` understate it). The hard-core ``r`` is therefore
+#:   bounded by inverting a Monte Carlo test (:func:`hard_core_interval`): exact up to
+#:   simulation error, with ``r̂`` itself as the upper end;
 #: - the minimum-contrast κ is biased upward (by about 15–20 % in the median for 6–10 parents
 #:   in the window) and its error is multiplicative: the basic interval on the log scale
 #:   corrects both, and ``μ = λ̂ / κ`` follows it;
@@ -221,7 +225,7 @@ INTERVAL_METHODS = ("percentile", "basic", "basic-log", "bc")
 #:   median-unbiased: percentile intervals.
 INTERVALS = {
     "strauss_r": "percentile",
-    "strauss_r_hard_core": "basic",
+    "strauss_r_hard_core": "inversion",
     "strauss_gamma": "percentile",
     "cluster_kappa": "basic-log",
     "cluster_scale": "percentile",
@@ -833,6 +837,110 @@ class StraussProfile:
         }
 
 
+def _kept_min_distance(xy: np.ndarray, window: Window, rbord: float) -> float:
+    """The hard-core statistic: the smallest distance from a point at least ``rbord`` inside
+    the window to another point (``inf`` when no point is kept)."""
+    if len(xy) < 2:
+        return math.inf
+    if window.is_rectangle:
+        xmin, ymin, xmax, ymax = window.bounds
+        bd = np.minimum(np.minimum(xy[:, 0] - xmin, xmax - xy[:, 0]),
+                        np.minimum(xy[:, 1] - ymin, ymax - xy[:, 1]))  # fmt: skip
+    else:
+        bd = shapely.distance(window.geometry.boundary, shapely.points(xy))
+    kept = np.flatnonzero(bd >= rbord)
+    if not len(kept):
+        return math.inf
+    dist, _ = cKDTree(xy).query(xy[kept], k=2)
+    return float(dist[:, 1].min())
+
+
+def hard_core_interval(
+    points: Any,
+    window: Window,
+    *,
+    rbord: float,
+    nsim: int = 99,
+    rng: np.random.Generator | None = None,
+    level: float = 0.95,
+    rtol: float = 1e-3,
+) -> tuple[float, float]:
+    """Return the interval of a hard-core radius by inverting a Monte Carlo test.
+
+    The statistic is the hard-core estimate ``T``, the smallest distance from a point at least
+    ``rbord`` inside the window to another point; under a hard core ``r``, ``T ≥ r``. A radius
+    ``r ≤ T_obs`` is kept when the Monte Carlo p-value ``(1 + #{T* ≥ T_obs}) / (nsim + 1)`` of
+    ``nsim`` fixed-n patterns ``Strauss(n, r, 0)`` exceeds ``1 − level``. The same ``nsim``
+    random streams serve every radius (common random numbers), so the p-value rises with ``r``
+    and a bisection finds the lower end; the upper end is ``T_obs``. The coverage is the
+    test's level, exactly for ``(1 − level)(nsim + 1)`` an integer, up to the bisection's
+    ``rtol`` (relative to ``T_obs``).
+
+    Parameters
+    ----------
+    points : array_like or point geometries
+        The observed pattern (at least 3 points inside ``window``).
+    window : Window
+        The observation window.
+    rbord : float
+        Border distance of the statistic (the fit's ``rbord``).
+    nsim : int
+        Simulated patterns per radius tried (99: the 5 % test is exact).
+    rng : numpy.random.Generator
+        Source of the simulation streams.
+    level : float
+        Interval level.
+    rtol : float
+        Bisection tolerance, relative to ``T_obs``.
+
+    Returns
+    -------
+    tuple of float
+        ``(lo, T_obs)``; ``lo = 0`` when even a tiny hard core is not rejected.
+    """
+    xy = _pattern(points, window)
+    rbord = _validate.real("rbord", rbord, minimum=0.0)
+    nsim = _validate.count("nsim", nsim)
+    if nsim < 1:
+        msg = f"nsim must be >= 1, got {nsim}"
+        raise InvalidParameterError(msg)
+    level = _level(level)
+    rng = _check_rng(rng)
+    t_obs = _kept_min_distance(xy, window, rbord)
+    if not math.isfinite(t_obs):
+        msg = f"no point lies {rbord:g} or more inside the window: the statistic is undefined"
+        raise InvalidParameterError(msg)
+    n = len(xy)
+    alpha = 1.0 - level
+    seeds = rng.integers(0, 2**63 - 1, size=nsim)
+
+    def kept(r: float) -> bool:
+        proc = Strauss(n, r, 0.0)
+        hits = 0
+        for seed in seeds:
+            sim = np.asarray(proc.sample(window, np.random.default_rng(int(seed))))
+            hits += _kept_min_distance(sim, window, rbord) >= t_obs
+        return (1 + hits) / (nsim + 1) > alpha
+
+    lo, hi = 0.0, t_obs  # hi is kept (a hard core at T_obs gives T* >= T_obs), lo is not
+    probe = 0.5 * t_obs
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # an unpackable hard core is the sampler's report
+        while kept(probe):  # widen until a radius is rejected
+            hi = probe
+            if probe < rtol * t_obs:
+                return 0.0, t_obs
+            probe *= 0.5
+        lo = probe
+        while hi - lo > rtol * t_obs:
+            mid = 0.5 * (lo + hi)
+            if kept(mid):
+                hi = mid
+            else:
+                lo = mid
+    return float(hi), t_obs
+
+
 def fit_strauss(
     points: Any,
     window: Window,
@@ -900,8 +1008,10 @@ def fit_strauss(
             if progress is not None:
                 progress(i + 1, nboot)
     boot = pd.DataFrame(rows)
-    how = INTERVALS["strauss_r_hard_core" if fit.hard_core else "strauss_r"]
-    r_ci = bootstrap_interval(fit.r, boot["r"], level=level, method=how)
+    if fit.hard_core:
+        r_ci = hard_core_interval(xy, window, rbord=fit.rbord, nsim=nboot, rng=rng, level=level)
+    else:
+        r_ci = bootstrap_interval(fit.r, boot["r"], level=level, method=INTERVALS["strauss_r"])
     g_ci = bootstrap_interval(
         fit.gamma, boot["gamma"], level=level, method=INTERVALS["strauss_gamma"]
     )
