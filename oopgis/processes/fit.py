@@ -838,8 +838,10 @@ class StraussProfile:
 
 
 def _kept_min_distance(xy: np.ndarray, window: Window, rbord: float) -> float:
-    """The hard-core statistic: the smallest distance from a point at least ``rbord`` inside
-    the window to another point (``inf`` when no point is kept)."""
+    """Return the hard-core statistic: the smallest distance from a kept point to another.
+
+    Kept points lie at least ``rbord`` inside the window; ``inf`` when there is none.
+    """
     if len(xy) < 2:
         return math.inf
     if window.is_rectangle:
