@@ -3,7 +3,10 @@
 Prints one JSON object: build time, RD milliseconds per realization (sampling excluded,
 median over ``--reps``), writing its GeoPackage, peak memory and bytes per edge, next to the
 
-Dijkstra on the same graph (one obstacle-free query) as the reference.
+Dijkstra on the same graph (one obstacle-free query) as the reference. ``curve`` adds the scaling
+of RD with the network's size: lattices of about 1e3, 1e4, 1e5 and 1e6 edges with the same disk
+density (the paper's: 100 disks per 80 x 80 window, half true), RD per realization beside
+networkx's obstacle-free Dijkstra on the same graph.
 
 Usage: python benchmarks/bench_scale.py [--size 501] [--reps 5] [--n 1000]
 """
@@ -27,6 +30,39 @@ from oopgis.sources.lattice import lattice_memory
 
 def _peak() -> int:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+
+
+def _curve(reps: int) -> list[dict]:
+    """RD per realization vs network size at the paper's disk density, with networkx."""
+    import networkx as nx
+
+    rows = []
+    for size in (17, 51, 159, 501):
+        m = size - 1
+        sc = og.paper_scenario(size=size, source=(m // 2, m), target=(m // 2, 0))
+        net = sc.network
+        side = 0.8 * m
+        n = max(2, round(100 * (side / 80.0) ** 2))
+        comp = og.Composition.mixed_single(og.Uniform(n), n_true=n // 2)
+        fields = [og.sample_field(sc.window, comp, trial_rng(11, size, i), radius=4.5, cost=5.0)
+                  for i in range(reps + 1)]  # fmt: skip
+        og.reset_disambiguation(net, fields[0], sc.source, sc.target)
+        times = []
+        for f in fields[1:]:
+            t0 = time.perf_counter()
+            og.reset_disambiguation(net, f, sc.source, sc.target)
+            times.append(time.perf_counter() - t0)
+        G = nx.Graph()
+        G.add_weighted_edges_from(
+            (int(u), int(v), float(w)) for (u, v), w in zip(net.edges, net.length, strict=True)
+        )
+        t0 = time.perf_counter()
+        nx.dijkstra_path_length(G, sc.source, sc.target)
+        nx_ms = 1e3 * (time.perf_counter() - t0)
+        rows.append({"edges": net.n_edges, "disks": n,
+                     "rd_ms_median": round(1e3 * statistics.median(times), 3),
+                     "networkx_dijkstra_ms": round(nx_ms, 2)})  # fmt: skip
+    return rows
 
 
 def main() -> None:
@@ -94,6 +130,7 @@ def main() -> None:
                 "peak_rss_mib_with_gpkg": round(peak_write / 2**20, 1),
                 "peak_bytes_per_edge_with_gpkg": round(peak_write / net.n_edges, 1),
                 "guard_estimate_mib": round(lattice_memory(args.size) / 2**20, 1),
+                "curve": _curve(max(args.reps, 3)),
             }
         )
     )

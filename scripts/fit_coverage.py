@@ -8,7 +8,7 @@ the others of ``bootstrap_interval``, computed from the same replicates, so the 
 it was chosen. Prints and writes one JSON object.
 
 Run: ``.venv/bin/python scripts/fit_coverage.py --sims 200 --boot 99 --out
-results/fit-coverage.json`` (about half an hour on one core).
+results/fit-coverage.json`` (about 20 CPU-minutes; ``--workers 2`` halves the wall time).
 """
 
 from __future__ import annotations
