@@ -873,10 +873,11 @@ def hard_core_interval(
     ``rbord`` inside the window to another point; under a hard core ``r``, ``T ≥ r``. A radius
     ``r ≤ T_obs`` is kept when the Monte Carlo p-value ``(1 + #{T* ≥ T_obs}) / (nsim + 1)`` of
     ``nsim`` fixed-n patterns ``Strauss(n, r, 0)`` exceeds ``1 − level``. The same ``nsim``
-    random streams serve every radius (common random numbers), so the p-value rises with ``r``
-    and a bisection finds the lower end; the upper end is ``T_obs``. The coverage is the
-    test's level, exactly for ``(1 − level)(nsim + 1)`` an integer, up to the bisection's
-    ``rtol`` (relative to ``T_obs``).
+    random streams serve every radius (common random numbers). Radii are tried downwards from
+    ``T_obs`` on a grid (its step an eighth of the interval's scale, found first, and at least
+    ``rtol · T_obs``); the lower end is the rejected radius just below the smallest one kept,
+    the search stopping after three rejections in a row. The upper end is ``T_obs``. The coverage is the test's level up
+    to the grid's step: exactly so for ``(1 − level)(nsim + 1)`` an integer.
 
     Parameters
     ----------
@@ -893,7 +894,7 @@ def hard_core_interval(
     level : float
         Interval level.
     rtol : float
-        Bisection tolerance, relative to ``T_obs``.
+        Smallest grid step, relative to ``T_obs``.
 
     Returns
     -------
@@ -924,23 +925,35 @@ def hard_core_interval(
             hits += _kept_min_distance(sim, window, rbord) >= t_obs
         return (1 + hits) / (nsim + 1) > alpha
 
-    lo, hi = 0.0, t_obs  # hi is kept (a hard core at T_obs gives T* >= T_obs), lo is not
-    probe = 0.5 * t_obs
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # an unpackable hard core is the sampler's report
-        while kept(probe):  # widen until a radius is rejected
-            hi = probe
-            if probe < rtol * t_obs:
+        # The estimated p-value is noisy in r (patterns at two radii share streams but not
+        # moves), so a bisection, which stops at its first rejection near the edge, undercovers
+        # (92.9 % over 240 patterns). Instead: find the scale of the interval (steps doubling
+        # down from T_obs until two radii in a row are rejected), then scan down on a grid an
+        # eighth of that scale to the smallest radius not rejected, stopping after three
+        # rejections in a row.
+        step = rtol * t_obs
+        miss, r = 0, t_obs
+        while miss < 2:
+            r = t_obs - step
+            if r <= 0.0:
                 return 0.0, t_obs
-            probe *= 0.5
-        lo = probe
-        while hi - lo > rtol * t_obs:
-            mid = 0.5 * (lo + hi)
-            if kept(mid):
-                hi = mid
+            miss = miss + 1 if not kept(r) else 0
+            step *= 2.0
+        delta = max((t_obs - r) / 8.0, rtol * t_obs)
+        lo, miss, r = t_obs, 0, t_obs - delta
+        while miss < 3 and r > 0.0:
+            if kept(r):
+                lo, miss = r, 0
             else:
-                lo = mid
-    return float(hi), t_obs
+                miss += 1
+            r -= delta
+        if r <= 0.0 and miss < 3:
+            return 0.0, t_obs
+    # the lower end is the rejected grid radius just below the smallest one kept: the truth
+    # may lie anywhere between them, and p(r) is steep there (the interval is narrow)
+    return float(max(lo - delta, 0.0)), t_obs
 
 
 def fit_strauss(
