@@ -876,8 +876,9 @@ def hard_core_interval(
     random streams serve every radius (common random numbers). Radii are tried downwards from
     ``T_obs`` on a grid (its step an eighth of the interval's scale, found first, and at least
     ``rtol · T_obs``); the lower end is the rejected radius just below the smallest one kept,
-    the search stopping after three rejections in a row. The upper end is ``T_obs``. The coverage is the test's level up
-    to the grid's step: exactly so for ``(1 − level)(nsim + 1)`` an integer.
+    the search stopping after three rejections in a row. The upper end is ``T_obs``. Taking
+    the rejected radius makes the interval conservative by up to one grid step (99 % measured
+    at level 0.95 for Strauss(100, 7, 0), ``results/fit-coverage.json``).
 
     Parameters
     ----------
