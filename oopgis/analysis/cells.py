@@ -39,29 +39,60 @@ def _store(path: str | os.PathLike) -> tuple[SweepStore, dict]:
     return SweepStore(Path(path), manifest), manifest
 
 
-def _cell_row(cell: int, g: pd.DataFrame, params: list[str]) -> dict[str, Any]:
-    reached = g["status"].to_numpy() == "reached"
-    n, k = len(g), int(reached.sum())
-    lo, hi = wilson_interval(k, n)
-    row: dict[str, Any] = {"cell": cell, **{p: g[p].iloc[0] for p in params}}
-    row.update(trials=n, reached=k, reached_share=k / n, reached_lo=lo, reached_hi=hi)
-    for col in [c for c in g.columns if c.startswith("realised_")]:
-        row[f"{col}_mean"] = float(g[col].mean())
-    if "close_pairs" in g.columns:
-        row["close_pairs_mean"] = float(g["close_pairs"].mean())
-    ok = g[reached]
-    for stat in STATISTICS:
-        x = ok[stat].to_numpy(dtype=np.float64)
-        row[f"{stat}_mean"] = float(x.mean()) if k else np.nan
-        row[f"{stat}_sd"] = float(x.std(ddof=1)) if k > 1 else np.nan
-        qs = np.quantile(x, QUANTILES) if k else np.full(len(QUANTILES), np.nan)
-        for q, v in zip(QUANTILES, qs, strict=True):
-            row[f"{stat}_q{int(round(100 * q)):02d}"] = float(v)
-    part = g.loc[~reached, "cost"]
-    row["unreachable"] = n - k
-    row["unreachable_cost_mean"] = float(part.mean()) if n > k else np.nan
-    row["replans_mean"] = float(g["replans"].mean())
-    return row
+def _cell_rows(rows: pd.DataFrame, params: list[str]) -> list[dict[str, Any]]:
+    """One summary row per cell, from trial rows sorted by cell.
+
+    Plain slices of the columns' arrays, one cell after another: a pandas group per cell cost
+    about 2 ms (18 s for the 8,910 cells of strauss-mixed-ratios); the statistics are the same
+    numpy calls on the same values.
+    """
+    cell = rows["cell"].to_numpy()
+    starts = np.flatnonzero(np.r_[True, cell[1:] != cell[:-1]])
+    ends = np.r_[starts[1:], len(cell)]
+    reached_all = rows["status"].to_numpy() == "reached"
+    par = {p: rows[p].to_numpy() for p in params}
+    means = [c for c in rows.columns if c.startswith("realised_")]
+    if "close_pairs" in rows.columns:
+        means.append("close_pairs")
+    mean_cols = {c: rows[c].to_numpy() for c in means}
+    stats = {s: rows[s].to_numpy(dtype=np.float64) for s in STATISTICS}
+    cost = stats["cost"]
+    replans = rows["replans"].to_numpy()
+    # quantiles of the cells whose trials all reached t and share the common count, in one
+    # call per statistic (np.quantile along rows: the same values as cell by cell)
+    sizes = ends - starts
+    size = int(np.bincount(sizes).argmax()) if len(sizes) else 0
+    full = (sizes == size) & (np.add.reduceat(reached_all, starts) == size) if size else sizes < 0
+    slot = np.full(len(starts), -1)
+    slot[full] = np.arange(int(full.sum()))
+    idx = starts[full][:, None] + np.arange(max(size, 1))
+    batch = (
+        {s: np.quantile(v[idx], QUANTILES, axis=1) for s, v in stats.items()} if full.any() else {}
+    )
+    out = []
+    for j, (a, b) in enumerate(zip(starts.tolist(), ends.tolist(), strict=True)):
+        reached = reached_all[a:b]
+        n, k = b - a, int(reached.sum())
+        lo, hi = wilson_interval(k, n)
+        row: dict[str, Any] = {"cell": int(cell[a]), **{p: v[a] for p, v in par.items()}}
+        row.update(trials=n, reached=k, reached_share=k / n, reached_lo=lo, reached_hi=hi)
+        for c, v in mean_cols.items():
+            row[f"{c}_mean"] = float(v[a:b].mean())
+        for stat, v in stats.items():
+            x = v[a:b][reached]
+            row[f"{stat}_mean"] = float(x.mean()) if k else np.nan
+            row[f"{stat}_sd"] = float(x.std(ddof=1)) if k > 1 else np.nan
+            if slot[j] >= 0:
+                qs = batch[stat][:, slot[j]]
+            else:
+                qs = np.quantile(x, QUANTILES) if k else np.full(len(QUANTILES), np.nan)
+            for q, val in zip(QUANTILES, qs, strict=True):
+                row[f"{stat}_q{int(round(100 * q)):02d}"] = float(val)
+        row["unreachable"] = n - k
+        row["unreachable_cost_mean"] = float(cost[a:b][~reached].mean()) if n > k else np.nan
+        row["replans_mean"] = float(replans[a:b].mean())
+        out.append(row)
+    return out
 
 
 def cell_summaries(path: str | os.PathLike) -> pd.DataFrame:
@@ -97,8 +128,9 @@ def cell_summaries(path: str | os.PathLike) -> pd.DataFrame:
         raise AnalysisError(msg)
     skip = set(_META) | {c for c in rows.columns if c.startswith("realised_")} | {"close_pairs"}
     params = [c for c in rows.columns if c not in skip]
-    out = [_cell_row(int(c), g, params) for c, g in rows.groupby("cell", sort=True)]
-    return pd.DataFrame(out)
+    if len(rows) and not rows["cell"].is_monotonic_increasing:
+        rows = rows.sort_values("cell", kind="stable", ignore_index=True)
+    return pd.DataFrame(_cell_rows(rows, params))
 
 
 def export_cells(

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
@@ -262,6 +263,14 @@ SUMMARY_COLUMNS = ("cost", "length", "disambiguation_cost", "n_disambiguations")
 SUMMARY_OVER = "reached runs"
 
 
+@functools.lru_cache(maxsize=16)
+def _z(level: float) -> float:
+    """Return the ``(1 + level) / 2`` normal quantile (scipy's ``ppf`` costs 0.2 ms a call)."""
+    from scipy.stats import norm
+
+    return float(norm.ppf(0.5 + level / 2.0))
+
+
 def wilson_interval(successes: int, trials: int, *, level: float = 0.95) -> tuple[float, float]:
     """Return the Wilson score interval of a binomial proportion.
 
@@ -290,8 +299,6 @@ def wilson_interval(successes: int, trials: int, *, level: float = 0.95) -> tupl
         Counts that are not integers with ``0 <= successes <= trials >= 1``, or a level
         outside (0, 1).
     """
-    from scipy.stats import norm
-
     counts = (successes, trials)
     ok = all(not isinstance(v, bool) and isinstance(v, (int, np.integer)) for v in counts)
     if not ok or trials < 1 or not 0 <= successes <= trials:
@@ -302,7 +309,7 @@ def wilson_interval(successes: int, trials: int, *, level: float = 0.95) -> tupl
         raise InvalidParameterError(msg)
     n = float(trials)
     phat = successes / n
-    z = float(norm.ppf(0.5 + level / 2.0))
+    z = _z(float(level))
     z2 = z * z
     centre = (phat + z2 / (2.0 * n)) / (1.0 + z2 / n)
     half = z * np.sqrt(phat * (1.0 - phat) / n + z2 / (4.0 * n * n)) / (1.0 + z2 / n)
