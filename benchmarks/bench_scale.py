@@ -32,10 +32,21 @@ def _peak() -> int:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
 
 
-def _curve(reps: int) -> list[dict]:
-    """RD per realization vs network size at the paper's disk density, with networkx."""
+def _networkx_ms(net, source: int, target: int) -> float:
+    """Milliseconds of one obstacle-free networkx Dijkstra query on the same graph."""
     import networkx as nx
 
+    G = nx.Graph()
+    G.add_weighted_edges_from(
+        (int(u), int(v), float(w)) for (u, v), w in zip(net.edges, net.length, strict=True)
+    )
+    t0 = time.perf_counter()
+    nx.dijkstra_path_length(G, source, target)
+    return 1e3 * (time.perf_counter() - t0)
+
+
+def _curve(reps: int) -> list[dict]:
+    """RD per realization vs network size at the paper's disk density, with networkx."""
     rows = []
     for size in (17, 51, 159, 501):
         m = size - 1
@@ -52,13 +63,7 @@ def _curve(reps: int) -> list[dict]:
             t0 = time.perf_counter()
             og.reset_disambiguation(net, f, sc.source, sc.target)
             times.append(time.perf_counter() - t0)
-        G = nx.Graph()
-        G.add_weighted_edges_from(
-            (int(u), int(v), float(w)) for (u, v), w in zip(net.edges, net.length, strict=True)
-        )
-        t0 = time.perf_counter()
-        nx.dijkstra_path_length(G, sc.source, sc.target)
-        nx_ms = 1e3 * (time.perf_counter() - t0)
+        nx_ms = _networkx_ms(net, sc.source, sc.target)
         rows.append({"edges": net.n_edges, "disks": n,
                      "rd_ms_median": round(1e3 * statistics.median(times), 3),
                      "networkx_dijkstra_ms": round(nx_ms, 2)})  # fmt: skip
@@ -97,15 +102,7 @@ def main() -> None:
                       window=sc.window)  # fmt: skip
         write = time.perf_counter() - t0
     peak_write = _peak()
-    import networkx as nx
-
-    G = nx.Graph()
-    G.add_weighted_edges_from(
-        (int(u), int(v), float(w)) for (u, v), w in zip(net.edges, net.length, strict=True)
-    )
-    t0 = time.perf_counter()
-    nx.dijkstra_path_length(G, sc.source, sc.target)
-    nx_ms = 1e3 * (time.perf_counter() - t0)
+    nx_ms = _networkx_ms(net, sc.source, sc.target)
     t0 = time.perf_counter()
     og.reset_disambiguation(net, og.ObstacleField.empty(), sc.source, sc.target)
     free_ms = 1e3 * (time.perf_counter() - t0)
