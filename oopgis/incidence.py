@@ -25,7 +25,9 @@ __all__ = [
     "entry_distance",
     "grid_incidence",
     "incidence",
+    "lattice_capacity",
     "lattice_incidence",
+    "lattice_pairs",
 ]
 
 
@@ -252,17 +254,69 @@ def _fl(v, lo, hi):
     return int(np.floor(v))
 
 
+@njit(cache=True, inline="always")
+def _edge_meets(xy, a, b, cx, cy, r2):
+    """:func:`_seg_meets` for the straight edge from node ``a`` to node ``b``."""
+    dx = xy[b, 0] - xy[a, 0]
+    dy = xy[b, 1] - xy[a, 1]
+    return _seg_meets(xy[a, 0], xy[a, 1], dx, dy, dx * dx + dy * dy, cx, cy, r2)
+
+
+@njit(cache=True, inline="always")
+def _sure(mid, half2, lo, hi):
+    """Return the integers ``v`` in ``[lo, hi]`` with ``(v − mid)² <= half2`` as ``(first, last)``.
+
+    ``half2`` carries a safety margin (:func:`lattice_pairs`), so for these ``v`` the exact
+    test is certain to say yes and is skipped; ``first > last`` when there is none.
+    """
+    if half2 <= 0.0:
+        return hi + 1, hi
+    h = np.sqrt(half2)
+    first = max(-_fl(h - mid, -hi - 2, -lo + 2), lo)  # ceil(mid - h)
+    last = min(_fl(mid + h, lo - 2, hi + 2), hi)
+    return first, last
+
+
+@njit(cache=True)
+def lattice_capacity(nx, ny, diagonal, spacing, radius):
+    """Return an upper bound on the pairs :func:`lattice_incidence` can find for ``radius``."""
+    e2 = (ny - 1) * (nx - 1)
+    ne = ny * (nx - 1) + (ny - 1) * nx + (2 * e2 if diagonal else 0)
+    cap = 0
+    for o in range(len(radius)):
+        span = min(2.0 * radius[o] / spacing + 6.0, float(nx + ny + 6))
+        cap += min(int((4.0 if diagonal else 2.0) * span * span), ne)
+    return cap
+
+
+@njit(cache=True)
+def lattice_incidence(xy, nx, ny, diagonal, spacing, centers, radius):
+    """Find the disk–edge pairs of a lattice analytically (see :func:`lattice_pairs`).
+
+    Returns ``(edge, obstacle)`` arrays in ascending obstacle id.
+    """
+    cap = lattice_capacity(nx, ny, diagonal, spacing, radius)
+    out_e = np.empty(cap, np.int64)
+    out_o = np.empty(cap, np.int64)
+    m = lattice_pairs(xy, nx, ny, diagonal, spacing, centers, radius, out_e, out_o)
+    return out_e[:m], out_o[:m]
+
+
 # One compiled loop on purpose (complexity 16): rows, columns and both diagonals share the
 # chord arithmetic inline; it is the lattice hot path of every realization.
 @njit(cache=True)
-def lattice_incidence(  # noqa: C901
-    xy, nx, ny, diagonal, spacing, centers, radius
+def lattice_pairs(  # noqa: C901
+    xy, nx, ny, diagonal, spacing, centers, radius, out_e, out_o
 ):
-    """Find the disk–edge pairs of a lattice analytically.
+    """Write the disk–edge pairs of a lattice into ``out_e``/``out_o``; return their count.
 
     Each disk's chord on every grid row, column and diagonal line gives
     the few candidate edges analytically (widened by one edge at each end); each candidate is
     then decided by the same exact test as every other path, so results are identical.
+    The buffers need :func:`lattice_capacity` entries (the RD kernel reuses its own).
+    Candidates whose first end lies inside the disk by a margin (``1e-9`` of ``r²`` plus
+    ``1e-6`` spacing², far above any rounding of the node coordinates) are hits without the
+    test: the test's first branch would say so.
 
     Edge ids follow :func:`oopgis.sources.lattice`: east, north, north-east, north-west blocks.
     """
@@ -272,13 +326,6 @@ def lattice_incidence(  # noqa: C901
     e2 = (ny - 1) * (nx - 1)
     x0 = xy[0, 0]
     y0 = xy[0, 1]
-    ne = e0 + e1 + (2 * e2 if diagonal else 0)
-    cap = 0
-    for o in range(k):
-        span = min(2.0 * radius[o] / spacing + 6.0, float(nx + ny + 6))
-        cap += min(int((4.0 if diagonal else 2.0) * span * span), ne)
-    out_e = np.empty(cap, np.int64)
-    out_o = np.empty(cap, np.int64)
     m = 0
     root2 = np.sqrt(2.0)
     for o in range(k):
@@ -288,6 +335,7 @@ def lattice_incidence(  # noqa: C901
         fx = (cx - x0) / spacing
         fy = (cy - y0) / spacing
         rr = radius[o] / spacing
+        sure2 = rr * rr * (1.0 - 1e-9) - 1e-6  # squared radius (spacing units), margin off
         # east edges (i, j) -> (i + 1, j), row by row
         for j in range(max(_fl(fy - rr, -2, ny) - 1, 0), min(_fl(fy + rr, -2, ny) + 2, ny)):
             d = j - fy
@@ -295,12 +343,11 @@ def lattice_incidence(  # noqa: C901
             w = np.sqrt(w) if w > 0.0 else 0.0
             lo = max(_fl(fx - w, -2, nx) - 1, 0)
             hi = min(_fl(fx + w, -2, nx) + 1, nx - 2)
+            s0, s1 = _sure(fx, sure2 - d * d, lo, hi)
             for i in range(lo, hi + 1):
                 a = j * nx + i
                 b = a + 1
-                dx = xy[b, 0] - xy[a, 0]
-                dy = xy[b, 1] - xy[a, 1]
-                if _seg_meets(xy[a, 0], xy[a, 1], dx, dy, dx * dx + dy * dy, cx, cy, r2):
+                if (s0 <= i <= s1) or _edge_meets(xy, a, b, cx, cy, r2):
                     out_e[m] = j * (nx - 1) + i
                     out_o[m] = o
                     m += 1
@@ -311,12 +358,11 @@ def lattice_incidence(  # noqa: C901
             w = np.sqrt(w) if w > 0.0 else 0.0
             lo = max(_fl(fy - w, -2, ny) - 1, 0)
             hi = min(_fl(fy + w, -2, ny) + 1, ny - 2)
+            s0, s1 = _sure(fy, sure2 - d * d, lo, hi)
             for j in range(lo, hi + 1):
                 a = j * nx + i
                 b = a + nx
-                dx = xy[b, 0] - xy[a, 0]
-                dy = xy[b, 1] - xy[a, 1]
-                if _seg_meets(xy[a, 0], xy[a, 1], dx, dy, dx * dx + dy * dy, cx, cy, r2):
+                if (s0 <= j <= s1) or _edge_meets(xy, a, b, cx, cy, r2):
                     out_e[m] = e0 + j * nx + i
                     out_o[m] = o
                     m += 1
@@ -334,13 +380,13 @@ def lattice_incidence(  # noqa: C901
             w = np.sqrt(w) if w > 0.0 else 0.0
             lo = max(_fl(mc - w, -big, big) - 1, 0, -q)
             hi = min(_fl(mc + w, -big, big) + 1, ny - 2, nx - 2 - q)
+            # first end (j + q, j): its squared distance is 2 (j − mc)² + perp² / 2
+            s0, s1 = _sure(mc, 0.5 * (sure2 - 0.5 * perp * perp), lo, hi)
             for j in range(lo, hi + 1):
                 i = j + q
                 a = j * nx + i
                 b = a + nx + 1
-                dx = xy[b, 0] - xy[a, 0]
-                dy = xy[b, 1] - xy[a, 1]
-                if _seg_meets(xy[a, 0], xy[a, 1], dx, dy, dx * dx + dy * dy, cx, cy, r2):
+                if (s0 <= j <= s1) or _edge_meets(xy, a, b, cx, cy, r2):
                     out_e[m] = e0 + e1 + j * (nx - 1) + i
                     out_o[m] = o
                     m += 1
@@ -354,17 +400,17 @@ def lattice_incidence(  # noqa: C901
             w = np.sqrt(w) if w > 0.0 else 0.0
             lo = max(_fl(mc - w, -big, 2 * big) - 1, 0, q - nx + 1)
             hi = min(_fl(mc + w, -big, 2 * big) + 1, ny - 2, q - 1)
+            # first end (q − j, j): its squared distance is 2 (j − mc)² + perp² / 2
+            s0, s1 = _sure(mc, 0.5 * (sure2 - 0.5 * perp * perp), lo, hi)
             for j in range(lo, hi + 1):
                 i = q - j - 1
                 a = j * nx + i + 1
                 b = (j + 1) * nx + i
-                dx = xy[b, 0] - xy[a, 0]
-                dy = xy[b, 1] - xy[a, 1]
-                if _seg_meets(xy[a, 0], xy[a, 1], dx, dy, dx * dx + dy * dy, cx, cy, r2):
+                if (s0 <= j <= s1) or _edge_meets(xy, a, b, cx, cy, r2):
                     out_e[m] = e0 + e1 + e2 + j * (nx - 1) + i
                     out_o[m] = o
                     m += 1
-    return out_e[:m], out_o[:m]
+    return m
 
 
 @njit(cache=True)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -133,6 +134,24 @@ class ObstacleField:
             value.setflags(write=False)
             object.__setattr__(self, name, value)
         object.__setattr__(self, "crs", as_crs(self.crs))
+
+    @classmethod
+    def _unchecked(cls, centers, radius, truth, p, cost, crs, meta) -> ObstacleField:
+        """Build a field from arrays valid by construction (the samplers'), skipping the checks.
+
+        The arrays must already be what ``__post_init__`` would store: float64 ``(k, 2)``
+        centres, ``(k,)`` float64 radius/p/cost and bool truth (all finite and in range), and
+        ``crs`` a :class:`pyproj.CRS` or None. They are made read-only in place.
+        """
+        self = object.__new__(cls)
+        for name, value in (("centers", centers), ("radius", radius), ("truth", truth),
+                            ("p", p), ("cost", cost)):  # fmt: skip
+            value = np.ascontiguousarray(value)
+            value.setflags(write=False)
+            object.__setattr__(self, name, value)
+        object.__setattr__(self, "crs", crs)
+        object.__setattr__(self, "meta", meta)
+        return self
 
     @classmethod
     def empty(cls, *, crs: Any = None) -> ObstacleField:
@@ -390,9 +409,24 @@ class SensorModel:
             ``(k,)`` marks in [0, 1].
         """
         truth = np.asarray(truth, dtype=bool)
-        a = np.where(truth, self.true_beta[0], self.false_beta[0])
-        b = np.where(truth, self.true_beta[1], self.false_beta[1])
-        return rng.beta(a, b) if len(truth) else np.zeros(0)
+        k = len(truth)
+        if k == 0:
+            return np.zeros(0)
+        # Beta draws are made one per obstacle in id order with that obstacle's parameters, so
+        # a run of equal status drawn as one scalar-parameter call gives the same stream as the
+        # per-obstacle arrays; it skips the array path's checks (20 µs a field). Used when the
+        # status is in at most two runs (true then false, as independent patterns give).
+        cuts = np.flatnonzero(truth[1:] != truth[:-1])
+        if len(cuts) > 1:
+            a = np.where(truth, self.true_beta[0], self.false_beta[0])
+            b = np.where(truth, self.true_beta[1], self.false_beta[1])
+            return rng.beta(a, b)
+        bounds = (0, k) if len(cuts) == 0 else (0, int(cuts[0]) + 1, k)
+        out = np.empty(k)
+        for lo, hi in zip(bounds[:-1], bounds[1:], strict=False):
+            a, b = self.true_beta if truth[lo] else self.false_beta
+            out[lo:hi] = rng.beta(a, b, size=hi - lo)
+        return out
 
 
 # -- heterogeneous radii --------------------------------------------------------------------------
@@ -723,8 +757,13 @@ def sample_field(
     if marks == "mean":
         (at, bt), (af, bf) = sensor.true_beta, sensor.false_beta
         p = np.where(truth, at / (at + bt), af / (af + bf))
+    from_set = isinstance(radius, RadiusSet)
     if isinstance(radius, RadiusSet):
         radius, cost = radius.sample(len(centers), rng)
+    meta = {"diagnostics": diag}
+    field = _sampled_field(centers, radius, truth, p, cost, window.crs, meta, from_set=from_set)
+    if field is not None:
+        return field
     return ObstacleField(
         centers=centers,
         radius=np.asarray(radius, dtype=np.float64),
@@ -734,6 +773,33 @@ def sample_field(
         crs=window.crs,
         meta={"diagnostics": diag},
     )
+
+
+def _sampled_field(centers, radius, truth, p, cost, crs, meta, *, from_set: bool
+                   ) -> ObstacleField | None:  # fmt: skip
+    """Return the sampled field with only the checks it needs, or None for the full ones.
+
+    Truth and marks come from the composition and the sensor (bool, in [0, 1]); the centres
+    are checked finite (a user's process could return anything), the caller's radius and cost
+    when they are scalars. Arrays of a :class:`RadiusSet` (``from_set``) were checked when the
+    set was built. Anything else goes through :class:`ObstacleField`, which names what is wrong.
+    """
+    k = len(centers)
+    r, c = np.asarray(radius), np.asarray(cost)
+    if r.ndim == 0 and c.ndim == 0:
+        rv, cv = float(r), float(c)
+        if not (math.isfinite(rv) and rv > 0 and math.isfinite(cv) and cv >= 0):
+            return None
+        r, c = np.full(k, rv), np.full(k, cv)
+    elif not (from_set and r.shape == c.shape == (k,) and r.dtype == c.dtype == np.float64):
+        return None
+    if not (centers.dtype == np.float64 and centers.shape == (k, 2) and truth.dtype == bool):
+        return None
+    if k > MAX_OBSTACLES or not isinstance(crs, (pyproj.CRS, type(None))):
+        return None
+    if k and not np.isfinite(centers).all():
+        return None
+    return ObstacleField._unchecked(centers, r, truth.copy(), p, c, crs, meta)
 
 
 # -- compositions from named parameters (the CLI, designs) --------------------------------------

@@ -4,8 +4,9 @@
 
 Steps, each an ``oopgis`` command run in its own process and timed:
 
-1. ``oopgis sweep NAME --out SWEEPS/NAME --cells RESULTS`` for every design of ``data/designs``
-   (resumes a sweep that is already there; a finished one costs nothing);
+1. ``oopgis sweep NAME ... --out SWEEPS --cells RESULTS`` with every design of ``data/designs``,
+   one after another on one pool of workers, each into ``SWEEPS/NAME`` (resumes a sweep that is
+   already there; a finished one costs nothing);
 2. ``oopgis analyze SWEEPS/* --out RESULTS/analysis`` (the models that need the trial rows);
 3. ``oopgis analyze --markdown DOC RESULTS`` (the document, from the results only).
 
@@ -31,16 +32,17 @@ DESIGNS = (
 )  # fmt: skip
 
 
-def _run(argv: list[str]) -> tuple[float, float]:
-    """Run one command; return its wall seconds and peak RSS (MiB); exit on failure."""
+def _run(argv: list[str], *, stdout: int | None = None) -> tuple[float, float, str]:
+    """Run one command; return its wall seconds, peak RSS (MiB) and stdout when captured."""
     t0 = time.perf_counter()
-    proc = subprocess.Popen(argv)
+    proc = subprocess.Popen(argv, stdout=stdout, text=True)
+    out = proc.stdout.read() if proc.stdout is not None else ""
     _, status, usage = os.wait4(proc.pid, 0)
     seconds = time.perf_counter() - t0
     code = os.waitstatus_to_exitcode(status)
     if code != 0:
         sys.exit(f"reproduce: {' '.join(argv)} failed with exit status {code}")
-    return seconds, usage.ru_maxrss / 1024.0
+    return seconds, usage.ru_maxrss / 1024.0, out
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -56,17 +58,21 @@ def main(argv: list[str] | None = None) -> int:
     oopgis = [sys.executable, "-m", "oopgis"]
     for d in (args.sweeps, args.results, args.doc.parent):
         d.mkdir(parents=True, exist_ok=True)
+    # with one design --out is its own directory, with several their folder
+    out_dir = args.sweeps / args.designs[0] if len(args.designs) == 1 else args.sweeps
+    cmd = [*oopgis, "sweep", *args.designs, "--out", str(out_dir), "--cells",
+           str(args.results), "--progress", "none", "--json"]  # fmt: skip
+    if args.workers:
+        cmd += ["--workers", str(args.workers)]
+    sweep_seconds, _, out = _run(cmd, stdout=subprocess.PIPE)
+    # each design's own time (its chunks); the pool's start is in the total only
     sweeps: dict[str, float] = {}
-    t0 = time.perf_counter()
-    for name in args.designs:
-        cmd = [*oopgis, "sweep", name, "--out", str(args.sweeps / name), "--cells",
-               str(args.results), "--progress", "none"]  # fmt: skip
-        if args.workers:
-            cmd += ["--workers", str(args.workers)]
-        sweeps[name], _ = _run(cmd)
-        print(f"reproduce: {name} swept in {sweeps[name]:.0f} s", flush=True)
-    sweep_seconds = time.perf_counter() - t0
-    analysis_seconds, peak = _run([*oopgis, "analyze", *(str(args.sweeps / n) for n in
+    for line in filter(str.strip, out.splitlines()):
+        r = json.loads(line)
+        sweeps[Path(r["out"]).name] = float(r["seconds"])
+    for name, seconds in sweeps.items():
+        print(f"reproduce: {name} swept in {seconds:.0f} s", flush=True)
+    analysis_seconds, peak, _ = _run([*oopgis, "analyze", *(str(args.sweeps / n) for n in
                                    args.designs), "--out", str(args.results / "analysis"),
                                    "--progress", "text"])  # fmt: skip
     print(f"reproduce: analysis in {analysis_seconds:.0f} s, peak {peak:.0f} MiB", flush=True)

@@ -15,7 +15,7 @@ import pandas as pd
 import pytest
 
 from oopgis.cli import main
-from oopgis.errors import DesignError, OutputError
+from oopgis.errors import DesignError, InvalidParameterError, OutputError
 from oopgis.experiment import load_design, read_sweep, run_sweep
 
 SMALL = """
@@ -284,3 +284,44 @@ def test_a_damaged_chunk_is_refused_by_readers_kept_on_disk_and_recomputed(small
     res = run_sweep(path, out, backend="serial")  # the writer recomputes it
     assert res.computed_chunks == 1
     pd.testing.assert_frame_equal(rows(out), ref)
+
+
+def test_several_designs_share_one_pool_with_identical_rows(small, tmp_path, capsys):
+    path, ref = small
+    other = tmp_path / "other.toml"
+    other.write_text(
+        SMALL.replace('name = "small"', 'name = "other"').replace("seed = 11", "seed = 12")
+    )
+    solo = tmp_path / "solo"
+    run_sweep(other, solo, backend="serial", chunk_size=24)
+    out = tmp_path / "all"
+    cells = str(tmp_path / "cells")
+    argv = ["sweep", str(path), str(other), "--out", str(out), "--workers", "2", "--json",
+            "--chunk-size", "5", "--progress", "none", "--cells", cells]  # fmt: skip
+    assert main(argv) == 0
+    lines = [json.loads(x) for x in capsys.readouterr().out.splitlines()]
+    assert [Path(r["out"]).name for r in lines] == ["small", "other"]
+    assert all(r["rows"] == 24 and r["computed"] == 24 for r in lines)
+    pd.testing.assert_frame_equal(rows(out / "small"), ref)
+    pd.testing.assert_frame_equal(rows(out / "other"), rows(solo))
+    assert (tmp_path / "cells" / "other" / "cells.parquet").is_file()
+    # a design named twice is refused before anything runs
+    code = main(["sweep", str(path), str(path), "--out", str(tmp_path / "twice")])
+    assert code == 2 and "given twice" in capsys.readouterr().err
+    assert not (tmp_path / "twice").exists()
+
+
+def test_process_pool_is_reused_across_run_sweep_calls(small, tmp_path):
+    from oopgis.experiment import process_pool
+
+    path, ref = small
+    with process_pool(2) as pool:
+        first = run_sweep(path, tmp_path / "a", chunk_size=7, executor=pool)
+        pids = set(pool._processes)
+        second = run_sweep(path, tmp_path / "b", chunk_size=3, executor=pool)
+        assert set(pool._processes) == pids  # the same workers served both sweeps
+    assert first.computed_trials == second.computed_trials == 24
+    pd.testing.assert_frame_equal(rows(tmp_path / "a"), ref)
+    pd.testing.assert_frame_equal(rows(tmp_path / "b"), ref)
+    with pytest.raises(InvalidParameterError, match="processes backend"):
+        run_sweep(path, tmp_path / "c", backend="serial", executor=object())

@@ -45,10 +45,17 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     sw.add_argument(
         "design",
         type=Path,
+        nargs="+",
         help="a shipped design by name (see oopgis designs), e.g. strauss-false, or a design "
-        "TOML file",
+        "TOML file; several run one after another on one pool of workers, each into "
+        "OUT/<design name>",
     )
-    sw.add_argument("--out", type=Path, help="output directory (required unless --dry-run)")
+    sw.add_argument(
+        "--out",
+        type=Path,
+        help="output directory, or with several designs the folder of their directories "
+        "(required unless --dry-run)",
+    )
     sw.add_argument(
         "--backend",
         choices=["serial", "processes", "dask"],
@@ -73,7 +80,9 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         help="also write the per-cell summary and manifest to RESULTS_DIR/<design>/ "
         "(cells.parquet, manifest.json; compact enough for a repository)",
     )
-    sw.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    sw.add_argument(
+        "--json", action="store_true", help="print one JSON object on stdout (a line per design)"
+    )
     add_progress_option(sw, "progress on stderr (default: a bar with ETA on terminals)")
     add_memory_option(sw)
     sw.set_defaults(func=run)
@@ -97,13 +106,41 @@ def run(args: argparse.Namespace) -> int:
     """
     from ..experiment import load_design
 
-    design = load_design(args.design)
+    designs = [load_design(d) for d in args.design]
     backend = _check_options(args)
+    names = [d.name for d in designs]
+    twice = sorted({n for n in names if names.count(n) > 1})
+    if twice:
+        msg = f"design {twice[0]!r} is given twice; each design runs once into OUT/<name>"
+        raise InvalidParameterError(msg)
+    several = len(designs) > 1
+    if several and args.out is not None and args.out.exists() and not args.out.is_dir():
+        msg = f"--out {str(args.out)!r} is a file; several designs need a folder"
+        raise InvalidParameterError(msg)
     if args.dry_run:
         workers = 1 if backend == "serial" else (args.workers or os.cpu_count() or 1)
-        _dry_run(design, args, workers)
+        for design in designs:
+            out = args.out / design.name if several and args.out is not None else args.out
+            _dry_run(design, args, workers, out)
         return 0
-    return _run(design, args, backend)
+    if not several:
+        return _run(designs[0], args, backend, args.out)
+    args.out.mkdir(parents=True, exist_ok=True)  # the folder of the sweeps
+    if backend != "processes":
+        for design in designs:
+            code = _run(design, args, backend, args.out / design.name)
+            if code:
+                return code
+        return 0
+    from ..experiment import process_pool
+
+    # one pool for the whole list: its workers load the compiled kernels once
+    with process_pool(args.workers) as pool:
+        for design in designs:
+            code = _run(design, args, backend, args.out / design.name, executor=pool)
+            if code:
+                return code
+    return 0
 
 
 def _check_options(args: argparse.Namespace) -> str:
@@ -131,11 +168,11 @@ def _check_options(args: argparse.Namespace) -> str:
     return backend
 
 
-def _dry_run(design: Any, args: argparse.Namespace, workers: int) -> None:
+def _dry_run(design: Any, args: argparse.Namespace, workers: int, out: Path | None) -> None:
     """Print the trial count and the estimated time."""
     from ..experiment import estimate_sweep
 
-    est = estimate_sweep(design, workers=workers, out=args.out, chunk_size=args.chunk_size)
+    est = estimate_sweep(design, workers=workers, out=out, chunk_size=args.chunk_size)
     if args.json:
         print(json.dumps(est))
         return
@@ -151,20 +188,24 @@ def _dry_run(design: Any, args: argparse.Namespace, workers: int) -> None:
     )
 
 
-def _run(design: Any, args: argparse.Namespace, backend: str) -> int:
+def _run(
+    design: Any, args: argparse.Namespace, backend: str, out: Path, *, executor: Any = None
+) -> int:
     """Run the sweep with progress; print its summary."""
     from ..experiment import run_sweep
 
-    progress = Progress(args.progress, desc="sweep", unit="trial")
+    desc = "sweep" if len(args.design) == 1 else design.name
+    progress = Progress(args.progress, desc=desc, unit="trial")
     try:
         result = run_sweep(
             design,
-            args.out,
+            out,
             backend=backend,
             workers=args.workers,
             scheduler=args.scheduler,
             chunk_size=args.chunk_size,
             progress=progress,
+            executor=executor,
         )
     except KeyboardInterrupt:
         progress.close()
@@ -178,10 +219,12 @@ def _run(design: Any, args: argparse.Namespace, backend: str) -> int:
     if args.cells is not None:
         from ..analysis.cells import export_cells
 
-        res["cells"] = str(export_cells(args.out, args.cells))
+        res["cells"] = str(export_cells(out, args.cells))
     if args.json:
-        print(json.dumps(res))
+        print(json.dumps(res))  # one line per design
         return 0
+    if len(args.design) > 1:
+        print(f"{design.name}:")
     print(
         f"{res['rows']} rows ({res['computed']} computed in {duration(res['seconds'])}, "
         f"{res['resumed_chunks']} chunks resumed); {res['reached']} reached, "

@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -33,6 +34,7 @@ __all__ = [
     "design_scenario",
     "estimate_sweep",
     "parse_scheduler",
+    "process_pool",
     "read_sweep",
     "run_chunk",
     "run_sweep",
@@ -140,6 +142,7 @@ class TrialRunner:
         self.schema = _schema(design)
         self._rd = design.rd_options
         self._comps: dict[int, tuple[dict, Composition]] = {}
+        self._diagnostics = get_pattern(design.pattern).diagnostics
 
     def cell(self, index: int) -> tuple[dict, Composition]:
         """Return cell ``index``'s parameters and composition (cached)."""
@@ -154,27 +157,23 @@ class TrialRunner:
 
     def trial(self, cell: int, rep: int) -> dict:
         """One trial's row; its only randomness is ``trial_rng(seed, cell, rep)``."""
-        import warnings
+        with _quiet_hard_core():
+            return self._trial(cell, rep)
 
-        from ..errors import HardCoreWarning
-
+    def _trial(self, cell: int, rep: int) -> dict:
         params, comp = self.cell(cell)
         radius = self.radius_set if self.radius_set is not None else params.get("radius")
-        with warnings.catch_warnings():
-            # an unpackable hard core is expected in parts of the paper's grid: the row keeps
-            # the residual close pairs instead of a warning per trial
-            warnings.simplefilter("ignore", HardCoreWarning)
-            real = realize(
-                self.scenario,
-                comp,
-                trial_rng(self.design.seed, cell, rep),
-                policy=self.design.policy,
-                radius=radius,
-                cost=params.get("cost"),
-                marks=self.design.obstacles.marks,
-                penalty_mode=self._rd["penalty_mode"],
-                disambiguate_at=self._rd["disambiguate_at"],
-            )
+        real = realize(
+            self.scenario,
+            comp,
+            trial_rng(self.design.seed, cell, rep),
+            policy=self.design.policy,
+            radius=radius,
+            cost=params.get("cost"),
+            marks=self.design.obstacles.marks,
+            penalty_mode=self._rd["penalty_mode"],
+            disambiguate_at=self._rd["disambiguate_at"],
+        )
         row = {
             "cell": cell,
             "rep": rep,
@@ -184,7 +183,7 @@ class TrialRunner:
             **real.traversal.summary(),
         }
         diag = real.field.meta.get("diagnostics", {})
-        for key in get_pattern(self.design.pattern).diagnostics:
+        for key in self._diagnostics:
             row[key] = int(sum(v for k, v in diag.items() if k.endswith(key)))
         row["runtime"] = real.seconds
         return row
@@ -194,13 +193,30 @@ class TrialRunner:
         import pyarrow as pa
 
         reps = self.design.replications
-        rows = [self.trial(*divmod(t, reps)) for t in range(start, stop)]
+        with _quiet_hard_core():
+            rows = [self._trial(*divmod(t, reps)) for t in range(start, stop)]
         cols = {f.name: [r[f.name] for r in rows] for f in self.schema}
         return pa.Table.from_pydict(cols, schema=self.schema)
 
     def warm(self) -> None:
         """Compile or load every kernel a trial of this design uses (one trial of cell 0)."""
         self.trial(0, 0)
+
+
+@contextlib.contextmanager
+def _quiet_hard_core() -> Iterator[None]:
+    """Ignore :class:`~oopgis.errors.HardCoreWarning` inside the block.
+
+    An unpackable hard core is expected in parts of the paper's grid: the row keeps the
+    residual close pairs (``close_pairs``) instead of a warning per trial.
+    """
+    import warnings
+
+    from ..errors import HardCoreWarning
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", HardCoreWarning)
+        yield
 
 
 _WORKER: dict = {}
@@ -218,13 +234,18 @@ def _worker_runner(design_data: dict) -> TrialRunner:
     return runner
 
 
-def _init_worker(design_data: dict) -> None:
-    """Process-pool initializer: build and warm the runner before the first chunk arrives."""
+def _init_worker(design_data: dict | None) -> None:
+    """Process-pool initializer: build and warm the runner before the first chunk arrives.
+
+    A shared pool (:func:`process_pool`) passes None: each design's runner is built by its
+    first chunk.
+    """
     import signal
 
     # Ctrl-C goes to the whole process group; the parent handles it and stops the pool
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    _worker_runner(design_data)
+    if design_data is not None:
+        _worker_runner(design_data)
 
 
 def run_chunk(design_data: dict, chunk: int, start: int, stop: int):
@@ -291,6 +312,7 @@ def run_sweep(
     scheduler: str | None = None,
     chunk_size: int | None = None,
     progress: Callable[[int, int], None] | None = None,
+    executor: Any = None,
 ) -> SweepResult:
     """Run (or resume) a Monte Carlo sweep into a Parquet store.
 
@@ -316,6 +338,11 @@ def run_sweep(
         Trials per chunk (default :func:`default_chunk_size`; a resumed sweep keeps its own).
     progress : callable, optional
         ``progress(done, total)`` in trials, called at start and after each chunk.
+    executor : concurrent.futures.ProcessPoolExecutor, optional
+        A pool from :func:`process_pool` to run the chunks on (``processes`` backend), kept
+        open for the next sweep: its workers load the compiled kernels once for a whole study
+        instead of once per design. ``workers`` is then the pool's size. Without it a pool is
+        started and shut down here (and restarted if a worker dies).
 
     Returns
     -------
@@ -325,6 +352,11 @@ def run_sweep(
 
     design = _as_design(design)
     n_workers = _check_backend(backend, workers, scheduler)
+    if executor is not None:
+        if backend != "processes":
+            msg = f"an executor runs the processes backend, not {backend!r}"
+            raise InvalidParameterError(msg)
+        n_workers = getattr(executor, "_max_workers", None) or os.cpu_count() or 1
     check_design(design)  # the network part and cell 0 too, before anything is written
     if backend == "dask":
         _check_dask(scheduler)
@@ -353,7 +385,8 @@ def run_sweep(
     discarded = False
     writing: int | None = None
     try:
-        for chunk, table in _execute(backend, data, store, todo, n_workers, scheduler):
+        chunks = _execute(backend, data, store, todo, n_workers, scheduler, executor)
+        for chunk, table in chunks:
             writing = chunk
             store.write_chunk(chunk, table)
             computed += 1
@@ -472,7 +505,7 @@ def _validate_chunk(chunk_size) -> int:
     return int(chunk_size)
 
 
-def _execute(backend, data, store, todo, n_workers, scheduler):
+def _execute(backend, data, store, todo, n_workers, scheduler, executor=None):
     """Yield ``(chunk, table)`` for every chunk in ``todo``, in completion order."""
     if not todo:
         return
@@ -480,10 +513,66 @@ def _execute(backend, data, store, todo, n_workers, scheduler):
         runner = _worker_runner(data)
         for k in todo:
             yield k, runner.run(*store.chunk_range(k))
+    elif executor is not None:
+        yield from _execute_shared(executor, data, store, todo, n_workers)
     elif backend == "processes":
         yield from _execute_processes(data, store, todo, n_workers)
     else:
         yield from _execute_dask(data, store, todo, n_workers, scheduler)
+
+
+def process_pool(workers: int | None = None):
+    """Return a process pool for :func:`run_sweep`'s ``executor``, to share across sweeps.
+
+    Its ``workers`` processes (default all cores) are spawned, ignore Ctrl-C (the parent
+    handles it) and keep one design's runner at a time; use it as a context manager so it is
+    shut down at the end.
+
+    Parameters
+    ----------
+    workers : int, optional
+        Worker processes, ``>= 1``.
+
+    Returns
+    -------
+    concurrent.futures.ProcessPoolExecutor
+    """
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+
+    n_workers = _check_backend("processes", workers, None)
+    return ProcessPoolExecutor(
+        max_workers=n_workers,
+        mp_context=mp.get_context("spawn"),
+        initializer=_init_worker,
+        initargs=(None,),
+    )
+
+
+def _execute_shared(executor, data, store, todo, n_workers):
+    """:func:`_execute_processes` on a pool the caller owns (no restart: it is theirs)."""
+    from concurrent.futures import FIRST_COMPLETED, wait
+    from concurrent.futures.process import BrokenProcessPool
+
+    queue = list(todo)
+    inflight: dict = {}
+    try:
+        while queue or inflight:
+            while queue and len(inflight) < 2 * n_workers:
+                k = queue.pop(0)
+                inflight[executor.submit(run_chunk, data, k, *store.chunk_range(k))] = k
+            ready, _ = wait(inflight, return_when=FIRST_COMPLETED)
+            for fut in ready:
+                inflight.pop(fut)
+                yield fut.result()
+    except BrokenProcessPool:
+        msg = "a worker process died; the finished chunks are saved, rerun to resume"
+        raise ExecutionError(msg) from None
+    finally:
+        # leave the pool idle for the next sweep: drop what has not started, wait for the rest
+        for fut in inflight:
+            fut.cancel()
+        wait(inflight)
 
 
 def _execute_processes(data, store, todo, n_workers):

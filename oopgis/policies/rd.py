@@ -22,7 +22,8 @@ from ..incidence import (
     entry_distance,
     grid_incidence,
     incidence,
-    lattice_incidence,
+    lattice_capacity,
+    lattice_pairs,
 )
 from ..network import Network
 from ..obstacles import ObstacleField
@@ -108,13 +109,13 @@ def _h(xy, v, t, heur):
 
 
 @njit(cache=True)
-def _astar(indptr, indices, adj_edge, hv, w, s, t, g, pred, pred_e, stamp, closed, qid, hk, hn,
-           pos):  # fmt: skip
+def _astar(indptr, indices, adj_edge, hv, w, s, t, g, pred, pred_e, stamp, qid, hk, hn, pos):
     """Least-weight s→t path under ``w`` (inf = unusable) into ``g``/``pred``/``pred_e``.
 
     ``hv[v]`` is the heuristic (a lower bound of the v→t distance) of every node.
     Indexed binary heap (decrease-key, at most one entry per node); ``pos`` must be all -1 on
-    entry and is left so. ``stamp``/``closed`` equal to ``qid`` mark valid/settled nodes.
+    entry and is left so. ``stamp[v] == qid`` marks the nodes this query has reached; a
+    workspace never reuses a ``qid``, so ``stamp`` needs no reset between queries.
     """
     g[s] = 0.0
     pred[s] = -1
@@ -133,7 +134,6 @@ def _astar(indptr, indices, adj_edge, hv, w, s, t, g, pred, pred_e, stamp, close
             hk[0] = hk[size]
             hn[0] = hn[size]
             _sift_down(hk, hn, pos, 0, size)
-        closed[u] = qid
         if u == t:
             found = True
             break
@@ -149,8 +149,8 @@ def _astar(indptr, indices, adj_edge, hv, w, s, t, g, pred, pred_e, stamp, close
                 g[v] = ng
                 pred[v] = u
                 pred_e[v] = adj_edge[k]
-                # a (rounding-)inconsistent heuristic may have settled v early: reopen it
-                closed[v] = -1
+                # a (rounding-)inconsistent heuristic may have settled v early: a strict
+                # decrease reopens it (pushed again below)
                 f = ng + hv[v]
                 i = pos[v]
                 if i < 0:
@@ -221,9 +221,16 @@ def _grow(a, n):
 @njit(cache=True)
 def _rd_lattice(nx, ny, diagonal, spacing, indptr, indices, adj_edge, xy, length, eu, coords,
                 offsets, centers, radius, p, cost, truth, s, t, factor, heur, sense, mode,
-                contact, ws):  # fmt: skip
-    """Lattice fast path in one compiled call: analytic incidence, then the RD walk."""
-    pair_e, pair_o = lattice_incidence(xy, nx, ny, diagonal, spacing, centers, radius)
+                contact, ws, buf_e, buf_o):  # fmt: skip
+    """Lattice fast path in one compiled call: analytic incidence, then the RD walk.
+
+    The pairs go to the network's buffers ``buf_e``/``buf_o`` (:func:`_pair_buffers`, at
+    least :func:`~oopgis.incidence.lattice_capacity` long): a fresh bound-sized array per
+    call cost page faults on every realization.
+    """
+    m = lattice_pairs(xy, nx, ny, diagonal, spacing, centers, radius, buf_e, buf_o)
+    pair_e = buf_e[:m]
+    pair_o = buf_o[:m]
     return _rd_kernel(indptr, indices, adj_edge, xy, length, eu, coords, offsets, pair_e, pair_o,
                       centers, radius, p, cost, truth, s, t, factor, heur, sense, mode, contact,
                       ws)  # fmt: skip
@@ -255,9 +262,13 @@ def _rd_kernel(  # noqa: C901
     ``mode`` is a :data:`PENALTY_MODES` code; ``contact`` senses at the disk's first point on
     the edge (a true disk adds the walk there and back to ``L``).
     ``ws`` is the network's workspace (:func:`_workspace`): its arrays are reset here, so no
-    call allocates network-sized memory.
+    call allocates network-sized memory. ``meta`` is ``[next query id, hv's target, hv's
+    heuristic]``: query ids keep growing over the calls (``stamp`` is reset once), and ``hv`` is
+    recomputed only for a new target. The edge arrays are swept each call on purpose:
+    restoring only the touched edges was measured 10 % slower (the pairs are nearly as many as
+    the edges, and random writes lose to a sequential sweep).
     """
-    acc, unres, w, head, hv, g, pred, pred_e, stamp, closed, hk, hn, pos = ws
+    acc, unres, w, head, hv, g, pred, pred_e, stamp, hk, hn, pos, meta = ws
     n = len(xy)
     k = len(p)
     npairs = len(pair_e)
@@ -298,10 +309,14 @@ def _rd_kernel(  # noqa: C901
     # per-edge linked lists (ascending id), built only once a disambiguation needs them
     have_head = False
     nxt = np.empty(0, np.int64)
-    for v in range(n):
-        hv[v] = _h(xy, v, t, heur)
-    stamp[:] = -1
-    closed[:] = -1
+    if meta[1] != t or meta[2] != heur:
+        for v in range(n):
+            hv[v] = _h(xy, v, t, heur)
+        meta[1] = t
+        meta[2] = heur
+    if meta[0] == 0:
+        stamp[:] = -1
+    qid0 = meta[0]
     pos[:] = -1
     path_n = np.empty(64, np.int64)
     path_e = np.empty(64, np.int64)
@@ -323,8 +338,8 @@ def _rd_kernel(  # noqa: C901
     reached = True
     u = s
     while u != t:
-        found = _astar(indptr, indices, adj_edge, hv, w, u, t, g, pred, pred_e, stamp, closed,
-                       queries, hk, hn, pos)  # fmt: skip
+        found = _astar(indptr, indices, adj_edge, hv, w, u, t, g, pred, pred_e, stamp,
+                       qid0 + queries, hk, hn, pos)  # fmt: skip
         queries += 1
         if not found:
             reached = False
@@ -401,6 +416,7 @@ def _rd_kernel(  # noqa: C901
             nw += 1
         if not reset:
             u = t
+    meta[0] = qid0 + queries
     return (
         reached,
         length_walked,
@@ -438,12 +454,22 @@ def _workspace(network: Network) -> tuple[np.ndarray, ...]:
     if ws is None:
         n, ne = network.n_nodes, network.n_edges
         f8, i8 = np.float64, np.int64
-        # acc, unres, w, head (edges); hv, g, pred, pred_e, stamp, closed, hk, hn, pos (nodes)
+        # acc, unres, w, head (edges); hv, g, pred, pred_e, stamp, hk, hn, pos (nodes); meta
         edge = (np.zeros(ne, f8), np.zeros(ne, np.int32), np.empty(ne, f8), np.empty(ne, i8))
-        kinds = (f8, f8, i8, i8, i8, i8, f8, i8, i8)
-        ws = (*edge, *(np.empty(n, k) for k in kinds))
+        kinds = (f8, f8, i8, i8, i8, f8, i8, i8)
+        ws = (*edge, *(np.empty(n, k) for k in kinds), np.array([0, -1, -1], i8))
         network._cache["rd_workspace"] = ws
     return ws
+
+
+def _pair_buffers(network: Network, size: int) -> tuple[np.ndarray, np.ndarray]:
+    """Return the network's (edge, disk) pair buffers, at least ``size`` long (grown by 2x)."""
+    bufs = network._cache.get("rd_pairs")
+    if bufs is None or len(bufs[0]) < size:
+        n = max(size, 2 * len(bufs[0])) if bufs is not None else size
+        bufs = (np.empty(n, np.int64), np.empty(n, np.int64))
+        network._cache["rd_pairs"] = bufs
+    return bufs
 
 
 def _check_node(network: Network, name: str, v: int) -> int:
@@ -485,7 +511,9 @@ def _run(network, field, source, target, *, penalty_factor, inc, sense, policy,
     if inc is None and network.straight and len(field):
         if network.grid is not None:
             nx_, ny_, diag = network.grid
-            out = _rd_lattice(nx_, ny_, diag, network.spacing, *common, *obstacles, *tail)
+            bufs = _pair_buffers(network, lattice_capacity(nx_, ny_, diag, network.spacing,
+                                                           field.radius))  # fmt: skip
+            out = _rd_lattice(nx_, ny_, diag, network.spacing, *common, *obstacles, *tail, *bufs)
         else:
             out = _rd_grid(*edge_grid(network), *common, *obstacles, *tail)  # type: ignore[call-arg]  # numba stub
     else:
