@@ -110,3 +110,20 @@ def test_an_unwritable_cache_folder_is_one_error(osm, tmp_path):
     blocker.write_text("not a folder")
     with pytest.raises(OutputError, match="network cache folder"):
         load_network(osm_file=osm, network_cache=blocker / "c")
+
+
+def test_compare_reads_its_file_network_from_the_cache(tmp_path, capsys):
+    folder = tmp_path / "c"
+    argv = ["compare", "--scenario", "aguascalientes-compare", "--reps", "2", "--json"]
+    assert main(argv) == 0
+    plain = json.loads(capsys.readouterr().out)
+    stamps = []
+    for _ in range(2):
+        assert main([*argv, "--cache", str(folder)]) == 0
+        assert json.loads(capsys.readouterr().out)["table"] == plain["table"]
+        (entry,) = folder.glob("network-*.npz")  # one network, built once
+        stamps.append(entry.stat().st_mtime_ns)
+    assert stamps[0] == stamps[1]  # the second run read it back
+    # the lattice has no file to cache: refused, not ignored
+    assert main(["compare", "--pattern", "none", "--pattern", "uniform n=4", "--cache", "x"]) == 2
+    assert "--cache is an option of --scenario" in capsys.readouterr().err

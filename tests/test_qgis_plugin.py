@@ -243,6 +243,26 @@ def test_rd_route_matches_oopgis_route(qgis, tmp_path, streets):
     assert route.geometry.iloc[0].geom_type in ("LineString", "MultiLineString")
 
 
+def test_rd_route_reads_its_network_back_from_the_cache(qgis, tmp_path, streets):
+    cache = tmp_path / "cache"
+    params = dict(INPUT=streets, START_POINT=_point(START), END_POINT=_point(END), RADIUS=40,
+                  COST=60, N_TRUE=5, N_FALSE=5, SEED=3, CACHE=cache)  # fmt: skip
+    costs, stamps = [], []
+    for i in range(2):
+        _, res, _ = qgis_run(qgis, "rd_route", OUTPUT=tmp_path / f"r{i}.gpkg", **params)
+        costs.append(res["results"]["TRAVEL_COST"])
+        (entry,) = cache.glob("network-*.npz")  # the lines' network, built once
+        (kept,) = cache.glob("inputs/*/*.gpkg")  # the lines, kept once under their digest
+        stamps.append((entry.stat().st_mtime_ns, kept.stat().st_mtime_ns))
+    assert stamps[0] == stamps[1]  # the second run wrote nothing: it read the network back
+    assert costs[0] == costs[1]
+    # no cache folder: nothing kept, the same route
+    _, res, _ = qgis_run(qgis, "rd_route", OUTPUT=tmp_path / "plain.gpkg",
+                         **{**params, "CACHE": ""})  # fmt: skip
+    assert res["results"]["TRAVEL_COST"] == costs[0]
+    assert len(list(cache.glob("network-*.npz"))) == 1
+
+
 def test_sampled_obstacle_layer_feeds_rd_route(qgis, tmp_path, streets, agu_window):
     obstacles = tmp_path / "agu_obstacles.gpkg"
     qgis_run(qgis, "sample_obstacles", INPUT=agu_window, PATTERN="uniform", N_TRUE=12, N_FALSE=12,

@@ -325,3 +325,81 @@ def test_process_pool_is_reused_across_run_sweep_calls(small, tmp_path):
     pd.testing.assert_frame_equal(rows(tmp_path / "b"), ref)
     with pytest.raises(InvalidParameterError, match="processes backend"):
         run_sweep(path, tmp_path / "c", backend="serial", executor=object())
+
+
+REAL = """
+name = "agu-uniform"
+pattern = "uniform"
+composition = "mixed"
+mode = "independent"
+replications = 3
+seed = 5
+[grid]
+n_true = [4, 8]
+[parameters]
+n_false = 4
+[obstacles]
+radius = 40.0
+cost = 60.0
+[network]
+kind = "scenario"
+scenario = "aguascalientes"
+"""
+
+
+def test_a_design_on_a_real_network_reads_it_from_the_cache(tmp_path, capsys):
+    from oopgis.experiment import realize, trial_rng
+    from oopgis.experiment.sweep import cell_composition, design_scenario
+    from oopgis.scenarios import load_scenario
+
+    path = tmp_path / "real.toml"
+    path.write_text(REAL)
+    design = load_design(path)
+    cache = tmp_path / "cache"
+    argv = ["sweep", str(path), "--out", str(tmp_path / "p"), "--workers", "2", "--cache",
+            str(cache), "--chunk-size", "2", "--progress", "none", "--json"]  # fmt: skip
+    assert main(argv) == 0
+    err = capsys.readouterr().err  # where the endpoints landed, as oopgis route says it
+    assert "agu-uniform: source: snapped" in err and "target: snapped" in err
+    (entry,) = cache.glob("network-*.npz")  # built once, read back by both workers
+    stamp = entry.stat().st_mtime_ns
+    serial = tmp_path / "s"
+    run_sweep(path, serial, backend="serial", network_cache=cache)
+    assert entry.stat().st_mtime_ns == stamp
+    got = rows(tmp_path / "p")
+    pd.testing.assert_frame_equal(got, rows(serial))
+    # each row is the realization the Python API gives on the scenario's own network
+    sc = design_scenario(design)
+    assert sc.network.n_edges == load_scenario("aguascalientes").scenario.network.n_edges
+    assert sc.radius == 40.0 and sc.cost == 60.0
+    for r in got.itertuples():
+        comp = cell_composition(design, design.cell(r.cell), sc.window)
+        real = realize(sc, comp, trial_rng(5, r.cell, r.rep))
+        assert real.traversal.cost == r.cost and real.field.n_true == r.realised_n_true
+    # --cache on a lattice design is refused, not ignored
+    code = main(["sweep", str(_small_path(tmp_path)), "--out", str(tmp_path / "l"), "--cache",
+                 str(cache)])  # fmt: skip
+    assert code == 2 and "--cache is for designs on a scenario network" in capsys.readouterr().err
+
+
+def _small_path(tmp_path):
+    path = tmp_path / "small.toml"
+    path.write_text(SMALL)
+    return path
+
+
+def test_a_scenario_network_design_is_checked(tmp_path):
+    bad = REAL.replace('scenario = "aguascalientes"', 'scenario = "aguascalientes"\nsize = 9')
+    with pytest.raises(DesignError, match="network.size.*lattice key"):
+        _design_from(bad, tmp_path)
+    no_radius = REAL.replace("radius = 40.0\n", "")
+    with pytest.raises(DesignError, match="obstacles.radius.*needs its own"):
+        _design_from(no_radius, tmp_path)
+    with pytest.raises(DesignError, match="network.scenario.*needs kind"):
+        _design_from(SMALL + '[network]\nscenario = "auburn"\n', tmp_path)
+
+
+def _design_from(text, tmp_path):
+    path = tmp_path / "d.toml"
+    path.write_text(text)
+    return load_design(path)

@@ -55,6 +55,13 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "gives the placements, reps and seed; default: the paper's lattice",
     )
     s.add_argument(
+        "--cache",
+        type=Path,
+        metavar="DIR",
+        help="--scenario: cache the network its file source builds here (as oopgis route "
+        "--cache: keyed by the file's bytes and the build options)",
+    )
+    s.add_argument(
         "--placements",
         metavar="NAME[,NAME...]",
         help="--scenario: the placements of the file to compare, in order (default: its "
@@ -227,9 +234,11 @@ def _setup(args: argparse.Namespace) -> tuple[Any, list[Any], int, int, str, dic
     from ..experiment.compare import load_compare, parse_placement
 
     if args.scenario is None:
-        if args.placements is not None:
-            msg = "--placements names placements of --scenario; give --scenario"
-            raise InvalidParameterError(msg)
+        for option, value in (("--placements", args.placements), ("--cache", args.cache)):
+            if value is not None:
+                msg = f"{option} is an option of --scenario (the paper's lattice is built in "
+                msg += "milliseconds and has no placements of its own); give --scenario"
+                raise InvalidParameterError(msg)
         from ..scenarios import paper_scenario
 
         scenario = paper_scenario()
@@ -237,7 +246,7 @@ def _setup(args: argparse.Namespace) -> tuple[Any, list[Any], int, int, str, dic
         file_reps, file_seed, name = None, 0, "paper-lattice"
         reference: dict[str, Any] = {}
     else:
-        spec = load_compare(args.scenario)
+        spec = load_compare(args.scenario, network_cache=args.cache)
         for role, snap in zip(("source", "target"), spec.case.snaps, strict=True):
             sys.stderr.write(f"oopgis: {snap.describe(role)}\n")  # where each endpoint landed
         scenario = spec.case.scenario

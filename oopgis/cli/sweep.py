@@ -69,6 +69,13 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     )
     sw.add_argument("--chunk-size", type=int, help="trials per chunk (default: up to 1000)")
     sw.add_argument(
+        "--cache",
+        type=Path,
+        metavar="DIR",
+        help="designs on a scenario network built from a file: keep the built network here "
+        "(as oopgis route --cache), so every worker reads it back instead of building it",
+    )
+    sw.add_argument(
         "--dry-run",
         action="store_true",
         help="print the trial count and an estimated time from a short calibration; no output",
@@ -114,9 +121,16 @@ def run(args: argparse.Namespace) -> int:
         msg = f"design {twice[0]!r} is given twice; each design runs once into OUT/<name>"
         raise InvalidParameterError(msg)
     several = len(designs) > 1
+    if args.cache is not None and not any(_on_scenario(d) for d in designs):
+        msg = "--cache is for designs on a scenario network (network.kind = 'scenario'); "
+        msg += "a lattice is built in milliseconds"
+        raise InvalidParameterError(msg)
     if several and args.out is not None and args.out.exists() and not args.out.is_dir():
         msg = f"--out {str(args.out)!r} is a file; several designs need a folder"
         raise InvalidParameterError(msg)
+    for design in designs:
+        if _on_scenario(design):
+            _report_snaps(design, args)
     if args.dry_run:
         workers = 1 if backend == "serial" else (args.workers or os.cpu_count() or 1)
         for design in designs:
@@ -168,11 +182,30 @@ def _check_options(args: argparse.Namespace) -> str:
     return backend
 
 
+def _on_scenario(design: Any) -> bool:
+    return design.network.get("kind") == "scenario"
+
+
+def _cache(design: Any, args: argparse.Namespace) -> Path | None:
+    """``--cache`` for a design on a scenario network (a lattice takes none)."""
+    return args.cache if _on_scenario(design) else None
+
+
+def _report_snaps(design: Any, args: argparse.Namespace) -> None:
+    """Say where a scenario network's endpoints landed (stderr), as ``oopgis route`` does."""
+    from ..scenarios import load_scenario
+
+    case = load_scenario(design.network["scenario"], network_cache=args.cache)
+    for role, snap in zip(("source", "target"), case.snaps, strict=True):
+        sys.stderr.write(f"oopgis: {design.name}: {snap.describe(role)}\n")
+
+
 def _dry_run(design: Any, args: argparse.Namespace, workers: int, out: Path | None) -> None:
     """Print the trial count and the estimated time."""
     from ..experiment import estimate_sweep
 
-    est = estimate_sweep(design, workers=workers, out=out, chunk_size=args.chunk_size)
+    est = estimate_sweep(design, workers=workers, out=out, chunk_size=args.chunk_size,
+                         network_cache=_cache(design, args))  # fmt: skip
     if args.json:
         print(json.dumps(est))
         return
@@ -206,6 +239,7 @@ def _run(
             chunk_size=args.chunk_size,
             progress=progress,
             executor=executor,
+            network_cache=_cache(design, args),
         )
     except KeyboardInterrupt:
         progress.close()

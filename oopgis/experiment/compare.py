@@ -301,7 +301,12 @@ def unique_labels(placements: Sequence[Placement]) -> tuple[Placement, ...]:
     return tuple(out)
 
 
-def load_compare(path: str | Path, *, data_dir: str | Path | None = None) -> CompareSpec:
+def load_compare(
+    path: str | Path,
+    *,
+    data_dir: str | Path | None = None,
+    network_cache: str | Path | None = None,
+) -> CompareSpec:
     """Load a compare file (a scenario file with a ``[compare]`` table), by name or path.
 
     A compare file is a scenario file (see :func:`~oopgis.scenarios.load_scenario`; shipped
@@ -314,8 +319,9 @@ def load_compare(path: str | Path, *, data_dir: str | Path | None = None) -> Com
     ----------
     path : str or pathlib.Path
         A shipped scenario's name or a scenario file.
-    data_dir : str or pathlib.Path, optional
-        See :func:`~oopgis.scenarios.load_scenario`.
+    data_dir, network_cache : str or pathlib.Path, optional
+        See :func:`~oopgis.scenarios.load_scenario` (``network_cache``: built networks of
+        file sources are read back from this folder).
 
     Returns
     -------
@@ -326,7 +332,7 @@ def load_compare(path: str | Path, *, data_dir: str | Path | None = None) -> Com
     oopgis.errors.InputFileError
         A bad ``[compare]`` table (unknown keys, an unknown placement, a bad count).
     """
-    case = load_scenario(path, data_dir=data_dir)
+    case = load_scenario(path, data_dir=data_dir, network_cache=network_cache)
     table = _compare_table_of(case)
     names = table.get("placements", list(case.placements))
     if not isinstance(names, list) or not names or not all(isinstance(n, str) for n in names):

@@ -79,7 +79,9 @@ _TOP_KEYS = {
 }
 _OBSTACLE_KEYS = {"radius", "cost", "radii", "costs", "true_beta", "false_beta", "marks"}
 _NETWORK_KEYS = {"kind", "size", "spacing", "source", "target", "window", "penalty_factor",
-                 "penalty_mode", "disambiguate_at"}  # fmt: skip
+                 "penalty_mode", "disambiguate_at", "scenario"}  # fmt: skip
+#: Keys of the lattice only (a scenario network has its own endpoints and window).
+_LATTICE_KEYS = ("size", "spacing", "source", "target", "window")
 #: RD options of the network table, their values and defaults (dropped when default, so a
 #: design spelling out a default keeps the fingerprint of one that leaves it out).
 RD_OPTIONS = {"penalty_mode": (tuple(PENALTY_MODES), "edge"),
@@ -190,11 +192,16 @@ class Design:
     obstacles : Obstacles
         Radii, costs and sensor marks.
     network : dict
-        ``kind = "lattice"`` (the default and, so far, the only kind) and
+        ``kind = "lattice"`` (the default) and
         :func:`~oopgis.sources.lattice.paper_scenario` keywords: ``size``, ``spacing``,
-        ``source``, ``target``, ``window``, ``penalty_factor``; and the RD options
-        ``penalty_mode`` and ``disambiguate_at`` (:func:`~oopgis.policies.reset_disambiguation`;
-        dropped when they have their default value).
+        ``source``, ``target``, ``window``, ``penalty_factor``; or ``kind = "scenario"`` and
+        ``scenario``, a case-study scenario by name (``oopgis scenarios``) or file
+        (:func:`~oopgis.scenarios.load_scenario`): its network, endpoints and window (and its
+        penalty factor unless ``penalty_factor`` is given), the obstacles and sensor being the
+        design's (``radius`` and ``cost`` must then be given: the defaults are the lattice's).
+        Both take the RD options ``penalty_mode`` and ``disambiguate_at``
+        (:func:`~oopgis.policies.reset_disambiguation`; dropped when they have their default
+        value).
     policy : str
         Traversal policy (default ``"rd"``).
     name, description : str
@@ -260,6 +267,7 @@ class Design:
         if not isinstance(obs, Mapping):
             raise _fail("obstacles", "must be a table")
         _unknown("obstacles", obs, _OBSTACLE_KEYS)
+        _check_scenario_obstacles(data, obs)
         kw = {k: data[k] for k in data if k != "obstacles"}
         ob_kw: dict[str, Any] = {
             k: (tuple(v) if isinstance(v, list) else v) for k, v in obs.items()
@@ -575,16 +583,48 @@ def _check_radii(
     return out_radii, out_costs
 
 
+def _check_scenario_obstacles(data: Mapping, obs: Mapping) -> None:
+    """Refuse a design on a scenario network without its own radius and cost."""
+    net = data.get("network", {})
+    if not isinstance(net, Mapping) or net.get("kind") != "scenario":
+        return
+    given: set = set()
+    for table in ("grid", "parameters"):
+        if isinstance(data.get(table), Mapping):
+            given |= set(data[table])
+    for key, set_key in (("radius", "radii"), ("cost", "costs")):
+        if key not in obs and set_key not in obs and key not in given:
+            lattice = getattr(Obstacles, key)
+            what = f"a scenario network needs its own (the default {lattice:g} is the lattice's)"
+            raise _fail(f"obstacles.{key}", what)
+
+
+def _check_kind(net: dict) -> str:
+    """Return the network's kind, refusing keys of the other kind."""
+    kind = net.get("kind", "lattice")
+    if kind not in ("lattice", "scenario"):
+        raise _fail("network.kind", f"must be 'lattice' or 'scenario', got {kind!r}")
+    if kind == "lattice":
+        if "scenario" in net:
+            raise _fail("network.scenario", "needs kind = 'scenario'")
+        return kind
+    name = net.get("scenario")
+    if not isinstance(name, str) or not name.strip():
+        raise _fail("network.scenario", "must name a scenario (oopgis scenarios) or a file")
+    for key in _LATTICE_KEYS:
+        if key in net:
+            raise _fail(f"network.{key}", "is a lattice key; a scenario network has the "
+                        "endpoints and window of its scenario")  # fmt: skip
+    return kind
+
+
 def _check_network(net: Any) -> dict:
     """Check the network table (a lattice and its keywords); return it normalised."""
     if not isinstance(net, Mapping):
         raise _fail("network", "must be a table")
     _unknown("network", net, _NETWORK_KEYS)
     net = dict(net)
-    kind = net.get("kind", "lattice")
-    if kind != "lattice":
-        raise _fail("network.kind", f"only 'lattice' is supported by sweeps so far, got {kind!r}")
-    net["kind"] = "lattice"
+    net["kind"] = _check_kind(net)
     for key, n in (("source", 2), ("target", 2), ("window", 4)):
         if key in net:
             v = net[key]

@@ -72,13 +72,32 @@ def default_chunk_size(design: Design) -> int:
     return min(DEFAULT_CHUNK, max(10, -(-design.n_trials // 16)))
 
 
-def design_scenario(design: Design) -> Scenario:
-    """Return the lattice scenario of a design (:func:`~oopgis.scenarios.paper_scenario`)."""
-    from ..scenarios import paper_scenario
+def design_scenario(design: Design, *, network_cache: str | os.PathLike | None = None) -> Scenario:
+    """Return the scenario of a design: its lattice, or the network of its scenario file.
+
+    A lattice is :func:`~oopgis.scenarios.paper_scenario` with the design's keywords; a
+    ``kind = "scenario"`` network is :func:`~oopgis.scenarios.load_scenario`'s (network,
+    endpoints, window, penalty factor unless the design gives one) with the design's radius,
+    cost and sensor. ``network_cache`` is the folder of built networks for a file-based
+    scenario (:func:`~oopgis.scenarios.load_network`); the lattice needs none.
+    """
+    import dataclasses
+
+    from ..scenarios import load_scenario, paper_scenario
 
     ob = design.obstacles
-    kw = {k: v for k, v in design.network.items() if k != "kind" and k not in RD_OPTIONS}
     sensor = SensorModel(true_beta=ob.true_beta, false_beta=ob.false_beta)
+    net = design.network
+    if net.get("kind") == "scenario":
+        sc = load_scenario(net["scenario"], network_cache=network_cache).scenario
+        factor = net.get("penalty_factor", sc.penalty_factor)
+        return dataclasses.replace(
+            sc, radius=ob.radius, cost=ob.cost, sensor=sensor, penalty_factor=factor
+        )
+    if network_cache is not None:
+        msg = "a network cache is for scenario networks built from files; a lattice needs none"
+        raise InvalidParameterError(msg)
+    kw = {k: v for k, v in net.items() if k != "kind" and k not in RD_OPTIONS}
     return paper_scenario(radius=ob.radius, cost=ob.cost, sensor=sensor, **kw)
 
 
@@ -131,11 +150,11 @@ def _schema(design: Design):
 class TrialRunner:
     """A design, its scenario and per-cell compositions, ready to run trials (one per process)."""
 
-    def __init__(self, design: Design) -> None:
+    def __init__(self, design: Design, *, network_cache: str | os.PathLike | None = None) -> None:
         from ..obstacles import RadiusSet
 
         self.design = design
-        self.scenario = design_scenario(design)
+        self.scenario = design_scenario(design, network_cache=network_cache)
         ob = design.obstacles
         # the design's validation pairs radii with costs; RadiusSet refuses a lone list
         self.radius_set = RadiusSet(ob.radii, ob.costs or ()) if ob.radii is not None else None
@@ -222,19 +241,19 @@ def _quiet_hard_core() -> Iterator[None]:
 _WORKER: dict = {}
 
 
-def _worker_runner(design_data: dict) -> TrialRunner:
+def _worker_runner(design_data: dict, network_cache: str | None = None) -> TrialRunner:
     """Return this process's runner for a design, built and warmed once per process."""
-    key = json.dumps(design_data, sort_keys=True)
+    key = json.dumps([design_data, network_cache], sort_keys=True)
     runner = _WORKER.get(key)
     if runner is None:
         _WORKER.clear()
-        runner = TrialRunner(Design.from_dict(design_data))
+        runner = TrialRunner(Design.from_dict(design_data), network_cache=network_cache)
         runner.warm()
         _WORKER[key] = runner
     return runner
 
 
-def _init_worker(design_data: dict | None) -> None:
+def _init_worker(design_data: dict | None, network_cache: str | None = None) -> None:
     """Process-pool initializer: build and warm the runner before the first chunk arrives.
 
     A shared pool (:func:`process_pool`) passes None: each design's runner is built by its
@@ -245,12 +264,13 @@ def _init_worker(design_data: dict | None) -> None:
     # Ctrl-C goes to the whole process group; the parent handles it and stops the pool
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     if design_data is not None:
-        _worker_runner(design_data)
+        _worker_runner(design_data, network_cache)
 
 
-def run_chunk(design_data: dict, chunk: int, start: int, stop: int):
+def run_chunk(design_data: dict, chunk: int, start: int, stop: int,
+              network_cache: str | None = None):  # fmt: skip
     """Worker entry point: ``(chunk, rows of trials [start, stop))`` as a pyarrow Table."""
-    return chunk, _worker_runner(design_data).run(start, stop)
+    return chunk, _worker_runner(design_data, network_cache).run(start, stop)
 
 
 @dataclass(frozen=True)
@@ -313,6 +333,7 @@ def run_sweep(
     chunk_size: int | None = None,
     progress: Callable[[int, int], None] | None = None,
     executor: Any = None,
+    network_cache: str | os.PathLike | None = None,
 ) -> SweepResult:
     """Run (or resume) a Monte Carlo sweep into a Parquet store.
 
@@ -343,6 +364,10 @@ def run_sweep(
         open for the next sweep: its workers load the compiled kernels once for a whole study
         instead of once per design. ``workers`` is then the pool's size. Without it a pool is
         started and shut down here (and restarted if a worker dies).
+    network_cache : str or os.PathLike, optional
+        Folder of built networks for a design whose network is a file-based scenario: the
+        first process to need the network builds and stores it, the others (every worker)
+        read it back (:func:`~oopgis.scenarios.load_network`). Refused for a lattice.
 
     Returns
     -------
@@ -357,7 +382,8 @@ def run_sweep(
             msg = f"an executor runs the processes backend, not {backend!r}"
             raise InvalidParameterError(msg)
         n_workers = getattr(executor, "_max_workers", None) or os.cpu_count() or 1
-    check_design(design)  # the network part and cell 0 too, before anything is written
+    cache = None if network_cache is None else str(Path(network_cache).resolve())
+    check_design(design, network_cache=cache)  # network and cell 0 too, before any write
     if backend == "dask":
         _check_dask(scheduler)
     existing = SweepStore.read_manifest(out) if Path(out).is_dir() else None
@@ -385,7 +411,7 @@ def run_sweep(
     discarded = False
     writing: int | None = None
     try:
-        chunks = _execute(backend, data, store, todo, n_workers, scheduler, executor)
+        chunks = _execute(backend, (data, cache), store, todo, n_workers, scheduler, executor)
         for chunk, table in chunks:
             writing = chunk
             store.write_chunk(chunk, table)
@@ -427,7 +453,7 @@ def _discard(root: Path, *, keep_root: bool) -> None:
         shutil.rmtree(root, ignore_errors=True)
 
 
-def check_design(design: Design) -> None:
+def check_design(design: Design, *, network_cache: str | os.PathLike | None = None) -> None:
     """Build a design's scenario and cell 0's composition, raising what a trial would raise.
 
     Parameters
@@ -440,7 +466,7 @@ def check_design(design: Design) -> None:
     oopgis.errors.OOPGISError
         A network part (size, window, endpoints), obstacle part or pattern the trials refuse.
     """
-    TrialRunner(design).cell(0)
+    TrialRunner(design, network_cache=network_cache).cell(0)
 
 
 def parse_scheduler(address: str) -> tuple[str, int]:
@@ -510,7 +536,7 @@ def _execute(backend, data, store, todo, n_workers, scheduler, executor=None):
     if not todo:
         return
     if backend == "serial":
-        runner = _worker_runner(data)
+        runner = _worker_runner(*data)
         for k in todo:
             yield k, runner.run(*store.chunk_range(k))
     elif executor is not None:
@@ -560,7 +586,7 @@ def _execute_shared(executor, data, store, todo, n_workers):
         while queue or inflight:
             while queue and len(inflight) < 2 * n_workers:
                 k = queue.pop(0)
-                inflight[executor.submit(run_chunk, data, k, *store.chunk_range(k))] = k
+                inflight[executor.submit(run_chunk, data[0], k, *store.chunk_range(k), data[1])] = k
             ready, _ = wait(inflight, return_when=FIRST_COMPLETED)
             for fut in ready:
                 inflight.pop(fut)
@@ -585,7 +611,7 @@ def _execute_processes(data, store, todo, n_workers):
     ctx = mp.get_context("spawn")
     while pending:
         pool = ProcessPoolExecutor(
-            max_workers=n_workers, mp_context=ctx, initializer=_init_worker, initargs=(data,)
+            max_workers=n_workers, mp_context=ctx, initializer=_init_worker, initargs=data
         )
         queue = list(pending)
         inflight: dict = {}
@@ -593,7 +619,7 @@ def _execute_processes(data, store, todo, n_workers):
             while queue or inflight:
                 while queue and len(inflight) < 2 * n_workers:
                     k = queue.pop(0)
-                    inflight[pool.submit(run_chunk, data, k, *store.chunk_range(k))] = k
+                    inflight[pool.submit(run_chunk, data[0], k, *store.chunk_range(k), data[1])] = k
                 ready, _ = wait(inflight, return_when=FIRST_COMPLETED)
                 for fut in ready:
                     k = inflight.pop(fut)
@@ -634,19 +660,21 @@ def _execute_dask(data, store, todo, n_workers, scheduler):
         msg = f"cannot connect to the Dask scheduler {scheduler or '(local)'}: {exc}"
         raise InvalidParameterError(msg) from None
     try:
-        client.run(_worker_runner, data)  # warm every current worker once
+        client.run(_worker_runner, *data)  # warm every current worker once
         slots = max(1, sum(client.nthreads().values()))
         queue = list(todo)
         ac = as_completed()
         for _ in range(min(len(queue), 2 * slots)):
             k = queue.pop(0)
-            ac.add(client.submit(run_chunk, data, k, *store.chunk_range(k), pure=False))
+            ac.add(client.submit(run_chunk, data[0], k, *store.chunk_range(k), data[1], pure=False))
         for fut in ac:
             chunk, table = fut.result()
             fut.release()
             if queue:
                 k = queue.pop(0)
-                ac.add(client.submit(run_chunk, data, k, *store.chunk_range(k), pure=False))
+                ac.add(
+                    client.submit(run_chunk, data[0], k, *store.chunk_range(k), data[1], pure=False)
+                )
             yield chunk, table
     finally:
         client.close()
@@ -748,6 +776,7 @@ def estimate_sweep(
     chunk_size: int | None = None,
     calibration_trials: int = 24,
     budget_seconds: float = 10.0,
+    network_cache: str | os.PathLike | None = None,
 ) -> dict:
     """Trial count and an estimated wall time from a short calibration (``--dry-run``).
 
@@ -756,7 +785,7 @@ def estimate_sweep(
     still missing in ``out``, divided over ``workers`` at the measured 2-process efficiency.
     ``chunk_size`` is the one the run would use (default :func:`default_chunk_size`; a started
     ``out`` keeps its own, and a different one is refused as the run would refuse it).
-    Nothing is written.
+    Nothing is written but, for a scenario network, its entry in ``network_cache``.
     """
     import time as _time
 
@@ -771,7 +800,7 @@ def estimate_sweep(
             SweepStore._check_same(store.root, manifest, design, asked)
             chunk = manifest["chunk_size"]
             done = sum(b - a for a, b in map(store.chunk_range, store.done()))
-    runner = TrialRunner(design)
+    runner = TrialRunner(design, network_cache=network_cache)
     runner.warm()
     k = max(1, min(int(calibration_trials), design.n_cells))
     cells = np.unique(np.linspace(0, design.n_cells - 1, k).round().astype(int))

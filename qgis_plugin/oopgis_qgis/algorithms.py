@@ -10,6 +10,7 @@ and copies the layers it wrote into its feature sinks, styled. The pattern choic
 per-pattern parameters come from the generated registry mirror (:mod:`.registry`).
 """
 
+import hashlib
 import math
 import os
 import shutil
@@ -18,6 +19,7 @@ from pathlib import Path
 
 from qgis.core import (
     Qgis,
+    QgsApplication,
     QgsCoordinateReferenceSystem,
     QgsFeature,
     QgsFeatureSink,
@@ -35,6 +37,7 @@ from qgis.core import (
     QgsProcessingParameterFeatureSink,
     QgsProcessingParameterFeatureSource,
     QgsProcessingParameterField,
+    QgsProcessingParameterFile,
     QgsProcessingParameterFileDestination,
     QgsProcessingParameterNumber,
     QgsProcessingParameterPoint,
@@ -76,6 +79,7 @@ OPTIONAL = _enum(
 NO_GEOMETRY = _enum("WkbType.NoGeometry", QgsWkbTypes, "NoGeometry")
 FAST_INSERT = getattr(QgsFeatureSink, "Flag", QgsFeatureSink).FastInsert
 METERS = _enum("DistanceUnit.Meters", QgsUnitTypes, "DistanceMeters")
+FOLDER = _enum("ProcessingFileParameterBehavior.Folder", QgsProcessingParameterFile, "Folder")
 if Qgis.QGIS_VERSION_INT >= 33800:  # QgsField takes QMetaType types from QGIS 3.38 on
     STRING, REAL = QMetaType.Type.QString, QMetaType.Type.Double
 else:
@@ -114,6 +118,22 @@ def _help(summary, parameters, example):
     """Return a help text in QGIS's manner: a summary, the parameters, an example."""
     items = "".join(f"<li><b>{name}</b>: {text}</li>" for name, text in parameters)
     return f"<p>{summary}</p><h3>{_tr('Parameters')}</h3><ul>{items}</ul><p>{example}</p>"
+
+
+def _keep_input(path, folder):
+    """Move the written input ``path`` into ``folder`` (once); return the kept file's path.
+
+    A file already kept for the same digest is reused as it is (its bytes, hence the oopgis
+    cache key of its network, never change); the move goes through a temporary name, so a
+    half-copied file is never taken for a kept one.
+    """
+    kept = os.path.join(folder, os.path.basename(path))
+    if not os.path.isfile(kept):
+        os.makedirs(folder, exist_ok=True)
+        partial = f"{kept}.{os.getpid()}.tmp"
+        shutil.copyfile(path, partial)
+        os.replace(partial, kept)
+    return kept
 
 
 class _OopgisAlgorithm(QgsProcessingAlgorithm):
@@ -567,6 +587,7 @@ class _RouteInputs(_OopgisAlgorithm):
             "PASSABLE", self.tr("Passable raster values (comma-separated)"), "", optional=True
         )
         self._finish(p, self.tr("Raster cell values that can be crossed, e.g. 0."))
+        self._cache_parameter()
 
     def _field(self, key, label, kind):
         """Add an optional, advanced field parameter of ``INPUT``."""
@@ -643,19 +664,41 @@ class _RouteInputs(_OopgisAlgorithm):
         return args
 
     def _network_args(self, parameters, context, feedback, tmp):
-        """Return ``(--lines ... or --raster ..., the network's CRS or None)``."""
+        """Return ``(--lines ... or --raster ..., the network's CRS or None)``.
+
+        With a cache folder the lines are kept under ``CACHE/inputs/<digest of the written
+        features>/``: the same lines and fields give the very same file, whose built network
+        ``oopgis --cache`` then reads back instead of noding the lines again.
+        """
+        cache = self.parameterAsString(parameters, "CACHE", context).strip()
         if not _is_set(parameters, "INPUT", self):
-            return self._raster_args(parameters, context), None
+            args = self._raster_args(parameters, context)
+            return ([*args, f"--cache={cache}"] if cache else args), None
         extra, args = self._derived_fields(parameters, context)
+        hasher = hashlib.sha256() if cache else None
         path, layer, count, crs = layers.write_source(
-            self, parameters, "INPUT", context, feedback, tmp, "network", extra
+            self, parameters, "INPUT", context, feedback, tmp, "network", extra, hasher
         )
         feedback.pushInfo(self.tr("Network: {0} lines").format(count))
+        if cache:
+            path = _keep_input(path, os.path.join(cache, "inputs", hasher.hexdigest()[:32]))
+            args.append(f"--cache={cache}")
         args = [f"--lines={path}", f"--lines-layer={layer}", *args]
         if _is_set(parameters, "COST_FIELD", self):
             field = self.parameterAsString(parameters, "COST_FIELD", context)
             args.append(f"--cost-field={field}")
         return args, crs
+
+    def _cache_parameter(self):
+        """Add ``CACHE``: the folder of built networks (default in the QGIS profile)."""
+        default = os.path.join(QgsApplication.qgisSettingsDirPath(), "oopgis", "network-cache")
+        p = QgsProcessingParameterFile(
+            "CACHE", self.tr("Network cache folder"), FOLDER, defaultValue=default, optional=True
+        )
+        text = self.tr("Networks built from the lines (or the raster) are kept here and read "
+                       "back while the lines, their fields and the network options are "
+                       "unchanged; empty: build afresh every run.")  # fmt: skip
+        self._finish(p, text, True)
 
     def _derived_fields(self, parameters, context):
         """Return the one-way and speed fields added to the network, and their options.

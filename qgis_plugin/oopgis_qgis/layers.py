@@ -27,7 +27,8 @@ from qgis.core import (
 STYLES = Path(__file__).with_name("styles")
 
 
-def write_source(alg, parameters, name, context, feedback, folder, layer, extra=None):
+def write_source(alg, parameters, name, context, feedback, folder, layer, extra=None,
+                 hasher=None):  # fmt: skip
     """Write feature source ``name`` to ``folder/<layer>/<input layer name>.gpkg``, layer ``layer``.
 
     Parameters
@@ -45,6 +46,9 @@ def write_source(alg, parameters, name, context, feedback, folder, layer, extra=
     extra : tuple, optional
         ``(fields, values)``: fields appended to the source's, and a function of a source
         feature returning their values.
+    hasher : hashlib hash, optional
+        Updated with what is written (layer name, CRS, fields, each feature's geometry WKB
+        and values), so equal content gives an equal digest whatever the file's bytes.
 
     Returns
     -------
@@ -76,6 +80,10 @@ def write_source(alg, parameters, name, context, feedback, folder, layer, extra=
     writer = QgsVectorFileWriter.create(
         path, fields, source.wkbType(), source.sourceCrs(), context.transformContext(), options
     )
+    if hasher is not None:
+        head = [layer, stem, source.sourceCrs().toWkt(), int(source.wkbType())]
+        head += [(f.name(), f.typeName()) for f in fields]
+        hasher.update(repr(head).encode())
     if writer.hasError() != QgsVectorFileWriter.NoError:
         raise QgsProcessingException(
             alg.tr("Could not write {0} for oopgis: {1}").format(name, writer.errorMessage())
@@ -95,6 +103,9 @@ def write_source(alg, parameters, name, context, feedback, folder, layer, extra=
             row += values(feature)
         out.setAttributes(row)
         writer.addFeature(out)
+        if hasher is not None:
+            hasher.update(bytes(feature.geometry().asWkb()))
+            hasher.update(repr(row).encode())
         count += 1
     del writer
     if skipped:
