@@ -424,8 +424,8 @@ class SensorModel:
         bounds = (0, k) if len(cuts) == 0 else (0, int(cuts[0]) + 1, k)
         out = np.empty(k)
         for lo, hi in zip(bounds[:-1], bounds[1:], strict=False):
-            a, b = self.true_beta if truth[lo] else self.false_beta
-            out[lo:hi] = rng.beta(a, b, size=hi - lo)
+            ab = self.true_beta if truth[lo] else self.false_beta
+            out[lo:hi] = rng.beta(ab[0], ab[1], size=hi - lo)
         return out
 
 

@@ -230,3 +230,20 @@ def test_bad_inputs_exit_2_with_one_line(tmp_path, tiny_sweep, capsys):
     assert not (tmp_path / "r").exists()
     with pytest.raises(AnalysisError):
         build_report([], tmp_path / "r")
+
+
+def test_ecdf_axis_is_cut_under_a_long_tail_and_says_so():
+    from oopgis.analysis.figures import ecdfs
+
+    rng = np.random.default_rng(0)
+    body = {"a": rng.normal(100, 5, 5000), "b": rng.normal(104, 6, 5000)}
+    tail = {**body, "c": np.r_[rng.normal(102, 5, 4990), np.full(10, 600.0)]}
+    fig = ecdfs(tail)
+    ax = fig.axes[0]
+    q = np.quantile(np.concatenate(list(tail.values())), 0.999)
+    assert ax.get_xlim()[1] < 200 and ax.get_xlim()[1] == pytest.approx(q, rel=0.05)
+    beyond = int((np.concatenate(list(tail.values())) > q).sum())  # the 10 far ones and a few
+    assert 10 <= beyond <= 16 and f"{beyond} of 15000 beyond, up to 600" in ax.get_xlabel()
+    plain = ecdfs(body).axes[0]  # no long tail: the whole range, no note
+    assert plain.get_xlabel() == "traversal cost C"
+    assert plain.get_xlim()[1] > max(x.max() for x in body.values())

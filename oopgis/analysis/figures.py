@@ -218,6 +218,30 @@ def importance(
     return fig
 
 
+#: Pooled quantile the ECDF axis is cut at when a few far values would squeeze the curves.
+ECDF_AXIS_QUANTILE = 0.999
+
+
+def _tail_cut(ax, samples: Mapping[str, np.ndarray]) -> str:
+    """Cut the x axis at the pooled :data:`ECDF_AXIS_QUANTILE` under a long tail; say so.
+
+    The tail counts as long when the largest value lies beyond the quantile by more than half
+    the quantile's distance from the smallest value. Returns the note for the axis label
+    (empty when the axis is not cut).
+    """
+    pooled = np.concatenate([np.asarray(x, dtype=float).ravel() for x in samples.values()])
+    pooled = pooled[np.isfinite(pooled)]
+    lo, hi = float(pooled.min()), float(pooled.max())
+    q = float(np.quantile(pooled, ECDF_AXIS_QUANTILE))
+    if not hi - q > 0.5 * (q - lo) > 0:
+        return ""
+    beyond = int((pooled > q).sum())
+    pad = 0.02 * (q - lo)
+    ax.set_xlim(lo - pad, q + pad)
+    return (f"\n(cut at the pooled {100 * ECDF_AXIS_QUANTILE:g} % quantile {q:.4g}; "
+            f"{beyond} of {len(pooled)} beyond, up to {hi:.4g})")  # fmt: skip
+
+
 def ecdfs(
     samples: Mapping[str, np.ndarray], *, alpha: float = 0.05, xlabel: str = "traversal cost C"
 ) -> Figure:
@@ -251,7 +275,7 @@ def ecdfs(
         ax.step(v, f, where="post", color=color, lw=1.3, label=f"{name} (n = {len(x)})")
         ax.fill_between(v, np.clip(f - eps, 0, 1), np.clip(f + eps, 0, 1), step="post",
                         color=color, alpha=0.15, lw=0)  # fmt: skip
-    ax.set_xlabel(xlabel)
+    ax.set_xlabel(xlabel + _tail_cut(ax, samples))
     ax.set_ylabel("empirical CDF")
     ax.set_title(f"ECDFs with {100 * (1 - alpha):.0f} % DKW bands", fontsize=10)
     ax.legend(fontsize=7, loc="lower right")

@@ -89,7 +89,8 @@ def design_scenario(design: Design, *, network_cache: str | os.PathLike | None =
     sensor = SensorModel(true_beta=ob.true_beta, false_beta=ob.false_beta)
     net = design.network
     if net.get("kind") == "scenario":
-        sc = load_scenario(net["scenario"], network_cache=network_cache).scenario
+        cache = None if network_cache is None else Path(network_cache)
+        sc = load_scenario(net["scenario"], network_cache=cache).scenario
         factor = net.get("penalty_factor", sc.penalty_factor)
         return dataclasses.replace(
             sc, radius=ob.radius, cost=ob.cost, sensor=sensor, penalty_factor=factor
