@@ -489,7 +489,8 @@ def _pair_buffers(network: Network, size: int) -> tuple[np.ndarray, np.ndarray]:
     bufs = network._cache.get("rd_pairs")
     if bufs is None or len(bufs[0]) < size:
         n = max(size, 2 * len(bufs[0])) if bufs is not None else size
-        bufs = (np.empty(n, np.int64), np.empty(n, np.int64))
+        # edge ids as the search's (4 bytes when they fit), disk ids (< MAX_OBSTACLES) in 4
+        bufs = (np.empty(n, _index_dtype(network)), np.empty(n, np.int32))
         network._cache["rd_pairs"] = bufs
     return bufs
 
