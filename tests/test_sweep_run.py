@@ -403,3 +403,17 @@ def _design_from(text, tmp_path):
     path = tmp_path / "d.toml"
     path.write_text(text)
     return load_design(path)
+
+
+def test_several_designs_are_all_checked_before_the_folder_is_made(small, tmp_path, capsys):
+    path, _ = small
+    bad = tmp_path / "bad.toml"
+    # loads, but its window leaves the lattice: only building the scenario finds out
+    bad.write_text(SMALL.replace('name = "small"', 'name = "bad"')
+                   + "[network]\nwindow = [10, 10, 500, 500]\n")  # fmt: skip
+    out = tmp_path / "never"
+    assert main(["sweep", str(path), str(bad), "--out", str(out), "--progress", "none"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("oopgis: error: ") and err.count("\n") == 1
+    assert "does not lie within" in err
+    assert not out.exists()

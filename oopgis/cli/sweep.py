@@ -139,6 +139,10 @@ def run(args: argparse.Namespace) -> int:
         return 0
     if not several:
         return _run(designs[0], args, backend, args.out)
+    from ..experiment.sweep import check_design
+
+    for design in designs:  # every design's network and cell 0 before the folder is made
+        check_design(design, network_cache=_cache(design, args))
     args.out.mkdir(parents=True, exist_ok=True)  # the folder of the sweeps
     if backend != "processes":
         for design in designs:

@@ -19,7 +19,7 @@ from ..processes import get_pattern
 from ..scenarios import Scenario
 from .design import RD_OPTIONS, Design, load_design
 from .store import SweepStore, now
-from .trials import SUMMARY_OVER, realize, trial_rng, wilson_interval
+from .trials import SUMMARY_OVER, Realization, realize, trial_rng, wilson_interval
 
 __all__ = [
     "BACKENDS",
@@ -180,20 +180,25 @@ class TrialRunner:
         with _quiet_hard_core():
             return self._trial(cell, rep)
 
-    def _trial(self, cell: int, rep: int) -> dict:
+    def realize(self, cell: int, rep: int, *, marks: str | None = None) -> Realization:
+        """Trial ``(cell, rep)``'s field and traversal (``marks``: override the design's)."""
         params, comp = self.cell(cell)
         radius = self.radius_set if self.radius_set is not None else params.get("radius")
-        real = realize(
+        return realize(
             self.scenario,
             comp,
             trial_rng(self.design.seed, cell, rep),
             policy=self.design.policy,
             radius=radius,
             cost=params.get("cost"),
-            marks=self.design.obstacles.marks,
+            marks=self.design.obstacles.marks if marks is None else marks,
             penalty_mode=self._rd["penalty_mode"],
             disambiguate_at=self._rd["disambiguate_at"],
         )
+
+    def _trial(self, cell: int, rep: int) -> dict:
+        params, _ = self.cell(cell)
+        real = self.realize(cell, rep)
         row = {
             "cell": cell,
             "rep": rep,
@@ -576,22 +581,33 @@ def process_pool(workers: int | None = None):
     )
 
 
+def _stream(pool, data, store, queue, n_workers, inflight):
+    """Yield ``(k, (chunk, table))`` as chunks of ``queue`` finish on ``pool``.
+
+    At most two chunks per worker are in flight (``inflight``, the caller's, maps each future
+    to its chunk so the caller can cancel what is left); ``queue`` is consumed.
+    """
+    from concurrent.futures import FIRST_COMPLETED, wait
+
+    while queue or inflight:
+        while queue and len(inflight) < 2 * n_workers:
+            k = queue.pop(0)
+            inflight[pool.submit(run_chunk, data[0], k, *store.chunk_range(k), data[1])] = k
+        ready, _ = wait(inflight, return_when=FIRST_COMPLETED)
+        for fut in ready:
+            k = inflight.pop(fut)
+            yield k, fut.result()
+
+
 def _execute_shared(executor, data, store, todo, n_workers):
     """:func:`_execute_processes` on a pool the caller owns (no restart: it is theirs)."""
-    from concurrent.futures import FIRST_COMPLETED, wait
+    from concurrent.futures import wait
     from concurrent.futures.process import BrokenProcessPool
 
-    queue = list(todo)
     inflight: dict = {}
     try:
-        while queue or inflight:
-            while queue and len(inflight) < 2 * n_workers:
-                k = queue.pop(0)
-                inflight[executor.submit(run_chunk, data[0], k, *store.chunk_range(k), data[1])] = k
-            ready, _ = wait(inflight, return_when=FIRST_COMPLETED)
-            for fut in ready:
-                inflight.pop(fut)
-                yield fut.result()
+        for _, result in _stream(executor, data, store, list(todo), n_workers, inflight):
+            yield result
     except BrokenProcessPool:
         msg = "a worker process died; the finished chunks are saved, rerun to resume"
         raise ExecutionError(msg) from None
@@ -604,7 +620,7 @@ def _execute_shared(executor, data, store, todo, n_workers):
 
 def _execute_processes(data, store, todo, n_workers):
     import multiprocessing as mp
-    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+    from concurrent.futures import ProcessPoolExecutor
     from concurrent.futures.process import BrokenProcessPool
 
     pending = list(todo)
@@ -614,19 +630,10 @@ def _execute_processes(data, store, todo, n_workers):
         pool = ProcessPoolExecutor(
             max_workers=n_workers, mp_context=ctx, initializer=_init_worker, initargs=data
         )
-        queue = list(pending)
-        inflight: dict = {}
         try:
-            while queue or inflight:
-                while queue and len(inflight) < 2 * n_workers:
-                    k = queue.pop(0)
-                    inflight[pool.submit(run_chunk, data[0], k, *store.chunk_range(k), data[1])] = k
-                ready, _ = wait(inflight, return_when=FIRST_COMPLETED)
-                for fut in ready:
-                    k = inflight.pop(fut)
-                    chunk, table = fut.result()
-                    pending.remove(k)
-                    yield chunk, table
+            for k, result in _stream(pool, data, store, list(pending), n_workers, {}):
+                pending.remove(k)
+                yield result
         except BrokenProcessPool:
             # a worker died (killed, out of memory): start a new pool for what is left
             restarts += 1

@@ -18,7 +18,7 @@ from ..errors import HardCoreWarning, InvalidParameterError
 from ..policies import Traversal
 from .design import Design, load_design
 from .sweep import TrialRunner
-from .trials import realize, traverse, trial_rng
+from .trials import traverse
 
 __all__ = [
     "VARIANTS",
@@ -190,25 +190,13 @@ def _rep(
     fields: dict[str, Any] = {}
     out = {}
     for name, runner in runners.items():
-        params, comp = runner.cell(cell)
         marks = runner.design.obstacles.marks
         opts = runner.design.rd_options
         if marks in fields:
             out[name] = traverse(runner.scenario, fields[marks], policy=runner.design.policy,
                                  **opts)  # fmt: skip
             continue
-        radius = runner.radius_set if runner.radius_set is not None else params.get("radius")
-        real = realize(
-            runner.scenario,
-            comp,
-            trial_rng(runner.design.seed, cell, rep),
-            policy=runner.design.policy,
-            radius=radius,
-            cost=params.get("cost"),
-            marks=marks,
-            penalty_mode=opts["penalty_mode"],
-            disambiguate_at=opts["disambiguate_at"],
-        )
+        real = runner.realize(cell, rep)  # the trial its own sweep runs
         fields[marks] = real.field
         out[name] = real.traversal
     field = next(iter(fields.values()))
