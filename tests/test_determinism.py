@@ -15,6 +15,7 @@ import textwrap
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 import oopgis as og
 
@@ -137,3 +138,43 @@ def test_same_summary_in_another_process():
     # the instances are not trivial: some disambiguate, and seeds differ
     assert any(row["rd"]["n_dis"] > 0 for row in here)
     assert len({row["centers"] for row in here}) == len(SEEDS)
+
+
+# -- trial_rng: numpy's SeedSequence, computed compiled -------------------------------------------
+def test_trial_rng_is_numpys_seed_sequence_draw_for_draw():
+    """The compiled seeding gives numpy's own state words and streams (numpy is the oracle)."""
+    from oopgis.experiment.trials import TrialSeed, trial_rng
+
+    meta = np.random.default_rng(20261218)
+    for i in range(600):
+        # small and 64-bit roots; keys from none to five words, some beyond 32 bits
+        seed = int(meta.integers(0, 2**63)) if i % 3 else int(meta.integers(0, 2**20))
+        high = 2**40 if i % 5 == 0 else 10**6
+        key = tuple(int(k) for k in meta.integers(0, high, size=int(meta.integers(0, 6))))
+        ss = np.random.SeedSequence(seed, spawn_key=key)
+        fast = TrialSeed(seed, key)
+        for n_words, dtype in ((4, np.uint64), (7, np.uint32), (1, "u8"), (3, np.dtype("u4"))):
+            assert np.array_equal(
+                fast.generate_state(n_words, dtype), ss.generate_state(n_words, dtype)
+            )
+        want = np.random.default_rng(ss)
+        got = trial_rng(seed, *key)
+        assert np.array_equal(got.random(4), want.random(4))
+        assert np.array_equal(got.beta(6.0, 2.0, size=3), want.beta(6.0, 2.0, size=3))
+    # children are the SeedSequence's, counted as it counts them
+    got, want = (
+        trial_rng(7, 1, 2),
+        np.random.default_rng(np.random.SeedSequence(7, spawn_key=(1, 2))),
+    )
+    for _ in range(2):
+        for a, b in zip(got.spawn(2), want.spawn(2), strict=True):
+            assert np.array_equal(a.random(3), b.random(3))
+    # numpy integers and zero-width keys take numpy's path; bad keys get numpy's error
+    assert (
+        trial_rng(np.int64(5), np.int64(3)).random()
+        == np.random.default_rng(np.random.SeedSequence(5, spawn_key=(3,))).random()
+    )
+    with pytest.raises(ValueError):
+        trial_rng(5, -1)
+    with pytest.raises(ValueError):
+        TrialSeed(5, (1,)).generate_state(2, np.float64)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import functools
+import sys
 import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
@@ -10,6 +11,7 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
+from numba import njit
 
 from ..errors import CRSError, InvalidParameterError
 from ..obstacles import Composition, ObstacleField, RadiusSet, SensorModel, sample_field
@@ -36,12 +38,122 @@ def trial_rng(seed: int, *key: int) -> np.random.Generator:
 
     ``SeedSequence(seed, spawn_key=key)`` is what ``SeedSequence(seed).spawn`` would hand the
     trial, but computed from the key alone, so any trial can be recomputed in isolation, in any
-    order, by any worker.
+    order, by any worker. The Generator is numpy's ``default_rng`` of that SeedSequence, draw
+    for draw; its seed sequence is a :class:`TrialSeed`, which computes the same state words
+    compiled (numpy's own took ≈ 25-40 µs a trial, more than a small trial's Python work).
     """
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         msg = f"seed must be a non-negative integer, got {seed!r}"
         raise InvalidParameterError(msg)
-    return np.random.default_rng(np.random.SeedSequence(int(seed), spawn_key=tuple(key)))
+    if not all(type(k) is int and k >= 0 for k in key):  # numpy's own checks and errors
+        return np.random.default_rng(np.random.SeedSequence(int(seed), spawn_key=tuple(key)))
+    return np.random.Generator(np.random.PCG64(TrialSeed(int(seed), key)))
+
+
+_M32 = np.uint64(0xFFFFFFFF)
+_S16 = np.uint64(16)
+# numpy's SeedSequence constants (numpy/random/bit_generator.pyx, after O'Neill's seed_seq)
+_INIT_A = np.uint64(0x43B0D7E5)
+_MULT_A = np.uint64(0x931E8875)
+_INIT_B = np.uint64(0x8B51F9DD)
+_MULT_B = np.uint64(0x58F38DED)
+_MIX_L = np.uint64(0xCA01F9DD)
+_MIX_R = np.uint64(0x4973F715)
+
+
+@njit(cache=True)
+def _seed_state(entropy, n_words):
+    """Return numpy's ``SeedSequence(...).generate_state(n_words, uint32)`` from its entropy.
+
+    ``entropy`` holds the assembled words (the run's, padded, then the spawn key's); the pool
+    of 4 words is mixed from them. 32-bit arithmetic in uint64 lanes, masked.
+    """
+    h = _INIT_A
+    pool = np.zeros(4, np.uint64)
+    n = len(entropy)
+    for i in range(4):
+        v = entropy[i] if i < n else np.uint64(0)
+        v = (v ^ h) & _M32
+        h = (h * _MULT_A) & _M32
+        v = (v * h) & _M32
+        pool[i] = v ^ (v >> _S16)
+    for src in range(4 + max(n - 4, 0)):
+        for dst in range(4):
+            if src < 4:
+                if src == dst:
+                    continue
+                v = pool[src]
+            else:
+                v = entropy[src]
+            v = (v ^ h) & _M32
+            h = (h * _MULT_A) & _M32
+            v = (v * h) & _M32
+            v ^= v >> _S16
+            r = (_MIX_L * pool[dst] - _MIX_R * v) & _M32
+            pool[dst] = r ^ (r >> _S16)
+    out = np.empty(n_words, np.uint32)
+    h = _INIT_B
+    for i in range(n_words):
+        v = (pool[i % 4] ^ h) & _M32
+        h = (h * _MULT_B) & _M32
+        v = (v * h) & _M32
+        out[i] = v ^ (v >> _S16)
+    return out
+
+
+def _words(v: int) -> list[int]:
+    """``v`` as little-endian 32-bit words (numpy's ``_coerce_to_uint32_array``; 0 is [0])."""
+    if v < 0:
+        msg = f"expected a non-negative integer, got {v}"
+        raise ValueError(msg)
+    if v < 1 << 32:
+        return [v]
+    out = []
+    while v:
+        out.append(v & 0xFFFFFFFF)
+        v >>= 32
+    return out
+
+
+class TrialSeed(np.random.bit_generator.ISpawnableSeedSequence):
+    """numpy's ``SeedSequence(entropy, spawn_key=key)``, its state words computed compiled.
+
+    ``generate_state`` returns exactly the SeedSequence's words (checked against numpy in the
+    tests); ``spawn`` is the real SeedSequence's, made on first use.
+    """
+
+    __slots__ = ("_entropy_words", "_real", "entropy", "spawn_key")
+    pool_size = 4
+
+    def __init__(self, entropy: int, spawn_key: tuple[int, ...] = ()) -> None:
+        self.entropy = int(entropy)
+        self.spawn_key = tuple([int(k) for k in spawn_key])
+        words = _words(self.entropy)
+        if self.spawn_key:
+            words += [0] * (self.pool_size - len(words))  # the run's words pad the pool
+            for k in self.spawn_key:
+                words += _words(k)
+        self._entropy_words = np.array(words, dtype=np.uint64)
+        self._real: np.random.SeedSequence | None = None
+
+    def generate_state(self, n_words: int, dtype: Any = np.uint32) -> np.ndarray:
+        """Return ``n_words`` words of state, as ``SeedSequence.generate_state`` does."""
+        dt = dtype if dtype is np.uint64 or dtype is np.uint32 else np.dtype(dtype)
+        if dt == np.uint32:
+            return _seed_state(self._entropy_words, int(n_words))
+        if dt == np.uint64:
+            out = _seed_state(self._entropy_words, 2 * int(n_words))
+            if sys.byteorder == "big":
+                out = out.byteswap()
+            return out.view(np.uint64)
+        msg = "only support uint32 or uint64"
+        raise ValueError(msg)
+
+    def spawn(self, n_children: int) -> list[np.random.SeedSequence]:
+        """Spawn child sequences, as the SeedSequence does (it counts its children)."""
+        if self._real is None:
+            self._real = np.random.SeedSequence(self.entropy, spawn_key=self.spawn_key)
+        return self._real.spawn(n_children)
 
 
 @dataclass(frozen=True)
