@@ -47,7 +47,8 @@ def trial_rng(seed: int, *key: int) -> np.random.Generator:
         raise InvalidParameterError(msg)
     if not all(type(k) is int and k >= 0 for k in key):  # numpy's own checks and errors
         return np.random.default_rng(np.random.SeedSequence(int(seed), spawn_key=tuple(key)))
-    return np.random.Generator(np.random.PCG64(TrialSeed(int(seed), key)))
+    # PCG64 takes any ISeedSequence (numpy's stubs name only SeedSequence)
+    return np.random.Generator(np.random.PCG64(TrialSeed(int(seed), key)))  # type: ignore[arg-type]
 
 
 _M32 = np.uint64(0xFFFFFFFF)
