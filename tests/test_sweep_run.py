@@ -326,6 +326,56 @@ def test_process_pool_is_reused_across_run_sweep_calls(small, tmp_path):
     with pytest.raises(InvalidParameterError, match="processes backend"):
         run_sweep(path, tmp_path / "c", backend="serial", executor=object())
 
+    assert pool.workers == 2
+
+
+ORPHAN = """
+import time
+from oopgis.experiment import process_pool
+
+if __name__ == "__main__":
+    pool = process_pool(2)
+    list(pool.map(abs, [1, 2, 3, 4]))  # the workers are up
+    print(" ".join(str(p) for p in pool._processes), flush=True)
+    time.sleep(600)
+"""
+
+
+def test_pool_workers_exit_when_their_parent_is_killed(tmp_path):
+    """A killed sweep leaves no worker behind (they watch their parent's pid)."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    script = tmp_path / "orphan.py"
+    script.write_text(ORPHAN)
+    proc = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, text=True)
+    try:
+        pids = [int(p) for p in proc.stdout.readline().split()]
+        assert len(pids) == 2
+        proc.send_signal(signal.SIGKILL)  # no shutdown, no cleanup: the workers are orphaned
+        proc.wait(timeout=30)
+        deadline = time.monotonic() + 20
+        alive = pids
+        while alive and time.monotonic() < deadline:
+            time.sleep(0.2)
+            alive = [p for p in pids if _alive(p)]
+        assert not alive, f"workers {alive} outlived their parent"
+    finally:
+        proc.kill()
+        proc.wait()
+        proc.stdout.close()
+
+
+def _alive(pid: int) -> bool:
+    """Whether ``pid`` runs (a zombie, reaped by init soon, counts as gone)."""
+    try:
+        with open(f"/proc/{pid}/stat") as fh:
+            return fh.read().split(")")[-1].split()[0] != "Z"
+    except FileNotFoundError:
+        return False
+
 
 REAL = """
 name = "agu-uniform"

@@ -13,6 +13,7 @@ from .store import SweepStore
 from .sweep import (
     BACKENDS,
     DEFAULT_CHUNK,
+    SweepPool,
     SweepResult,
     TrialRunner,
     cell_composition,
@@ -44,6 +45,7 @@ __all__ = [
     "Design",
     "Obstacles",
     "Realization",
+    "SweepPool",
     "SweepResult",
     "SweepStore",
     "TrialRunner",

@@ -6,6 +6,7 @@ import contextlib
 import json
 import os
 from collections.abc import Callable, Iterator
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -26,6 +27,7 @@ __all__ = [
     "DASK_CONNECT_TIMEOUT",
     "DEFAULT_CHUNK",
     "SCHEDULER_PROBE_TIMEOUT",
+    "SweepPool",
     "SweepResult",
     "TrialRunner",
     "cell_composition",
@@ -259,18 +261,35 @@ def _worker_runner(design_data: dict, network_cache: str | None = None) -> Trial
     return runner
 
 
-def _init_worker(design_data: dict | None, network_cache: str | None = None) -> None:
+def _init_worker(design_data: dict | None, network_cache: str | None = None,
+                 parent: int | None = None) -> None:  # fmt: skip
     """Process-pool initializer: build and warm the runner before the first chunk arrives.
 
     A shared pool (:func:`process_pool`) passes None: each design's runner is built by its
-    first chunk.
+    first chunk. ``parent`` is the pid of the process that owns the pool: the worker exits
+    when that process is gone (killed, say), instead of lingering as an orphan.
     """
     import signal
 
     # Ctrl-C goes to the whole process group; the parent handles it and stops the pool
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if parent is not None:
+        _watch_parent(parent)
     if design_data is not None:
         _worker_runner(design_data, network_cache)
+
+
+def _watch_parent(parent: int, interval: float = 1.0) -> None:
+    """Exit this process once ``parent`` is no longer its parent (a daemon thread polls)."""
+    import threading
+    import time
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(interval)
+        os._exit(1)  # orphaned: nobody is left to take the rows
+
+    threading.Thread(target=watch, name="oopgis-parent-watch", daemon=True).start()
 
 
 def run_chunk(design_data: dict, chunk: int, start: int, stop: int,
@@ -368,8 +387,9 @@ def run_sweep(
     executor : concurrent.futures.ProcessPoolExecutor, optional
         A pool from :func:`process_pool` to run the chunks on (``processes`` backend), kept
         open for the next sweep: its workers load the compiled kernels once for a whole study
-        instead of once per design. ``workers`` is then the pool's size. Without it a pool is
-        started and shut down here (and restarted if a worker dies).
+        instead of once per design; its size is then the number of workers (for another
+        executor, ``workers``, default all cores, chunks are kept in flight per worker).
+        Without it a pool is started and shut down here (and restarted if a worker dies).
     network_cache : str or os.PathLike, optional
         Folder of built networks for a design whose network is a file-based scenario: the
         first process to need the network builds and stores it, the others (every worker)
@@ -387,7 +407,8 @@ def run_sweep(
         if backend != "processes":
             msg = f"an executor runs the processes backend, not {backend!r}"
             raise InvalidParameterError(msg)
-        n_workers = getattr(executor, "_max_workers", None) or os.cpu_count() or 1
+        # a SweepPool says its size; another executor runs as many chunks as ``workers`` says
+        n_workers = executor.workers if isinstance(executor, SweepPool) else n_workers
     cache = None if network_cache is None else str(Path(network_cache).resolve())
     check_design(design, network_cache=cache)  # network and cell 0 too, before any write
     if backend == "dask":
@@ -553,12 +574,33 @@ def _execute(backend, data, store, todo, n_workers, scheduler, executor=None):
         yield from _execute_dask(data, store, todo, n_workers, scheduler)
 
 
-def process_pool(workers: int | None = None):
+class SweepPool(ProcessPoolExecutor):
+    """The process pool of :func:`process_pool`: a ``ProcessPoolExecutor`` that says its size.
+
+    Attributes
+    ----------
+    workers : int
+        Its worker processes.
+    """
+
+    def __init__(self, workers: int) -> None:
+        import multiprocessing as mp
+
+        super().__init__(
+            max_workers=workers,
+            mp_context=mp.get_context("spawn"),
+            initializer=_init_worker,
+            initargs=(None, None, os.getpid()),
+        )
+        self.workers = workers
+
+
+def process_pool(workers: int | None = None) -> SweepPool:
     """Return a process pool for :func:`run_sweep`'s ``executor``, to share across sweeps.
 
     Its ``workers`` processes (default all cores) are spawned, ignore Ctrl-C (the parent
-    handles it) and keep one design's runner at a time; use it as a context manager so it is
-    shut down at the end.
+    handles it), exit if the parent dies, and keep one design's runner at a time; use it as a
+    context manager so it is shut down at the end.
 
     Parameters
     ----------
@@ -567,18 +609,9 @@ def process_pool(workers: int | None = None):
 
     Returns
     -------
-    concurrent.futures.ProcessPoolExecutor
+    SweepPool
     """
-    import multiprocessing as mp
-    from concurrent.futures import ProcessPoolExecutor
-
-    n_workers = _check_backend("processes", workers, None)
-    return ProcessPoolExecutor(
-        max_workers=n_workers,
-        mp_context=mp.get_context("spawn"),
-        initializer=_init_worker,
-        initargs=(None,),
-    )
+    return SweepPool(_check_backend("processes", workers, None))
 
 
 def _stream(pool, data, store, queue, n_workers, inflight):
@@ -628,8 +661,9 @@ def _execute_processes(data, store, todo, n_workers):
     ctx = mp.get_context("spawn")
     while pending:
         pool = ProcessPoolExecutor(
-            max_workers=n_workers, mp_context=ctx, initializer=_init_worker, initargs=data
-        )
+            max_workers=n_workers, mp_context=ctx, initializer=_init_worker,
+            initargs=(*data, os.getpid()),
+        )  # fmt: skip
         try:
             for k, result in _stream(pool, data, store, list(pending), n_workers, {}):
                 pending.remove(k)

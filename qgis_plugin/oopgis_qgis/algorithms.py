@@ -49,6 +49,7 @@ from qgis.core import (
 )
 from qgis.PyQt.QtCore import QCoreApplication, QMetaType, QVariant
 
+from . import cache as input_cache
 from . import layers, registry, runner
 
 
@@ -118,22 +119,6 @@ def _help(summary, parameters, example):
     """Return a help text in QGIS's manner: a summary, the parameters, an example."""
     items = "".join(f"<li><b>{name}</b>: {text}</li>" for name, text in parameters)
     return f"<p>{summary}</p><h3>{_tr('Parameters')}</h3><ul>{items}</ul><p>{example}</p>"
-
-
-def _keep_input(path, folder):
-    """Move the written input ``path`` into ``folder`` (once); return the kept file's path.
-
-    A file already kept for the same digest is reused as it is (its bytes, hence the oopgis
-    cache key of its network, never change); the move goes through a temporary name, so a
-    half-copied file is never taken for a kept one.
-    """
-    kept = os.path.join(folder, os.path.basename(path))
-    if not os.path.isfile(kept):
-        os.makedirs(folder, exist_ok=True)
-        partial = f"{kept}.{os.getpid()}.tmp"
-        shutil.copyfile(path, partial)
-        os.replace(partial, kept)
-    return kept
 
 
 class _OopgisAlgorithm(QgsProcessingAlgorithm):
@@ -681,7 +666,8 @@ class _RouteInputs(_OopgisAlgorithm):
         )
         feedback.pushInfo(self.tr("Network: {0} lines").format(count))
         if cache:
-            path = _keep_input(path, os.path.join(cache, "inputs", hasher.hexdigest()[:32]))
+            kept = os.path.join(cache, "inputs", hasher.hexdigest()[:32])
+            path = input_cache.keep_input(path, kept)
             args.append(f"--cache={cache}")
         args = [f"--lines={path}", f"--lines-layer={layer}", *args]
         if _is_set(parameters, "COST_FIELD", self):
@@ -697,7 +683,8 @@ class _RouteInputs(_OopgisAlgorithm):
         )
         text = self.tr("Networks built from the lines (or the raster) are kept here and read "
                        "back while the lines, their fields and the network options are "
-                       "unchanged; empty: build afresh every run.")  # fmt: skip
+                       "unchanged (the 16 most recently used inputs are kept); empty: build "
+                       "afresh every run.")  # fmt: skip
         self._finish(p, text, True)
 
     def _derived_fields(self, parameters, context):
