@@ -16,20 +16,21 @@ import time
 KEEP_INPUTS = 16
 #: A kept input used this recently is never removed, whatever the count.
 GRACE_SECONDS = 600.0
+#: The marker file whose modification time says when a kept input was last used.
+USED = ".used"
 
 
 def keep_input(path, folder, *, keep=KEEP_INPUTS):
     """Move the written input ``path`` into ``folder`` (once); return the kept file's path.
 
     A file already kept for the same digest is reused as it is (its bytes, hence the oopgis
-    cache key of its network, never change) and marked used. The copy goes through a
+    cache key of its network, never change); each call marks the input used (the
+    :data:`USED` file beside it). The copy goes through a
     temporary name, removed if the copy fails, so a half-copied file is never taken for a
     kept one. Then the inputs beside ``folder`` are trimmed to the ``keep`` most recently used.
     """
     kept = os.path.join(folder, os.path.basename(path))
-    if os.path.isfile(kept):
-        os.utime(kept)  # used now: the trimming keeps the most recently used
-    else:
+    if not os.path.isfile(kept):
         os.makedirs(folder, exist_ok=True)
         partial = f"{kept}.{os.getpid()}.tmp"
         try:
@@ -39,6 +40,10 @@ def keep_input(path, folder, *, keep=KEEP_INPUTS):
             with contextlib.suppress(OSError):
                 os.unlink(partial)
             raise
+    # used now: a marker beside the kept file (which itself is never touched) dates the use
+    with open(os.path.join(folder, USED), "a"):
+        pass
+    os.utime(os.path.join(folder, USED))
     trim_inputs(os.path.dirname(folder), keep=keep, spare=folder)
     return kept
 
@@ -46,7 +51,8 @@ def keep_input(path, folder, *, keep=KEEP_INPUTS):
 def trim_inputs(inputs, *, keep=KEEP_INPUTS, spare=None, now=None):
     """Remove the kept inputs of ``inputs`` beyond the ``keep`` most recently used.
 
-    An input counts as used when its newest file was last modified; one used within
+    An input's last use is its newest file's modification time (the :data:`USED` marker,
+    or the kept file when a marker is missing); one used within
     :data:`GRACE_SECONDS` of ``now`` (default: the current time) and the folder ``spare`` are
     never removed. Returns the removed folders.
     """
