@@ -40,7 +40,7 @@ def trial_rng(seed: int, *key: int) -> np.random.Generator:
     trial, but computed from the key alone, so any trial can be recomputed in isolation, in any
     order, by any worker. The Generator is numpy's ``default_rng`` of that SeedSequence, draw
     for draw; its seed sequence is a :class:`TrialSeed`, which computes the same state words
-    compiled (numpy's own took ≈ 25-40 µs a trial, more than a small trial's Python work).
+    compiled: 6.4 µs against numpy's 17 µs in one run (``benchmarks/bench_seeding.py``).
     """
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         msg = f"seed must be a non-negative integer, got {seed!r}"
