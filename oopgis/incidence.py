@@ -263,18 +263,49 @@ def _edge_meets(xy, a, b, cx, cy, r2):
 
 
 @njit(cache=True, inline="always")
-def _sure(mid, half2, lo, hi):
-    """Return the integers ``v`` in ``[lo, hi]`` with ``(v − mid)² <= half2`` as ``(first, last)``.
+def _line(xy, cx, cy, r2, o, lo, hi, mid, in2, out2, a0, da, db, eb, de, out_e, out_o, m):
+    """Write the candidates ``v = lo..hi`` of one grid line that meet the disk, ascending.
 
-    ``half2`` carries a safety margin (:func:`lattice_pairs`), so for these ``v`` the exact
-    test is certain to say yes and is skipped; ``first > last`` when there is none.
+    Candidate ``v`` is the edge from node ``a0 + v·da`` to that node ``+ db`` (edge id
+    ``eb + v·de``); on the line it spans ``[v, v + 1]``, and its second end is candidate
+    ``v + 1``'s first end. The point at ``t`` on the line lies at squared distance
+    ``k (t − mid)² + c`` from the centre (spacing units; ``k`` = 1 on rows and columns, 2 on
+    diagonals), so ``in2``/``out2`` are the squared half-chords ``(r² ∓ margin − c) / k`` of
+    :func:`lattice_pairs`: an end within ``√in2`` of ``mid`` is surely inside (a hit), a
+    candidate wholly beyond ``√out2`` surely outside (a miss).
+    Only the candidates in neither band get the exact test; the output is the same.
     """
-    if half2 <= 0.0:
-        return hi + 1, hi
-    h = np.sqrt(half2)
-    first = max(-_fl(h - mid, -hi - 2, -lo + 2), lo)  # ceil(mid - h)
-    last = min(_fl(mid + h, lo - 2, hi + 2), hi)
-    return first, last
+    if out2 < 0.0:
+        return m  # the line passes outside the disk by more than the margin
+    ho = np.sqrt(out2)
+    first = max(lo, -_fl(ho - mid, -hi - 3, -lo + 3) - 1)  # ceil(mid − ho) − 1: v + 1 < mid − ho
+    last = min(hi, _fl(mid + ho, lo - 3, hi + 3))  # beyond: v > mid + ho
+    s0 = last + 1  # the sure hits s0..s1 (none unless an end is surely inside)
+    s1 = last
+    if in2 > 0.0:
+        h = np.sqrt(in2)
+        a = -_fl(h - mid, -hi - 3, -lo + 3)  # ceil(mid − h): the first surely inside end
+        b = _fl(mid + h, lo - 3, hi + 3)
+        if a <= b:
+            s0 = max(a - 1, first)  # a − 1 ends at end a
+            s1 = min(b, last)
+    for v in range(first, min(s0, last + 1)):
+        p = a0 + v * da
+        if _edge_meets(xy, p, p + db, cx, cy, r2):
+            out_e[m] = eb + v * de
+            out_o[m] = o
+            m += 1
+    for v in range(s0, s1 + 1):
+        out_e[m] = eb + v * de
+        out_o[m] = o
+        m += 1
+    for v in range(max(s1 + 1, s0, first), last + 1):
+        p = a0 + v * da
+        if _edge_meets(xy, p, p + db, cx, cy, r2):
+            out_e[m] = eb + v * de
+            out_o[m] = o
+            m += 1
+    return m
 
 
 @njit(cache=True)
@@ -302,21 +333,19 @@ def lattice_incidence(xy, nx, ny, diagonal, spacing, centers, radius):
     return out_e[:m], out_o[:m]
 
 
-# One compiled loop on purpose (complexity 16): rows, columns and both diagonals share the
-# chord arithmetic inline; it is the lattice hot path of every realization.
+# One compiled loop on purpose: rows, columns and both diagonals share the chord arithmetic
+# inline; it is the lattice hot path of every realization.
 @njit(cache=True)
-def lattice_pairs(  # noqa: C901
-    xy, nx, ny, diagonal, spacing, centers, radius, out_e, out_o
-):
+def lattice_pairs(xy, nx, ny, diagonal, spacing, centers, radius, out_e, out_o):
     """Write the disk–edge pairs of a lattice into ``out_e``/``out_o``; return their count.
 
-    Each disk's chord on every grid row, column and diagonal line gives
-    the few candidate edges analytically (widened by one edge at each end); each candidate is
-    then decided by the same exact test as every other path, so results are identical.
+    Each disk's chord on every grid row, column and diagonal line gives the few candidate
+    edges analytically (widened by one edge at each end). A candidate with an end inside the
+    disk by a margin (``1e-9`` of ``r²`` plus ``1e-6`` spacing², far above any rounding of the
+    node coordinates) is a hit, one wholly outside by the margin a miss, without the test: its
+    branches would say so. The rest (a boundary within the margin of a node) get the same exact
+    test as every other path, so results are identical (:func:`_line`).
     The buffers need :func:`lattice_capacity` entries (the RD kernel reuses its own).
-    Candidates whose first end lies inside the disk by a margin (``1e-9`` of ``r²`` plus
-    ``1e-6`` spacing², far above any rounding of the node coordinates) are hits without the
-    test: the test's first branch would say so.
 
     Edge ids follow :func:`oopgis.sources.lattice`: east, north, north-east, north-west blocks.
     """
@@ -335,7 +364,8 @@ def lattice_pairs(  # noqa: C901
         fx = (cx - x0) / spacing
         fy = (cy - y0) / spacing
         rr = radius[o] / spacing
-        sure2 = rr * rr * (1.0 - 1e-9) - 1e-6  # squared radius (spacing units), margin off
+        in2 = rr * rr * (1.0 - 1e-9) - 1e-6  # squared radius (spacing units), margin in
+        out2 = rr * rr * (1.0 + 1e-9) + 1e-6  # and out
         # east edges (i, j) -> (i + 1, j), row by row
         for j in range(max(_fl(fy - rr, -2, ny) - 1, 0), min(_fl(fy + rr, -2, ny) + 2, ny)):
             d = j - fy
@@ -343,14 +373,8 @@ def lattice_pairs(  # noqa: C901
             w = np.sqrt(w) if w > 0.0 else 0.0
             lo = max(_fl(fx - w, -2, nx) - 1, 0)
             hi = min(_fl(fx + w, -2, nx) + 1, nx - 2)
-            s0, s1 = _sure(fx, sure2 - d * d, lo, hi)
-            for i in range(lo, hi + 1):
-                a = j * nx + i
-                b = a + 1
-                if (s0 <= i <= s1) or _edge_meets(xy, a, b, cx, cy, r2):
-                    out_e[m] = j * (nx - 1) + i
-                    out_o[m] = o
-                    m += 1
+            m = _line(xy, cx, cy, r2, o, lo, hi, fx, in2 - d * d, out2 - d * d,
+                      j * nx, 1, 1, j * (nx - 1), 1, out_e, out_o, m)  # fmt: skip
         # north edges (i, j) -> (i, j + 1), column by column
         for i in range(max(_fl(fx - rr, -2, nx) - 1, 0), min(_fl(fx + rr, -2, nx) + 2, nx)):
             d = i - fx
@@ -358,18 +382,13 @@ def lattice_pairs(  # noqa: C901
             w = np.sqrt(w) if w > 0.0 else 0.0
             lo = max(_fl(fy - w, -2, ny) - 1, 0)
             hi = min(_fl(fy + w, -2, ny) + 1, ny - 2)
-            s0, s1 = _sure(fy, sure2 - d * d, lo, hi)
-            for j in range(lo, hi + 1):
-                a = j * nx + i
-                b = a + nx
-                if (s0 <= j <= s1) or _edge_meets(xy, a, b, cx, cy, r2):
-                    out_e[m] = e0 + j * nx + i
-                    out_o[m] = o
-                    m += 1
+            m = _line(xy, cx, cy, r2, o, lo, hi, fy, in2 - d * d, out2 - d * d,
+                      i, nx, nx, e0 + i, nx, out_e, out_o, m)  # fmt: skip
         if not diagonal:
             continue
         reach = rr * root2
-        # north-east edges (i, j) -> (i + 1, j + 1) on the lines i - j = q
+        # north-east edges (i, j) -> (i + 1, j + 1) on the lines i - j = q, by j; the point
+        # (t + q, t) lies at squared distance 2 (t − mc)² + perp² / 2
         big = nx + ny + 4
         q0 = max(_fl(fx - fy - reach, -big, big) - 1, -(ny - 1))
         q1 = min(_fl(fx - fy + reach, -big, big) + 2, nx - 1)
@@ -380,17 +399,11 @@ def lattice_pairs(  # noqa: C901
             w = np.sqrt(w) if w > 0.0 else 0.0
             lo = max(_fl(mc - w, -big, big) - 1, 0, -q)
             hi = min(_fl(mc + w, -big, big) + 1, ny - 2, nx - 2 - q)
-            # first end (j + q, j): its squared distance is 2 (j − mc)² + perp² / 2
-            s0, s1 = _sure(mc, 0.5 * (sure2 - 0.5 * perp * perp), lo, hi)
-            for j in range(lo, hi + 1):
-                i = j + q
-                a = j * nx + i
-                b = a + nx + 1
-                if (s0 <= j <= s1) or _edge_meets(xy, a, b, cx, cy, r2):
-                    out_e[m] = e0 + e1 + j * (nx - 1) + i
-                    out_o[m] = o
-                    m += 1
-        # north-west edges (i + 1, j) -> (i, j + 1) on the lines (i + 1) + j = q
+            c = 0.5 * perp * perp
+            m = _line(xy, cx, cy, r2, o, lo, hi, mc, 0.5 * (in2 - c), 0.5 * (out2 - c),
+                      q, nx + 1, nx + 1, e0 + e1 + q, nx, out_e, out_o, m)  # fmt: skip
+        # north-west edges (i + 1, j) -> (i, j + 1) on the lines (i + 1) + j = q, by j; the
+        # point (q − t, t) lies at squared distance 2 (t − mc)² + perp² / 2
         q0 = max(_fl(fx + fy - reach, -big, 2 * big) - 1, 1)
         q1 = min(_fl(fx + fy + reach, -big, 2 * big) + 2, nx + ny - 1)
         for q in range(q0, q1):
@@ -400,16 +413,9 @@ def lattice_pairs(  # noqa: C901
             w = np.sqrt(w) if w > 0.0 else 0.0
             lo = max(_fl(mc - w, -big, 2 * big) - 1, 0, q - nx + 1)
             hi = min(_fl(mc + w, -big, 2 * big) + 1, ny - 2, q - 1)
-            # first end (q − j, j): its squared distance is 2 (j − mc)² + perp² / 2
-            s0, s1 = _sure(mc, 0.5 * (sure2 - 0.5 * perp * perp), lo, hi)
-            for j in range(lo, hi + 1):
-                i = q - j - 1
-                a = j * nx + i + 1
-                b = (j + 1) * nx + i
-                if (s0 <= j <= s1) or _edge_meets(xy, a, b, cx, cy, r2):
-                    out_e[m] = e0 + e1 + e2 + j * (nx - 1) + i
-                    out_o[m] = o
-                    m += 1
+            c = 0.5 * perp * perp
+            m = _line(xy, cx, cy, r2, o, lo, hi, mc, 0.5 * (in2 - c), 0.5 * (out2 - c),
+                      q, nx - 1, nx - 1, e0 + e1 + e2 + q - 1, nx - 2, out_e, out_o, m)  # fmt: skip
     return m
 
 
