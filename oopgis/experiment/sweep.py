@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import contextlib
 import json
+import math
 import os
+import time
 from collections.abc import Callable, Iterator
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
@@ -15,7 +17,8 @@ import numpy as np
 import pandas as pd
 
 from ..errors import ExecutionError, InvalidParameterError, OutputError
-from ..obstacles import Composition, SensorModel
+from ..obstacles import MAX_OBSTACLES, Composition, SensorModel
+from ..policies import REACHED, UNREACHABLE, LatticeRD
 from ..processes import get_pattern
 from ..scenarios import Scenario
 from .design import RD_OPTIONS, Design, load_design
@@ -165,6 +168,24 @@ class TrialRunner:
         self._rd = design.rd_options
         self._comps: dict[int, tuple[dict, Composition]] = {}
         self._diagnostics = get_pattern(design.pattern).diagnostics
+        self._lattice_rd = self._fast_path()
+
+    def _fast_path(self) -> LatticeRD | None:
+        """Return the lattice RD of the trials, when they may skip the field and traversal.
+
+        That is on a lattice without a CRS, with RD's default options and no radius set.
+        """
+        sc, design = self.scenario, self.design
+        net = sc.network
+        if net.grid is None or not net.straight or design.policy != "rd":
+            return None
+        if self._rd["penalty_mode"] != "edge" or self._rd["disambiguate_at"] != "vertex":
+            return None
+        if self.radius_set is not None or design.obstacles.marks not in ("sampled", "mean"):
+            return None
+        if sc.window.crs is not None or net.crs is not None:
+            return None  # the general path compares the CRSs
+        return LatticeRD(net, sc.source, sc.target, penalty_factor=sc.penalty_factor)
 
     def cell(self, index: int) -> tuple[dict, Composition]:
         """Return cell ``index``'s parameters and composition (cached)."""
@@ -199,6 +220,10 @@ class TrialRunner:
         )
 
     def _trial(self, cell: int, rep: int) -> dict:
+        if self._lattice_rd is not None:
+            row = self._lattice_trial(cell, rep)
+            if row is not None:
+                return row
         params, _ = self.cell(cell)
         real = self.realize(cell, rep)
         row = {
@@ -213,6 +238,62 @@ class TrialRunner:
         for key in self._diagnostics:
             row[key] = int(sum(v for k, v in diag.items() if k.endswith(key)))
         row["runtime"] = real.seconds
+        return row
+
+    def _lattice_trial(self, cell: int, rep: int) -> dict | None:
+        """Trial ``(cell, rep)``'s row as :meth:`realize` would give it, on the lattice path.
+
+        The same draws in the same order as :func:`~oopgis.obstacles.sample_field` (centres
+        and truth, marks) and the same RD kernel call, without the field and traversal objects
+        (a tenth of a trial's time). Returns None where :func:`sample_field` would check or
+        refuse the field in full (no obstacle, a non-finite centre, a bad radius or cost): the
+        general path then runs the trial from its seed again and says what is wrong.
+        """
+        params, comp = self.cell(cell)
+        sc = self.scenario
+        rng = trial_rng(self.design.seed, cell, rep)
+        t0 = time.perf_counter()
+        centers, truth, diag = comp.sample_centers(sc.window, rng)
+        sensor = sc.sensor or SensorModel()
+        p = sensor.sample(truth, rng)
+        if self.design.obstacles.marks == "mean":
+            (at, bt), (af, bf) = sensor.true_beta, sensor.false_beta
+            p = np.where(truth, at / (at + bt), af / (af + bf))
+        radius = params.get("radius")
+        radius = sc.radius if radius is None else radius
+        cost = params.get("cost")
+        cost = sc.cost if cost is None else cost
+        k = len(centers)
+        if not (0 < k <= MAX_OBSTACLES and np.ndim(radius) == 0 and np.ndim(cost) == 0):
+            return None
+        r, c = float(radius), float(cost)
+        if not (math.isfinite(r) and r > 0 and math.isfinite(c) and c >= 0):
+            return None
+        if centers.dtype != np.float64 or centers.shape != (k, 2) or truth.dtype != bool:
+            return None
+        if not np.isfinite(centers).all():
+            return None
+        reached, length, dis, n_dis, queries = self._lattice_rd(
+            centers, np.full(k, r), p, np.full(k, c), truth
+        )
+        seconds = time.perf_counter() - t0
+        n_true = int(truth.sum())
+        row = {
+            "cell": cell,
+            "rep": rep,
+            **params,
+            "realised_n_true": n_true,
+            "realised_n_false": k - n_true,
+            "cost": length + dis,
+            "length": length,
+            "disambiguation_cost": dis,
+            "n_disambiguations": n_dis,
+            "replans": max(queries - 1, 0),
+            "status": REACHED if reached else UNREACHABLE,
+        }
+        for key in self._diagnostics:
+            row[key] = int(sum(v for name, v in diag.items() if name.endswith(key)))
+        row["runtime"] = seconds
         return row
 
     def run(self, start: int, stop: int):

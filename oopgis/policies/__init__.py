@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 from .base import REACHED, UNREACHABLE, Traversal, TraversalFrames
-from .rd import clairvoyant, optimistic, reset_disambiguation
+from .rd import LatticeRD, clairvoyant, optimistic, reset_disambiguation
 
 POLICIES = {"rd": reset_disambiguation, "optimistic": optimistic, "clairvoyant": clairvoyant}
 
 __all__ = [
     "POLICIES",
+    "LatticeRD",
     "REACHED",
     "UNREACHABLE",
     "Traversal",

@@ -32,6 +32,7 @@ from .base import REACHED, UNREACHABLE, Traversal
 __all__ = [
     "DISAMBIGUATE_AT",
     "PENALTY_MODES",
+    "LatticeRD",
     "clairvoyant",
     "optimistic",
     "reset_disambiguation",
@@ -495,6 +496,69 @@ def _pair_buffers(network: Network, size: int) -> tuple[np.ndarray, np.ndarray]:
     return bufs
 
 
+def _common(network: Network) -> tuple:
+    """Return the network arrays every RD kernel takes (adjacency, coordinates, lengths)."""
+    coords, offsets = edge_coords(network)
+    return (*_csr(network), network.xy, network.length, _edge_tails(network), coords, offsets)
+
+
+def _lattice_call(network: Network, common: tuple, obstacles: tuple, tail: tuple) -> tuple:
+    """Run :func:`_rd_lattice` on a lattice network (``network.grid`` set) and its pair buffers."""
+    nx_, ny_, diag = network.grid
+    bufs = _pair_buffers(network, lattice_capacity(nx_, ny_, diag, network.spacing, obstacles[1]))
+    return _rd_lattice(nx_, ny_, diag, network.spacing, *common, *obstacles, *tail, *bufs)
+
+
+class LatticeRD:
+    """RD with the default options on a lattice network, for obstacles given as arrays.
+
+    The per-trial path of sweeps: the network, endpoints and penalty factor are checked once,
+    and each call runs the compiled kernel of :func:`reset_disambiguation` on the arrays
+    (the same call, so the same walk), without building an
+    :class:`~oopgis.obstacles.ObstacleField` or a :class:`~oopgis.policies.Traversal`.
+
+    Parameters
+    ----------
+    network : Network
+        A lattice (``network.grid`` set, straight edges).
+    source, target : int
+        Node indices.
+    penalty_factor : float
+        The ½ of eq. (2.1).
+
+    Raises
+    ------
+    oopgis.errors.NetworkError
+        Not a lattice network, or an endpoint that is not one of its nodes.
+    """
+
+    def __init__(self, network: Network, source: int, target: int, *,
+                 penalty_factor: float = 0.5) -> None:  # fmt: skip
+        if not isinstance(network, Network) or network.grid is None or not network.straight:
+            msg = "LatticeRD needs a lattice network (oopgis.lattice)"
+            raise NetworkError(msg)
+        s = _check_node(network, "source", source)
+        t = _check_node(network, "target", target)
+        factor = _validate.real("penalty_factor", penalty_factor, minimum=0.0)
+        self.network = network
+        self._common = _common(network)
+        self._tail = (s, t, factor, _HEUR[network.heuristic], True, 0, False, _workspace(network))
+
+    def __call__(self, centers: np.ndarray, radius: np.ndarray, p: np.ndarray, cost: np.ndarray,
+                 truth: np.ndarray) -> tuple[bool, float, float, int, int]:  # fmt: skip
+        """Traverse the obstacles (at least one; float64 ``(k, 2)`` centres, ``(k,)`` arrays).
+
+        Returns
+        -------
+        reached, length, disambiguation_cost, n_disambiguations, queries
+            As the :class:`~oopgis.policies.Traversal` of :func:`reset_disambiguation` would
+            give them (``queries`` = replans + 1).
+        """
+        out = _lattice_call(self.network, self._common, (centers, radius, p, cost, truth),
+                            self._tail)  # fmt: skip
+        return bool(out[0]), float(out[1]), float(out[2]), len(out[7]), int(out[11])
+
+
 def _check_node(network: Network, name: str, v: int) -> int:
     if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
         msg = f"{name} must be a node index (int), got {v!r}"
@@ -526,16 +590,12 @@ def _run(network, field, source, target, *, penalty_factor, inc, sense, policy,
     factor = _validate.real("penalty_factor", penalty_factor, minimum=0.0)
     mode = _choice("penalty_mode", penalty_mode, PENALTY_MODES)
     contact = _choice("disambiguate_at", disambiguate_at, DISAMBIGUATE_AT)
-    coords, offsets = edge_coords(network)
-    common = (*_csr(network), network.xy, network.length, _edge_tails(network), coords, offsets)
+    common = _common(network)
     obstacles = (field.centers, field.radius, field.p, field.cost, field.truth)
     tail = (s, t, factor, _HEUR[network.heuristic], sense, mode, contact, _workspace(network))
     if inc is None and network.straight and len(field):
         if network.grid is not None:
-            nx_, ny_, diag = network.grid
-            bufs = _pair_buffers(network, lattice_capacity(nx_, ny_, diag, network.spacing,
-                                                           field.radius))  # fmt: skip
-            out = _rd_lattice(nx_, ny_, diag, network.spacing, *common, *obstacles, *tail, *bufs)
+            out = _lattice_call(network, common, obstacles, tail)
         else:
             out = _rd_grid(*edge_grid(network), *common, *obstacles, *tail)  # type: ignore[call-arg]  # numba stub
     else:
