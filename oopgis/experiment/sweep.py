@@ -249,6 +249,9 @@ class TrialRunner:
         refuse the field in full (no obstacle, a non-finite centre, a bad radius or cost): the
         general path then runs the trial from its seed again and says what is wrong.
         """
+        lattice_rd = self._lattice_rd
+        if lattice_rd is None:
+            return None
         params, comp = self.cell(cell)
         sc = self.scenario
         rng = trial_rng(self.design.seed, cell, rep)
@@ -273,7 +276,7 @@ class TrialRunner:
             return None
         if not np.isfinite(centers).all():
             return None
-        reached, length, dis, n_dis, queries = self._lattice_rd(
+        reached, length, dis, n_dis, queries = lattice_rd(
             centers, np.full(k, r), p, np.full(k, c), truth
         )
         seconds = time.perf_counter() - t0

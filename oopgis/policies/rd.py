@@ -504,9 +504,13 @@ def _common(network: Network) -> tuple:
 
 def _lattice_call(network: Network, common: tuple, obstacles: tuple, tail: tuple) -> tuple:
     """Run :func:`_rd_lattice` on a lattice network (``network.grid`` set) and its pair buffers."""
-    nx_, ny_, diag = network.grid
+    grid = network.grid
+    if grid is None:  # the callers check; still a clear error, not an unpacking one
+        msg = f"{network.name!r} is not a lattice network"
+        raise NetworkError(msg)
+    nx_, ny_, diag = grid
     bufs = _pair_buffers(network, lattice_capacity(nx_, ny_, diag, network.spacing, obstacles[1]))
-    return _rd_lattice(nx_, ny_, diag, network.spacing, *common, *obstacles, *tail, *bufs)
+    return _rd_lattice(nx_, ny_, diag, network.spacing, *common, *obstacles, *tail, *bufs)  # type: ignore[call-arg]  # numba stub
 
 
 class LatticeRD:
@@ -605,7 +609,7 @@ def _run(network, field, source, target, *, penalty_factor, inc, sense, policy,
             msg = "incidence was computed for another network or obstacle field"
             raise InvalidParameterError(msg)
         pair_o = np.repeat(np.arange(inc.n_obstacles, dtype=np.int64), np.diff(inc.obs_ptr))
-        out = _rd_kernel(*common, inc.obs_edge, pair_o, *obstacles, *tail)
+        out = _rd_kernel(*common, inc.obs_edge, pair_o, *obstacles, *tail)  # type: ignore[call-arg]  # numba stub
     reached, length, dis, walk, legs, st, vx, ob, tr, co, cu, queries = out
     return Traversal(
         policy=policy,
