@@ -10,6 +10,8 @@ a seed reproduces a traversal bit for bit whatever the backend.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numba import njit
 
@@ -238,6 +240,20 @@ def _rd_lattice(nx, ny, diagonal, spacing, indptr, indices, adj_edge, xy, length
 
 
 @njit(cache=True)
+def _rd_lattice_summary(nx, ny, diagonal, spacing, indptr, indices, adj_edge, xy, length, eu,
+                        coords, offsets, centers, radius, p, cost, truth, s, t, factor, heur,
+                        sense, mode, contact, ws, buf_e, buf_o):  # fmt: skip
+    """:func:`_rd_lattice` returning only (reached, L, disambiguation cost, N_dis, queries).
+
+    The walk and events stay in compiled code: boxing their eight arrays costs about 4 µs.
+    """
+    out = _rd_lattice(nx, ny, diagonal, spacing, indptr, indices, adj_edge, xy, length, eu,
+                      coords, offsets, centers, radius, p, cost, truth, s, t, factor, heur,
+                      sense, mode, contact, ws, buf_e, buf_o)  # fmt: skip
+    return out[0], out[1], out[2], len(out[7]), out[11]
+
+
+@njit(cache=True)
 def _rd_grid(gax, gay, gdx, gdy, gll, gmx, gmy, ghalf, cell_ptr, cell_edges, x0, y0, h, ncx, ncy,
              hm, indptr, indices, adj_edge, xy, length, eu, coords, offsets, centers, radius, p,
              cost, truth, s, t, factor, heur, sense, mode, contact, ws):  # fmt: skip
@@ -263,7 +279,8 @@ def _rd_kernel(  # noqa: C901
     ``mode`` is a :data:`PENALTY_MODES` code; ``contact`` senses at the disk's first point on
     the edge (a true disk adds the walk there and back to ``L``).
     ``ws`` is the network's workspace (:func:`_workspace`): its arrays are reset here, so no
-    call allocates network-sized memory. ``meta`` is ``[next query id, hv's target, hv's
+    call allocates network-sized memory (``acc`` and ``pos`` are left all 0 and -1 for the
+    next call). ``meta`` is ``[next query id, hv's target, hv's
     heuristic]``: query ids keep growing over the calls (``stamp`` is reset once), and ``hv`` is
     recomputed only for a new target. The edge arrays are swept each call on purpose:
     restoring only the touched edges was measured 10 % slower (the pairs are nearly as many as
@@ -282,8 +299,7 @@ def _rd_kernel(  # noqa: C901
     # initial weights accumulated over the pairs, which come in ascending disk id: the same
     # additions in the same order as _weight, so the same floats
     ne = len(length)
-    acc[:] = 0.0
-    unres[:] = 0  # unresolved disks meeting each edge
+    unres[:] = 0  # unresolved disks meeting each edge; ``acc`` is all 0 between calls
     obs_ptr = np.zeros(k + 1, np.int64)
     if mode == 1:
         pair_m = _ends_outside(coords, offsets, pair_e, pair_o, centers, radius)
@@ -306,7 +322,9 @@ def _rd_kernel(  # noqa: C901
     for x in range(k):
         obs_ptr[x + 1] += obs_ptr[x]
     for e in range(ne):
-        w[e] = _INF if acc[e] == _INF else length[e] + factor * acc[e]
+        ae = acc[e]
+        w[e] = _INF if ae == _INF else length[e] + factor * ae
+        acc[e] = 0.0  # ready for the next call (one sweep instead of two)
     # per-edge linked lists (ascending id), built only once a disambiguation needs them
     have_head = False
     nxt = np.empty(0, np.int64)
@@ -315,10 +333,10 @@ def _rd_kernel(  # noqa: C901
             hv[v] = _h(xy, v, t, heur)
         meta[1] = t
         meta[2] = heur
-    if meta[0] == 0:
+    if meta[0] == 0:  # a new workspace: every search leaves ``pos`` all -1 after it
         stamp[:] = -1
+        pos[:] = -1
     qid0 = meta[0]
-    pos[:] = -1
     path_n = np.empty(64, np.int64)
     path_e = np.empty(64, np.int64)
     walk = np.empty(256, np.int64)
@@ -502,15 +520,17 @@ def _common(network: Network) -> tuple:
     return (*_csr(network), network.xy, network.length, _edge_tails(network), coords, offsets)
 
 
-def _lattice_call(network: Network, common: tuple, obstacles: tuple, tail: tuple) -> tuple:
-    """Run :func:`_rd_lattice` on a lattice network (``network.grid`` set) and its pair buffers."""
+def _lattice_call(network: Network, common: tuple, obstacles: tuple, tail: tuple, *,
+                  kernel: Any = None) -> tuple:  # fmt: skip
+    """Run :func:`_rd_lattice` (or ``kernel``, the same arguments) on a lattice network."""
     grid = network.grid
     if grid is None:  # the callers check; still a clear error, not an unpacking one
         msg = f"{network.name!r} is not a lattice network"
         raise NetworkError(msg)
     nx_, ny_, diag = grid
     bufs = _pair_buffers(network, lattice_capacity(nx_, ny_, diag, network.spacing, obstacles[1]))
-    return _rd_lattice(nx_, ny_, diag, network.spacing, *common, *obstacles, *tail, *bufs)  # type: ignore[call-arg]  # numba stub
+    run = _rd_lattice if kernel is None else kernel
+    return run(nx_, ny_, diag, network.spacing, *common, *obstacles, *tail, *bufs)  # type: ignore[call-arg]  # numba stub
 
 
 class LatticeRD:
@@ -559,8 +579,8 @@ class LatticeRD:
             give them (``queries`` = replans + 1).
         """
         out = _lattice_call(self.network, self._common, (centers, radius, p, cost, truth),
-                            self._tail)  # fmt: skip
-        return bool(out[0]), float(out[1]), float(out[2]), len(out[7]), int(out[11])
+                            self._tail, kernel=_rd_lattice_summary)  # fmt: skip
+        return bool(out[0]), float(out[1]), float(out[2]), int(out[3]), int(out[4])
 
 
 def _check_node(network: Network, name: str, v: int) -> int:
