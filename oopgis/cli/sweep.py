@@ -150,14 +150,32 @@ def run(args: argparse.Namespace) -> int:
             if code:
                 return code
         return 0
+    return _run_pooled(designs, args, backend)
+
+
+def _run_pooled(designs: list, args: argparse.Namespace, backend: str) -> int:
+    """Run several designs on one pool of workers; return the exit code.
+
+    The pool's workers load the compiled kernels once. A design's summary and cell export
+    (seconds for a large one) run while the next design sweeps, and are printed, in order,
+    once that sweep ends.
+    """
+    from concurrent.futures import ThreadPoolExecutor
+
     from ..experiment import process_pool
 
-    # one pool for the whole list: its workers load the compiled kernels once
-    with process_pool(args.workers) as pool:
+    with process_pool(args.workers) as pool, ThreadPoolExecutor(1) as after:
+        pending = None
         for design in designs:
-            code = _run(design, args, backend, args.out / design.name, executor=pool)
+            code, result = _sweep(design, args, backend, args.out / design.name, executor=pool)
+            if pending is not None:
+                _print_result(*pending[0], pending[1].result(), args)
+                pending = None
             if code:
                 return code
+            pending = ((design, result), after.submit(_result_dict, design, result, args))
+        if pending is not None:
+            _print_result(*pending[0], pending[1].result(), args)
     return 0
 
 
@@ -229,6 +247,16 @@ def _run(
     design: Any, args: argparse.Namespace, backend: str, out: Path, *, executor: Any = None
 ) -> int:
     """Run the sweep with progress; print its summary."""
+    code, result = _sweep(design, args, backend, out, executor=executor)
+    if code:
+        return code
+    return _print_result(design, result, _result_dict(design, result, args), args)
+
+
+def _sweep(
+    design: Any, args: argparse.Namespace, backend: str, out: Path, *, executor: Any = None
+) -> tuple[int, Any]:
+    """Run the sweep with progress; return the exit code and the result (None if interrupted)."""
     from ..experiment import run_sweep
 
     desc = "sweep" if len(args.design) == 1 else design.name
@@ -250,14 +278,24 @@ def _run(
         sys.stderr.write(
             "oopgis: interrupted; finished chunks are saved, rerun the same command to resume\n"
         )
-        return _EXIT_INTERRUPTED
+        return _EXIT_INTERRUPTED, None
     finally:
         progress.close()
+    return 0, result
+
+
+def _result_dict(design: Any, result: Any, args: argparse.Namespace) -> dict:
+    """Return the sweep's summary, its cells exported first when ``--cells`` asks."""
     res = result.to_dict()
     if args.cells is not None:
         from ..analysis.cells import export_cells
 
-        res["cells"] = str(export_cells(out, args.cells))
+        res["cells"] = str(export_cells(result.out, args.cells))
+    return res
+
+
+def _print_result(design: Any, result: Any, res: dict, args: argparse.Namespace) -> int:
+    """Print a sweep's summary (one JSON line with ``--json``); return 0."""
     if args.json:
         print(json.dumps(res))  # one line per design
         return 0
