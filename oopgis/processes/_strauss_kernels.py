@@ -28,6 +28,10 @@ from numba import njit
 #: Up to this many points, neighbour counts scan all points (vectorised, branch-free); above it,
 #: cell lists.
 BRUTE_MAX = 256
+#: The scans' arrays are padded to a multiple of this many entries (two 4-double vectors, the
+#: compiled loop's step), so no scalar remainder runs: measured 2.2-2.6 % off the chains of the
+#: strauss-mixed-ratios cells (up to 17 % at n = 30 and 70), the same patterns.
+_PAD = 8
 
 # Uniform spots of the window are drawn inline in each loop (uniform in the bounding box,
 # redrawn until inside): a helper taking the state array costs a reference-count round trip
@@ -196,9 +200,14 @@ def _unlink(q, head, nxt, prv, cell):
 
 
 @njit(cache=True)
-def _mh_brute(st, xs, ys, n_prop, gamma, d2, s, thin, x0, y0, sx, sy, rect, coords, ring_ptr):
-    """Run the MH shift loop, neighbours counted by scanning every point (small n)."""
-    n = len(xs)
+def _mh_brute(st, xs, ys, n, n_prop, gamma, d2, s, thin, x0, y0, sx, sy, rect, coords,
+              ring_ptr):  # fmt: skip
+    """Run the MH shift loop, neighbours counted by scanning every point (small n).
+
+    ``xs``/``ys`` hold the ``n`` points then NaN up to a multiple of :data:`_PAD` entries: a
+    NaN is never close, so each scan runs whole vector blocks without a scalar remainder.
+    """
+    m = len(xs)
     trace = np.empty(n_prop // thin + 2, np.int64)
     trace[0] = s
     nt = 1
@@ -220,15 +229,15 @@ def _mh_brute(st, xs, ys, n_prop, gamma, d2, s, thin, x0, y0, sx, sy, rect, coor
         dy = ys[i] - vy
         t_old = 0
         if gamma == 0.0:
-            t_new = _scan(xs, ys, n, vx, vy, d2) - ((dx * dx + dy * dy) < d2)
+            t_new = _scan(xs, ys, m, vx, vy, d2) - ((dx * dx + dy * dy) < d2)
             # the hard core: a move is accepted iff the new spot has no close neighbour; with
             # no close pair left (s == 0) the old spot has none either
             accept = t_new == 0
             if accept and s > 0:
-                t_old = _scan(xs, ys, n, xs[i], ys[i], d2) - 1  # minus the point itself
+                t_old = _scan(xs, ys, m, xs[i], ys[i], d2) - 1  # minus the point itself
         else:
             # both counts in one pass over the points (one load of each coordinate)
-            t_new, t_old = _scan2(xs, ys, n, vx, vy, xs[i], ys[i], d2)
+            t_new, t_old = _scan2(xs, ys, m, vx, vy, xs[i], ys[i], d2)
             t_new -= (dx * dx + dy * dy) < d2
             t_old -= 1  # the point itself
             accept = t_new <= t_old
@@ -502,8 +511,11 @@ def strauss_kernel(n, d, gamma, n_prop, tries, repair, seed, x0, y0, sx, sy, rec
     st = _seed_state(seed)
     d2 = d * d
     raster = raster and gamma == 0.0
-    xs = np.empty(n, np.float64)
-    ys = np.empty(n, np.float64)
+    # padded with NaN for the scans of _mh_brute; every other step sees the n points (views)
+    pad = np.full(n + (-n) % _PAD if brute else n, np.nan)
+    pady = np.full(len(pad), np.nan)
+    xs = pad[:n]
+    ys = pady[:n]
     head = np.full(ncx * ncy, -1, np.int64)
     nxt = np.empty(n, np.int64)
     prv = np.empty(n, np.int64)
@@ -523,8 +535,8 @@ def strauss_kernel(n, d, gamma, n_prop, tries, repair, seed, x0, y0, sx, sy, rec
                                       x0, y0, sx, sy, rect, coords, ring_ptr, h, ncx, ncy, brute,
                                       c, gx, gy, r)  # fmt: skip
     elif brute:
-        accepted, s, trace = _mh_brute(st, xs, ys, n_prop, gamma, d2, s, thin, x0, y0, sx, sy,
-                                       rect, coords, ring_ptr)  # fmt: skip
+        accepted, s, trace = _mh_brute(st, pad, pady, n, n_prop, gamma, d2, s, thin, x0, y0, sx,
+                                       sy, rect, coords, ring_ptr)  # fmt: skip
     else:
         accepted, s, trace = _mh_cells(st, xs, ys, head, nxt, prv, cell, n_prop, gamma, d2, s,
                                        thin, x0, y0, sx, sy, rect, coords, ring_ptr, h, ncx,
