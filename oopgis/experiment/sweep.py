@@ -245,9 +245,10 @@ class TrialRunner:
 
         The same draws in the same order as :func:`~oopgis.obstacles.sample_field` (centres
         and truth, marks) and the same RD kernel call, without the field and traversal objects
-        (a tenth of a trial's time). Returns None where :func:`sample_field` would check or
-        refuse the field in full (no obstacle, a non-finite centre, a bad radius or cost): the
-        general path then runs the trial from its seed again and says what is wrong.
+        (3-4 % of a trial's time, ``benchmarks/bench_trials.py``). Returns None where
+        :func:`sample_field` would check or refuse the field in full (no obstacle, a non-finite
+        centre, a bad radius or cost): the general path then runs the trial from its seed
+        again and says what is wrong.
         """
         lattice_rd = self._lattice_rd
         if lattice_rd is None:
