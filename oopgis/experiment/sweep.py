@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import contextlib
 import json
-import math
 import os
 import time
 from collections.abc import Callable, Iterator
@@ -17,7 +16,7 @@ import numpy as np
 import pandas as pd
 
 from ..errors import ExecutionError, InvalidParameterError, OutputError
-from ..obstacles import MAX_OBSTACLES, Composition, SensorModel
+from ..obstacles import Composition, SensorModel, _mean_marks, _sampled_arrays
 from ..policies import REACHED, UNREACHABLE, LatticeRD
 from ..processes import get_pattern
 from ..scenarios import Scenario
@@ -226,29 +225,30 @@ class TrialRunner:
                 return row
         params, _ = self.cell(cell)
         real = self.realize(cell, rep)
-        row = {
-            "cell": cell,
-            "rep": rep,
-            **params,
-            "realised_n_true": real.field.n_true,
-            "realised_n_false": real.field.n_false,
-            **real.traversal.summary(),
-        }
-        diag = real.field.meta.get("diagnostics", {})
+        field = real.field
+        return self._row(cell, rep, params, field.n_true, field.n_false,
+                         real.traversal.summary(), field.meta.get("diagnostics", {}),
+                         real.seconds)  # fmt: skip
+
+    def _row(self, cell: int, rep: int, params: dict, n_true: int, n_false: int, summary: dict,
+             diag: dict, seconds: float) -> dict:  # fmt: skip
+        """One trial's row: its cell's parameters, realised counts, results and diagnostics."""
+        row = {"cell": cell, "rep": rep, **params, "realised_n_true": n_true,
+               "realised_n_false": n_false, **summary}  # fmt: skip
         for key in self._diagnostics:
-            row[key] = int(sum(v for k, v in diag.items() if k.endswith(key)))
-        row["runtime"] = real.seconds
+            row[key] = int(sum(v for name, v in diag.items() if name.endswith(key)))
+        row["runtime"] = seconds
         return row
 
     def _lattice_trial(self, cell: int, rep: int) -> dict | None:
         """Trial ``(cell, rep)``'s row as :meth:`realize` would give it, on the lattice path.
 
         The same draws in the same order as :func:`~oopgis.obstacles.sample_field` (centres
-        and truth, marks) and the same RD kernel call, without the field and traversal objects
-        (3-4 % of a trial's time, ``benchmarks/bench_trials.py``). Returns None where
-        :func:`sample_field` would check or refuse the field in full (no obstacle, a non-finite
-        centre, a bad radius or cost): the general path then runs the trial from its seed
-        again and says what is wrong.
+        and truth, marks), its checks, and the same RD kernel call, without the field and
+        traversal objects (3-4 % of a trial's time, ``benchmarks/bench_trials.py``). Returns
+        None where :func:`sample_field` would check or refuse the field in full (no obstacle,
+        a non-finite centre, a bad radius or cost): the general path then runs the trial from
+        its seed again and says what is wrong.
         """
         lattice_rd = self._lattice_rd
         if lattice_rd is None:
@@ -261,44 +261,21 @@ class TrialRunner:
         sensor = sc.sensor or SensorModel()
         p = sensor.sample(truth, rng)
         if self.design.obstacles.marks == "mean":
-            (at, bt), (af, bf) = sensor.true_beta, sensor.false_beta
-            p = np.where(truth, at / (at + bt), af / (af + bf))
+            p = _mean_marks(sensor, truth)
         radius = params.get("radius")
-        radius = sc.radius if radius is None else radius
         cost = params.get("cost")
-        cost = sc.cost if cost is None else cost
-        k = len(centers)
-        if not (0 < k <= MAX_OBSTACLES and np.ndim(radius) == 0 and np.ndim(cost) == 0):
+        arrays = _sampled_arrays(centers, sc.radius if radius is None else radius, truth,
+                                 sc.cost if cost is None else cost, sc.window.crs,
+                                 from_set=False)  # fmt: skip
+        if arrays is None or not len(centers):
             return None
-        r, c = float(radius), float(cost)
-        if not (math.isfinite(r) and r > 0 and math.isfinite(c) and c >= 0):
-            return None
-        if centers.dtype != np.float64 or centers.shape != (k, 2) or truth.dtype != bool:
-            return None
-        if not np.isfinite(centers).all():
-            return None
-        reached, length, dis, n_dis, queries = lattice_rd(
-            centers, np.full(k, r), p, np.full(k, c), truth
-        )
+        reached, length, dis, n_dis, queries = lattice_rd(centers, arrays[0], p, arrays[1], truth)
         seconds = time.perf_counter() - t0
         n_true = int(truth.sum())
-        row = {
-            "cell": cell,
-            "rep": rep,
-            **params,
-            "realised_n_true": n_true,
-            "realised_n_false": k - n_true,
-            "cost": length + dis,
-            "length": length,
-            "disambiguation_cost": dis,
-            "n_disambiguations": n_dis,
-            "replans": max(queries - 1, 0),
-            "status": REACHED if reached else UNREACHABLE,
-        }
-        for key in self._diagnostics:
-            row[key] = int(sum(v for name, v in diag.items() if name.endswith(key)))
-        row["runtime"] = seconds
-        return row
+        summary = {"cost": length + dis, "length": length, "disambiguation_cost": dis,
+                   "n_disambiguations": n_dis, "replans": max(queries - 1, 0),
+                   "status": REACHED if reached else UNREACHABLE}  # fmt: skip
+        return self._row(cell, rep, params, n_true, len(centers) - n_true, summary, diag, seconds)
 
     def run(self, start: int, stop: int):
         """Rows of trials ``[start, stop)`` (canonical order) as a :class:`pyarrow.Table`."""
