@@ -755,7 +755,7 @@ def sample_field(
     centers, truth, diag = composition.sample_centers(window, rng)
     p = sensor.sample(truth, rng)
     if marks == "mean":
-        p = _mean_marks(sensor, truth)
+        p = mean_marks(sensor, truth)
     from_set = isinstance(radius, RadiusSet)
     if isinstance(radius, RadiusSet):
         radius, cost = radius.sample(len(centers), rng)
@@ -774,7 +774,7 @@ def sample_field(
     )
 
 
-def _mean_marks(sensor: SensorModel, truth: np.ndarray) -> np.ndarray:
+def mean_marks(sensor: SensorModel, truth: np.ndarray) -> np.ndarray:
     """Every true obstacle's mark at ``a_T / (a_T + b_T)``, every false one's at its mean."""
     (at, bt), (af, bf) = sensor.true_beta, sensor.false_beta
     return np.where(truth, at / (at + bt), af / (af + bf))
@@ -789,13 +789,13 @@ def _sampled_field(centers, radius, truth, p, cost, crs, meta, *, from_set: bool
     when they are scalars. Arrays of a :class:`RadiusSet` (``from_set``) were checked when the
     set was built. Anything else goes through :class:`ObstacleField`, which names what is wrong.
     """
-    arrays = _sampled_arrays(centers, radius, truth, cost, crs, from_set=from_set)
+    arrays = sampled_arrays(centers, radius, truth, cost, crs, from_set=from_set)
     if arrays is None:
         return None
     return ObstacleField._unchecked(centers, arrays[0], truth.copy(), p, arrays[1], crs, meta)
 
 
-def _sampled_arrays(centers, radius, truth, cost, crs, *, from_set: bool
+def sampled_arrays(centers, radius, truth, cost, crs, *, from_set: bool
                     ) -> tuple[np.ndarray, np.ndarray] | None:  # fmt: skip
     """Run the checks of :func:`_sampled_field`; return ``(radius, cost)`` arrays, or None."""
     k = len(centers)

@@ -16,7 +16,7 @@ import numpy as np
 import pandas as pd
 
 from ..errors import ExecutionError, InvalidParameterError, OutputError
-from ..obstacles import Composition, SensorModel, _mean_marks, _sampled_arrays
+from ..obstacles import Composition, SensorModel, mean_marks, sampled_arrays
 from ..policies import REACHED, UNREACHABLE, LatticeRD
 from ..processes import get_pattern
 from ..scenarios import Scenario
@@ -261,10 +261,10 @@ class TrialRunner:
         sensor = sc.sensor or SensorModel()
         p = sensor.sample(truth, rng)
         if self.design.obstacles.marks == "mean":
-            p = _mean_marks(sensor, truth)
+            p = mean_marks(sensor, truth)
         radius = params.get("radius")
         cost = params.get("cost")
-        arrays = _sampled_arrays(centers, sc.radius if radius is None else radius, truth,
+        arrays = sampled_arrays(centers, sc.radius if radius is None else radius, truth,
                                  sc.cost if cost is None else cost, sc.window.crs,
                                  from_set=False)  # fmt: skip
         if arrays is None or not len(centers):
