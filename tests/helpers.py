@@ -61,3 +61,39 @@ def check_figures(nb, figure_cells: dict, name: str) -> None:
     errors = [o for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", [])
               if o.output_type == "error"]  # fmt: skip
     assert not errors, errors
+
+
+# -- the one-line error contract -------------------------------------------------------------------
+def snapshot(root: Path) -> dict[str, str]:
+    """Every path under ``root``: a file's sha256, or ``dir`` (to prove nothing changed)."""
+    import hashlib
+
+    out = {}
+    for p in sorted(root.rglob("*")):
+        rel = str(p.relative_to(root))
+        out[rel] = "dir" if p.is_dir() else hashlib.sha256(p.read_bytes()).hexdigest()
+    return out
+
+
+def assert_refused(argv, root: Path, capsys, match: str = "") -> str:
+    """Run ``oopgis argv`` in-process; require exit 2, one ``oopgis: error:`` line, no change.
+
+    ``root`` is the folder whose every file must stay byte-identical (and gain nothing). Returns
+    the error line.
+    """
+    import re
+
+    from oopgis.cli import main
+
+    before = snapshot(root)
+    capsys.readouterr()
+    code = main([str(a) for a in argv])
+    _, err = capsys.readouterr()
+    lines = err.splitlines()
+    assert code == 2, err
+    assert len(lines) == 1, err
+    assert lines[0].startswith("oopgis: error:"), err
+    assert "Traceback" not in err
+    assert re.search(match, lines[0]), lines[0]
+    assert snapshot(root) == before
+    return lines[0]
