@@ -1,18 +1,38 @@
-"""The one atomic writer: output checks, and files or folders moved into place only when done."""
+"""The one atomic writer: output checks, and files or folders moved into place only when done.
+
+Also the one reader of JSON and TOML inputs (:func:`read_json`, :func:`read_toml`): bounded in
+size and nesting, every failure one error naming the file.
+"""
 
 from __future__ import annotations
 
 import contextlib
+import json
 import os
+import re
 import shutil
+import sys
 import tempfile
 from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
-from .errors import OutputError
+from .errors import InputFileError, OopgisError, OutputError
 
-__all__ = ["atomic_dir", "atomic_path", "check_writable", "is_temporary", "write_bytes"]
+__all__ = [
+    "MAX_INPUT_BYTES",
+    "MAX_NESTING",
+    "atomic_dir",
+    "atomic_path",
+    "check_apart",
+    "check_folder_writable",
+    "check_writable",
+    "is_temporary",
+    "parse_json",
+    "read_json",
+    "read_toml",
+    "write_bytes",
+]
 
 #: Marker in the names of the private temporaries that :func:`atomic_path` creates.
 _TMP = ".tmp-"
@@ -177,3 +197,314 @@ def _same_file(a: Path, b: Path) -> bool:
     except OSError:
         return False
     return os.path.abspath(a) == os.path.abspath(b)
+
+
+def check_apart(
+    out: str | os.PathLike, inputs: Sequence[tuple[str, Any]], *, what: str = "--out"
+) -> Path:
+    """Refuse an output file or folder that is, contains or lies inside one of ``inputs``.
+
+    A folder written as a whole (a report, a sweep) must neither replace nor hold a file the
+    run reads, and must not be written inside an input folder.
+
+    Parameters
+    ----------
+    out : str or os.PathLike
+        The output file or folder.
+    inputs : sequence of (str, path or None)
+        The run's inputs by what names them (an option, a scenario key); ``None`` skipped.
+    what : str
+        How the output is named in the message.
+
+    Returns
+    -------
+    pathlib.Path
+        The output, absolute and resolved.
+
+    Raises
+    ------
+    oopgis.errors.OutputError
+        Naming both paths.
+    """
+    dest = Path(os.path.realpath(Path(out).expanduser()))
+    for option, given in inputs:
+        if given is None:
+            continue
+        src = Path(os.path.realpath(Path(str(given)).expanduser()))
+        if dest == src:
+            msg = f"{what} {str(dest)!r} would replace the input {str(src)!r} ({option})"
+        elif dest in src.parents:
+            msg = f"{what} {str(dest)!r} holds the input {str(src)!r} ({option}); give another "
+            msg += "folder, inputs are never replaced"
+        elif src in dest.parents:
+            msg = f"{what} {str(dest)!r} lies inside the input {str(src)!r} ({option}); write "
+            msg += "it elsewhere"
+        else:
+            continue
+        raise OutputError(msg)
+    return dest
+
+
+def check_folder_writable(path: str | os.PathLike, *, what: str) -> Path:
+    """Check, before any work, that a folder can be created or written at ``path``.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The folder (it need not exist; its nearest existing ancestor must be a writable folder).
+    what : str
+        How the folder is named in the message (``"--cells"``).
+
+    Returns
+    -------
+    pathlib.Path
+        The absolute folder.
+
+    Raises
+    ------
+    oopgis.errors.OutputError
+        It is a file, or nothing can be created there.
+    """
+    dest = Path(os.path.abspath(Path(path).expanduser()))
+    if dest.exists() and not dest.is_dir():
+        msg = f"{what} {str(dest)!r} is a file, not a folder"
+        raise OutputError(msg)
+    probe_in = dest
+    while not probe_in.exists():
+        probe_in = probe_in.parent
+    if not probe_in.is_dir():
+        msg = f"cannot create {what} {str(dest)!r}: {str(probe_in)!r} is not a folder"
+        raise OutputError(msg)
+    try:
+        os.rmdir(tempfile.mkdtemp(prefix=".oopgis-probe-", dir=probe_in))
+    except OSError as exc:
+        msg = f"cannot write {what} {str(dest)!r}: {str(probe_in)!r} is not writable "
+        msg += f"({exc.strerror or exc})"
+        raise OutputError(msg) from None
+    return dest
+
+
+# -- reading JSON and TOML inputs ------------------------------------------------------------------
+
+#: Deepest nesting of arrays and tables (JSON objects) an input may have, and most parts of one
+#: dotted TOML key. oopgis's own files nest a handful of levels; the parsers recurse once per
+#: level (and TOML's cost grows with the square of a dotted key's length), so deeper files are
+#: refused before they are parsed.
+MAX_NESTING = 64
+#: Largest JSON or TOML input read whole (designs, scenarios, manifests), in bytes: 16 MiB.
+MAX_INPUT_BYTES = 16 * 2**20
+
+# strings (and TOML comments) hide brackets and dots: they are blanked out before counting
+_JSON_STRING = re.compile(r'"[^"\\]*(?:\\.[^"\\]*)*"', re.DOTALL)
+_TOML_SKIP = re.compile(
+    r'"""(?:[^"\\]|\\.|"(?!""))*"""|'  # multi-line basic string
+    r"'''(?:[^']|'(?!''))*'''|"  # multi-line literal string
+    r'"[^"\\\n]*(?:\\.[^"\\\n]*)*"|'  # basic string
+    r"'[^'\n]*'|"  # literal string
+    r"#[^\n]*",  # comment
+    re.DOTALL,
+)
+_NOT_BRACKET = re.compile(r"[^\[\]{}]+")
+# a key before ``=`` (at a line's start, after ``{`` or ``,``) and a table header's key
+_TOML_KEY = re.compile(r"(?:^|[{,])[^=\n{},\[\]]*=", re.MULTILINE)
+_TOML_HEADER = re.compile(r"^[ \t]*\[\[?([^\]\n,]*)\]", re.MULTILINE)
+
+
+def read_json(
+    path: str | os.PathLike,
+    *,
+    what: str,
+    max_bytes: int = MAX_INPUT_BYTES,
+    error: type[OopgisError] = InputFileError,
+) -> Any:
+    """Parse a JSON input file, or raise one error naming the file and what is wrong.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file.
+    what : str
+        What the file is, as messages name it (``"sensor file"``, ``"sweep manifest"``).
+    max_bytes : int
+        Largest size read (:data:`MAX_INPUT_BYTES` by default); larger files are refused
+        without being read whole.
+    error : type
+        The :class:`~oopgis.errors.OopgisError` subclass raised.
+
+    Returns
+    -------
+    object
+        The parsed value (nested at most :data:`MAX_NESTING` levels).
+
+    Raises
+    ------
+    oopgis.errors.InputFileError
+        (or ``error``) The file is missing, a folder, unreadable, larger than ``max_bytes``,
+        not UTF-8, not JSON, or nests deeper than :data:`MAX_NESTING`.
+    """
+    text, name = _read_text(path, what=what, max_bytes=max_bytes, error=error)
+    return parse_json(text, what=f"{what} {name!r}", error=error)
+
+
+def parse_json(text: str, *, what: str, error: type[OopgisError] = InputFileError) -> Any:
+    """Parse JSON text held elsewhere (a store's attribute, a cache entry's metadata).
+
+    Parameters
+    ----------
+    text : str
+        The JSON text.
+    what : str
+        What the text is, as messages name it.
+    error : type
+        The :class:`~oopgis.errors.OopgisError` subclass raised.
+
+    Returns
+    -------
+    object
+        The parsed value.
+
+    Raises
+    ------
+    oopgis.errors.InputFileError
+        (or ``error``) Not JSON, or nested deeper than :data:`MAX_NESTING`.
+    """
+    _check_nesting(_JSON_STRING.sub('""', text), what=what, error=error)
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        msg = f"{what} is not JSON: {exc.msg} at line {exc.lineno}"
+        raise error(msg) from None
+    except RecursionError:  # pragma: no cover - the nesting check comes first
+        msg = f"{what} nests too deeply to be parsed"
+        raise error(msg) from None
+    except ValueError as exc:  # e.g. an integer of more digits than Python converts
+        msg = f"{what} is not readable JSON: {str(exc).split(';')[0]}"
+        raise error(msg) from None
+    _check_depth(data, what=what, error=error)
+    return data
+
+
+def read_toml(
+    path: str | os.PathLike,
+    *,
+    what: str,
+    max_bytes: int = MAX_INPUT_BYTES,
+    error: type[OopgisError] = InputFileError,
+) -> dict[str, Any]:
+    """Parse a TOML input file, or raise one error naming the file and what is wrong.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file.
+    what : str
+        What the file is, as messages name it (``"design"``, ``"scenario file"``).
+    max_bytes : int
+        Largest size read (:data:`MAX_INPUT_BYTES` by default).
+    error : type
+        The :class:`~oopgis.errors.OopgisError` subclass raised.
+
+    Returns
+    -------
+    dict
+        The parsed tables (nested at most :data:`MAX_NESTING` levels).
+
+    Raises
+    ------
+    oopgis.errors.InputFileError
+        (or ``error``) The file is missing, a folder, unreadable, larger than ``max_bytes``,
+        not UTF-8, not TOML, nests deeper than :data:`MAX_NESTING` or has a dotted key of more
+        parts.
+    """
+    if sys.version_info >= (3, 11):
+        import tomllib
+    else:  # pragma: no cover - Python 3.10
+        import tomli as tomllib
+
+    text, name = _read_text(path, what=what, max_bytes=max_bytes, error=error)
+    label = f"{what} {name!r}"
+    code = _TOML_SKIP.sub("s", text)
+    _check_nesting(code, what=label, error=error)
+    keys = [m.group(0) for m in _TOML_KEY.finditer(code)]
+    keys += [m.group(1) for m in _TOML_HEADER.finditer(code)]
+    longest = max((k.count(".") + 1 for k in keys), default=0)
+    if longest > MAX_NESTING:
+        msg = f"{label} has a dotted key of {longest} parts; oopgis reads at most {MAX_NESTING}"
+        raise error(msg)
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        msg = f"{label} is not valid TOML: {exc}"
+        raise error(msg) from None
+    except RecursionError:  # pragma: no cover - the nesting check comes first
+        msg = f"{label} nests too deeply to be parsed"
+        raise error(msg) from None
+    except ValueError as exc:  # e.g. an integer of more digits than Python converts
+        msg = f"{label} is not readable TOML: {str(exc).split(';')[0]}"
+        raise error(msg) from None
+    _check_depth(data, what=label, error=error)
+    return data
+
+
+def _read_text(
+    path: str | os.PathLike, *, what: str, max_bytes: int, error: type[OopgisError]
+) -> tuple[str, str]:
+    """Return the file's UTF-8 text (a leading byte-order mark dropped) and its name."""
+    name = os.fspath(path)
+    try:
+        with open(name, "rb") as fh:
+            raw = fh.read(max_bytes + 1)
+    except FileNotFoundError:
+        msg = f"{what} {name!r} does not exist"
+        raise error(msg) from None
+    except IsADirectoryError:
+        msg = f"{what} {name!r} is a folder, not a file"
+        raise error(msg) from None
+    except OSError as exc:
+        msg = f"cannot read {what} {name!r}: {exc.strerror or exc}"
+        raise error(msg) from None
+    if len(raw) > max_bytes:
+        msg = f"{what} {name!r} is larger than {_size(max_bytes)}, more than such a file holds"
+        raise error(msg)
+    try:
+        return raw.decode("utf-8-sig"), name
+    except UnicodeDecodeError as exc:
+        msg = f"{what} {name!r} is not UTF-8 text (byte {exc.start}): it must be UTF-8"
+        raise error(msg) from None
+
+
+def _check_nesting(code: str, *, what: str, error: type[OopgisError]) -> None:
+    """Refuse text (strings blanked) whose brackets open more than :data:`MAX_NESTING` deep."""
+    if code.count("[") + code.count("{") <= MAX_NESTING:
+        return  # cannot nest deeper: the common case, at no cost
+    import numpy as np
+
+    brackets = np.frombuffer(_NOT_BRACKET.sub("", code).encode("ascii"), dtype=np.uint8)
+    steps = np.where((brackets == ord("[")) | (brackets == ord("{")), 1, -1)
+    depth = int(np.cumsum(steps).max(initial=0))
+    if depth > MAX_NESTING:
+        msg = f"{what} nests arrays or tables {depth} levels deep; oopgis reads at most "
+        msg += f"{MAX_NESTING}"
+        raise error(msg)
+
+
+def _check_depth(data: Any, *, what: str, error: type[OopgisError]) -> None:
+    """Refuse a parsed value nested deeper than :data:`MAX_NESTING` (walked without recursion)."""
+    level: list[Any] = [data]
+    for _ in range(MAX_NESTING + 1):  # after k rounds: the values inside k arrays or tables
+        level = [
+            v
+            for item in level
+            if isinstance(item, (dict, list))
+            for v in (item.values() if isinstance(item, dict) else item)
+        ]
+        if not level:
+            return
+    msg = f"{what} nests arrays or tables more than {MAX_NESTING} levels deep; oopgis reads at "
+    msg += f"most {MAX_NESTING}"
+    raise error(msg)
+
+
+def _size(n: int) -> str:
+    """``n`` bytes in MiB or KiB, for messages."""
+    return f"{n / 2**20:.0f} MiB" if n >= 2**20 else f"{n / 2**10:.0f} KiB"

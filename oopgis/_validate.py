@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numbers
+import re
 
 import numpy as np
 
@@ -46,3 +47,23 @@ def real(
         msg = f"{name} must be >= {minimum:g}, got {value!r}"
         raise error(msg)
     return v
+
+
+#: One safe file-name component: letters, digits, ``.``, ``_``, ``+``, ``-``; no leading dot.
+_SAFE_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9._+-]{0,99}")
+
+
+def safe_name(name: str, value, *, error=InvalidParameterError) -> str:
+    """Return ``value`` if it can name a file or folder on its own, else raise ``error``.
+
+    Names read from designs and manifests become folder names (``OUT/<name>``): one path
+    component of at most 100 safe characters, so none can climb out (``..``), be absolute,
+    hide (``.x``) or be empty.
+    """
+    if not isinstance(value, str) or not _SAFE_NAME.fullmatch(value):
+        msg = (
+            f"{name} must be one file-name component of letters, digits, '.', '_', '+' and "
+            f"'-' (at most 100, not starting with '.' or '-'), got {value!r}"
+        )
+        raise error(msg)
+    return value

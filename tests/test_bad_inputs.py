@@ -154,6 +154,33 @@ def _sweep(damage: str | None = None) -> Callable[[Path], None]:
     return make
 
 
+def _report_holding_sweep(path: Path, *, source: Path) -> None:
+    """An earlier report folder (its marker) that the user moved a sweep into."""
+    path.mkdir()
+    (path / "report.json").write_text("{}\n")
+    shutil.copytree(source, path / "s")
+
+
+_report_holding_sweep.needs_sweep = True  # type: ignore[attr-defined]
+
+
+def _bay_scenario(path: Path) -> None:
+    """A scenario file reading its own raster and window file beside it (no shipped data)."""
+    import geopandas as gpd
+
+    shutil.copy(data_file("rasters/mobile_bay_landmask.tif"), path.parent / "land.tif")
+    box = shapely.box(-88.08, 30.19, -87.94, 30.28)
+    gpd.GeoDataFrame(geometry=[box], crs="EPSG:4326").to_file(path.parent / "w.gpkg")
+    text = data_file("scenarios/mobile_bay_minefield.toml").read_text()
+    text = text.replace('raster = "sample:mobile-bay"', 'raster = "land.tif"')
+    text = re.sub(r"(?m)^bbox = .*\ncrs = .*\n", 'file = "w.gpkg"\n', text)
+    assert 'file = "w.gpkg"' in text
+    path.write_text(text)
+
+
+BAY = {"s.toml": _bay_scenario}
+
+
 # -- cases -----------------------------------------------------------------------------------------
 
 
@@ -670,6 +697,38 @@ CASES = [
         match="give --calibrate too",
     ),
 ]
+
+# options that do not apply, names that would climb out, outputs onto inputs
+SECURITY_CASES = [
+    case("names", "sweep-name-climbs", "sweep d.toml --out s", {"d.toml": _design(name='name = "../../x"')}, match="file-name component"),
+    case("names", "sweep-name-absolute", "sweep d.toml --out s", {"d.toml": _design(name='name = "/tmp/x"')}, match="file-name component"),
+    case("names", "sweep-name-empty", "sweep d.toml --out s", {"d.toml": _design(name='name = ""')}, match="file-name component"),
+    case("names", "sweep-name-dot", "sweep d.toml --out s", {"d.toml": _design(name='name = "."')}, match="file-name component"),
+    case("names", "sweep-name-hidden", "sweep d.toml --out s", {"d.toml": _design(name='name = ".x"')}, match="file-name component"),
+    case("names", "sweep-grid-scalar", "sweep d.toml --out s", {"d.toml": _design(d="d = 3.0")}, match="must be a list of values"),
+    case("outputs", "sweep-out-holds-design", "sweep d.toml --out .", DESIGN, match="holds the input"),
+    case("outputs", "sweep-cells-under-a-file", "sweep d.toml --out s --cells f.txt/c", {**DESIGN, "f.txt": _text("x")}, match="not a folder"),
+    case("outputs", "sweep-cells-onto-the-sweep", "sweep d.toml --out r/tiny --cells r", {**DESIGN, "r": _mkdir()}, match="--cells"),
+    case("outputs", "analyze-out-holds-the-sweep", "analyze rep/s --out rep", {"rep": _report_holding_sweep}, match="holds the input"),
+    case("outputs", "analyze-out-inside-the-sweep", "analyze sw --out sw/report", {"sw": _sweep()}, match="lies inside the input"),
+    case("outputs", "route-scenario-out-onto-its-window", "route --scenario s.toml --out w.gpkg", BAY, match=r"\[window\] file of s.toml"),
+    case("outputs", "compare-scenario-out-onto-its-window", "compare --scenario s.toml --out w.gpkg", BAY, match=r"\[window\] file of s.toml"),
+    case("outputs", "compare-table-is-runs", "compare --pattern uniform --pattern none --table t.csv --runs ./t.csv", match="same file"),
+    case("numbers", "compare-reps-unbounded", "compare --pattern uniform --pattern none --reps 1000000000", match="at most 100,000"),
+    Case("options", "compare-spec-repeats-a-key", ("compare", "--pattern", "uniform n=4 n=5", "--pattern", "none"), match="n is given twice"),
+    case("options", "route-lattice-directed", "route --directed", match="--directed is an option of street networks"),
+    case("options", "route-lattice-no-directed", "route --no-directed", match="--directed is an option of street networks"),
+    case("options", "route-lattice-weight", "route --weight travel_time", match="--weight"),
+    case("options", "route-lattice-snap-tolerance", "route --snap-tolerance 2", match="--snap-tolerance is an option of --lines"),
+    case("options", "optimize-lattice-directed", "optimize --pattern strauss --search d=1:10 --trials 2 --directed", match="--directed"),
+    case("options", "optimize-lattice-weight", "optimize --pattern strauss --search d=1:10 --trials 2 --weight travel_time", match="--weight"),
+    case("options", "route-osm-file-oneway-field", "route --osm-file a.osm.bz2 --radius 20 --cost 50 --oneway-field oneway", {"a.osm.bz2": _copy("osm/aguascalientes.osm.bz2")}, match="--oneway-field is an option of --lines"),
+    case("options", "route-raster-directed", "route --raster r.tif --passable 0 --radius 100 --cost 10 --directed", {"r.tif": _copy("rasters/mobile_bay_landmask.tif")}, match="not used by --raster"),
+    case("options", "route-scenario-network-type", "route --scenario s.toml --network-type drive", BAY, match="--network-type"),
+    Case("lines", "compare-snap-lines-held-before-an-error", ("compare", "--scenario", "s.toml", "--pattern", "bogus n=3"), BAY, match="bogus"),
+]  # fmt: skip
+CASES += SECURITY_CASES
+
 
 
 def _snapshot(root: Path) -> dict[str, str]:

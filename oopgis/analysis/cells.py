@@ -17,6 +17,7 @@ import numpy as np
 import pandas as pd
 
 from .._files import atomic_path
+from .._validate import safe_name
 from .._version import __version__
 from ..errors import AnalysisError, OutputError
 from ..experiment.store import SweepStore
@@ -158,7 +159,9 @@ def export_cells(
     """
     cells = cell_summaries(path)
     _, manifest = _store(path)
-    folder = Path(out) / manifest["design"]["name"]
+    # the name comes from a file on disk: it must stay one component of ``out``
+    name = safe_name("the sweep's design name", manifest["design"].get("name"), error=AnalysisError)
+    folder = Path(out) / name
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as exc:

@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pandas as pd
 
-from .._files import atomic_dir
+from .._files import atomic_dir, check_apart
 from ..errors import AnalysisError, OutputError
 from . import figures as F
 from .data import NEEDS_ROWS, Study, load_study, require, symbol
@@ -278,6 +278,8 @@ def build_report(
         msg = "give at least one results directory"
         raise AnalysisError(msg)
     out = Path(os.path.abspath(Path(out).expanduser()))
+    # the report folder is replaced whole: it may neither be nor hold nor sit in a sweep read
+    check_apart(out, [("a sweep to analyse", p) for p in paths])
     _check_out(out)
     t0 = time.perf_counter()
     studies = _read_studies(paths, say, allow_incomplete)

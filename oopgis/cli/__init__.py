@@ -11,7 +11,16 @@ from .._memory import ENV_VAR as MEMORY_ENV
 from .._version import __version__
 from ..errors import OopgisError
 from . import analyze, catalog, compare, fit, optimize, route, sample, sweep
-from ._common import EXIT_USAGE, Parser, apply_memory_option
+from ._common import (
+    EXIT_USAGE,
+    Parser,
+    apply_memory_option,
+    drop_notes,
+    hold_notes,
+    note,
+    release_notes,
+)
+from .options import given_options
 
 __all__ = ["EXIT_USAGE", "build_parser", "main"]
 
@@ -80,18 +89,28 @@ def main(argv: list[str] | None = None) -> int:
     # library warnings (e.g. an unreachable hard core) as one line each, not a source dump
     warnings.formatwarning = lambda message, category, *a, **k: f"oopgis: warning: {message}\n"
     parser = build_parser()
+    tokens = _glue_negative_values(sys.argv[1:] if argv is None else argv)
     try:
-        args = parser.parse_args(_glue_negative_values(sys.argv[1:] if argv is None else argv))
+        args = parser.parse_args(tokens)
     except SystemExit as exc:  # usage errors (already printed in one line), --help, --version
         return int(exc.code or 0)
+    args.given = given_options(parser, tokens)
     saved = os.environ.get(MEMORY_ENV)
+    shown = warnings.showwarning
+    # warnings are notes: held, like snap lines, until the command has checked its inputs
+    warnings.showwarning = lambda message, *a, **k: note(f"warning: {message}")
+    hold_notes()
     try:
         apply_memory_option(args)
-        return int(args.func(args))
+        code = int(args.func(args))
+        release_notes()
+        return code
     except OopgisError as exc:
+        drop_notes()
         sys.stderr.write(f"oopgis: error: {exc}\n")
         return EXIT_USAGE
     except KeyboardInterrupt:
+        drop_notes()
         sys.stderr.write("oopgis: interrupted\n")
         return _EXIT_INTERRUPTED
     except BrokenPipeError:
@@ -100,6 +119,8 @@ def main(argv: list[str] | None = None) -> int:
         os.dup2(devnull, sys.stdout.fileno())
         return 0
     finally:  # --max-memory holds for this command only (main may run in a caller's process)
+        drop_notes()
+        warnings.showwarning = shown
         if saved is None:
             os.environ.pop(MEMORY_ENV, None)
         else:

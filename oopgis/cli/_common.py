@@ -28,12 +28,16 @@ __all__ = [
     "composition_from",
     "duration",
     "floats",
+    "drop_notes",
+    "hold_notes",
     "json_default",
+    "note",
     "pair",
     "pattern_given",
     "pattern_info",
     "pattern_keys",
     "pattern_parameters",
+    "release_notes",
     "sensor_from",
 ]
 
@@ -52,6 +56,45 @@ class Parser(argparse.ArgumentParser):
 
     def error(self, message: str) -> NoReturn:  # noqa: D102 - argparse API
         self.exit(EXIT_USAGE, f"oopgis: error: {message}\n")
+
+
+# -- notes -----------------------------------------------------------------------------------------
+
+#: Notes held back while a command still checks its inputs (``None``: written at once).
+_held: list[str] | None = None
+
+
+def note(text: str) -> None:
+    """Write ``oopgis: text`` on stderr, or hold it while the command is still checking.
+
+    A command that fails before its work starts then prints its one error line alone, not
+    after snap or warning lines about inputs it went on to refuse.
+    """
+    if _held is not None:
+        _held.append(text)
+    else:
+        sys.stderr.write(f"oopgis: {text}\n")
+        sys.stderr.flush()
+
+
+def hold_notes() -> None:
+    """Hold notes from now on (the CLI's entry point calls this before a command runs)."""
+    global _held
+    _held = []
+
+
+def release_notes() -> None:
+    """Write the held notes and stop holding (a command calls this once its work starts)."""
+    global _held
+    held, _held = _held, None
+    for text in held or ():
+        note(text)
+
+
+def drop_notes() -> None:
+    """Forget the held notes (the command failed; its error line says why)."""
+    global _held
+    _held = None
 
 
 # -- numbers ---------------------------------------------------------------------------------------

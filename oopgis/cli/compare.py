@@ -11,9 +11,12 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InvalidParameterError
-from ._common import Progress, add_progress_option, json_default, pair
+from ._common import Progress, add_progress_option, json_default, note, pair, release_notes
 
 __all__ = ["add_parser", "run"]
+
+#: Upper bound of ``--reps`` (as ``oopgis route``'s): each run's row is kept in memory.
+MAX_REPS = 100_000
 
 #: Suffixes of ``--table``.
 _TABLE_SUFFIXES = (".csv", ".json", ".parquet")
@@ -177,6 +180,13 @@ def run(args: argparse.Namespace) -> int:
             "specs or choose more --placements"
         )
         raise InvalidParameterError(msg)
+    if reps > MAX_REPS:  # a file's reps too: every run's row is kept in memory
+        msg = (
+            f"--reps must be at most {MAX_REPS:,}, got {reps:,} (the rows are kept in memory; "
+            "oopgis sweep streams any number of trials to disk)"
+        )
+        raise InvalidParameterError(msg)
+    release_notes()
     progress = Progress(args.progress, desc="compare", unit="run", total=reps * len(placements))
     try:
         result = compare_placements(
@@ -208,6 +218,10 @@ def _check_outputs(args: argparse.Namespace) -> None:
 
     inputs = [(f"--{k}", getattr(args, k)) for k in ("scenario", "sensor")
               if getattr(args, k) is not None]  # fmt: skip
+    if args.scenario is not None:  # and every file the scenario reads
+        from ..scenarios.inputs import scenario_inputs
+
+        inputs += scenario_inputs(args.scenario)
     for option, suffixes in (
         ("out", (".gpkg",)),
         ("png", FIGURE_SUFFIXES),
@@ -218,6 +232,9 @@ def _check_outputs(args: argparse.Namespace) -> None:
         path = getattr(args, option)
         if path is not None:
             check_writable(path, suffixes=suffixes, inputs=inputs)
+    if args.table is not None and args.runs is not None and _same(args.table, args.runs):
+        msg = f"--table and --runs are the same file {str(args.runs)!r}; give two files"
+        raise InvalidParameterError(msg)
     if args.reps is not None and args.reps < 1:
         msg = f"--reps must be a positive integer, got {args.reps}"
         raise InvalidParameterError(msg)
@@ -248,7 +265,7 @@ def _setup(args: argparse.Namespace) -> tuple[Any, list[Any], int, int, str, dic
     else:
         spec = load_compare(args.scenario, network_cache=args.cache)
         for role, snap in zip(("source", "target"), spec.case.snaps, strict=True):
-            sys.stderr.write(f"oopgis: {snap.describe(role)}\n")  # where each endpoint landed
+            note(snap.describe(role))  # where each endpoint landed
         scenario = spec.case.scenario
         placements = list(_chosen(spec, args.placements))
         file_reps, file_seed, name = spec.reps, spec.seed, spec.case.name
@@ -482,3 +499,10 @@ def _diff(row: dict[str, Any], reps: int) -> str:
     """Format the paired cost difference to the first placement and its count."""
     text = _fmt(row["diff_cost_mean"], row["diff_cost_lo"], row["diff_cost_hi"], reps)
     return f"{text} (n={row['paired']})" if reps > 1 else text
+
+
+def _same(a: Path, b: Path) -> bool:
+    """Whether two output paths name one file (``t.csv`` and ``./t.csv`` alike)."""
+    import os
+
+    return os.path.realpath(a.expanduser()) == os.path.realpath(b.expanduser())

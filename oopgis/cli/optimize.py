@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -15,7 +14,9 @@ from ._common import (
     add_pattern_options,
     add_progress_option,
     json_default,
+    note,
     pattern_parameters,
+    release_notes,
     sensor_from,
 )
 
@@ -153,6 +154,9 @@ def _check_outputs(args: argparse.Namespace) -> None:
         raise InvalidParameterError(msg)
     if args.storage is not None:  # an existing study is resumed; its folder must be writable
         check_writable(args.storage, suffixes=(".db", ".sqlite", ".sqlite3"), inputs=inputs)
+        from ..optimize.storage import check_storage
+
+        check_storage(args.storage)  # not an oopgis study, damaged, read-only or in use
     if args.seed < 0:
         msg = f"--seed must be >= 0, got {args.seed}"
         raise InvalidParameterError(msg)
@@ -169,9 +173,10 @@ def _problem(args: argparse.Namespace) -> Any:
     sensor = sensor_from(args)
     ns = argparse.Namespace(**vars(args))
     ns.placement = None  # route's named placements of a case study are not used here
+    ns.given = frozenset(getattr(args, "given", ())) - {"placement"}  # here: pattern or free
     scenario, _, snaps = _route._scenario(ns, sensor)
     for role, snap in zip(("source", "target"), snaps, strict=False):
-        sys.stderr.write(f"oopgis: {snap.describe(role)}\n")
+        note(snap.describe(role))
     if args.pattern is None:
         msg = "give --pattern (the family searched; with --placement free, the one compared)"
         raise InvalidParameterError(msg)
@@ -213,14 +218,11 @@ def run(args: argparse.Namespace) -> int:
     if args.placement == "free":
         _free_count(args, problem)
     result: dict[str, Any] = {"problem": problem.describe()}
-    cert = None
+    search = cert = None
     if space is not None:
         search, cert = _pattern_search(args, problem, space)
         result["search"] = _search_info(search)
         result["certificate"] = cert.to_dict()
-        _write_trace(args, search.trace)
-        if args.figure is not None:
-            _plot_surface(search, cert, space, args.figure)
     if args.placement == "free":
         result["free"], rows, centres = _free(args, problem, cert)
         best: tuple[Any, ...] = ("free", centres, result["free"]["search"]["n_true"])
@@ -231,8 +233,8 @@ def run(args: argparse.Namespace) -> int:
         msg = "nothing was optimised"
         raise InvalidParameterError(msg)
     result["navigator"] = _navigator(problem, best_rows, best, result)
-    if args.out is not None:
-        _write_worst(args, problem, best, best_rows, result)
+    worst = _worst(args, problem, best, best_rows, result) if args.out is not None else None
+    _write_outputs(args, search, cert, space, worst)
     if args.json:
         print(json.dumps(result, default=json_default))
     else:
@@ -243,6 +245,7 @@ def run(args: argparse.Namespace) -> int:
 def _pattern_search(args: argparse.Namespace, problem: Any, space: Any) -> tuple[Any, Any]:
     from ..optimize import certify, run_search
 
+    release_notes()  # the inputs are checked: the snap lines come before the search
     bar = Progress(args.progress, desc="optimize", unit="candidate", total=args.trials)
     try:
         search = run_search(
@@ -330,12 +333,12 @@ def _navigator(problem: Any, rows: Any, best: tuple, result: dict[str, Any]) -> 
     return navigator_regret(problem, rows, params=best[1])
 
 
-def _write_worst(
+def _worst(
     args: argparse.Namespace, problem: Any, best: tuple, rows: Any, result: dict[str, Any]
-) -> None:
+) -> dict[str, Any]:
+    """Traverse the best placement's worst replication: what ``--out`` writes."""
     import numpy as np
 
-    from .. import io
     from ..optimize.evaluate import column, crn_field, rep_streams
 
     reached = column(rows, "reached") > 0.5
@@ -350,21 +353,44 @@ def _write_worst(
            "params": json.dumps(best[1] if best[0] == "pattern" else "free"),
            "worst_rep": rep, "rng": "SeedSequence(seed, spawn_key=(1, rep, stream))",
            "objective": problem.objective, "seed": problem.seed}  # fmt: skip
-    io.write_gpkg(args.out, network=problem.scenario.network, field=field, traversal=trav,
-                  window=problem.scenario.window, run=run)  # fmt: skip
     result["worst_case"] = {"rep": rep, "cost": trav.cost, "status": trav.status,
                             "out": str(args.out)}  # fmt: skip
+    return {"network": problem.scenario.network, "field": field, "traversal": trav,
+            "window": problem.scenario.window, "run": run}  # fmt: skip
 
 
-def _write_trace(args: argparse.Namespace, trace: Any) -> None:
-    if args.trace is None:
-        return
-    from .._files import write_bytes
+def _write_outputs(
+    args: argparse.Namespace, search: Any, cert: Any, space: Any, worst: dict[str, Any] | None
+) -> None:
+    """Write ``--trace``, ``--figure`` and ``--out`` once everything is computed, together.
 
-    if args.trace.suffix == ".csv":
-        write_bytes(args.trace, trace.to_csv(index=False).encode())
+    Each is written to a temporary next to it and moved into place only when all are
+    written: a failure or Ctrl-C before that leaves no output (and no earlier file replaced).
+    """
+    import contextlib
+
+    from .. import io
+    from .._files import atomic_path
+
+    wanted = {"trace": args.trace if search is not None else None,
+              "figure": args.figure if search is not None else None,
+              "out": args.out if worst is not None else None}  # fmt: skip
+    with contextlib.ExitStack() as stack:
+        tmp = {k: stack.enter_context(atomic_path(v)) for k, v in wanted.items() if v is not None}
+        if "trace" in tmp:
+            _write_trace(tmp["trace"], search.trace)
+        if "figure" in tmp:
+            _plot_surface(search, cert, space, tmp["figure"])
+        if "out" in tmp:
+            assert worst is not None
+            io.write_gpkg(tmp["out"], **worst)
+
+
+def _write_trace(path: Path, trace: Any) -> None:
+    if path.suffix == ".csv":
+        path.write_bytes(trace.to_csv(index=False).encode())
     else:
-        write_bytes(args.trace, trace.to_json(orient="records", indent=1).encode())
+        path.write_bytes(trace.to_json(orient="records", indent=1).encode())
 
 
 def _plot_surface(search: Any, cert: Any, space: Any, path: Path) -> None:

@@ -6,7 +6,6 @@ import argparse
 import dataclasses
 import json
 import os
-import sys
 import time
 from pathlib import Path
 from typing import Any
@@ -20,11 +19,14 @@ from ._common import (
     bounds,
     composition_from,
     floats,
+    note,
     pair,
     pattern_given,
     pattern_info,
+    release_notes,
     sensor_from,
 )
+from .options import network_kind, refuse_inapplicable
 
 __all__ = ["add_parser", "run"]
 
@@ -436,8 +438,9 @@ def run(args: argparse.Namespace) -> int:
     _check_disks(scenario)
     roles = ("source", "target")
     for role, snap in zip(roles, snaps, strict=False):
-        sys.stderr.write(f"oopgis: {snap.describe(role)}\n")
+        note(snap.describe(role))
     run_info = _run_info(args, scenario, sensor, composition)
+    release_notes()  # every input is checked: say where the endpoints landed
     events: list[Any] | None = [] if args.png is not None and args.reps is not None else None
     table, first = _realizations(args, scenario, composition, run_info, events=events)
     result = _result(args, table, first, run_info)
@@ -507,12 +510,17 @@ def _variant_info(args: argparse.Namespace) -> dict[str, str]:
 def _input_files(args: argparse.Namespace) -> list[tuple[str, Any]]:
     """Return the input files given, by option (outputs may be none of them)."""
     names = ("obstacles", "window_file", "raster", "lines", "osm_file", "graphml", "scenario",
-             "sensor")  # fmt: skip
-    return [
+             "sensor", "polygon")  # fmt: skip
+    given = [
         ("--" + n.replace("_", "-"), getattr(args, n, None))
         for n in names
         if isinstance(getattr(args, n, None), (str, os.PathLike))
     ]
+    if getattr(args, "scenario", None) is not None:  # and every file the scenario reads
+        from ..scenarios.inputs import scenario_inputs
+
+        given += scenario_inputs(args.scenario)
+    return given
 
 
 def _check_disks(scenario: Any) -> None:
@@ -585,6 +593,12 @@ def _mode(args: argparse.Namespace, composition: Any) -> str:
 
 def _scenario(args: argparse.Namespace, sensor: Any) -> tuple[Any, Any, list[Any]]:
     """Return the scenario, a named placement's composition (or None) and the snaps."""
+    if args.place is not None and args.place.strip().lower() in _AUBURN and args.scenario is None:
+        from ..datasets import scenario_file
+
+        args.scenario = scenario_file("auburn")  # the paper's Auburn case study, shipped
+        args.place = None
+    refuse_inapplicable(args, network_kind(args))
     if _real_requested(args):
         return _real_scenario(args, sensor)
     return _lattice_scenario(args, sensor), None, []
@@ -658,11 +672,6 @@ def _real_requested(args: argparse.Namespace) -> bool:
 
 def _real_scenario(args: argparse.Namespace, sensor: Any) -> tuple[Any, Any, list[Any]]:
     """Load a case study (shipped or a file), or build a scenario on the options' network."""
-    if args.place is not None and args.place.strip().lower() in _AUBURN and args.scenario is None:
-        from ..datasets import scenario_file
-
-        args.scenario = scenario_file("auburn")
-        args.place = None
     if args.scenario is not None:
         return _case_study(args)
     return _network_scenario(args, sensor)
@@ -774,7 +783,7 @@ def _network_options(args: argparse.Namespace) -> dict[str, Any]:
         "where": args.lines_where,
         "node": args.node,
         "level_field": args.level_field,
-        "note": lambda text: sys.stderr.write(f"oopgis: {text}\n"),
+        "note": note,
         "passable": passable,
         "below": args.below,
         "above": args.above,

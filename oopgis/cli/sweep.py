@@ -9,8 +9,16 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from .._files import check_apart, check_folder_writable
 from ..errors import InvalidParameterError
-from ._common import Progress, add_memory_option, add_progress_option, duration
+from ._common import (
+    Progress,
+    add_memory_option,
+    add_progress_option,
+    duration,
+    note,
+    release_notes,
+)
 
 __all__ = ["add_parser", "run"]
 
@@ -121,6 +129,7 @@ def run(args: argparse.Namespace) -> int:
         msg = f"design {twice[0]!r} is given twice; each design runs once into OUT/<name>"
         raise InvalidParameterError(msg)
     several = len(designs) > 1
+    _check_folders(designs, args, several)
     if args.cache is not None and not any(_on_scenario(d) for d in designs):
         msg = "--cache is for designs on a scenario network (network.kind = 'scenario'); "
         msg += "a lattice is built in milliseconds"
@@ -132,17 +141,20 @@ def run(args: argparse.Namespace) -> int:
         if _on_scenario(design):
             _report_snaps(design, args)
     if args.dry_run:
+        release_notes()
         workers = 1 if backend == "serial" else (args.workers or os.cpu_count() or 1)
         for design in designs:
             out = args.out / design.name if several and args.out is not None else args.out
             _dry_run(design, args, workers, out)
         return 0
     if not several:
+        release_notes()
         return _run(designs[0], args, backend, args.out)
     from ..experiment.sweep import check_design
 
     for design in designs:  # every design's network and cell 0 before the folder is made
         check_design(design, network_cache=_cache(design, args))
+    release_notes()
     args.out.mkdir(parents=True, exist_ok=True)  # the folder of the sweeps
     if backend != "processes":
         for design in designs:
@@ -151,6 +163,18 @@ def run(args: argparse.Namespace) -> int:
                 return code
         return 0
     return _run_pooled(designs, args, backend)
+
+
+def _check_folders(designs: list, args: argparse.Namespace, several: bool) -> None:
+    """Refuse a sweep folder holding a file its scenario reads, and --cells onto a sweep."""
+    for design in designs if args.out is not None else ():
+        out = args.out / design.name if several else args.out
+        if _on_scenario(design):
+            from ..scenarios.inputs import scenario_inputs
+
+            check_apart(out, scenario_inputs(design.network["scenario"]))
+        if args.cells is not None:  # --cells/<name> gets a manifest.json: never the sweep's
+            check_apart(args.cells / design.name, [("--out", out)], what="--cells")
 
 
 def _run_pooled(designs: list, args: argparse.Namespace, backend: str) -> int:
@@ -201,6 +225,11 @@ def _check_options(args: argparse.Namespace) -> str:
     if args.cells is not None and args.cells.exists() and not args.cells.is_dir():
         msg = f"--cells {str(args.cells)!r} is a file, not a results folder"
         raise InvalidParameterError(msg)
+    designs = [("a design", p) for p in args.design if Path(p).is_file()]
+    if args.out is not None:
+        check_apart(args.out, designs)
+    if args.cells is not None:  # before the sweep runs, not after it
+        check_folder_writable(args.cells, what="--cells")
     return backend
 
 
@@ -219,7 +248,7 @@ def _report_snaps(design: Any, args: argparse.Namespace) -> None:
 
     case = load_scenario(design.network["scenario"], network_cache=args.cache)
     for role, snap in zip(("source", "target"), case.snaps, strict=True):
-        sys.stderr.write(f"oopgis: {design.name}: {snap.describe(role)}\n")
+        note(f"{design.name}: {snap.describe(role)}")
 
 
 def _dry_run(design: Any, args: argparse.Namespace, workers: int, out: Path | None) -> None:

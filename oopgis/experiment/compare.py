@@ -27,7 +27,6 @@ from __future__ import annotations
 
 import math
 import re
-import sys
 import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -37,15 +36,11 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from .._files import read_toml
 from ..errors import InputFileError, InvalidParameterError
 from ..obstacles import Composition, ObstacleField, RadiusSet, SensorModel, build_composition
 from ..scenarios import CaseStudy, Scenario, load_scenario
 from .trials import Realization, _check_policy, traverse, trial_rng, wilson_interval
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
 
 __all__ = [
     "COMPARE_COLUMNS",
@@ -221,6 +216,9 @@ def parse_placement(text: str, window: Any, *, label: str | None = None) -> Plac
             msg = f"{where}: {token!r} is not key=value"
             raise InvalidParameterError(msg)
         key = key.lower().replace("-", "_")
+        if key in spec:  # the last would silently win
+            msg = f"{where}: {key} is given twice"
+            raise InvalidParameterError(msg)
         spec[key] = _spec_value(key, value, where)
     return placement_from_spec(label or spec["pattern"], spec, window, where=where)
 
@@ -363,11 +361,7 @@ def _compare_table_of(case: CaseStudy) -> dict[str, Any]:
     """Return the ``[compare]`` table of a case study's file (empty when there is none)."""
     if case.path is None:
         return {}
-    try:
-        spec = tomllib.loads(Path(case.path).read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:  # pragma: no cover
-        msg = f"cannot read scenario file {str(case.path)!r}: {exc}"
-        raise InputFileError(msg) from None
+    spec = read_toml(case.path, what="scenario file")
     table = spec.get("compare", {})
     if not isinstance(table, dict):
         msg = f"{case.path}: compare must be a table ([compare])"

@@ -8,14 +8,17 @@ import json
 import math
 import numbers
 import os
-import sys
+import re
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from ..datasets import design_file
+from .._files import read_toml
+from .._validate import safe_name
+from ..datasets import design_file, resolve_data_path, scenarios
 from ..errors import DesignError, InputFileError, OopgisError
 from ..obstacles import MARKS
 from ..policies.rd import DISAMBIGUATE_AT, PENALTY_MODES
@@ -322,8 +325,24 @@ class Design:
         d = self.to_dict()
         for k in ("name", "description", "chunk_size"):
             d.pop(k, None)
+        inputs = self.input_digests
+        if inputs:  # a scenario network: the bytes of every file it reads (lattices: none)
+            d["inputs"] = inputs
         text = json.dumps(d, sort_keys=False, separators=(",", ":"))
         return hashlib.sha256(text.encode()).hexdigest()
+
+    @property
+    def input_digests(self) -> dict[str, str]:
+        """SHA-256 of each file a scenario network reads (the scenario file and its data).
+
+        Empty for a lattice. Part of :attr:`fingerprint`: a sweep whose scenario or extract
+        changed does not resume into the old rows.
+        """
+        if self.network.get("kind") != "scenario":
+            return {}
+        from ..scenarios.inputs import inputs_digest, scenario_inputs
+
+        return inputs_digest(scenario_inputs(self.network["scenario"]))
 
     @property
     def rd_options(self) -> dict[str, str]:
@@ -442,6 +461,10 @@ def _check_run(d: dict) -> None:
     for key in ("name", "description"):
         if not isinstance(d[key], str):
             raise _fail(key, f"must be a string, got {d[key]!r}")
+    try:  # the name is a folder of --out with several designs, and names the manifest
+        safe_name("name", d["name"], error=DesignError)
+    except DesignError as exc:
+        raise _fail("name", str(exc).removeprefix("name ")) from None
 
 
 def _check_tables(grid: Any, params: Any) -> None:
@@ -468,8 +491,13 @@ def _check_grid(grid: Mapping, allowed: tuple[str, ...], hint: str) -> dict[str,
     for k, vals in grid.items():
         if k not in allowed:
             raise _fail(f"grid.{k}", f"unknown parameter; {hint}")
-        if isinstance(vals, (str, bytes)) or not hasattr(vals, "__iter__"):
-            vals = [vals]
+        if isinstance(vals, (str, bytes, Mapping)) or not hasattr(vals, "__iter__"):
+            # a lone value is most likely a forgotten list or a fixed parameter: say which
+            raise _fail(
+                f"grid.{k}",
+                f"must be a list of values, e.g. {k} = [{vals!r}]; a fixed value goes in "
+                "[parameters]",
+            )
         vals = list(vals)
         if not vals:
             raise _fail(f"grid.{k}", "has no values")
@@ -652,7 +680,7 @@ def _check_network(net: Any) -> dict:
     return net
 
 
-def load_design(path: str | os.PathLike) -> Design:
+def load_design(path: str | os.PathLike, *, allow_outside: bool = False) -> Design:
     """Read and validate a design by name (``oopgis.datasets.designs()``) or TOML file.
 
     Parameters
@@ -660,38 +688,34 @@ def load_design(path: str | os.PathLike) -> Design:
     path : str or os.PathLike
         A shipped design's name (``"strauss-false"``) or a TOML file (see ``data/designs/``
         for the paper's designs).
+    allow_outside : bool
+        Accept a ``network.scenario`` file outside the design's folder and the installed data.
+        Default: refuse it (:func:`oopgis.datasets.resolve_data_path`).
 
     Returns
     -------
     Design
+        A ``network.scenario`` naming a file holds its resolved path (relative paths are
+        relative to the design's folder); a shipped scenario's name stays a name.
 
     Raises
     ------
     oopgis.errors.DesignError
         Unreadable or invalid TOML, unknown keys, missing fields or bad values; the one-line
         message names the key.
+    oopgis.errors.InputFileError
+        A ``network.scenario`` file outside the design's folder and the installed data.
     """
-    if sys.version_info >= (3, 11):
-        import tomllib
-    else:  # Python 3.10
-        import tomli as tomllib
-
     try:
         p = design_file(path)
     except InputFileError as exc:
         raise DesignError(str(exc)) from None
-    try:
-        data = tomllib.loads(p.read_text(encoding="utf-8"))
-    except OSError as exc:
-        msg = f"cannot read design {p}: {exc.strerror or exc}"
-        raise DesignError(msg) from None
-    except UnicodeDecodeError as exc:
-        msg = f"design {p} is not UTF-8 text (byte {exc.start}): TOML files must be UTF-8"
-        raise DesignError(msg) from None
-    except tomllib.TOMLDecodeError as exc:
-        msg = f"design {p} is not valid TOML: {exc}"
-        raise DesignError(msg) from None
-    data.setdefault("name", p.stem)
+    data = read_toml(p, what="design", error=DesignError)
+    # a file's stem names an unnamed design, made one safe component (it names folders)
+    data.setdefault(
+        "name", re.sub(r"[^A-Za-z0-9._+-]+", "-", p.stem).lstrip(".-")[:100] or "design"
+    )
+    _resolve_scenario(data, p, allow_outside=allow_outside)
     try:
         return Design.from_dict(data)
     except DesignError:
@@ -699,3 +723,19 @@ def load_design(path: str | os.PathLike) -> Design:
     except (TypeError, OopgisError) as exc:
         msg = f"design {p}: {exc}"
         raise DesignError(msg) from None
+
+
+def _resolve_scenario(data: Any, path: Path, *, allow_outside: bool) -> None:
+    """Resolve a scenario network's file inside the design's folder (shipped names stay)."""
+    net = data.get("network") if isinstance(data, Mapping) else None
+    if not isinstance(net, dict) or net.get("kind") != "scenario":
+        return
+    name = net.get("scenario")
+    if not isinstance(name, str) or not name.strip():
+        return  # Design's checks name the key
+    key = name.lower().replace("_", "-")
+    if any(s.lower().replace("_", "-") == key for s in scenarios()):
+        return
+    what = f"design {str(path)!r}: network.scenario"
+    resolved = resolve_data_path(name, path.parent, what=what, allow_outside=allow_outside)
+    net["scenario"] = str(resolved)

@@ -15,7 +15,7 @@ from pathlib import Path
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from .._files import atomic_path, is_temporary, write_bytes
+from .._files import atomic_path, is_temporary, read_json, write_bytes
 from ..errors import DesignError, OutputError
 from .design import Design
 
@@ -102,6 +102,7 @@ class SweepStore:
                 "format": FORMAT,
                 "design": design.to_dict(),
                 "fingerprint": design.fingerprint,
+                "inputs": design.input_digests,
                 "seed": design.seed,
                 "n_cells": design.n_cells,
                 "replications": design.replications,
@@ -133,11 +134,10 @@ class SweepStore:
         path = Path(root) / MANIFEST
         if not path.is_file():
             return None
-        try:
-            manifest = json.loads(path.read_text(encoding="utf-8"))
-        except (OSError, ValueError) as exc:
-            msg = f"{path} is not a readable oopgis manifest: {exc}"
-            raise OutputError(msg) from None
+        manifest = read_json(path, what="sweep manifest", error=OutputError)
+        if not isinstance(manifest, dict):
+            msg = f"{path} is not an {FORMAT} manifest (a JSON {type(manifest).__name__})"
+            raise OutputError(msg)
         if manifest.get("format") != FORMAT:
             msg = f"{path} is not an {FORMAT} manifest (format {manifest.get('format')!r})"
             raise OutputError(msg)
@@ -158,6 +158,9 @@ class SweepStore:
                     keys[keys.index(k)] = (
                         ", ".join(f"{k}.{s}" for s in sub if old[k].get(s) != new[k].get(s)) or k
                     )
+            before, now_ = manifest.get("inputs") or {}, design.input_digests
+            keys += [f"the bytes of {k}" for k in now_ if before.get(k) != now_[k]]
+            keys += [f"{k} (no longer read)" for k in before if k not in now_]
             msg = (
                 f"{root} holds a sweep of a different design (changed: "
                 f"{', '.join(keys) or 'design'}); use another --out to run the new design"

@@ -626,6 +626,8 @@ class _RouteInputs(_OopgisAlgorithm):
         args = ["route", *network]
         for key, option in (("TOLERANCE", "--snap-tolerance"), ("MAX_SNAP", "--max-snap"),
                             ("KEEP_CLEAR", "--keep-clear")):  # fmt: skip
+            if key == "TOLERANCE" and not _is_set(parameters, "INPUT", self):
+                continue  # it joins line ends; oopgis refuses it for a raster
             value = metres(key)
             if value is not None:
                 args.append(f"{option}={value!r}")

@@ -1,0 +1,167 @@
+"""Which options were given, and which apply to the network a command runs on (one table)."""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Iterable, Sequence
+
+from ..errors import InvalidParameterError
+
+__all__ = ["APPLIES", "NETWORK_KINDS", "given_options", "network_kind", "refuse_inapplicable"]
+
+#: The options selecting a network, in the order a kind is named; none: the paper's lattice.
+NETWORK_KINDS = (
+    "scenario", "place", "point", "bbox", "polygon", "osm_file", "graphml", "lines", "raster",
+)  # fmt: skip
+
+_ONLINE = ("place", "point", "bbox", "polygon")
+_OSM = (*_ONLINE, "osm_file", "graphml")
+_STREETS = (*_OSM, "lines")  # sources with one-way streets and speeds
+_REAL = (*_STREETS, "raster", "scenario")
+
+#: Option (argparse dest) → the network kinds it applies to ("lattice" for the paper's
+#: lattice), and a hint for those it does not. Given anywhere else it is refused, never
+#: silently ignored. Options absent from a command's parser are skipped.
+APPLIES: dict[str, tuple[tuple[str, ...], str]] = {
+    # the lattice's own
+    "size": (("lattice",), "on a real network use --from/--to and a window option"),
+    "window": (("lattice",), "on a real network use --window-file/--window-factor/--path-buffer"),
+    "source": (("lattice",), "on a real network use --from LON,LAT"),
+    "target": (("lattice",), "on a real network use --to LON,LAT"),
+    # every real network's
+    "from_": (_REAL, "on the lattice use --source X,Y"),
+    "to": (_REAL, "on the lattice use --target X,Y"),
+    "max_snap": (_REAL, "lattice endpoints must be lattice points (--source/--target)"),
+    "window_factor": (_REAL, "on the lattice use --window XMIN,YMIN,XMAX,YMAX"),
+    "path_buffer": (_REAL, "on the lattice use --window XMIN,YMIN,XMAX,YMAX"),
+    "keep_clear": (_REAL, "the lattice window already leaves its endpoints outside"),
+    "on_network": (_REAL, "the lattice's obstacles are placed in its window"),
+    "cache": (_REAL, "the lattice is built in milliseconds; --cache is for real networks"),
+    "placement": (("scenario",), "named placements belong to a --scenario file"),
+    # how a network is built (a scenario file says it itself)
+    "directed": (_STREETS, "the lattice and rasters are undirected"),
+    "weight": (_STREETS, "the lattice and rasters are weighted by length"),
+    "network_type": ((*_ONLINE, "osm_file"), "it selects OpenStreetMap ways"),
+    "dist": (("point",), "it is the half-side of --point's square"),
+    "osm_engine": (("osm_file",), "it chooses the reader of --osm-file"),
+    "lines_layer": (("lines",), "it names a layer of --lines"),
+    "snap_tolerance": (("lines",), "it joins the line ends of --lines"),
+    "cost_field": (("lines",), "it names a field of --lines"),
+    "oneway_field": (("lines",), "OpenStreetMap sources read one-way from the oneway tag"),
+    "speed_field": (("lines",), "OpenStreetMap sources take osmnx's speeds"),
+    "lines_where": (("lines",), "it filters the features of --lines"),
+    "node": (("lines",), "it says how --lines are noded"),
+    "level_field": (("lines",), "it names a field of --lines"),
+    "passable": (("raster",), "it selects cells of --raster"),
+    "below": (("raster",), "it selects cells of --raster"),
+    "above": (("raster",), "it selects cells of --raster"),
+    "cost_surface": (("raster",), "it reads --raster's values as costs"),
+    "corner_cutting": (("raster",), "it shapes --raster's diagonals"),
+}
+
+#: How each kind is named in a refusal.
+_LABELS = {
+    "lattice": "the paper's lattice",
+    "scenario": "a --scenario (its file says how the network is built)",
+    **{k: "--" + k.replace("_", "-") for k in NETWORK_KINDS if k != "scenario"},
+}
+
+
+def given_options(parser: argparse.ArgumentParser, tokens: Sequence[str]) -> frozenset[str]:
+    """Return the destinations of the options written on the command line.
+
+    argparse fills every option with its default, so ``--weight length`` and no ``--weight``
+    look alike afterwards; this reads the tokens instead (``--opt value``, ``--opt=value``
+    and unique prefixes, as argparse takes them).
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The ``oopgis`` parser (its subcommand is found from the tokens).
+    tokens : sequence of str
+        The command line after the program name.
+
+    Returns
+    -------
+    frozenset of str
+    """
+    actions = _option_actions(parser)
+    given: set[str] = set()
+    for token in tokens:
+        if token == "--":
+            break
+        if not token.startswith("-") or token == "-":
+            continue
+        name = token.split("=", 1)[0]
+        if name in actions:
+            given.add(actions[name])
+            continue
+        hits = {dest for opt, dest in actions.items() if opt.startswith(name) and len(name) > 2}
+        if len(hits) == 1:
+            given |= hits
+    sub = _subparser(parser, tokens)
+    if sub is not None:
+        given |= given_options(sub, tokens[tokens.index(sub.prog.split()[-1]) + 1 :])
+    return frozenset(given)
+
+
+def _option_actions(parser: argparse.ArgumentParser) -> dict[str, str]:
+    # argparse keeps no public map of option strings to their actions
+    table = parser._option_string_actions  # noqa: SLF001
+    return {opt: a.dest for opt, a in table.items() if opt.startswith("--")}
+
+
+def _subparser(
+    parser: argparse.ArgumentParser, tokens: Sequence[str]
+) -> argparse.ArgumentParser | None:
+    for action in parser._subparsers._group_actions if parser._subparsers else ():  # noqa: SLF001
+        choices = getattr(action, "choices", None) or {}
+        for token in tokens:
+            if token in choices:
+                return choices[token]
+    return None
+
+
+def network_kind(args: argparse.Namespace, kinds: Iterable[str] = NETWORK_KINDS) -> str:
+    """Return the network kind the options select: a source's option name, or ``"lattice"``."""
+    for kind in kinds:
+        if getattr(args, kind, None) is not None:
+            return kind
+    return "lattice"
+
+
+def refuse_inapplicable(args: argparse.Namespace, kind: str) -> None:
+    """Refuse every option given on the command line that does not apply to ``kind``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed options, with ``given`` (:func:`given_options`; absent: nothing is refused).
+    kind : str
+        The network kind (:func:`network_kind`).
+
+    Raises
+    ------
+    oopgis.errors.InvalidParameterError
+        Naming the first such option, the kinds it applies to and a hint.
+    """
+    for dest in sorted(getattr(args, "given", ())):
+        if dest not in APPLIES:
+            continue
+        kinds, hint = APPLIES[dest]
+        if kind in kinds:
+            continue
+        option = "--" + dest.rstrip("_").replace("_", "-")
+        if dest == "node":
+            option = "--no-node"
+        where = "a lattice option" if kinds == ("lattice",) else _where(kinds)
+        msg = f"{option} is {where}, not used by {_LABELS.get(kind, kind)}; {hint}"
+        raise InvalidParameterError(msg)
+
+
+def _where(kinds: tuple[str, ...]) -> str:
+    if set(kinds) == set(_REAL):
+        return "a real-network option"
+    if set(kinds) == set(_STREETS):
+        return "an option of street networks (OpenStreetMap, --lines)"
+    return "an option of " + ", ".join(_LABELS[k].split(" (")[0] for k in kinds)
