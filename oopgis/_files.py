@@ -7,6 +7,7 @@ size and nesting, every failure one error naming the file.
 from __future__ import annotations
 
 import contextlib
+import errno
 import json
 import os
 import re
@@ -32,6 +33,7 @@ __all__ = [
     "read_json",
     "read_toml",
     "write_bytes",
+    "write_fault",
 ]
 
 #: Marker in the names of the private temporaries that :func:`atomic_path` creates.
@@ -132,12 +134,18 @@ def atomic_path(dest: str | os.PathLike) -> Iterator[Path]:
         raise OutputError(msg) from None
     tmp = tmpdir / dest.name
     try:
-        yield tmp
-        if not tmp.is_file():
-            msg = f"writing {str(dest)!r} produced no file"
-            raise OutputError(msg)
-        with open(tmp, "rb") as fh:
-            os.fsync(fh.fileno())
+        try:
+            yield tmp
+            if not tmp.is_file():
+                msg = f"writing {str(dest)!r} produced no file"
+                raise OutputError(msg)
+            with open(tmp, "rb") as fh:
+                os.fsync(fh.fileno())
+        except Exception as exc:
+            fault = write_fault(exc, dest)
+            if fault is None:
+                raise
+            raise fault from None
         try:
             os.replace(tmp, dest)
         except OSError as exc:
@@ -145,6 +153,42 @@ def atomic_path(dest: str | os.PathLike) -> Iterator[Path]:
             raise OutputError(msg) from None
     finally:
         shutil.rmtree(tmpdir, ignore_errors=True)
+
+
+#: errno values that mean "this place cannot take the file" (not a bug, not an input fault).
+_WRITE_ERRNOS = {errno.ENOSPC, errno.EDQUOT, errno.EFBIG, errno.EROFS, errno.EACCES, errno.EPERM}
+
+#: The same faults as libraries word them when they drop the errno (GDAL, Arrow, SQLite).
+_WRITE_TEXTS = ("no space left on device", "disk quota exceeded", "database or disk is full",
+                "file too large", "read-only file system")  # fmt: skip
+
+
+def write_fault(exc: BaseException, dest: str | os.PathLike) -> OutputError | None:
+    """Return a one-line :class:`OutputError` when ``exc`` is a full or read-only destination.
+
+    Parameters
+    ----------
+    exc : BaseException
+        What writing raised (``OSError`` with an errno, or a library's error whose text says
+        it, as GDAL's and Arrow's do).
+    dest : str or os.PathLike
+        The file being written.
+
+    Returns
+    -------
+    oopgis.errors.OutputError or None
+        ``None`` when ``exc`` is something else (oopgis's own errors included).
+    """
+    if isinstance(exc, OopgisError) or not isinstance(exc, Exception):
+        return None
+    text = str(exc).lower()
+    code = getattr(exc, "errno", None)
+    full = code in (errno.ENOSPC, errno.EDQUOT) or any(t in text for t in _WRITE_TEXTS[:3])
+    if not (full or code in _WRITE_ERRNOS or any(t in text for t in _WRITE_TEXTS)):
+        return None
+    why = "the disk is full" if full else (getattr(exc, "strerror", None) or str(exc))
+    msg = f"cannot write {str(dest)!r}: {why}; nothing was written there"
+    return OutputError(msg)
 
 
 def write_bytes(dest: str | os.PathLike, data: bytes) -> None:

@@ -730,7 +730,6 @@ SECURITY_CASES = [
 CASES += SECURITY_CASES
 
 
-
 def _snapshot(root: Path) -> dict[str, str]:
     """Every path under ``root``: a file's sha256, or ``dir``."""
     out = {}

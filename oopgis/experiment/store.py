@@ -8,6 +8,7 @@ import os
 import platform
 import re
 import shutil
+import weakref
 from collections.abc import Iterator
 from datetime import datetime, timezone
 from pathlib import Path
@@ -21,6 +22,7 @@ from .design import Design
 
 __all__ = [
     "FORMAT",
+    "LOCK",
     "MANIFEST",
     "TRIALS",
     "SweepStore",
@@ -31,6 +33,8 @@ __all__ = [
 FORMAT = "oopgis-sweep/1"
 MANIFEST = "manifest.json"
 TRIALS = "trials"
+#: Held (a POSIX lock) by the one run writing a sweep folder.
+LOCK = ".oopgis-sweep.lock"
 _CHUNK_RE = re.compile(r"^part-(\d{6,})\.parquet$")
 
 
@@ -87,6 +91,7 @@ class SweepStore:
         if existing is not None:
             cls._check_same(root, existing, design, chunk_size)
             store = cls(root, existing)
+            store._lock()
         else:
             if root.exists() and not root.is_dir():
                 msg = f"--out {root} exists and is not a directory"
@@ -124,9 +129,39 @@ class SweepStore:
                 msg = f"cannot create {root}: {exc.strerror or exc}"
                 raise OutputError(msg) from None
             store = cls(root, manifest)
+            store._lock()
             store.write_manifest()
-        store._clean_temporaries()
+        store._clean_temporaries()  # under the lock: no other run is writing them
         return store
+
+    def _lock(self) -> None:
+        """Hold the sweep folder for this process, or refuse: one run writes a sweep at a time.
+
+        A POSIX record lock on ``.oopgis-sweep.lock`` (holding the owner's pid): the system
+        drops it when the process ends, so a killed run never blocks the next.
+        """
+        import fcntl
+
+        path = self.root / LOCK
+        try:
+            fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+        except OSError as exc:
+            msg = f"cannot lock the sweep folder {str(self.root)!r}: {exc.strerror or exc}"
+            raise OutputError(msg) from None
+        try:
+            fcntl.lockf(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            pid = os.pread(fd, 32, 0).decode(errors="replace").strip()
+            os.close(fd)
+            owner = f" (pid {pid})" if pid.isdigit() else ""
+            msg = (
+                f"sweep folder {str(self.root)!r} is in use by another oopgis sweep{owner}; "
+                "let it finish (then rerun to resume), or give another --out"
+            )
+            raise OutputError(msg) from None
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, str(os.getpid()).encode(), 0)
+        weakref.finalize(self, os.close, fd)  # closing it releases the lock
 
     @staticmethod
     def read_manifest(root: str | os.PathLike) -> dict | None:
