@@ -7,7 +7,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from ..errors import InvalidParameterError
+from ..errors import InvalidParameterError, OopgisError, OutputError
 from . import route as _route
 from ._common import (
     Progress,
@@ -375,15 +375,27 @@ def _write_outputs(
     wanted = {"trace": args.trace if search is not None else None,
               "figure": args.figure if search is not None else None,
               "out": args.out if worst is not None else None}  # fmt: skip
-    with contextlib.ExitStack() as stack:
-        tmp = {k: stack.enter_context(atomic_path(v)) for k, v in wanted.items() if v is not None}
-        if "trace" in tmp:
-            _write_trace(tmp["trace"], search.trace)
-        if "figure" in tmp:
-            _plot_surface(search, cert, space, tmp["figure"])
-        if "out" in tmp:
-            assert worst is not None
-            io.write_gpkg(tmp["out"], **worst)
+    current = ""
+    try:
+        with contextlib.ExitStack() as stack:
+            tmp = {k: stack.enter_context(atomic_path(v)) for k, v in wanted.items() if v}
+            if "trace" in tmp:
+                current = "trace"
+                _write_trace(tmp["trace"], search.trace)
+            if "figure" in tmp:
+                current = "figure"
+                _plot_surface(search, cert, space, tmp["figure"])
+            if "out" in tmp:
+                current = "out"
+                assert worst is not None
+                io.write_gpkg(tmp["out"], **worst)
+            current = ""
+    except OSError as exc:  # a full disk, a folder gone read-only: one line, nothing written
+        if isinstance(exc, OopgisError):
+            raise
+        where = f"--{current} {str(wanted[current])!r}" if current else "the outputs"
+        msg = f"cannot write {where}: {exc.strerror or exc}"
+        raise OutputError(msg) from None
 
 
 def _write_trace(path: Path, trace: Any) -> None:

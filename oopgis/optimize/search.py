@@ -28,6 +28,7 @@ import pandas as pd
 from ..errors import InvalidParameterError
 from .evaluate import Problem, column, objective_value
 from .space import SearchSpace
+from .storage import PROBLEM_ATTR, StudyStorage, open_storage, storage_url
 
 __all__ = ["SAMPLERS", "SearchResult", "run_search", "storage_url"]
 
@@ -35,28 +36,7 @@ __all__ = ["SAMPLERS", "SearchResult", "run_search", "storage_url"]
 SAMPLERS = ("tpe", "random", "cmaes")
 
 #: The study's user attribute holding the problem; a resume must match it.
-_PROBLEM_ATTR = "oopgis_problem"
-
-
-def storage_url(storage: str | os.PathLike | None) -> str | None:
-    """Return an optuna storage URL: a path becomes ``sqlite:///path``; URLs stay.
-
-    Parameters
-    ----------
-    storage : str, os.PathLike or None
-        ``study.db``, ``sqlite:///study.db`` (or another SQLAlchemy URL), or ``None``
-        (in memory).
-
-    Returns
-    -------
-    str or None
-    """
-    if storage is None:
-        return None
-    text = os.fspath(storage)
-    if "://" in text:
-        return text
-    return f"sqlite:///{os.path.abspath(text)}"
+_PROBLEM_ATTR = PROBLEM_ATTR
 
 
 @dataclass(frozen=True)
@@ -385,25 +365,27 @@ def _split(params: dict, start: int, stop: int, parts: int) -> list[tuple[dict, 
 # -- the search ------------------------------------------------------------------------------------
 
 
-def _open_study(problem: Problem, space: SearchSpace, settings: dict, storage: Any, name: str):
+def _open_study(
+    problem: Problem, space: SearchSpace, settings: dict, storage: StudyStorage, name: str
+):
     import optuna
 
     identity = json.dumps({"problem": problem.describe(), "space": space.to_dict(),
                            "settings": {k: v for k, v in settings.items() if k != "n_trials"}},
                           sort_keys=True, default=str)  # fmt: skip
     study = optuna.create_study(
-        storage=storage, study_name=name, direction="maximize", load_if_exists=True
+        storage=storage.optuna, study_name=name, direction="maximize", load_if_exists=True
     )
     stored = study.user_attrs.get(_PROBLEM_ATTR)
     if stored is None:
         if study.trials:
-            msg = f"study {name!r} in {storage} was not made by oopgis optimize"
+            msg = f"study {name!r} in {storage.label} was not made by oopgis optimize"
             raise InvalidParameterError(msg)
         study.set_user_attr(_PROBLEM_ATTR, identity)
     elif stored != identity:
         old, new = json.loads(stored), json.loads(identity)
         diff = _first_difference(old, new)
-        msg = f"study {name!r} in {storage} holds another search ({diff}); use another "
+        msg = f"study {name!r} in {storage.label} holds another search ({diff}); use another "
         msg += "--study-name or storage"
         raise InvalidParameterError(msg)
     return study
@@ -555,7 +537,10 @@ def run_search(
     startup : int
         Random candidates before TPE or CMA-ES model the surface.
     storage : str or os.PathLike, optional
-        SQLite file (or an optuna storage URL) for a resumable study; default in memory.
+        SQLite file for a resumable study, created if absent; an existing file must be an
+        oopgis study (see :mod:`oopgis.optimize.storage`), and it is locked for the run.
+        A database server's optuna URL (``postgresql://…``) is used as it is. Default: in
+        memory.
     study_name : str
         The study's name in the storage.
     workers : int
@@ -574,6 +559,11 @@ def run_search(
     ------
     oopgis.errors.InvalidParameterError
         Bad settings, a space of another pattern, or a storage holding another search.
+    oopgis.errors.InputFileError
+        A storage file that is not an oopgis study, is damaged or has another optuna schema.
+    oopgis.errors.OutputError
+        A storage that cannot be written: read-only, full disk, locked, or in use by another
+        run.
     """
     import time
 
@@ -596,11 +586,10 @@ def run_search(
     settings = {"space": space.to_dict(), "n_trials": int(n_trials), "batch": int(batch),
                 "schedule": schedule, "reduction_factor": int(reduction_factor),
                 "sampler": sampler, "startup": int(startup)}  # fmt: skip
-    url = storage_url(storage)
     optuna.logging.set_verbosity(optuna.logging.WARNING)
-    with warnings.catch_warnings():
+    with warnings.catch_warnings(), open_storage(storage) as opened:
         warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
-        study = _open_study(problem, space, settings, url, study_name)
+        study = _open_study(problem, space, settings, opened, study_name)
         recovered, abandoned = _recover_running(study)
         dists = _distributions(space)
         with Evaluator(problem, workers=workers, backend=backend, scheduler=scheduler) as ev:
@@ -623,8 +612,9 @@ def run_search(
                 if progress is not None:
                     progress(_finished(study), n_trials)
             replications = ev.replications
-    trace = _trace(study, space)
-    return SearchResult(trace, settings, _finished(study), replications, abandoned,
+        trace = _trace(study, space)
+        evaluations = _finished(study)
+    return SearchResult(trace, settings, evaluations, replications, abandoned,
                         time.perf_counter() - t0, recovered)  # fmt: skip
 
 
