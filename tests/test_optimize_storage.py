@@ -447,11 +447,12 @@ def test_a_full_disk_while_writing_the_trace_is_one_line(capsys, tmp_path, monke
         raise OSError(errno.ENOSPC, "No space left on device", str(path))
 
     monkeypatch.setattr(cli, "_write_trace", full)
-    trace = tmp_path / "t.csv"
-    code, _, err = optimize(capsys, "--trace", trace, "--progress", "none")
+    trace, out = tmp_path / "t.csv", tmp_path / "w.gpkg"
+    code, _, err = optimize(capsys, "--trace", trace, "--out", out, "--progress", "none")
     assert code == 2, err
     assert err.startswith("oopgis: error: cannot write") and len(err.strip().splitlines()) == 1
-    assert "t.csv" in err and not any(tmp_path.iterdir())
+    assert "t.csv" in err and "the disk is full" in err and "w.gpkg" not in err
+    assert not any(tmp_path.iterdir())  # neither output, no temporaries
 
 
 # -- fuzz ------------------------------------------------------------------------------------------

@@ -7,7 +7,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from ..errors import InvalidParameterError, OopgisError, OutputError
+from ..errors import InvalidParameterError
 from . import route as _route
 from ._common import (
     Progress,
@@ -370,15 +370,15 @@ def _write_outputs(
     import contextlib
 
     from .. import io
-    from .._files import atomic_path
+    from .._files import atomic_path, write_fault
 
     wanted = {"trace": args.trace if search is not None else None,
               "figure": args.figure if search is not None else None,
               "out": args.out if worst is not None else None}  # fmt: skip
     current = ""
-    try:
-        with contextlib.ExitStack() as stack:
-            tmp = {k: stack.enter_context(atomic_path(v)) for k, v in wanted.items() if v}
+    with contextlib.ExitStack() as stack:
+        tmp = {k: stack.enter_context(atomic_path(v)) for k, v in wanted.items() if v}
+        try:
             if "trace" in tmp:
                 current = "trace"
                 _write_trace(tmp["trace"], search.trace)
@@ -389,13 +389,12 @@ def _write_outputs(
                 current = "out"
                 assert worst is not None
                 io.write_gpkg(tmp["out"], **worst)
-            current = ""
-    except OSError as exc:  # a full disk, a folder gone read-only: one line, nothing written
-        if isinstance(exc, OopgisError):
-            raise
-        where = f"--{current} {str(wanted[current])!r}" if current else "the outputs"
-        msg = f"cannot write {where}: {exc.strerror or exc}"
-        raise OutputError(msg) from None
+        except Exception as exc:  # a full disk, a read-only folder: named here, not by another
+            dest = wanted.get(current)
+            fault = write_fault(exc, dest) if dest is not None else None
+            if fault is None:
+                raise
+            raise fault from None
 
 
 def _write_trace(path: Path, trace: Any) -> None:
