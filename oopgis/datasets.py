@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import re
 from importlib import resources
 from pathlib import Path
 
@@ -10,6 +11,7 @@ from .errors import InputFileError
 
 __all__ = [
     "SAMPLE_PREFIX",
+    "check_plain_file",
     "data_dir",
     "design_file",
     "designs",
@@ -185,30 +187,127 @@ def designs() -> list[str]:
     return sorted(p.stem for p in _toml_files("designs"))
 
 
-def resolve_data_path(value: str | os.PathLike[str], base: str | os.PathLike[str]) -> Path:
-    """Resolve a data reference of a scenario file.
+def resolve_data_path(
+    value: str | os.PathLike[str],
+    base: str | os.PathLike[str],
+    *,
+    what: str = "data path",
+    allow_outside: bool = False,
+) -> Path:
+    """Resolve a data reference of a scenario or design file, inside that file's folder.
+
+    A file read from a scenario or design file stays where the file is: the reference must
+    resolve (``..`` and symbolic links followed) inside ``base`` or inside the installed data
+    (:func:`data_dir`), so a downloaded file cannot make oopgis read elsewhere.
 
     Parameters
     ----------
     value : str or path-like
-        ``"sample:NAME"`` (a sample, see :func:`samples`), or a file path.
+        ``"sample:NAME"`` (a sample, see :func:`samples`), or a file path (relative to
+        ``base``, or absolute).
     base : str or path-like
-        The folder that relative paths are resolved against (the scenario file's folder).
+        The folder that relative paths are resolved against and must stay in (the scenario
+        file's folder).
+    what : str
+        How the error message names the reference, e.g.
+        ``"scenario file 's.toml': [network] osm_file"``.
+    allow_outside : bool
+        Accept a path anywhere (an explicit choice of a Python caller; no file sets it).
 
     Returns
     -------
     pathlib.Path
-        The sample's file, an absolute path as given (``~`` expanded), or ``base / value``.
+        The sample's file, or the resolved path (absolute, symbolic links followed).
 
     Raises
     ------
     oopgis.errors.InputFileError
-        An unknown sample name.
+        An unknown sample name, a value that is not a path, or a path outside ``base`` and
+        the installed data.
     """
     if isinstance(value, str) and value.startswith(SAMPLE_PREFIX):
         return sample(value[len(SAMPLE_PREFIX) :].strip())
-    path = Path(value).expanduser()
-    return path if path.is_absolute() else (Path(base) / path).resolve()
+    if not isinstance(value, (str, os.PathLike)):
+        msg = f"{what} must be a file path or 'sample:NAME', got {value!r}"
+        raise InputFileError(msg)
+    try:
+        target = (Path(base) / Path(value).expanduser()).resolve()
+        root = Path(base).resolve()
+    except (OSError, RuntimeError, ValueError) as exc:  # a symlink loop, a NUL byte
+        msg = f"{what} {os.fspath(value)!r} cannot be resolved: {exc}"
+        raise InputFileError(msg) from None
+    if allow_outside or target.is_relative_to(root) or _in_data_dir(target):
+        return target
+    msg = (
+        f"{what} {os.fspath(value)!r} resolves to {str(target)!r}, outside the file's folder "
+        f"{str(root)!r} and the oopgis data; put the data next to the file or use sample:NAME"
+    )
+    raise InputFileError(msg)
+
+
+def _in_data_dir(path: Path) -> bool:
+    try:
+        return path.is_relative_to(data_dir().resolve())
+    except InputFileError:  # the data are not on the file system: nothing is inside them
+        return False
+
+
+#: Names through which GDAL reads other files, archives or URLs: (test, what it is).
+_VIRTUAL_NAMES: tuple[tuple[re.Pattern[str], str], ...] = (
+    (re.compile(r"^/vsi", re.IGNORECASE), "a GDAL virtual file system path"),
+    (re.compile(r"^\w[\w+.-]*://"), "a URL"),
+    (re.compile(r"^[A-Za-z][\w+-]+:"), "a GDAL connection string"),
+    (re.compile(r"^<"), "an inline GDAL definition"),
+    (re.compile(r"\.(vrt|ovf)$", re.IGNORECASE), "a GDAL virtual dataset (VRT)"),
+    (re.compile(r"\.(zip|kmz)$", re.IGNORECASE), "an archive GDAL opens through /vsizip/"),
+)
+#: Tags GDAL's VRT drivers look for in a file's first bytes, whatever its name.
+_VRT_TAGS = (b"<ogrvrtdatasource", b"<vrtdataset")
+_SNIFF_BYTES = 1 << 16
+
+
+def check_plain_file(
+    path: str | os.PathLike[str], *, what: str = "input file", allow_virtual: bool = False
+) -> None:
+    """Refuse a GDAL virtual source: a VRT, a ``/vsi...`` path, a URL, an archive.
+
+    A VRT (``<OGRVRTDataSource>``) names other files, and ``/vsicurl/``, ``/vsizip/`` and
+    URLs reach beyond the file given, so a window or obstacle file could make GDAL read any
+    file it can reach. GDAL recognises a VRT by its content, so a plain-looking name
+    (``w.gpkg``) holding one is refused too.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file given.
+    what : str
+        How the message names it (``"window file"``, ``"obstacles file"``).
+    allow_virtual : bool
+        Accept virtual sources (an explicit choice of a Python caller).
+
+    Raises
+    ------
+    oopgis.errors.InputFileError
+        A virtual source, named in one line with the reason and the opt-in.
+    """
+    if allow_virtual:
+        return
+    text = os.fspath(path).strip()
+    why = next((label for pattern, label in _VIRTUAL_NAMES if pattern.search(text)), None)
+    if why is None and os.path.isfile(text):
+        try:
+            with open(text, "rb") as f:
+                head = f.read(_SNIFF_BYTES).lower()
+        except OSError:
+            head = b""  # unreadable: the reader says so
+        if any(tag in head for tag in _VRT_TAGS):
+            why = "a GDAL virtual dataset (its content is a VRT)"
+    if why is not None:
+        msg = (
+            f"{what} {text!r} is {why}, through which GDAL can read other files; give a plain "
+            "vector file (Python callers may pass allow_virtual=True)"
+        )
+        raise InputFileError(msg)
 
 
 def _toml_files(folder: str) -> list[Path]:

@@ -19,6 +19,7 @@ import shapely
 
 from ._files import atomic_path, check_writable
 from ._styles import styles_layer
+from .datasets import check_plain_file
 from .errors import CRSError, InputFileError, InvalidParameterError, OutputError
 from .network import Network
 from .obstacles import ObstacleField
@@ -873,7 +874,9 @@ def read_layers(path: str | os.PathLike) -> list[str]:
         raise InputFileError(msg) from None
 
 
-def read_obstacles(path: str | os.PathLike, *, layer: str = "obstacles") -> ObstacleField:
+def read_obstacles(
+    path: str | os.PathLike, *, layer: str = "obstacles", allow_virtual: bool = False
+) -> ObstacleField:
     """Load an obstacle field written by :func:`write_gpkg` (or any layer with the same fields).
 
     Centres come from the exact ``x``/``y`` fields (not the polygon outlines), with ``radius``,
@@ -886,6 +889,10 @@ def read_obstacles(path: str | os.PathLike, *, layer: str = "obstacles") -> Obst
         The GeoPackage (or other vector file).
     layer : str
         Layer name.
+    allow_virtual : bool
+        Read GDAL virtual sources too (a VRT, ``/vsi...`` paths, URLs, archives), which can
+        make GDAL read other files (:func:`oopgis.datasets.check_plain_file`). Default:
+        refuse them.
 
     Returns
     -------
@@ -894,10 +901,12 @@ def read_obstacles(path: str | os.PathLike, *, layer: str = "obstacles") -> Obst
     Raises
     ------
     oopgis.errors.InputFileError
-        When the file, the layer or one of the fields is missing, or the values are invalid.
+        When the file, the layer or one of the fields is missing, the values are invalid, or
+        the file is a virtual source (without ``allow_virtual``).
     """
     import pyogrio
 
+    check_plain_file(path, what="obstacles file", allow_virtual=allow_virtual)
     src = _existing(path)
     names = read_layers(src)
     if layer not in names:

@@ -14,6 +14,7 @@ import shapely
 from shapely.geometry.base import BaseGeometry
 
 from ._crs import as_crs, crs_name, same_crs, utm_crs_for
+from .datasets import check_plain_file
 from .errors import CRSError, InputFileError, WindowError
 
 __all__ = [
@@ -260,6 +261,7 @@ class Window:
         layer: str | int | None = None,
         to_crs: Any = None,
         make_valid: bool = False,
+        allow_virtual: bool = False,
     ) -> Window:
         """Read the union of the polygons of a vector layer, in ``to_crs`` (or local UTM).
 
@@ -275,6 +277,10 @@ class Window:
         make_valid : bool
             Repair invalid polygons with ``shapely.make_valid`` (a self-intersecting bow-tie
             becomes two triangles). Default: refuse them with the GEOS reason.
+        allow_virtual : bool
+            Read GDAL virtual sources too (a VRT, ``/vsi...`` paths, URLs, archives), which
+            can make GDAL read other files (:func:`oopgis.datasets.check_plain_file`).
+            Default: refuse them.
 
         Returns
         -------
@@ -283,13 +289,14 @@ class Window:
         Raises
         ------
         oopgis.errors.InputFileError
-            Missing or unreadable file, no polygon features, or an invalid polygon (without
-            ``make_valid``).
+            Missing or unreadable file, a virtual source (without ``allow_virtual``), no
+            polygon features, or an invalid polygon (without ``make_valid``).
         oopgis.errors.CRSError
             A geographic ``to_crs``, or a ``to_crs`` for a layer that declares no CRS.
         """
         import pyogrio
 
+        check_plain_file(path, what="window file", allow_virtual=allow_virtual)
         path = Path(path)
         if not path.exists():
             msg = f"window file {str(path)!r} does not exist"

@@ -199,7 +199,8 @@ class Design:
         :func:`~oopgis.sources.lattice.paper_scenario` keywords: ``size``, ``spacing``,
         ``source``, ``target``, ``window``, ``penalty_factor``; or ``kind = "scenario"`` and
         ``scenario``, a case-study scenario by name (``oopgis scenarios``) or file
-        (:func:`~oopgis.scenarios.load_scenario`): its network, endpoints and window (and its
+        (:func:`~oopgis.scenarios.load_scenario`; :func:`load_design` resolves a file inside
+        the design's folder): its network, endpoints and window (and its
         penalty factor unless ``penalty_factor`` is given), the obstacles and sensor being the
         design's (``radius`` and ``cost`` must then be given: the defaults are the lattice's).
         Both take the RD options ``penalty_mode`` and ``disambiguate_at``

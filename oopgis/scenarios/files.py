@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sys
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -97,7 +98,11 @@ class CaseStudy:
         pattern = params.pop("pattern")
         if pattern == "none":
             return None
-        return build_composition(pattern, self.scenario.window, **params)
+        try:
+            return build_composition(pattern, self.scenario.window, **params)
+        except TypeError as exc:  # a key the pattern does not take, or a value of no use
+            msg = f"placement {placement!r}: {exc}"
+            raise InvalidParameterError(msg) from None
 
 
 def load_scenario(
@@ -105,27 +110,34 @@ def load_scenario(
     *,
     data_dir: str | Path | None = None,
     network_cache: str | Path | None = None,
+    allow_outside: bool = False,
 ) -> CaseStudy:
     """Load a case-study scenario by name (``oopgis.datasets.scenarios()``) or file (TOML).
 
     See ``data/scenarios/README.md`` for the format.
 
     Tables: ``[network]`` (keywords of :func:`load_network`; file paths relative to the
-    scenario file, or to ``data_dir`` when given), ``[route]`` (``from``/``to`` points or
-    nodes, ``crs``, ``max_snap``), ``[window]`` (``file`` | ``bbox`` + ``crs`` |
-    ``path_buffer`` | ``factor``, and ``on_network``, ``keep_clear``), ``[obstacles]``
-    (``radius``, ``cost``, ``penalty_factor``, ``sensor = [a_T, b_T, a_F, b_F]``),
-    ``[placements.NAME]`` (``pattern`` and its parameters), ``[reference]`` (free-form),
-    ``name``, ``description``, ``seed``.
+    scenario file, or to ``data_dir`` when given, and inside that folder or the installed
+    data; cache folders are the caller's to choose, never the file's), ``[route]``
+    (``from``/``to`` points or nodes, ``crs``, ``max_snap``), ``[window]`` (``file`` |
+    ``bbox`` + ``crs`` | ``path_buffer`` | ``factor``, and ``on_network``, ``keep_clear``),
+    ``[obstacles]`` (``radius``, ``cost``, ``penalty_factor``,
+    ``sensor = [a_T, b_T, a_F, b_F]``), ``[placements.NAME]`` (``pattern`` and its
+    parameters), ``[reference]`` (free-form), ``name``, ``description``, ``seed``.
 
     Parameters
     ----------
     path : str or pathlib.Path
         A shipped scenario's name (``"aguascalientes"``) or a scenario file.
     data_dir : str or pathlib.Path, optional
-        Folder that relative data paths are resolved against (default the file's folder).
+        Folder that relative data paths are resolved against and must stay in (default the
+        file's folder).
     network_cache : str or pathlib.Path, optional
         Network cache folder for a file-based ``[network]`` (see :func:`load_network`).
+    allow_outside : bool
+        Accept data paths outside that folder and the installed data (absolute paths, ``..``,
+        symbolic links leading out). Default: refuse them, so a scenario file from elsewhere
+        reads only the files beside it.
 
     Returns
     -------
@@ -134,8 +146,10 @@ def load_scenario(
     Raises
     ------
     oopgis.errors.InputFileError
-        Missing or unreadable file, unknown keys, a missing table, a bad ``[network]`` key or
-        a placement without a pattern.
+        Missing or unreadable file, unknown keys, a missing table, a value of the wrong type,
+        a bad ``[network]`` key (``network_cache`` and ``cache_folder`` among them), a data
+        path outside the file's folder and the installed data, or a placement without a
+        pattern.
     oopgis.errors.OopgisError
         Errors of the network, the endpoints, the window or a placement (e.g.
         :class:`~oopgis.errors.NetworkError`, :class:`~oopgis.errors.WindowError`).
@@ -143,10 +157,17 @@ def load_scenario(
     path = scenario_file(path)
     spec = _read_spec(path)
     base = Path(data_dir) if data_dir is not None else path.parent
+    _check_types(spec, path)
     net_spec, route = _tables(spec, path)
-    if network_cache is not None and "network_cache" not in net_spec:
+    _refuse_cache_keys(net_spec, path)
+    if network_cache is not None:
         net_spec["network_cache"] = network_cache
-    network = _network(net_spec, base, path)
+
+    def resolve(table: str, key: str, value: Any) -> Path:
+        what = f"scenario file {str(path)!r}: [{table}] {key}"
+        return resolve_data_path(value, base, what=what, allow_outside=allow_outside)
+
+    network = _network(net_spec, resolve, path)
     snaps = _snaps(network, route, path)
     win_spec = dict(spec.get("window", {}))
     window = None
@@ -164,7 +185,7 @@ def load_scenario(
         radius=obst.get("radius", 25.0),
         cost=obst.get("cost", 50.0),
         window=window,
-        window_file=_resolve(base, win_spec["file"]) if "file" in win_spec else None,
+        window_file=resolve("window", "file", win_spec["file"]) if "file" in win_spec else None,
         factor=win_spec.get("factor"),
         path_buffer=win_spec.get("path_buffer"),
         on_network=bool(win_spec.get("on_network", False)),
@@ -217,11 +238,13 @@ def _tables(spec: dict[str, Any], path: Path) -> tuple[dict[str, Any], dict[str,
     return net_spec, route
 
 
-def _network(net_spec: dict[str, Any], base: Path, path: Path) -> Network:
-    """Load the ``[network]`` table's network, its file paths resolved against ``base``."""
+def _network(
+    net_spec: dict[str, Any], resolve: Callable[[str, str, Any], Path], path: Path
+) -> Network:
+    """Load the ``[network]`` table's network, its file paths resolved by ``resolve``."""
     for key in ("polygon", "osm_file", "graphml", "lines", "raster"):
         if key in net_spec:
-            net_spec[key] = _resolve(base, net_spec[key])
+            net_spec[key] = resolve("network", key, net_spec[key])
     for key in ("point", "bbox"):
         if key in net_spec:
             net_spec[key] = tuple(net_spec[key])
@@ -259,8 +282,71 @@ def _placements(spec: dict[str, Any], path: Path) -> dict[str, dict]:
     return placements
 
 
-def _resolve(base: Path, value: str) -> Path:
-    return resolve_data_path(value, base)
+#: ``[network]`` keys naming folders oopgis writes to: the caller's choice, never a file's.
+_CACHE_KEYS = ("network_cache", "cache_folder")
+
+#: Tables of a scenario file, and the top-level values that must be text.
+_TABLES = ("network", "route", "window", "obstacles", "placements", "reference", "compare")
+_TEXTS = ("name", "description")
+
+
+def _refuse_cache_keys(net_spec: dict[str, Any], path: Path) -> None:
+    """Refuse a cache folder chosen by the file (it would pick where oopgis reads and writes)."""
+    for key in _CACHE_KEYS:
+        if key in net_spec:
+            msg = (
+                f"scenario file {str(path)!r}: [network] {key} is not read from scenario files "
+                "(a file may not choose a cache folder); pass --cache DIR instead"
+            )
+            raise InputFileError(msg)
+
+
+def _check_types(spec: dict[str, Any], path: Path) -> None:
+    """Refuse tables that are not tables and names that are not text, naming the key."""
+    for key in _TABLES:
+        if key in spec and not isinstance(spec[key], dict):
+            msg = f"scenario file {str(path)!r}: {key} must be a table ([{key}])"
+            raise InputFileError(msg)
+    for name, table in spec.get("placements", {}).items():
+        if not isinstance(table, dict):
+            msg = f"scenario file {str(path)!r}: placement {name!r} must be a table"
+            raise InputFileError(msg)
+    for key in _TEXTS:
+        if key in spec and not isinstance(spec[key], str):
+            msg = f"scenario file {str(path)!r}: {key} must be text, got {spec[key]!r}"
+            raise InputFileError(msg)
+    for (table, key), kind in _VALUE_KINDS.items():
+        value = spec.get(table, {}).get(key)
+        if value is not None and not _is_kind(value, kind):
+            msg = f"scenario file {str(path)!r}: [{table}] {key} must be {kind}, got {value!r}"
+            raise InputFileError(msg)
+
+
+#: The shapes of the values the scenario reader uses itself (``[network]`` values are
+#: :func:`load_network`'s, placements :func:`build_composition`'s).
+_VALUE_KINDS = {
+    ("route", "from"): "2 numbers", ("route", "to"): "2 numbers", ("route", "crs"): "text",
+    ("route", "max_snap"): "a number", ("window", "bbox"): "4 numbers",
+    ("window", "crs"): "text", ("window", "file"): "text", ("window", "factor"): "a number",
+    ("window", "path_buffer"): "a number", ("window", "keep_clear"): "a number",
+    ("window", "on_network"): "true or false", ("obstacles", "radius"): "a number",
+    ("obstacles", "cost"): "a number", ("obstacles", "penalty_factor"): "a number",
+    ("obstacles", "sensor"): "4 numbers",
+}  # fmt: skip
+
+
+def _is_kind(value: Any, kind: str) -> bool:
+    def number(v: Any) -> bool:
+        return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+    if kind == "text":
+        return isinstance(value, str)
+    if kind == "true or false":
+        return isinstance(value, bool)
+    if kind == "a number":
+        return number(value)
+    n = int(kind.split()[0])
+    return isinstance(value, list) and len(value) == n and all(number(v) for v in value)
 
 
 def _bbox_window(network: Network, bbox, crs: Any) -> Window:

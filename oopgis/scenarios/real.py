@@ -228,7 +228,7 @@ def _cached_load(
 
     net, text, _hit = cached_network(folder, source, options, build)
     if note is not None:
-        for line in text.splitlines() if _hit else lines:
+        for line in text.splitlines():  # a miss: the build's lines, after any cache line
             note(line)
     return net
 
