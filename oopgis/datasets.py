@@ -305,7 +305,7 @@ def check_plain_file(
     if why is not None:
         msg = (
             f"{what} {text!r} is {why}, through which GDAL can read other files; give a plain "
-            "vector file (Python callers may pass allow_virtual=True)"
+            "data file (Python callers may pass allow_virtual=True)"
         )
         raise InputFileError(msg)
 

@@ -857,6 +857,25 @@ SECURITY_CASES = [
         BAY,
         match="--network-type",
     ),
+    case(
+        "security",
+        "route-lines-vrt-content",
+        "route --lines l.gpkg --radius 10 --cost 10",
+        {
+            "l.gpkg": _text(
+                '<OGRVRTDataSource><OGRVRTLayer name="l"><SrcDataSource>/etc/passwd'
+                "</SrcDataSource></OGRVRTLayer></OGRVRTDataSource>"
+            )
+        },  # fmt: skip
+        match="line layer file 'l.gpkg' is a GDAL virtual dataset",
+    ),
+    case(
+        "security",
+        "route-raster-vrt",
+        "route --raster r.vrt --passable 0 --radius 10 --cost 10",
+        {"r.vrt": _text('<VRTDataset rasterXSize="1" rasterYSize="1"></VRTDataset>')},
+        match="raster file 'r.vrt' is a GDAL virtual dataset",
+    ),
     Case(
         "lines",
         "compare-snap-lines-held-before-an-error",

@@ -329,6 +329,9 @@ class Design:
         inputs = self.input_digests
         if inputs:  # a scenario network: the bytes of every file it reads (lattices: none)
             d["inputs"] = inputs
+            # its bytes are hashed: where the file lies does not change the rows (a moved
+            # project resumes its sweeps)
+            d["network"] = {**d["network"], "scenario": Path(d["network"]["scenario"]).name}
         text = json.dumps(d, sort_keys=False, separators=(",", ":"))
         return hashlib.sha256(text.encode()).hexdigest()
 

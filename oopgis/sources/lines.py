@@ -17,6 +17,7 @@ import shapely
 import shapely.ops
 
 from .._crs import as_crs, metric_target, utm_crs_for
+from ..datasets import check_plain_file
 from ..errors import CRSError, InputFileError, InvalidParameterError, OopgisWarning
 from ..network import Network, oneway_flags
 
@@ -683,6 +684,7 @@ def _read(path: Path, layer: str | int | None, where: str | None = None):
     if not path.exists():
         msg = f"line layer file {str(path)!r} does not exist"
         raise InputFileError(msg)
+    check_plain_file(path, what="line layer file")  # a VRT could make GDAL read any file
     try:
         return pyogrio.read_dataframe(path, layer=layer, where=where)
     except Exception as exc:  # pyogrio raises several DataSource/Layer errors

@@ -11,6 +11,7 @@ import pyproj
 
 from .._crs import as_crs, metric_target, utm_crs_for
 from .._memory import check_memory
+from ..datasets import check_plain_file
 from ..errors import CRSError, InputFileError, InvalidParameterError, NetworkError
 from ..network import Network
 from .lattice import lattice_memory
@@ -170,6 +171,7 @@ def _read_band(path: Path, band: int, crs: Any) -> tuple[np.ma.MaskedArray, Any,
     if not path.is_file():
         msg = f"raster file {str(path)!r} does not exist"
         raise InputFileError(msg)
+    check_plain_file(path, what="raster file")  # a VRT could make GDAL read any file
     try:
         with rasterio.open(path) as src:
             if not 1 <= int(band) <= src.count:
