@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
+import numpy as np
 import pyproj
 
 from .errors import CRSError
@@ -15,11 +17,16 @@ __all__ = [
     "crs_name",
     "metric_target",
     "same_crs",
+    "utm_crs_around",
     "utm_crs_for",
 ]
 
 #: WGS 84 longitude/latitude, the CRS of point endpoints given as ``lon,lat``.
 LONLAT = pyproj.CRS.from_epsg(4326)
+
+#: Largest relative distance error :func:`utm_crs_around` accepts from its zone on the data (1 %:
+#: points up to about 8° of longitude from the zone's central meridian at the equator).
+MAX_UTM_SCALE_ERROR = 0.01
 
 
 def as_crs(crs: Any) -> pyproj.CRS | None:
@@ -87,6 +94,63 @@ def utm_crs_for(lon: float, lat: float) -> pyproj.CRS:
         msg = f"no UTM zone found for lon={lon}, lat={lat}"
         raise CRSError(msg)
     return pyproj.CRS.from_epsg(info[0].code)
+
+
+def utm_crs_around(lon: Any, lat: Any, *, what: str = "the points") -> pyproj.CRS:
+    """Return the UTM zone for data at ``lon``/``lat`` degrees, centred on them on the sphere.
+
+    The centre's longitude is the circular mean of the longitudes, so data across the
+    antimeridian (179.9° and -179.9°) get the zone there, not the one at 0° that the mean of
+    the numbers (or a bounding box's middle) points to. Data spread so wide that the zone would
+    distort distances by more than :data:`MAX_UTM_SCALE_ERROR` are refused.
+
+    Parameters
+    ----------
+    lon, lat : array_like
+        Longitudes and latitudes in degrees (at least one finite pair).
+    what : str
+        What the data are, for the message.
+
+    Returns
+    -------
+    pyproj.CRS
+
+    Raises
+    ------
+    oopgis.errors.CRSError
+        No finite coordinates, no UTM zone (beyond 84° N or 80° S), or a spread too wide for
+        one zone.
+    """
+    lon = np.asarray(lon, dtype=np.float64).ravel()
+    lat = np.asarray(lat, dtype=np.float64).ravel()
+    ok = np.isfinite(lon) & np.isfinite(lat)
+    lon, lat = lon[ok], lat[ok]
+    if not len(lon):
+        msg = f"{what} have no finite longitude and latitude to choose a UTM zone from"
+        raise CRSError(msg)
+    rad = np.radians(lon)
+    c, s = float(np.cos(rad).mean()), float(np.sin(rad).mean())
+    centre = math.degrees(math.atan2(s, c))
+    off = (lon - centre + 180.0) % 360.0 - 180.0  # signed, across the antimeridian
+    span = float(off.max() - off.min())
+    if math.hypot(c, s) < 1e-6 or span >= 180.0:
+        msg = f"{what} span {span:.1f}° of longitude: too wide for one UTM zone; project them "
+        msg += "to a metric CRS made for the area first"
+        raise CRSError(msg)
+    crs = utm_crs_for(centre, 0.5 * (float(lat.min()) + float(lat.max())))
+    lon0 = -183.0 + 6.0 * int(str(crs.utm_zone)[:-1])  # the zone's central meridian
+    b = np.cos(np.radians(lat)) * np.sin(np.radians((lon - lon0 + 180.0) % 360.0 - 180.0))
+    k = 0.9996 / np.sqrt(np.maximum(1.0 - b * b, 1e-12))  # transverse Mercator scale factor
+    worst = float(np.abs(k - 1.0).max())
+    if worst > MAX_UTM_SCALE_ERROR:
+        msg = (
+            f"{what} span {span:.1f}° of longitude around {centre:.1f}°: {crs.name} would "
+            f"distort their distances by up to {100 * worst:.0f} % (at most "
+            f"{100 * MAX_UTM_SCALE_ERROR:.0f} % is accepted); project them to a metric CRS "
+            "made for the area first"
+        )
+        raise CRSError(msg)
+    return crs
 
 
 def metric_target(src: pyproj.CRS, to_crs: Any) -> pyproj.CRS | None:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import math
 import os
 from dataclasses import dataclass
@@ -11,10 +10,15 @@ from typing import Any
 import numpy as np
 from scipy import special
 
+from ._files import read_json
 from .errors import InputFileError, InvalidParameterError, ObstacleError
 from .obstacles import ObstacleField, SensorModel
 
 __all__ = ["BetaFit", "SensorCalibration", "calibrate_sensor", "fit_beta", "read_sensor"]
+
+#: Largest sensor file read (1 MiB): one holds two Beta laws and their fits, a few KiB with a
+#: whole ``oopgis fit --json`` summary.
+SENSOR_MAX_BYTES = 2**20
 
 
 @dataclass(frozen=True)
@@ -226,18 +230,7 @@ def read_sensor(path: str | os.PathLike[str]) -> SensorModel:
         (the message names the file and what is wrong).
     """
     name = os.fspath(path)
-    try:
-        with open(name, encoding="utf-8") as fh:
-            data = json.load(fh)
-    except FileNotFoundError:
-        msg = f"sensor file {name!r} does not exist"
-        raise InputFileError(msg) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        msg = f"cannot read sensor file {name!r}: {exc}"
-        raise InputFileError(msg) from None
-    except json.JSONDecodeError as exc:
-        msg = f"sensor file {name!r} is not JSON: {exc.msg} at line {exc.lineno}"
-        raise InputFileError(msg) from None
+    data = read_json(name, what="sensor file", max_bytes=SENSOR_MAX_BYTES)
     if isinstance(data, dict) and "true_beta" not in data and isinstance(data.get("sensor"), dict):
         data = data["sensor"]  # a whole ``oopgis fit --json`` summary
     if not isinstance(data, dict):

@@ -96,11 +96,14 @@ def test_fit_on_a_geographic_point_layer(capsys, tmp_path):
 @pytest.mark.parametrize(
     ("opts", "how"), [(["--hull"], "convex hull"), (["--buffer", "2"], "buffered by 2")]
 )
+@pytest.mark.filterwarnings("default:the window is the points")
 def test_estimated_window_warns(capsys, sampled, opts, how):
-    with pytest.warns(UserWarning, match="convex hull"):
-        code, stdout, err = run(capsys, "fit", sampled, *opts, "--nsim", "19", "--json")
+    """The CLI shows the warning as one ``oopgis: warning:`` line once the fit has succeeded."""
+    code, stdout, err = run(capsys, "fit", sampled, *opts, "--nsim", "19", "--json")
     assert code == 0, err
     assert how in json.loads(stdout)["input"]["window"]
+    (line,) = [x for x in err.splitlines() if x.startswith("oopgis: warning:")]
+    assert "the window is the points' convex hull" in line and how in line
 
 
 @pytest.mark.parametrize(

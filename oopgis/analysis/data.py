@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import os
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -10,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from .._files import read_json
 from ..errors import AnalysisError
 from ..processes import CLUSTER_PATTERNS
 
@@ -336,12 +336,15 @@ def load_summary(path: str | os.PathLike) -> Study:
         When the directory lacks its manifest or its summaries cannot be read.
     """
     root = Path(path)
-    try:
-        manifest = json.loads((root / "manifest.json").read_text(encoding="utf-8"))
-        cells = pd.read_parquet(root / "cells.parquet")
-    except FileNotFoundError:
+    if not (root / "manifest.json").is_file():
         msg = f"{root} has cells.parquet but no manifest.json (rerun oopgis sweep --cells)"
-        raise AnalysisError(msg) from None
+        raise AnalysisError(msg)
+    manifest = read_json(root / "manifest.json", what="manifest", error=AnalysisError)
+    if not isinstance(manifest, dict):
+        msg = f"manifest {str(root / 'manifest.json')!r} must hold a JSON object"
+        raise AnalysisError(msg)
+    try:
+        cells = pd.read_parquet(root / "cells.parquet")
     except (ValueError, OSError) as exc:
         msg = f"cannot read the per-cell summaries of {root}: {exc}"
         raise AnalysisError(msg) from None

@@ -10,7 +10,6 @@ regenerates exactly from the folder.
 
 from __future__ import annotations
 
-import json
 import os
 from pathlib import Path
 from typing import Any
@@ -18,7 +17,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from .._files import atomic_path
+from .._files import atomic_path, read_json
 from ..errors import AnalysisError
 from .paper import (
     AUBURN,
@@ -61,14 +60,19 @@ def _md(header: list[str], rows: list[list[Any]]) -> str:
     return "\n".join(lines)
 
 
+def _read_manifest(folder: Path) -> dict:
+    """Return the ``manifest.json`` of a folder of cell summaries (one error if unreadable)."""
+    man = read_json(folder / "manifest.json", what="manifest", error=AnalysisError)
+    if not isinstance(man, dict):
+        msg = f"manifest {str(folder / 'manifest.json')!r} must hold a JSON object"
+        raise AnalysisError(msg)
+    return man
+
+
 def _read_designs(root: Path) -> dict[str, tuple[dict, pd.DataFrame]]:
     out = {}
     for folder in sorted(p for p in root.iterdir() if (p / "cells.parquet").is_file()):
-        try:
-            manifest = json.loads((folder / "manifest.json").read_text(encoding="utf-8"))
-        except (OSError, ValueError) as exc:
-            msg = f"cannot read {folder / 'manifest.json'}: {exc}"
-            raise AnalysisError(msg) from None
+        manifest = _read_manifest(folder)
         if "design" not in manifest:  # another study's summaries (e.g. the share variants)
             continue
         out[manifest["design"]["name"]] = (manifest, pd.read_parquet(folder / "cells.parquet"))
@@ -83,7 +87,7 @@ def _read_designs(root: Path) -> dict[str, tuple[dict, pd.DataFrame]]:
 def _read_analysis(root: Path) -> tuple[dict, Path]:
     rep = root / _ANALYSIS
     try:
-        meta = json.loads((rep / "report.json").read_text(encoding="utf-8"))
+        meta = read_json(rep / "report.json", what="analysis report", error=AnalysisError)
     except (OSError, ValueError):
         msg = (
             f"{rep} holds no analysis of the trial rows (report.json): run `oopgis analyze "
@@ -408,7 +412,7 @@ def _variants_section(root: Path) -> list[str]:
     fit = variant_fit(frame)
     man = {}
     if (folder / "manifest.json").is_file():
-        man = json.loads((folder / "manifest.json").read_text(encoding="utf-8"))
+        man = _read_manifest(folder)
     cols = list(fit.columns)
     var = []
     for (comp, name), g in frame.groupby(["composition", "variant"], sort=False):
@@ -433,7 +437,7 @@ def _share_variants_section(root: Path) -> list[str]:
     if not (folder / "cells.parquet").is_file():
         return []
     c = pd.read_parquet(folder / "cells.parquet")
-    man = json.loads((folder / "manifest.json").read_text(encoding="utf-8"))
+    man = _read_manifest(folder)
     rows = []
     for name, g in c.groupby("variant", sort=False):
         t = share_readings(g.drop(columns="variant")).set_index("reading")
@@ -468,7 +472,7 @@ def _runs_section(root: Path, designs: dict, meta: dict) -> list[str]:
              f"{meta.get('peak_rss_mb') or float('nan'):.0f} MiB resident memory."]  # fmt: skip
     run = root / "run.json"
     if run.is_file():
-        r = json.loads(run.read_text(encoding="utf-8"))
+        r = read_json(run, what="run record", error=AnalysisError)
         parts.append(
             f"Measured end to end in one run ({r.get('machine', 'this machine')}): sweeps "
             f"{r['sweep_seconds']:.0f} s + analysis {r['analysis_seconds']:.0f} s = "

@@ -33,6 +33,8 @@ _NUMBERS = re.compile(r"^-\d*\.?\d+(e[-+]?\d+)?(,-?\d*\.?\d+(e[-+]?\d+)?)*$", re
 
 #: Exit code after Ctrl-C.
 _EXIT_INTERRUPTED = 130
+#: What to do after a MemoryError the memory guards did not foresee.
+_SMALLER = "make the request smaller (e.g. a lower --size) or raise the memory limit"
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -108,6 +110,11 @@ def main(argv: list[str] | None = None) -> int:
     except OopgisError as exc:
         drop_notes()
         sys.stderr.write(f"oopgis: error: {exc}\n")
+        return EXIT_USAGE
+    except MemoryError as exc:  # past the memory guards' estimates: still one line
+        drop_notes()
+        why = f" ({exc})" if str(exc) else ""
+        sys.stderr.write(f"oopgis: error: out of memory{why}: {_SMALLER}\n")
         return EXIT_USAGE
     except KeyboardInterrupt:
         drop_notes()

@@ -4,17 +4,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 from pathlib import Path
 from typing import Any
 
 from .. import datasets
+from .._files import read_toml
 from ..errors import InputFileError
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
 
 __all__ = ["add_parser", "data_entries", "design_entries", "run", "scenario_entries"]
 
@@ -193,11 +188,7 @@ def data_entries() -> list[dict[str, Any]]:
 
 def _read_toml(path: Path) -> dict[str, Any]:
     """Read a shipped TOML file (a one-line error if unreadable)."""
-    try:
-        return tomllib.loads(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
-        msg = f"cannot read {path}: {exc}"
-        raise InputFileError(msg) from None
+    return read_toml(path, what="shipped file")
 
 
 def _print_table(command: str, entries: list[dict[str, Any]]) -> None:

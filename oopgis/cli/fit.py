@@ -69,7 +69,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     f.add_argument(
         "--r-grid",
         metavar="START,STOP,NUM",
-        help="Strauss radius grid (default: 1/80 to 1/8 of the window's shorter side, 40 values)",
+        help="Strauss radius grid, NUM at most 1000 (default: 1/80 to 1/8 of the window's "
+        "shorter side, 40 values)",
     )
     f.add_argument("--nboot", type=int, default=0, help="bootstrap patterns for intervals (0)")
     f.add_argument(
@@ -108,6 +109,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 
 def _grid(text: str | None) -> np.ndarray | None:
+    from ..processes.fit import MAX_R_GRID
+
     if text is None:
         return None
     parts = text.split(",")
@@ -116,8 +119,11 @@ def _grid(text: str | None) -> np.ndarray | None:
     except (IndexError, ValueError):
         msg = f"--r-grid must be START,STOP,NUM, got {text!r}"
         raise InvalidParameterError(msg) from None
-    if len(parts) != 3 or not 0 < start < stop or num < 2:
-        msg = f"--r-grid needs 0 < START < STOP and NUM >= 2, got {text!r}"
+    if len(parts) != 3 or not 0 < start < stop < np.inf or num < 2:
+        msg = f"--r-grid needs 0 < START < STOP (finite) and NUM >= 2, got {text!r}"
+        raise InvalidParameterError(msg)
+    if num > MAX_R_GRID:  # checked before the grid (and its counts) is allocated
+        msg = f"--r-grid asks for {num:,} radii; at most {MAX_R_GRID:,} are profiled (default 40)"
         raise InvalidParameterError(msg)
     return np.linspace(start, stop, num)
 
@@ -125,8 +131,10 @@ def _grid(text: str | None) -> np.ndarray | None:
 def _read_points(path: Path, layer: str | None) -> tuple[np.ndarray, Any, dict[str, Any]]:
     """Coordinates (projected), CRS and a note of what was read; marks when present."""
     import pyogrio
+    import shapely
 
-    from .._crs import as_crs, utm_crs_for
+    from .._crs import as_crs, utm_crs_around
+    from ..processes.fit import duplicated_points
 
     if not path.exists():
         msg = f"obstacles file {str(path)!r} does not exist"
@@ -153,13 +161,22 @@ def _read_points(path: Path, layer: str | None) -> tuple[np.ndarray, Any, dict[s
     crs = as_crs(df.crs)
     if crs is not None and crs.name.startswith("Undefined"):
         crs = None
-    if crs is not None and crs.is_geographic:
-        c = geoms.union_all().centroid
-        utm = utm_crs_for(c.x, c.y)
+    if crs is not None and crs.is_geographic and len(geoms):
+        # the zone around the points' circular mean longitude (right across the antimeridian)
+        lonlat = shapely.get_coordinates(np.asarray(geoms.values))
+        utm = utm_crs_around(lonlat[:, 0], lonlat[:, 1], what=f"the points of {str(path)!r}")
         note["projected"] = f"{crs.name} -> {utm.name}"
         geoms, crs = geoms.to_crs(utm), utm
     cent = geoms.centroid if kinds & {"Polygon", "MultiPolygon"} else geoms
     xy = np.column_stack([cent.x.to_numpy(), cent.y.to_numpy()]) if len(df) else np.zeros((0, 2))
+    repeated = duplicated_points(xy)
+    if repeated:
+        msg = (
+            f"layer {layer!r} of {str(path)!r} holds {repeated} duplicated point(s) ({len(xy)} "
+            f"points at {len(xy) - repeated} places); the models are fitted to distinct points: "
+            "remove the duplicates (keep one point per location) and fit again"
+        )
+        raise InputFileError(msg)
     note["crs"] = None if crs is None else crs.name
     marks = None
     if {"truth", "p"} <= set(df.columns):
@@ -202,11 +219,6 @@ def _window(args: argparse.Namespace, xy: np.ndarray, crs: Any) -> tuple[Any, st
     if hull.area <= 0:
         msg = "the points are collinear: their convex hull has no area; give --window"
         raise WindowError(msg)
-    warnings.warn(
-        f"the window is the points' {how}: an estimated window shrinks the area, inflates the "
-        "intensity and makes the pattern look more regular near its edge",
-        stacklevel=2,
-    )
     return Window(shapely.normalize(hull), crs=crs), how
 
 
@@ -222,6 +234,9 @@ def _check(args: argparse.Namespace) -> None:
             f"--nsim {args.nsim} cannot reject at 5 %: the smallest Monte Carlo p-value is "
             f"1 / (nsim + 1) = {1 / (args.nsim + 1):.3g}; use at least 19 (99 is spatstat's)"
         )
+        raise InvalidParameterError(msg)
+    if args.window is not None and (args.hull or args.buffer is not None):
+        msg = "give --window FILE or --hull / --buffer D, not both"
         raise InvalidParameterError(msg)
     inputs = [("OBSTACLES", args.obstacles), ("--window", args.window)]
     if args.sensor_out is not None:
@@ -258,6 +273,8 @@ def run(args: argparse.Namespace) -> int:
     marks = note.pop("_marks")
     window, how = _window(args, xy, crs)
     note["window"] = how
+    sensor = _calibrate(marks) if args.calibrate else None  # inputs checked before the fit
+    scen = None if args.scenario is None else _scenario(args)  # read before the long fit
     rng = trial_rng(args.seed, 0)
     bar = _stage(args, "envelopes", "pattern", 4 * args.nsim + 3)
     with warnings.catch_warnings(), closing(bar):
@@ -266,13 +283,19 @@ def run(args: argparse.Namespace) -> int:
             xy, window, rng, nsim=args.nsim, test=args.test, r=grid, progress=bar
         )
     strauss, clusters = _bootstraps(args, xy, window, grid)
+    if args.window is None:  # said once the fit stands: a failing fit prints its error alone
+        warnings.warn(
+            f"the window is the points' {how}: an estimated window shrinks the area, inflates "
+            "the intensity and makes the pattern look more regular near its edge",
+            stacklevel=1,
+        )
     summary = _summary(args, note, window, cmp, strauss, clusters)
-    if args.calibrate:
-        summary["sensor"] = _calibrate(marks)
+    if sensor is not None:
+        summary["sensor"] = sensor
         if args.sensor_out is not None:
             _write_sensor(args.sensor_out, summary["sensor"], note)
     if args.scenario is not None:
-        summary["recommendation"] = _recommend(args, cmp, strauss, clusters, len(xy), summary)
+        summary["recommendation"] = _recommend(args, scen, cmp, strauss, clusters, len(xy), summary)
     summary = _finite(summary)
     _outputs(args, xy, window, crs, cmp, strauss, summary)
     if args.json:
@@ -397,6 +420,7 @@ def _scenario(args: argparse.Namespace) -> Any:
 
 def _recommend(
     args: argparse.Namespace,
+    scen: Any,
     cmp: dict[str, Any],
     strauss: Any,
     clusters: dict[str, Any],
@@ -406,7 +430,6 @@ def _recommend(
     from ..experiment.diagnose import recommend
     from ..obstacles import SensorModel
 
-    scen = _scenario(args)
     sensor = None
     if "sensor" in summary:
         s = summary["sensor"]

@@ -46,6 +46,7 @@ from .strauss import Strauss
 __all__ = [
     "INTERVALS",
     "INTERVAL_METHODS",
+    "MAX_R_GRID",
     "ClusterFit",
     "EnvelopeTest",
     "StraussFit",
@@ -54,6 +55,7 @@ __all__ = [
     "hard_core_interval",
     "compare_models",
     "csr_test",
+    "duplicated_points",
     "envelope_test",
     "fit_cluster",
     "fit_strauss",
@@ -63,6 +65,10 @@ __all__ = [
 
 #: spatstat's ``spatstat.options("ndummy.min")``: the least dummy-grid side of the quadrature.
 NDUMMY_MIN = 32
+
+#: Most radii of a Strauss profile grid: each is a column of neighbour counts over every
+#: quadrature point (spatstat's ``profilepl`` examples use tens; the default grid has 40).
+MAX_R_GRID = 1000
 
 #: Where the statement of the fitted Strauss model's conditional form is kept (for outputs).
 STRAUSS_FORM = (
@@ -111,7 +117,36 @@ def _pattern(points: Any, window: Window) -> np.ndarray:
     if len(xy) < 3:
         msg = f"a pattern needs at least 3 points to be fitted, got {len(xy)}"
         raise InvalidParameterError(msg)
+    repeated = duplicated_points(xy)
+    if repeated:
+        msg = (
+            f"{repeated} of the {len(xy)} points repeat another point's coordinates; the models "
+            "are fitted to simple patterns (no two points at one place): remove the duplicates "
+            "(keep one point per location) and fit again"
+        )
+        raise InvalidParameterError(msg)
     return xy
+
+
+def duplicated_points(xy: np.ndarray) -> int:
+    """Count the points that repeat the coordinates of an earlier point (exactly).
+
+    A Strauss fit is undefined on them: a pair at distance 0 is close at every radius, no
+    process with ``γ < 1`` makes one, and the pseudo-likelihood's variance is singular.
+    spatstat warns (``ppp``: "data contain duplicated points") and fits on; oopgis refuses.
+
+    Parameters
+    ----------
+    xy : numpy.ndarray
+        ``(n, 2)`` coordinates.
+
+    Returns
+    -------
+    int
+        ``n`` minus the number of distinct locations.
+    """
+    xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
+    return len(xy) - len(np.unique(xy + 0.0, axis=0))  # + 0.0: -0.0 and 0.0 are one place
 
 
 def _check_rng(rng: Any) -> np.random.Generator:
@@ -619,7 +654,7 @@ def _sandwich(
     m_all = np.column_stack([np.ones(len(t)), t])
     lam = q.weights[ok] * np.exp(m_all[ok] @ theta)
     fisher = (m_all[ok] * lam[:, None]).T @ m_all[ok]
-    v_hess = np.linalg.inv(fisher)
+    v_hess = _inverse_or_nan(fisher)
     okd = ok[:n]
     m = m_all[:n]
     a1 = m[okd].T @ m[okd]
@@ -637,8 +672,16 @@ def _sandwich(
     pw = math.expm1(-theta[1])  # 1/γ − 1
     a2 = pw * (mi.T @ mj)
     a3 = len(i) * np.outer(delta, delta)
-    u = np.linalg.inv(a1)
+    u = _inverse_or_nan(a1)  # singular when every kept point has the same count
     return u @ (a1 + a2 + a3) @ u, v_hess
+
+
+def _inverse_or_nan(a: np.ndarray) -> np.ndarray:
+    """Return the inverse of ``a``, or NaNs when it is singular (no standard errors: NA)."""
+    try:
+        return np.linalg.inv(a)
+    except np.linalg.LinAlgError:
+        return np.full_like(a, np.nan)
 
 
 def _fit_at(
@@ -783,6 +826,9 @@ def _grid(r: Any, window: Window) -> np.ndarray:
     grid = np.atleast_1d(np.asarray(r, dtype=np.float64))
     if grid.ndim != 1 or not len(grid) or not np.isfinite(grid).all() or (grid <= 0).any():
         msg = "the r grid must be a non-empty list of finite radii > 0"
+        raise InvalidParameterError(msg)
+    if len(grid) > MAX_R_GRID:
+        msg = f"the r grid has {len(grid):,} radii; at most {MAX_R_GRID:,} are profiled"
         raise InvalidParameterError(msg)
     if (np.diff(grid) <= 0).any():
         msg = "the r grid must be strictly increasing"

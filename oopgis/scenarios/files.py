@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import sys
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -17,11 +16,6 @@ from ..sources.endpoints import Snap, snap_point
 from ..window import Window, reproject
 from .base import Scenario
 from .real import load_network, real_scenario
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
 
 __all__ = ["CaseStudy", "load_scenario"]
 
@@ -211,15 +205,10 @@ def load_scenario(
 
 
 def _read_spec(path: Path) -> dict[str, Any]:
-    """Parse a scenario file and refuse unknown top-level keys."""
-    try:
-        spec = tomllib.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        msg = f"scenario file {str(path)!r} does not exist"
-        raise InputFileError(msg) from None
-    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
-        msg = f"cannot read scenario file {str(path)!r}: {exc}"
-        raise InputFileError(msg) from None
+    """Parse a scenario file (bounded in size and nesting) and refuse unknown top-level keys."""
+    from .._files import read_toml
+
+    spec = read_toml(path, what="scenario file")
     stray = sorted(set(spec) - _KNOWN_KEYS)
     if stray:
         msg = f"scenario file {str(path)!r}: unknown key(s) {', '.join(stray)}"

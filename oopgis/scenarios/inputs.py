@@ -11,8 +11,7 @@ import hashlib
 import os
 from pathlib import Path
 
-import tomllib
-
+from .._files import read_toml
 from ..datasets import resolve_data_path, scenario_file
 from ..errors import OopgisError
 
@@ -45,8 +44,8 @@ def scenario_inputs(
     """
     try:
         path = scenario_file(name_or_path)
-        spec = tomllib.loads(path.read_text(encoding="utf-8"))
-    except (OopgisError, OSError, UnicodeDecodeError, tomllib.TOMLDecodeError, RecursionError):
+        spec = read_toml(path, what="scenario file")  # bounded: never a runaway parse
+    except (OopgisError, OSError):
         return []
     base = Path(data_dir) if data_dir is not None else path.parent
     out: list[tuple[str, Path]] = [("the scenario file", path)]
