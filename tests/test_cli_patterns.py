@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -236,9 +237,13 @@ def test_route_thomas_runs(capsys):
 
 def test_route_unpackable_hard_core_warns_in_process(capsys):
     argv = ["route", "--pattern", "strauss", "--n", "100", "--d", "15", "--gamma", "0", "--json"]
-    with pytest.warns(HardCoreWarning, match="hard core was not reached"):
-        code, stdout, _ = run(capsys, *argv)
+    # the CLI shows a warning as one note line (held until the inputs are checked)
+    with warnings.catch_warnings():
+        warnings.simplefilter("always", HardCoreWarning)  # the suite makes warnings errors
+        code, stdout, err = run(capsys, *argv)
     assert code == 0 and set(json.loads(stdout)) == SINGLE_KEYS
+    warned = [line for line in err.splitlines() if line.startswith("oopgis: warning:")]
+    assert len(warned) == 1 and "hard core was not reached" in warned[0], err
 
 
 # == bad pattern parameters ====================================================================
