@@ -29,7 +29,7 @@ import numpy as np
 import shapely
 
 from .._crs import as_crs
-from .._files import atomic_path
+from .._files import atomic_path, parse_json
 from .._version import __version__
 from ..errors import InputFileError, InvalidParameterError, OutputError
 from ..network import Network
@@ -425,7 +425,7 @@ def _read_entry(path: Path) -> tuple[Network, str]:
             if raw.dtype != np.uint8 or raw.ndim != 1:
                 msg = "the meta member is not JSON bytes"
                 raise ValueError(msg)
-            meta = json.loads(raw.tobytes())
+            meta = _json(raw, "its meta member")
             if not isinstance(meta, dict):
                 msg = "the meta member is not a JSON object"
                 raise ValueError(msg)
@@ -446,6 +446,11 @@ def _read_entry(path: Path) -> tuple[Network, str]:
         msg = "its digest does not match its contents"
         raise ValueError(msg)
     return _network_of(arrays, meta), _typed(meta, "note", str)
+
+
+def _json(member: np.ndarray, what: str) -> Any:
+    """Parse a JSON member, its nesting bounded (a forged entry may hold anything)."""
+    return parse_json(member.tobytes().decode("utf-8"), what=what)
 
 
 def _is_column(name: str) -> bool:
@@ -476,7 +481,7 @@ def _network_of(arrays: Mapping[str, np.ndarray], meta: Mapping[str, Any]) -> Ne
         geometry = shapely.from_wkb(np.array(wkb, dtype=object))
     node_ids = arrays.get("node_ids")
     if "node_ids_json" in arrays:
-        ids = json.loads(arrays["node_ids_json"].tobytes())
+        ids = _json(arrays["node_ids_json"], "its node ids")
         if not isinstance(ids, list):
             msg = "node ids are not a JSON list"
             raise ValueError(msg)
@@ -484,7 +489,7 @@ def _network_of(arrays: Mapping[str, np.ndarray], meta: Mapping[str, Any]) -> Ne
     edge_data = None
     head = meta.get("edge_data")
     if head is not None:
-        values = json.loads(arrays["edge_data_json"].tobytes())
+        values = _json(arrays["edge_data_json"], "its edge attributes")
         if not isinstance(head, dict) or not isinstance(values, list):
             msg = "bad edge attribute layout"
             raise ValueError(msg)
