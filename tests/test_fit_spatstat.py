@@ -136,3 +136,70 @@ def test_minimum_contrast_agrees(reference, pid, model):
     assert f.kappa == pytest.approx(ref[f"{pre}_kappa"], rel=0.01)
     assert f.scale == pytest.approx(ref[f"{pre}_scale"], rel=0.01)
     assert f.mu == pytest.approx(ref[f"{pre}_mu"], rel=0.01)
+
+
+# -- points on tile edges: spatstat's grid1index counts them in the tile below -----------------
+EDGE_SCRIPT = r"""
+suppressMessages(library(spatstat))
+args <- commandArgs(TRUE)
+d <- read.csv(args[1])
+A <- ppp(d$x, d$y, window = owin(c(0, 64), c(0, 96)))
+B <- swedishpines
+write.csv(data.frame(x = B$x, y = B$y), args[2], row.names = FALSE)
+g <- spatstat.geom:::gridindex(d$x, d$y, c(0, 64), c(0, 96), 32, 32)$index
+cat("tiles", g, "\n")
+for (r in c(3, 5, 7, 10)) for (nm in c("A", "B")) {
+  # glm's default tolerance (1e-8 on the deviance) leaves up to 5e-8 in gamma: converge fully
+  fit <- ppm(get(nm) ~ 1, Strauss(r), gcontrol = list(epsilon = 1e-14, maxit = 100))
+  cat(nm, r, format(c(coef(fit), as.numeric(logLik(fit, warn = FALSE))), digits = 17), "\n")
+}
+"""
+
+
+@pytest.fixture(scope="module")
+def edge_reference(tmp_path_factory):
+    """An integer pattern in [0, 64] × [0, 96] (32 × 32 tiles of 2 × 3: every even x and every
+    y divisible by 3 on a tile edge, the window's edges included) and spatstat's Swedish pines
+    (integer decimetres in [0, 96] × [0, 100], tiles 3 wide: a third of the points on an edge)."""
+    tmp = tmp_path_factory.mktemp("edges")
+    rng = np.random.default_rng(2031)
+    cells = rng.choice(65 * 97, size=120, replace=False)
+    xy = np.column_stack([cells % 65, cells // 65]).astype(float)
+    xy[:4] = [[0.0, 30.0], [64.0, 51.0], [22.0, 0.0], [40.0, 96.0]]  # on the window's edges
+    xy = np.unique(xy, axis=0)
+    pd.DataFrame(xy, columns=["x", "y"]).to_csv(tmp / "a.csv", index=False)
+    (tmp / "edges.R").write_text(EDGE_SCRIPT)
+    res = subprocess.run(["Rscript", str(tmp / "edges.R"), str(tmp / "a.csv"), str(tmp / "b.csv")],
+                         capture_output=True, text=True, timeout=300, check=True)  # fmt: skip
+    rows, tiles = {}, None
+    for line in res.stdout.splitlines():
+        parts = line.split()
+        if parts[0] == "tiles":
+            tiles = np.array([int(v) for v in parts[1:]])
+        else:
+            rows[(parts[0], float(parts[1]))] = [float(v) for v in parts[2:]]
+    pines = pd.read_csv(tmp / "b.csv").to_numpy(float)
+    pats = {
+        "A": (xy, Window.rectangle(0, 0, 64, 96)),
+        "B": (pines, Window.rectangle(0, 0, 96, 100)),
+    }
+    return pats, rows, tiles
+
+
+def test_tiles_are_numbered_as_spatstat_numbers_them(edge_reference):
+    pats, _, tiles = edge_reference
+    xy, win = pats["A"]
+    assert np.mean(xy[:, 0] % 2 == 0) > 0.4 and np.mean(xy[:, 1] % 3 == 0) > 0.25
+    np.testing.assert_array_equal(F._tile_of(xy, win.bounds, 32), tiles - 1)
+
+
+@pytest.mark.parametrize("name", ["A", "B"])
+@pytest.mark.parametrize("r", [3.0, 5.0, 7.0, 10.0])
+def test_strauss_fit_agrees_with_points_on_tile_edges(edge_reference, name, r):
+    pats, rows, _ = edge_reference
+    (xy, win), (logbeta, loggamma, logpl) = pats[name], rows[(name, r)]
+    f = F.strauss_mple(xy, win, r)
+    # counted in the tile above instead (floor), they differ by 0.02-0.9 %
+    assert f.beta == pytest.approx(np.exp(logbeta), rel=1e-9)
+    assert f.gamma == pytest.approx(np.exp(loggamma), rel=1e-9)
+    assert f.logpl == pytest.approx(logpl, rel=1e-12)

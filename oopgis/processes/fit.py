@@ -362,9 +362,12 @@ def _quadrature(xy: np.ndarray, window: Window, nd: int | None) -> _Quadrature:
     """Build spatstat's default ``quadscheme`` for a pattern.
 
     An ``nd × nd`` grid of cell middles (with the corners of a rectangle) and counting weights
-    on ``nd × nd`` tiles. On any other polygon the middles inside it are kept, each tile's area
-    is its exact intersection with the window, and a tile the window clips without holding a
-    middle gets one dummy point inside the clipped piece (spatstat uses a pixel mask there).
+    on ``nd × nd`` tiles, a point on a tile edge counted in the tile below it
+    (:func:`_tile_of`). The middles and the tile areas are computed with spatstat's own
+    arithmetic (``gridcentres``, ``area / nd²``). On any other polygon the middles inside it are
+    kept, each tile's area is its exact intersection with the window, and a tile the window
+    clips without holding a middle gets one dummy point inside the clipped piece (spatstat uses
+    a pixel mask there).
     """
     n = len(xy)
     if nd is None:
@@ -375,13 +378,14 @@ def _quadrature(xy: np.ndarray, window: Window, nd: int | None) -> _Quadrature:
         raise InvalidParameterError(msg)
     xmin, ymin, xmax, ymax = window.bounds
     sx, sy = (xmax - xmin) / nd, (ymax - ymin) / nd
-    gx = xmin + sx * (np.arange(nd) + 0.5)
-    gy = ymin + sy * (np.arange(nd) + 0.5)
+    # gridcentres: seq(xmin, xmax, length.out = 2 nd + 1)[2 k], i.e. xmin + (2k − 1) · half-step
+    gx = xmin + (2.0 * np.arange(nd) + 1.0) * ((xmax - xmin) / (2 * nd))
+    gy = ymin + (2.0 * np.arange(nd) + 1.0) * ((ymax - ymin) / (2 * nd))
     dummy = np.column_stack([np.tile(gx, nd), np.repeat(gy, nd)])
     corners = np.array([[xmin, ymin], [xmax, ymin], [xmin, ymax], [xmax, ymax]])
     if window.is_rectangle:
         dummy = np.vstack([dummy, corners])
-        tile_area = np.full(nd * nd, sx * sy)
+        tile_area = np.full(nd * nd, (xmax - xmin) * (ymax - ymin) / (nd * nd))
     else:
         col, row = np.arange(nd * nd) % nd, np.arange(nd * nd) // nd
         cells = shapely.box(
@@ -393,13 +397,13 @@ def _quadrature(xy: np.ndarray, window: Window, nd: int | None) -> _Quadrature:
         # a tile the window only clips (its middle outside) gets a dummy point inside it,
         # so the weights still add up to the window's area
         have = np.zeros(nd * nd, dtype=bool)
-        have[_tile_of(dummy, xmin, ymin, sx, sy, nd)] = True
+        have[_tile_of(dummy, window.bounds, nd)] = True
         empty = np.flatnonzero((tile_area > 0) & ~have)
         if len(empty):
             extra = shapely.get_coordinates(shapely.point_on_surface(pieces[empty]))
             dummy = np.vstack([dummy, extra])
     pts = np.vstack([xy, dummy])
-    tile = _tile_of(pts, xmin, ymin, sx, sy, nd)
+    tile = _tile_of(pts, window.bounds, nd)
     counts = np.bincount(tile, minlength=nd * nd)
     weights = tile_area[tile] / counts[tile]
     is_data = np.zeros(len(pts), dtype=bool)
@@ -414,12 +418,27 @@ def _quadrature(xy: np.ndarray, window: Window, nd: int | None) -> _Quadrature:
     return _Quadrature(pts, weights, is_data, np.asarray(bdist), len(dummy))
 
 
-def _tile_of(
-    pts: np.ndarray, xmin: float, ymin: float, sx: float, sy: float, nd: int
-) -> np.ndarray:
-    """Index of the ``nd × nd`` tile holding each point (edges clamped to the last tile)."""
-    ix = np.clip(np.floor((pts[:, 0] - xmin) / sx).astype(np.int64), 0, nd - 1)
-    iy = np.clip(np.floor((pts[:, 1] - ymin) / sy).astype(np.int64), 0, nd - 1)
+def _grid1index(x: np.ndarray, lo: float, hi: float, nd: int) -> np.ndarray:
+    """Return the 0-based tile of each coordinate along one axis, as spatstat numbers it.
+
+    spatstat's ``grid1index``: ``i = ceiling(nd · (x − lo) / (hi − lo))`` clamped to
+    ``1 … nd`` (here minus one). A coordinate on an inner tile edge belongs to the tile below
+    it, the window's lower edge to the first tile and its upper edge to the last. The
+    expression is evaluated in spatstat's order, so a point exactly on an edge (integer
+    coordinates on an integer grid, say) lands in the same tile as in spatstat.
+    """
+    i = np.ceil(nd * (x - lo) / (hi - lo)).astype(np.int64)
+    return np.clip(i, 1, nd) - 1
+
+
+def _tile_of(pts: np.ndarray, bounds: tuple[float, float, float, float], nd: int) -> np.ndarray:
+    """Return the index (row-major, ``x`` fastest) of the ``nd × nd`` tile holding each point.
+
+    spatstat's ``gridindex``; see :func:`_grid1index` for the rule on tile edges.
+    """
+    xmin, ymin, xmax, ymax = bounds
+    ix = _grid1index(pts[:, 0], xmin, xmax, nd)
+    iy = _grid1index(pts[:, 1], ymin, ymax, nd)
     return iy * nd + ix
 
 
