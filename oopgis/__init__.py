@@ -1,6 +1,13 @@
 """oopgis: adversarial obstacle placement and Reset Disambiguation routing for GIS."""
 
+# ruff: noqa: E402 - the imports follow the interrupt guard
+
 from __future__ import annotations
+
+from ._interrupt import guard_command_start
+
+# the oopgis command only: Ctrl-C while it imports (seconds) is a quiet exit, not a traceback
+guard_command_start("oopgis", message="oopgis: interrupted")
 
 from . import datasets, errors
 from ._version import __version__

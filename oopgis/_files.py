@@ -14,10 +14,12 @@ import re
 import shutil
 import sys
 import tempfile
+import threading
 from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
+from ._interrupt import deferred
 from .errors import InputFileError, OopgisError, OutputError
 
 __all__ = [
@@ -28,6 +30,7 @@ __all__ = [
     "check_apart",
     "check_folder_writable",
     "check_writable",
+    "committed_together",
     "is_temporary",
     "parse_json",
     "read_json",
@@ -114,7 +117,8 @@ def atomic_path(dest: str | os.PathLike) -> Iterator[Path]:
     The temporary file lives in a private directory ``.{name}.tmp-XXXX`` in ``dest``'s
     directory (same file system, so the final :func:`os.replace` is atomic; SQLite journals
     land there too). The file is flushed to disk before the rename. Whatever happens, that
-    directory is removed: a failure leaves ``dest`` untouched.
+    directory is removed: a failure leaves ``dest`` untouched. Inside a
+    :func:`committed_together` block the rename waits for the block's end.
 
     Parameters
     ----------
@@ -127,13 +131,16 @@ def atomic_path(dest: str | os.PathLike) -> Iterator[Path]:
         Where to write.
     """
     dest = Path(dest)
+    tmpdir: Path | None = None
     try:
-        tmpdir = Path(tempfile.mkdtemp(prefix=f".{dest.name}{_TMP}", dir=dest.parent))
-    except OSError as exc:
-        msg = f"cannot write {str(dest)!r}: {exc}"
-        raise OutputError(msg) from None
-    tmp = tmpdir / dest.name
-    try:
+        with deferred():  # no Ctrl-C between making the temporary and arming its removal
+            tmpdir = _make_temporary(dest)
+        tmp = tmpdir / dest.name
+        staged = getattr(_STAGED, "files", None)
+        if staged is not None and os.path.abspath(dest.parent) in _STAGED.open:
+            staged = None  # written into another atomic write's temporary: moved there now
+        if staged is not None:
+            _STAGED.open.add(os.path.abspath(tmpdir))
         try:
             yield tmp
             if not tmp.is_file():
@@ -146,13 +153,70 @@ def atomic_path(dest: str | os.PathLike) -> Iterator[Path]:
             if fault is None:
                 raise
             raise fault from None
-        try:
-            os.replace(tmp, dest)
-        except OSError as exc:
-            msg = f"cannot move the finished file onto {str(dest)!r}: {exc}"
-            raise OutputError(msg) from None
+        if staged is not None:  # moved into place with the others as the block ends
+            staged.append((tmpdir, tmp, dest))
+            _STAGED.open.discard(os.path.abspath(tmpdir))
+            tmpdir = None
+        else:
+            _move(tmp, dest)
     finally:
-        shutil.rmtree(tmpdir, ignore_errors=True)
+        if tmpdir is not None:
+            if getattr(_STAGED, "open", None):
+                _STAGED.open.discard(os.path.abspath(tmpdir))
+            with deferred():  # a Ctrl-C waits until the temporary is gone
+                shutil.rmtree(tmpdir, ignore_errors=True)
+
+
+def _move(tmp: Path, dest: Path) -> None:
+    """Move a finished temporary file onto ``dest`` (atomic: same file system)."""
+    try:
+        os.replace(tmp, dest)
+    except OSError as exc:
+        msg = f"cannot move the finished file onto {str(dest)!r}: {exc}"
+        raise OutputError(msg) from None
+
+
+#: The files of this thread's open :func:`committed_together` block: (folder, file, dest).
+_STAGED = threading.local()
+
+
+@contextlib.contextmanager
+def committed_together() -> Iterator[None]:
+    """Move the files :func:`atomic_path` finishes inside the block into place only at its end.
+
+    A command with several outputs leaves all of them or none: a failure or Ctrl-C before
+    the block ends removes every temporary and leaves the destinations untouched; at the end
+    the renames run one after another with Ctrl-C deferred. A nested block joins the outer one.
+    Blocks are per thread.
+
+    Yields
+    ------
+    None
+    """
+    if getattr(_STAGED, "files", None) is not None:
+        yield
+        return
+    files: list[tuple[Path, Path, Path]] = []
+    _STAGED.files, _STAGED.open = files, set()
+    try:
+        yield
+        with deferred():
+            for _, tmp, dest in files:
+                _move(tmp, dest)
+    finally:
+        _STAGED.files, _STAGED.open = None, set()
+        with deferred():
+            for folder, _, _ in files:
+                shutil.rmtree(folder, ignore_errors=True)
+
+
+def _make_temporary(dest: Path) -> Path:
+    """Make the private temporary folder ``.{name}.tmp-XXXX`` next to ``dest``."""
+    try:
+        return Path(tempfile.mkdtemp(prefix=f".{dest.name}{_TMP}", dir=dest.parent))
+    except OSError as exc:
+        msg = f"cannot write {str(dest)!r}: {exc}"
+        raise OutputError(msg) from None
 
 
 #: errno values that mean "this place cannot take the file" (not a bug, not an input fault).
@@ -215,22 +279,23 @@ def atomic_dir(dest: str | os.PathLike) -> Iterator[Path]:
         The folder to fill.
     """
     dest = Path(dest)
+    tmp: Path | None = None
     try:
-        tmp = Path(tempfile.mkdtemp(prefix=f".{dest.name}{_TMP}", dir=dest.parent))
-    except OSError as exc:
-        msg = f"cannot write {str(dest)!r}: {exc}"
-        raise OutputError(msg) from None
-    try:
+        with deferred():  # no Ctrl-C between making the temporary and arming its removal
+            tmp = _make_temporary(dest)
         yield tmp
-        old = None
-        if dest.exists():
-            old = dest.with_name(f".{dest.name}.old-{os.getpid()}")
-            os.replace(dest, old)
-        os.replace(tmp, dest)
-        if old is not None:
-            shutil.rmtree(old, ignore_errors=True)
+        with deferred():  # the swap and the old folder's removal are not interrupted half-way
+            old = None
+            if dest.exists():
+                old = dest.with_name(f".{dest.name}.old-{os.getpid()}")
+                os.replace(dest, old)
+            os.replace(tmp, dest)
+            if old is not None:
+                shutil.rmtree(old, ignore_errors=True)
     finally:
-        shutil.rmtree(tmp, ignore_errors=True)
+        if tmp is not None:
+            with deferred():
+                shutil.rmtree(tmp, ignore_errors=True)
 
 
 def _same_file(a: Path, b: Path) -> bool:

@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from .._files import atomic_path
+from .._files import atomic_path, committed_together
 from .._validate import safe_name
 from .._version import __version__
 from ..errors import AnalysisError, OutputError
@@ -167,8 +167,6 @@ def export_cells(
     except OSError as exc:
         msg = f"cannot create the results folder {str(folder)!r}: {exc.strerror or exc}"
         raise OutputError(msg) from None
-    with atomic_path(folder / "cells.parquet") as tmp:
-        cells.to_parquet(tmp, index=False)
     meta = {
         "design": manifest["design"],
         "fingerprint": manifest["fingerprint"],
@@ -183,6 +181,9 @@ def export_cells(
         else round(sum(float(r.get("seconds") or 0) for r in manifest.get("runs") or []), 3),
         "over": "cost, length, disambiguation cost and N_dis over reached trials per cell",
     }
-    with atomic_path(folder / "manifest.json") as tmp:
-        tmp.write_text(json.dumps(meta, indent=1) + "\n", encoding="utf-8")
+    with committed_together():  # the summary and its manifest: both or neither (Ctrl-C)
+        with atomic_path(folder / "cells.parquet") as tmp:
+            cells.to_parquet(tmp, index=False)
+        with atomic_path(folder / "manifest.json") as tmp:
+            tmp.write_text(json.dumps(meta, indent=1) + "\n", encoding="utf-8")
     return folder

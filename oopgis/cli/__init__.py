@@ -7,6 +7,7 @@ import os
 import re
 import sys
 
+from .._interrupt import caused_by_interrupt, command_finished, handling
 from .._memory import ENV_VAR as MEMORY_ENV
 from .._version import __version__
 from ..errors import OopgisError
@@ -33,6 +34,8 @@ _NUMBERS = re.compile(r"^-\d*\.?\d+(e[-+]?\d+)?(,-?\d*\.?\d+(e[-+]?\d+)?)*$", re
 
 #: Exit code after Ctrl-C.
 _EXIT_INTERRUPTED = 130
+#: The one stderr line after Ctrl-C.
+_INTERRUPTED = "oopgis: interrupted"
 #: What to do after a MemoryError the memory guards did not foresee.
 _SMALLER = "make the request smaller (e.g. a lower --size) or raise the memory limit"
 
@@ -74,6 +77,43 @@ def _glue_negative_values(argv: list[str]) -> list[str]:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``oopgis`` command.
+
+    Ctrl-C is handled at safe points for the whole command (:func:`oopgis._interrupt.handling`,
+    then the previous SIGINT handler is restored): a realization, trial or replication in
+    progress runs to its end, then the command stops with one ``oopgis: interrupted`` line and
+    exit code 130; outputs are written atomically, so none is left half-written.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit code: 0, 2 for a user error (one ``oopgis: error: ...`` line on stderr), 130
+        after Ctrl-C.
+    """
+    with handling(exit_message=_INTERRUPTED, exit_code=_EXIT_INTERRUPTED):
+        try:
+            code = _main(argv)
+        except KeyboardInterrupt:  # outside the command's own handling (parsing, cleanup)
+            code = _interrupted()
+        except SystemError as exc:  # a compiled call interrupted from one of its callbacks
+            if not caused_by_interrupt(exc):
+                raise
+            code = _interrupted()
+        command_finished()  # a Ctrl-C from now on (shutting down) changes nothing
+    return code
+
+
+def _interrupted() -> int:
+    sys.stderr.write(_INTERRUPTED + "\n")
+    return _EXIT_INTERRUPTED
+
+
+def _main(argv: list[str] | None = None) -> int:
+    """Run the ``oopgis`` command (:func:`main` without its interrupt handling).
 
     Parameters
     ----------

@@ -194,7 +194,10 @@ def run(args: argparse.Namespace) -> int:
         )
     finally:
         progress.close()
-    _write_outputs(args, scenario, result, name)
+    from .._files import committed_together
+
+    with committed_together():  # every output or none (a failure, Ctrl-C)
+        _write_outputs(args, scenario, result, name)
     if args.json:
         out = {**_json_result(result, name, reference), "sensor": _sensor_info(args, scenario)}
         text = json.dumps(out, default=json_default, allow_nan=False)

@@ -468,12 +468,15 @@ def _outputs(
     strauss: Any,
     summary: dict[str, Any],
 ) -> None:
-    if args.out is not None:
-        _write_gpkg(args.out, xy, window, crs, cmp, strauss, summary)
-    if args.png_l is not None:
-        _plot_l(args.png_l, cmp)
-    if args.png_profile is not None:
-        _plot_profile(args.png_profile, strauss)
+    from .._files import committed_together
+
+    with committed_together():  # every output or none (a failure, Ctrl-C)
+        if args.out is not None:
+            _write_gpkg(args.out, xy, window, crs, cmp, strauss, summary)
+        if args.png_l is not None:
+            _plot_l(args.png_l, cmp)
+        if args.png_profile is not None:
+            _plot_profile(args.png_profile, strauss)
 
 
 def _write_gpkg(

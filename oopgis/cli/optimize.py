@@ -234,7 +234,10 @@ def run(args: argparse.Namespace) -> int:
         raise InvalidParameterError(msg)
     result["navigator"] = _navigator(problem, best_rows, best, result)
     worst = _worst(args, problem, best, best_rows, result) if args.out is not None else None
-    _write_outputs(args, search, cert, space, worst)
+    from .._files import committed_together
+
+    with committed_together():  # every output or none (a failure, Ctrl-C)
+        _write_outputs(args, search, cert, space, worst)
     if args.json:
         print(json.dumps(result, default=json_default))
     else:

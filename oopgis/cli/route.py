@@ -446,7 +446,10 @@ def run(args: argparse.Namespace) -> int:
     result = _result(args, table, first, run_info)
     if snaps:  # real networks: where each endpoint landed, and how far it moved
         result["snaps"] = {r: s.to_dict() for r, s in zip(roles, snaps, strict=False)}
-    _write_outputs(args, scenario, table, first, run_info, snaps=snaps, events=events)
+    from .._files import committed_together
+
+    with committed_together():  # every output or none (a failure, Ctrl-C)
+        _write_outputs(args, scenario, table, first, run_info, snaps=snaps, events=events)
     if args.json:
         print(json.dumps(result))
     else:
@@ -915,13 +918,15 @@ def _route_sampled(
 
     ``events``, when given, receives each rep's disambiguation coordinates.
     """
+    from .._interrupt import deferred
     from ..experiment import realize, rep_row, trial_rng
 
     rows, first = [], None
     options = {k: getattr(args, k) for k in _VARIANT_DEFAULTS}
     for i in range(reps):
-        real = realize(scenario, composition, trial_rng(args.seed, i), policy=args.policy,
-                       **options)  # fmt: skip
+        with deferred():  # Ctrl-C stops between reps (the seeding kernel included)
+            real = realize(scenario, composition, trial_rng(args.seed, i), policy=args.policy,
+                           **options)  # fmt: skip
         if first is None:
             first = real
         rows.append(rep_row(i, args.seed, real))

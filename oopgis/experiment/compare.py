@@ -37,6 +37,7 @@ import numpy as np
 import pandas as pd
 
 from .._files import read_toml
+from .._interrupt import deferred
 from ..errors import InputFileError, InvalidParameterError
 from ..obstacles import Composition, ObstacleField, RadiusSet, SensorModel, build_composition
 from ..scenarios import CaseStudy, Scenario, load_scenario
@@ -513,8 +514,9 @@ def compare_placements(
     for rep in range(int(reps)):
         for p in placements:
             t1 = time.perf_counter()
-            fld = sample_crn_field(scenario, p.composition, seed, rep)
-            trav = traverse(scenario, fld, policy=policy)
+            with deferred():  # Ctrl-C stops between runs, never inside a compiled kernel
+                fld = sample_crn_field(scenario, p.composition, seed, rep)
+                trav = traverse(scenario, fld, policy=policy)
             if rep == 0:
                 first[p.label] = Realization(fld, trav, time.perf_counter() - t1)
             row = {"placement": p.label, "rep": rep, "seed": seed, "n_true": fld.n_true,

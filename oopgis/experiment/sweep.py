@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from .._interrupt import deferred, interrupting, sigint_blocked, stop_workers
 from ..errors import ExecutionError, InvalidParameterError, OutputError
 from ..obstacles import Composition, SensorModel, mean_marks, sampled_arrays
 from ..policies import REACHED, UNREACHABLE, LatticeRD
@@ -199,7 +200,7 @@ class TrialRunner:
 
     def trial(self, cell: int, rep: int) -> dict:
         """One trial's row; its only randomness is ``trial_rng(seed, cell, rep)``."""
-        with _quiet_hard_core():
+        with _quiet_hard_core(), deferred():
             return self._trial(cell, rep)
 
     def realize(self, cell: int, rep: int, *, marks: str | None = None) -> Realization:
@@ -282,8 +283,11 @@ class TrialRunner:
         import pyarrow as pa
 
         reps = self.design.replications
+        rows = []
         with _quiet_hard_core():
-            rows = [self._trial(*divmod(t, reps)) for t in range(start, stop)]
+            for t in range(start, stop):
+                with deferred():  # Ctrl-C stops between trials, never inside a kernel
+                    rows.append(self._trial(*divmod(t, reps)))
         cols = {f.name: [r[f.name] for r in rows] for f in self.schema}
         return pa.Table.from_pydict(cols, schema=self.schema)
 
@@ -499,6 +503,7 @@ def run_sweep(
     data = design.to_dict()
     discarded = False
     writing: int | None = None
+    chunks = None
     try:
         chunks = _execute(backend, (data, cache), store, todo, n_workers, scheduler, executor)
         for chunk, table in chunks:
@@ -515,6 +520,8 @@ def run_sweep(
             discarded = True
         raise
     finally:
+        if chunks is not None:
+            chunks.close()  # stopped here (Ctrl-C, a failed write): the workers stop now
         seconds = _time.perf_counter() - t0
         if writing is not None and store.chunk_path(writing).exists():
             computed += 1  # interrupted after the rename committed it: it counts
@@ -656,6 +663,11 @@ class SweepPool(ProcessPoolExecutor):
         )
         self.workers = workers
 
+    def shutdown(self, wait: bool = True, *, cancel_futures: bool = False) -> None:
+        """Shut the pool down; a Ctrl-C meanwhile waits until it is done (then raises)."""
+        with deferred():
+            super().shutdown(wait=wait, cancel_futures=cancel_futures)
+
 
 def process_pool(workers: int | None = None) -> SweepPool:
     """Return a process pool for :func:`run_sweep`'s ``executor``, to share across sweeps.
@@ -687,7 +699,11 @@ def _stream(pool, data, store, queue, n_workers, inflight):
     while queue or inflight:
         while queue and len(inflight) < 2 * n_workers:
             k = queue.pop(0)
-            inflight[pool.submit(run_chunk, data[0], k, *store.chunk_range(k), data[1])] = k
+            # a worker started here never sees Ctrl-C, even importing; the pool is never left
+            # half-way through a submit
+            with sigint_blocked(), deferred():
+                fut = pool.submit(run_chunk, data[0], k, *store.chunk_range(k), data[1])
+            inflight[fut] = k
         ready, _ = wait(inflight, return_when=FIRST_COMPLETED)
         for fut in ready:
             k = inflight.pop(fut)
@@ -706,6 +722,13 @@ def _execute_shared(executor, data, store, todo, n_workers):
     except BrokenProcessPool:
         msg = "a worker process died; the finished chunks are saved, rerun to resume"
         raise ExecutionError(msg) from None
+    except KeyboardInterrupt:
+        stop_workers(executor)  # Ctrl-C: what is in flight would be dropped, do not wait for it
+        raise
+    except GeneratorExit:
+        if interrupting():  # Ctrl-C while the caller wrote a chunk
+            stop_workers(executor)
+        raise
     finally:
         # leave the pool idle for the next sweep: drop what has not started, wait for the rest
         for fut in inflight:
@@ -730,6 +753,11 @@ def _execute_processes(data, store, todo, n_workers):
             for k, result in _stream(pool, data, store, list(pending), n_workers, {}):
                 pending.remove(k)
                 yield result
+        except (KeyboardInterrupt, GeneratorExit):
+            # Ctrl-C, or the caller stopped: the chunks in flight would be dropped, so the
+            # workers stop at once instead of finishing them (they write nothing)
+            stop_workers(pool)
+            raise
         except BrokenProcessPool:
             # a worker died (killed, out of memory): start a new pool for what is left
             restarts += 1
@@ -740,7 +768,8 @@ def _execute_processes(data, store, todo, n_workers):
                 )
                 raise ExecutionError(msg) from None
         finally:
-            pool.shutdown(wait=True, cancel_futures=True)
+            with deferred():  # a Ctrl-C now waits: a pool half shut down outlives the process
+                pool.shutdown(wait=True, cancel_futures=True)
 
 
 def _execute_dask(data, store, todo, n_workers, scheduler):

@@ -13,6 +13,7 @@ import numpy as np
 import pandas as pd
 from numba import njit
 
+from .._interrupt import deferred
 from ..errors import CRSError, InvalidParameterError
 from ..obstacles import Composition, ObstacleField, RadiusSet, SensorModel, sample_field
 from ..policies import POLICIES, Traversal
@@ -207,18 +208,23 @@ def realize(
     _check_policy(policy)
     _check_rd_options(policy, penalty_mode, disambiguate_at)
     t0 = time.perf_counter()
-    field = sample_field(
-        scenario.window,
-        composition,
-        rng,
-        radius=scenario.radius if radius is None else radius,
-        cost=scenario.cost if cost is None else cost,
-        sensor=sensor or scenario.sensor,
-        marks=marks,
-    )
-    trav = traverse(
-        scenario, field, policy=policy, penalty_mode=penalty_mode, disambiguate_at=disambiguate_at
-    )
+    with deferred():  # Ctrl-C stops between realizations, never inside a compiled kernel
+        field = sample_field(
+            scenario.window,
+            composition,
+            rng,
+            radius=scenario.radius if radius is None else radius,
+            cost=scenario.cost if cost is None else cost,
+            sensor=sensor or scenario.sensor,
+            marks=marks,
+        )
+        trav = traverse(
+            scenario,
+            field,
+            policy=policy,
+            penalty_mode=penalty_mode,
+            disambiguate_at=disambiguate_at,
+        )
     return Realization(field, trav, time.perf_counter() - t0)
 
 
@@ -269,7 +275,8 @@ def traverse(
         if penalty_mode != "edge" or disambiguate_at != "vertex":
             kwargs.update(penalty_mode=penalty_mode, disambiguate_at=disambiguate_at)
     run = POLICIES[policy]
-    return run(scenario.network, field, scenario.source, scenario.target, **kwargs)
+    with deferred():  # the compiled traversal runs to its end (see :mod:`oopgis._interrupt`)
+        return run(scenario.network, field, scenario.source, scenario.target, **kwargs)
 
 
 def iter_reps(
@@ -288,9 +295,8 @@ def iter_reps(
         msg = f"reps must be a positive integer, got {reps!r}"
         raise InvalidParameterError(msg)
     for i in range(int(reps)):
-        yield (
-            i,
-            realize(
+        with deferred():  # the seeding kernel too; never across the yield
+            real = realize(
                 scenario,
                 composition,
                 trial_rng(seed, i),
@@ -298,8 +304,8 @@ def iter_reps(
                 sensor=sensor,
                 radius=radius,
                 cost=cost,
-            ),
-        )
+            )
+        yield i, real
 
 
 def rep_row(rep: int, seed: int, real: Realization) -> dict:

@@ -391,12 +391,22 @@ def _execute(spec: dict, tasks: list[tuple[str, int]], workers: int) -> Iterable
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
+    from .._interrupt import deferred, sigint_blocked, stop_workers
+
     ctx = mp.get_context("spawn")
-    with ProcessPoolExecutor(workers, mp_context=ctx, initializer=_init_worker,
-                             initargs=(spec,)) as pool:  # fmt: skip
-        futures = [pool.submit(_cell_rows, spec, comp, cell) for comp, cell in tasks]
+    pool = ProcessPoolExecutor(workers, mp_context=ctx, initializer=_init_worker,
+                               initargs=(spec,))  # fmt: skip
+    try:
+        with sigint_blocked(), deferred():  # the workers never see Ctrl-C, even importing
+            futures = [pool.submit(_cell_rows, spec, comp, cell) for comp, cell in tasks]
         for fut in as_completed(futures):
             yield fut.result()
+    except (KeyboardInterrupt, GeneratorExit):
+        stop_workers(pool)  # Ctrl-C: the rows in flight would be dropped, do not wait
+        raise
+    finally:
+        with deferred():  # a Ctrl-C now waits: a pool half shut down outlives the process
+            pool.shutdown(wait=True, cancel_futures=True)
 
 
 def _manifest(spec: dict, runners: dict, workers: int, seconds: float) -> dict[str, Any]:

@@ -30,6 +30,7 @@ from typing import Any
 
 import numpy as np
 
+from .._interrupt import deferred
 from ..errors import HardCoreWarning, InvalidParameterError
 from ..obstacles import Composition, ObstacleField, build_composition
 from ..policies import POLICIES, Traversal
@@ -257,7 +258,8 @@ class Problem:
         """Sample replication ``rep`` of candidate ``params``: its field and close pairs."""
         comp = self.composition(params)
         streams = rep_streams(self.seed, phase, rep)
-        with warnings.catch_warnings():
+        # Ctrl-C waits for the compiled sampler (see :mod:`oopgis._interrupt`)
+        with warnings.catch_warnings(), deferred():
             # an unpackable hard core is part of the space: the close pairs are recorded
             warnings.simplefilter("ignore", HardCoreWarning)
             centres, n_t, close = _centres(comp, self.scenario.window, streams)
@@ -270,7 +272,8 @@ class Problem:
         """Traverse a field with ``policy`` from the scenario's source to its target."""
         sc = self.scenario
         kw: dict[str, Any] = {"penalty_factor": sc.penalty_factor} if policy == "rd" else {}
-        return POLICIES[policy](sc.network, field_, sc.source, sc.target, **kw)
+        with deferred():  # the compiled traversal runs to its end (see :mod:`oopgis._interrupt`)
+            return POLICIES[policy](sc.network, field_, sc.source, sc.target, **kw)
 
     def row(self, field_: ObstacleField, close: int, policies: tuple[str, ...]) -> np.ndarray:
         """One replication's row of :data:`COLUMNS` (NaN for the policies not run)."""

@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from .._interrupt import deferred, sigint_blocked, stop_workers
 from ..errors import InvalidParameterError
 from .evaluate import Problem, column, objective_value
 from .space import SearchSpace
@@ -285,9 +286,12 @@ class Evaluator:
     def _submit(self, *args: Any) -> Any:
         if self._client is not None:
             return self._client.submit(_dask_task, self._problem_future, *args, pure=False)
-        if args[0] == "params":
-            return self._pool.submit(_run_task, *args[1:])
-        return self._pool.submit(_run_centres, *args[1:])
+        # a worker started here never sees Ctrl-C, even importing; the pool is never left
+        # half-way through a submit
+        with sigint_blocked(), deferred():
+            if args[0] == "params":
+                return self._pool.submit(_run_task, *args[1:])
+            return self._pool.submit(_run_centres, *args[1:])
 
     def __enter__(self) -> Evaluator:
         if self.backend == "dask":
@@ -306,8 +310,11 @@ class Evaluator:
 
     def __exit__(self, *exc: Any) -> None:
         if self._pool is not None:
-            self._pool.shutdown(wait=True, cancel_futures=True)
-            self._pool = None
+            if exc and isinstance(exc[1], KeyboardInterrupt):
+                stop_workers(self._pool)  # Ctrl-C: the tasks in flight would be dropped
+            with deferred():  # a Ctrl-C now waits: a pool half shut down outlives the process
+                self._pool.shutdown(wait=True, cancel_futures=True)
+                self._pool = None
         if self._client is not None:
             self._client.close()
             self._client = None

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import _validate
+from .._interrupt import deferred
 from ..errors import HardCoreError, HardCoreWarning, InvalidParameterError
 from ..summaries import close_pairs
 from ..window import LineSupport, Window
@@ -137,19 +138,22 @@ class Strauss(PointProcess):
         # once or more); sparse patterns accept most moves and are cheaper without it
         raster = gamma == 0.0 and n * np.pi * d * d > area
         thin = self.thin or n
-        if isinstance(window, LineSupport):
-            # on the network: proposals are uniform spots on the lines (a symmetric proposal,
-            # so the chain targets γ^s with respect to length measure); distances Euclidean
-            xy, s, accepted, failed, trace = strauss_lines_kernel(
-                n, d, gamma, n_prop, 20, 20 * n, seed, *window.pieces,
-                xmin, ymin, h, ncx, ncy, thin, n <= BRUTE_MAX,
-            )  # fmt: skip
-        else:
-            coords, ring_ptr = _rings(window)
-            xy, s, accepted, failed, trace = strauss_kernel(
-                n, d, gamma, n_prop, 20, 20 * n, seed, xmin, ymin, sx, sy, window.is_rectangle,
-                coords, ring_ptr, h, ncx, ncy, thin, n <= BRUTE_MAX, raster,
-            )  # fmt: skip
+        with deferred():  # Ctrl-C waits for the compiled chain (see :mod:`oopgis._interrupt`)
+            if isinstance(window, LineSupport):
+                # on the network: proposals are uniform spots on the lines (a symmetric
+                # proposal, so the chain targets γ^s with respect to length measure);
+                # distances Euclidean
+                xy, s, accepted, failed, trace = strauss_lines_kernel(
+                    n, d, gamma, n_prop, 20, 20 * n, seed, *window.pieces,
+                    xmin, ymin, h, ncx, ncy, thin, n <= BRUTE_MAX,
+                )  # fmt: skip
+            else:
+                coords, ring_ptr = _rings(window)
+                xy, s, accepted, failed, trace = strauss_kernel(
+                    n, d, gamma, n_prop, 20, 20 * n, seed, xmin, ymin, sx, sy,
+                    window.is_rectangle, coords, ring_ptr, h, ncx, ncy, thin, n <= BRUTE_MAX,
+                    raster,
+                )  # fmt: skip
         info = {
             "n": n,
             "proposals": int(n_prop),
