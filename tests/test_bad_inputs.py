@@ -858,6 +858,22 @@ SECURITY_CASES = [
         match="--network-type",
     ),
     case(
+        "options",
+        "route-option-twice",
+        "route --radius 3 --radius 4",
+        match="--radius is given twice",
+    ),
+    case(
+        "options", "route-directed-and-not", "route --directed --no-directed", match="contradicts"
+    ),
+    case(
+        "options",
+        "sweep-option-twice",
+        "sweep d.toml --out s --out t",
+        DESIGN,
+        match="--out is given twice",
+    ),
+    case(
         "security",
         "route-lines-vrt-content",
         "route --lines l.gpkg --radius 10 --cost 10",

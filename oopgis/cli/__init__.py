@@ -136,13 +136,13 @@ def _main(argv: list[str] | None = None) -> int:
         args = parser.parse_args(tokens)
     except SystemExit as exc:  # usage errors (already printed in one line), --help, --version
         return int(exc.code or 0)
-    args.given = given_options(parser, tokens)
     saved = os.environ.get(MEMORY_ENV)
     shown = warnings.showwarning
     # warnings are notes: held, like snap lines, until the command has checked its inputs
     warnings.showwarning = lambda message, *a, **k: note(f"warning: {message}")
     hold_notes()
     try:
+        args.given = given_options(parser, tokens)  # refuses an option given twice
         apply_memory_option(args)
         code = int(args.func(args))
         release_notes()

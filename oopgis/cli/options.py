@@ -32,6 +32,8 @@ APPLIES: dict[str, tuple[tuple[str, ...], str]] = {
     "from_": (_REAL, "on the lattice use --source X,Y"),
     "to": (_REAL, "on the lattice use --target X,Y"),
     "max_snap": (_REAL, "lattice endpoints must be lattice points (--source/--target)"),
+    "snap": (_REAL, "lattice endpoints must be lattice points (--source/--target)"),
+    "connector": (_REAL, "lattice endpoints must be lattice points (--source/--target)"),
     "window_factor": (_REAL, "on the lattice use --window XMIN,YMIN,XMAX,YMAX"),
     "path_buffer": (_REAL, "on the lattice use --window XMIN,YMIN,XMAX,YMAX"),
     "keep_clear": (_REAL, "the lattice window already leaves its endpoints outside"),
@@ -84,31 +86,58 @@ def given_options(parser: argparse.ArgumentParser, tokens: Sequence[str]) -> fro
     Returns
     -------
     frozenset of str
+
+    Raises
+    ------
+    oopgis.errors.InvalidParameterError
+        An option that takes a value given twice (argparse would keep the last silently), or
+        ``--x`` beside ``--no-x``.
     """
+    sub = _subparser(parser, tokens)
+    if sub is not None:  # the subcommand's options follow its name
+        return given_options(sub, tokens[tokens.index(sub.prog.split()[-1]) + 1 :])
     actions = _option_actions(parser)
-    given: set[str] = set()
+    seen: dict[str, str] = {}
     for token in tokens:
         if token == "--":
             break
-        if not token.startswith("-") or token == "-":
+        if not token.startswith("--"):
             continue
         name = token.split("=", 1)[0]
-        if name in actions:
-            given.add(actions[name])
-            continue
-        hits = {dest for opt, dest in actions.items() if opt.startswith(name) and len(name) > 2}
-        if len(hits) == 1:
-            given |= hits
-    sub = _subparser(parser, tokens)
-    if sub is not None:
-        given |= given_options(sub, tokens[tokens.index(sub.prog.split()[-1]) + 1 :])
-    return frozenset(given)
+        hits = {name} if name in actions else {o for o in actions if o.startswith(name)}
+        if len(hits) != 1:
+            continue  # argparse has refused it already
+        (option,) = hits
+        dest, once = actions[option]
+        if once and dest in seen:  # argparse would keep the last one without a word
+            first = seen[dest]
+            twice = "is given twice" if first == option else f"contradicts {first}"
+            msg = f"{option} {twice}; give it once"
+            raise InvalidParameterError(msg)
+        seen.setdefault(dest, option)
+    return frozenset(seen)
 
 
-def _option_actions(parser: argparse.ArgumentParser) -> dict[str, str]:
+#: argparse actions that may be given several times (they collect or count).
+_REPEATABLE = ("_AppendAction", "_AppendConstAction", "_CountAction", "_ExtendAction")
+
+
+def _option_actions(parser: argparse.ArgumentParser) -> dict[str, tuple[str, bool]]:
+    """Return ``{--option: (dest, given at most once)}``."""
     # argparse keeps no public map of option strings to their actions
     table = parser._option_string_actions  # noqa: SLF001
-    return {opt: a.dest for opt, a in table.items() if opt.startswith("--")}
+    return {opt: (a.dest, _once(a)) for opt, a in table.items() if opt.startswith("--")}
+
+
+def _once(action: argparse.Action) -> bool:
+    """Whether a second use would silently replace the first (a value, or ``--x``/``--no-x``).
+
+    Collecting and counting actions take repeats, and a plain switch twice says the same.
+    """
+    kind = type(action).__name__
+    if kind in _REPEATABLE:
+        return False
+    return action.nargs != 0 or kind == "BooleanOptionalAction"
 
 
 def _subparser(
