@@ -887,6 +887,18 @@ SECURITY_CASES = [
     ),
     case(
         "security",
+        "fit-points-vrt",
+        "fit p.vrt --hull",
+        {
+            "p.vrt": _text(
+                '<OGRVRTDataSource><OGRVRTLayer name="p"><SrcDataSource>/etc/passwd'
+                "</SrcDataSource></OGRVRTLayer></OGRVRTDataSource>"
+            )
+        },  # fmt: skip
+        match="obstacles file 'p.vrt' is a GDAL virtual dataset",
+    ),
+    case(
+        "security",
         "route-raster-vrt",
         "route --raster r.vrt --passable 0 --radius 10 --cost 10",
         {"r.vrt": _text('<VRTDataset rasterXSize="1" rasterYSize="1"></VRTDataset>')},

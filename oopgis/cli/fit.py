@@ -134,11 +134,13 @@ def _read_points(path: Path, layer: str | None) -> tuple[np.ndarray, Any, dict[s
     import shapely
 
     from .._crs import as_crs, utm_crs_around
+    from ..datasets import check_plain_file
     from ..processes.fit import duplicated_points
 
     if not path.exists():
         msg = f"obstacles file {str(path)!r} does not exist"
         raise InputFileError(msg)
+    check_plain_file(path, what="obstacles file")  # a VRT could make GDAL read any file
     try:
         names = [str(n) for n in pyogrio.list_layers(path)[:, 0]]
         if layer is None:
