@@ -49,9 +49,9 @@ _DESCRIPTIONS = {
     "points": "oopgis: disk centres, true red, false hollow grey",
     "observed_points": "oopgis: an observed pattern (oopgis fit), dark blue dots",
     "route": "oopgis: the walk, wide blue line",
-    "route_legs": "oopgis: the walk between replans, dashed orange, a dot at each leg's start",
+    "route_legs": "oopgis: the walk between replans, one colour per leg, a dot at each leg's start",
     "disambiguations": "oopgis: disambiguation events, red star true, grey star false",
-    "endpoints": "oopgis: start s (green circle) and end t (purple square)",
+    "endpoints": "oopgis: source s (green triangle) and target t (purple star)",
 }
 
 

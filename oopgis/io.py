@@ -6,6 +6,7 @@ import json
 import math
 import os
 import re
+import sqlite3
 import warnings
 from collections.abc import Iterable, Iterator, Mapping
 from datetime import date, datetime, timezone
@@ -35,6 +36,7 @@ __all__ = [
     "RUN_RESERVED",
     "RUN_TABLE",
     "SPATIAL_LAYERS",
+    "UNDEFINED_SRS",
     "read_crs",
     "read_layers",
     "read_obstacles",
@@ -371,6 +373,8 @@ def _run_table(
     )
     if edge_attributes is not None:
         row["edge_attributes"] = edge_attributes
+    if network is not None and "unit" not in {key.lower() for key in row}:
+        row["unit"] = network.unit  # of the costs and lengths: m, s or lattice units
     # a lone None has no type: store it as a NULL text field
     return pd.DataFrame(
         {k: pd.array([v], dtype="string") if v is None else [v] for k, v in row.items()}
@@ -411,8 +415,8 @@ def write_gpkg(
 ) -> Path:
     """Write one run to a GeoPackage 1.3 file, atomically.
 
-    Layers (CRS = ``network.crs``; a network without CRS is written in GeoPackage's
-    "Undefined Cartesian SRS", ``srs_id = -1``):
+    Layers (CRS = ``network.crs``; a network without CRS is written with no CRS, the
+    "Undefined SRS" record :data:`UNDEFINED_SRS`, ``srs_id = 99999``):
 
     - ``network_edges`` (LineString): ``edge`` (the row of ``network.edges``), ``u``, ``v``
       (node indices, the ``node`` of ``network_nodes``), ``length``; then, for a network with
@@ -574,9 +578,60 @@ def _write_layers(
                             append=j > 0,
                             **kwargs,
                         )
-        except (OSError, pyogrio.errors.DataSourceError, pyogrio.errors.DataLayerError) as exc:
+            if crs is None:
+                _mark_undefined_srs(tmp)
+        except (
+            OSError,
+            sqlite3.Error,
+            pyogrio.errors.DataSourceError,
+            pyogrio.errors.DataLayerError,
+        ) as exc:
             msg = f"cannot write GeoPackage {str(dest)!r}: {exc}"
             raise OutputError(msg) from exc
+
+
+#: The ``gpkg_spatial_ref_sys`` row of the layers of a network without CRS (the lattice's
+#: local frame): GDAL's own "Undefined SRS" record (``srs_id`` 99999), with GeoPackage's
+#: ``undefined`` definition. GDAL >= 3.9 reads it as no CRS by its name, and QGIS then draws
+#: the layers as they are, marked "no CRS". An engineering CRS (GeoPackage's ``srs_id = -1``,
+#: GDAL's own 99999 record with a WKT, or any explicit ``ENGCRS``) becomes the project's CRS in
+#: QGIS 3.22, which then fails to transform it to WGS 84 and to its ellipsoid's CRS and puts
+#: "No transform available between ..." in the message bar; ``srs_id = 0`` is GeoPackage's
+#: undefined *geographic* SRS, which would read the lattice as degrees.
+UNDEFINED_SRS = {
+    "srs_name": "Undefined SRS",
+    "srs_id": 99999,
+    "organization": "GDAL",
+    "organization_coordsys_id": 99999,
+    "definition": "undefined",
+    "description": "undefined Cartesian frame: no CRS, coordinates in the network's own units",
+}
+
+
+def _mark_undefined_srs(path: Path) -> None:
+    """Give the feature tables of ``path`` the :data:`UNDEFINED_SRS` record (no CRS)."""
+    row = UNDEFINED_SRS
+    con = sqlite3.connect(path)
+    try:
+        with con:
+            # GDAL < 3.9 wrote its own record there (a WKT that reads as an engineering CRS)
+            con.execute("DELETE FROM gpkg_spatial_ref_sys WHERE srs_id = ?", (row["srs_id"],))
+            con.execute(
+                "INSERT INTO gpkg_spatial_ref_sys (srs_name, srs_id, organization, "
+                "organization_coordsys_id, definition, description) VALUES (?, ?, ?, ?, ?, ?)",
+                tuple(row[k] for k in (
+                    "srs_name", "srs_id", "organization", "organization_coordsys_id",
+                    "definition", "description",
+                )),
+            )  # fmt: skip
+            features = "SELECT table_name FROM gpkg_contents WHERE data_type = 'features'"
+            for table in ("gpkg_contents", "gpkg_geometry_columns"):
+                con.execute(
+                    f"UPDATE {table} SET srs_id = ? WHERE table_name IN ({features})",
+                    (row["srs_id"],),
+                )
+    finally:
+        con.close()
 
 
 def write_layers(
@@ -599,7 +654,7 @@ def write_layers(
     layers : iterable of tuple
         ``(name, GeoDataFrame or DataFrame, geometry type)``; ``None`` for attribute tables.
     crs : pyproj.CRS or None
-        The layers' CRS (``None``: GeoPackage's undefined Cartesian SRS).
+        The layers' CRS (``None``: no CRS, the :data:`UNDEFINED_SRS` record).
     description : str
         Every layer's description (``gpkg_contents.description``).
 

@@ -31,6 +31,8 @@ HEURISTICS = ("euclidean", "octile", "none")
 
 #: Edge weights and their units: ``length`` in metres (the CRS unit), ``travel_time`` in seconds.
 WEIGHTS = {"length": "m", "travel_time": "s"}
+#: The unit of lengths and costs on a network without CRS (a local frame such as the lattice).
+LOCAL_UNIT = "lattice units"
 
 #: Attribution of OpenStreetMap data, the default of :meth:`Network.from_osmnx`.
 OSM_ATTRIBUTION = "© OpenStreetMap contributors, ODbL 1.0"
@@ -90,7 +92,8 @@ class Network:
         What :attr:`length` holds: ``"length"`` or ``"travel_time"`` (:data:`WEIGHTS`).
     unit : str
         The unit of :attr:`length` (and so of costs and disambiguation costs on this
-        network): ``"m"`` or ``"s"``; default the weight's (:data:`WEIGHTS`).
+        network): ``"m"`` or ``"s"``; default the weight's (:data:`WEIGHTS`), and
+        :data:`LOCAL_UNIT` (``"lattice units"``) for lengths in a frame without CRS.
     indptr, indices, adj_edge : numpy.ndarray
         CSR adjacency of the allowed arcs: the nodes reachable in one step from ``u`` are
         ``indices[indptr[u]:indptr[u+1]]`` in ascending order, through edges
@@ -160,7 +163,9 @@ class Network:
         if self.weight not in WEIGHTS:
             msg = f"weight must be one of {tuple(WEIGHTS)}, got {self.weight!r}"
             raise NetworkError(msg)
-        object.__setattr__(self, "unit", str(self.unit or WEIGHTS[self.weight]))
+        local = self.crs is None and self.weight == "length"  # a frame without CRS
+        unit = self.unit or (LOCAL_UNIT if local else WEIGHTS[self.weight])
+        object.__setattr__(self, "unit", str(unit))
         crs = as_crs(self.crs)
         if crs is not None and crs.is_geographic:
             msg = (

@@ -16,10 +16,12 @@ The styles (sizes in millimetres, so they read the same at any scale):
   disambiguated ones (either kind) carry a black cross at their centre and a heavier outline;
 - ``points`` (sampled centres): red dots for true, hollow grey circles for false;
   ``observed_points`` (``oopgis fit``'s pattern, no truth): dark blue dots;
-- ``route``: a wide blue line on a white casing; ``route_legs``: a dashed orange line with a
-  dot where each leg starts, so the replans show on top of the route;
+- ``route``: a wide blue line on a white casing; ``route_legs``: categorized by leg, one
+  colour per leg (the PNG maps' palette, repeating after six) with a dot where each leg
+  starts, so the replans show on top of the route;
 - ``disambiguations``: stars, red where the disk was true, grey where it was false;
-- ``endpoints``: a green circle labelled ``s`` and a purple square labelled ``t``.
+- ``endpoints``: a green triangle labelled ``s`` and a purple star labelled ``t`` (the
+  symbols of the PNG and HTML maps).
 """
 
 import sys
@@ -49,6 +51,9 @@ from qgis.PyQt.QtXml import QDomDocument
 OUT = Path(__file__).resolve().parents[1] / "oopgis" / "styles"
 TRUE_RED = "227,26,28"
 FALSE_GREY = "120,120,120"
+#: The endpoints' colours, the same on the PNG and HTML maps (oopgis.plot, oopgis.webmap).
+SOURCE_GREEN = "44,160,44,255"
+TARGET_PURPLE = "106,61,154,255"
 
 
 def _fill(color, outline, width, style="solid", fill_style="solid"):
@@ -155,31 +160,50 @@ def route():
     return QgsSingleSymbolRenderer(symbol)
 
 
+#: Leg colours in walking order, those of the PNG maps (oopgis.plot._LEG_COLORS); they repeat
+#: after the last, as on the PNG.
+LEG_COLORS = ("31,95,209", "230,97,0", "123,44,191", "0,138,122", "194,24,91", "140,109,31")
+
+
 def route_legs():
-    """Single symbol: a dashed orange line, a dot at the start of each leg."""
-    symbol = QgsLineSymbol.createSimple(
-        {
-            "line_color": "255,127,0,255",
-            "line_width": "0.6",
-            "line_style": "dash",
-            "capstyle": "flat",
-        }
-    )
-    start = QgsMarkerLineSymbolLayer()
-    start.setPlacement(QgsMarkerLineSymbolLayer.FirstVertex)
-    start.setSubSymbol(
-        QgsMarkerSymbol.createSimple(
+    """Categorized on ``leg`` modulo the palette: one colour per leg, as on the PNG maps.
+
+    Each leg is a solid line in its colour on the route's blue and white casing, with a dot
+    of the same colour where it starts, so the replans show where the colour changes.
+    """
+
+    def leg(color):
+        symbol = QgsLineSymbol.createSimple(
             {
-                "name": "circle",
-                "size": "2.2",
-                "color": "255,127,0,255",
-                "outline_color": "0,0,0,255",
-                "outline_width": "0.3",
+                "line_color": f"{color},255",
+                "line_width": "1.0",
+                "capstyle": "round",
+                "joinstyle": "round",
             }
         )
-    )
-    symbol.appendSymbolLayer(start)
-    return QgsSingleSymbolRenderer(symbol)
+        start = QgsMarkerLineSymbolLayer()
+        start.setPlacement(QgsMarkerLineSymbolLayer.FirstVertex)
+        start.setSubSymbol(
+            QgsMarkerSymbol.createSimple(
+                {
+                    "name": "circle",
+                    "size": "2.2",
+                    "color": f"{color},255",
+                    "outline_color": "255,255,255,255",
+                    "outline_width": "0.4",
+                }
+            )
+        )
+        symbol.appendSymbolLayer(start)
+        return symbol
+
+    n = len(LEG_COLORS)
+    cats = []
+    for i, color in enumerate(LEG_COLORS):
+        label = "first leg" if i == 0 else f"after replan {i}"
+        cats.append(QgsRendererCategory(str(i), leg(color), f"{label} (legs {i}, {i + n}, ...)"))
+    # text values: QGIS 3.22 matches no category to the number an expression returns
+    return QgsCategorizedSymbolRenderer(f'to_string("leg" % {n})', cats)
 
 
 def disambiguations():
@@ -204,13 +228,13 @@ def disambiguations():
 
 
 def endpoints():
-    """Categorized on ``role``: source a green circle, target a purple square."""
+    """Categorized on ``role``: source a green triangle, target a purple star (as PNG, HTML)."""
 
-    def mark(name, color):
+    def mark(name, color, size):
         return QgsMarkerSymbol.createSimple(
             {
                 "name": name,
-                "size": "4",
+                "size": str(size),
                 "color": color,
                 "outline_color": "0,0,0,255",
                 "outline_width": "0.4",
@@ -218,8 +242,8 @@ def endpoints():
         )
 
     cats = [
-        QgsRendererCategory("source", mark("circle", "51,160,44,255"), "start (s)"),
-        QgsRendererCategory("target", mark("square", "106,61,154,255"), "end (t)"),
+        QgsRendererCategory("source", mark("triangle", SOURCE_GREEN, 4.2), "source (s)"),
+        QgsRendererCategory("target", mark("star", TARGET_PURPLE, 5.0), "target (t)"),
     ]
     return QgsCategorizedSymbolRenderer("role", cats)
 
@@ -283,6 +307,42 @@ def window():
     return QgsSingleSymbolRenderer(_fill("0,0,0,0", "27,120,55,255", 0.7, "solid", "no"))
 
 
+#: Legs the SLD of ``route_legs`` names one by one (SLD filters have no modulo); the SLD has no
+#: rule for later legs (QGIS reads the QML, which has none of this limit).
+SLD_LEGS = 60
+
+
+def _sld_leg_filters(path):
+    """Write the ``"leg" % n`` categories of an SLD as plain filters on ``leg`` (SLD has no %).
+
+    QGIS exports a categorized expression as a property name, which no SLD reader takes; each
+    category becomes an ``ogc:Or`` of the leg numbers it holds below :data:`SLD_LEGS`.
+    """
+    import re
+
+    n = len(LEG_COLORS)
+    pattern = re.compile(
+        r"<ogc:PropertyIsEqualTo>\s*<ogc:PropertyName>to_string\(\"leg\" % (\d+)\)"
+        r"</ogc:PropertyName>"
+        r"\s*<ogc:Literal>(\d+)</ogc:Literal>\s*</ogc:PropertyIsEqualTo>"
+    )
+
+    def plain(match):
+        assert int(match.group(1)) == n
+        legs = range(int(match.group(2)), SLD_LEGS, n)
+        equal = "".join(
+            "<ogc:PropertyIsEqualTo><ogc:PropertyName>leg</ogc:PropertyName>"
+            f"<ogc:Literal>{k}</ogc:Literal></ogc:PropertyIsEqualTo>"
+            for k in legs
+        )
+        return f"<ogc:Or>{equal}</ogc:Or>"
+
+    text, count = pattern.subn(plain, path.read_text(encoding="utf-8"))
+    if count != n:
+        raise SystemExit(f"{path}: expected {n} leg filters, found {count}")
+    path.write_text(text, encoding="utf-8")
+
+
 #: layer name -> (geometry of a scratch memory layer, renderer factory)
 STYLES = {
     "network_edges": ("LineString", network_edges),
@@ -318,6 +378,8 @@ def main(out=OUT, only=None):
         message, ok = layer.saveSldStyle(str(out / f"{name}.sld"))
         if not ok:
             raise SystemExit(f"{name}: {message}")
+        if name == "route_legs":
+            _sld_leg_filters(out / f"{name}.sld")
         print(out / f"{name}.qml")
 
 

@@ -149,15 +149,22 @@ def test_read_obstacles_is_exact(local_run, local_file):
     assert back.crs is None
 
 
-def test_local_crs_is_undefined_cartesian(local_file):
+def test_local_frame_has_no_crs(local_file):
+    """A network without CRS: GDAL's "Undefined SRS" record, no engineering CRS for QGIS."""
     rows = _sql(local_file, "SELECT table_name, srs_id FROM gpkg_geometry_columns")
     assert {name for name, _ in rows} == set(LAYERS) - {"run"}
-    assert {srs for _, srs in rows} == {-1}
-    (name,) = _sql(local_file, "SELECT srs_name FROM gpkg_spatial_ref_sys WHERE srs_id = -1")[0]
-    assert name == "Undefined Cartesian SRS"
+    assert {srs for _, srs in rows} == {99999}  # srs_id -1 made QGIS 3.22 raise errors
+    contents = dict(_sql(local_file, "SELECT table_name, srs_id FROM gpkg_contents"))
+    assert {contents[name] for name, _ in rows} == {99999}
+    (row,) = _sql(local_file, "SELECT srs_name, organization, organization_coordsys_id, "
+                  "definition FROM gpkg_spatial_ref_sys WHERE srs_id = 99999")  # fmt: skip
+    assert row == ("Undefined SRS", "GDAL", 99999, "undefined")
+    for layer in LAYERS[:-1]:
+        assert pyogrio.read_info(local_file, layer=layer)["crs"] is None
     assert ogio.read_crs(local_file) is None
     run = pyogrio.read_dataframe(local_file, layer="run")
     assert run.loc[0, "crs"] == "local"
+    assert run.loc[0, "unit"] == "lattice units"  # of the costs: no CRS, no metres
 
 
 def test_projected_crs_round_trip(tmp_path):
@@ -487,7 +494,8 @@ def test_read_obstacles_errors(tmp_path, local_file):
         ogio.read_obstacles(local_file, layer="route")
     partial = tmp_path / "partial.gpkg"
     obs = pyogrio.read_dataframe(local_file, layer="obstacles").drop(columns=["p"])
-    pyogrio.write_dataframe(obs, partial, layer="obstacles")
+    with pytest.warns(UserWarning, match="crs"):  # the lattice's layers have no CRS
+        pyogrio.write_dataframe(obs, partial, layer="obstacles")
     with pytest.raises(InputFileError, match=r"\bp\b"):
         ogio.read_obstacles(partial)
     bad = tmp_path / "bad.gpkg"

@@ -179,7 +179,7 @@ def test_rd_route_in_the_desktop_loads_styled_layers(desktop):
     assert layers["Disambiguations"]["renderer"] == "categorizedSymbol"
     assert layers["Start and end points"]["renderer"] == "categorizedSymbol"
     assert "#1f78b4" in layers["Route"]["symbol_colors"]  # the blue route line
-    assert "#ff7f00" in layers["Route legs"]["symbol_colors"]  # the orange legs
+    assert "#e66100" in layers["Route legs"]["symbol_colors"]  # the legs, the PNG's palette
     assert layers["streets"]["symbol_colors"] == ["#969696"]  # grey, from the GeoPackage
     # drawn in oopgis's order, top first, whatever order Processing loaded them in; the
     # streets below everything

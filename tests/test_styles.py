@@ -145,7 +145,8 @@ def test_styles_are_written_inside_the_atomic_write(tmp_path, monkeypatch, latti
 
 QGIS_SCRIPT = r"""
 import json, sys
-from qgis.core import QgsApplication, QgsDataProvider, QgsRenderContext, QgsVectorLayer
+from qgis.core import (QgsApplication, QgsDataProvider, QgsExpressionContext,
+                       QgsExpressionContextUtils, QgsRenderContext, QgsVectorLayer)
 app = QgsApplication([], False)
 app.initQgis()
 out = {}
@@ -162,9 +163,12 @@ for path in sys.argv[1:]:
         renderer = layer.renderer()
         info = {"ok": ok, "message": message, "type": renderer.type(),
                 "labels": layer.labelsEnabled(), "features": []}
-        ctx = QgsRenderContext()
+        ctx = QgsRenderContext()  # with the layer's scope, as a map render has (expressions)
+        scopes = QgsExpressionContextUtils.globalProjectLayerScopes(layer)
+        ctx.setExpressionContext(QgsExpressionContext(scopes))
         renderer.startRender(ctx, layer.fields())
         for feature in layer.getFeatures():
+            ctx.expressionContext().setFeature(feature)
             symbols = renderer.symbolsForFeature(feature, ctx)
             rec = {"attrs": {k: feature[k] for k in ("truth", "disambiguated", "outcome", "role")
                              if layer.fields().indexOf(k) >= 0}, "symbols": []}
@@ -268,7 +272,9 @@ def test_route_and_legs_distinct_and_above_the_streets(qgis_styles, osm_run):
     legs = lines("route_legs")
     assert max(float(s["width"]) for s in route) > 3 * streets  # wide enough to read on top
     assert {s["color"] for s in route}.isdisjoint({s["color"] for s in legs})
-    assert legs[0]["style"] == "dash" and route[-1]["style"] == "solid"
+    # one colour per leg (the PNG maps' palette), inside the route's wider casing
+    assert legs[0]["color"] == "#1f5fd1" and route[-1]["style"] == "solid"
+    assert max(float(s["width"]) for s in legs) < max(float(s["width"]) for s in route)
     ends = qgis_styles[f"{osm_run}|endpoints"]["features"]
     assert {r["attrs"]["role"] for r in ends} == {"source", "target"}
     assert len({tuple(s["color"] for s in r["symbols"]) for r in ends}) == 2

@@ -1,14 +1,14 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<StyledLayerDescriptor xmlns="http://www.opengis.net/sld" xsi:schemaLocation="http://www.opengis.net/sld http://schemas.opengis.net/sld/1.1.0/StyledLayerDescriptor.xsd" xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xmlns:se="http://www.opengis.net/se" xmlns:ogc="http://www.opengis.net/ogc" xmlns:xlink="http://www.w3.org/1999/xlink" version="1.1.0">
+<StyledLayerDescriptor xmlns="http://www.opengis.net/sld" xsi:schemaLocation="http://www.opengis.net/sld http://schemas.opengis.net/sld/1.1.0/StyledLayerDescriptor.xsd" xmlns:ogc="http://www.opengis.net/ogc" xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xmlns:xlink="http://www.w3.org/1999/xlink" version="1.1.0" xmlns:se="http://www.opengis.net/se">
   <NamedLayer>
     <se:Name>endpoints</se:Name>
     <UserStyle>
       <se:Name>endpoints</se:Name>
       <se:FeatureTypeStyle>
         <se:Rule>
-          <se:Name>start (s)</se:Name>
+          <se:Name>source (s)</se:Name>
           <se:Description>
-            <se:Title>start (s)</se:Title>
+            <se:Title>source (s)</se:Title>
           </se:Description>
           <ogc:Filter xmlns:ogc="http://www.opengis.net/ogc">
             <ogc:PropertyIsEqualTo>
@@ -19,23 +19,23 @@
           <se:PointSymbolizer>
             <se:Graphic>
               <se:Mark>
-                <se:WellKnownName>circle</se:WellKnownName>
+                <se:WellKnownName>triangle</se:WellKnownName>
                 <se:Fill>
-                  <se:SvgParameter name="fill">#33a02c</se:SvgParameter>
+                  <se:SvgParameter name="fill">#2ca02c</se:SvgParameter>
                 </se:Fill>
                 <se:Stroke>
                   <se:SvgParameter name="stroke">#000000</se:SvgParameter>
                   <se:SvgParameter name="stroke-width">1</se:SvgParameter>
                 </se:Stroke>
               </se:Mark>
-              <se:Size>14</se:Size>
+              <se:Size>15</se:Size>
             </se:Graphic>
           </se:PointSymbolizer>
         </se:Rule>
         <se:Rule>
-          <se:Name>end (t)</se:Name>
+          <se:Name>target (t)</se:Name>
           <se:Description>
-            <se:Title>end (t)</se:Title>
+            <se:Title>target (t)</se:Title>
           </se:Description>
           <ogc:Filter xmlns:ogc="http://www.opengis.net/ogc">
             <ogc:PropertyIsEqualTo>
@@ -46,7 +46,7 @@
           <se:PointSymbolizer>
             <se:Graphic>
               <se:Mark>
-                <se:WellKnownName>square</se:WellKnownName>
+                <se:WellKnownName>star</se:WellKnownName>
                 <se:Fill>
                   <se:SvgParameter name="fill">#6a3d9a</se:SvgParameter>
                 </se:Fill>
@@ -55,7 +55,7 @@
                   <se:SvgParameter name="stroke-width">1</se:SvgParameter>
                 </se:Stroke>
               </se:Mark>
-              <se:Size>14</se:Size>
+              <se:Size>18</se:Size>
             </se:Graphic>
           </se:PointSymbolizer>
         </se:Rule>
