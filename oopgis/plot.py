@@ -55,6 +55,9 @@ _TRUE_COLOR = "#d62728"
 _FALSE_COLOR = "#7f7f7f"
 _FALSE_EVENT_COLOR = "#2ca02c"
 _WINDOW_COLOR = "#333333"
+#: The endpoints, as in QGIS (oopgis/styles/endpoints.qml) and on the HTML maps: the source a
+#: green triangle, the target a purple star.
+_SOURCE_COLOR, _TARGET_COLOR = "#2ca02c", "#6a3d9a"
 #: Leg colours in walking order (they repeat after the last).
 _LEG_COLORS = ("#1f5fd1", "#e66100", "#7b2cbf", "#008a7a", "#c2185b", "#8c6d1f")
 _MAX_LEG_ENTRIES = 6
@@ -177,8 +180,8 @@ def plot_traversal(
     On a network in a local frame (the paper's lattice) the whole network is drawn in light
     grey, the window outlined in black, true disks filled red, false disks dashed grey and
     disambiguated disks thick; the route is blue, each disambiguation is marked where it
-    happened (red cross: the obstacle was true, green circle: false), the source is a black
-    triangle and the target a black star.
+    happened (red cross: the obstacle was true, green circle: false), the source is a green
+    triangle and the target a purple star (the symbols of QGIS's and the HTML maps).
 
     On a real network (one with a CRS) the map is framed on the route, the window, the
     obstacles and the endpoints with a margin; streets (grey) or water cells (pale blue) are
@@ -224,14 +227,16 @@ def plot_traversal(
     """
     if not _is_map(network):
         return _plot_lattice(network, field, traversal, window, ax, title, show_edges)
+    data = _panel_data(network, field, traversal, window)
     extent = _map_extent(network, [(field, traversal)], window, snaps)
+    extent = _scalebar_room(extent, data, left_free=False)
     own_figure = ax is None
     fig, ax = _figure_and_axes(ax, _map_figsize(extent))
     handles: list = []
     _draw_map_panel(ax, network, field, traversal, window, extent, handles, show_edges=show_edges)
     if snaps:
         _draw_snaps(ax, snaps, handles)
-    _decorate_map(ax, network, extent, credit=_credit(network, credit))
+    _decorate_map(ax, network.crs, extent, credit=_credit(network, credit), avoid=data)
     head = title if title is not None else f"{traversal.policy}: {traversal.status}"
     text = f"{head}\n{_stats_line(traversal, network.unit)}"
     narrow = extent[3] - extent[2] > 1.5 * (extent[1] - extent[0])
@@ -416,14 +421,19 @@ def _draw_events(ax: Axes, network: Network, traversal: Traversal, handles: list
 
 
 def _draw_endpoints(ax: Axes, network: Network, traversal: Traversal, handles: list) -> None:
-    """Mark the source (black triangle) and the target (black star)."""
+    """Mark the source (green triangle) and the target (purple star), as QGIS and HTML do."""
     from matplotlib.lines import Line2D
 
     s_xy, t_xy = network.xy[int(traversal.source)], network.xy[int(traversal.target)]
-    ax.scatter([s_xy[0]], [s_xy[1]], marker="^", s=110, c="black", zorder=7)
-    ax.scatter([t_xy[0]], [t_xy[1]], marker="*", s=180, c="black", zorder=7)
-    handles.append(Line2D([], [], ls="", marker="^", ms=9, color="black", label="source"))
-    handles.append(Line2D([], [], ls="", marker="*", ms=12, color="black", label="target"))
+    for (x, y), marker, size, colour, label in (
+        (s_xy, "^", 120, _SOURCE_COLOR, "source"),
+        (t_xy, "*", 240, _TARGET_COLOR, "target"),
+    ):
+        ax.scatter([x], [y], marker=marker, s=size, c=colour, edgecolors="black",
+                   linewidths=0.9, zorder=7)  # fmt: skip
+        ms = 9 if marker == "^" else 13
+        handles.append(Line2D([], [], ls="", marker=marker, ms=ms, color=colour, mec="black",
+                              mew=0.9, label=label))  # fmt: skip
 
 
 def _set_limits(ax: Axes, network: Network, field: ObstacleField, route: np.ndarray) -> None:
@@ -445,7 +455,7 @@ def _set_labels(
 ) -> None:
     """Set the two-line title, the legend and the axis labels (with the CRS unit)."""
     head = title if title is not None else f"{traversal.policy}: {traversal.status}"
-    ax.set_title(f"{head}\n{_stats_line(traversal)}", fontsize=10)
+    ax.set_title(f"{head}\n{_stats_line(traversal, network.unit)}", fontsize=10)
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
     _set_axis_units(ax, network.crs)
 
@@ -702,28 +712,97 @@ def _credit(network: Network, credit: str | None) -> str:
 
 def _decorate_map(
     ax: Axes,
-    network: Network,
+    crs: Any,
     extent: tuple[float, float, float, float],
     *,
     credit: str = "",
     north: bool = True,
     notes: bool = True,
+    avoid: Any = None,
 ) -> None:
-    """Add the scale bar, the north arrow, the CRS name and credit, and km axis ticks."""
-    bar = _scalebar_class()(1.0, "m", location="lower right", length_fraction=0.25, box_alpha=0.85,
+    """Add the scale bar, the north arrow, the CRS name and credit, and km axis ticks.
+
+    The scale bar goes to the lower corner (right, else left) where it covers nothing of
+    ``avoid`` (a shapely geometry of the data: routes, disks, window outline); when both
+    would, the map's extent needs the strip of :func:`_scalebar_room` below the data.
+    """
+    where = _scalebar_place(extent, avoid, left_free=not notes)
+    bar = _scalebar_class()(1.0, "m", location=where, length_fraction=0.25, box_alpha=0.85,
                    font_properties={"size": 8}, border_pad=0.6)  # fmt: skip
     bar.set_gid(GIDS["scalebar"])
     ax.add_artist(bar)
     if north:
-        _north_arrow(ax, network, extent)
+        _north_arrow(ax, crs, extent)
     if notes:
-        _map_notes(ax, network, credit)
+        _map_notes(ax, crs, credit)
     _km_ticks(ax)
 
 
-def _north_arrow(ax: Axes, network: Network, extent: tuple[float, float, float, float]) -> None:
+#: Share of a map's width and height the scale bar's box takes in a lower corner.
+_SCALEBAR_BOX = (0.34, 0.13)
+
+
+def _scalebar_corners(
+    extent: tuple[float, float, float, float], *, left_free: bool
+) -> list[tuple[str, Any]]:
+    """Return the lower corners the scale bar may take, with the box it covers there."""
+    x0, x1, y0, y1 = extent
+    w, h = (x1 - x0) * _SCALEBAR_BOX[0], (y1 - y0) * _SCALEBAR_BOX[1]
+    corners = [("lower right", shapely.box(x1 - w, y0, x1, y0 + h))]
+    if left_free:  # the lower left holds the CRS name and the credit on a route map
+        corners.append(("lower left", shapely.box(x0, y0, x0 + w, y0 + h)))
+    return corners
+
+
+def _scalebar_place(
+    extent: tuple[float, float, float, float], avoid: Any, *, left_free: bool
+) -> str:
+    """Return the lower corner (matplotlib-scalebar's ``location``) clear of ``avoid``."""
+    if avoid is None or shapely.is_empty(avoid):
+        return "lower right"
+    for where, box in _scalebar_corners(extent, left_free=left_free):
+        if not shapely.intersects(box, avoid):
+            return where
+    return "lower right"
+
+
+def _scalebar_room(
+    extent: tuple[float, float, float, float], avoid: Any, *, left_free: bool
+) -> tuple[float, float, float, float]:
+    """Return ``extent``, grown downwards by a strip for the scale bar when no corner is clear.
+
+    The strip holds the bar below the data (the context still drawn there), so it never
+    sits on a route, a disk or the window outline.
+    """
+    if avoid is None or shapely.is_empty(avoid):
+        return extent
+    corners = _scalebar_corners(extent, left_free=left_free)
+    if any(not shapely.intersects(box, avoid) for _, box in corners):
+        return extent
+    x0, x1, y0, y1 = extent
+    grow = 1.1 * _SCALEBAR_BOX[1] / (1.0 - _SCALEBAR_BOX[1])
+    return (x0, x1, y0 - grow * (y1 - y0), y1)
+
+
+def _panel_data(
+    network: Network, field: ObstacleField, traversal: Traversal, window: Window | None
+) -> Any:
+    """Return the data of one map panel as one geometry: the route, the disks, the window."""
+    parts = [
+        shapely.linestrings(network.walk_coordinates(traversal.walk))
+        if len(traversal.walk) > 1
+        else shapely.points(network.xy[int(traversal.source)])
+    ]
+    if len(field):
+        parts.extend(shapely.buffer(shapely.points(field.centers), field.radius))
+    if window is not None:
+        parts.append(window.geometry.boundary)
+    return shapely.union_all(parts)
+
+
+def _north_arrow(ax: Axes, crs: Any, extent: tuple[float, float, float, float]) -> None:
     """Draw a north arrow (one artist: an "N" and its arrow) pointing to true north."""
-    dx, dy = _north_direction(network.crs, (extent[0] + extent[1]) / 2, (extent[2] + extent[3]) / 2)
+    dx, dy = _north_direction(crs, (extent[0] + extent[1]) / 2, (extent[2] + extent[3]) / 2)
     length = 30.0  # points
     arrow = ax.annotate(
         "N",
@@ -783,12 +862,12 @@ def _north_direction(crs: Any, x: float, y: float) -> tuple[float, float]:
     return (float(v[0] / norm), float(v[1] / norm))
 
 
-def _map_notes(ax: Axes, network: Network, credit: str) -> None:
+def _map_notes(ax: Axes, crs: Any, credit: str) -> None:
     """Write the CRS name and the data credit in the lower left corner of the map."""
     import textwrap
 
     box = dict(boxstyle="round,pad=0.25", facecolor="white", edgecolor="none", alpha=0.85)
-    crs = f"CRS: {_crs_name(network)}"
+    name = crs.name if crs is not None else "local frame"
     anchor: Any = ax.transAxes
     where = (0.012, 0.015)
     if credit:
@@ -796,7 +875,7 @@ def _map_notes(ax: Axes, network: Network, credit: str) -> None:
                        ha="left", va="bottom", bbox=box, zorder=9)  # fmt: skip
         text.set_gid(GIDS["credit"])
         anchor, where = text, (0.0, 1.0)
-    crs_text = ax.annotate(crs, xy=where, xycoords=anchor, xytext=(0, 4),
+    crs_text = ax.annotate(f"CRS: {name}", xy=where, xycoords=anchor, xytext=(0, 4),
                            textcoords="offset points", fontsize=7, ha="left", va="bottom",
                            bbox=box, zorder=9)  # fmt: skip
     crs_text.set_gid(GIDS["crs"])
@@ -898,6 +977,9 @@ def plot_compare(
     ncols = min(int(ncols), n)
     nrows = -(-n // ncols)
     extent = _map_extent(network, [(f, t) for _, f, t in panels], window, None)
+    if _is_map(network):  # the panels' scale bars below their data, not on it
+        data = shapely.union_all([_panel_data(network, f, t, window) for _, f, t in panels])
+        extent = _scalebar_room(extent, data, left_free=True)
     w, h = _map_size(extent, 4.6 if ncols > 1 else 7.0, 6.0)
     w = max(w, 3.2)  # room for the panel titles beside tall, narrow maps
     footer = 1.0  # the legend, the CRS name and the credit, in a row of their own
@@ -911,7 +993,8 @@ def plot_compare(
         _draw_map_panel(ax, network, field, trav, window, extent, own)
         handles.update((hd.get_label(), hd) for hd in own if hd.get_label() not in handles)
         if _is_map(network):
-            _decorate_map(ax, network, extent, north=i == 0, notes=False)
+            _decorate_map(ax, network.crs, extent, north=i == 0, notes=False,
+                          avoid=_panel_data(network, field, trav, window))  # fmt: skip
         else:
             ax.set_xlabel("x (local frame)", fontsize=9)
             ax.set_ylabel("y (local frame)", fontsize=9)
@@ -1009,8 +1092,8 @@ def plot_reps(
     window : Window, optional
         Insertion window outlined on the density map.
     unit : str, optional
-        Unit of the costs, for the axis labels (default: the network's unit when it has a
-        CRS, else none).
+        Unit of the costs, for the axis labels (default: the network's unit, ``lattice
+        units`` on a network without CRS; none without a network).
     title : str, optional
         Figure title (default: the number of realizations).
 
@@ -1041,7 +1124,7 @@ def plot_reps(
             msg = "plot_reps: events need the network to draw them on"
             raise InvalidParameterError(msg)
     if unit is None:
-        unit = network.unit if network is not None and network.crs is not None else ""
+        unit = network.unit if network is not None else ""
     reached = table["status"].to_numpy() == "reached"
     costs = np.sort(table["cost"].to_numpy(dtype=np.float64)[reached])
     ncols = 3 if events is not None else 2
@@ -1147,7 +1230,7 @@ def _density_panel(
     what = f"{k} disambiguation{'' if k == 1 else 's'}"
     ax.set_title(f"where the {what} happened\n(all {reps} realizations)", fontsize=10)
     if _is_map(network):
-        _decorate_map(ax, network, extent, credit=_credit(network, None))
+        _decorate_map(ax, network.crs, extent, credit=_credit(network, None))
     else:
         ax.set_xlabel("x (local frame)")
         ax.set_ylabel("y (local frame)")
@@ -1163,6 +1246,7 @@ def plot_obstacles(
     *,
     ax: None = ...,
     title: str | None = ...,
+    credit: str = ...,
 ) -> Figure: ...
 @overload
 def plot_obstacles(
@@ -1171,6 +1255,7 @@ def plot_obstacles(
     *,
     ax: Axes,
     title: str | None = ...,
+    credit: str = ...,
 ) -> Figure | SubFigure: ...
 def plot_obstacles(
     field: ObstacleField,
@@ -1178,12 +1263,15 @@ def plot_obstacles(
     *,
     ax: Axes | None = None,
     title: str | None = None,
+    credit: str = "",
 ) -> Figure | SubFigure:
     """Draw a sampled obstacle field in its window: a map of the disks, to scale.
 
     True disks are filled red, false ones are dashed grey outlines, each centre is a small
     dot, and the window is outlined in black. The axes have equal aspect, so every disk is
-    drawn with its real radius in the field's units; the axis labels give the CRS unit.
+    drawn with its real radius in the field's units; the axis labels give the CRS unit. A
+    field in a CRS is a map like the route maps: a scale bar, a north arrow, the CRS name
+    (and ``credit``) and axes in km.
 
     Parameters
     ----------
@@ -1196,6 +1284,8 @@ def plot_obstacles(
     title : str, optional
         First title line (default: ``obstacle field``); a second line always gives the
         counts and the radius.
+    credit : str
+        Data credit printed beside the CRS name on a map (a field in a CRS).
 
     Returns
     -------
@@ -1217,6 +1307,14 @@ def plot_obstacles(
     ax.ticklabel_format(useOffset=False, style="plain")
     crs = field.crs if field.crs is not None else getattr(window, "crs", None)
     unit = _set_axis_units(ax, crs)
+    if crs is not None:  # a map: the route maps' scale bar, north arrow, CRS name, km axes
+        (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+        parts = [] if window is None else [window.geometry.boundary]
+        if len(field):
+            parts.extend(shapely.buffer(shapely.points(field.centers), field.radius))
+        extent = _scalebar_room((x0, x1, y0, y1), shapely.union_all(parts), left_free=False)
+        ax.set_ylim(extent[2], extent[3])  # a strip below the data for the bar and the notes
+        _decorate_map(ax, crs, extent, credit=credit)
     stats = f"{len(field)} obstacles ({field.n_true} true, {field.n_false} false)"
     if len(field):
         radii = np.unique(field.radius)

@@ -121,7 +121,8 @@ def test_case_map_frame_scale_and_order(case_map):
     assert x0 < lo[0] and x1 > hi[0] and y0 < lo[1] and y1 > hi[1]
     assert max(lo[0] - x0, x1 - hi[0], lo[1] - y0, y1 - hi[1]) <= 0.5 * side
     nx0, ny0, nx1, ny1 = sc.network.bounds()
-    assert (x1 - x0) * (y1 - y0) < (nx1 - nx0) * (ny1 - ny0)
+    # not the whole network (the frame may add a strip below the data for the scale bar)
+    assert not (x0 <= nx0 and x1 >= nx1 and y0 <= ny0 and y1 >= ny1)
     # axes in km, without an offset or a scientific multiplier
     for axis, (lo_, hi_) in ((ax.xaxis, (x0, x1)), (ax.yaxis, (y0, y1))):
         ticks = [t for t in axis.get_major_ticks() if lo_ <= t.get_loc() <= hi_]

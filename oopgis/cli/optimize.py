@@ -241,7 +241,7 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(result, default=json_default))
     else:
-        _print_human(result)
+        _print_human(result, problem.scenario.network.unit)
     return 0
 
 
@@ -454,31 +454,36 @@ def _plot_surface(search: Any, cert: Any, space: Any, path: Path) -> None:
     plt.close(fig)
 
 
-def _fmt_int(d: dict[str, Any]) -> str:
+def _fmt_int(d: dict[str, Any], unit: str = "") -> str:
     lo, hi = d["interval"]
-    return f"{d['value']:.3f} (95% [{lo:.3f}, {hi:.3f}])"
+    u = f" {unit}" if unit else ""
+    return f"{d['value']:.3f}{u} (95% [{lo:.3f}, {hi:.3f}])"
 
 
-def _print_human(result: dict[str, Any]) -> None:
+def _print_human(result: dict[str, Any], unit: str) -> None:
+    """Print the search, the certificate and the regrets; costs in the network's ``unit``."""
     cert = result.get("certificate")
+    regret_unit = unit  # the regrets are costs whatever the objective
+    if cert is not None and cert["objective"] == "unreachable":  # a share, not a cost
+        unit = ""
     if cert is not None:
         s = result["search"]
         print(f"searched {s['evaluations']} candidates ({s['states']}) in {s['seconds']:.1f} s")
         b = cert["best"]
-        print(f"best {b['params']}: {cert['objective']} {_fmt_int(b)} over {cert['reps']} "
+        print(f"best {b['params']}: {cert['objective']} {_fmt_int(b, unit)} over {cert['reps']} "
               f"fresh replications ({b['over']}, reached {b['reached_share']:.1%})")  # fmt: skip
         if cert["vs_runner_up"] is not None:
             print(f"  minus runner-up {cert['vs_runner_up']['other']}: "
-                  f"{_fmt_int(cert['vs_runner_up'])}")  # fmt: skip
+                  f"{_fmt_int(cert['vs_runner_up'], unit)}")  # fmt: skip
         if cert["vs_uniform"] is not None:
-            print(f"  minus uniform: {_fmt_int(cert['vs_uniform'])}")
+            print(f"  minus uniform: {_fmt_int(cert['vs_uniform'], unit)}")
     free = result.get("free")
     if free is not None:
-        print(f"free placement: {_fmt_int(free['certified'])}")
+        print(f"free placement: {_fmt_int(free['certified'], unit)}")
         if free["vs_best_pattern"] is not None:
-            print(f"  minus best pattern: {_fmt_int(free['vs_best_pattern'])}")
+            print(f"  minus best pattern: {_fmt_int(free['vs_best_pattern'], unit)}")
     nav = result["navigator"]
     for k in ("clairvoyant", "optimistic"):
-        print(f"RD regret over {k}: {_fmt_int(nav[k])}")
+        print(f"RD regret over {k}: {_fmt_int(nav[k], regret_unit)}")
     if "worst_case" in result:
         print(f"wrote {result['worst_case']['out']}")

@@ -453,7 +453,7 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(result))
     else:
-        _print_human(result, args)
+        _print_human(result, args, scenario.network.unit)
     return 0
 
 
@@ -1053,14 +1053,14 @@ def _run_summary(summary: dict[str, Any]) -> dict[str, Any]:
     return row
 
 
-def _print_human(result: dict[str, Any], args: argparse.Namespace) -> None:
-    """Print the summary for people, and the files written."""
+def _print_human(result: dict[str, Any], args: argparse.Namespace, unit: str) -> None:
+    """Print the summary for people (costs in the network's ``unit``), and the files written."""
     if "reps" in result:
-        _print_reps(result)
+        _print_reps(result, unit)
     else:
         print(
-            f"{result['status']}: cost {result['cost']:.3f} = length {result['length']:.3f} "
-            f"+ disambiguation {result['disambiguation_cost']:.3f} "
+            f"{result['status']}: cost {result['cost']:.3f} {unit} = length "
+            f"{result['length']:.3f} + disambiguation {result['disambiguation_cost']:.3f} "
             f"({result['n_disambiguations']} disambiguations, {result['replans']} replans)"
         )
     if result.get("composition") is not None:
@@ -1071,7 +1071,7 @@ def _print_human(result: dict[str, Any], args: argparse.Namespace) -> None:
             print(f"wrote {path}")
 
 
-def _print_reps(result: dict[str, Any]) -> None:
+def _print_reps(result: dict[str, Any], unit: str) -> None:
     """Print a what-if summary: reached share, statistics over reached runs, unreachable apart."""
     n, k = result["reps"], result["reached"]
     lo, hi = result["reached_share_ci"]
@@ -1084,7 +1084,7 @@ def _print_reps(result: dict[str, Any]) -> None:
         print(f"over 0 reached runs of {n}: no cost statistics (no run reached the target)")
     else:
         print(
-            f"over {k} reached runs of {n}: cost mean {c['mean']:.3f} (sd {c['sd']:.3f}, "
+            f"over {k} reached runs of {n}: cost mean {c['mean']:.3f} {unit} (sd {c['sd']:.3f}, "
             f"median {c['median']:.3f}, 90% [{c['q05']:.3f}, {c['q95']:.3f}]); "
             f"length mean {ln['mean']:.3f}; disambiguations mean {d['mean']:.3f}"
         )

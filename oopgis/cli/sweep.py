@@ -323,6 +323,17 @@ def _result_dict(design: Any, result: Any, args: argparse.Namespace) -> dict:
     return res
 
 
+def _cost_unit(design: Any, args: argparse.Namespace) -> str:
+    """Return the unit of a design's costs: its network's (lattice units on the lattice)."""
+    from ..network import LOCAL_UNIT
+
+    if design.network.get("kind") != "scenario":
+        return LOCAL_UNIT
+    from ..experiment.sweep import design_scenario
+
+    return str(design_scenario(design, network_cache=_cache(design, args)).network.unit)
+
+
 def _print_result(design: Any, result: Any, res: dict, args: argparse.Namespace) -> int:
     """Print a sweep's summary (one JSON line with ``--json``); return 0."""
     if args.json:
@@ -336,13 +347,17 @@ def _print_result(design: Any, result: Any, res: dict, args: argparse.Namespace)
         f"{res['unreachable']} unreachable"
     )
     c, d = res["cost"], res["n_disambiguations"]
+    unit = _cost_unit(design, args) if c is not None or res["unreachable_cost"] else ""
     if c is not None:
         print(
             f"over {res['reached']} reached runs of {res['rows']}: cost mean {c['mean']:.3f} "
-            f"(sd {c['sd']:.3f}); disambiguations mean {d['mean']:.3f}"
+            f"{unit} (sd {c['sd']:.3f}); disambiguations mean {d['mean']:.3f}"
         )
     u = res["unreachable_cost"]
     if u is not None:
-        print(f"apart, {res['unreachable']} unreachable runs: partial cost mean {u['mean']:.3f}")
+        print(
+            f"apart, {res['unreachable']} unreachable runs: partial cost mean {u['mean']:.3f} "
+            f"{unit}"
+        )
     print(f"wrote {result.out}" + (f" and {res['cells']}" if args.cells is not None else ""))
     return 0
