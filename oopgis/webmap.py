@@ -377,8 +377,25 @@ def _add_run(
         events.add_to(m)
 
 
+#: The endpoints' symbols, as in QGIS (endpoints.qml) and on the PNG maps: inline SVG paths.
+_TRIANGLE = "M12 2 L22 21 L2 21 Z"
+_STAR = ("M12 1.5 L14.6 8.6 L22.2 8.9 L16.2 13.6 L18.3 20.9 L12 16.7 L5.7 20.9 L7.8 13.6 "
+         "L1.8 8.9 L9.4 8.6 Z")  # fmt: skip
+
+
+def _endpoint_icon(path: str, colour: str, size: int) -> Any:
+    """Return a folium DivIcon drawing ``path`` (a 24 x 24 SVG path) filled in ``colour``."""
+    import folium
+
+    svg = (f'<svg xmlns="http://www.w3.org/2000/svg" width="{size}" height="{size}" '
+           f'viewBox="0 0 24 24"><path d="{path}" fill="{colour}" stroke="black" '
+           'stroke-width="1.3" stroke-linejoin="round"/></svg>')  # fmt: skip
+    return folium.DivIcon(html=svg, icon_size=(size, size), icon_anchor=(size // 2, size // 2),
+                          class_name="oopgis-endpoint")  # fmt: skip
+
+
 def _add_endpoints(m: folium.Map, network: Network, traversal: Traversal) -> None:
-    """Add the start (green) and end (purple) as circle markers."""
+    """Add the source (green triangle) and the target (purple star), as QGIS and PNG draw them."""
     import folium
     import geopandas as gpd
     import shapely
@@ -386,11 +403,10 @@ def _add_endpoints(m: folium.Map, network: Network, traversal: Traversal) -> Non
     nodes = [int(traversal.source), int(traversal.target)]
     pts = _wgs84(gpd.GeoDataFrame(geometry=shapely.points(network.xy[nodes]), crs=network.crs))
     group = folium.FeatureGroup(name="endpoints", show=True)
-    for role, colour, pt in zip(("start s", "end t"), (_START, _END), pts.geometry, strict=True):
-        folium.CircleMarker(
-            [pt.y, pt.x], radius=8, color="black", weight=1.5, fill=True, fill_color=colour,
-            fill_opacity=1.0, tooltip=role,
-        ).add_to(group)  # fmt: skip
+    marks = (("source s", _TRIANGLE, _START, 20), ("target t", _STAR, _END, 24))
+    for (role, path, colour, size), pt in zip(marks, pts.geometry, strict=True):
+        folium.Marker([pt.y, pt.x], icon=_endpoint_icon(path, colour, size),
+                      tooltip=role).add_to(group)  # fmt: skip
     group.add_to(m)
 
 
@@ -432,8 +448,8 @@ def _legend(
         items.append((f'<span style="color:{_FALSE}">&#9711;</span>', "false obstacle (dashed)"))
     if any(t.n_disambiguations for _, t in runs):
         items.append(("&#9673;", "disambiguation (red: true)"))
-    items.append((f'<span style="color:{_START}">&#9679;</span>', "start"))
-    items.append((f'<span style="color:{_END}">&#9679;</span>', "end"))
+    items.append((f'<span style="color:{_START}">&#9650;</span>', "source"))
+    items.append((f'<span style="color:{_END}">&#9733;</span>', "target"))
     if window is not None:
         items.append((f'<span style="color:{_WINDOW}">&#9633;</span>', "window"))
     return " &nbsp;".join(f"{sym} {text}" for sym, text in items)
