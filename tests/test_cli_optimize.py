@@ -88,7 +88,7 @@ def test_on_the_aguascalientes_streets(capsys):
 @pytest.mark.parametrize(
     ("extra", "match"),
     [
-        (["--search", "gamma=0:3"], "gamma must be <= 1"),
+        (["--search", "d=0.5:15", "gamma=0:3"], "gamma must be <= 1"),
         (["--objective", "max"], "unknown objective"),
         (["--d", "5"], "d is both searched and fixed"),
         (["--storage", "study.txt"], "must be a SQLite file"),
@@ -100,7 +100,8 @@ def test_on_the_aguascalientes_streets(capsys):
 )
 def test_errors_are_one_line(capsys, tmp_path, monkeypatch, extra, match):
     monkeypatch.chdir(tmp_path)
-    code, out, err = run(capsys, *STRAUSS, *extra)
+    base = STRAUSS[: STRAUSS.index("--search")] if "--search" in extra else STRAUSS  # once
+    code, out, err = run(capsys, *base, *extra)
     assert code == 2
     assert err.startswith("oopgis: error:") and len(err.strip().splitlines()) == 1, err
     assert match in err

@@ -43,9 +43,14 @@ STRAUSS = ["optimize", "--pattern", "strauss", "--n-true", "0", "--n-false", "30
 
 
 def optimize(capsys, *argv):
-    """Run ``oopgis optimize`` in-process; return the exit code, stdout and stderr."""
+    """Run ``oopgis optimize`` in-process; return the exit code, stdout and stderr.
+
+    A ``--trials`` in ``argv`` replaces TINY's (an option is given once).
+    """
+    argv = tuple(map(str, argv))
+    tiny = TINY[2:] if "--trials" in argv else TINY
     capsys.readouterr()
-    code = main([*STRAUSS, *TINY, *map(str, argv)])
+    code = main([*STRAUSS, *tiny, *argv])
     out, err = capsys.readouterr()
     return code, out, err
 
