@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+import warnings
 
 import numpy as np
 import pandas as pd
@@ -138,7 +139,9 @@ def _bad_p_file(tmp_path):
     df = pyogrio.read_dataframe(src, layer="obstacles")
     df.loc[0, "p"] = 1.5
     bad = tmp_path / "badp.gpkg"
-    pyogrio.write_dataframe(df, bad, layer="obstacles")
+    with warnings.catch_warnings():  # the lattice's local frame: no CRS, on purpose
+        warnings.filterwarnings("ignore", "'crs' was not provided", UserWarning)
+        pyogrio.write_dataframe(df, bad, layer="obstacles")
     return bad
 
 
