@@ -291,7 +291,7 @@ def test_cli_compare_aguascalientes_paired_intervals_same_seed_same_table(capsys
     code, out, _ = _cli(capsys, *argv)
     assert code == 0 and "cost - baseline (paired)" in out
     assert "regular" in out and "95% t intervals" in out
-    code, out, _ = _cli(capsys, *argv[:-2], "--seed", "6", "--json")
+    code, out, _ = _cli(capsys, *argv[:-4], "--seed", "6", "--progress", "none", "--json")
     assert json.loads(out)["table"] != first["table"]
 
 
