@@ -462,13 +462,17 @@ def edge_coords(network: Network) -> tuple[np.ndarray, np.ndarray]:
 
 
 def edge_grid(network: Network) -> tuple:
-    """Uniform grid of straight-edge midpoints (cell = the longest edge), cached on the network."""
+    """Uniform grid of straight-edge midpoints (cell = the longest edge), cached on the network.
+
+    The endpoints' connectors (:attr:`Network.connector`) are left out: no disk acts on them.
+    """
     cached = network._cache.get("edge_grid")
     if cached is not None:
         return cached
     xy = network.xy
-    a = xy[network.edges[:, 0]]
-    b = xy[network.edges[:, 1]]
+    kept = _obstacle_edges(network)
+    a = xy[network.edges[kept, 0]]
+    b = xy[network.edges[kept, 1]]
     d = b - a
     ll = (d * d).sum(axis=1)
     seglen = np.sqrt(ll)
@@ -482,6 +486,7 @@ def edge_grid(network: Network) -> tuple:
     cj = np.minimum(((mid[:, 1] - y0) // h).astype(np.int64), ncy - 1)
     cell = cj * ncx + ci
     order = np.argsort(cell, kind="stable").astype(np.int64)
+    edge_ids = np.ascontiguousarray(kept[order])
     cell_ptr = np.zeros(ncx * ncy + 1, dtype=np.int64)
     np.cumsum(np.bincount(cell, minlength=ncx * ncy), out=cell_ptr[1:])
 
@@ -498,7 +503,7 @@ def edge_grid(network: Network) -> tuple:
         c(mid[:, 1]),
         c(seglen / 2),
         cell_ptr,
-        order,
+        edge_ids,
         x0,
         y0,
         h,
@@ -510,22 +515,24 @@ def edge_grid(network: Network) -> tuple:
     return grid
 
 
+def _obstacle_edges(network: Network) -> np.ndarray:
+    """Return the ids of the edges obstacles act on: all but the endpoints' connectors."""
+    if network.connector is None:
+        return np.arange(network.n_edges, dtype=np.int64)
+    return np.flatnonzero(~network.connector).astype(np.int64)
+
+
 def edge_tree(network: Network) -> Any:
     """Return the shapely STRtree of the network's edge geometries (built once, cached)."""
-    tree = network._cache.get("strtree")
-    if tree is None:
-        import shapely
-
-        tree = shapely.STRtree(network.edge_geometries())
-        network._cache["strtree"] = tree
-    return tree
+    return network.edge_tree()
 
 
 def incidence(network: Network, field: ObstacleField, *, method: str = "auto") -> Incidence:
     """Disk–edge incidence: which closed disks meet which edges.
 
     A disk ``D(x)`` meets edge ``e`` when the squared distance from its centre to the edge's
-    geometry (any of its straight pieces) is at most ``r(x)²``.
+    geometry (any of its straight pieces) is at most ``r(x)²``. The endpoints' connectors
+    (:attr:`Network.connector`) are off the network: no disk meets them.
 
     Parameters
     ----------
@@ -589,4 +596,7 @@ def incidence(network: Network, field: ObstacleField, *, method: str = "auto") -
     else:
         msg = f"incidence method must be auto, lattice, grid or strtree, got {method!r}"
         raise InvalidParameterError(msg)
+    if network.connector is not None and len(e):
+        off = network.connector[e]  # the grid path leaves them out already
+        e, o = e[~off], o[~off]
     return Incidence.from_pairs(network.n_edges, k, e, o)

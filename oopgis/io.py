@@ -28,7 +28,11 @@ from .policies.base import Traversal
 from .window import Window
 
 if TYPE_CHECKING:
+    from collections.abc import Sequence
+
     import geopandas as gpd
+
+    from .sources.endpoints import Snap
 
 __all__ = [
     "LAYERS",
@@ -73,7 +77,7 @@ _GPKG_VERSION = "1.3"
 _NAME_RE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 _OBSTACLE_FIELDS = ("x", "y", "radius", "truth", "p", "cost")
 # field names a source attribute cannot take on network_edges (GeoPackage ignores case)
-_EDGE_FIELDS = ("edge", "u", "v", "length", "fid", "geom", "geometry")
+_EDGE_FIELDS = ("edge", "u", "v", "length", "connector", "fid", "geom", "geometry")
 _INT64_MAX = np.iinfo(np.int64).max
 #: How network_edges stores source attributes that are not plain numbers, text or booleans.
 _ENCODING_NOTE = (
@@ -172,6 +176,8 @@ def _edges_layer(network: Network) -> tuple[gpd.GeoDataFrame | _Batches, str | N
             "v": edges[:, 1],
             "length": network.length[rows],
         }
+        if network.connector is not None:  # the endpoints' connectors (off the network)
+            cols["connector"] = network.connector[rows]
         cols.update({k: v[rows] for k, v in attrs.items()})
         if stored is not None:
             geom = stored[rows]
@@ -336,10 +342,40 @@ def _obstacles_layer(
     return layer[[c for c in layer.columns if c != geometry] + [geometry]]
 
 
-def _endpoints_layer(network: Network, traversal: Traversal) -> gpd.GeoDataFrame:
+def _endpoints_layer(
+    network: Network, traversal: Traversal, snaps: Sequence[Snap] | None = None
+) -> gpd.GeoDataFrame:
+    """Return the two endpoints at their nodes: role, node, how each met the network.
+
+    ``snap`` (``"edge"``/``"node"``/``"default"``), ``connector`` (metres from the given
+    point to where it meets the network: the connector's length, or the distance to the
+    node) and ``counted`` (the connector is walked, in L and C) come from ``snaps``; without
+    them, a connector edge at the node (:attr:`Network.connector`) gives them, else NULL.
+    """
     nodes = np.array([traversal.source, traversal.target], dtype=np.int64)
+    snap: list[str | None] = [None, None]
+    connector: list[float | None] = [None, None]
+    counted: list[bool | None] = [None, None]
+    given = list(snaps) if snaps is not None else []
+    for i, node in enumerate(nodes):
+        if len(given) == 2:
+            s = given[i]
+            snap[i] = "default" if s.default else s.onto
+            connector[i], counted[i] = float(s.distance), bool(s.counted)
+        elif network.connector is not None:
+            at = network.adj_edge[network.indptr[node] : network.indptr[node + 1]]
+            at = at[network.connector[at]]
+            if len(at):
+                geom = network.edge_geometries()[int(at[0])]
+                snap[i], connector[i], counted[i] = "edge", float(geom.length), True
     return _gdf(
-        {"role": np.array(["source", "target"], dtype=object), "node": nodes},
+        {
+            "role": np.array(["source", "target"], dtype=object),
+            "node": nodes,
+            "snap": np.array(snap, dtype=object),
+            "connector": pd.array(connector, dtype="Float64"),
+            "counted": pd.array(counted, dtype="boolean"),
+        },
         shapely.points(network.xy[nodes]),
         network.crs,
     )
@@ -412,6 +448,7 @@ def write_gpkg(
     window: Window | None = None,
     run: Mapping[str, Any] | None = None,
     tables: Mapping[str, pd.DataFrame] | None = None,
+    snaps: Sequence[Snap] | None = None,
 ) -> Path:
     """Write one run to a GeoPackage 1.3 file, atomically.
 
@@ -419,7 +456,9 @@ def write_gpkg(
     "Undefined SRS" record :data:`UNDEFINED_SRS`, ``srs_id = 99999``):
 
     - ``network_edges`` (LineString): ``edge`` (the row of ``network.edges``), ``u``, ``v``
-      (node indices, the ``node`` of ``network_nodes``), ``length``; then, for a network with
+      (node indices, the ``node`` of ``network_nodes``), ``length``, ``connector`` (for a
+      network split at its endpoints: the edge joins a given point to the network, off it;
+      source attributes NULL); then, for a network with
       source attributes (:attr:`Network.edge_data`: OSM ``osmid``, ``name``, ``highway``,
       ``oneway``, ``maxspeed``...; a line layer's fields), one field per attribute. Numbers,
       booleans and text keep their type (empty values are NULL); list and dict values (OSM
@@ -451,7 +490,11 @@ def write_gpkg(
     - ``disambiguations`` (Point, at the event vertex): ``order``, ``step``, ``vertex``,
       ``obstacle``, ``outcome``, ``cost``, ``cumulative_cost``; created empty (with its fields)
       when nothing was disambiguated.
-    - ``endpoints`` (Point): ``role`` (``"source"``/``"target"``) and ``node``.
+    - ``endpoints`` (Point, at the endpoint nodes: the given points when their connectors
+      are walked): ``role`` (``"source"``/``"target"``), ``node``, ``snap`` (``"edge"``,
+      ``"node"`` or ``"default"``), ``connector`` (metres from the given point to where it
+      meets the network) and ``counted`` (the connector is in L and C); the last three from
+      ``snaps``, or a connector edge at the node, else NULL.
     - ``run`` (attribute-only table, one row): the ``run`` items plus ``oopgis_version``,
       ``created`` (UTC, ISO 8601), ``attribution``, ``crs`` (WKT, or ``"local"``) and, for
       a network with source attributes, ``edge_attributes``. Non-scalar values are
@@ -480,6 +523,10 @@ def write_gpkg(
         identifiers and may not be one of :data:`RUN_RESERVED`.
     tables : mapping of str to pandas.DataFrame, optional
         Extra attribute-only tables (e.g. a per-realization ``reps`` table).
+    snaps : sequence of Snap, optional
+        How the source and the target snapped onto the network
+        (:attr:`Scenario.snaps <oopgis.scenarios.Scenario.snaps>`), for the ``endpoints``
+        layer.
 
     Returns
     -------
@@ -520,7 +567,7 @@ def write_gpkg(
         ("route", frames.route, "LineString"),
         ("route_legs", frames.legs, "LineString"),
         ("disambiguations", frames.events, "Point"),
-        ("endpoints", _endpoints_layer(network, traversal), "Point"),
+        ("endpoints", _endpoints_layer(network, traversal, snaps), "Point"),
         (RUN_TABLE, _run_table(run, network, edge_report), None),
     ]
     for name, df in (tables or {}).items():
@@ -748,6 +795,7 @@ def write_compare_gpkg(
     window: Window | None = None,
     run: Mapping[str, Any] | None = None,
     tables: Mapping[str, pd.DataFrame] | None = None,
+    snaps: Sequence[Snap] | None = None,
 ) -> Path:
     """Write several placements on one network to a GeoPackage 1.3 file, atomically.
 
@@ -773,6 +821,8 @@ def write_compare_gpkg(
         Items of the ``run`` table (as :func:`write_gpkg`).
     tables : mapping of str to pandas.DataFrame, optional
         Extra attribute-only tables (e.g. the compare table).
+    snaps : sequence of Snap, optional
+        How the source and the target snapped (as :func:`write_gpkg`).
 
     Returns
     -------
@@ -813,7 +863,7 @@ def write_compare_gpkg(
         layers.append((NODES_LAYER, _nodes_layer(network), "Point"))
     layers += [
         ("window", _window_layer(window, crs), _window_type(window)),
-        ("endpoints", _endpoints_layer(network, first), "Point"),
+        ("endpoints", _endpoints_layer(network, first, snaps), "Point"),
     ]
     styled = {name: name for name, _, _ in layers}
     for label, (fld, trav) in runs.items():

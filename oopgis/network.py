@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Hashable, Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
@@ -94,6 +95,16 @@ class Network:
         The unit of :attr:`length` (and so of costs and disambiguation costs on this
         network): ``"m"`` or ``"s"``; default the weight's (:data:`WEIGHTS`), and
         :data:`LOCAL_UNIT` (``"lattice units"``) for lengths in a frame without CRS.
+    connector : numpy.ndarray or None
+        ``(E,)`` bool: edge ``e`` is an endpoint's connector, the straight line from a given
+        point to where it was projected onto the network
+        (:func:`oopgis.sources.endpoints.split_at_snaps`). It is walked like any edge, but
+        it is off the network: no obstacle disk ever acts on it. ``None``: no connector.
+    simplified : bool
+        The source's topology was simplified (osmnx ``simplify_graph``, or the same rules on
+        arrays): nodes where a street merely continues were removed and edges follow the
+        streets' shapes, their attributes merged (lists where they differ). :meth:`to_osmnx`
+        flags such a graph ``simplified``, as osmnx does.
     indptr, indices, adj_edge : numpy.ndarray
         CSR adjacency of the allowed arcs: the nodes reachable in one step from ``u`` are
         ``indices[indptr[u]:indptr[u+1]]`` in ascending order, through edges
@@ -116,6 +127,8 @@ class Network:
     oneway: np.ndarray | None = field(default=None, repr=False)
     weight: str = "length"
     unit: str = ""
+    connector: np.ndarray | None = field(default=None, repr=False)
+    simplified: bool = False
     indptr: np.ndarray = field(init=False, repr=False)
     indices: np.ndarray = field(init=False, repr=False)
     adj_edge: np.ndarray = field(init=False, repr=False)
@@ -160,12 +173,15 @@ class Network:
         object.__setattr__(self, "edge_data", edge_data)
         oneway = _oneway_array(self.oneway, len(edges))
         object.__setattr__(self, "oneway", oneway)
+        object.__setattr__(self, "connector", _oneway_array(self.connector, len(edges),
+                                                            name="connector"))  # fmt: skip
         if self.weight not in WEIGHTS:
             msg = f"weight must be one of {tuple(WEIGHTS)}, got {self.weight!r}"
             raise NetworkError(msg)
         local = self.crs is None and self.weight == "length"  # a frame without CRS
         unit = self.unit or (LOCAL_UNIT if local else WEIGHTS[self.weight])
         object.__setattr__(self, "unit", str(unit))
+        object.__setattr__(self, "simplified", bool(self.simplified))
         crs = as_crs(self.crs)
         if crs is not None and crs.is_geographic:
             msg = (
@@ -203,6 +219,8 @@ class Network:
         oneway: np.ndarray | None = None,
         weight: str = "length",
         unit: str = "",
+        connector: np.ndarray | None = None,
+        simplified: bool = False,
     ) -> Network:
         """Build a network from node coordinates and an edge list.
 
@@ -237,6 +255,11 @@ class Network:
             What ``length`` holds (give ``length`` for travel times: seconds per edge).
         unit : str, optional
             Unit of the weights; default the weight's (``"m"``, ``"s"``).
+        connector : numpy.ndarray, optional
+            ``(E,)`` bools: the endpoints' connectors, which no obstacle acts on
+            (:attr:`connector`).
+        simplified : bool
+            The source's topology was simplified (:attr:`simplified`).
 
         Returns
         -------
@@ -274,6 +297,8 @@ class Network:
             oneway=oneway,
             weight=weight,
             unit=unit,
+            connector=connector,
+            simplified=bool(simplified),
         )
 
     @classmethod
@@ -447,8 +472,12 @@ class Network:
         it is never shorter than the straight line between its projected ends and
         the Euclidean A* heuristic stays admissible. The other edge attributes (``osmid``,
         ``name``, ``highway``, ``oneway``...) of the first direction met are kept as
-        :attr:`edge_data` (both halves of a split edge carry its attributes); directed, its
-        ``oneway`` is the edge's own flag (:attr:`oneway`).
+        :attr:`edge_data` (both halves of a split edge carry its attributes), osmnx's
+        ``reversed`` negated where that arc runs the other way, so that it says whether the
+        edge as stored (``edges[e, 0] → edges[e, 1]``) runs against its OSM way; directed, its
+        ``oneway`` is the edge's own flag (:attr:`oneway`). A graph flagged ``simplified``
+        (osmnx's own simplified graphs, and their GraphML files) gives a :attr:`simplified`
+        network.
 
         ``weight="travel_time"``: ``ℓ(e)`` is the edge's travel time in seconds, its projected
         length over osmnx's ``speed_kph`` (added with ``osmnx.add_edge_speeds`` when the arcs
@@ -499,6 +528,8 @@ class Network:
             net = _from_osmnx_directed(G, crs, name, attribution)
         else:
             net = _from_osmnx_undirected(G, crs, name, attribution)
+        if str(G.graph.get("simplified", False)).lower() == "true":  # GraphML: text
+            net = dataclasses.replace(net, simplified=True)
         if weight == "travel_time":
             net = _travel_times(net)
         return net
@@ -605,6 +636,7 @@ class Network:
             oneway=oneway,
             weight=str(meta.get("weight", "length")),
             unit=str(meta.get("unit", "")),
+            simplified=meta.get("simplified") is True,
         )
 
     def to_gdfs(
@@ -621,7 +653,8 @@ class Network:
           the real ``geometry`` oriented from ``u`` to ``v`` (straight segments otherwise).
 
         Both have the network's CRS; their ``attrs["oopgis"]`` record the name, attribution,
-        heuristic, lattice layout, direction, weight and unit for :meth:`from_gdfs`.
+        heuristic, lattice layout, direction, weight, unit and :attr:`simplified` for
+        :meth:`from_gdfs`.
 
         Parameters
         ----------
@@ -649,6 +682,7 @@ class Network:
             "directed": self.directed,
             "weight": self.weight,
             "unit": self.unit,
+            "simplified": self.simplified,
         }
         frames = []
         if nodes:
@@ -679,18 +713,32 @@ class Network:
     def to_osmnx(self, *, bidirectional: bool = True) -> nx.MultiDiGraph:
         """Return the network as an osmnx-style :class:`networkx.MultiDiGraph`.
 
-        What osmnx functions expect (``osmnx.graph_to_gdfs``, ``osmnx.plot_graph``...): graph
-        attributes ``crs`` and ``name``; nodes keyed by their source ids (or ``0..N-1``) with
-        ``x``/``y``; arcs keyed ``(u, v, key)`` carrying the source attributes, ``length`` and,
-        for real shapes, ``geometry`` running from ``u`` to ``v``.
+        What osmnx functions expect of a graph (``osmnx.convert.validate_graph``, the routing,
+        speed, simplification, statistics, projection and GraphML functions):
+
+        - graph attributes ``crs`` (the network's), ``name``, ``attribution`` when there is
+          one, and ``simplified=True`` for a :attr:`simplified` network, so that
+          ``osmnx.simplify_graph`` refuses to simplify it again as it does osmnx's own graphs;
+        - nodes keyed by their source ids (OSM node ids; ``0..N-1`` without ids; the
+          midpoints that split parallel edges keep their negative ids) with ``x``/``y`` in
+          the network's CRS and ``street_count`` (osmnx's count of the undirected street
+          segments meeting there, over the arcs of this graph);
+        - arcs keyed ``(u, v, key)`` carrying the source attributes (:attr:`edge_data`,
+          without empty values; OSM ``osmid``, ``highway``... as osmnx gives them, merged
+          values as lists), ``length`` in metres, ``oneway``, and for real shapes
+          ``geometry`` running from ``u`` to ``v``. The reverse arc of a two-way edge has
+          the reversed geometry and its ``reversed`` flag negated (element by element for
+          a list). A travel-time network (:attr:`weight`) gives ``length`` (the shape's
+          length in metres) and ``travel_time`` (its weight, seconds) beside its
+          ``speed_kph``.
 
         Parameters
         ----------
         bidirectional : bool
-            Give each two-way edge both arcs (``u → v`` and ``v → u``, the reverse arc with
-            the reversed geometry), as osmnx stores two-way streets; ``False``: one arc each.
-            One-way edges of a :attr:`directed` network always give their one arc (and carry
-            ``oneway``).
+            Give each two-way edge both arcs (``u → v`` and ``v → u``), as osmnx stores
+            two-way streets; ``False``: one arc each. One-way edges of a :attr:`directed`
+            network always give their one arc (with ``oneway=True``); an undirected
+            network's edges are all two-way, whatever their source ``oneway`` says.
 
         Returns
         -------
@@ -699,6 +747,8 @@ class Network:
         G = nx.MultiDiGraph(crs=self.crs, name=self.name)
         if self.attribution:
             G.graph["attribution"] = self.attribution
+        if self.simplified:
+            G.graph["simplified"] = True
         ids = [
             _py(v) for v in (self.node_ids if self.node_ids is not None else range(self.n_nodes))
         ]
@@ -706,18 +756,26 @@ class Network:
             (ids[i], {"x": float(p[0]), "y": float(p[1])}) for i, p in enumerate(self.xy)
         )
         rows = self.edge_data.to_dict("records") if self.edge_data is not None else None
+        timed = self.weight == "travel_time"
+        metres = shapely.length(self.edge_geometries()) if timed else self.length
         for e, (a, b) in enumerate(self.edges):
             data = {} if rows is None else {k: v for k, v in rows[e].items() if not _missing(v)}
-            data["length"] = float(self.length[e])
+            data["length"] = float(metres[e])
+            if timed:
+                data["travel_time"] = float(self.length[e])
             if self.oneway is not None:
                 data["oneway"] = bool(self.oneway[e])
             if self.geometry is not None:
                 data["geometry"] = self.geometry[e]
             G.add_edge(ids[a], ids[b], **data)
             if bidirectional and not (self.oneway is not None and self.oneway[e]):
+                back = dict(data)
+                if "reversed" in back:
+                    back["reversed"] = _negated(back["reversed"])
                 if self.geometry is not None:
-                    data = {**data, "geometry": self.geometry[e].reverse()}
-                G.add_edge(ids[b], ids[a], **data)
+                    back["geometry"] = self.geometry[e].reverse()
+                G.add_edge(ids[b], ids[a], **back)
+        nx.set_node_attributes(G, _street_counts(G), name="street_count")
         return G
 
     # -- queries ------------------------------------------------------------------------------
@@ -747,6 +805,17 @@ class Network:
             return self.geometry
         seg = np.stack([self.xy[self.edges[:, 0]], self.xy[self.edges[:, 1]]], axis=1)
         return shapely.linestrings(seg)
+
+    def edge_tree(self) -> shapely.STRtree:
+        """Return the shapely STRtree of :meth:`edge_geometries`, item ``e`` edge ``e``.
+
+        Built once per network and cached (incidence and endpoint snapping share it).
+        """
+        tree = self._cache.get("strtree")
+        if tree is None:
+            tree = shapely.STRtree(self.edge_geometries())
+            self._cache["strtree"] = tree
+        return tree
 
     def node_index(self, node_id: Hashable) -> int:
         """Return the index of the node whose source id is ``node_id``."""
@@ -991,21 +1060,25 @@ def _add_lighter(G: nx.DiGraph, u: Any, v: Any, data: dict) -> None:
 def _from_osmnx_undirected(G: nx.MultiDiGraph, crs: Any, name: str, attribution: str) -> Network:
     """Undirected conversion of a projected osmnx graph (see :meth:`Network.from_osmnx`)."""
     xy = {n: (float(d["x"]), float(d["y"])) for n, d in G.nodes(data=True)}
+    position = {n: i for i, n in enumerate(xy)}
     H = nx.Graph(crs=crs)
     H.add_nodes_from((n, {"x": p[0], "y": p[1]}) for n, p in xy.items())
     new_id = -1
+    # the attributes describe u -> v; an edge is stored from its node placed first (a split
+    # edge's midpoint comes after every node), so (v, midpoint) is stored against it
     for (u, v), found in _osmnx_pairs(G, xy).items():
         lines = sorted(
             ((shapely.LineString(c), data) for c, data in found), key=lambda g: g[0].length
         )
-        H.add_edge(u, v, **{**lines[0][1], "geometry": lines[0][0]})
+        data = _along(lines[0][1], position[u] < position[v])
+        H.add_edge(u, v, **{**data, "geometry": lines[0][0]})
         for line, data in lines[1:]:
             mid = line.interpolate(0.5, normalized=True)
             H.add_node(new_id, x=mid.x, y=mid.y)
             first = shapely.ops.substring(line, 0.0, 0.5, normalized=True)
             second = shapely.ops.substring(line, 0.5, 1.0, normalized=True)
             H.add_edge(u, new_id, **{**data, "geometry": first})
-            H.add_edge(new_id, v, **{**data, "geometry": second})
+            H.add_edge(new_id, v, **{**_along(data, False), "geometry": second})
             new_id -= 1
     return Network.from_networkx(
         H, length=None, crs=crs, name=name, attribution=attribution, attributes=True
@@ -1029,6 +1102,7 @@ def _from_osmnx_directed(G: nx.MultiDiGraph, crs: Any, name: str, attribution: s
             a, b = u, v
             if not fwd:  # only v -> u: store it along its direction
                 a, b, coords = v, u, coords[::-1]
+            data = _along(data, fwd)  # the attributes describe u -> v
             one = not (fwd and back)
             if j == 0:
                 rows.append((a, b, coords, data, one))
@@ -1076,8 +1150,9 @@ def _osmnx_shapes(
 ) -> dict[tuple, list[tuple[np.ndarray, dict, bool, bool]]]:
     """Distinct shapes of each node pair ``(u, v)`` (ranked ends) and the directions met.
 
-    Each entry: coordinates running ``u → v``, the first arc's attributes, whether the graph
-    has the shape ``u → v`` and whether ``v → u``.
+    Each entry: coordinates running ``u → v``, the first arc's attributes as those of the arc
+    ``u → v`` (osmnx's ``reversed`` negated when that first arc runs ``v → u``), whether the
+    graph has the shape ``u → v`` and whether ``v → u``.
     """
     pairs: dict[tuple, list[list[Any]]] = {}
     for u, v, data in G.edges(data=True):
@@ -1102,7 +1177,7 @@ def _osmnx_shapes(
                 break
         else:
             attrs = {k: val for k, val in data.items() if k not in ("geometry", "length")}
-            known.append([coords, attrs, forward, not forward])
+            known.append([coords, _along(attrs, forward), forward, not forward])
     return {k: [(c, a, f, b) for c, a, f, b in v] for k, v in pairs.items()}
 
 
@@ -1145,6 +1220,37 @@ def _travel_times(net: Network) -> Network:
 def _py(value: Any) -> Any:
     """Return a numpy scalar as the Python scalar (networkx node keys)."""
     return value.item() if isinstance(value, np.generic) else value
+
+
+def _along(attrs: dict, forward: bool) -> dict:
+    """Return an arc's attributes, or those of its opposite arc (``reversed`` negated)."""
+    if forward or "reversed" not in attrs:
+        return attrs
+    return {**attrs, "reversed": _negated(attrs["reversed"])}
+
+
+def _negated(value: Any) -> Any:
+    """Return osmnx's ``reversed`` flag of the opposite arc (a merged list: each one negated)."""
+    if isinstance(value, list):
+        return list({not bool(v) for v in value})  # osmnx merges values as list(set(...))
+    if isinstance(value, (bool, np.bool_)):
+        return not bool(value)
+    return value
+
+
+def _street_counts(G: nx.MultiDiGraph) -> dict[Any, int]:
+    """Return osmnx's ``street_count`` of every node (``osmnx.stats.count_streets_per_node``).
+
+    The undirected street segments meeting at each node: the two arcs of a two-way street
+    count once, parallel streets once each, a self-loop once (so twice at its node).
+    """
+    Gu = G.to_undirected(reciprocal=False, as_view=True)
+    loops = set(nx.selfloop_edges(Gu, keys=False))
+    counts: dict[Any, int] = dict.fromkeys(G.nodes, 0)
+    for u, v in [e for e in Gu.edges(keys=False) if e not in loops] + list(loops):
+        counts[u] += 1
+        counts[v] += 1
+    return counts
 
 
 def _missing(value: Any) -> bool:
@@ -1287,17 +1393,17 @@ def _csr(
     return indptr, np.ascontiguousarray(dst), np.ascontiguousarray(eid)
 
 
-def _oneway_array(oneway: Any, n_edges: int) -> np.ndarray | None:
-    """``(E,)`` read-only bool one-way flags, or ``None`` (undirected)."""
+def _oneway_array(oneway: Any, n_edges: int, *, name: str = "oneway") -> np.ndarray | None:
+    """``(E,)`` read-only bool flags per edge (one-way, connector), or ``None`` (none)."""
     if oneway is None:
         return None
     arr = np.asarray(oneway)
     if arr.shape != (n_edges,):
-        msg = f"oneway has shape {arr.shape} for {n_edges} edges"
+        msg = f"{name} has shape {arr.shape} for {n_edges} edges"
         raise NetworkError(msg)
     if arr.dtype != np.bool_:
         if not (np.issubdtype(arr.dtype, np.integer) and np.isin(arr, (0, 1)).all()):
-            msg = f"oneway must hold booleans, got dtype {arr.dtype}"
+            msg = f"{name} must hold booleans, got dtype {arr.dtype}"
             raise NetworkError(msg)
     arr = np.ascontiguousarray(arr, dtype=np.bool_)
     arr.setflags(write=False)

@@ -189,7 +189,10 @@ def test_route_runs_a_shipped_scenario_by_name(capsys, tmp_path, monkeypatch):
         "source",
         "target",
     ]
-    assert f"node {case.snaps[0].node} " in err and f"node {case.snaps[1].node} " in err
+    # each endpoint projected onto its nearest street: its node (at the given point, the
+    # connector walked) and the edge it snapped onto
+    for role, snap in zip(("source", "target"), case.snaps, strict=True):
+        assert f"{role}: node {snap.node}, snapped onto edge {snap.edge} " in err
 
 
 # == pattern options come from the registry =====================================================

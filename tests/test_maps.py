@@ -70,7 +70,8 @@ def test_case_map_files(case_map, tmp_path, suffix):
     w_in, h_in = fig.get_size_inches()
     data = out.read_bytes()
     if suffix == ".png":
-        assert _png_size(data) == (round(w_in * DPI), round(h_in * DPI))
+        # matplotlib's Agg canvas truncates the size in pixels (RendererAgg: int(width))
+        assert _png_size(data) == (int(w_in * DPI), int(h_in * DPI))
         assert len(data) > 30_000  # a drawn map, not an empty canvas
         return
     root = ET.fromstring(data)

@@ -10,6 +10,18 @@ Two such changes touched the ``route`` pins (``cli``; the 0.1.0 outputs stay in 
 the what-if summary reports reached and unreachable runs apart, its statistics over reached
 runs only, and ``--n-true/--n-false`` draw one pattern by default (``--composition single``),
 with ``composition`` in the JSON. The tests below check that nothing else changed.
+
+A third one touched the two real-network pins: endpoints are projected onto the nearest edge
+by default (``--snap edge``, the edge split there, the connector from the given point walked
+and counted, as QNEAT3 counts its entry cost) instead of moved to the nearest node. Their
+outputs of before (node snapping) stay in ``cli_snap_node`` and ``--snap node`` must still give
+them bit for bit; ``cli`` holds the new default's. Aguascalientes ``regular`` (seed 5) went from
+2587.36 m to 2790.55 m: the walk now starts at the given points, and ``keep_clear`` keeps the
+obstacle centres away from where the endpoints meet the streets (their projections, 12.3 m and
+4.5 m away, rather than nodes 42.7 m and 78.9 m away), so the same seed draws another
+pattern on the streets; its obstacle-free baseline went from 2587.36 m to 2566.43 m. Mobile
+Bay (seed 6): 64497.51 m to 64498.85 m, its points lying on diagonals between water cells.
+The lattice pins did not change.
 """
 
 from __future__ import annotations
@@ -79,10 +91,31 @@ def test_route_costs_unchanged(case):
 SCENARIO_CASES = {"aguascalientes-regular": 150.0, "mobile-bay": 1500.0}
 
 
+@pytest.mark.parametrize("case", sorted(PINNED["cli_snap_node"]))
+def test_node_snapping_reproduces_the_previous_real_pins(case):
+    """``--snap node`` is the snapping of before the edge default, bit for bit."""
+    assert _route(*ROUTE_ARGS[case], "--snap", "node") == PINNED["cli_snap_node"][case]
+
+
+@pytest.mark.parametrize("case", sorted(PINNED["cli_snap_node"]))
+def test_real_pins_snap_onto_edges_and_count_the_connectors(case):
+    new, old = PINNED["cli"][case], PINNED["cli_snap_node"][case]
+    assert set(new) == set(old) and new["composition"] == old["composition"]
+    for role, snap in new["snaps"].items():
+        assert snap["snap"] == "edge" and snap["connector_counted"], role
+        # the projection is never farther than the nearest node
+        assert snap["distance"] <= old["snaps"][role]["distance"] + 1e-9, role
+        assert snap["point"] == old["snaps"][role]["point"], role
+
+
 @pytest.mark.parametrize("case", sorted(PINNED["cli"]))
 def test_route_pins_changed_only_as_intended(case):
-    """Old and new pins differ only by the new keys; every 0.1.0 value is kept."""
-    old, new = PINNED["cli_0.1.0"][case], PINNED["cli"][case]
+    """Old and new pins differ only by the new keys; every 0.1.0 value is kept.
+
+    On real networks, with the endpoints snapped to nodes as then (``cli_snap_node``).
+    """
+    old = PINNED["cli_0.1.0"][case]
+    new = PINNED["cli_snap_node"].get(case, PINNED["cli"][case])
     assert new["composition"] == "single"  # the new default (one pattern)
     added = set(new) - set(old)
     assert set(old) <= set(new)

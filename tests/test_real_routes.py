@@ -162,7 +162,10 @@ def test_aguascalientes_case(agu_case, tmp_path):
 def test_mobile_bay_minefield_case(bay_case):
     case = bay_case
     sc = case.scenario
-    assert sc.network.crs.to_epsg() == 32616 and sc.network.n_nodes == 5313
+    # the 5313 water cells, and the scenario's own nodes: each endpoint is projected onto the
+    # nearest edge between cells (a node splitting it) and joined from its given point
+    assert sc.network.crs.to_epsg() == 32616 and sc.network.n_nodes == 5313 + 2 + 2
+    assert int(sc.network.connector.sum()) == 2 and all(s.onto == "edge" for s in case.snaps)
     assert isinstance(sc.window, LineSupport)
     base = traverse(sc, og.ObstacleField.empty(crs=sc.network.crs))
     assert base.reached and 40_000 < base.cost < 80_000

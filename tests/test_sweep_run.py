@@ -410,7 +410,8 @@ def test_a_design_on_a_real_network_reads_it_from_the_cache(tmp_path, capsys):
             str(cache), "--chunk-size", "2", "--progress", "none", "--json"]  # fmt: skip
     assert main(argv) == 0
     err = capsys.readouterr().err  # where the endpoints landed, as oopgis route says it
-    assert "agu-uniform: source: snapped" in err and "target: snapped" in err
+    assert "agu-uniform: source: node " in err and "agu-uniform: target: node " in err
+    assert err.count("snapped onto edge") == 2  # projected onto their nearest streets
     (entry,) = cache.glob("network-*.npz")  # built once, read back by both workers
     stamp = entry.stat().st_mtime_ns
     serial = tmp_path / "s"

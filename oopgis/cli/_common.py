@@ -23,6 +23,7 @@ __all__ = [
     "add_pattern_options",
     "add_memory_option",
     "add_progress_option",
+    "add_snap_options",
     "apply_memory_option",
     "bounds",
     "composition_from",
@@ -402,6 +403,36 @@ def sensor_from(args: argparse.Namespace) -> Any:
     return SensorModel(
         true_beta=pair("--true-beta", "6,2" if args.true_beta is None else args.true_beta),
         false_beta=pair("--false-beta", "2,6" if args.false_beta is None else args.false_beta),
+    )
+
+
+# -- endpoints -------------------------------------------------------------------------------------
+
+
+def add_snap_options(group: Any) -> None:
+    """Add ``--snap edge|node`` and ``--connector count|ignore`` (real-network endpoints).
+
+    Parameters
+    ----------
+    group : argparse.ArgumentParser or argument group
+        Where to add them.
+    """
+    group.add_argument(
+        "--snap",
+        choices=("edge", "node"),
+        default=None,
+        help="how --from/--to meet the network: projected onto the nearest edge, which is "
+        "split there (edge, the default on real networks, as QGIS's native shortest path and "
+        "QNEAT3), or moved to the nearest node (node: the walk starts there)",
+    )
+    group.add_argument(
+        "--connector",
+        choices=("count", "ignore"),
+        default=None,
+        help="--snap edge: walk the straight connector from each point to its projection, "
+        "in the route's length and cost (count, default), or start at the projection and "
+        "only report the connector (ignore, as QGIS native's cost); obstacles never act on "
+        "connectors",
     )
 
 

@@ -16,6 +16,7 @@ from ._common import (
     add_memory_option,
     add_pattern_options,
     add_progress_option,
+    add_snap_options,
     bounds,
     composition_from,
     floats,
@@ -45,6 +46,8 @@ _REAL_ONLY = (
     ("from_", "--from", "on the lattice use --source X,Y"),
     ("to", "--to", "on the lattice use --target X,Y"),
     ("max_snap", "--max-snap", "lattice endpoints must be lattice points (--source/--target)"),
+    ("snap", "--snap", "lattice endpoints must be lattice points (--source/--target)"),
+    ("connector", "--connector", "lattice endpoints must be lattice points (--source/--target)"),
     ("window_factor", "--window-factor", "on the lattice use --window XMIN,YMIN,XMAX,YMAX"),
     ("path_buffer", "--path-buffer", "on the lattice use --window XMIN,YMIN,XMAX,YMAX"),
     ("keep_clear", "--keep-clear", "the lattice window already leaves its endpoints outside"),
@@ -288,9 +291,11 @@ def _add_endpoint_and_window_options(rn: argparse._ArgumentGroup) -> None:
         "--max-snap",
         type=float,
         metavar="M",
-        help="largest distance from --from/--to to their nodes, in metres (default: 250 on "
-        "street networks, two cells' diagonal on rasters; inf accepts any distance)",
+        help="largest distance from --from/--to to the network (to the projection with "
+        "--snap edge, to the node with --snap node), in metres (default: 250 on street "
+        "networks, two cells' diagonal on rasters; inf accepts any distance)",
     )
+    add_snap_options(rn)
     rn.add_argument(
         "--window-file",
         type=Path,
@@ -688,7 +693,8 @@ def _case_study(args: argparse.Namespace) -> tuple[Any, Any, list[Any]]:
     if others:
         msg = f"--scenario brings its own network; drop --{others[0].replace('_', '-')}"
         raise InvalidParameterError(msg)
-    case = load_scenario(args.scenario, network_cache=_file_cache(args))
+    case = load_scenario(args.scenario, network_cache=_file_cache(args), snap=args.snap,
+                         connector=args.connector)  # fmt: skip
     scenario = case.scenario
     if args.radius is not None or args.cost is not None:
         scenario = dataclasses.replace(
@@ -753,8 +759,10 @@ def _network_scenario(args: argparse.Namespace, sensor: Any) -> tuple[Any, None,
         keep_clear=args.keep_clear,
         sensor=sensor,
         penalty_factor=args.penalty_factor,
+        snap=args.snap,
+        connector=args.connector,
     )
-    return scenario, None, [src, dst]
+    return scenario, None, list(scenario.snaps or (src, dst))
 
 
 def _network_options(args: argparse.Namespace) -> dict[str, Any]:
@@ -836,28 +844,32 @@ def _point_option(text: str | None) -> tuple[float, float] | None:
 
 def _endpoints(network: Any, args: argparse.Namespace) -> tuple[Any, Any]:
     """Snap ``--from`` and ``--to`` within ``--max-snap`` (default: the corner nodes)."""
-    from ..sources.endpoints import default_endpoints
+    from ..sources.endpoints import default_endpoints, default_snap
 
     if args.max_snap is not None and not args.max_snap >= 0:
         msg = f"--max-snap must be >= 0 metres (inf accepts any distance), got {args.max_snap}"
         raise InvalidParameterError(msg)
     corners = default_endpoints(network)
-    src = _snap(network, "--from", args.from_, corners[0], args.max_snap)
-    dst = _snap(network, "--to", args.to, corners[1], args.max_snap)
+    onto = args.snap or default_snap(network)
+    src = _snap(network, "--from", args.from_, corners[0], args.max_snap, onto)
+    dst = _snap(network, "--to", args.to, corners[1], args.max_snap, onto)
     return src, dst
 
 
-def _snap(network: Any, name: str, text: str | None, default: Any, max_snap: float | None) -> Any:
-    """Snap an endpoint option, or return its default (a node of the largest component)."""
+def _snap(network: Any, name: str, text: str | None, default: Any, max_snap: float | None,
+          onto: str) -> Any:  # fmt: skip
+    """Snap an endpoint option ``onto`` an edge or node, or return its default (a node).
+
+    Given points snap onto the largest (strongly) connected component only.
+    """
     from ..sources.endpoints import snap_point
 
     if text is None:
         return default
     given = floats(name, text, 2)
     assert given is not None  # text is not None
-    return snap_point(
-        network, (given[0], given[1]), name=name, max_distance=max_snap, largest_only=True
-    )
+    return snap_point(network, (given[0], given[1]), name=name, max_distance=max_snap,
+                      largest_only=True, onto=onto)  # fmt: skip
 
 
 # -- realizations and outputs ----------------------------------------------------------------------
@@ -958,6 +970,7 @@ def _write_outputs(
             window=scenario.window,
             run=run_info,
             tables={"reps": table} if args.reps is not None else None,
+            snaps=snaps or None,
         )
     if args.png is not None:
         _write_figure(args, scenario, table, first, snaps, events)

@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 
 from ..network import Network
 from ..obstacles import SensorModel
+from ..sources.endpoints import Snap
 from ..window import Window
 
 __all__ = ["Scenario"]
@@ -36,6 +37,12 @@ class Scenario:
         The ½ of eq. (2.1).
     name : str
         Scenario name carried into outputs.
+    snaps : tuple of Snap, optional
+        Real networks (:func:`~oopgis.scenarios.real_scenario`): how the source and the
+        target snapped onto the network (:class:`~oopgis.sources.endpoints.Snap`; an edge
+        snap's ``node`` is ``source`` or ``target`` on :attr:`network`, the copy split at the
+        projections; an endpoint given as a node index is that node, 0 m away); ``None`` on
+        the paper's lattice.
     """
 
     network: Network
@@ -47,3 +54,4 @@ class Scenario:
     sensor: SensorModel = field(default_factory=SensorModel)
     penalty_factor: float = 0.5
     name: str = "paper-lattice"
+    snaps: tuple[Snap, Snap] | None = None

@@ -12,7 +12,7 @@ from ..datasets import resolve_data_path, scenario_file
 from ..errors import InputFileError, InvalidParameterError
 from ..network import Network
 from ..obstacles import Composition, SensorModel, build_composition
-from ..sources.endpoints import Snap, snap_point
+from ..sources.endpoints import Snap, default_snap, snap_point
 from ..window import Window, reproject
 from .base import Scenario
 from .real import load_network, real_scenario
@@ -105,6 +105,8 @@ def load_scenario(
     data_dir: str | Path | None = None,
     network_cache: str | Path | None = None,
     allow_outside: bool = False,
+    snap: str | None = None,
+    connector: str | None = None,
 ) -> CaseStudy:
     """Load a case-study scenario by name (``oopgis.datasets.scenarios()``) or file (TOML).
 
@@ -113,7 +115,9 @@ def load_scenario(
     Tables: ``[network]`` (keywords of :func:`load_network`; file paths relative to the
     scenario file, or to ``data_dir`` when given, and inside that folder or the installed
     data; cache folders are the caller's to choose, never the file's), ``[route]``
-    (``from``/``to`` points or nodes, ``crs``, ``max_snap``), ``[window]`` (``file`` |
+    (``from``/``to`` points or nodes, ``crs``, ``max_snap``, ``snap`` = ``"edge"`` |
+    ``"node"``, ``connector`` = ``"count"`` | ``"ignore"``: see
+    :func:`~oopgis.scenarios.real_scenario`), ``[window]`` (``file`` |
     ``bbox`` + ``crs`` | ``path_buffer`` | ``factor``, and ``on_network``, ``keep_clear``),
     ``[obstacles]`` (``radius``, ``cost``, ``penalty_factor``,
     ``sensor = [a_T, b_T, a_F, b_F]``), ``[placements.NAME]`` (``pattern`` and its
@@ -132,6 +136,9 @@ def load_scenario(
         Accept data paths outside that folder and the installed data (absolute paths, ``..``,
         symbolic links leading out). Default: refuse them, so a scenario file from elsewhere
         reads only the files beside it.
+    snap, connector : str, optional
+        Override the file's ``[route] snap`` and ``connector`` (defaults: ``"edge"`` and
+        ``"count"`` on real networks, :func:`~oopgis.scenarios.real_scenario`'s).
 
     Returns
     -------
@@ -162,7 +169,9 @@ def load_scenario(
         return resolve_data_path(value, base, what=what, allow_outside=allow_outside)
 
     network = _network(net_spec, resolve, path)
-    snaps = _snaps(network, route, path)
+    snap = route.get("snap") if snap is None else snap
+    connector = route.get("connector") if connector is None else connector
+    snaps = _snaps(network, route, path, snap)
     win_spec = dict(spec.get("window", {}))
     window = None
     if "bbox" in win_spec:
@@ -187,6 +196,8 @@ def load_scenario(
         sensor=sensor,
         penalty_factor=obst.get("penalty_factor", 0.5),
         name=spec.get("name", path.stem),
+        snap=snap,
+        connector=connector,
     )
     placements = _placements(spec, path)
     case = CaseStudy(
@@ -194,7 +205,7 @@ def load_scenario(
         description=str(spec.get("description", "")),
         scenario=scenario,
         placements=placements,
-        snaps=(snaps[0], snaps[1]),
+        snaps=scenario.snaps or (snaps[0], snaps[1]),
         seed=_seed(spec.get("seed", 0), path),
         reference=dict(spec.get("reference", {})),
         path=path,
@@ -244,19 +255,23 @@ def _network(
         raise InputFileError(msg) from None
 
 
-def _snaps(network: Network, route: dict[str, Any], path: Path) -> list[Snap]:
-    """Snap the ``[route]`` table's ``from`` and ``to`` points onto the network."""
+def _snaps(network: Network, route: dict[str, Any], path: Path, snap: str | None) -> list[Snap]:
+    """Snap the ``[route]`` table's ``from`` and ``to`` points onto the network.
+
+    Edge snaps are pending: :func:`~oopgis.scenarios.real_scenario` splits their edges.
+    """
     crs = route.get("crs", "auto")
     max_snap = route.get("max_snap")
+    onto = default_snap(network) if snap is None else snap
     snaps = []
     for key in ("from", "to"):
         if key not in route:
             msg = f"scenario file {str(path)!r}: [route] needs {key!r}"
             raise InputFileError(msg)
+        point = tuple(route[key])
+        name = f"route.{key}"
         snaps.append(
-            snap_point(
-                network, tuple(route[key]), crs=crs, max_distance=max_snap, name=f"route.{key}"
-            )
+            snap_point(network, point, crs=crs, max_distance=max_snap, name=name, onto=onto)
         )
     return snaps
 
@@ -315,7 +330,8 @@ def _check_types(spec: dict[str, Any], path: Path) -> None:
 #: :func:`load_network`'s, placements :func:`build_composition`'s).
 _VALUE_KINDS = {
     ("route", "from"): "2 numbers", ("route", "to"): "2 numbers", ("route", "crs"): "text",
-    ("route", "max_snap"): "a number", ("window", "bbox"): "4 numbers",
+    ("route", "max_snap"): "a number", ("route", "snap"): "text",
+    ("route", "connector"): "text", ("window", "bbox"): "4 numbers",
     ("window", "crs"): "text", ("window", "file"): "text", ("window", "factor"): "a number",
     ("window", "path_buffer"): "a number", ("window", "keep_clear"): "a number",
     ("window", "on_network"): "true or false", ("obstacles", "radius"): "a number",

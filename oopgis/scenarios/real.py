@@ -12,7 +12,15 @@ from .. import _validate
 from ..errors import InvalidParameterError, WindowError
 from ..network import Network
 from ..obstacles import SensorModel
-from ..sources.endpoints import Snap, check_connected, default_endpoints, snap_point
+from ..sources.endpoints import (
+    SNAP_MODES,
+    Snap,
+    check_connected,
+    default_endpoints,
+    default_snap,
+    snap_point,
+    split_at_snaps,
+)
 from ..window import Window
 from . import windows
 from .base import Scenario
@@ -275,18 +283,29 @@ def real_scenario(
     max_snap: float | None = None,
     point_crs: Any = "auto",
     name: str | None = None,
+    snap: str | None = None,
+    connector: str | None = None,
 ) -> Scenario:
     """Build a :class:`~oopgis.scenarios.Scenario` on a real network.
+
+    Points are projected onto the nearest edge by default (``snap="edge"``, as QGIS's native
+    shortest path and QNEAT3 do): the scenario's network is then a copy of ``network`` with
+    the snapped edges split at the projections and, with ``connector="count"``, a connector
+    from each given point to its projection
+    (:func:`~oopgis.sources.endpoints.split_at_snaps`), walked like any edge so that the
+    route's length and cost include it. Obstacles act on network edges only, never on a
+    connector. The window is built on ``network`` itself (``path_buffer``: around the path
+    between the endpoints, connectors included).
 
     Parameters
     ----------
     network : Network
         The network (metric CRS).
     source, target : int, Snap, tuple or str, optional
-        Node indices, or points snapped with :func:`~oopgis.sources.endpoints.snap_point`
-        (``(lon, lat)`` or ``(x, y)`` in the network CRS, see ``point_crs``) within
-        ``max_snap``. Default: the nodes of the largest component nearest the north-west and
-        the south-east corners of the network's extent
+        Node indices, snaps (:func:`~oopgis.sources.endpoints.snap_point`), or points snapped
+        as ``snap`` says (``(lon, lat)`` or ``(x, y)`` in the network CRS, see ``point_crs``)
+        within ``max_snap``. Default: the nodes of the largest component nearest the
+        north-west and the south-east corners of the network's extent
         (:func:`~oopgis.sources.endpoints.default_endpoints`, 0 m away by construction).
     radius, cost : float
         Disk radius and disambiguation cost, in metres (both are lengths on real data).
@@ -303,17 +322,30 @@ def real_scenario(
     keep_clear : float, optional
         Remove the disks of this radius (metres) around both endpoints from the window, so no
         obstacle sits on top of the source or the target (the paper's lattice window leaves
-        its endpoints outside too). ``keep_clear >= radius`` keeps every disk off them.
+        its endpoints outside too). ``keep_clear >= radius`` keeps every disk off them. The
+        disks are centred where the endpoints meet the network: their projections (edge
+        snaps) or nodes.
     sensor, penalty_factor
         As in :class:`~oopgis.scenarios.Scenario`.
     max_snap : float, optional
-        Largest accepted endpoint snap distance (metres); default
+        Largest accepted distance from a point to the network (metres): to its projection
+        (the connector's length) or to its node; default
         :func:`~oopgis.sources.endpoints.default_max_snap` (250 m on street networks, two
         cells' diagonal on rasters); ``math.inf`` accepts any distance.
     point_crs : pyproj.CRS-like or "auto"
         CRS of point endpoints (see :func:`~oopgis.sources.endpoints.snap_point`).
     name : str, optional
         Scenario name (default the network's).
+    snap : {"edge", "node"}, optional
+        How points snap: onto the nearest edge, or to the nearest node (the walk then starts
+        at the node, and the distance is only reported). Default
+        :func:`~oopgis.sources.endpoints.default_snap`: ``"edge"``, except on the paper's
+        lattice (``"node"``).
+    connector : {"count", "ignore"}, optional
+        Edge snaps: walk the connector from each given point to the network, so that L and C
+        include it (``"count"``, the default: the walk starts at the point, as QNEAT3 counts
+        its entry cost), or start at the projection and only report it (``"ignore"``: QGIS
+        native's cost). Refused with ``snap="node"``.
 
     Returns
     -------
@@ -326,33 +358,48 @@ def real_scenario(
     oopgis.errors.WindowError
         A window not meeting the network.
     """
+    onto = default_snap(network) if snap is None else snap
+    if onto not in SNAP_MODES:
+        msg = f"snap (--snap) must be one of {', '.join(SNAP_MODES)}, got {snap!r}"
+        raise InvalidParameterError(msg)
+    if onto == "node" and connector is not None:
+        msg = (
+            f"connector (--connector) {connector!r} is an option of edge snaps (--snap edge); "
+            "a node snap starts the walk at its node"
+        )
+        raise InvalidParameterError(msg)
     if source is None or target is None:
         defaults = default_endpoints(network)
         source = defaults[0] if source is None else source
         target = defaults[1] if target is None else target
-    s = _node(network, source, "source", point_crs, max_snap)
-    t = _node(network, target, "target", point_crs, max_snap)
+    base = network
+    ends = [_endpoint(base, v, role, point_crs, max_snap, onto)
+            for v, role in ((source, "source"), (target, "target"))]  # fmt: skip
+    network, resolved = split_at_snaps(base, ends, connector=connector or "count")
+    s, t = (v.node if isinstance(v, Snap) else int(v) for v in resolved)
     check_connected(network, s, t)
     if window is not None:
-        win = check_window(network, window)
+        win = check_window(base, window)
     elif window_file is not None:
-        win = window_from_file(network, window_file, make_valid=make_valid)
+        win = window_from_file(base, window_file, make_valid=make_valid)
     elif path_buffer is not None:
         win = window_around_path(network, s, t, path_buffer)
     else:
-        win = window_homothetic(network, 1.0 if factor is None else factor)
+        win = window_homothetic(base, 1.0 if factor is None else factor)
     if keep_clear is not None:
         keep_clear = _validate.real("keep_clear", keep_clear, minimum=0.0)
         import shapely
 
-        ends = shapely.points(network.xy[[s, t]])
-        geom = win.geometry.difference(shapely.union_all(shapely.buffer(ends, keep_clear)))
+        # where the endpoints meet the network (their nodes, or their projections)
+        entry = [v.node_xy if isinstance(v, Snap) else tuple(network.xy[v]) for v in resolved]
+        points = shapely.points(np.asarray(entry, dtype=np.float64))
+        geom = win.geometry.difference(shapely.union_all(shapely.buffer(points, keep_clear)))
         if geom.is_empty or geom.area <= 0:
             msg = f"keep_clear = {keep_clear:g} leaves nothing of the window"
             raise WindowError(msg)
-        win = check_window(network, Window(geom, crs=win.crs))
+        win = check_window(base, Window(geom, crs=win.crs))
     if on_network:
-        win = windows.on_network(network, win)
+        win = windows.on_network(base, win)
     radius = _validate.real("radius", radius, positive=True)
     cost = _validate.real("cost", cost, minimum=0.0)
     penalty_factor = _validate.real("penalty_factor", penalty_factor, minimum=0.0)
@@ -366,15 +413,30 @@ def real_scenario(
         sensor=sensor or SensorModel(),
         penalty_factor=float(penalty_factor),
         name=name or network.name,
+        snaps=_snaps_of(network, resolved),
     )
 
 
-def _node(network: Network, v: Any, name: str, crs: Any, max_snap: float | None) -> int:
+def _endpoint(
+    network: Network, v: Any, name: str, crs: Any, max_snap: float | None, onto: str
+) -> Snap | int:
+    """Return an endpoint as a node index, or a snap on ``network`` (pending for edge snaps)."""
     if isinstance(v, Snap):
-        return v.node
+        return v
     if isinstance(v, (int, np.integer)) and not isinstance(v, bool):
         if not 0 <= int(v) < network.n_nodes:
             msg = f"{name} = {v} is not a node of {network.name!r} (0..{network.n_nodes - 1})"
             raise InvalidParameterError(msg)
         return int(v)
-    return snap_point(network, v, crs=crs, max_distance=max_snap, name=name).node
+    return snap_point(network, v, crs=crs, max_distance=max_snap, name=name, onto=onto)
+
+
+def _snaps_of(network: Network, ends: tuple[Any, ...]) -> tuple[Snap, Snap]:
+    """Return the two endpoints as snaps (a node index: its node, 0 m away)."""
+    out = []
+    for v in ends:
+        if not isinstance(v, Snap):
+            x, y = (float(c) for c in network.xy[int(v)])
+            v = Snap(node=int(v), distance=0.0, point=(x, y), node_xy=(x, y))
+        out.append(v)
+    return out[0], out[1]

@@ -6,7 +6,14 @@ Scenarios built on these networks live in :mod:`oopgis.scenarios`.
 
 from __future__ import annotations
 
-from .endpoints import Snap, check_connected, components, parse_point, snap_point
+from .endpoints import (
+    Snap,
+    check_connected,
+    components,
+    parse_point,
+    snap_point,
+    split_at_snaps,
+)
 from .lattice import lattice
 from .lines import network_from_lines
 from .osm import (
@@ -38,4 +45,5 @@ __all__ = [
     "network_from_raster",
     "parse_point",
     "snap_point",
+    "split_at_snaps",
 ]

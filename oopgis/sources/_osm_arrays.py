@@ -899,6 +899,7 @@ class _Built:
     seqs: np.ndarray
     arcs: np.ndarray
     oneway: np.ndarray
+    against: np.ndarray  # the source arc (its attributes) runs ends[1] -> ends[0]
 
 
 def _edges(sh: _Shapes, coords: _Coords, nodes: np.ndarray, ids: np.ndarray, directed: bool):
@@ -922,15 +923,17 @@ def _edges(sh: _Shapes, coords: _Coords, nodes: np.ndarray, ids: np.ndarray, dir
     rev_l = [flip]
     arc_l = [sh.arc[first]]
     one_l = [one]
+    against_l = [sh.rev[first] ^ flip]
     new_xy: list[tuple[float, float]] = []
     for i in rest.tolist():  # parallel edges: split at their midpoints (new ids -1, -2, ...)
         p = int(sh.pair[i])
         ua, ub = int(pos[sh.a[p]]), int(pos[sh.b[p]])
         c = coords.get(int(seqs[i]))
         o = False
+        turned = False
         if directed:
             if not sh.fwd[i]:
-                ua, ub, c = ub, ua, c[::-1]
+                ua, ub, c, turned = ub, ua, c[::-1], True
             o = not (sh.fwd[i] and sh.back[i])
         mid, c1, c2 = _split(c)
         k = len(nodes) + len(new_xy)
@@ -940,10 +943,12 @@ def _edges(sh: _Shapes, coords: _Coords, nodes: np.ndarray, ids: np.ndarray, dir
         rev_l.append(np.zeros(2, dtype=bool))
         arc_l.append(np.array([sh.arc[i], sh.arc[i]]))
         one_l.append(np.array([o, o]))
+        against_l.append(np.full(2, bool(sh.rev[i]) != turned))
     xy = np.concatenate([coords.xy[nodes], np.array(new_xy, dtype=np.float64).reshape(-1, 2)])
     node_ids = np.concatenate([ids[nodes], -1 - np.arange(len(new_xy), dtype=np.int64)])
     return _Built(xy, node_ids, np.concatenate(ends), np.concatenate(seq_l),
-                  np.concatenate(arc_l), np.concatenate(one_l)), np.concatenate(rev_l)  # fmt: skip
+                  np.concatenate(arc_l), np.concatenate(one_l),
+                  np.concatenate(against_l)), np.concatenate(rev_l)  # fmt: skip
 
 
 def _network(built: _Built, rev: np.ndarray, coords: _Coords, directed: bool, rows_of, **kw):
@@ -960,7 +965,7 @@ def _network(built: _Built, rev: np.ndarray, coords: _Coords, directed: bool, ro
         pts[last - n_pts + 1] = built.xy[pair[o, 0]]
         pts[last] = built.xy[pair[o, 1]]
         geoms = shapely.linestrings(pts, indices=np.repeat(np.arange(len(o)), n_pts))
-        data = rows_of(built.arcs[o])
+        data = _stored_direction(rows_of(built.arcs[o]), built.against[o])
         for d, one in zip(data, built.oneway[o].tolist(), strict=True):
             d["oneway"] = bool(one)
         return Network.from_arrays(
@@ -975,13 +980,25 @@ def _network(built: _Built, rev: np.ndarray, coords: _Coords, directed: bool, ro
     forward = np.hypot(*(c0 - built.xy[lo[o]]).T) + np.hypot(*(c1 - built.xy[hi[o]]).T)
     backward = np.hypot(*(c0 - built.xy[hi[o]]).T) + np.hypot(*(c1 - built.xy[lo[o]]).T)
     geoms = coords.lines(built.seqs[o], rev[o] ^ (backward < forward))
-    data = rows_of(built.arcs[o])
+    data = _stored_direction(rows_of(built.arcs[o]), built.against[o] ^ (pair[o, 0] > pair[o, 1]))
     return Network.from_arrays(
         built.xy, np.column_stack([lo[o], hi[o]]), length=length, geometry=geoms,
         node_ids=built.node_ids,
         edge_data=pd.DataFrame(data, index=pd.RangeIndex(len(data))) if any(data) else None,
         **kw,
     )  # fmt: skip
+
+
+def _stored_direction(rows: list[dict[str, Any]], against: np.ndarray) -> list[dict[str, Any]]:
+    """Give each edge the attributes of its arc as stored (``oopgis.network._along``).
+
+    osmnx's ``reversed`` is negated where the source arc runs the other way.
+    """
+    for d, turn in zip(rows, against.tolist(), strict=True):
+        if turn and "reversed" in d:
+            v = d["reversed"]
+            d["reversed"] = list({not bool(x) for x in v}) if isinstance(v, list) else not v
+    return rows
 
 
 def read_osm_arrays(
@@ -1061,7 +1078,7 @@ def read_osm_arrays(
         return rows
 
     net = _network(built, rev, coords, directed, rows_of, crs=crs, name=name or path.name,
-                   attribution=attribution)  # fmt: skip
+                   attribution=attribution, simplified=simplify)  # fmt: skip
     return net if speeds is None else _travel_times(net)
 
 

@@ -369,6 +369,7 @@ def write_network(network: Network, path: str | os.PathLike, *, note: str = "") 
         "grid": list(network.grid) if network.grid is not None else None,
         "weight": network.weight,
         "unit": network.unit,
+        "simplified": network.simplified,
         "note": note,
         "edge_data": edge_head,
         "members": sorted(arrays),
@@ -512,6 +513,7 @@ def _network_of(arrays: Mapping[str, np.ndarray], meta: Mapping[str, Any]) -> Ne
         oneway=arrays.get("oneway"),
         weight=_typed(meta, "weight", str),
         unit=_typed(meta, "unit", str),
+        simplified=meta.get("simplified") is True,
     )
 
 

@@ -1,26 +1,46 @@
-"""Endpoints on real networks: parsing points, snapping them to nodes, checking connectivity.
+"""Endpoints on real networks: parsing points, snapping them onto the network, connectivity.
 
-Every snap is bounded by ``max_distance`` (the CLI's ``--max-snap``), for given and default
-endpoints alike. Its default, :func:`default_max_snap`, is :data:`STREET_MAX_SNAP` (250 m) on
-street networks (OpenStreetMap, line layers) and two cells' diagonal, ``2·√2·spacing``, on grids
-(rasters, lattices); ``math.inf`` (``--max-snap inf``) disables the check. Default endpoints
-(:func:`default_endpoints`) are nodes of the network, so they snap at 0 m by construction.
+A point snaps onto the network in one of two ways (:data:`SNAP_MODES`):
+
+- ``"edge"`` (the default of :func:`~oopgis.scenarios.real_scenario`, scenario files and the
+  CLI on real networks), as QGIS's native shortest path and QNEAT3 do: the point is projected
+  onto the nearest edge (its real geometry), and :func:`split_at_snaps` splits that edge
+  there on a copy of the network — a new node, the edge replaced by its two parts with
+  their weights pro rata along the geometry, source attributes, one-way direction and
+  geometry pieces kept — and joins the point to the projection by a *connector*, a straight
+  edge walked like any other (counted in the route's length and cost; ``connector="ignore"``
+  starts the walk at the projection instead, as QGIS native does, and only reports it).
+  Connectors are off the network: no obstacle acts on them.
+- ``"node"``: the nearest node; the walk starts there and the distance is only reported.
+
+Every snap is bounded by ``max_distance`` (the CLI's ``--max-snap``) on the distance from the
+point to where it meets the network (the connector's length, or the distance to the node), for
+given and default endpoints alike. Its default, :func:`default_max_snap`, is
+:data:`STREET_MAX_SNAP` (250 m) on street networks (OpenStreetMap, line layers) and two cells'
+diagonal, ``2·√2·spacing``, on grids (rasters, lattices); ``math.inf`` (``--max-snap inf``)
+disables the check. Default endpoints (:func:`default_endpoints`) are nodes of the network, so
+they snap at 0 m by construction.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+import pandas as pd
 import pyproj
+import shapely
 
 from .._crs import LONLAT, as_crs, crs_label
 from ..errors import InvalidParameterError, NetworkError
 from ..network import Network
 
 __all__ = [
+    "CONNECTOR_MODES",
+    "SNAP_MODES",
     "STREET_MAX_SNAP",
     "Snap",
     "check_connected",
@@ -28,30 +48,58 @@ __all__ = [
     "reaches",
     "default_endpoints",
     "default_max_snap",
+    "default_snap",
     "parse_point",
     "snap_point",
+    "split_at_snaps",
 ]
 
 #: Default largest snap distance (metres) on street networks (OpenStreetMap, line layers).
 STREET_MAX_SNAP = 250.0
 
+#: How a point snaps onto a network: projected onto the nearest edge, or to the nearest node.
+SNAP_MODES = ("edge", "node")
+
+#: What an edge snap does with its connector: walk it (in L and C), or start at the projection.
+CONNECTOR_MODES = ("count", "ignore")
+
+#: Projections closer than this (metres) to an edge's end snap to that end node, and points
+#: closer than this to the network get no connector: no part or connector shorter is made.
+_SPLIT_TOLERANCE = 1e-6
+
 
 @dataclass(frozen=True)
 class Snap:
-    """A point snapped to its nearest network node.
+    """A point snapped onto a network: to its nearest node, or onto its nearest edge.
 
     Attributes
     ----------
     node : int
-        Node index.
+        The endpoint's node: where the walk starts (source) or ends (target). A node snap's
+        nearest node. An edge snap's node exists only on the network :func:`split_at_snaps`
+        makes (``-1`` before): the node at the given point when the connector is counted, else
+        the projection's node.
     distance : float
-        Distance from the point to the node, in the network's units (metres).
+        Distance from the point to where it meets the network (``node_xy``), in the
+        network's units (metres): the connector's length of an edge snap.
     point : tuple of float
         The point in the network's CRS.
     node_xy : tuple of float
-        The node's coordinates.
+        Where the point meets the network: the node (node snaps), the projection onto the
+        edge (edge snaps).
     default : bool
         A default endpoint (:func:`default_endpoints`), not a point that was given.
+    onto : {"node", "edge"}
+        How the point snapped (:data:`SNAP_MODES`).
+    edge : int
+        Edge snaps: the edge of the network it was projected onto (its index on the network
+        given to :func:`snap_point`); ``-1`` for node snaps.
+    along : float
+        Edge snaps: distance along that edge's geometry, from ``edges[edge, 0]``, to the
+        projection (metres).
+    counted : bool
+        Edge snaps after :func:`split_at_snaps`: the connector is walked, so the route's
+        length and cost include it.
     """
 
     node: int
@@ -59,9 +107,21 @@ class Snap:
     point: tuple[float, float]
     node_xy: tuple[float, float]
     default: bool = False
+    onto: str = "node"
+    edge: int = -1
+    along: float = 0.0
+    counted: bool = False
+
+    @property
+    def pending(self) -> bool:
+        """An edge snap whose edge is not split yet (:func:`split_at_snaps` resolves it)."""
+        return self.onto == "edge" and self.node < 0
 
     def describe(self, role: str) -> str:
         """Return one line for people, e.g. ``"source: default, node 12 at (x, y), 0.0 m away"``.
+
+        An edge snap: ``"source: node 1520, snapped onto edge 811 at (x, y), 12.4 m away,
+        connector counted"`` (the node where the walk starts; ``x, y`` the projection).
 
         Parameters
         ----------
@@ -73,18 +133,30 @@ class Snap:
         str
         """
         x, y = self.node_xy
-        how = "default" if self.default else "snapped"
-        return f"{role}: {how}, node {self.node} at ({x:.1f}, {y:.1f}), {self.distance:.1f} m away"
+        where = f"at ({x:.1f}, {y:.1f}), {self.distance:.1f} m away"
+        if self.onto != "edge":
+            how = "default" if self.default else "snapped"
+            return f"{role}: {how}, node {self.node} {where}"
+        node = "" if self.node < 0 else f"node {self.node}, "
+        counted = "connector counted" if self.counted else "connector not counted"
+        return f"{role}: {node}snapped onto edge {self.edge} {where}, {counted}"
 
     def to_dict(self) -> dict[str, Any]:
-        """Return the snap as JSON-ready values: node, distance, point, node_xy, default."""
-        return {
+        """Return the snap as JSON-ready values: node, distance, point, node_xy, default.
+
+        Edge snaps add ``snap`` (``"edge"``), ``edge``, ``along`` and ``connector_counted``.
+        """
+        out: dict[str, Any] = {
             "node": int(self.node),
             "distance": float(self.distance),
             "point": [float(v) for v in self.point],
             "node_xy": [float(v) for v in self.node_xy],
             "default": bool(self.default),
         }
+        if self.onto == "edge":
+            out.update(snap="edge", edge=int(self.edge), along=float(self.along),
+                       connector_counted=bool(self.counted))  # fmt: skip
+        return out
 
 
 def default_max_snap(network: Network) -> float:
@@ -156,6 +228,15 @@ def parse_point(text: str, *, name: str = "point") -> tuple[float, float]:
     return a, b
 
 
+def default_snap(network: Network) -> str:
+    """Return how endpoints snap onto ``network`` by default: ``"edge"``, or ``"node"``.
+
+    ``"node"`` on the paper's lattice (``network.grid`` set: its endpoints are lattice
+    points), ``"edge"`` on every real network (OpenStreetMap, line layers, rasters).
+    """
+    return "node" if network.grid is not None else "edge"
+
+
 def snap_point(
     network: Network,
     point: tuple[float, float] | str,
@@ -164,8 +245,17 @@ def snap_point(
     max_distance: float | None = None,
     largest_only: bool = False,
     name: str = "point",
+    onto: str = "node",
 ) -> Snap:
-    """Snap a point to the nearest node of ``network``.
+    """Snap a point to the nearest node of ``network``, or onto its nearest edge.
+
+    ``onto="edge"`` projects the point onto the nearest edge's geometry (ties: the lowest edge
+    index; an edge it may use: with ``largest_only``, one whose two ends lie in the largest
+    connected component, strongly connected on a directed network, so that a one-way street
+    leading out of it is never chosen); the result is *pending* (``node = -1``) until
+    :func:`split_at_snaps` splits the edge, which :func:`~oopgis.scenarios.real_scenario`
+    does. The nearest edge comes from the network's STRtree
+    (:meth:`~oopgis.network.Network.edge_tree`, built once per network).
 
     Parameters
     ----------
@@ -178,13 +268,20 @@ def snap_point(
         else longitude/latitude when ``|a| <= 180`` and ``|b| <= 90``, the network's CRS
         otherwise (UTM coordinates are never that small: their false easting is 500 km).
     max_distance : float, optional
-        Largest accepted snap distance (metres); default :func:`default_max_snap` (250 m on
-        street networks, two cells' diagonal on rasters); ``math.inf`` accepts any distance.
+        Largest accepted distance from the point to the network (metres): to the nearest node,
+        or to the projection onto the nearest edge (the connector's length); default
+        :func:`default_max_snap` (250 m on street networks, two cells' diagonal on rasters);
+        ``math.inf`` accepts any distance.
     largest_only : bool
-        Snap only to nodes of the largest connected component (e.g. a network loaded with
-        every component kept, whose isolated fragments would otherwise attract the point).
+        Snap only to nodes (edges) of the largest connected component (e.g. a network loaded
+        with every component kept, whose isolated fragments would otherwise attract the
+        point); the largest strongly connected one on a directed network.
     name : str
         How the point is named in messages (``"source"``, ``"--from"``...).
+    onto : {"node", "edge"}
+        Snap to the nearest node (default here, so that the result is a node of
+        ``network``), or onto the nearest edge (:data:`SNAP_MODES`; the default of scenarios
+        on real networks, :func:`default_snap`).
 
     Returns
     -------
@@ -193,9 +290,12 @@ def snap_point(
     Raises
     ------
     oopgis.errors.NetworkError
-        When the point lies farther than ``max_distance`` from every node (the one-line
+        When the point lies farther than ``max_distance`` from every node (edge) (the one-line
         message names the point, the distance, the limit and ``--max-snap``).
     """
+    if onto not in SNAP_MODES:
+        msg = f"snap (--snap) must be one of {', '.join(SNAP_MODES)}, got {onto!r}"
+        raise InvalidParameterError(msg)
     if isinstance(point, str):
         point = parse_point(point, name=name)
     try:
@@ -210,6 +310,13 @@ def snap_point(
         x, y = pyproj.Transformer.from_crs(src, network.crs, always_xy=True).transform(a, b)
     shown = f"{name} ({a:g}, {b:g})" + (" [lon, lat]" if src is not None and src.is_geographic
                                         else "")  # fmt: skip
+    if not (np.isfinite(x) and np.isfinite(y)):
+        msg = f"{shown} must have finite coordinates in the network's CRS, got ({x}, {y})"
+        raise NetworkError(msg)
+    if onto == "edge" and network.n_edges:
+        snap = _edge_snap(network, float(x), float(y), largest_only=largest_only)
+        _check_limit(network, snap.distance, limit, why, shown, x, y, "edge")
+        return snap
     if largest_only:
         labels = components(network)
         cand = np.flatnonzero(labels == np.argmax(np.bincount(labels)))
@@ -218,23 +325,354 @@ def snap_point(
         node, dist = int(cand[k]), float(d[k])
     else:
         node, dist = network.nearest_node(x, y)
-    if dist > limit:
-        xmin, ymin, xmax, ymax = network.bounds()
-        where = ""
-        if not (xmin <= x <= xmax and ymin <= y <= ymax):
-            where = (
-                f" (it lies outside the extent, x {xmin:.1f}..{xmax:.1f}, "
-                f"y {ymin:.1f}..{ymax:.1f} in {crs_label(network.crs)})"
-            )
-        msg = (
-            f"{shown} is {dist:.1f} m from the nearest node of network {network.name!r}"
-            f"{where}, farther than max_distance = {limit:.1f} m{why}; move it onto the "
-            "network or raise the limit (--max-snap M, or inf for any distance)"
-        )
-        raise NetworkError(msg)
+    _check_limit(network, dist, limit, why, shown, x, y, "node")
     nx_, ny_ = network.xy[node]
     node_xy = (float(nx_), float(ny_))
     return Snap(node=node, distance=dist, point=(float(x), float(y)), node_xy=node_xy)
+
+
+def _check_limit(
+    network: Network, dist: float, limit: float, why: str, shown: str, x: float, y: float,
+    what: str,
+) -> None:  # fmt: skip
+    """Refuse a snap farther than ``limit``, naming the distance, the limit and the remedy."""
+    if dist <= limit:
+        return
+    xmin, ymin, xmax, ymax = network.bounds()
+    where = ""
+    if not (xmin <= x <= xmax and ymin <= y <= ymax):
+        where = (
+            f" (it lies outside the extent, x {xmin:.1f}..{xmax:.1f}, "
+            f"y {ymin:.1f}..{ymax:.1f} in {crs_label(network.crs)})"
+        )
+    msg = (
+        f"{shown} is {dist:.1f} m from the nearest {what} of network {network.name!r}"
+        f"{where}, farther than max_distance = {limit:.1f} m{why}; move it onto the "
+        "network or raise the limit (--max-snap M, or inf for any distance)"
+    )
+    raise NetworkError(msg)
+
+
+# -- edge snaps -----------------------------------------------------------------------------------
+def _edge_snap(network: Network, x: float, y: float, *, largest_only: bool) -> Snap:
+    """Project ``(x, y)`` onto the nearest (usable) edge: a pending edge snap."""
+    tree, items = _snap_tree(network, largest_only=largest_only)
+    hits = tree.query_nearest(shapely.Point(x, y), all_matches=True)
+    if not len(hits):
+        msg = f"network {network.name!r} has no edge to snap onto"
+        raise NetworkError(msg)
+    edge = int(items[np.asarray(hits, dtype=np.int64)].min())  # ties: the lowest edge index
+    coords = _edge_polyline(network, edge)
+    along, (px, py) = _project(coords, x, y)
+    return Snap(node=-1, distance=float(math.hypot(x - px, y - py)), point=(x, y),
+                node_xy=(px, py), onto="edge", edge=edge, along=along)  # fmt: skip
+
+
+def _snap_tree(network: Network, *, largest_only: bool) -> tuple[shapely.STRtree, np.ndarray]:
+    """Return the STRtree of the edges a point may snap onto, and their edge ids (cached).
+
+    Every edge (the network's own tree), or with ``largest_only`` those whose two ends lie
+    in the largest (strongly, when directed) connected component. Connectors are never
+    snapped onto.
+    """
+    key = "snap_tree_largest" if largest_only else "snap_tree"
+    hit = network._cache.get(key)
+    if hit is not None:
+        return hit
+    keep = np.ones(network.n_edges, dtype=bool)
+    if network.connector is not None:
+        keep &= ~network.connector
+    if largest_only:
+        labels = components(network)
+        big = np.argmax(np.bincount(labels))
+        keep &= (labels[network.edges[:, 0]] == big) & (labels[network.edges[:, 1]] == big)
+    items = np.flatnonzero(keep).astype(np.int64)
+    if len(items) == network.n_edges:
+        tree = network.edge_tree()
+    else:
+        tree = shapely.STRtree(network.edge_geometries()[items])
+    network._cache[key] = (tree, items)
+    return tree, items
+
+
+def _edge_polyline(network: Network, edge: int) -> np.ndarray:
+    """Return edge ``edge``'s ``(m, 2)`` coordinates, from ``edges[edge, 0]`` to its other end."""
+    if network.geometry is None:
+        return network.xy[network.edges[edge]].astype(np.float64)
+    return np.asarray(shapely.get_coordinates(network.geometry[edge]), dtype=np.float64)
+
+
+def _project(coords: np.ndarray, x: float, y: float) -> tuple[float, tuple[float, float]]:
+    """Return the distance along a polyline to the point of it nearest ``(x, y)``, and that point.
+
+    Ties between pieces go to the first one along the line, so the result is deterministic.
+    """
+    a, d = coords[:-1], np.diff(coords, axis=0)
+    ll = (d * d).sum(axis=1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        t = ((x - a[:, 0]) * d[:, 0] + (y - a[:, 1]) * d[:, 1]) / ll
+    t = np.clip(np.where(ll > 0, t, 0.0), 0.0, 1.0)
+    px, py = a[:, 0] + t * d[:, 0], a[:, 1] + t * d[:, 1]
+    i = int(np.argmin(np.hypot(x - px, y - py)))
+    cum = _cumulative(coords)
+    if t[i] == 1.0:  # the piece's far vertex, at exactly its cumulative distance
+        return float(cum[i + 1]), (float(coords[i + 1, 0]), float(coords[i + 1, 1]))
+    return float(cum[i] + t[i] * (cum[i + 1] - cum[i])), (float(px[i]), float(py[i]))
+
+
+def _cumulative(coords: np.ndarray) -> np.ndarray:
+    """Return the distance along a polyline to each of its vertices (0 first)."""
+    seg = np.hypot(*np.diff(coords, axis=0).T)
+    return np.concatenate([[0.0], np.cumsum(seg)])
+
+
+def split_at_snaps(
+    network: Network, snaps: Any, *, connector: str = "count"
+) -> tuple[Network, tuple[Snap, ...]]:
+    """Split the edges that pending edge snaps lie on, on a copy of ``network``; add connectors.
+
+    For each pending snap (:attr:`Snap.pending`, from :func:`snap_point` with
+    ``onto="edge"``) the projection becomes a node: an end node of the edge when it lies
+    within a micrometre of it, else a new node splitting the edge. The edge is replaced by
+    its parts (the first keeps its index, the others are appended): each keeps the edge's
+    source attributes (:attr:`~oopgis.network.Network.edge_data`), one-way direction and its
+    piece of the geometry, and its weight is the edge's pro rata along the geometry (travel
+    times too). Two snaps on one edge split it in three; snaps at the same spot share a node.
+    With ``connector="count"`` each given point off the network becomes a node joined to its
+    projection by a *connector*: a straight two-way edge whose weight is its length at the
+    snapped edge's weight per metre (metres on length networks; on travel-time networks the
+    seconds at that street's speed), flagged in :attr:`~oopgis.network.Network.connector`
+    (no obstacle acts on it, no point snaps onto it) and without source attributes. The
+    endpoint is then that node: the walk, its length and its cost include the connector.
+    With ``connector="ignore"`` the endpoint is the projection and the connector is only
+    reported (:attr:`Snap.distance`), as QGIS's native shortest path reports its cost.
+
+    New nodes follow the existing ones, projections first, in the order of ``snaps``; their
+    source ids (:attr:`~oopgis.network.Network.node_ids`) are negative integers below the
+    smallest existing one (text ``"endpoint-<i>"`` for text ids). The split is a pure function
+    of the network and the snaps: the same inputs give the same network, node for node.
+
+    Parameters
+    ----------
+    network : Network
+        The network the snaps were made on.
+    snaps : sequence of Snap
+        Snaps on ``network``; node snaps and resolved ones pass through unchanged.
+    connector : {"count", "ignore"}
+        Walk the connectors (default), or start and end at the projections
+        (:data:`CONNECTOR_MODES`).
+
+    Returns
+    -------
+    network : Network
+        ``network`` itself when no snap is pending, else the split copy (no
+        :attr:`~oopgis.network.Network.grid`; an ``"octile"`` heuristic becomes
+        ``"euclidean"``, which the connectors keep admissible).
+    snaps : tuple of Snap
+        The snaps, each pending one resolved: ``node`` is its endpoint node on the split
+        network and ``counted`` says whether the connector is walked.
+
+    Raises
+    ------
+    oopgis.errors.InvalidParameterError
+        An unknown ``connector``, or a snap on an edge ``network`` does not have.
+    """
+    if connector not in CONNECTOR_MODES:
+        modes = ", ".join(CONNECTOR_MODES)
+        msg = f"connector (--connector) must be one of {modes}, got {connector!r}"
+        raise InvalidParameterError(msg)
+    snaps = tuple(snaps)
+    pending = [s for s in snaps if isinstance(s, Snap) and s.pending]
+    if not pending:
+        return network, snaps
+    for s in pending:
+        if not 0 <= s.edge < network.n_edges:
+            msg = f"snap on edge {s.edge}, not an edge of network {network.name!r}"
+            raise InvalidParameterError(msg)
+    plan = _SplitPlan(network, count=connector == "count")
+    resolved = {id(s): plan.add(s) for s in pending}
+    out = tuple(resolved.get(id(s), s) for s in snaps)
+    return plan.network(), out
+
+
+class _SplitPlan:
+    """The nodes, parts and connectors that :func:`split_at_snaps` adds, then the network."""
+
+    def __init__(self, network: Network, *, count: bool) -> None:
+        self.base = network
+        self.count = count
+        self.xy: list[tuple[float, float]] = []  # new nodes, in order
+        self.cuts: dict[int, list[tuple[float, int]]] = {}  # edge -> (along, node), in order
+        self.entries: dict[tuple[int, float], int] = {}
+        self.points: dict[tuple[int, float, float], int] = {}  # (entry, x, y) -> point node
+        self.connectors: list[tuple[int, int, float]] = []  # point node, entry node, weight
+
+    def _node(self, x: float, y: float) -> int:
+        self.xy.append((float(x), float(y)))
+        return self.base.n_nodes + len(self.xy) - 1
+
+    def add(self, snap: Snap) -> Snap:
+        """Plan one pending snap; return it resolved."""
+        net, e = self.base, int(snap.edge)
+        cum = _cumulative(_edge_polyline(net, e))
+        total, along = float(cum[-1]), float(snap.along)
+        u, v = (int(n) for n in net.edges[e])
+        if along <= _SPLIT_TOLERANCE:
+            entry, along = u, 0.0
+        elif along >= total - _SPLIT_TOLERANCE:
+            entry, along = v, total
+        else:
+            entry = self.entries.get((e, along), -1)
+            if entry < 0:
+                entry = self._node(*snap.node_xy)
+                self.entries[(e, along)] = entry
+                self.cuts.setdefault(e, []).append((along, entry))
+        exy = self._xy(entry)
+        dist = float(math.hypot(snap.point[0] - exy[0], snap.point[1] - exy[1]))
+        node = entry
+        if self.count and dist > _SPLIT_TOLERANCE:
+            key = (entry, float(snap.point[0]), float(snap.point[1]))
+            node = self.points.get(key, -1)
+            if node < 0:
+                node = self._node(*snap.point)
+                self.points[key] = node
+                self.connectors.append((node, entry, dist * _per_metre(net, e, total)))
+        return dataclasses.replace(snap, node=node, distance=dist, node_xy=exy, along=along,
+                                   counted=self.count)  # fmt: skip
+
+    def _xy(self, node: int) -> tuple[float, float]:
+        if node < self.base.n_nodes:
+            x, y = self.base.xy[node]
+            return float(x), float(y)
+        return self.xy[node - self.base.n_nodes]
+
+    def network(self) -> Network:
+        """Return the split copy of the network."""
+        net = self.base
+        n_edges = net.n_edges
+        xy = np.concatenate([net.xy, np.array(self.xy, dtype=np.float64).reshape(-1, 2)])
+        edges = net.edges.copy()
+        length = net.length.copy()
+        geometry = None if net.geometry is None else net.geometry.copy()
+        extra_pairs: list[tuple[int, int]] = []
+        extra_length: list[float] = []
+        extra_geom: list[Any] = []
+        source: list[int] = []  # the edge each appended part comes from
+        for e in sorted(self.cuts):
+            pairs, weights, pieces = self._parts(e, xy)
+            edges[e], length[e] = pairs[0], weights[0]
+            if geometry is not None:
+                geometry[e] = pieces[0]
+            extra_pairs += pairs[1:]
+            extra_length += weights[1:]
+            extra_geom += pieces[1:]
+            source += [e] * (len(pairs) - 1)
+        for q, entry, w in self.connectors:
+            extra_pairs.append((q, entry))
+            extra_length.append(w)
+            extra_geom.append(shapely.LineString([xy[q], xy[entry]]))
+        n_conn = len(self.connectors)
+        src = np.asarray(source, dtype=np.int64)
+        new_geometry = None
+        if geometry is not None:
+            new_geometry = np.empty(len(edges) + len(extra_pairs), dtype=object)
+            new_geometry[:n_edges] = geometry
+            new_geometry[n_edges:] = extra_geom
+        flags = np.zeros(n_edges, bool) if net.connector is None else net.connector
+        oneway = None
+        if net.oneway is not None:
+            oneway = np.concatenate([net.oneway, net.oneway[src], np.zeros(n_conn, bool)])
+        return Network.from_arrays(
+            xy,
+            np.concatenate([edges, np.asarray(extra_pairs, dtype=np.int64).reshape(-1, 2)]),
+            length=np.concatenate([length, np.asarray(extra_length, dtype=np.float64)]),
+            crs=net.crs,
+            geometry=new_geometry,
+            node_ids=_new_ids(net.node_ids, len(self.xy)),
+            heuristic="euclidean" if net.heuristic == "octile" else net.heuristic,
+            spacing=net.spacing,
+            name=net.name,
+            attribution=net.attribution,
+            edge_data=None if net.edge_data is None else _edge_rows(
+                net.edge_data, np.concatenate([np.arange(n_edges), src]), n_conn),
+            oneway=oneway,
+            weight=net.weight,
+            unit=net.unit,
+            connector=np.concatenate([flags, flags[src], np.ones(n_conn, bool)]),
+        )  # fmt: skip
+
+    def _parts(self, e: int, xy: np.ndarray) -> tuple[list, list, list]:
+        """Return edge ``e``'s parts: node pairs, weights pro rata, geometry pieces."""
+        net = self.base
+        coords = _edge_polyline(net, e)
+        cum = _cumulative(coords)
+        total = float(cum[-1])
+        cuts = sorted(self.cuts[e])
+        pos = [0.0, *(a for a, _ in cuts), total]
+        nodes = [int(net.edges[e, 0]), *(n for _, n in cuts), int(net.edges[e, 1])]
+        pairs, weights, pieces = [], [], []
+        for j in range(len(nodes) - 1):
+            a, b = pos[j], pos[j + 1]
+            inner = coords[(cum > a) & (cum < b)]
+            pairs.append((nodes[j], nodes[j + 1]))
+            weights.append(float(net.length[e]) * (b - a) / total)
+            pieces.append(shapely.LineString(np.vstack([xy[nodes[j]], inner, xy[nodes[j + 1]]])))
+        return pairs, weights, pieces
+
+
+def _per_metre(network: Network, edge: int, total: float) -> float:
+    """Weight per metre of ``edge`` (its weight over its geometry's length): the connector's.
+
+    1 on length networks; seconds per metre on travel-time ones. A zero-length edge takes
+    the network's median.
+    """
+    if total > 0:
+        return float(network.length[edge]) / total
+    geom = shapely.length(network.edge_geometries())
+    ok = geom > 0
+    return float(np.median(network.length[ok] / geom[ok])) if ok.any() else 1.0
+
+
+def _new_ids(ids: np.ndarray | None, k: int) -> np.ndarray | None:
+    """Return the source ids with ``k`` new ones appended, none of them taken."""
+    if ids is None or k == 0:
+        return ids
+    ids = np.asarray(ids)
+    if ids.dtype.kind in "iu" and (ids.dtype.kind == "i" or ids.max() < 2**63):
+        start = min(int(ids.min()) if len(ids) else 0, 0) - 1
+        return np.concatenate([ids.astype(np.int64), np.arange(start, start - k, -1)])
+    taken = set(ids.tolist())
+    new: list[str] = []
+    i = 0
+    while len(new) < k:
+        name = f"endpoint-{i}"
+        if name not in taken:
+            new.append(name)
+        i += 1
+    return np.concatenate([ids.astype(object), np.array(new, dtype=object)])
+
+
+def _edge_rows(data: pd.DataFrame, rows: np.ndarray, blank: int) -> pd.DataFrame:
+    """Return the rows ``rows`` of ``data`` then ``blank`` rows of missing values.
+
+    Integer and boolean columns become object columns when blank rows are added (missing
+    values): the GeoPackage writer stores them as integers and booleans with NULLs.
+    """
+    out = data.iloc[rows].reset_index(drop=True)
+    if not blank:
+        return out
+    if not out.shape[1]:  # no attribute at all
+        return pd.DataFrame(index=pd.RangeIndex(len(out) + blank))
+    cols = []
+    for j in range(out.shape[1]):
+        col = out.iloc[:, j]
+        if col.dtype.kind in "biu":
+            col = col.astype(object)
+        cols.append(pd.concat([col, pd.Series([None] * blank, dtype=col.dtype)],
+                              ignore_index=True))  # fmt: skip
+    frame = pd.concat(cols, axis=1)
+    frame.columns = out.columns
+    return frame
 
 
 def components(network: Network, *, strong: bool | None = None) -> np.ndarray:

@@ -483,13 +483,15 @@ class _RouteInputs(_OopgisAlgorithm):
         """Add the network, endpoint, window, obstacle, pattern and policy parameters."""
         self._network_parameters()
         p = QgsProcessingParameterPoint("START_POINT", self.tr("Start point"), optional=True)
-        self._finish(p, self.tr("Snapped to the nearest node (default: the node nearest the "
-                                "network's north-west corner)."))  # fmt: skip
+        self._finish(p, self.tr("Projected onto the nearest line, as the native algorithms "
+                                "do; the walk starts at the point, the connector counted "
+                                "(default: the node nearest the network's north-west "
+                                "corner)."))  # fmt: skip
         p = QgsProcessingParameterPoint("END_POINT", self.tr("End point"), optional=True)
-        self._finish(p, self.tr("Snapped to the nearest node (default: the node nearest the "
-                                "south-east corner)."))  # fmt: skip
+        self._finish(p, self.tr("Projected onto the nearest line; the walk ends at the point "
+                                "(default: the node nearest the south-east corner)."))  # fmt: skip
         self._distance(
-            "MAX_SNAP", self.tr("Largest distance from a point to its node"), "INPUT",
+            "MAX_SNAP", self.tr("Largest distance from a point to the network"), "INPUT",
             help_text=self.tr("Farther endpoints are refused (default 250 m on streets)."),
             advanced=True,
         )  # fmt: skip
@@ -787,7 +789,8 @@ class RdRoute(_RouteInputs):
                     "outputs are in the network's local UTM zone."),
             [
                 ("INPUT", self.tr("the network lines (or RASTER, a grid)")),
-                ("START_POINT, END_POINT", self.tr("snapped to their nearest nodes")),
+                ("START_POINT, END_POINT", self.tr("projected onto their nearest lines, "
+                                                   "the connectors walked")),
                 ("STRATEGY, DIRECTION_FIELD, SPEED_FIELD", self.tr(
                     "as in the shortest path algorithms of Network analysis")),
                 ("PATTERN, N_TRUE, N_FALSE, RADIUS, COST", self.tr("the sampled disks")),
