@@ -276,7 +276,7 @@ def test_cli_compare_aguascalientes_paired_intervals_same_seed_same_table(capsys
             "--progress", "none"]  # fmt: skip
     code, out, err = _cli(capsys, *argv, "--json")
     assert code == 0, err
-    assert "oopgis: source: snapped, node" in err  # where the endpoints landed, said
+    assert "oopgis: source: node " in err and "snapped onto edge" in err  # where they landed
     first = json.loads(out)
     code, out, _ = _cli(capsys, *argv, "--json")
     assert json.loads(out) == first  # same seed, same table
