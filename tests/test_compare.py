@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 import sys
@@ -197,9 +198,17 @@ def _runs():
 def test_compare_table_matches_scipy_and_statsmodels():
     t = compare_table(_runs(), ["ref", "alt"]).set_index("placement")
     alt = np.array([13.0, 11.0, 14.0, 30.0])  # reached runs of alt
-    lo, hi = stats.t.interval(0.95, len(alt) - 1, loc=alt.mean(), scale=stats.sem(alt))
     assert t.loc["alt", "cost_mean"] == pytest.approx(alt.mean())
-    assert (t.loc["alt", "cost_lo"], t.loc["alt", "cost_hi"]) == pytest.approx((lo, hi))
+    # bootstrap percentile: between the quantiles of the exact bootstrap distribution (4^4
+    # equally likely resamples) on either side of 2.5 % and 97.5 %
+    exact = np.array([alt[list(i)].mean() for i in itertools.product(range(4), repeat=4)])
+    assert np.quantile(exact, 0.01) <= t.loc["alt", "cost_lo"] <= np.quantile(exact, 0.05)
+    assert np.quantile(exact, 0.95) <= t.loc["alt", "cost_hi"] <= np.quantile(exact, 0.99)
+    # N_dis 0, 1, 1, 0 (not over-dispersed): Garwood's exact Poisson interval
+    assert t.loc["alt", "n_disambiguations_lo"] == pytest.approx(stats.chi2.ppf(0.025, 4) / 8)
+    assert t.loc["alt", "n_disambiguations_hi"] == pytest.approx(stats.chi2.ppf(0.975, 6) / 8)
+    again = compare_table(_runs(), ["ref", "alt"], seed=0).set_index("placement")
+    assert again.equals(t)  # the runs carry no seed: 0, the same resamples
     wlo, whi = proportion_confint(4, 5, method="wilson")
     assert t.loc["alt", "reached"] == 4 and t.loc["alt", "reached_share"] == 0.8
     assert (t.loc["alt", "reached_share_lo"], t.loc["alt", "reached_share_hi"]) == pytest.approx(
@@ -290,7 +299,7 @@ def test_cli_compare_aguascalientes_paired_intervals_same_seed_same_table(capsys
         assert 0 <= r["reached_share_lo"] <= r["reached_share"] <= r["reached_share_hi"] <= 1
     code, out, _ = _cli(capsys, *argv)
     assert code == 0 and "cost - baseline (paired)" in out
-    assert "regular" in out and "95% t intervals" in out
+    assert "regular" in out and "95% intervals (*)" in out and "bootstrap percentile" in out
     code, out, _ = _cli(capsys, *argv[:-4], "--seed", "6", "--progress", "none", "--json")
     assert json.loads(out)["table"] != first["table"]
 

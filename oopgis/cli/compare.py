@@ -43,7 +43,9 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
             "defaults, replicate r of every placement drawing from the same seeded streams "
             "(common random numbers), and tabulate cost, length, disambiguation cost, N_dis "
             "and the reached share; with --reps, means over reached runs with 95%% intervals "
-            "and the paired difference to the first placement. Placements come from a "
+            "inside each quantity's support (bootstrap percentile for costs and length, exact "
+            "Poisson for N_dis, Wilson for the share) and the paired difference to the first "
+            "placement (Student t). Placements come from a "
             "scenario or compare file (--scenario, --placements) and/or --pattern specs; "
             "without --scenario they run on the paper's lattice."
         ),
@@ -424,12 +426,18 @@ def _json_result(result: Any, name: str, reference: dict[str, Any]) -> dict[str,
     ``reference`` is the placement the paired differences are taken to; ``reference_figures``
     the file's ``[reference]`` (e.g. the paper's costs), given, not computed.
     """
+    from ..experiment.compare import compare_intervals
+
     return {
         "scenario": name,
         "reps": result.reps,
         "seed": result.seed,
         "reference": result.placements[0].label,
         "over": "reached runs (paired differences: replicates reached under both)",
+        "intervals": {
+            **compare_intervals(seed=result.seed),
+            "no_width": [p.label for p in result.placements if p.composition is None],
+        },  # one fixed run
         "table": _records(result.table),
         "reference_figures": reference,
     }
@@ -448,7 +456,7 @@ def _print_table(result: Any, unit: str, name: str) -> None:
     """Print the compare table for people."""
     t = result.table
     n = result.reps
-    over = f"means over reached runs with 95% t intervals; {n} replicates" if n > 1 else "1 run"
+    over = f"means over reached runs with 95% intervals (*); {n} replicates" if n > 1 else "1 run"
     print(f"{name}: {len(t)} placements, {over}, seed {result.seed}; costs in {unit}")
     cols = [
         ("placement", lambda r: str(r["placement"])),
@@ -465,6 +473,14 @@ def _print_table(result: Any, unit: str, name: str) -> None:
     for row in cells:
         print("  ".join(c.ljust(w) if i == 0 else c.rjust(w)
                         for i, (c, w) in enumerate(zip(row, widths, strict=True))))  # fmt: skip
+    if n > 1:
+        from ..experiment.intervals import BOOTSTRAP_RESAMPLES
+
+        text = _INTERVALS_NOTE.format(seed=result.seed, resamples=BOOTSTRAP_RESAMPLES)
+        fixed = [p.label for p in result.placements if p.composition is None]
+        if fixed:
+            text += f"; {', '.join(fixed)} runs alike every time (no width)"
+        print(text)
     unreached = t[t["unreachable"] > 0]
     for row in unreached.to_dict(orient="records"):
         print(
@@ -472,6 +488,14 @@ def _print_table(result: Any, unit: str, name: str) -> None:
             f"mean {row['unreachable_cost_mean']:,.1f}"
         )
     sys.stdout.flush()
+
+
+#: The footnote of the printed table: which interval each column has.
+_INTERVALS_NOTE = (
+    "(*) 95% intervals: reached Wilson; cost, length, disamb. cost bootstrap percentile of the "
+    "mean ({resamples} resamples of the reached runs, seed {seed}); N_dis exact Poisson, scaled "
+    "by var/mean when over-dispersed; paired difference Student t"
+)
 
 
 def _ci(row: dict[str, Any], col: str) -> tuple[float, float, float]:

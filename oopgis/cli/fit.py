@@ -643,7 +643,7 @@ def _print_recommendation(rec: dict[str, Any]) -> None:
             continue  # the uniform reference, printed below
         print(
             f"  RD cost, {r['model']}: {r['cost_mean']:.4g} [{r['cost_ci'][0]:.4g}, "
-            f"{r['cost_ci'][1]:.4g}] over {r['cost_over']}"
+            f"{r['cost_ci'][1]:.4g}] (95% bootstrap percentile) over {r['cost_over']}"
         )
     for d in rec["differences"].values():
         if d["model"] != "csr":

@@ -41,6 +41,13 @@ from .._interrupt import deferred
 from ..errors import InputFileError, InvalidParameterError
 from ..obstacles import Composition, ObstacleField, RadiusSet, SensorModel, build_composition
 from ..scenarios import CaseStudy, Scenario, load_scenario
+from .intervals import (
+    bootstrap_mean_interval,
+    count_mean_interval,
+    interval_rng,
+    interval_summary,
+    student_mean_interval,
+)
 from .trials import Realization, _check_policy, traverse, trial_rng, wilson_interval
 
 __all__ = [
@@ -50,6 +57,7 @@ __all__ = [
     "Placement",
     "compare_placements",
     "compare_streams",
+    "compare_intervals",
     "compare_table",
     "load_compare",
     "parse_placement",
@@ -526,7 +534,8 @@ def compare_placements(
             if progress is not None:
                 progress(done, total)
     runs = pd.DataFrame(rows)
-    table = compare_table(runs, [p.label for p in placements])
+    fixed = [p.label for p in placements if p.composition is None]  # the same run every time
+    table = compare_table(runs, [p.label for p in placements], seed=int(seed), fixed=fixed)
     table.insert(1, "pattern", [p.description for p in placements])
     return CompareResult(
         placements, runs, table, first, int(seed), int(reps), time.perf_counter() - t0
@@ -536,22 +545,32 @@ def compare_placements(
 # -- summary ---------------------------------------------------------------------------------------
 
 
-def _mean_interval(x: np.ndarray, level: float) -> tuple[float, float, float]:
-    """Mean and its Student-t interval; NaN bounds below two values."""
-    from scipy.stats import t as student
+def compare_intervals(*, level: float = 0.95, seed: int | None = None) -> dict[str, Any]:
+    """Say which interval each column of :func:`compare_table` has (the JSON's ``intervals``).
 
-    n = len(x)
-    if n == 0:
-        return math.nan, math.nan, math.nan
-    mean = float(np.mean(x))
-    if n < 2:
-        return mean, math.nan, math.nan
-    half = float(student.ppf(0.5 + level / 2.0, n - 1)) * float(np.std(x, ddof=1)) / math.sqrt(n)
-    return mean, mean - half, mean + half
+    Parameters
+    ----------
+    level : float
+        Confidence level of the intervals.
+    seed : int, optional
+        The compare's root seed (the bootstrap resamples are drawn from it).
+
+    Returns
+    -------
+    dict
+        See :func:`~oopgis.experiment.intervals.interval_summary`.
+    """
+    return interval_summary(("reached_share", *COMPARE_COLUMNS, "diff_cost"), level=level,
+                            seed=seed)  # fmt: skip
 
 
 def compare_table(
-    runs: pd.DataFrame, labels: Sequence[str] | None = None, *, level: float = 0.95
+    runs: pd.DataFrame,
+    labels: Sequence[str] | None = None,
+    *,
+    level: float = 0.95,
+    seed: int | None = None,
+    fixed: Sequence[str] = (),
 ) -> pd.DataFrame:
     """Summarise compare runs: one row per placement, paired differences to the first.
 
@@ -564,6 +583,13 @@ def compare_table(
         reference.
     level : float
         Confidence level of the intervals (default 0.95).
+    seed : int, optional
+        Root seed of the bootstrap resamples (default: the runs' ``seed`` column, else 0);
+        the same seed gives the same intervals.
+    fixed : sequence of str
+        Placements whose runs are all alike by construction (the obstacle-free baseline):
+        their intervals have no width (an exact Poisson bound above zero disambiguations
+        would suggest a chance the baseline has none).
 
     Returns
     -------
@@ -573,15 +599,20 @@ def compare_table(
         - ``placement``, ``reps``, ``reached``, ``reached_share`` and its Wilson score
           interval ``reached_share_lo``/``_hi``;
         - for ``cost``, ``length``, ``disambiguation_cost``, ``n_disambiguations``:
-          ``<col>_mean`` and the Student-t interval of the mean ``<col>_lo``/``<col>_hi``,
-          **over the placement's reached runs** (NaN bounds below two reached runs, all NaN
-          with none);
+          ``<col>_mean`` and the interval of the mean ``<col>_lo``/``<col>_hi`` **over the
+          placement's reached runs**, inside the quantity's support
+          (:mod:`~oopgis.experiment.intervals`: bootstrap percentile for the costs and the
+          length, :data:`~oopgis.experiment.intervals.BOOTSTRAP_RESAMPLES` resamples drawn
+          from ``interval_rng(seed, placement)``; exact Poisson scaled by the over-dispersion
+          for N_dis; :func:`compare_intervals` names them); NaN bounds below two reached
+          runs, all NaN with none;
         - ``unreachable`` and ``unreachable_cost_mean``: runs that ended unreachable and the
           mean of their partial costs, apart (NaN when none);
         - ``paired`` (replicates reached under both this placement and the first),
           ``diff_cost_mean``, ``diff_cost_lo``, ``diff_cost_hi``: the mean of the paired
-          differences ``cost - cost(first)`` over those replicates and its Student-t interval
-          (0 with no width for the first placement itself);
+          differences ``cost - cost(first)`` over those replicates and its symmetric
+          Student-t interval (a difference may be negative; 0 with no width for the first
+          placement itself);
         - ``over``: ``"reached runs"``, what the statistics are over.
 
     Raises
@@ -597,23 +628,40 @@ def compare_table(
     if missing:
         msg = f"no runs of placement(s) {missing}"
         raise InvalidParameterError(msg)
+    if seed is None:
+        seeds = list(runs["seed"].unique()) if "seed" in runs else []
+        seed = int(seeds[0]) if len(seeds) == 1 else 0
     ref = runs[runs["placement"] == labels[0]].set_index("rep")
-    rows = [_placement_row(runs[runs["placement"] == lab], ref, level) for lab in labels]
+    rows = [_placement_row(runs[runs["placement"] == lab], ref, level, interval_rng(seed, lab))
+            for lab in labels]  # fmt: skip
     for lab, row in zip(labels, rows, strict=True):
         row["placement"] = lab
+        if lab in fixed and row["reached"] > 1:
+            for col in COMPARE_COLUMNS:
+                row[f"{col}_lo"] = row[f"{col}_hi"] = row[f"{col}_mean"]
     out = pd.DataFrame(rows)
     return out[["placement", *[c for c in out.columns if c != "placement"]]]
 
 
-def _placement_row(sub: pd.DataFrame, ref: pd.DataFrame, level: float) -> dict[str, Any]:
-    """One placement's row of :func:`compare_table`."""
+def _placement_row(
+    sub: pd.DataFrame, ref: pd.DataFrame, level: float, rng: np.random.Generator
+) -> dict[str, Any]:
+    """One placement's row of :func:`compare_table` (``rng``: its bootstrap resamples)."""
     reached = (sub["status"] == "reached").to_numpy()
     k, n = int(reached.sum()), len(sub)
     lo, hi = wilson_interval(k, n, level=level)
     row: dict[str, Any] = {"reps": n, "reached": k, "reached_share": k / n,
                            "reached_share_lo": lo, "reached_share_hi": hi}  # fmt: skip
-    for col in COMPARE_COLUMNS:
-        mean, clo, chi = _mean_interval(sub[col].to_numpy(dtype=float)[reached], level)
+    values = sub[list(COMPARE_COLUMNS)].to_numpy(dtype=float)[reached]
+    means = [float(np.mean(values[:, j])) if k else math.nan for j in range(values.shape[1])]
+    counts = COMPARE_COLUMNS.index("n_disambiguations")
+    boot = [j for j in range(len(COMPARE_COLUMNS)) if j != counts]  # one set of resamples
+    blo, bhi = bootstrap_mean_interval(values[:, boot], rng=rng, level=level)
+    bounds = {COMPARE_COLUMNS[j]: (lo, hi)
+              for j, lo, hi in zip(boot, blo.tolist(), bhi.tolist(), strict=True)}  # fmt: skip
+    bounds["n_disambiguations"] = count_mean_interval(values[:, counts], level=level)
+    for col, mean in zip(COMPARE_COLUMNS, means, strict=True):
+        clo, chi = bounds[col]
         row.update({f"{col}_mean": mean, f"{col}_lo": clo, f"{col}_hi": chi})
     unreachable = (sub["status"] == "unreachable").to_numpy()
     row["unreachable"] = int(unreachable.sum())
@@ -624,7 +672,7 @@ def _placement_row(sub: pd.DataFrame, ref: pd.DataFrame, level: float) -> dict[s
     both = common[(mine.loc[common, "status"] == "reached").to_numpy()
                   & (ref.loc[common, "status"] == "reached").to_numpy()]  # fmt: skip
     diff = mine.loc[both, "cost"].to_numpy(dtype=float) - ref.loc[both, "cost"].to_numpy(float)
-    dmean, dlo, dhi = _mean_interval(diff, level)
+    dmean, dlo, dhi = student_mean_interval(diff, level=level)
     row.update(paired=len(both), diff_cost_mean=dmean, diff_cost_lo=dlo, diff_cost_hi=dhi)
     row["over"] = "reached runs"
     return row

@@ -12,6 +12,7 @@ from ..errors import InvalidParameterError
 from ..obstacles import Composition, SensorModel
 from ..processes import PointProcess, Uniform
 from ..scenarios import Scenario
+from .intervals import INTERVAL_METHODS, bootstrap_mean_interval, interval_rng
 from .trials import summarize, what_if
 
 __all__ = ["REGIMES", "STRATEGIES", "paper_region", "recommend", "regime_of"]
@@ -100,14 +101,16 @@ def paper_region(model: str, params: dict[str, float], *, composition: str = "mi
     return "complete spatial randomness has no row in the paper's table"
 
 
-def _mean_ci(values: np.ndarray) -> tuple[float, float, float]:
-    """Mean and its 95 % normal interval (NaN without values)."""
+def _mean_ci(values: np.ndarray, seed: int, label: str) -> tuple[float, float, float]:
+    """Mean and its 95 % bootstrap percentile interval, inside the costs' support.
+
+    NaN bounds below two values, all NaN without any.
+    """
     k = len(values)
     if k == 0:
         return math.nan, math.nan, math.nan
-    m = float(values.mean())
-    half = 1.96 * float(values.std(ddof=1)) / math.sqrt(k) if k > 1 else math.nan
-    return m, m - half, m + half
+    lo, hi = bootstrap_mean_interval(values, rng=interval_rng(seed, label))
+    return float(values.mean()), float(lo[0]), float(hi[0])
 
 
 def _run(
@@ -123,11 +126,12 @@ def _run(
     comp = Composition.mixed_single(process, true_fraction=true_fraction)
     table = what_if(scenario, comp, reps=reps, seed=seed, sensor=sensor, progress=progress)
     reached = table.loc[table["status"] == "reached", "cost"].to_numpy(dtype=float)
-    mean, lo, hi = _mean_ci(reached)
+    mean, lo, hi = _mean_ci(reached, seed, process.name)
     return {
         "summary": summarize(table),
         "cost_mean": mean,
         "cost_ci": [lo, hi],
+        "cost_ci_method": INTERVAL_METHODS["cost"][0],
         "cost_over": f"{len(reached)} reached runs of {reps}",
         "costs": reached,
     }
@@ -166,7 +170,8 @@ def recommend(
     of its points true (the paper's one-pattern mixed case), marks from ``sensor``; RD crosses
     ``scenario``'s source → target ``reps`` times (:func:`~oopgis.experiment.what_if`). The
     uniform field with the same count ``n`` is the reference. Costs are summarised over reached
-    runs (mean and 95 % interval of the mean; the difference to uniform with a Welch interval).
+    runs (mean and its 95 % bootstrap percentile interval, 2000 resamples seeded from ``seed``;
+    the difference to uniform, which may be negative, with a symmetric Welch interval).
 
     Parameters
     ----------
