@@ -137,7 +137,11 @@ def test_the_document_regenerates_from_the_results_alone(folder, capsys):
     )
     for section in sections:
         assert section in text, section
-    assert NOT_HERE not in text  # every claim has a verdict from these designs
+    # every claim has a verdict from these designs but two that need cells they lack: d ≤ 1.5,
+    # and a d near 2r apart from the one near 1.5 r (d = 7 is nearest both)
+    lacking = [ln for ln in text.splitlines() if NOT_HERE in ln]
+    assert lacking and all("for small d, increased regularity" in ln
+                           or "around d = 2r" in ln for ln in lacking), lacking  # fmt: skip
     assert "heterogeneous radii raise the traversal cost" in text
     assert "paired by rep (same seed)" in text
     # figures are linked relative to the document and exist

@@ -19,6 +19,7 @@ import pandas as pd
 
 from .._files import atomic_path, read_json
 from ..errors import AnalysisError
+from .findings import NOT_HERE
 from .paper import (
     AUBURN,
     HEADLINES,
@@ -231,10 +232,12 @@ def _coef_rows(model: PaperModel, ours: pd.DataFrame | None, dropped: list[str])
             ours_s = f"{est:.4g} ± {1.96 * se:.2g}"
             if paper is None:
                 verdict = "differs: the paper drops it"
-            elif abs(est - paper) <= 1.96 * se:
+            elif not np.isfinite(est):  # no estimate: no verdict
+                verdict = NOT_HERE
+            elif np.isfinite(se) and abs(est - paper) <= 1.96 * se:
                 verdict = "agrees (within 95 % CI)"
             elif np.sign(est) == np.sign(paper):
-                verdict = "same sign, outside CI"
+                verdict = "same sign, outside CI" if np.isfinite(se) else "same sign (no SE)"
             else:
                 verdict = "differs (sign)"
         out.append([_sym(name), "—" if paper is None else f"{paper:g}", ours_s, verdict])
@@ -357,8 +360,9 @@ def _zinb_section(rep: Path, names: set[str]) -> list[str]:
                 ok = np.isfinite(se) and abs(est - val) <= 1.96 * se
                 same = np.sign(est) == np.sign(val)
                 verdict = (
+                    NOT_HERE if not np.isfinite(est) else
                     "agrees (within 95 % CI)" if ok else "same sign" if same else "differs (sign)"
-                )
+                )  # fmt: skip
                 rows.append([study, part, _sym(term), f"{val:g}",
                              f"{est:.4g} ± {1.96 * se:.2g} (p = {p:.2g})", verdict])  # fmt: skip
         for term in pz.not_significant:
@@ -367,6 +371,7 @@ def _zinb_section(rep: Path, names: set[str]) -> list[str]:
                 p = float(r["p"].iloc[0])
                 rows.append([study, "count", _sym(term), "not significant",
                              f"{float(r['estimate'].iloc[0]):.4g} (p = {p:.2g})",
+                             NOT_HERE if not np.isfinite(p) else
                              "agrees" if p >= 0.05 else "differs (significant)"])  # fmt: skip
     return [
         "## Zero-inflated negative binomial models of N_dis",
@@ -496,6 +501,11 @@ def _headline_section(findings: pd.DataFrame, shares: list[tuple[str, pd.DataFra
         for r in sub.itertuples():
             rows.append([claim, r.paper, r.ours, r.verdict, r.study])
     for name, t in shares:
+        t = t[np.isfinite(t["ratio"].to_numpy(np.float64))]  # a reading without a ratio: none
+        if not len(t):
+            rows.append([HEADLINES["true_share"] + " — closest other reading", "×≈2", NOT_HERE,
+                         NOT_HERE, name])  # fmt: skip
+            continue
         best = t.iloc[(t["ratio"] - 2.0).abs().argmin()]
         rows.append([HEADLINES["true_share"] + " — closest other reading", "×≈2",
                      f"×{best['ratio']:.2f}: {best['reading']}",
