@@ -36,6 +36,7 @@ BENCHMARKS: dict[str, tuple[list[str], list[str]]] = {
     "noding": ([], ["--runs", "2"]),
     "gpkg_batches": ([], ["--edges", "1000000"]),
     "sweep": (["--dask"], ["--trials", "1000", "--dask"]),
+    "backend": ([], ["--rounds", "1", "--sizes", "100,1000,3000"]),
     "optimize": ([], ["--only", "strauss,workers", "--seeds", "2", "--trials", "100"]),
 }
 

@@ -64,6 +64,31 @@ def test_human_output_and_resume(capsys, tmp_path):
     assert res["search"]["replications"] <= 48
 
 
+def test_human_output_shows_the_navigator_side_the_json_has(capsys):
+    argv = [*STRAUSS, *SMALL, "--seed", "4", "--progress", "none"]
+    code, out, err = run(capsys, *argv, "--json")
+    assert code == 0, err
+    res = json.loads(out)
+    code, text, err = run(capsys, *argv)
+    assert code == 0, err
+    nav = res["navigator"]
+    assert f"navigator: RD with penalty factor {nav['rd_penalty_factor']:g}" in text
+    names = {"clairvoyant": "clairvoyant", "optimistic": "optimistic"}
+    names |= {k: f"RD with penalty factor {k.removeprefix('rd_factor_')}"
+              for k in nav if k.startswith("rd_factor_")}  # fmt: skip
+    assert {"rd_factor_0.25", "rd_factor_1", "rd_factor_2"} <= set(names)
+    for key, name in names.items():
+        e = nav[key]
+        lo, hi = e["interval"]
+        line = next(ln for ln in text.splitlines() if ln.startswith(f"RD regret over {name}:"))
+        assert f"{e['value']:.3f}" in line and f"[{lo:.3f}, {hi:.3f}]" in line
+        assert f"over {e['reps']} runs" in line
+    cert = res["certificate"]
+    assert f"intervals: {cert['interval']}" in text
+    others = [c for c in cert["candidates"] if c["params"] != cert["best"]["params"]]
+    assert others and all(f"candidate {c['params']}" in text for c in others)
+
+
 def test_free_placement_against_the_best_strauss(capsys):
     code, out, err = run(capsys, *STRAUSS, *SMALL, "--placement", "free", "--free-spots", "40",
                          "--free-reps", "4", "--free-sweeps", "1", "--json")  # fmt: skip

@@ -477,13 +477,33 @@ def _print_human(result: dict[str, Any], unit: str) -> None:
                   f"{_fmt_int(cert['vs_runner_up'], unit)}")  # fmt: skip
         if cert["vs_uniform"] is not None:
             print(f"  minus uniform: {_fmt_int(cert['vs_uniform'], unit)}")
+        for c in cert["candidates"]:
+            if c is not b and c["params"] != b["params"]:
+                print(f"  candidate {c['params']}: {_fmt_int(c, unit)}, reached "
+                      f"{c['reached_share']:.1%}")  # fmt: skip
+        print(f"  intervals: {cert['interval']}")
     free = result.get("free")
     if free is not None:
         print(f"free placement: {_fmt_int(free['certified'], unit)}")
         if free["vs_best_pattern"] is not None:
             print(f"  minus best pattern: {_fmt_int(free['vs_best_pattern'], unit)}")
-    nav = result["navigator"]
-    for k in ("clairvoyant", "optimistic"):
-        print(f"RD regret over {k}: {_fmt_int(nav[k], regret_unit)}")
+    _print_navigator(result["navigator"], regret_unit)
     if "worst_case" in result:
         print(f"wrote {result['worst_case']['out']}")
+
+
+def _print_navigator(nav: dict[str, Any], unit: str) -> None:
+    """Print the navigator's side as ``--json`` has it: RD's regret over every other policy.
+
+    The clairvoyant and the optimistic policies, then RD with each other penalty factor, each
+    the mean of ``C_RD − C_other`` over the replications both reached, its interval and count.
+    """
+    print(f"navigator: RD with penalty factor {nav['rd_penalty_factor']:g}; regret = C_RD - "
+          "C_other, mean over the replications both reached")  # fmt: skip
+    for key, entry in nav.items():
+        if not isinstance(entry, dict):
+            continue
+        name = key
+        if key.startswith("rd_factor_"):
+            name = f"RD with penalty factor {key.removeprefix('rd_factor_')}"
+        print(f"RD regret over {name}: {_fmt_int(entry, unit)} over {entry['reps']} runs")

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import sys
 from pathlib import Path
 from typing import Any
@@ -24,6 +23,10 @@ __all__ = ["add_parser", "run"]
 
 #: Exit code after Ctrl-C (finished chunks are kept).
 _EXIT_INTERRUPTED = 130
+
+#: Seconds of pilot start-up beyond which ``--dry-run`` says a cold kernel cache was compiled
+#: (warm, a start-up takes 0.3 s serial and 2 s on a 2-process pool here).
+_SLOW_STARTUP = 10.0
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
@@ -68,10 +71,13 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "--backend",
         choices=["serial", "processes", "dask"],
         default=None,
-        help="serial, local processes (default) or Dask distributed (default with --scheduler; "
-        "a LocalCluster without one)",
+        help="serial, local processes or Dask distributed (default with --scheduler; a "
+        "LocalCluster without one); default: chosen by the estimated work, serial when a "
+        "pool would not pay for its start-up, processes with --workers",
     )
-    sw.add_argument("--workers", type=int, help="worker processes (default: all cores)")
+    sw.add_argument(
+        "--workers", type=int, help="worker processes (default: all cores); asks for a pool"
+    )
     sw.add_argument(
         "--scheduler", metavar="tcp://HOST:PORT", help="address of a running Dask scheduler"
     )
@@ -86,7 +92,8 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     sw.add_argument(
         "--dry-run",
         action="store_true",
-        help="print the trial count and an estimated time from a short calibration; no output",
+        help="print the trial count, the backend a run would take and an estimated time from "
+        "a pilot on that backend, start-up included; no output",
     )
     sw.add_argument(
         "--cells",
@@ -142,27 +149,27 @@ def run(args: argparse.Namespace) -> int:
             _report_snaps(design, args)
     if args.dry_run:
         release_notes()
-        workers = 1 if backend == "serial" else (args.workers or os.cpu_count() or 1)
         for design in designs:
             out = args.out / design.name if several and args.out is not None else args.out
-            _dry_run(design, args, workers, out)
+            _dry_run(design, args, backend, out)
         return 0
-    if not several:
-        release_notes()
-        return _run(designs[0], args, backend, args.out)
+    if not several:  # the notes come out once the run has checked its folder (one line else)
+        chosen = _chosen_backend(designs, args, backend)
+        return _run(designs[0], args, chosen[0], args.out, chosen=chosen)
     from ..experiment.sweep import check_design
 
     for design in designs:  # every design's network and cell 0 before the folder is made
         check_design(design, network_cache=_cache(design, args))
     release_notes()
+    backend, reason = _chosen_backend(designs, args, backend)
     args.out.mkdir(parents=True, exist_ok=True)  # the folder of the sweeps
     if backend != "processes":
         for design in designs:
-            code = _run(design, args, backend, args.out / design.name)
+            code = _run(design, args, backend, args.out / design.name, chosen=(backend, reason))
             if code:
                 return code
         return 0
-    return _run_pooled(designs, args, backend)
+    return _run_pooled(designs, args, backend, reason)
 
 
 def _check_folders(designs: list, args: argparse.Namespace, several: bool) -> None:
@@ -177,7 +184,9 @@ def _check_folders(designs: list, args: argparse.Namespace, several: bool) -> No
             check_apart(args.cells / design.name, [("--out", out)], what="--cells")
 
 
-def _run_pooled(designs: list, args: argparse.Namespace, backend: str) -> int:
+def _run_pooled(
+    designs: list, args: argparse.Namespace, backend: str, reason: str | None = None
+) -> int:
     """Run several designs on one pool of workers; return the exit code.
 
     The pool's workers load the compiled kernels once. A design's summary and cell export
@@ -188,24 +197,25 @@ def _run_pooled(designs: list, args: argparse.Namespace, backend: str) -> int:
 
     from ..experiment import process_pool
 
+    said = {"backend": backend, "backend_reason": reason}
     with process_pool(args.workers) as pool, ThreadPoolExecutor(1) as after:
         pending = None
         for design in designs:
             code, result = _sweep(design, args, backend, args.out / design.name, executor=pool)
             if pending is not None:
-                _print_result(*pending[0], pending[1].result(), args)
+                _print_result(*pending[0], {**pending[1].result(), **said}, args)
                 pending = None
             if code:
                 return code
             pending = ((design, result), after.submit(_result_dict, design, result, args))
         if pending is not None:
-            _print_result(*pending[0], pending[1].result(), args)
+            _print_result(*pending[0], {**pending[1].result(), **said}, args)
     return 0
 
 
-def _check_options(args: argparse.Namespace) -> str:
-    """Refuse inconsistent options; return the backend."""
-    backend: str = args.backend or ("dask" if args.scheduler else "processes")
+def _check_options(args: argparse.Namespace) -> str | None:
+    """Refuse inconsistent options; return the backend (None: chosen by the work)."""
+    backend: str | None = args.backend or ("dask" if args.scheduler else None)
     if args.scheduler is not None and backend != "dask":
         msg = f"--scheduler needs --backend dask, not {backend}"
         raise InvalidParameterError(msg)
@@ -251,12 +261,52 @@ def _report_snaps(design: Any, args: argparse.Namespace) -> None:
         note(f"{design.name}: {snap.describe(role)}")
 
 
-def _dry_run(design: Any, args: argparse.Namespace, workers: int, out: Path | None) -> None:
-    """Print the trial count and the estimated time."""
+def _chosen_backend(
+    designs: list, args: argparse.Namespace, backend: str | None
+) -> tuple[str, str | None]:
+    """Return the backend of a run and why (None when given): by the designs' estimated work.
+
+    Several designs share one pool: their work is summed. A choice by the work is said on
+    stderr (held with the other notes until the run has checked its folder).
+    """
+    if backend is not None:
+        return backend, None
+    from ..experiment.sweep import POOL_MIN_WORK_SECONDS, choose_backend
+
+    several = len(designs) > 1
+    choices = [
+        choose_backend(
+            design,
+            workers=args.workers,
+            chunk_size=args.chunk_size,
+            out=args.out / design.name if several else args.out,
+            network_cache=_cache(design, args),
+        )  # fmt: skip
+        for design in designs
+    ]
+    if several and all(c["work_seconds"] is not None for c in choices):
+        work = sum(c["work_seconds"] for c in choices)
+        chosen = "processes" if work >= POOL_MIN_WORK_SECONDS else "serial"
+        reason = (f"an estimated {work:.1f} s of trials over {len(designs)} designs is "
+                  f"{'over' if chosen == 'processes' else 'under'} the "
+                  f"{POOL_MIN_WORK_SECONDS:g} s from which a pool of processes pays for its "
+                  "start-up")  # fmt: skip
+    else:
+        chosen = "processes" if any(c["backend"] == "processes" for c in choices) else "serial"
+        reason = next(c["reason"] for c in choices if c["backend"] == chosen)
+    if args.workers is None:  # chosen by the work (with --workers the pool was asked for)
+        note(f"backend {chosen}: {reason} (--backend overrides)")
+    return chosen, reason
+
+
+def _dry_run(design: Any, args: argparse.Namespace, backend: str | None, out: Path | None) -> None:
+    """Print the trial count, the backend and the estimated time with the pilot it came from."""
     from ..experiment import estimate_sweep
 
-    est = estimate_sweep(design, workers=workers, out=out, chunk_size=args.chunk_size,
-                         network_cache=_cache(design, args))  # fmt: skip
+    est = estimate_sweep(
+        design, backend=backend, workers=args.workers, out=out, chunk_size=args.chunk_size,
+        network_cache=_cache(design, args),
+    )  # fmt: skip
     if args.json:
         print(json.dumps(est))
         return
@@ -265,21 +315,40 @@ def _dry_run(design: Any, args: argparse.Namespace, workers: int, out: Path | No
         f"{est['replications']} replications) in {est['chunks']} chunks of "
         f"{est['chunk_size']}; {est['done']} done, {est['remaining']} to run"
     )
+    how = f"chosen: {est['backend_reason']}" if est["backend_reason"] else "given"
+    print(f"backend {est['backend']} ({how})")
+    pilot = est["pilot"]
+    scaled = f", scaled to {pilot['workers']} workers" if pilot.get("measured_on") else ""
     print(
-        f"estimated {duration(est['estimated_seconds'])} on {workers} worker(s) "
-        f"({est['seconds_per_trial'] * 1e3:.2f} ms per trial over "
-        f"{est['calibration_trials']} calibration trials)"
+        f"estimated {duration(est['estimated_seconds'])} on {est['backend']} with "
+        f"{est['workers']} worker(s): start-up {est['startup_seconds']:.1f} s + "
+        f"{est['remaining']} trials x {est['seconds_per_trial'] * 1e3:.2f} ms (pilot: "
+        f"{pilot['trials']} trials in {pilot['seconds']:.2f} s on {pilot['backend']} with "
+        f"{pilot['workers']} worker(s){scaled}, start-up {pilot['startup_seconds']:.1f} s)"
     )
+    if pilot["startup_seconds"] > _SLOW_STARTUP:
+        print(
+            "a start-up this long is mostly compiling the kernels into a cold cache: the pilot "
+            "left the cache warm, so a run started now saves most of it"
+        )
 
 
 def _run(
-    design: Any, args: argparse.Namespace, backend: str, out: Path, *, executor: Any = None
+    design: Any,
+    args: argparse.Namespace,
+    backend: str,
+    out: Path,
+    *,
+    executor: Any = None,
+    chosen: tuple[str, str | None] | None = None,
 ) -> int:
-    """Run the sweep with progress; print its summary."""
+    """Run the sweep with progress; print its summary (with the backend and why)."""
     code, result = _sweep(design, args, backend, out, executor=executor)
     if code:
         return code
-    return _print_result(design, result, _result_dict(design, result, args), args)
+    res = _result_dict(design, result, args)
+    res.update(backend=backend, backend_reason=None if chosen is None else chosen[1])
+    return _print_result(design, result, res, args)
 
 
 def _sweep(
@@ -289,7 +358,12 @@ def _sweep(
     from ..experiment import run_sweep
 
     desc = "sweep" if len(args.design) == 1 else design.name
-    progress = Progress(args.progress, desc=desc, unit="trial")
+    bar = Progress(args.progress, desc=desc, unit="trial")
+
+    def progress(done: int, total: int) -> None:
+        release_notes()  # the run started: its design and folder are checked
+        bar(done, total)
+
     try:
         result = run_sweep(
             design,
@@ -303,13 +377,13 @@ def _sweep(
             network_cache=_cache(design, args),
         )
     except KeyboardInterrupt:
-        progress.close()
+        bar.close()
         sys.stderr.write(
             "oopgis: interrupted; finished chunks are saved, rerun the same command to resume\n"
         )
         return _EXIT_INTERRUPTED, None
     finally:
-        progress.close()
+        bar.close()
     return 0, result
 
 
