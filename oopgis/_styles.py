@@ -20,7 +20,17 @@ from typing import Any
 
 import pandas as pd
 
-__all__ = ["STYLED_LAYERS", "STYLES_TABLE", "style_files", "styles_layer", "styles_table"]
+__all__ = [
+    "LEG_COLORS",
+    "STYLED_LAYERS",
+    "STYLES_TABLE",
+    "style_files",
+    "styles_layer",
+    "styles_table",
+]
+
+#: One colour per route leg, repeating (PNG maps, HTML maps and route_legs.qml/.sld alike).
+LEG_COLORS = ("#1f5fd1", "#e66100", "#7b2cbf", "#008a7a", "#c2185b", "#8c6d1f")
 
 #: Name of the table QGIS reads default styles from (fixed by QGIS).
 STYLES_TABLE = "layer_styles"

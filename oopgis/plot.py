@@ -12,6 +12,7 @@ import numpy as np
 import shapely
 
 from ._files import atomic_path, check_writable
+from ._styles import LEG_COLORS
 from .errors import InputFileError, InvalidParameterError, OutputError
 from .network import OSM_ATTRIBUTION, Network
 from .obstacles import ObstacleField
@@ -59,7 +60,6 @@ _WINDOW_COLOR = "#333333"
 #: green triangle, the target a purple star.
 _SOURCE_COLOR, _TARGET_COLOR = "#2ca02c", "#6a3d9a"
 #: Leg colours in walking order (they repeat after the last).
-_LEG_COLORS = ("#1f5fd1", "#e66100", "#7b2cbf", "#008a7a", "#c2185b", "#8c6d1f")
 _MAX_LEG_ENTRIES = 6
 
 
@@ -653,7 +653,7 @@ def _draw_legs(ax: Axes, network: Network, traversal: Traversal, handles: list) 
     legs = _leg_slices(traversal)
     for k, (i, leg) in enumerate(legs):
         xy = network.walk_coordinates(leg)
-        color = _LEG_COLORS[k % len(_LEG_COLORS)]
+        color = LEG_COLORS[k % len(LEG_COLORS)]
         ax.plot(xy[:, 0], xy[:, 1], color=color, lw=2.8, zorder=5, path_effects=casing,
                 solid_capstyle="round", solid_joinstyle="round")  # fmt: skip
         if k < _MAX_LEG_ENTRIES:

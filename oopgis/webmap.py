@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ._files import atomic_path, check_writable
+from ._styles import LEG_COLORS
 from .errors import InvalidParameterError, OutputError
 from .network import Network
 from .obstacles import ObstacleField
@@ -38,8 +39,8 @@ __all__ = ["MAX_EDGES", "compare_map", "route_map", "save_html"]
 #: Networks with more edges than this are not drawn as context (the map says so).
 MAX_EDGES = 20_000
 
-#: Colours: route, legs, true and false obstacles, window, start and end, streets.
-_ROUTE, _LEG, _TRUE, _FALSE = "#1f4fd1", "#f28e2b", "#d62728", "#7f7f7f"
+#: Colours: route, true and false obstacles, window, start and end, streets.
+_ROUTE, _TRUE, _FALSE = "#1f4fd1", "#d62728", "#7f7f7f"
 _WINDOW, _START, _END, _STREET = "#1b7837", "#2ca02c", "#6a3d9a", "#b0b0b0"
 #: Popup labels of the obstacle fields (id, truth, p, cost, radius, disambiguated, order, outcome).
 _OBSTACLE_ALIASES = ["obstacle", "truth", "mark p", "cost", "radius", "disambiguated", "order",
@@ -349,7 +350,12 @@ def _add_run(
     leg_group = folium.FeatureGroup(name=f"{name}route legs", show=detail and legs)
     _geojson(
         frames.legs,
-        style_function=lambda _: {"color": _LEG, "weight": 2, "dashArray": "6 8"},
+        # one colour per leg, as on the PNG maps and in QGIS (route_legs.qml)
+        style_function=lambda f: {
+            "color": _leg_colour(f["properties"].get("leg")),
+            "weight": 3,
+            "opacity": 0.95,
+        },  # fmt: skip
         popup=folium.GeoJsonPopup(["leg", "start_vertex", "end_vertex", "length"]),
     ).add_to(leg_group)
     route = folium.FeatureGroup(name=f"{name}route", show=show)
@@ -375,6 +381,14 @@ def _add_run(
                                                        "cost", "cumulative cost"]),
         ).add_to(events)  # fmt: skip
         events.add_to(m)
+
+
+def _leg_colour(leg: Any) -> str:
+    """Return leg ``leg``'s colour (the PNG's and QGIS's palette, repeating)."""
+    try:
+        return LEG_COLORS[int(leg) % len(LEG_COLORS)]
+    except (TypeError, ValueError):
+        return LEG_COLORS[0]
 
 
 #: The endpoints' symbols, as in QGIS (endpoints.qml) and on the PNG maps: inline SVG paths.
@@ -403,7 +417,7 @@ def _add_endpoints(m: folium.Map, network: Network, traversal: Traversal) -> Non
     nodes = [int(traversal.source), int(traversal.target)]
     pts = _wgs84(gpd.GeoDataFrame(geometry=shapely.points(network.xy[nodes]), crs=network.crs))
     group = folium.FeatureGroup(name="endpoints", show=True)
-    marks = (("source s", _TRIANGLE, _START, 20), ("target t", _STAR, _END, 24))
+    marks = (("source s", _TRIANGLE, _START, 28), ("target t", _STAR, _END, 32))
     for (role, path, colour, size), pt in zip(marks, pts.geometry, strict=True):
         folium.Marker([pt.y, pt.x], icon=_endpoint_icon(path, colour, size),
                       tooltip=role).add_to(group)  # fmt: skip
@@ -441,7 +455,8 @@ def _legend(
     if route:
         items.append((f'<span style="color:{_ROUTE}">&#9473;</span>', "route"))
     if legs:
-        items.append((f'<span style="color:{_LEG}">&#9476;</span>', "legs"))
+        dashes = "".join(f'<span style="color:{c}">&#9473;</span>' for c in LEG_COLORS[:3])
+        items.append((dashes, "legs (one colour each)"))
     if any(f.n_true for f in fields):
         items.append((f'<span style="color:{_TRUE}">&#11044;</span>', "true obstacle"))
     if any(f.n_false for f in fields):

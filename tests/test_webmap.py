@@ -121,6 +121,29 @@ def test_lattice_map_uses_the_local_frame_and_says_what_it_leaves_out(tmp_path):
         route_map(scen.network, real.field, real.traversal, tiles="OpenStreetMap")
 
 
+def test_legs_take_the_palette_of_the_png_and_qgis(tmp_path):
+    """Each leg its own colour, the same as route_legs.qml's categories and the PNG's."""
+    import re
+
+    from helpers import run_with_both_outcomes
+
+    from oopgis._styles import LEG_COLORS, style_files
+
+    scen, field, trav = run_with_both_outcomes()
+    assert trav.replans >= 1  # two legs at least
+    m = route_map(scen.network, field, trav, window=scen.window)
+    text = save_html(m, tmp_path / "legs.html").read_text(encoding="utf-8")
+    legs = _geojson_layers(m)["route legs"]["features"]
+    assert len(legs) >= 2
+    for colour in LEG_COLORS[:2]:
+        assert colour in text
+    # QGIS's categories, in order: the same colours (QML writes them as r,g,b,a)
+    qml = style_files("route_legs")[0]
+    rgb = ["#{:02x}{:02x}{:02x}".format(*map(int, c.split(",")[:3]))
+           for c in re.findall(r'name="line_color" value="([0-9,]+)"', qml)]  # fmt: skip
+    assert rgb == list(LEG_COLORS)
+
+
 def test_save_html_refuses_other_suffixes(case, busy_run, tmp_path):
     m = route_map(case.scenario.network, busy_run.field, busy_run.traversal)
     with pytest.raises(OutputError, match=".html"):
