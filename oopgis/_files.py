@@ -478,19 +478,7 @@ def parse_json(text: str, *, what: str, error: type[OopgisError] = InputFileErro
         (or ``error``) Not JSON, or nested deeper than :data:`MAX_NESTING`.
     """
     _check_nesting(_JSON_STRING.sub('""', text), what=what, error=error)
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        msg = f"{what} is not JSON: {exc.msg} at line {exc.lineno}"
-        raise error(msg) from None
-    except RecursionError:  # pragma: no cover - the nesting check comes first
-        msg = f"{what} nests too deeply to be parsed"
-        raise error(msg) from None
-    except ValueError as exc:  # e.g. an integer of more digits than Python converts
-        msg = f"{what} is not readable JSON: {str(exc).split(';')[0]}"
-        raise error(msg) from None
-    _check_depth(data, what=what, error=error)
-    return data
+    return _parse(json.loads, json.JSONDecodeError, text, kind="JSON", what=what, error=error)
 
 
 def read_toml(
@@ -540,18 +528,33 @@ def read_toml(
     if longest > MAX_NESTING:
         msg = f"{label} has a dotted key of {longest} parts; oopgis reads at most {MAX_NESTING}"
         raise error(msg)
+    return _parse(tomllib.loads, tomllib.TOMLDecodeError, text, kind="TOML", what=label,
+                  error=error)  # fmt: skip
+
+
+def _parse(
+    loads: Any,
+    syntax: type[ValueError],
+    text: str,
+    *,
+    kind: str,
+    what: str,
+    error: type[OopgisError],
+) -> Any:
+    """Parse ``text`` with ``loads`` (its nesting already checked); one error for any fault."""
     try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        msg = f"{label} is not valid TOML: {exc}"
+        data = loads(text)
+    except syntax as exc:
+        where = f"{exc.msg} at line {exc.lineno}" if isinstance(exc, json.JSONDecodeError) else exc
+        msg = f"{what} is not {'JSON' if kind == 'JSON' else 'valid ' + kind}: {where}"
         raise error(msg) from None
     except RecursionError:  # pragma: no cover - the nesting check comes first
-        msg = f"{label} nests too deeply to be parsed"
+        msg = f"{what} nests too deeply to be parsed"
         raise error(msg) from None
     except ValueError as exc:  # e.g. an integer of more digits than Python converts
-        msg = f"{label} is not readable TOML: {str(exc).split(';')[0]}"
+        msg = f"{what} is not readable {kind}: {str(exc).split(';')[0]}"
         raise error(msg) from None
-    _check_depth(data, what=label, error=error)
+    _check_depth(data, what=what, error=error)
     return data
 
 

@@ -158,8 +158,7 @@ def _main(argv: list[str] | None = None) -> int:
         return EXIT_USAGE
     except KeyboardInterrupt:
         drop_notes()
-        sys.stderr.write("oopgis: interrupted\n")
-        return _EXIT_INTERRUPTED
+        return _interrupted()
     except BrokenPipeError:
         # the reader went away (``oopgis designs | head``): stop quietly, as Unix tools do
         devnull = os.open(os.devnull, os.O_WRONLY)
