@@ -34,26 +34,9 @@ __all__ = ["add_parser", "run"]
 #: ``--place`` values that run the paper's Auburn case study (the shipped scenario ``auburn``).
 _AUBURN = {"auburn, al", "auburn al", "auburn, alabama", "auburn alabama"}
 
-#: Options of the lattice only.
 #: Upper bound of ``--reps``: its rows are kept in memory (about 1 KiB each, with the statistics
 #: computed at the end); larger studies belong to ``oopgis sweep``, which streams rows to disk.
 MAX_REPS = 100_000
-
-_LATTICE_KEYS = ("size", "window", "source", "target")
-
-#: Options of real networks only, refused on the lattice: (dest, option, hint).
-_REAL_ONLY = (
-    ("from_", "--from", "on the lattice use --source X,Y"),
-    ("to", "--to", "on the lattice use --target X,Y"),
-    ("max_snap", "--max-snap", "lattice endpoints must be lattice points (--source/--target)"),
-    ("snap", "--snap", "lattice endpoints must be lattice points (--source/--target)"),
-    ("connector", "--connector", "lattice endpoints must be lattice points (--source/--target)"),
-    ("window_factor", "--window-factor", "on the lattice use --window XMIN,YMIN,XMAX,YMAX"),
-    ("path_buffer", "--path-buffer", "on the lattice use --window XMIN,YMIN,XMAX,YMAX"),
-    ("keep_clear", "--keep-clear", "the lattice window already leaves its endpoints outside"),
-    ("cache", "--cache", "the lattice is built in milliseconds; --cache is for file networks"),
-)
-
 
 # -- parser ----------------------------------------------------------------------------------------
 
@@ -606,7 +589,7 @@ def _scenario(args: argparse.Namespace, sensor: Any) -> tuple[Any, Any, list[Any
 
         args.scenario = scenario_file("auburn")  # the paper's Auburn case study, shipped
         args.place = None
-    refuse_inapplicable(args, network_kind(args))
+    refuse_inapplicable(args, network_kind(args))  # one table for every option and network
     if _real_requested(args):
         return _real_scenario(args, sensor)
     return _lattice_scenario(args, sensor), None, []
@@ -616,13 +599,6 @@ def _lattice_scenario(args: argparse.Namespace, sensor: Any) -> Any:
     """Build the paper's lattice scenario, with the lattice options given."""
     from ..scenarios import paper_scenario
 
-    for dest, option, hint in _REAL_ONLY:
-        if getattr(args, dest) is not None:
-            msg = f"{option} is a real-network option, not used by the lattice; {hint}"
-            raise InvalidParameterError(msg)
-    if args.on_network:
-        msg = "--on-network is a real-network option, not used by the lattice"
-        raise InvalidParameterError(msg)
     return paper_scenario(
         size=101 if args.size is None else args.size,
         source=pair("--source", args.source or "50,100"),
@@ -665,17 +641,8 @@ def _real_keys() -> tuple[str, ...]:
 
 
 def _real_requested(args: argparse.Namespace) -> bool:
-    """Tell whether a real network is asked for (refusing lattice options with it)."""
-    real = [k for k in _real_keys() if getattr(args, k, None) is not None]
-    if real:
-        lattice = [k for k in _LATTICE_KEYS if getattr(args, k) is not None]
-        if lattice:
-            msg = (
-                f"--{lattice[0]} is a lattice option; on a real network use --from/--to and "
-                "--window-file/--window-factor/--path-buffer"
-            )
-            raise InvalidParameterError(msg)
-    return bool(real)
+    """Tell whether a real network is asked for (its options are checked by ``_scenario``)."""
+    return any(getattr(args, k, None) is not None for k in _real_keys())
 
 
 def _real_scenario(args: argparse.Namespace, sensor: Any) -> tuple[Any, Any, list[Any]]:
