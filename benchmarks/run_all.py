@@ -27,6 +27,8 @@ BENCHMARKS: dict[str, tuple[list[str], list[str]]] = {
     "rd": (["--reps", "300"], ["--reps", "100", "--ref-reps", "2"]),
     "processes": ([], ["--reps", "10"]),
     "seeding": ([], ["--keys", "5000", "--rounds", "5"]),
+    "interrupt": ([], ["--calls", "50000", "--reps", "100", "--rounds", "3"]),
+    "snap": ([], ["--points", "100", "--rounds", "2"]),
     "trials": ([], ["--blocks", "6", "--rounds", "3"]),
     "scale": ([], ["--reps", "3"]),
     "cache": ([], ["--reads", "3"]),

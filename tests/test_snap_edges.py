@@ -13,7 +13,6 @@ import math
 import os
 import shutil
 import subprocess
-import time
 from pathlib import Path
 
 import geopandas as gpd
@@ -197,17 +196,6 @@ def test_the_split_is_deterministic_and_seeds_reproduce(agu):
     for rep in range(3):
         ra, rb = (realize(s, comp, trial_rng(11, rep)).traversal for s in (a, b))
         assert np.array_equal(ra.walk, rb.walk) and ra.cost == rb.cost
-
-
-def test_snapping_is_fast(agu):
-    rng = np.random.default_rng(3)
-    xmin, ymin, xmax, ymax = agu.bounds()
-    pts = rng.uniform((xmin, ymin), (xmax, ymax), size=(300, 2))
-    snap_point(agu, tuple(pts[0]), crs=None, onto="edge", max_distance=math.inf)  # the tree
-    t0 = time.perf_counter()
-    for p in pts:
-        snap_point(agu, tuple(p), crs=None, onto="edge", max_distance=math.inf)
-    assert (time.perf_counter() - t0) / len(pts) < 0.005  # well under a millisecond here
 
 
 # -- obstacles act on network edges only ----------------------------------------------------------
