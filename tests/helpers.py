@@ -9,6 +9,25 @@ import pytest
 
 import oopgis as og
 
+#: The smallest sweep design worth running: a Strauss false-only cell on a 21 x 21 lattice.
+TINY_DESIGN = """
+name = "tiny"
+pattern = "strauss"
+composition = "false"
+replications = 2
+seed = 11
+[grid]
+n_false = [4]
+d = [3.0]
+gamma = [0.0]
+[network]
+kind = "lattice"
+size = 21
+source = [10.0, 20.0]
+target = [10.0, 1.0]
+window = [2.0, 2.0, 18.0, 18.0]
+"""
+
 #: The repository's ``data/`` folder (installed as the package ``oopgis.data``).
 DATA = Path(__file__).resolve().parents[1] / "data"
 

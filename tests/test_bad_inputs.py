@@ -19,7 +19,7 @@ import geopandas as gpd
 import numpy as np
 import pytest
 import shapely
-from helpers import data_file
+from helpers import TINY_DESIGN, data_file
 
 from oopgis.cli import main
 from oopgis.errors import OopgisError
@@ -27,23 +27,7 @@ from oopgis.experiment import run_sweep
 
 # -- input files -----------------------------------------------------------------------------------
 
-GOOD_DESIGN = """
-name = "tiny"
-pattern = "strauss"
-composition = "false"
-replications = 2
-seed = 11
-[grid]
-n_false = [4]
-d = [3.0]
-gamma = [0.0]
-[network]
-kind = "lattice"
-size = 21
-source = [10.0, 20.0]
-target = [10.0, 1.0]
-window = [2.0, 2.0, 18.0, 18.0]
-"""
+GOOD_DESIGN = TINY_DESIGN
 
 
 def _design(**replace: str) -> Callable[[Path], None]:

@@ -19,7 +19,7 @@ import geopandas as gpd
 import numpy as np
 import pytest
 import shapely
-from helpers import assert_refused, snapshot
+from helpers import TINY_DESIGN, assert_refused, snapshot
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -32,23 +32,7 @@ DEEP = 100_000
 #: would take tens of GB), so a regression must not take the machine down: 5,000 (~0.1 GB).
 DOTS = 5_000
 
-GOOD_DESIGN = """\
-name = "tiny"
-pattern = "strauss"
-composition = "false"
-replications = 2
-seed = 11
-[grid]
-n_false = [4]
-d = [3.0]
-gamma = [0.0]
-[network]
-kind = "lattice"
-size = 21
-source = [10.0, 20.0]
-target = [10.0, 1.0]
-window = [2.0, 2.0, 18.0, 18.0]
-"""
+GOOD_DESIGN = TINY_DESIGN
 
 
 @pytest.fixture

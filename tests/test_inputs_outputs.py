@@ -9,29 +9,13 @@ import time
 from pathlib import Path
 
 import pytest
-from helpers import assert_refused, data_file, snapshot
+from helpers import TINY_DESIGN, assert_refused, data_file, snapshot
 
 from oopgis.cli import main
 from oopgis.errors import OutputError
 from oopgis.experiment import load_design, run_sweep
 
-LATTICE = """
-name = "tiny"
-pattern = "strauss"
-composition = "false"
-replications = {reps}
-seed = 11
-[grid]
-n_false = [4]
-d = [3.0]
-gamma = [0.0]
-[network]
-kind = "lattice"
-size = 21
-source = [10.0, 20.0]
-target = [10.0, 1.0]
-window = [2.0, 2.0, 18.0, 18.0]
-"""
+LATTICE = TINY_DESIGN.replace("replications = 2", "replications = {reps}")
 
 ON_BAY = """
 name = "bay"
