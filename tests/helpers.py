@@ -116,3 +116,50 @@ def assert_refused(argv, root: Path, capsys, match: str = "") -> str:
     assert re.search(match, lines[0]), lines[0]
     assert snapshot(root) == before
     return lines[0]
+
+
+# -- QGIS desktop under Xvfb -------------------------------------------------------------------
+def desktop_env(home: Path, **extra: str) -> dict[str, str]:
+    """The environment QGIS desktop runs in: a private HOME and runtime folder, system Python.
+
+    The test's virtual environment is dropped (QGIS runs Debian's Python and its own
+    packages); ``extra`` adds variables (``QGIS_PLUGINPATH``, ``OOPGIS_COMMAND``).
+    """
+    import os
+
+    runtime = home / "xdg"
+    runtime.mkdir(mode=0o700, exist_ok=True)
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("PYTHONPATH", "PYTHONHOME", "VIRTUAL_ENV")}  # fmt: skip
+    path = [p for p in env.get("PATH", "").split(os.pathsep) if ".venv" not in p]
+    env.update(HOME=str(home), XDG_RUNTIME_DIR=str(runtime),
+               PATH=os.pathsep.join(["/usr/bin", *path]), **extra)  # fmt: skip
+    return env
+
+
+def run_desktop(script: Path, env: dict[str, str], log_file: Path, *, timeout: float = 240) -> None:
+    """Run ``qgis --code script`` under Xvfb, then end QGIS and Xvfb whatever they do.
+
+    QGIS may hang or abort on exit after the script's work: the caller judges the run by what
+    the script wrote, never by the exit code.
+    """
+    import contextlib
+    import os
+    import shutil
+    import signal
+    import subprocess
+
+    qgis, xvfb = shutil.which("qgis"), shutil.which("xvfb-run")
+    argv = [xvfb, "-a", "-s", "-screen 0 1600x1000x24", qgis, "--nologo", "--noversioncheck",
+            "--code", str(script)]  # fmt: skip
+    with log_file.open("w") as log:
+        proc = subprocess.Popen(argv, env=env, stdout=log, stderr=subprocess.STDOUT,
+                                start_new_session=True)  # fmt: skip
+        try:
+            proc.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            log.write(f"\ntimed out after {timeout:g} s\n")
+        finally:  # QGIS and Xvfb, started here in their own session
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()

@@ -11,17 +11,15 @@ Without QGIS or Xvfb the test skips, or fails when ``CI`` is set.
 
 from __future__ import annotations
 
-import contextlib
 import json
 import os
 import shutil
-import signal
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
-from helpers import data_file
+from helpers import data_file, desktop_env, run_desktop
 
 pytestmark = pytest.mark.slow  # starts the QGIS desktop (about half a minute)
 
@@ -124,15 +122,9 @@ def desktop(tmp_path_factory):
     plugins, out, home = root / "plugins", root / "out", root / "home"
     for folder in (plugins, out, home):
         folder.mkdir()
-    runtime = home / "xdg"
-    runtime.mkdir(mode=0o700)
     subprocess.run([sys.executable, str(BUILD), "--dir", str(plugins)], check=True,
                    capture_output=True, timeout=120)  # fmt: skip
-    env = {k: v for k, v in os.environ.items()
-           if k not in ("PYTHONPATH", "PYTHONHOME", "VIRTUAL_ENV")}  # fmt: skip
-    path = [p for p in env.get("PATH", "").split(os.pathsep) if ".venv" not in p]
-    env.update(HOME=str(home), XDG_RUNTIME_DIR=str(runtime), QGIS_PLUGINPATH=str(plugins),
-               OOPGIS_COMMAND=OOPGIS, PATH=os.pathsep.join(["/usr/bin", *path]))  # fmt: skip
+    env = desktop_env(home, QGIS_PLUGINPATH=str(plugins), OOPGIS_COMMAND=OOPGIS)
     enable = subprocess.run([qgis_process, "plugins", "enable", "oopgis_qgis"],
                             env={**env, "QT_QPA_PLATFORM": "offscreen"}, capture_output=True,
                             text=True, timeout=120)  # fmt: skip
@@ -148,19 +140,7 @@ def desktop(tmp_path_factory):
                                                  "gpkg": str(gpkg)}))  # fmt: skip
     script = out / "startup.py"
     script.write_text(SCRIPT.replace("@CONFIG@", repr(str(out / "config.json"))))
-    argv = [xvfb, "-a", "-s", "-screen 0 1600x1000x24", qgis, "--nologo", "--noversioncheck",
-            "--code", str(script)]  # fmt: skip
-    with (out / "qgis.log").open("w") as log:
-        proc = subprocess.Popen(argv, env=env, stdout=log, stderr=subprocess.STDOUT,
-                                start_new_session=True)  # fmt: skip
-        try:
-            proc.wait(timeout=240)
-        except subprocess.TimeoutExpired:
-            log.write("\ntimed out after 240 s\n")
-        finally:  # QGIS and Xvfb, started here in their own session
-            with contextlib.suppress(ProcessLookupError):
-                os.killpg(proc.pid, signal.SIGKILL)
-            proc.wait()
+    run_desktop(script, env, out / "qgis.log")
     return out, params
 
 

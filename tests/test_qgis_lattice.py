@@ -18,11 +18,9 @@ Without QGIS or Xvfb they skip, or fail when ``CI`` is set.
 
 from __future__ import annotations
 
-import contextlib
 import json
 import os
 import shutil
-import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -30,6 +28,7 @@ from pathlib import Path
 import numpy as np
 import pyogrio
 import pytest
+from helpers import desktop_env, run_desktop
 
 pytestmark = pytest.mark.slow  # starts the QGIS desktop (about 20 s)
 
@@ -152,8 +151,6 @@ def desktop(tmp_path_factory):
     out, home = root / "out", root / "home"
     for folder in (out, home):
         folder.mkdir()
-    runtime = home / "xdg"
-    runtime.mkdir(mode=0o700)
     _route(out, "--out", "route.gpkg", "--png", "route.png")  # the quick start
     _route(out, "--seed", str(TWO_LEG_SEED), "--out", "legs.gpkg", "--png", "legs.png")
     scenes = []
@@ -164,24 +161,7 @@ def desktop(tmp_path_factory):
     (out / "config.json").write_text(json.dumps({"out": str(out), "scenes": scenes}))
     script = out / "startup.py"
     script.write_text(SCRIPT.replace("@CONFIG@", repr(str(out / "config.json"))))
-    env = {k: v for k, v in os.environ.items()
-           if k not in ("PYTHONPATH", "PYTHONHOME", "VIRTUAL_ENV")}  # fmt: skip
-    path = [p for p in env.get("PATH", "").split(os.pathsep) if ".venv" not in p]
-    env.update(HOME=str(home), XDG_RUNTIME_DIR=str(runtime),
-               PATH=os.pathsep.join(["/usr/bin", *path]))  # fmt: skip
-    argv = [xvfb, "-a", "-s", "-screen 0 1600x1000x24", qgis, "--nologo", "--noversioncheck",
-            "--code", str(script)]  # fmt: skip
-    with (out / "qgis.log").open("w") as log:
-        proc = subprocess.Popen(argv, env=env, stdout=log, stderr=subprocess.STDOUT,
-                                start_new_session=True)  # fmt: skip
-        try:
-            proc.wait(timeout=240)
-        except subprocess.TimeoutExpired:
-            log.write("\ntimed out after 240 s\n")
-        finally:  # QGIS and Xvfb, started here in their own session
-            with contextlib.suppress(ProcessLookupError):
-                os.killpg(proc.pid, signal.SIGKILL)
-            proc.wait()
+    run_desktop(script, desktop_env(home), out / "qgis.log")
     report_file = out / "report.json"
     assert report_file.is_file(), (out / "qgis.log").read_text()[-3000:]
     report = json.loads(report_file.read_text())
