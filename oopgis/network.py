@@ -98,7 +98,7 @@ class Network:
     connector : numpy.ndarray or None
         ``(E,)`` bool: edge ``e`` is an endpoint's connector, the straight line from a given
         point to where it was projected onto the network
-        (:func:`oopgis.sources.endpoints.split_at_snaps`). It is walked like any edge, but
+        (:func:`oopgis.sources.split.split_at_snaps`). It is walked like any edge, but
         it is off the network: no obstacle disk ever acts on it. ``None``: no connector.
     simplified : bool
         The source's topology was simplified (osmnx ``simplify_graph``, or the same rules on

@@ -19,8 +19,8 @@ from ..sources.endpoints import (
     default_endpoints,
     default_snap,
     snap_point,
-    split_at_snaps,
 )
+from ..sources.split import split_at_snaps
 from ..window import Window
 from . import windows
 from .base import Scenario
@@ -292,7 +292,7 @@ def real_scenario(
     shortest path and QNEAT3 do): the scenario's network is then a copy of ``network`` with
     the snapped edges split at the projections and, with ``connector="count"``, a connector
     from each given point to its projection
-    (:func:`~oopgis.sources.endpoints.split_at_snaps`), walked like any edge so that the
+    (:func:`~oopgis.sources.split.split_at_snaps`), walked like any edge so that the
     route's length and cost include it. Obstacles act on network edges only, never on a
     connector. The window is built on ``network`` itself (``path_buffer``: around the path
     between the endpoints, connectors included).

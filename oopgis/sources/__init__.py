@@ -12,7 +12,6 @@ from .endpoints import (
     components,
     parse_point,
     snap_point,
-    split_at_snaps,
 )
 from .lattice import lattice
 from .lines import network_from_lines
@@ -27,6 +26,7 @@ from .osm import (
     network_from_polygon,
 )
 from .raster import network_from_raster
+from .split import split_at_snaps
 
 __all__ = [
     "OSM_ATTRIBUTION",
