@@ -33,7 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
-from oopgis.experiment.sweep import POOL_MIN_WORK_SECONDS
+from oopgis.experiment.estimate import POOL_MIN_WORK_SECONDS
 
 _CELLS = {
     "strauss-n50-mixed": ("n = 50\nn_true = 20", "d = [7.0]\ngamma = [0.1]"),

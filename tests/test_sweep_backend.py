@@ -8,8 +8,8 @@ import json
 import pytest
 
 from oopgis.cli import main
+from oopgis.experiment import estimate as sw
 from oopgis.experiment import estimate_sweep, load_design
-from oopgis.experiment import sweep as sw
 
 #: One cell, 40 replications: a few tenths of a second of trials (serial pays off).
 ONE_CELL = """

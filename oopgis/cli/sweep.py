@@ -271,7 +271,7 @@ def _chosen_backend(
     """
     if backend is not None:
         return backend, None
-    from ..experiment.sweep import POOL_MIN_WORK_SECONDS, choose_backend
+    from ..experiment.estimate import POOL_MIN_WORK_SECONDS, choose_backend
 
     several = len(designs) > 1
     choices = [

@@ -9,6 +9,7 @@ store), :mod:`.sweep` (running a design on a backend, reading its rows) and :mod
 from __future__ import annotations
 
 from .design import Design, Obstacles, load_design
+from .estimate import estimate_sweep
 from .store import SweepStore
 from .sweep import (
     BACKENDS,
@@ -19,7 +20,6 @@ from .sweep import (
     cell_composition,
     default_chunk_size,
     design_scenario,
-    estimate_sweep,
     process_pool,
     read_sweep,
     run_chunk,
