@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import itertools
 import json
@@ -335,12 +336,13 @@ class Design:
         text = json.dumps(d, sort_keys=False, separators=(",", ":"))
         return hashlib.sha256(text.encode()).hexdigest()
 
-    @property
+    @functools.cached_property
     def input_digests(self) -> dict[str, str]:
         """SHA-256 of each file a scenario network reads (the scenario file and its data).
 
         Empty for a lattice. Part of :attr:`fingerprint`: a sweep whose scenario or extract
-        changed does not resume into the old rows.
+        changed does not resume into the old rows. Read once per design object (the files as
+        they were when it was first asked), not at every use of the fingerprint.
         """
         if self.network.get("kind") != "scenario":
             return {}
