@@ -9,32 +9,39 @@ not kept in the source folder:
 * ``metadata.txt``, from ``oopgis_qgis/metadata.txt.in`` with the ``[project]`` version of
   ``pyproject.toml``;
 * ``patterns.json``, the mirror of the pattern registry the plugin reads its pattern choices
-  and per-pattern parameters from: ``oopgis.processes.registry.registry_json()``, printed by
-  this interpreter (``sys.executable``) run in the repository root, so the checkout's own
-  ``oopgis`` package is the one read. The plugin never imports oopgis; this script does so
-  only in that child process.
+  and per-pattern parameters from: ``registry_json()`` of the checkout's own
+  ``oopgis/processes/registry.py``, loaded on its own with every other ``oopgis`` module it
+  names replaced by a placeholder (the registry only names the process classes; building the
+  JSON never calls them), so neither oopgis nor numpy, numba and the rest need be installed.
+  The plugin never imports oopgis.
 * ``styles/*.qml``, the default QGIS styles of oopgis's layers, copied from ``oopgis/styles/``
   (generated with QGIS by ``make_styles.py``).
 
-Building needs oopgis importable by this interpreter (its dependencies installed), not QGIS.
+Any Python 3.7 or newer runs it with the standard library alone (Debian's ``/usr/bin/python3``
+as well as the project's ``.venv/bin/python``); neither oopgis nor QGIS is needed.
 """
 
 from __future__ import annotations
 
 import argparse
 import configparser
+import importlib.abc
+import importlib.machinery
+import importlib.util
 import json
 import re
 import shutil
-import subprocess
 import sys
 import zipfile
 from pathlib import Path
 
-if sys.version_info >= (3, 11):
+try:
     import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
+except ModuleNotFoundError:  # Python < 3.11: tomli if present, else the reader below
+    try:
+        import tomli as tomllib
+    except ModuleNotFoundError:
+        tomllib = None
 
 HERE = Path(__file__).resolve().parent
 PLUGIN = HERE / "oopgis_qgis"
@@ -48,8 +55,11 @@ PATTERNS = "patterns.json"
 STYLES = HERE.parent / "oopgis" / "styles"
 #: Source files not copied as they are: the template, and stale generated files.
 SKIP_FILES = {"metadata.txt.in", "metadata.txt", PATTERNS}
-#: Prints the registry as JSON (run in a child interpreter: this script imports no oopgis).
-REGISTRY_CODE = "import json, oopgis.processes.registry as r; print(json.dumps(r.registry_json()))"
+#: The one registry of named patterns, read from the checkout (not from an installed oopgis).
+REGISTRY = HERE.parent / "oopgis" / "processes" / "registry.py"
+#: The package name the registry is loaded under: not ``oopgis``, so that an oopgis already
+#: imported in the same interpreter is neither shadowed nor touched.
+SANDBOX = "_oopgis_registry_only"
 #: The metadata plugins.qgis.org requires.
 REQUIRED = ("name", "qgisMinimumVersion", "description", "about", "version", "author", "email",
             "tracker", "repository")  # fmt: skip
@@ -61,10 +71,27 @@ PLACEHOLDER = "example.org"
 def project_version(pyproject: Path = PYPROJECT) -> str:
     """The ``[project] version`` of ``pyproject.toml``."""
     try:
-        version = tomllib.loads(pyproject.read_text(encoding="utf-8"))["project"]["version"]
-    except (OSError, KeyError, tomllib.TOMLDecodeError) as exc:
+        text = pyproject.read_text(encoding="utf-8")
+        if tomllib is None:
+            return _project_version_line(text)
+        version = tomllib.loads(text)["project"]["version"]
+    except (OSError, KeyError, ValueError) as exc:  # TOMLDecodeError is a ValueError
         raise SystemExit(f"{pyproject}: cannot read [project] version: {exc}") from None
     return str(version)
+
+
+def _project_version_line(text: str) -> str:
+    """``version = "..."`` of the ``[project]`` table, for interpreters without a TOML reader."""
+    table = None
+    for line in text.splitlines():
+        stripped = line.strip()
+        if stripped.startswith("["):
+            table = stripped
+        elif table == "[project]":
+            found = re.fullmatch(r"""version\s*=\s*["']([^"']+)["']\s*(#.*)?""", stripped)
+            if found:
+                return found.group(1)
+    raise KeyError("version")
 
 
 def metadata(version: str | None = None, *, release: bool = False) -> str:
@@ -102,27 +129,85 @@ def metadata(version: str | None = None, *, release: bool = False) -> str:
     return text
 
 
-def patterns_json(python: str | None = None) -> str:
-    """The text of ``patterns.json``: the oopgis pattern registry, read by ``python``."""
-    python = python or sys.executable
+class _Placeholders(importlib.abc.MetaPathFinder, importlib.abc.Loader):
+    """Every module of the sandbox package is a placeholder package.
+
+    A name imported from one (``from .strauss import Strauss``) is a new exception class of
+    that name: the registry only keeps such names in its tables, and ``registry_json`` never
+    calls them.
+    """
+
+    def find_spec(self, name, path=None, target=None):
+        if name != SANDBOX and not name.startswith(SANDBOX + "."):
+            return None
+        return importlib.machinery.ModuleSpec(name, self, is_package=True)
+
+    def create_module(self, spec):
+        return None
+
+    def exec_module(self, module):
+        def placeholder(attr: str) -> type:
+            if attr.startswith("__"):
+                raise AttributeError(attr)
+            return type(attr, (Exception,), {"__module__": module.__name__})
+
+        module.__path__ = []
+        module.__getattr__ = placeholder
+
+
+def registry_json() -> list:
+    """``registry_json()`` of :data:`REGISTRY`, loaded with the standard library alone.
+
+    The module is executed as ``SANDBOX.processes.registry``, whose relative imports of the rest
+    of oopgis (the process classes, the errors) get placeholders; nothing of oopgis, numpy or
+    numba is imported. The sandbox modules are removed again afterwards.
+    """
+    finder = _Placeholders()
+    sys.meta_path.insert(0, finder)
+    name = f"{SANDBOX}.processes.registry"
     try:
-        done = subprocess.run([python, "-c", REGISTRY_CODE], cwd=HERE.parent,
-                              capture_output=True, text=True, encoding="utf-8",
-                              timeout=300)  # fmt: skip
-    except (OSError, subprocess.TimeoutExpired) as exc:
-        raise SystemExit(
-            f"cannot run {python} to read the oopgis pattern registry: {exc}"
-        ) from None
-    if done.returncode != 0:
-        lines = done.stderr.strip().splitlines() or [f"exit status {done.returncode}"]
-        raise SystemExit(
-            f"cannot read the oopgis pattern registry with {python} (is oopgis installed "
-            f"there?): {lines[-1]}"
-        )
+        importlib.import_module(f"{SANDBOX}.processes")
+        spec = importlib.util.spec_from_file_location(name, REGISTRY)
+        if spec is None or spec.loader is None:
+            raise ImportError(f"cannot load {REGISTRY}")
+        module = importlib.util.module_from_spec(spec)
+        sys.modules[name] = module
+        spec.loader.exec_module(module)
+        return module.registry_json()
+    finally:
+        sys.meta_path.remove(finder)
+        for key in [k for k in sys.modules if k == SANDBOX or k.startswith(SANDBOX + ".")]:
+            del sys.modules[key]
+
+
+def _installed_registry_json() -> list:
+    """``registry_json()`` of the checkout's oopgis imported for real (numpy, numba, ...)."""
+    sys.path.insert(0, str(HERE.parent))
     try:
-        registry = json.loads(done.stdout)
-    except ValueError as exc:
-        raise SystemExit(f"the oopgis pattern registry is not JSON: {exc}") from None
+        from oopgis.processes.registry import registry_json as installed
+    finally:
+        sys.path.remove(str(HERE.parent))
+    return installed()
+
+
+def patterns_json() -> str:
+    """The text of ``patterns.json``: the oopgis pattern registry, checked.
+
+    Read with the standard library alone; should the registry module come to need more (an
+    import of numpy, say), read by importing oopgis, which then needs its dependencies.
+    """
+    try:
+        registry = registry_json()
+    except Exception:  # the registry needs more than the standard library now
+        try:
+            registry = _installed_registry_json()
+        except Exception as exc:  # one line, not a traceback
+            raise SystemExit(
+                f"build_zip.py: the pattern registry needs oopgis's dependencies "
+                f"({type(exc).__name__}: {exc}); run "
+                f"it with the Python oopgis is installed in (.venv/bin/python), not "
+                f"{sys.executable}"
+            ) from None
     keys = {"name", "kind", "summary", "parameters"}
     if not (isinstance(registry, list) and registry):
         raise SystemExit("the oopgis pattern registry is empty or not a list")
