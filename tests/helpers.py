@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import difflib
+import re
+from html.parser import HTMLParser
 from pathlib import Path
 
 import numpy as np
@@ -80,6 +83,192 @@ def check_figures(nb, figure_cells: dict, name: str) -> None:
     errors = [o for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", [])
               if o.output_type == "error"]  # fmt: skip
     assert not errors, errors
+
+
+#: What a fresh run may legitimately print differently, each replaced by a placeholder (in
+#: this order): absolute paths (temporary folders, the checkout, site-packages), memory
+#: addresses, dates and clock times, durations (a number with a unit of time), and
+#: floating-point numbers, also in sizes such as ``1017.6x529.306`` (their last digits may
+#: move with the numerical libraries). Integers (trials, rows, reached runs, nodes) are counts
+#: a seeded run reproduces, and stay.
+_VARYING = (
+    (re.compile(r"(?<![\w.~-])/(?:[\w.@+~=-]+/)*[\w.@+~=-]*"), "<path>"),
+    (re.compile(r"\b0x[0-9a-fA-F]+\b"), "<addr>"),
+    (re.compile(r"\b\d{4}-\d\d-\d\d(?:[T ]\d\d:\d\d(?::\d\d(?:\.\d+)?)?)?\b"), "<date>"),
+    (re.compile(r"\b\d+:\d\d(?::\d\d)?(?:\.\d+)?\b"), "<time>"),
+    (re.compile(r"\b\d+(?:\.\d+)?\s*(?:ns|µs|us|ms|s|sec|secs|seconds?|min|minutes?|h)\b"),
+     "<time>"),
+    (re.compile(r"(?:(?<![\w.])|(?<=\dx))[-+]?(?:\d+\.\d*|\.\d+)(?:[eE][-+]?\d+)?"
+                r"|\b\d+[eE][-+]?\d+\b"), "<num>"),
+)  # fmt: skip
+
+
+def normalise_text(text: str) -> list[str]:
+    """The lines of ``text`` with the :data:`_VARYING` parts replaced, blanks collapsed.
+
+    Runs of blanks become one space (column alignment follows the width of the numbers),
+    lines are stripped, and empty lines dropped.
+    """
+    lines = []
+    for line in text.splitlines():
+        for pattern, placeholder in _VARYING:
+            line = pattern.sub(placeholder, line)
+        line = " ".join(line.split())
+        if line:
+            lines.append(line)
+    return lines
+
+
+class _Tables(HTMLParser):
+    """The tables of an HTML output: each one's header rows (cell texts) and body row labels."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.tables: list[dict] = []
+        self._part: str | None = None  # "thead" or "tbody"
+        self._row: list[str] | None = None
+        self._cell: list[str] | None = None
+        self._label: bool = False
+
+    def handle_starttag(self, tag, attrs):
+        if tag == "table":
+            self.tables.append({"header": [], "rows": []})
+        elif tag in ("thead", "tbody"):
+            self._part = tag
+        elif tag == "tr" and self.tables:
+            self._row = []
+        elif tag in ("th", "td") and self._row is not None:
+            self._cell, self._label = [], tag == "th"
+
+    def handle_endtag(self, tag):
+        if tag in ("th", "td") and self._cell is not None and self._row is not None:
+            text = " ".join(normalise_text("".join(self._cell)))
+            if self._part == "thead" or self._label:
+                self._row.append(text)
+            self._cell = None
+        elif tag == "tr" and self._row is not None:
+            key = "header" if self._part == "thead" else "rows"
+            self.tables[-1][key].append(self._row)
+            self._row = None
+        elif tag in ("thead", "tbody"):
+            self._part = None
+
+    def handle_data(self, data):
+        if self._cell is not None:
+            self._cell.append(data)
+
+
+def _html_signature(html: str) -> tuple:
+    """A table: its header rows and, per body row, its labels; other HTML: its text."""
+    parser = _Tables()
+    parser.feed(html)
+    if not parser.tables:
+        return ("html", tuple(normalise_text(re.sub(r"<[^>]+>", " ", html))))
+    return tuple(
+        ("table", tuple(map(tuple, t["header"])), f"{len(t['rows'])} rows",
+         tuple(" | ".join(r) for r in t["rows"]))
+        for t in parser.tables
+    )  # fmt: skip
+
+
+def _joined(value) -> str:
+    return "".join(value) if isinstance(value, list) else str(value)
+
+
+def _merged_streams(outputs) -> list[dict]:
+    """The outputs with consecutive chunks of one stream joined into one output."""
+    merged: list[dict] = []
+    for out in outputs:
+        last = merged[-1] if merged else {}
+        if (out.get("output_type") == "stream" and last.get("output_type") == "stream"
+                and last.get("name") == out.get("name")):  # fmt: skip
+            last["text"] += _joined(out.get("text", ""))
+        elif out.get("output_type") == "stream":
+            merged.append({**out, "text": _joined(out.get("text", ""))})
+        else:
+            merged.append(out)
+    return merged
+
+
+def output_signature(cell) -> list[tuple]:
+    """What a code cell's outputs show, without what legitimately varies between runs.
+
+    In order, one entry per output: consecutive stream outputs of one stream are merged (the
+    kernel splits a stream wherever it flushed) and give their normalised lines
+    (:func:`normalise_text`); an error gives its exception name; a display or result gives its
+    output type and MIME types, with ``image/png`` counted only (pixels follow the plotting
+    libraries), ``text/html`` tables by header rows, row count and row labels (other HTML by
+    its text), ``text/markdown`` by its text, and ``text/plain`` by its text only when it is
+    the sole textual form (beside HTML it is the same table, wrapped to the console).
+    """
+    signature: list[tuple] = []
+    for out in _merged_streams(cell.get("outputs", [])):
+        kind = out.get("output_type")
+        if kind == "stream":
+            signature.append(("stream", out.get("name"), *normalise_text(out["text"])))
+        elif kind == "error":
+            signature.append(("error", out.get("ename", "")))
+        else:
+            data = out.get("data", {})
+            entry: list = [kind, *sorted(data)]
+            if "text/html" in data:
+                entry.append(_html_signature(_joined(data["text/html"])))
+            if "text/markdown" in data:
+                entry.append(("markdown", *normalise_text(_joined(data["text/markdown"]))))
+            if "text/plain" in data and "text/html" not in data:
+                entry.append(("plain", *normalise_text(_joined(data["text/plain"]))))
+            signature.append(tuple(entry))
+    return signature
+
+
+def _describe(signature: list[tuple]) -> str:
+    """A cell's outputs counted by kind: ``1 stream, 12 image/png, 1 table (29 rows)``."""
+    counts: dict[str, int] = {}
+    for entry in signature:
+        kinds = [entry[0]] if entry[0] in ("stream", "error") else []
+        kinds += [m for m in entry[1:] if m == "image/png"]
+        for part in entry[1:]:
+            if isinstance(part, tuple) and part and isinstance(part[0], tuple):
+                kinds += [f"table ({t[2]})" for t in part if t[0] == "table"]
+        if not kinds:
+            kinds = ["markdown"] if "text/markdown" in entry else [str(entry[0])]
+        for k in kinds:
+            counts[k] = counts.get(k, 0) + 1
+    return ", ".join(f"{n} {k}" for k, n in counts.items()) or "no output"
+
+
+def assert_outputs_match(committed, fresh, name: str) -> None:
+    """Fail, naming each cell, where the committed outputs differ from a fresh run's.
+
+    Code cells are matched by cell id (else by position) and compared by
+    :func:`output_signature`; the message gives, per differing cell, both sides' counts by
+    kind and the first lines that differ.
+    """
+
+    def by_id(nb) -> dict:
+        cells = [c for c in nb.cells if c.cell_type == "code"]
+        return {c.get("id") or f"#{i}": c for i, c in enumerate(cells)}
+
+    old, new = by_id(committed), by_id(fresh)
+    problems = []
+    if list(old) != list(new):
+        problems.append(f"code cells differ: committed {list(old)}, fresh run {list(new)}")
+    for cell_id in (k for k in old if k in new):
+        a, b = output_signature(old[cell_id]), output_signature(new[cell_id])
+        if a != b:
+            diff = difflib.unified_diff(
+                [repr(e) for e in a], [repr(e) for e in b], "committed", "fresh run", n=0,
+                lineterm="",
+            )  # fmt: skip
+            detail = "\n    ".join([line[:300] for line in diff][2:8])
+            problems.append(
+                f"cell {cell_id!r}: committed {_describe(a)}; fresh run {_describe(b)}\n    "
+                + detail
+            )
+    assert not problems, (
+        f"{name}: the committed outputs are stale (re-execute with notebooks/run.py):\n  "
+        + "\n  ".join(problems)
+    )
 
 
 # -- the one-line error contract -------------------------------------------------------------------

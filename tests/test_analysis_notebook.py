@@ -1,18 +1,27 @@
 """notebooks/lattice_study.ipynb: committed with its figures, and runs end to end (sweep → analysis
-→ figures) with nbclient.
+→ figures) with nbclient to the very outputs it is committed with.
 
 The execution test runs an in-memory copy of the notebook in a kernel whose working directory is
 an empty temporary folder, with ``OOPGIS_NOTEBOOK_OUT`` pointing at another one: every output
-file must land there, nothing in the working directory or beside the committed notebook.
+file must land there, nothing in the working directory or beside the committed notebook. The
+fresh outputs must then match the committed ones cell by cell (``helpers.assert_outputs_match``):
+the same outputs in the same order, streams merged per stream and compared line by line, the
+same number of ``image/png`` figures, tables with the same header rows, number of rows and row
+labels, the same Markdown captions. Before comparing, text is normalised
+(``helpers.normalise_text``): absolute paths become ``<path>``, ``0x...`` addresses ``<addr>``,
+dates ``<date>``, clock times and numbers with a unit of time ``<time>``, floating-point numbers
+``<num>``; integers stay (counts a seeded run reproduces); blanks collapse and empty lines drop.
+A stale committed notebook fails, naming the cell and both sides' counts.
 """
 
 from __future__ import annotations
 
 import hashlib
+import re
 from pathlib import Path
 
 import pytest
-from helpers import check_figures, code_cells, png_count
+from helpers import assert_outputs_match, check_figures, code_cells, png_count
 
 nbformat = pytest.importorskip("nbformat")
 nbclient = pytest.importorskip("nbclient")
@@ -50,6 +59,7 @@ def test_lattice_study_notebook_executes(tmp_path, monkeypatch):
     )
     client.execute()
     check_figures(nb, FIGURE_CELLS, NOTEBOOK.name)
+    assert_outputs_match(nbformat.read(NOTEBOOK, as_version=4), nb, NOTEBOOK.name)
 
     report = out / "report"
     html = (report / "report.html").read_text(encoding="utf-8")
@@ -64,3 +74,27 @@ def test_lattice_study_notebook_executes(tmp_path, monkeypatch):
     assert not list(cwd.iterdir()), "the notebook wrote into its working directory"
     assert hashlib.sha256(NOTEBOOK.read_bytes()).hexdigest() == committed
     assert sorted(p.name for p in NOTEBOOK.parent.iterdir()) == beside
+
+
+def test_a_committed_notebook_missing_a_figure_is_stale():
+    """The comparison on the real notebook: one figure fewer, one findings row fewer, fails."""
+    committed = nbformat.read(NOTEBOOK, as_version=4)
+    assert_outputs_match(committed, nbformat.read(NOTEBOOK, as_version=4), NOTEBOOK.name)
+
+    stale = nbformat.read(NOTEBOOK, as_version=4)
+    outputs = code_cells(stale)["report-figures"].outputs
+    last_png = max(i for i, o in enumerate(outputs) if "image/png" in o.get("data", {}))
+    del outputs[last_png]
+    with pytest.raises(AssertionError, match=r"cell 'report-figures'") as err:
+        assert_outputs_match(stale, committed, NOTEBOOK.name)
+    n = png_count(code_cells(committed)["report-figures"])
+    assert re.search(rf"committed [^;]*\b{n - 1} image/png[^;]*; fresh run .*\b{n} image/png",
+                     str(err.value))  # fmt: skip
+
+    stale = nbformat.read(NOTEBOOK, as_version=4)
+    (table,) = [o for o in code_cells(stale)["report"].outputs if "text/html" in o.get("data", {})]
+    html = table.data["text/html"]
+    start = html.rindex("<tr>", 0, html.index("</tbody>"))
+    table.data["text/html"] = html[:start] + html[html.index("</tr>", start) + 5 :]
+    with pytest.raises(AssertionError, match=r"cell 'report'.*rows\)"):
+        assert_outputs_match(stale, committed, NOTEBOOK.name)
