@@ -17,7 +17,8 @@ NETWORK_KINDS = (
 _ONLINE = ("place", "point", "bbox", "polygon")
 _OSM = (*_ONLINE, "osm_file", "graphml")
 _STREETS = (*_OSM, "lines")  # sources with one-way streets and speeds
-_REAL = (*_STREETS, "raster", "scenario")
+_BUILT = (*_STREETS, "raster")  # real networks built from the options
+_REAL = (*_BUILT, "scenario")
 
 #: Option (argparse dest) → the network kinds it applies to ("lattice" for the paper's
 #: lattice), and a hint for those it does not. Given anywhere else it is refused, never
@@ -26,14 +27,17 @@ APPLIES: dict[str, tuple[tuple[str, ...], str]] = {
     # the lattice's own
     "size": (("lattice",), "on a real network use --from/--to and a window option"),
     "window": (("lattice",), "on a real network use --window-file/--window-factor/--path-buffer"),
-    "source": (("lattice",), "on a real network use --from LON,LAT"),
-    "target": (("lattice",), "on a real network use --to LON,LAT"),
+    # the endpoints (aliases --source/--target): x,y on the lattice, lon,lat or x,y elsewhere
+    "from_": (("lattice", *_BUILT), "a --scenario file gives its endpoints ([route] from)"),
+    "to": (("lattice", *_BUILT), "a --scenario file gives its endpoints ([route] to)"),
     # every real network's
-    "from_": (_REAL, "on the lattice use --source X,Y"),
-    "to": (_REAL, "on the lattice use --target X,Y"),
-    "max_snap": (_REAL, "lattice endpoints must be lattice points (--source/--target)"),
-    "snap": (_REAL, "lattice endpoints must be lattice points (--source/--target)"),
-    "connector": (_REAL, "lattice endpoints must be lattice points (--source/--target)"),
+    "max_snap": (
+        _BUILT,
+        "lattice endpoints are lattice points, and a --scenario file sets its own limit "
+        "([route] max_snap)",
+    ),
+    "snap": (_REAL, "lattice endpoints must be lattice points (--from/--to X,Y)"),
+    "connector": (_REAL, "lattice endpoints must be lattice points (--from/--to X,Y)"),
     "window_factor": (_REAL, "on the lattice use --window XMIN,YMIN,XMAX,YMAX"),
     "path_buffer": (_REAL, "on the lattice use --window XMIN,YMIN,XMAX,YMAX"),
     "keep_clear": (_REAL, "the lattice window already leaves its endpoints outside"),
@@ -90,8 +94,9 @@ def given_options(parser: argparse.ArgumentParser, tokens: Sequence[str]) -> fro
     Raises
     ------
     oopgis.errors.InvalidParameterError
-        An option that takes a value given twice (argparse would keep the last silently), or
-        ``--x`` beside ``--no-x``.
+        An option that takes a value given twice (argparse would keep the last silently),
+        also under two of its names (``--from`` and its alias ``--source``), or ``--x``
+        beside ``--no-x``.
     """
     sub = _subparser(parser, tokens)
     if sub is not None:  # the subcommand's options follow its name
@@ -110,12 +115,20 @@ def given_options(parser: argparse.ArgumentParser, tokens: Sequence[str]) -> fro
         (option,) = hits
         dest, once = actions[option]
         if once and dest in seen:  # argparse would keep the last one without a word
-            first = seen[dest]
-            twice = "is given twice" if first == option else f"contradicts {first}"
-            msg = f"{option} {twice}; give it once"
-            raise InvalidParameterError(msg)
+            raise InvalidParameterError(_twice(parser, seen[dest], option))
         seen.setdefault(dest, option)
     return frozenset(seen)
+
+
+def _twice(parser: argparse.ArgumentParser, first: str, option: str) -> str:
+    """Say how an option was given twice: by one name, by two aliases, or as ``--x --no-x``."""
+    if first == option:
+        return f"{option} is given twice; give it once"
+    action = parser._option_string_actions[option]  # noqa: SLF001
+    if type(action).__name__ == "BooleanOptionalAction":
+        return f"{option} contradicts {first}; give it once"
+    name = action.option_strings[0]
+    return f"{name} is given twice (as {first} and {option}, one option); give it once"
 
 
 #: argparse actions that may be given several times (they collect or count).
@@ -189,6 +202,10 @@ def refuse_inapplicable(args: argparse.Namespace, kind: str) -> None:
 
 
 def _where(kinds: tuple[str, ...]) -> str:
+    if set(kinds) == {"lattice", *_BUILT}:
+        return "an option of the lattice and of networks built from options"
+    if set(kinds) == set(_BUILT):
+        return "an option of real networks built from options"
     if set(kinds) == set(_REAL):
         return "a real-network option"
     if set(kinds) == set(_STREETS):

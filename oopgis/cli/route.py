@@ -121,7 +121,7 @@ def _add_obstacles_file_options(g: argparse._ArgumentGroup) -> None:
 
 
 def _add_lattice_options(r: argparse.ArgumentParser) -> None:
-    """Add the paper's lattice: size, window and endpoints."""
+    """Add the paper's lattice (size, window), then the endpoints of every network."""
     n = r.add_argument_group("lattice")
     n.add_argument("--size", type=int, default=None, help="grid points per side (default: 101)")
     n.add_argument(
@@ -131,8 +131,29 @@ def _add_lattice_options(r: argparse.ArgumentParser) -> None:
         help="insertion window, within the lattice's extent (default: its middle 80%%; "
         "10,10,90,90 on the default lattice)",
     )
-    n.add_argument("--source", default=None, metavar="X,Y", help="start point (50,100)")
-    n.add_argument("--target", default=None, metavar="X,Y", help="target point (50,1)")
+    _add_endpoint_options(r)
+
+
+def _add_endpoint_options(r: argparse.ArgumentParser) -> None:
+    """Add ``--from``/``--to`` (aliases ``--source``/``--target``): every network's endpoints."""
+    e = r.add_argument_group("endpoints (the lattice and real networks)")
+    e.add_argument(
+        "--from",
+        "--source",
+        dest="from_",
+        metavar="A,B",
+        help="start: on a real network lon,lat (longitude first) or x,y in the network CRS "
+        "(default: the node of the largest component nearest the north-west corner); on the "
+        "lattice x,y in its frame (default: 50,100); --source is an alias",
+    )
+    e.add_argument(
+        "--to",
+        "--target",
+        dest="to",
+        metavar="A,B",
+        help="target: lon,lat or x,y (default: the node nearest the south-east corner); on "
+        "the lattice x,y (default: 50,1); --target is an alias",
+    )
 
 
 def _add_real_options(r: argparse.ArgumentParser) -> None:
@@ -257,19 +278,7 @@ def _add_source_options(rn: argparse._ArgumentGroup) -> None:
 
 
 def _add_endpoint_and_window_options(rn: argparse._ArgumentGroup) -> None:
-    """Add the endpoints on a real network and its insertion window."""
-    rn.add_argument(
-        "--from",
-        dest="from_",
-        metavar="A,B",
-        help="start: lon,lat or x,y in the network CRS (default: the node of the largest "
-        "component nearest the north-west corner)",
-    )
-    rn.add_argument(
-        "--to",
-        metavar="A,B",
-        help="target: lon,lat or x,y (default: the node nearest the south-east corner)",
-    )
+    """Add how endpoints meet a real network, and its insertion window."""
     rn.add_argument(
         "--max-snap",
         type=float,
@@ -601,8 +610,8 @@ def _lattice_scenario(args: argparse.Namespace, sensor: Any) -> Any:
 
     return paper_scenario(
         size=101 if args.size is None else args.size,
-        source=pair("--source", args.source or "50,100"),
-        target=pair("--target", args.target or "50,1"),
+        source=pair("--from", args.from_ or "50,100"),
+        target=pair("--to", args.to or "50,1"),
         window=_lattice_window(args),
         radius=4.5 if args.radius is None else args.radius,
         cost=5.0 if args.cost is None else args.cost,
@@ -782,29 +791,33 @@ def _file_cache(args: argparse.Namespace) -> Path | None:
     return None if args.cache is None or _online(args) else args.cache
 
 
+#: Latitudes of a ``--point`` (degrees): networks are projected to UTM, which spans -80..84.
+_UTM_LATITUDES = (-80.0, 84.0)
+
+
 def _point_option(text: str | None) -> tuple[float, float] | None:
     """Parse ``--point LON,LAT`` into the ``(lat, lon)`` that :func:`load_network` takes.
 
-    A pair that can only be LAT,LON (first value within ±90, second beyond), or whose latitude
-    lies outside UTM's -80..84 (where oopgis cannot project a network), is refused with a hint;
-    other pairs valid in both orders are taken as LON,LAT (they cannot be told apart).
+    A pair that is a lon,lat pair only when swapped (first value within ±90, second beyond,
+    or a latitude outside UTM's -80..84, where oopgis cannot project a network) is refused
+    with the swapped pair (:func:`oopgis.sources.endpoints.latlon_hint`); other pairs valid
+    in both orders are taken as LON,LAT (they cannot be told apart).
     """
+    from ..sources.endpoints import latlon_hint
+
     if text is None:
         return None
     lon, lat = floats("--point", text, 2) or (0.0, 0.0)
-    if abs(lat) > 90 and abs(lon) <= 90:
-        msg = f"--point {text} looks like LAT,LON; give --point as LON,LAT (e.g. -85.4808,32.6066)"
-        raise InvalidParameterError(msg)
+    hint = latlon_hint("--point", lon, lat, latitudes=_UTM_LATITUDES)
+    if hint is not None:
+        why = "" if abs(lat) > 90 else f" (latitude {lat:g} is outside UTM's -80..84)"
+        raise InvalidParameterError(hint + why)
     if abs(lat) > 90 or abs(lon) > 180:
         msg = f"--point {text} is not a lon,lat pair (lon within ±180, lat within ±90)"
         raise InvalidParameterError(msg)
-    if not -80.0 <= lat <= 84.0:
-        # networks are projected to UTM (-80..84 degrees of latitude); an old-style LAT,LON
-        # pair such as 32.6066,-85.4808 (Auburn) lands here as latitude -85.48
-        msg = (
-            f"--point {text}: latitude {lat:g} is outside UTM's -80..84; give --point as "
-            f"LON,LAT (e.g. {lat:g},{lon:g} if you meant latitude {lon:g})"
-        )
+    if not _UTM_LATITUDES[0] <= lat <= _UTM_LATITUDES[1]:
+        # networks are projected to UTM (-80..84 degrees of latitude)
+        msg = f"--point {text}: latitude {lat:g} is outside UTM's -80..84, where oopgis works"
         raise InvalidParameterError(msg)
     return (lat, lon)
 

@@ -9,7 +9,7 @@ from typing import Any
 
 from .._crs import as_crs
 from ..datasets import resolve_data_path, scenario_file
-from ..errors import InputFileError, InvalidParameterError
+from ..errors import InputFileError, InvalidParameterError, NetworkError
 from ..network import Network
 from ..obstacles import Composition, SensorModel, build_composition
 from ..sources.endpoints import Snap, default_snap, snap_point
@@ -258,7 +258,10 @@ def _network(
 def _snaps(network: Network, route: dict[str, Any], path: Path, snap: str | None) -> list[Snap]:
     """Snap the ``[route]`` table's ``from`` and ``to`` points onto the network.
 
-    Edge snaps are pending: :func:`~oopgis.scenarios.real_scenario` splits their edges.
+    Edge snaps are pending: :func:`~oopgis.scenarios.real_scenario` splits their edges. A
+    point that cannot snap is refused naming the file and the key (``[route] from = [21.874,
+    -102.279] looks like LAT,LON; did you mean [route] from = [-102.279, 21.874]?`` when the
+    swapped pair lies on the network).
     """
     crs = route.get("crs", "auto")
     max_snap = route.get("max_snap")
@@ -269,10 +272,12 @@ def _snaps(network: Network, route: dict[str, Any], path: Path, snap: str | None
             msg = f"scenario file {str(path)!r}: [route] needs {key!r}"
             raise InputFileError(msg)
         point = tuple(route[key])
-        name = f"route.{key}"
-        snaps.append(
-            snap_point(network, point, crs=crs, max_distance=max_snap, name=name, onto=onto)
-        )
+        try:
+            snaps.append(snap_point(network, point, crs=crs, max_distance=max_snap,
+                                    name=f"[route] {key}", onto=onto))  # fmt: skip
+        except NetworkError as exc:
+            msg = f"scenario file {str(path)!r}: {exc}"
+            raise NetworkError(msg) from None
     return snaps
 
 

@@ -20,11 +20,16 @@ given and default endpoints alike. Its default, :func:`default_max_snap`, is
 diagonal, ``2·√2·spacing``, on grids (rasters, lattices); ``math.inf`` (``--max-snap inf``)
 disables the check. Default endpoints (:func:`default_endpoints`) are nodes of the network, so
 they snap at 0 m by construction.
+
+Every point option takes longitude first (lon,lat, or x,y in the network's CRS); a pair
+given the other way round is caught by one function, :func:`latlon_hint`, for the CLI's
+``--point``, ``--from``/``--to`` and scenario files' ``[route]`` alike.
 """
 
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 from typing import Any
 
@@ -33,7 +38,7 @@ import pyproj
 import shapely
 
 from .._crs import LONLAT, as_crs, crs_label
-from ..errors import InvalidParameterError, NetworkError
+from ..errors import InvalidParameterError, NetworkError, OopgisWarning
 from ..network import Network
 
 __all__ = [
@@ -47,6 +52,7 @@ __all__ = [
     "default_endpoints",
     "default_max_snap",
     "default_snap",
+    "latlon_hint",
     "parse_point",
     "snap_point",
 ]
@@ -225,6 +231,121 @@ def parse_point(text: str, *, name: str = "point") -> tuple[float, float]:
     return a, b
 
 
+#: Latitudes a lon,lat pair may have (degrees).
+LATITUDES = (-90.0, 90.0)
+
+#: A given point counts as explained by a swap when it lies this many times farther from the
+#: network than its swapped pair (and the pair lies within reach of the network).
+_SWAP_MARGIN = 10.0
+
+
+def latlon_hint(
+    name: str,
+    a: float,
+    b: float,
+    *,
+    network: Network | None = None,
+    crs: Any = "auto",
+    max_distance: float | None = None,
+    latitudes: tuple[float, float] = LATITUDES,
+) -> str | None:
+    """Return the hint for a pair given as LAT,LON where LON,LAT is expected, or ``None``.
+
+    The one check of swapped coordinates behind every point option (``--point``,
+    ``--from``/``--to``, a scenario file's ``[route] from``/``to``, the Python API's
+    endpoints). The swapped pair ``(b, a)`` must itself be a lon,lat pair (longitude within
+    ±180, latitude within ``latitudes``); then the pair is taken for LAT,LON
+
+    - without a network, when ``(a, b)`` is not a lon,lat pair (a first value within ±90 and
+      a second beyond it, or a latitude outside ``latitudes``): ``--point``;
+    - on a network with a CRS, when the swapped pair lies within reach of the network (the
+      snap limit, or :func:`default_max_snap` for ``inf``) of its extent and the pair as
+      read (lon,lat, or x,y in the network's CRS as :func:`snap_point` reads it) lies at
+      least ten times farther: the swap explains the distance. Points read in a projected
+      ``crs`` given explicitly, and networks without a CRS (the lattice), get no hint.
+
+    Parameters
+    ----------
+    name : str
+        How the pair is written: an option (``"--from"``, spelled ``--from A,B``) or a key
+        (``"[route] from"``, spelled ``[route] from = [A, B]``).
+    a, b : float
+        The pair as given.
+    network : Network, optional
+        The network the point should lie on.
+    crs : pyproj.CRS-like or "auto"
+        The pair's CRS, as :func:`snap_point` takes it.
+    max_distance : float, optional
+        The snap limit (default :func:`default_max_snap`).
+    latitudes : tuple of float
+        The latitudes a lon,lat pair may have (``--point``: UTM's -80..84).
+
+    Returns
+    -------
+    str or None
+        ``"--from 21.874,-102.279 looks like LAT,LON; did you mean --from -102.279,21.874?"``,
+        or ``None`` when the swap does not explain the pair.
+    """
+    lo, hi = latitudes
+
+    def lon_lat(lon: float, lat: float) -> bool:
+        return abs(lon) <= 180 and lo <= lat <= hi
+
+    if not (np.isfinite(a) and np.isfinite(b)) or not lon_lat(b, a):
+        return None
+    if network is None:
+        explained = not lon_lat(a, b)
+    else:
+        explained = _swap_lands_near(network, a, b, crs, max_distance)
+    if not explained:
+        return None
+    return f"{_spelled(name, a, b)} looks like LAT,LON; did you mean {_spelled(name, b, a)}?"
+
+
+def _spelled(name: str, a: float, b: float) -> str:
+    """Write a pair as it is given: ``--from A,B`` (an option) or ``key = [A, B]``."""
+    first, second = f"{float(a):.15g}", f"{float(b):.15g}"
+    if name.startswith("--"):
+        return f"{name} {first},{second}"
+    return f"{name} = [{first}, {second}]"
+
+
+def _swap_lands_near(
+    network: Network, a: float, b: float, crs: Any, max_distance: float | None
+) -> bool:
+    """Whether ``(b, a)`` as lon,lat lies near ``network`` and ``(a, b)`` as read far from it."""
+    if network.crs is None or network.n_nodes == 0:
+        return False  # a local frame (the lattice): no longitudes, no latitudes
+    src = _point_crs(network, a, b, crs)
+    if src is None:
+        return False
+    if not src.is_geographic and not (isinstance(crs, str) and crs == "auto"):
+        return False  # x,y in a projected CRS given on purpose: not a lon,lat pair at all
+    geographic = src if src.is_geographic else LONLAT
+    to_network = pyproj.Transformer.from_crs(geographic, network.crs, always_xy=True)
+    # as read: x,y in the network's CRS, or lon,lat
+    given_xy = to_network.transform(a, b) if src.is_geographic else (a, b)
+    swapped_xy = to_network.transform(b, a)
+    if not np.isfinite(swapped_xy).all():
+        return False
+    limit, _ = _limit(network, max_distance)
+    reach = limit if math.isfinite(limit) else default_max_snap(network)
+    near = _box_distance(network, *swapped_xy)
+    if near > reach:
+        return False
+    if not np.isfinite(given_xy).all():
+        return True  # nowhere in the network's CRS as given
+    return _box_distance(network, *given_xy) > _SWAP_MARGIN * max(reach, near)
+
+
+def _box_distance(network: Network, x: float, y: float) -> float:
+    """Return the distance from ``(x, y)`` to the network's extent (0 inside it)."""
+    xmin, ymin, xmax, ymax = network.bounds()
+    dx = max(xmin - x, 0.0, x - xmax)
+    dy = max(ymin - y, 0.0, y - ymax)
+    return float(math.hypot(dx, dy))
+
+
 def default_snap(network: Network) -> str:
     """Return how endpoints snap onto ``network`` by default: ``"edge"``, or ``"node"``.
 
@@ -288,7 +409,15 @@ def snap_point(
     ------
     oopgis.errors.NetworkError
         When the point lies farther than ``max_distance`` from every node (edge) (the one-line
-        message names the point, the distance, the limit and ``--max-snap``).
+        message names the point, how it was read, the distance, the limit and
+        ``--max-snap``); a pair given as LAT,LON whose swap lies on the network gets the hint
+        of :func:`latlon_hint` instead (``--from 21.874,-102.279 looks like LAT,LON; did you
+        mean --from -102.279,21.874?``).
+
+    Warns
+    -----
+    oopgis.errors.OopgisWarning
+        With ``max_distance=math.inf``, the same hint for a pair the limit accepts.
     """
     if onto not in SNAP_MODES:
         msg = f"snap (--snap) must be one of {', '.join(SNAP_MODES)}, got {onto!r}"
@@ -305,14 +434,19 @@ def snap_point(
     x, y = a, b
     if src is not None and network.crs is not None and not src.equals(network.crs):
         x, y = pyproj.Transformer.from_crs(src, network.crs, always_xy=True).transform(a, b)
-    shown = f"{name} ({a:g}, {b:g})" + (" [lon, lat]" if src is not None and src.is_geographic
-                                        else "")  # fmt: skip
+    read = _read_as(network, src)
+    shown = f"{name} ({a:g}, {b:g})" + (f" [{read}]" if read else "")
+
+    def hint() -> str | None:
+        return latlon_hint(name, a, b, network=network, crs=crs, max_distance=max_distance)
+
     if not (np.isfinite(x) and np.isfinite(y)):
-        msg = f"{shown} must have finite coordinates in the network's CRS, got ({x}, {y})"
+        msg = hint() or f"{shown} must have finite coordinates in the network's CRS, got ({x}, {y})"
         raise NetworkError(msg)
+    guard = _Guard(network, limit, why, shown, read, hint)
     if onto == "edge" and network.n_edges:
         snap = _edge_snap(network, float(x), float(y), largest_only=largest_only)
-        _check_limit(network, snap.distance, limit, why, shown, x, y, "edge")
+        guard.check(snap.distance, x, y, "edge")
         return snap
     if largest_only:
         labels = components(network)
@@ -322,32 +456,63 @@ def snap_point(
         node, dist = int(cand[k]), float(d[k])
     else:
         node, dist = network.nearest_node(x, y)
-    _check_limit(network, dist, limit, why, shown, x, y, "node")
+    guard.check(dist, x, y, "node")
     nx_, ny_ = network.xy[node]
     node_xy = (float(nx_), float(ny_))
     return Snap(node=node, distance=dist, point=(float(x), float(y)), node_xy=node_xy)
 
 
-def _check_limit(
-    network: Network, dist: float, limit: float, why: str, shown: str, x: float, y: float,
-    what: str,
-) -> None:  # fmt: skip
-    """Refuse a snap farther than ``limit``, naming the distance, the limit and the remedy."""
-    if dist <= limit:
-        return
-    xmin, ymin, xmax, ymax = network.bounds()
-    where = ""
-    if not (xmin <= x <= xmax and ymin <= y <= ymax):
-        where = (
-            f" (it lies outside the extent, x {xmin:.1f}..{xmax:.1f}, "
-            f"y {ymin:.1f}..{ymax:.1f} in {crs_label(network.crs)})"
+def _read_as(network: Network, src: pyproj.CRS | None) -> str:
+    """Say how a point was read: ``"lon, lat"``, ``"x, y in EPSG:32613"``, or ``""`` (no CRS)."""
+    if src is None or network.crs is None:
+        return ""
+    return "lon, lat" if src.is_geographic else f"x, y in {crs_label(src)}"
+
+
+@dataclass(frozen=True)
+class _Guard:
+    """The snap limit of one point, and the refusal naming the distance, limit and remedy."""
+
+    network: Network
+    limit: float
+    why: str
+    shown: str
+    read: str
+    hint: Any  # () -> str | None: the LAT,LON hint when the swap explains the distance
+
+    def check(self, dist: float, x: float, y: float, what: str) -> None:
+        """Refuse a snap farther than the limit; warn of a swapped pair that ``inf`` accepts.
+
+        A pair whose swap lies on the network gets the hint instead of the remedy of
+        ``--max-snap`` (raising the limit would only walk a connector thousands of
+        kilometres long).
+        """
+        network = self.network
+        if dist <= self.limit:
+            if not math.isfinite(self.limit) and (hint := self.hint()):
+                msg = f"{hint} (as given it lies {dist:.1f} m from the network; inf accepts it)"
+                warnings.warn(msg, OopgisWarning, stacklevel=4)
+            return
+        hint = self.hint()
+        if hint:
+            msg = (
+                f"{hint} (read as {self.read}, it lies {dist:.1f} m from the nearest {what} of "
+                f"network {network.name!r})"
+            )
+            raise NetworkError(msg)
+        xmin, ymin, xmax, ymax = network.bounds()
+        where = ""
+        if not (xmin <= x <= xmax and ymin <= y <= ymax):
+            where = (
+                f" (it lies outside the extent, x {xmin:.1f}..{xmax:.1f}, "
+                f"y {ymin:.1f}..{ymax:.1f} in {crs_label(network.crs)})"
+            )
+        msg = (
+            f"{self.shown} is {dist:.1f} m from the nearest {what} of network {network.name!r}"
+            f"{where}, farther than max_distance = {self.limit:.1f} m{self.why}; move it onto "
+            "the network or raise the limit (--max-snap M, or inf for any distance)"
         )
-    msg = (
-        f"{shown} is {dist:.1f} m from the nearest {what} of network {network.name!r}"
-        f"{where}, farther than max_distance = {limit:.1f} m{why}; move it onto the "
-        "network or raise the limit (--max-snap M, or inf for any distance)"
-    )
-    raise NetworkError(msg)
+        raise NetworkError(msg)
 
 
 # -- edge snaps -----------------------------------------------------------------------------------

@@ -180,8 +180,9 @@ def network_from_point(
         raise InvalidParameterError(msg)
     kwargs = {"dist": float(dist), "dist_type": dist_type, "network_type": network_type,
               "simplify": simplify, "retain_all": retain_all}  # fmt: skip
-    G = _online(ox.graph_from_point, ((lat, lon),), kwargs, f"point {lat},{lon}", cache_folder)
-    return graph_to_network(G, name=f"OSM {network_type} within {dist:g} m of {lat},{lon}",
+    where = f"{lon:g},{lat:g} (lon,lat)"  # the order of every point option, whatever osmnx's
+    G = _online(ox.graph_from_point, ((lat, lon),), kwargs, f"point {where}", cache_folder)
+    return graph_to_network(G, name=f"OSM {network_type} within {dist:g} m of {where}",
                             **_conversion(network_type, directed, weight))  # fmt: skip
 
 
@@ -514,7 +515,10 @@ def _latlon(center: Any) -> tuple[float, float]:
         msg = f"point must be (lat, lon) in degrees, got {center!r}"
         raise InvalidParameterError(msg) from None
     if not (-90 <= lat <= 90 and -180 <= lon <= 180):
-        msg = f"point ({lat}, {lon}) is not a (lat, lon) pair in degrees"
+        msg = (
+            f"point {center!r} is not a (lat, lon) pair in degrees: read as lon,lat "
+            f"{lon:g},{lat:g}, the latitude must lie within ±90 and the longitude within ±180"
+        )
         raise InvalidParameterError(msg)
     return lat, lon
 
