@@ -1,7 +1,7 @@
 """House rules that import-linter cannot see: private names, ``__all__``, plugin isolation.
 
 The layer contracts themselves are checked by ``lint-imports`` (``[tool.importlinter]`` in
-``pyproject.toml``); these tests check the rest of DESIGN.md's "Rooms" on the source text.
+``pyproject.toml``); these tests check the rest of CONTRIBUTING.md's layer rules on the source text.
 """
 
 from __future__ import annotations
@@ -65,7 +65,7 @@ def test_no_private_names_imported_across_packages(path):
 
 
 def test_the_qgis_plugin_never_imports_oopgis():
-    """The plugin runs the oopgis command out of process (DESIGN.md): no import of oopgis."""
+    """The plugin runs the oopgis command out of process (CONTRIBUTING.md): no import of oopgis."""
     plugin = sorted((ROOT / "qgis_plugin").rglob("*.py"))
     assert plugin
     for path in plugin:

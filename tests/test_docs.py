@@ -1,8 +1,11 @@
 """The documents stay true: the repository is self-contained, and what the README says runs.
 
-* No tracked file refers to a design file outside the repository (a ``DESIGN.md``) or to a
-  path outside it (``../shared``, ``/work/...``); the specification is ``docs/specification.md``.
-* Every relative link of the top-level documents resolves to a file of the repository.
+* No tracked file refers to a design document kept outside the repository (a file named
+  ``DESIGN`` ``.md``, in any case) or to a path outside it (the ``shared`` folder beside the
+  checkout, or the checkout's own absolute path); the specification is
+  ``docs/specification.md``.
+* Every relative Markdown link and image of the project's documents resolves to a tracked file
+  of the repository.
 * ``python qgis_plugin/build_zip.py`` builds with any Python 3, Debian's ``/usr/bin/python3``
   (no oopgis, numpy or numba there) included, as README.md and qgis_plugin/README.md say.
 """
@@ -10,6 +13,7 @@
 from __future__ import annotations
 
 import json
+import re
 import shutil
 import subprocess
 import zipfile
@@ -20,6 +24,120 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 BUILD = ROOT / "qgis_plugin" / "build_zip.py"
 SYSTEM_PYTHON = Path("/usr/bin/python3")
+#: The documents whose relative links must resolve (the brief list and every tracked README).
+LINKED_DOCS = ("README.md", "CONTRIBUTING.md", "docs/*.md", "results/README.md",
+               "data/README.md", "data/scenarios/README.md", "notebooks/README.md",
+               "qgis_plugin/README.md", "benchmarks/RESULTS.md", "SECURITY.md")  # fmt: skip
+
+
+# -- no reference outside the repository ----------------------------------------------------------
+def _outside_patterns(root: Path) -> list[re.Pattern]:
+    """What a tracked file must not contain (spelled in pieces, so this file passes itself)."""
+    design = "DESIGN" + r"\.md"
+    shared = r"(?:\.\./)+" + "shared" + r"\b|/work/" + "shared" + r"\b"
+    return [re.compile(design, re.IGNORECASE), re.compile(shared),
+            re.compile(re.escape(str(root.resolve())) + r"(?![\w.-])")]  # fmt: skip
+
+
+def _tracked(root: Path) -> list[Path]:
+    done = subprocess.run(["git", "ls-files", "-z"], cwd=root, capture_output=True, timeout=60)
+    if done.returncode != 0:
+        pytest.skip("not a git checkout")
+    return [root / name for name in done.stdout.decode("utf-8").split("\0") if name]
+
+
+def outside_references(root: Path, files: list[Path]) -> list[str]:
+    """``path:line: text`` of every line of ``files`` that refers outside the repository."""
+    patterns = _outside_patterns(root)
+    found = []
+    for path in files:
+        try:
+            text = path.read_text(encoding="utf-8")
+        except (UnicodeDecodeError, OSError):  # binary files (PNG, Parquet, GeoPackage...)
+            continue
+        for number, line in enumerate(text.splitlines(), 1):
+            if any(p.search(line) for p in patterns):
+                found.append(f"{path.relative_to(root)}:{number}: {line.strip()[:120]}")
+    return found
+
+
+def test_no_tracked_file_refers_outside_the_repository():
+    assert outside_references(ROOT, _tracked(ROOT)) == []
+
+
+def test_the_reference_check_finds_each_kind(tmp_path):
+    (tmp_path / "a.py").write_text("x = 1\n# as " + "DESIGN" + ".md says\n")
+    (tmp_path / "b.md").write_text("see [paper](../../" + "shared/paper/p.tex)\n")
+    (tmp_path / "c.toml").write_text(f'path = "{tmp_path}/data"\n')
+    (tmp_path / "d.md").write_text("design" + ".md, lower case\nTINY_DESIGN = 1\n")
+    (tmp_path / "e.md").write_text("docs/specification.md, ../results/x.png, DESIGN.toml\n")
+    found = outside_references(tmp_path, sorted(tmp_path.iterdir()))
+    assert [f.split(": ")[0] for f in found] == ["a.py:2", "b.md:1", "c.toml:1", "d.md:1"]
+
+
+def test_the_specification_is_in_the_repository_and_linked():
+    spec = (ROOT / "docs" / "specification.md").read_text(encoding="utf-8")
+    for part in ("Edge weight", "Reset Disambiguation", "Real networks", "What-if statistics",
+                 "Point processes", "Compositions and marks", "GeoPackage output", "Sweeps",
+                 "Analysis"):  # fmt: skip
+        assert f". {part}" in spec, part
+    for doc in ("README.md", "CONTRIBUTING.md"):
+        assert "](docs/specification.md)" in (ROOT / doc).read_text(encoding="utf-8"), doc
+
+
+# -- relative links -------------------------------------------------------------------------------
+_FENCE = re.compile(r"^(```|~~~).*?^\1", re.MULTILINE | re.DOTALL)
+_CODE = re.compile(r"`[^`\n]*`")
+_LINK = re.compile(r"!?\[[^\]\n]*\]\(\s*<?([^)\s>]+)>?(?:\s+\"[^\"]*\")?\s*\)")
+_REFERENCE = re.compile(r"^\s{0,3}\[[^\]]+\]:\s*<?(\S+?)>?(?:\s|$)", re.MULTILINE)
+
+
+def relative_links(text: str) -> list[str]:
+    """The link and image targets of Markdown ``text`` that are paths (not URLs or anchors)."""
+    text = _CODE.sub("", _FENCE.sub("", text))
+    targets = _LINK.findall(text) + _REFERENCE.findall(text)
+    return [t for t in targets if not re.match(r"^([a-z][a-z0-9+.-]*:|#|//)", t, re.IGNORECASE)]
+
+
+def broken_links(root: Path, docs: list[Path], tracked: set[Path]) -> list[str]:
+    """``doc: target`` for every relative link of ``docs`` not resolving to a tracked file."""
+    broken = []
+    for doc in docs:
+        for target in relative_links(doc.read_text(encoding="utf-8")):
+            path = (doc.parent / target.split("#", 1)[0]).resolve()
+            inside = path == root or root in path.parents
+            if not inside or not (path in tracked or any(t.is_relative_to(path) for t in tracked)):
+                broken.append(f"{doc.relative_to(root)}: {target}")
+    return broken
+
+
+def test_relative_links_resolve_to_files_of_the_repository():
+    root = ROOT.resolve()
+    tracked = {p.resolve() for p in _tracked(ROOT)}
+    docs = sorted({p.resolve() for pattern in LINKED_DOCS for p in root.glob(pattern)})
+    assert {root / "README.md", root / "docs" / "specification.md"} <= set(docs)
+    assert sum(len(relative_links(d.read_text(encoding="utf-8"))) for d in docs) > 30
+    assert broken_links(root, docs, tracked) == []
+
+
+def test_the_link_check_finds_broken_links(tmp_path):
+    (tmp_path / "docs").mkdir()
+    (tmp_path / "docs" / "there.md").write_text("x")
+    doc = tmp_path / "README.md"
+    doc.write_text(
+        "[ok](docs/there.md#part) ![img](docs/there.md) [web](https://example.org/x.md)\n"
+        "[anchor](#quick-start) `[code](not/a/link.md)` [dir](docs/)\n"
+        "[gone](docs/missing.md) [out](../outside.md) [untracked](docs/new.md)\n"
+        "```\n[fenced](fenced/missing.md)\n```\n[ref]: docs/also-missing.md\n"
+    )
+    (tmp_path / "docs" / "new.md").write_text("x")
+    tracked = {(tmp_path / "docs" / "there.md").resolve(), doc.resolve()}
+    assert broken_links(tmp_path.resolve(), [doc.resolve()], tracked) == [
+        "README.md: docs/missing.md",
+        "README.md: ../outside.md",
+        "README.md: docs/new.md",
+        "README.md: docs/also-missing.md",
+    ]
 
 
 # -- qgis_plugin/build_zip.py with the system Python -----------------------------------------------

@@ -297,8 +297,8 @@ def test_unpackable_hard_core_returns_quickly_with_diagnostics():
 
 
 def test_residual_close_pairs_are_of_the_order_of_spatstat():
-    """DESIGN.md (spatstat 3.0-3, n = 100 in [10, 90]², γ = 0, 1e5 proposals): d = 7 → 0,
-    d = 10 → 166, d = 15 → 407 close pairs left."""
+    """docs/specification.md §6 (spatstat 3.0-3, n = 100 in [10, 90]², γ = 0, 1e5 proposals):
+    d = 7 → 0, d = 10 → 166, d = 15 → 407 close pairs left."""
     seeds = range(20)
     zero = [
         _quiet_sample(og.Strauss(100, 7.0, 0.0), PAPER, _rng(10, s)).info["close_pairs"] == 0

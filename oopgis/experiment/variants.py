@@ -33,7 +33,7 @@ __all__ = [
 ]
 
 
-#: The options a variant may set and their defaults (the specification of DESIGN.md).
+#: The options a variant may set and their defaults (the specification, docs/specification.md).
 VARIANT_DEFAULTS: dict[str, Any] = {
     "penalty_factor": 0.5,
     "penalty_mode": "edge",

@@ -661,7 +661,7 @@ def reset_disambiguation(
     disambiguate_at: str = "vertex",
     incidence: Incidence | None = None,
 ) -> Traversal:
-    """Traverse with the Reset Disambiguation policy (DESIGN.md, paper §2.2).
+    """Traverse with the Reset Disambiguation policy (docs/specification.md, paper §2.2).
 
     At the current vertex ``u`` (first ``source``) RD plans the least-weight ``u→target`` path
     under ``w(e) = ℓ(e) + penalty_factor·Σ c(x)/(1−p(x))`` over unresolved disks meeting ``e``
@@ -671,8 +671,8 @@ def reset_disambiguation(
     walk ends at ``target`` (``"reached"``) or when no finite path is left (``"unreachable"``,
     with the costs so far).
 
-    The defaults are the specification (DESIGN.md). Two readings of the paper that differ from
-    it are options:
+    The defaults are the specification (docs/specification.md). Two readings of the paper
+    that differ from it are options:
 
     * ``penalty_mode="crossing"``: "the penalty once per disk on the path", in edge-additive
       form. An edge meeting disk ``x`` pays ``penalty_factor·k(e, x)·c(x)/(1−p(x))``, ``k`` the
