@@ -31,6 +31,7 @@ import importlib.util
 import json
 import re
 import shutil
+import subprocess
 import sys
 import zipfile
 from pathlib import Path
@@ -181,20 +182,27 @@ def registry_json() -> list:
 
 
 def _installed_registry_json() -> list:
-    """``registry_json()`` of the checkout's oopgis imported for real (numpy, numba, ...)."""
-    sys.path.insert(0, str(HERE.parent))
-    try:
-        from oopgis.processes.registry import registry_json as installed
-    finally:
-        sys.path.remove(str(HERE.parent))
-    return installed()
+    """``registry_json()`` of the checkout's oopgis imported for real, in a child interpreter.
+
+    This interpreter run in the repository root, so the checkout's own ``oopgis`` package is
+    the one read (and this script itself never imports oopgis). It needs oopgis's
+    dependencies (numpy, numba, ...) there.
+    """
+    code = "import json, oopgis.processes.registry as r; print(json.dumps(r.registry_json()))"
+    done = subprocess.run([sys.executable, "-c", code], cwd=HERE.parent, capture_output=True,
+                          text=True, encoding="utf-8", timeout=300)  # fmt: skip
+    if done.returncode != 0:
+        lines = done.stderr.strip().splitlines() or [f"exit status {done.returncode}"]
+        raise ImportError(lines[-1])
+    return json.loads(done.stdout)
 
 
 def patterns_json() -> str:
     """The text of ``patterns.json``: the oopgis pattern registry, checked.
 
     Read with the standard library alone; should the registry module come to need more (an
-    import of numpy, say), read by importing oopgis, which then needs its dependencies.
+    import of numpy, say), read by a child interpreter importing oopgis, which then needs its
+    dependencies.
     """
     try:
         registry = registry_json()
