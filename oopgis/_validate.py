@@ -67,3 +67,11 @@ def safe_name(name: str, value, *, error=InvalidParameterError) -> str:
         )
         raise error(msg)
     return value
+
+
+def generator(name: str, value, *, error=InvalidParameterError) -> np.random.Generator:
+    """Return ``value`` if it is a ``numpy.random.Generator`` (the only source of randomness)."""
+    if not isinstance(value, np.random.Generator):
+        msg = f"{name} must be a numpy.random.Generator, got {type(value).__name__}"
+        raise error(msg)
+    return value

@@ -742,9 +742,7 @@ def sample_field(
     if not isinstance(marks, str) or marks not in MARKS:
         msg = f"marks must be one of {', '.join(map(repr, MARKS))}, got {marks!r}"
         raise InvalidParameterError(msg)
-    if not isinstance(rng, np.random.Generator):
-        msg = f"rng must be a numpy.random.Generator, got {type(rng).__name__}"
-        raise InvalidParameterError(msg)
+    rng = _validate.generator("rng", rng)
     if not isinstance(composition, Composition):
         msg = f"composition must be a Composition, got {type(composition).__name__}"
         raise InvalidParameterError(msg)

@@ -267,13 +267,14 @@ def test_fit_on_duplicated_points_is_refused(fit_inputs, capsys, name, window):
 
 def test_the_library_refuses_duplicates_and_a_singular_variance_is_nan():
     from oopgis.processes import fit as pfit
+    from oopgis.processes.fit import strauss as pstrauss
     from oopgis.window import Window
 
     win = Window(shapely.box(0, 0, 100, 100))
     xy = np.random.default_rng(3).uniform(5, 95, (30, 2))
     with pytest.raises(ValueError, match="30 of the 60 points repeat"):
         pfit.fit_strauss(np.vstack([xy, xy]), win)
-    assert np.isnan(pfit._inverse_or_nan(np.ones((2, 2)))).all()
+    assert np.isnan(pstrauss._inverse_or_nan(np.ones((2, 2)))).all()
 
 
 @pytest.mark.parametrize(

@@ -16,8 +16,11 @@ from oopgis.experiment.diagnose import STRATEGIES, paper_region, recommend, regi
 from oopgis.obstacles import ObstacleField, SensorModel
 from oopgis.processes import MaternCluster, Strauss, Uniform
 from oopgis.processes import fit as F
+from oopgis.processes.fit import _quadrature as FQ
+from oopgis.processes.fit import cluster as FC
 from oopgis.scenarios import paper_scenario
 from oopgis.sensor import calibrate_sensor, fit_beta
+from oopgis.summaries import estimators as SE
 from oopgis.window import Window
 
 W = Window.rectangle(10, 10, 90, 90)
@@ -44,7 +47,7 @@ def test_isotropic_weights_match_a_numerical_circle():
     d = rng.uniform(0.1, 25, 200)
     # include points near the corners, where two edges cut the circle
     x[:20], y[:20] = rng.uniform(10, 14, 20), rng.uniform(86, 90, 20)
-    w = F._iso_weights_rect(x, y, d, (10, 10, 90, 90))
+    w = SE._iso_weights_rect(x, y, d, (10, 10, 90, 90))
     theta = np.linspace(0, 2 * np.pi, 40_001)[:-1]
     px = x[:, None] + d[:, None] * np.cos(theta)
     py = y[:, None] + d[:, None] * np.sin(theta)
@@ -65,8 +68,8 @@ def test_strauss_mple_matches_a_statsmodels_poisson_glm():
     xy = strauss_patterns(1, 1)[0]
     r = 7.0
     fit = F.strauss_mple(xy, W, r)
-    q = F._quadrature(xy, W, None)
-    t = F._neighbour_counts(q, xy, np.array([r]))[:, 0]
+    q = FQ._quadrature(xy, W, None)
+    t = FQ._neighbour_counts(q, xy, np.array([r]))[:, 0]
     ok = q.bdist >= r
     # the oracle: a brute-force neighbour count and the Berman–Turner GLM in statsmodels
     d = np.hypot(*(q.points[:, None, :] - xy[None, :, :]).transpose(2, 0, 1))
@@ -145,7 +148,7 @@ def test_minimum_contrast_finds_the_minimum_of_its_objective():
     rr, kh = kdf["r"].to_numpy(), kdf["k"].to_numpy()
 
     def contrast(kappa, s):
-        return np.mean(np.abs(F._thomas_k(rr, kappa, s) ** 0.25 - kh**0.25) ** 2)
+        return np.mean(np.abs(FC._thomas_k(rr, kappa, s) ** 0.25 - kh**0.25) ** 2)
 
     assert f.contrast == pytest.approx(contrast(f.kappa, f.scale), rel=1e-9)
     for fk in (0.9, 1.1):
@@ -269,7 +272,7 @@ def test_polygon_windows_use_tile_areas_and_translation():
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         xy = np.asarray(Strauss(100, 6.0, 0.0).sample(win, np.random.default_rng(20)))
-    q = F._quadrature(xy, win, None)
+    q = FQ._quadrature(xy, win, None)
     assert q.weights.sum() == pytest.approx(win.area, rel=1e-9)
     assert win.contains(q.points).all()
     prof = F.fit_strauss(xy, win)
@@ -285,11 +288,11 @@ def test_the_profile_over_r_matches_one_radius_at_a_time():
     grid = np.linspace(1.0, 10.0, 40)
     for xy in strauss_patterns(2, 21, gamma=0.3) + matern_patterns(1, 22):
         prof = F.fit_strauss(xy, W, r=grid)
-        q = F._quadrature(xy, W, None)
-        counts = F._neighbour_counts(q, xy, grid)
+        q = FQ._quadrature(xy, W, None)
+        counts = FQ._neighbour_counts(q, xy, grid)
         ok = q.bdist >= grid[-1]
         for k in range(0, 40, 3):
-            theta, logpl, hard = F._poisson_mpl(counts[:, k], q, ok)
+            theta, logpl, hard = FQ._poisson_mpl(counts[:, k], q, ok)
             row = prof.table.iloc[k]
             assert row["logpl"] == pytest.approx(logpl, rel=1e-10)
             assert row["beta"] == pytest.approx(math.exp(theta[0]), rel=1e-8)
@@ -302,6 +305,6 @@ def test_cluster_k_functions_match_the_summaries():
     rr = np.linspace(0.0, 40.0, 513)
     for scale in (0.3, 5.0, 25.0):
         mat = k_matern_cluster(rr, kappa=1e-3, r0=scale)
-        np.testing.assert_allclose(F._matclust_k(rr, 1e-3, scale), mat, rtol=1e-12)
+        np.testing.assert_allclose(FC._matclust_k(rr, 1e-3, scale), mat, rtol=1e-12)
         tho = k_thomas(rr, kappa=1e-3, sigma=scale)
-        np.testing.assert_allclose(F._thomas_k(rr, 1e-3, scale), tho, rtol=1e-12)
+        np.testing.assert_allclose(FC._thomas_k(rr, 1e-3, scale), tho, rtol=1e-12)

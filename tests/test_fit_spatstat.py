@@ -16,6 +16,7 @@ import pytest
 
 from oopgis.processes import MaternCluster, Strauss
 from oopgis.processes import fit as F
+from oopgis.processes.fit import _quadrature as FQ
 from oopgis.window import Window
 
 W = Window.rectangle(10, 10, 90, 90)
@@ -190,7 +191,7 @@ def test_tiles_are_numbered_as_spatstat_numbers_them(edge_reference):
     pats, _, tiles = edge_reference
     xy, win = pats["A"]
     assert np.mean(xy[:, 0] % 2 == 0) > 0.4 and np.mean(xy[:, 1] % 3 == 0) > 0.25
-    np.testing.assert_array_equal(F._tile_of(xy, win.bounds, 32), tiles - 1)
+    np.testing.assert_array_equal(FQ._tile_of(xy, win.bounds, 32), tiles - 1)
 
 
 @pytest.mark.parametrize("name", ["A", "B"])

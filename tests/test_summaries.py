@@ -19,6 +19,9 @@ import shapely.affinity
 import oopgis as og
 from oopgis import summaries as S
 from oopgis.errors import InvalidParameterError
+from oopgis.summaries import _common as SC
+from oopgis.summaries import estimators as SE
+from oopgis.summaries import theory as ST
 
 PAPER = og.Window.rectangle(10, 10, 90, 90)
 
@@ -139,13 +142,13 @@ def test_polygon_weights_equal_rectangle_closed_form():
     assert og.Window.from_geometry(geom).is_rectangle
     rng = np.random.default_rng(13)
     dx, dy = rng.uniform(-79, 79, 500), rng.uniform(-39, 39, 500)
-    poly = S._translation_weights_poly(dx, dy, geom)
-    rect = S._translation_weights_rect(dx, dy, 80.0, 40.0)
+    poly = SE._translation_weights_poly(dx, dy, geom)
+    rect = SE._translation_weights_rect(dx, dy, 80.0, 40.0)
     np.testing.assert_allclose(poly, rect, rtol=1e-10)
     assert (poly > 1).all()
     # and on a plain box
     np.testing.assert_allclose(
-        S._translation_weights_poly(dx, dy, shapely.box(10, 10, 90, 50)), rect, rtol=1e-10
+        SE._translation_weights_poly(dx, dy, shapely.box(10, 10, 90, 50)), rect, rtol=1e-10
     )
 
 
@@ -155,7 +158,7 @@ def test_polygon_weights_with_holes_and_parts_match_per_pair_translation():
     rng = np.random.default_rng(14)
     for geom in (holed, multi):
         dx, dy = rng.uniform(-15, 15, 60), rng.uniform(-15, 15, 60)
-        got = S._translation_weights_poly(dx, dy, geom)
+        got = SE._translation_weights_poly(dx, dy, geom)
         want = [min(_shapely_weight(geom)(a, b), 100.0) for a, b in zip(dx, dy, strict=True)]
         np.testing.assert_allclose(got, want, rtol=1e-12)
 
@@ -218,7 +221,7 @@ def test_default_r_grid():
     skinny = og.Window.rectangle(0, 0, 200, 12)
     assert S.kest(np.zeros((0, 2)), skinny)["r"].iloc[-1] == pytest.approx(3.0)
     # spatstat's cap for dense patterns: about 1000 neighbours per point
-    rr = S._r_values(None, og.Window.rectangle(0, 0, 100, 100), 20_000)
+    rr = SC._r_values(None, og.Window.rectangle(0, 0, 100, 100), 20_000)
     assert rr[-1] == pytest.approx(math.sqrt(1000 / (math.pi * 2.0)))
 
 
@@ -360,10 +363,10 @@ def test_close_pairs_ties_are_not_close():
 def test_matern_h_limits_and_continuity():
     kappa, r0 = 0.002, 5.0
     assert S.k_matern_cluster(0.0, kappa=kappa, r0=r0) == 0.0
-    h = S._matern_h(np.array([0.0, 1.0 - 1e-12, 1.0, 1.5, 10.0]))
+    h = ST.matern_h(np.array([0.0, 1.0 - 1e-12, 1.0, 1.5, 10.0]))
     np.testing.assert_allclose(h, [0.0, 1.0, 1.0, 1.0, 1.0], atol=1e-5)
     z = np.linspace(0, 1, 2001)
-    assert (np.diff(S._matern_h(z)) >= 0).all()
+    assert (np.diff(ST.matern_h(z)) >= 0).all()
     # beyond 2 r0 every pair of siblings is counted: K = π r² + 1/κ (not + 2/κ)
     for r in (10.0, 12.0, 40.0):
         want = math.pi * r**2 + 1 / kappa
@@ -389,7 +392,7 @@ def test_matern_h_is_the_sibling_distance_distribution():
 
     d = np.linalg.norm(disk(m) - disk(m), axis=1)
     for r in (0.5, 1.5, 3.0, 4.5, 5.5, 6.0):
-        p = S._matern_h(np.array(r / (2 * r0)))
+        p = ST.matern_h(np.array(r / (2 * r0)))
         se = math.sqrt(max(p * (1 - p), 1e-12) / m)
         assert abs(np.mean(d <= r) - p) < 4 * se + 1e-12
 
@@ -450,7 +453,7 @@ def test_matern_k_matches_monte_carlo():
     z = _mean_close(env, theo, at)
     assert max(abs(v) for v in z) < 3, z
     # the tempting h = 2 beyond z = 1 (K → π r² + 2/κ) is rejected
-    wrong = np.pi * r**2 + np.where(r >= 2 * r0, 2.0, S._matern_h(r / (2 * r0))) / kappa
+    wrong = np.pi * r**2 + np.where(r >= 2 * r0, 2.0, ST.matern_h(r / (2 * r0))) / kappa
     assert abs(_mean_close(env, wrong, [13])[0]) > 5
     # estimated intensity (the default): theory inside the envelope, CSR clearly outside
     env = S.envelope(proc, win, np.random.default_rng(29), nsim=99, r=r)

@@ -64,9 +64,7 @@ class PointProcess:
         Pattern
             A ``(k, 2)`` array of points carrying the sampler's ``info``.
         """
-        if not isinstance(rng, np.random.Generator):
-            msg = f"rng must be a numpy.random.Generator, got {type(rng).__name__}"
-            raise InvalidParameterError(msg)
+        rng = _validate.generator("rng", rng)
         if not isinstance(window, Window):
             msg = f"window must be an oopgis Window, got {type(window).__name__}"
             raise InvalidParameterError(msg)
@@ -99,9 +97,7 @@ def uniform_points(window: Window, n: int, rng: np.random.Generator) -> np.ndarr
     ``rng``'s state.
     """
     n = check_count("n", n)
-    if not isinstance(rng, np.random.Generator):
-        msg = f"rng must be a numpy.random.Generator, got {type(rng).__name__}"
-        raise InvalidParameterError(msg)
+    rng = _validate.generator("rng", rng)
     if n == 0:
         return np.zeros((0, 2))
     if isinstance(window, LineSupport):

@@ -1,0 +1,30 @@
+"""Second-order summary functions (K, L, pair correlation) and simulation envelopes.
+
+One import path per summary: everything public is importable from ``oopgis.summaries``.
+The estimators (:func:`kest`, :func:`lest`, :func:`pcf`, :func:`k_isotropic`) live in
+:mod:`~oopgis.summaries.estimators`, the closed forms of the models in
+:mod:`~oopgis.summaries.theory` and :func:`envelope` in :mod:`~oopgis.summaries.envelope`.
+"""
+
+from __future__ import annotations
+
+from ._common import MAX_EDGE_WEIGHT, N_R, as_points, rmax_rule
+from .envelope import envelope
+from .estimators import close_pairs, k_isotropic, kest, lest, pcf
+from .theory import k_matern_cluster, k_poisson, k_thomas
+
+__all__ = [
+    "MAX_EDGE_WEIGHT",
+    "N_R",
+    "as_points",
+    "close_pairs",
+    "envelope",
+    "k_isotropic",
+    "k_matern_cluster",
+    "k_poisson",
+    "k_thomas",
+    "kest",
+    "lest",
+    "pcf",
+    "rmax_rule",
+]
