@@ -101,9 +101,44 @@ def _tr(text):
     return QCoreApplication.translate("oopgis", text)
 
 
+#: parameters whose empty text is a value of its own: no cache folder (build afresh)
+EMPTY_IS_A_VALUE = ("CACHE",)
+
+
 def _filled(value):
-    """Whether ``value`` is a given parameter value (not None, '' or NaN)."""
-    return value is not None and value != "" and not (isinstance(value, float) and value != value)
+    """Whether ``value`` is a given parameter value.
+
+    Not given: None, blank text, NaN, an empty list, and a NULL ``QVariant`` (what
+    ``qgis_process run ... PARAM=`` and some dialog widgets send for an empty parameter).
+    """
+    if value is None:
+        return False
+    if isinstance(value, QVariant):
+        return not value.isNull() and _filled(value.value())
+    if isinstance(value, str):
+        return value.strip() != ""
+    if isinstance(value, float):
+        return not math.isnan(value)
+    if isinstance(value, (list, tuple)):
+        return len(value) > 0
+    return True
+
+
+def _given(parameters):
+    """Return ``parameters`` without its empty values, so that QGIS reads them as left out.
+
+    Dialogs send every parameter, the ones left alone included, and scripts pass None, '' or
+    NaN: each such value then means the parameter's default, as if it were not given, and no
+    empty option reaches the oopgis command. The parameters of :data:`EMPTY_IS_A_VALUE` keep
+    an empty text (not None) as an empty text.
+    """
+    given = {}
+    for name, value in parameters.items():
+        if _filled(value):
+            given[name] = value
+        elif name in EMPTY_IS_A_VALUE and value is not None:
+            given[name] = ""
+    return given
 
 
 def _is_set(parameters, name, alg=None):
@@ -260,8 +295,17 @@ class _OopgisAlgorithm(QgsProcessingAlgorithm):
             maximum=spec.get("maximum"), help_text=f"{text}{required}.",
         )  # fmt: skip
 
+    def processAlgorithm(self, parameters, context, feedback):  # noqa: N802
+        """Run the algorithm on its given parameters (empty values count as left out)."""
+        return self._process(_given(parameters), context, feedback)
+
+    def _process(self, parameters, context, feedback):
+        """Run the algorithm; ``parameters`` holds no empty values."""
+        raise NotImplementedError
+
     def checkParameterValues(self, parameters, context):  # noqa: N802
         """Refuse a pattern without its required parameters (Strauss without D, GAMMA...)."""
+        parameters = _given(parameters)
         ok, message = super().checkParameterValues(parameters, context)
         if not ok:
             return ok, message
@@ -453,7 +497,7 @@ class SampleObstacles(_OopgisAlgorithm):
         self.addOutput(QgsProcessingOutputNumber("COUNT", self.tr("Disks sampled")))
         self.addOutput(QgsProcessingOutputString("JSON", self.tr("oopgis summary (JSON)")))
 
-    def processAlgorithm(self, parameters, context, feedback):  # noqa: N802
+    def _process(self, parameters, context, feedback):
         """Run ``oopgis sample`` and copy its obstacles layer into ``OUTPUT``."""
         with tempfile.TemporaryDirectory(prefix="oopgis_qgis_") as tmp:
             window, layer, _, crs = layers.write_source(
@@ -592,6 +636,7 @@ class _RouteInputs(_OopgisAlgorithm):
 
     def checkParameterValues(self, parameters, context):  # noqa: N802
         """Also refuse a network given twice or not at all, and direction values alone."""
+        parameters = _given(parameters)
         ok, message = super().checkParameterValues(parameters, context)
         if not ok:
             return ok, message
@@ -824,7 +869,7 @@ class RdRoute(_RouteInputs):
         self.addOutput(QgsProcessingOutputString("STATUS", self.tr("Status")))
         self.addOutput(QgsProcessingOutputString("JSON", self.tr("oopgis summary (JSON)")))
 
-    def processAlgorithm(self, parameters, context, feedback):  # noqa: N802
+    def _process(self, parameters, context, feedback):
         """Run ``oopgis route --out`` and copy its layers and JSON summary into the outputs."""
         with tempfile.TemporaryDirectory(prefix="oopgis_qgis_") as tmp:
             args = self._route_args(parameters, context, feedback, tmp)
@@ -907,7 +952,7 @@ class WhatIf(_RouteInputs):
                 self.addOutput(QgsProcessingOutputNumber(f"{metric}_{stat}".upper(), label))
         self.addOutput(QgsProcessingOutputString("JSON", self.tr("oopgis summary (JSON)")))
 
-    def processAlgorithm(self, parameters, context, feedback):  # noqa: N802
+    def _process(self, parameters, context, feedback):
         """Run ``oopgis route --reps --table``; return its table and summary statistics."""
         reps = self.parameterAsInt(parameters, "REPS", context)
         with tempfile.TemporaryDirectory(prefix="oopgis_qgis_") as tmp:
