@@ -50,7 +50,7 @@ def run_with_both_outcomes(crs=None):
         rng = np.random.default_rng(seed)
         field = og.sample_field(
             sc.window,
-            og.Composition.mixed(50, 50),
+            og.Composition.independent(50, 50),
             rng,
             radius=sc.radius,
             cost=sc.cost,

@@ -43,7 +43,7 @@ def test_single_json_matches_the_api(capsys):
     code, out, err = run(capsys, "route", "--json", "--seed", "11", "--composition", "independent")
     res = json.loads(out)
     assert res.pop("composition") == "independent"
-    comp = og.Composition.mixed(og.Uniform(25), og.Uniform(25))
+    comp = og.Composition.independent(og.Uniform(25), og.Uniform(25))
     field = og.sample_field(sc.window, comp, trial_rng(11, 0))
     assert res == og.reset_disambiguation(sc.network, field, sc.source, sc.target).summary()
     assert res["cost"] == pytest.approx(res["length"] + res["disambiguation_cost"], abs=1e-12)

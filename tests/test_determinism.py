@@ -35,7 +35,7 @@ SCRIPT = textwrap.dedent(
         out = []
         for seed in seeds:
             rng = np.random.default_rng(seed)
-            comp = og.Composition.mixed(og.Uniform(30), og.Poisson.with_mean(70, sc.window))
+            comp = og.Composition.independent(og.Uniform(30), og.Poisson.with_mean(70, sc.window))
             f = og.sample_field(sc.window, comp, rng, radius=sc.radius, cost=sc.cost)
             single = og.sample_field(
                 sc.window, og.Composition.mixed_single(50, n_true=20), rng
@@ -84,7 +84,7 @@ def _summary(seeds):
 
 def test_same_seed_same_arrays_in_process():
     sc = og.paper_scenario()
-    comp = og.Composition.mixed(30, 70)
+    comp = og.Composition.independent(30, 70)
     a = og.sample_field(sc.window, comp, np.random.default_rng(42))
     b = og.sample_field(sc.window, comp, np.random.default_rng(42))
     for name in ("centers", "radius", "truth", "p", "cost"):
@@ -107,7 +107,7 @@ def test_repeated_traversals_do_not_share_state():
     """Running other instances in between must not change a traversal (no leaked caches)."""
     sc = og.paper_scenario()
     fields = [
-        og.sample_field(sc.window, og.Composition.mixed(40, 60), np.random.default_rng(s))
+        og.sample_field(sc.window, og.Composition.independent(40, 60), np.random.default_rng(s))
         for s in range(3)
     ]
     first = [og.reset_disambiguation(sc.network, f, sc.source, sc.target) for f in fields]

@@ -234,7 +234,7 @@ def test_all_two_way_directed_network_routes_as_undirected():
     net = dataclasses.replace(sc.network, oneway=np.zeros(sc.network.n_edges, dtype=bool))
     assert net.directed and np.array_equal(net.indices, sc.network.indices)
     rng = np.random.default_rng(4)
-    field = og.sample_field(sc.window, og.Composition.mixed(30, 30), rng, radius=sc.radius,
+    field = og.sample_field(sc.window, og.Composition.independent(30, 30), rng, radius=sc.radius,
                             cost=sc.cost, sensor=sc.sensor)  # fmt: skip
     a = og.reset_disambiguation(sc.network, field, sc.source, sc.target)
     b = og.reset_disambiguation(net, field, sc.source, sc.target)

@@ -147,7 +147,7 @@ def paper():
 @pytest.mark.parametrize("seed", range(2))
 def test_paper_lattice_sampled_fields(paper, seed):
     rng = np.random.default_rng(seed)
-    field = og.sample_field(paper.window, og.Composition.mixed(30, 70), rng)
+    field = og.sample_field(paper.window, og.Composition.independent(30, 70), rng)
     want = oracle_pairs(paper.network, field)
     assert len(want) > 1000
     for method in LATTICE_METHODS:

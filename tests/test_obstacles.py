@@ -121,7 +121,7 @@ def _beta_se(a: float, b: float, n: int) -> float:
 def test_sensor_marks_follow_the_paper_betas():
     n = 4000
     f = og.sample_field(
-        WIN, og.Composition.mixed(n, n), np.random.default_rng(11), radius=4.5, cost=5.0
+        WIN, og.Composition.independent(n, n), np.random.default_rng(11), radius=4.5, cost=5.0
     )
     p_true, p_false = f.p[f.truth], f.p[~f.truth]
     assert len(p_true) == len(p_false) == n
@@ -177,7 +177,7 @@ def test_false_only_and_true_only():
 
 @pytest.mark.parametrize("n_t, n_f", [(0, 0), (0, 7), (7, 0), (30, 70), (1, 1)])
 def test_mixed_independent_exact_counts_true_first(n_t, n_f):
-    f = og.sample_field(WIN, og.Composition.mixed(n_t, n_f), np.random.default_rng(14))
+    f = og.sample_field(WIN, og.Composition.independent(n_t, n_f), np.random.default_rng(14))
     assert (f.n_true, f.n_false) == (n_t, n_f)
     assert f.truth.tolist() == [True] * n_t + [False] * n_f  # ids list the true disks first
 
@@ -256,39 +256,39 @@ def test_compositions_reject_bad_processes(process):
     with pytest.raises(InvalidParameterError):
         og.Composition.false_only(process)
     with pytest.raises(InvalidParameterError):
-        og.Composition.mixed(process, 3)
+        og.Composition.independent(process, 3)
 
 
 def test_sample_field_per_obstacle_radius_and_cost():
     radius = np.linspace(1, 5, 12)
     cost = np.arange(12.0)
     f = og.sample_field(
-        WIN, og.Composition.mixed(4, 8), np.random.default_rng(17), radius=radius, cost=cost
+        WIN, og.Composition.independent(4, 8), np.random.default_rng(17), radius=radius, cost=cost
     )
     np.testing.assert_array_equal(f.radius, radius)
     np.testing.assert_array_equal(f.cost, cost)
     with pytest.raises(ObstacleError, match="radius has 3 values for 12"):
         og.sample_field(
-            WIN, og.Composition.mixed(4, 8), np.random.default_rng(17), radius=[1, 2, 3]
+            WIN, og.Composition.independent(4, 8), np.random.default_rng(17), radius=[1, 2, 3]
         )
 
 
 def test_sample_field_custom_sensor_and_rng_check():
     sensor = og.SensorModel(true_beta=(50, 1), false_beta=(1, 50))
     f = og.sample_field(
-        WIN, og.Composition.mixed(200, 200), np.random.default_rng(18), sensor=sensor
+        WIN, og.Composition.independent(200, 200), np.random.default_rng(18), sensor=sensor
     )
     assert f.p[f.truth].mean() > 0.95 and f.p[~f.truth].mean() < 0.05
     with pytest.raises(InvalidParameterError, match="Generator"):
-        og.sample_field(WIN, og.Composition.mixed(2, 2), np.random.RandomState(0))
+        og.sample_field(WIN, og.Composition.independent(2, 2), np.random.RandomState(0))
     with pytest.raises(InvalidParameterError, match="Generator"):
-        og.sample_field(WIN, og.Composition.mixed(2, 2), 42)
+        og.sample_field(WIN, og.Composition.independent(2, 2), 42)
 
 
 def test_sample_field_draw_order_is_centres_then_marks():
     """Documented draw order: centres (true pattern, then false), then one Beta per id."""
     seed = 19
-    f = og.sample_field(WIN, og.Composition.mixed(3, 4), np.random.default_rng(seed))
+    f = og.sample_field(WIN, og.Composition.independent(3, 4), np.random.default_rng(seed))
     rng = np.random.default_rng(seed)
     t = og.Uniform(3).sample(WIN, rng)
     fa = og.Uniform(4).sample(WIN, rng)
@@ -301,3 +301,11 @@ def test_sample_field_draw_order_is_centres_then_marks():
 def test_mixed_single_rejects_nan_n_true():
     with pytest.raises(InvalidParameterError):
         og.Composition.mixed_single(10, n_true=float("nan"))
+
+
+def test_mixed_is_a_deprecated_name_of_independent():
+    """``Composition.mixed`` read as the paper's mixed case; it warns and builds independent."""
+    with pytest.warns(DeprecationWarning, match="Composition.independent"):
+        old = og.Composition.mixed(3, 4)
+    assert old == og.Composition.independent(3, 4)
+    assert old.mode == "independent"

@@ -418,7 +418,7 @@ def _random_instances(n: int):
     for seed in range(n):
         rng = np.random.default_rng([7, seed])
         n_t, n_f = (int(v) for v in rng.integers(0, 60, size=2))
-        comp = og.Composition.mixed(n_t, n_f)
+        comp = og.Composition.independent(n_t, n_f)
         f = og.sample_field(sc.window, comp, rng, radius=float(rng.uniform(2, 6)))
         yield sc, f
 

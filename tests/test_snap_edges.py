@@ -192,7 +192,7 @@ def test_the_split_is_deterministic_and_seeds_reproduce(agu):
         assert np.array_equal(getattr(a.network, name), getattr(b.network, name)), name
     assert all(shapely.equals_exact(a.network.geometry, b.network.geometry, tolerance=0.0))
     assert a.snaps == b.snaps
-    comp = Composition.mixed(Uniform(6), Uniform(6))
+    comp = Composition.independent(Uniform(6), Uniform(6))
     for rep in range(3):
         ra, rb = (realize(s, comp, trial_rng(11, rep)).traversal for s in (a, b))
         assert np.array_equal(ra.walk, rb.walk) and ra.cost == rb.cost
