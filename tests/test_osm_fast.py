@@ -18,7 +18,9 @@ from scipy.sparse.csgraph import dijkstra
 from oopgis import datasets
 from oopgis.errors import InputFileError, InvalidParameterError
 from oopgis.scenarios import load_network
-from oopgis.sources import _osm_arrays, osm
+from oopgis.sources import osm
+from oopgis.sources._osm_arrays import _convert as osm_convert
+from oopgis.sources._osm_arrays import _rules as osm_settings
 
 #: every OSM sample shipped in data/osm (PBF and XML/bz2 alike)
 SAMPLES = sorted(p.name for p in (DATA / "osm").iterdir() if p.name.endswith(osm.OSM_SUFFIXES))
@@ -178,12 +180,12 @@ def test_copied_osmnx_defaults_equal_osmnx():
     import osmnx as ox
 
     for network_type in osm.NETWORK_TYPES:
-        mine = _osm_arrays._network_filter(network_type, _osm_arrays._DEFAULT_ACCESS)
+        mine = osm_settings._network_filter(network_type, osm_settings._DEFAULT_ACCESS)
         assert mine == ox._overpass._get_network_filter(network_type)
-    assert list(_osm_arrays._USEFUL_TAGS_WAY) == ox.settings.useful_tags_way
-    assert _osm_arrays._DEFAULT_ACCESS == ox.settings.default_access
-    assert list(_osm_arrays._BIDIRECTIONAL) == ox.settings.bidirectional_network_types
-    assert _osm_arrays._DEFAULT_CRS == ox.settings.default_crs
+    assert list(osm_settings._USEFUL_TAGS_WAY) == ox.settings.useful_tags_way
+    assert osm_settings._DEFAULT_ACCESS == ox.settings.default_access
+    assert list(osm_settings._BIDIRECTIONAL) == ox.settings.bidirectional_network_types
+    assert osm_settings._DEFAULT_CRS == ox.settings.default_crs
 
 
 def test_osmium_engine_does_not_import_osmnx():
@@ -207,7 +209,7 @@ def test_utm_zone_shortcut_equals_pyproj_query():
         aoi = AreaOfInterest(west_lon_degree=x, south_lat_degree=y, east_lon_degree=x,
                              north_lat_degree=y)  # fmt: skip
         want = query_utm_crs_info(datum_name="WGS 84", area_of_interest=aoi)[0].code
-        assert _osm_arrays._utm_zone(x, y).to_epsg() == int(want), (x, y)
+        assert osm_convert._utm_zone(x, y).to_epsg() == int(want), (x, y)
 
 
 def test_cache_key_names_the_engine(tmp_path):
