@@ -201,17 +201,12 @@ def _nodes_layer(network: Network) -> gpd.GeoDataFrame:
     ids = network.node_ids if network.node_ids is not None else np.arange(n, dtype=np.int64)
     source_id, _ = _attribute_values(pd.Series(np.asarray(ids)))
     degree = np.bincount(network.edges.ravel(), minlength=n).astype(np.int64)
-    return _gdf(
-        {
-            "node": np.arange(n, dtype=np.int64),
-            "source_id": source_id,
-            "x": network.xy[:, 0],
-            "y": network.xy[:, 1],
-            "degree": degree,
-        },
-        shapely.points(network.xy) if n else np.zeros(0, dtype=object),
-        network.crs,
-    )
+    cols: dict[str, Any] = {"node": np.arange(n, dtype=np.int64)}
+    osmid = network.osm_node_ids()
+    if osmid is not None:  # OpenStreetMap: the id osmnx keys its nodes by (NULL: oopgis's own)
+        cols["osmid"] = osmid
+    cols.update(source_id=source_id, x=network.xy[:, 0], y=network.xy[:, 1], degree=degree)
+    return _gdf(cols, shapely.points(network.xy) if n else np.zeros(0, dtype=object), network.crs)
 
 
 def _source_attributes(data: pd.DataFrame) -> tuple[dict[str, Any], str]:
@@ -356,29 +351,52 @@ def _endpoints_layer(
     snap: list[str | None] = [None, None]
     connector: list[float | None] = [None, None]
     counted: list[bool | None] = [None, None]
+    edge: list[int | None] = [None, None]
     given = list(snaps) if snaps is not None else []
     for i, node in enumerate(nodes):
         if len(given) == 2:
             s = given[i]
             snap[i] = "default" if s.default else s.onto
             connector[i], counted[i] = float(s.distance), bool(s.counted)
+            edge[i] = s.edge if s.onto == "edge" and 0 <= s.edge < network.n_edges else None
         elif network.connector is not None:
             at = network.adj_edge[network.indptr[node] : network.indptr[node + 1]]
             at = at[network.connector[at]]
             if len(at):
                 geom = network.edge_geometries()[int(at[0])]
                 snap[i], connector[i], counted[i] = "edge", float(geom.length), True
-    return _gdf(
-        {
-            "role": np.array(["source", "target"], dtype=object),
-            "node": nodes,
-            "snap": np.array(snap, dtype=object),
-            "connector": pd.array(connector, dtype="Float64"),
-            "counted": pd.array(counted, dtype="boolean"),
-        },
-        shapely.points(network.xy[nodes]),
-        network.crs,
+    cols: dict[str, Any] = {
+        "role": np.array(["source", "target"], dtype=object),
+        "node": nodes,
+    }
+    osmid = network.osm_node_ids()
+    if osmid is not None:
+        cols["osmid"] = osmid[nodes]
+    cols.update(
+        snap=np.array(snap, dtype=object),
+        connector=pd.array(connector, dtype="Float64"),
+        counted=pd.array(counted, dtype="boolean"),
     )
+    if osmid is not None:
+        cols["edge_osmid"] = _edge_osmids(network, edge)
+    return _gdf(cols, shapely.points(network.xy[nodes]), network.crs)
+
+
+def _edge_osmids(network: Network, edges: list[int | None]) -> Any:
+    """Return the OSM way ids (``osmid``) of the edges snapped onto, as ``network_edges`` has them.
+
+    The values of that layer's ``osmid`` column (integers, or JSON text in a column holding
+    the lists of merged ways), so that the two join; NULL where no edge was snapped onto.
+    """
+    assert network.edge_data is not None  # an OSM network (Network.osm_node_ids)
+    values, _ = _attribute_values(network.edge_data["osmid"])
+    column = pd.Series(values)
+    picked = [None if e is None else column.iloc[e] for e in edges]
+    if pd.api.types.is_integer_dtype(column.dtype):
+        return pd.array(picked, dtype="Int64")
+    if pd.api.types.is_float_dtype(column.dtype):
+        return pd.array(picked, dtype="Float64")
+    return np.array([None if _is_null(v) else v for v in picked], dtype=object)
 
 
 def _run_table(
@@ -471,8 +489,13 @@ def write_gpkg(
       converted, left out.
     - ``network_nodes`` (Point), for networks from a source (with node ids or edge
       attributes: OSM, line layers, rasters; not lattices): ``node`` (index into
-      ``network.xy``), ``source_id`` (:attr:`Network.node_ids`: the OSM node id, raster cell
-      id...; ``node`` when the source has none), ``x``, ``y``, ``degree`` (incident edges).
+      ``network.xy``), on OpenStreetMap networks ``osmid`` (the OSM node id, the key of
+      osmnx's graphs; NULL for the nodes oopgis made: midpoints splitting parallel edges,
+      the split points and given points of edge snaps;
+      :meth:`Network.osm_node_ids`), ``source_id`` (:attr:`Network.node_ids`, every node's
+      key in :meth:`Network.to_osmnx` including oopgis's own negative ones: the OSM node
+      id, raster cell id...; ``node`` when the source has none), ``x``, ``y``, ``degree``
+      (incident edges). Line layers, rasters and lattices have no ``osmid`` column.
     - ``window`` (Polygon/MultiPolygon): the insertion window and its ``area``; created empty
       when ``window`` is None, so every run file has the same layers.
     - ``obstacles`` (Polygon, disks with 16 segments per quarter circle; the exact centres are
@@ -482,19 +505,27 @@ def write_gpkg(
       disambiguated).
     - ``route`` (LineString, one feature): the walk, with ``policy``, ``status``, ``cost`` (C),
       ``length`` (L), ``disambiguation_cost``, ``n_disambiguations``, ``replans``, ``source``,
-      ``target``. A walk of a single vertex (source = target, or stuck at the source) is
-      written as a degenerate two-point line on that vertex, so the layer always has its row.
+      ``target`` (node indices; on OpenStreetMap networks each followed by its OSM id,
+      ``source_osmid``, ``target_osmid``, NULL for a node oopgis made). A walk of a single
+      vertex (source = target, or stuck at the source) is written as a degenerate two-point
+      line on that vertex, so the layer always has its row.
     - ``route_legs`` (LineString): one feature per leg of :meth:`Traversal.legs`, with ``leg``,
-      ``start_vertex``, ``end_vertex``, ``length`` (sum of the walked edges' lengths); a
-      single-vertex leg is a degenerate two-point line like the route.
-    - ``disambiguations`` (Point, at the event vertex): ``order``, ``step``, ``vertex``,
-      ``obstacle``, ``outcome``, ``cost``, ``cumulative_cost``; created empty (with its fields)
-      when nothing was disambiguated.
+      ``start_vertex``, ``end_vertex`` (on OSM networks with ``start_osmid``, ``end_osmid``),
+      ``length`` (sum of the walked edges' lengths); a single-vertex leg is a degenerate
+      two-point line like the route.
+    - ``disambiguations`` (Point, at the event vertex): ``order``, ``step``, ``vertex`` (on
+      OSM networks with ``vertex_osmid``), ``obstacle``, ``outcome``, ``cost``,
+      ``cumulative_cost``; created empty (with its fields) when nothing was disambiguated.
     - ``endpoints`` (Point, at the endpoint nodes: the given points when their connectors
       are walked): ``role`` (``"source"``/``"target"``), ``node``, ``snap`` (``"edge"``,
       ``"node"`` or ``"default"``), ``connector`` (metres from the given point to where it
       meets the network) and ``counted`` (the connector is in L and C); the last three from
-      ``snaps``, or a connector edge at the node, else NULL.
+      ``snaps``, or a connector edge at the node, else NULL. On OpenStreetMap networks also
+      ``osmid`` after ``node`` (the node's OSM id; NULL for an edge snap's given point or
+      split point, which is no OSM node) and ``edge_osmid`` last (edge snaps: the OSM way id
+      of the edge snapped onto, as ``network_edges`` has it in ``osmid``, JSON text where
+      that column holds merged ways' lists, so the two join; NULL for node and default
+      snaps).
     - ``run`` (attribute-only table, one row): the ``run`` items plus ``oopgis_version``,
       ``created`` (UTC, ISO 8601), ``attribution``, ``crs`` (WKT, or ``"local"``) and, for
       a network with source attributes, ``edge_attributes``. Non-scalar values are

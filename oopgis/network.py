@@ -817,6 +817,33 @@ class Network:
             self._cache["strtree"] = tree
         return tree
 
+    def osm_node_ids(self) -> pd.arrays.IntegerArray | None:
+        """Return each node's OpenStreetMap node id, or ``None`` when the network is not OSM.
+
+        A network's :attr:`node_ids` are OSM node ids when it comes from OpenStreetMap (every
+        OSM source of :mod:`oopgis.sources` and :meth:`from_osmnx`: the attribution
+        :data:`OSM_ATTRIBUTION`, integer node ids, edges carrying osmnx's way ids ``osmid``);
+        those are the keys of osmnx's graphs of the same data. The nodes oopgis makes itself
+        (negative ids: midpoints splitting parallel edges, the split points and given points
+        of edge snaps) are no OSM node: NA. Line layers (even of OSM data), rasters and
+        lattices have no OSM node ids: ``None``.
+
+        Returns
+        -------
+        pandas.arrays.IntegerArray or None
+            ``(N,)`` ``Int64`` values, NA for nodes oopgis made.
+        """
+        ids = self.node_ids
+        data = self.edge_data
+        if ids is None or np.asarray(ids).dtype.kind not in "iu":
+            return None
+        if "OpenStreetMap" not in self.attribution or data is None or "osmid" not in data:
+            return None
+        if len(ids) and np.asarray(ids).max() > np.iinfo(np.int64).max:
+            return None  # no OSM id is that large
+        ids = np.asarray(ids, dtype=np.int64)
+        return pd.arrays.IntegerArray(ids.copy(), ids <= 0)
+
     def node_index(self, node_id: Hashable) -> int:
         """Return the index of the node whose source id is ``node_id``."""
         if self.node_ids is None:

@@ -210,8 +210,13 @@ def test_osm_traversal_to_gdf_follows_the_streets(tmp_path, osm_net):
     assert route.geometry.iloc[0].length == pytest.approx(trav.length)
     assert legs["length"].sum() == pytest.approx(trav.length)
     dest = ogio.write_gpkg(tmp_path / "osm.gpkg", network=osm_net, field=field, traversal=trav)
+    assert {"source_osmid", "target_osmid"} <= set(route.columns)  # OSM node ids
     for layer, frame in (("route", route), ("route_legs", legs), ("disambiguations", events)):
-        assert_geodataframe_equal(_read(dest, layer), frame)
+        stored = _read(dest, layer)
+        for col in [c for c in frame.columns if c.endswith("_osmid")]:
+            # nullable integers (NULL for nodes oopgis made) come back as numbers
+            stored[col] = stored[col].astype("Int64")
+        assert_geodataframe_equal(stored, frame)
     other = og.lattice(5, 5)
     with pytest.raises(InvalidParameterError):
         trav.to_gdf(other)

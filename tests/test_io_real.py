@@ -103,9 +103,12 @@ def test_osm_attributes_on_network_edges(osm_net, osm_file):
 
 def test_network_nodes_map_edges_to_source_ids(osm_net, osm_file):
     nodes = pyogrio.read_dataframe(osm_file, layer="network_nodes")
-    assert list(nodes.columns) == ["node", "source_id", "x", "y", "degree", "geometry"]
+    assert list(nodes.columns) == ["node", "osmid", "source_id", "x", "y", "degree", "geometry"]
     assert np.array_equal(nodes["node"].to_numpy(), np.arange(osm_net.n_nodes))
     assert np.array_equal(nodes["source_id"].to_numpy(), osm_net.node_ids)
+    osm = osm_net.node_ids > 0  # the others split parallel edges: no OSM node, NULL
+    assert np.array_equal(nodes["osmid"][osm].to_numpy(), osm_net.node_ids[osm])
+    assert nodes["osmid"][~osm].isna().all() and (~osm).any()
     assert np.array_equal(nodes[["x", "y"]].to_numpy(), osm_net.xy)
     assert np.array_equal(shapely.get_coordinates(nodes.geometry.to_numpy()), osm_net.xy)
     degree = np.bincount(osm_net.edges.ravel(), minlength=osm_net.n_nodes)

@@ -161,6 +161,13 @@ class Traversal:
         - ``events``: one point per disambiguation at its vertex, the columns of
           :attr:`events`.
 
+        On OpenStreetMap networks each node index (``source``, ``target``, ``start_vertex``,
+        ``end_vertex``, ``vertex``) is followed by the node's OSM id (``source_osmid``,
+        ``target_osmid``, ``start_osmid``, ``end_osmid``, ``vertex_osmid``; NA for the nodes
+        oopgis made, such as the split point of an edge snap:
+        :meth:`Network.osm_node_ids <oopgis.network.Network.osm_node_ids>`); other networks
+        have no such column.
+
         Parameters
         ----------
         network : Network
@@ -195,20 +202,42 @@ def _line(coords: np.ndarray) -> shapely.LineString:
     return shapely.linestrings(np.asarray(coords, dtype=np.float64).reshape(-1, 2))
 
 
+def _with_osmids(network: Network, cols: dict, names: dict[str, str]) -> dict:
+    """Insert the OSM node id column ``names[c]`` after each node index column ``c``.
+
+    Only on OpenStreetMap networks (:meth:`Network.osm_node_ids`): the ids osmnx keys its
+    nodes by, for joining; ``cols`` as it is elsewhere.
+    """
+    osmid = network.osm_node_ids()
+    if osmid is None:
+        return cols
+    out = {}
+    for key, value in cols.items():
+        out[key] = value
+        if key in names:
+            out[names[key]] = osmid[np.asarray(value, dtype=np.int64)]
+    return out
+
+
 def _route_frame(network: Network, traversal: Traversal) -> gpd.GeoDataFrame:
     coords = network.walk_coordinates(traversal.walk)
+    names = {"source": "source_osmid", "target": "target_osmid"}
     return _frame(
-        {
-            "policy": [str(traversal.policy)],
-            "status": [str(traversal.status)],
-            "cost": [float(traversal.cost)],
-            "length": [float(traversal.length)],
-            "disambiguation_cost": [float(traversal.disambiguation_cost)],
-            "n_disambiguations": np.array([traversal.n_disambiguations], dtype=np.int64),
-            "replans": np.array([traversal.replans], dtype=np.int64),
-            "source": np.array([traversal.source], dtype=np.int64),
-            "target": np.array([traversal.target], dtype=np.int64),
-        },
+        _with_osmids(
+            network,
+            {
+                "policy": [str(traversal.policy)],
+                "status": [str(traversal.status)],
+                "cost": [float(traversal.cost)],
+                "length": [float(traversal.length)],
+                "disambiguation_cost": [float(traversal.disambiguation_cost)],
+                "n_disambiguations": np.array([traversal.n_disambiguations], dtype=np.int64),
+                "replans": np.array([traversal.replans], dtype=np.int64),
+                "source": np.array([traversal.source], dtype=np.int64),
+                "target": np.array([traversal.target], dtype=np.int64),
+            },
+            names,
+        ),  # fmt: skip
         np.array([_line(coords)], dtype=object),
         network.crs,
     )
@@ -218,13 +247,18 @@ def _legs_frame(network: Network, traversal: Traversal) -> gpd.GeoDataFrame:
     legs = traversal.legs()
     geoms = np.array([_line(network.walk_coordinates(leg)) for leg in legs], dtype=object)
     lengths = [float(network.length[network.walk_edges(leg)].sum()) for leg in legs]
+    names = {"start_vertex": "start_osmid", "end_vertex": "end_osmid"}
     return _frame(
-        {
-            "leg": np.arange(len(legs), dtype=np.int64),
-            "start_vertex": np.array([int(leg[0]) for leg in legs], dtype=np.int64),
-            "end_vertex": np.array([int(leg[-1]) for leg in legs], dtype=np.int64),
-            "length": np.array(lengths, dtype=np.float64),
-        },
+        _with_osmids(
+            network,
+            {
+                "leg": np.arange(len(legs), dtype=np.int64),
+                "start_vertex": np.array([int(leg[0]) for leg in legs], dtype=np.int64),
+                "end_vertex": np.array([int(leg[-1]) for leg in legs], dtype=np.int64),
+                "length": np.array(lengths, dtype=np.float64),
+            },
+            names,
+        ),  # fmt: skip
         geoms,
         network.crs,
     )
@@ -241,4 +275,5 @@ def _events_frame(network: Network, traversal: Traversal) -> gpd.GeoDataFrame:
         "cost": ev["cost"].to_numpy(np.float64),
         "cumulative_cost": ev["cumulative_cost"].to_numpy(np.float64),
     }
-    return _frame(cols, shapely.points(network.xy[cols["vertex"]]), network.crs)
+    where = shapely.points(network.xy[cols["vertex"]])
+    return _frame(_with_osmids(network, cols, {"vertex": "vertex_osmid"}), where, network.crs)
