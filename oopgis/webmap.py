@@ -6,7 +6,8 @@ and Leaflet's JavaScript and CSS, vendored in ``oopgis/_vendor/leaflet`` (BSD-2-
 ``LICENSE``) and inlined, so it opens from disk with no network. folium's default CDN links
 (Leaflet, jQuery, Bootstrap, Font Awesome) are not written. Background tiles are off by
 default; ``tiles=`` adds a tile layer under the vectors, which needs the network to show and
-leaves the vectors visible without it.
+leaves the vectors visible without it. A raster network's land and water (:func:`land_water`)
+are drawn under the vectors as an image embedded in the page (a PNG data URI).
 """
 
 from __future__ import annotations
@@ -14,7 +15,8 @@ from __future__ import annotations
 import html
 import math
 import os
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
 from functools import cache
 from importlib import resources
 from pathlib import Path
@@ -25,7 +27,7 @@ import numpy as np
 from ._files import atomic_path, check_writable
 from ._styles import LEG_COLORS
 from .errors import InvalidParameterError, OutputError
-from .network import Network
+from .network import LOCAL_UNIT, Network
 from .obstacles import ObstacleField
 from .policies.base import Traversal
 from .window import Window
@@ -33,11 +35,18 @@ from .window import Window
 if TYPE_CHECKING:
     import folium
     import geopandas as gpd
+    import pyproj
 
-__all__ = ["MAX_EDGES", "compare_map", "route_map", "save_html"]
+__all__ = ["MAX_EDGES", "LandWater", "compare_map", "land_water", "route_map", "save_html"]
 
-#: Networks with more edges than this are not drawn as context (the map says so).
+#: Networks with up to this many edges are drawn edge by edge; larger ones are drawn
+#: simplified (edges merged into a few long lines), and the map says so.
 MAX_EDGES = 20_000
+#: Beyond this many vertices (about 40 bytes each in the page) the simplified network is drawn
+#: as an image instead (street networks merge little: Aguascalientes' 1,375 edges give 2,101).
+MAX_VERTICES = 150_000
+#: Largest side (pixels) of the land/water and network images.
+MAX_IMAGE_SIDE = 2048
 
 #: Colours: route, true and false obstacles, window, start and end, streets.
 _ROUTE, _TRUE, _FALSE = "#1f4fd1", "#d62728", "#7f7f7f"
@@ -45,6 +54,8 @@ _WINDOW, _START, _END, _STREET = "#1b7837", "#2ca02c", "#6a3d9a", "#b0b0b0"
 #: Popup labels of the obstacle fields (id, truth, p, cost, radius, disambiguated, order, outcome).
 _OBSTACLE_ALIASES = ["obstacle", "truth", "mark p", "cost", "radius", "disambiguated", "order",
                      "outcome"]  # fmt: skip
+#: Land and water of a raster network's background image, and its opacity.
+_LAND, _WATER, _LAND_WATER_OPACITY = "#cdbb8e", "#8fc1e3", 0.55
 #: Route colours of the placements of a compare map, in order (none of the obstacles' colours).
 _PLACEMENT_COLOURS = ("#1f4fd1", "#c51b7d", "#01857f", "#8c510a", "#6a6a00", "#000000")
 
@@ -61,15 +72,18 @@ def route_map(
     title: str | None = None,
     tiles: str | None = None,
     max_edges: int = MAX_EDGES,
+    land: LandWater | None = None,
 ) -> folium.Map:
     """Build the interactive map of one traversal.
 
-    Layers (each can be switched off in the layer control): the network's edges as quiet
-    context (when it has at most ``max_edges``), the window, the obstacles (true filled red,
-    false dashed grey; popup: id, truth, mark p, cost, radius, disambiguated, order,
-    outcome), the route (popup: status, cost, length, disambiguation cost, N_dis, replans),
-    its legs (popup: leg, length), the disambiguation events and the endpoints. A box in the
-    corner holds the title, the costs, the CRS and the data attribution.
+    Layers (each can be switched off in the layer control): a raster's land and water
+    (``land``), the network's edges as quiet context (edge by edge up to ``max_edges``,
+    beyond that merged into a few long lines, which the map's note says), the window, the
+    obstacles (circles of their radius; true filled red, false dashed grey; popup: id,
+    truth, mark p, cost, radius, disambiguated, order, outcome), the route (popup: status,
+    cost, length, disambiguation cost, N_dis, replans), its legs (popup: leg, length), the
+    disambiguation events and the endpoints. A box in the corner holds the title, the
+    costs, the legend, the CRS, what was simplified and the data attribution.
 
     Parameters
     ----------
@@ -87,7 +101,10 @@ def route_map(
         A folium tile layer name or URL template drawn under the vectors (default: none; tiles
         need the network, the vectors do not). Refused for a network without CRS.
     max_edges : int
-        Draw the network only up to this many edges.
+        Draw the network edge by edge up to this many edges, simplified beyond.
+    land : LandWater, optional
+        The land and water of the raster the network was built from (:func:`land_water`),
+        drawn under everything else.
 
     Returns
     -------
@@ -97,15 +114,17 @@ def route_map(
     Raises
     ------
     oopgis.errors.InvalidParameterError
-        Tiles on a network without CRS, or a traversal that does not fit the network/field.
+        Tiles or ``land`` on a network without CRS, or a traversal that does not fit the
+        network/field.
     """
     m = _base_map(network, tiles)
-    _add_context(m, network, window, max_edges)
+    context = _add_context(m, network, window, max_edges, land)
     _add_run(m, network, field, traversal, name="", colour=_ROUTE, show=True, detail=True)
     _add_endpoints(m, network, traversal)
     bounds = _bounds(network, [(field, traversal)], window)
-    lines = [_summary_line(traversal, network.unit), _legend([(field, traversal)], window)]
-    _finish(m, network, bounds, title or network.name or "oopgis route", lines, max_edges)
+    lines = [_summary_line(traversal, network.unit),
+             _legend([(field, traversal)], window, context=context.legend)]  # fmt: skip
+    _finish(m, network, bounds, title or network.name or "oopgis route", lines, context.notes)
     return m
 
 
@@ -117,6 +136,7 @@ def compare_map(
     title: str | None = None,
     tiles: str | None = None,
     max_edges: int = MAX_EDGES,
+    land: LandWater | None = None,
 ) -> folium.Map:
     """Build the interactive map of several placements on one network (one layer group each).
 
@@ -138,7 +158,7 @@ def compare_map(
         Title of the info box.
     tiles : str, optional
         As :func:`route_map`.
-    max_edges : int
+    max_edges, land
         As :func:`route_map`.
 
     Returns
@@ -154,7 +174,7 @@ def compare_map(
         msg = "compare_map needs at least one placement"
         raise InvalidParameterError(msg)
     m = _base_map(network, tiles)
-    _add_context(m, network, window, max_edges)
+    context = _add_context(m, network, window, max_edges, land)
     lines = []
     shown = next((lab for lab, (fld, _) in runs.items() if len(fld)), None)
     for i, (label, (fld, trav)) in enumerate(runs.items()):
@@ -165,9 +185,10 @@ def compare_map(
         swatch = f'<span style="color:{colour}">&#9632;</span>'
         lines.append(f"{swatch} <b>{html.escape(label)}</b>: {_summary_line(trav, network.unit)}")
     _add_endpoints(m, network, next(iter(runs.values()))[1])
-    lines.append(_legend([runs[shown]] if shown else [], window, route=False, legs=False))
+    lines.append(_legend([runs[shown]] if shown else [], window, route=False, legs=False,
+                         context=context.legend))  # fmt: skip
     bounds = _bounds(network, list(runs.values()), window)
-    _finish(m, network, bounds, title or "oopgis compare", lines, max_edges)
+    _finish(m, network, bounds, title or "oopgis compare", lines, context.notes)
     return m
 
 
@@ -200,6 +221,86 @@ def save_html(m: folium.Map, path: str | os.PathLike) -> Path:
         msg = f"cannot write {str(dest)!r}: {exc}"
         raise OutputError(msg) from exc
     return dest
+
+
+@dataclass(frozen=True, eq=False)
+class LandWater:
+    """A raster's cells classified as land or water, the background of a raster network's map.
+
+    Build it with :func:`land_water`.
+
+    Attributes
+    ----------
+    classes : numpy.ndarray
+        ``(rows, cols)`` uint8: 0 no data, 1 land (not passable), 2 water (passable).
+    transform : affine.Affine
+        The raster's affine transform (cell → CRS coordinates).
+    crs : pyproj.CRS
+        The raster's CRS.
+    name : str
+        The raster's file name (in the map's note).
+    """
+
+    classes: np.ndarray
+    transform: Any
+    crs: pyproj.CRS
+    name: str
+
+
+def land_water(
+    path: str | os.PathLike,
+    *,
+    band: int = 1,
+    passable: Iterable[float] | float | None = None,
+    below: float | None = None,
+    above: float | None = None,
+    crs: Any = None,
+) -> LandWater:
+    """Read a raster's land and water, by the passability rule its network was built with.
+
+    Water is what :func:`oopgis.sources.raster.network_from_raster` makes passable with the
+    same rule (every component, not only the largest), land the other valid cells; nodata
+    and NaN cells are neither and stay transparent on the map.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The raster (any file GDAL reads, not a virtual source).
+    band : int
+        1-based band index.
+    passable, below, above
+        The passability rule, as :func:`~oopgis.sources.raster.network_from_raster`'s (a
+        cost surface has no land and water).
+    crs : pyproj.CRS-like, optional
+        The raster's CRS when the file declares none.
+
+    Returns
+    -------
+    LandWater
+        For ``land=`` of :func:`route_map` and :func:`compare_map`.
+
+    Raises
+    ------
+    oopgis.errors.InputFileError
+        Missing or unreadable file, bad band.
+    oopgis.errors.InvalidParameterError
+        No passability rule.
+    oopgis.errors.CRSError
+        A raster without CRS and no ``crs``.
+    """
+    # the network's own reader and rule, so the map's water is the network's passable cells
+    from .sources.raster import _check_rule, _passable, _read_band
+
+    path = Path(path)
+    _check_rule(passable, below, above, False)
+    data, transform, src_crs = _read_band(path, band, crs)
+    values = np.asarray(data.filled(np.nan) if data.dtype.kind == "f" else data.data)
+    valid = ~np.ma.getmaskarray(data)
+    if values.dtype.kind == "f":
+        valid &= np.isfinite(values)
+    water = _passable(values, valid, passable, below, above, False)
+    classes = np.where(valid, np.where(water, 2, 1), 0).astype(np.uint8)
+    return LandWater(classes=classes, transform=transform, crs=src_crs, name=path.name)
 
 
 # -- building blocks -------------------------------------------------------------------------------
@@ -255,36 +356,202 @@ def _geojson(gdf: gpd.GeoDataFrame, **kwargs: Any) -> folium.GeoJson:
     return folium.GeoJson(frame.__geo_interface__, **kwargs)
 
 
-def _add_context(m: folium.Map, network: Network, window: Window | None, max_edges: int) -> None:
-    """Add the streets (when small enough) and the window."""
+@dataclass(frozen=True)
+class _Context:
+    """What the context layers drew: legend items ``(symbol, text)`` and notes for the box."""
+
+    legend: list[tuple[str, str]]
+    notes: list[str]
+
+
+def _add_context(
+    m: folium.Map,
+    network: Network,
+    window: Window | None,
+    max_edges: int,
+    land: LandWater | None,
+) -> _Context:
+    """Add the land and water (when given), the network and the window; say what was drawn."""
     import folium
     import geopandas as gpd
 
-    if 0 < network.n_edges <= max_edges:
-        edges = gpd.GeoDataFrame(
-            {"edge": np.arange(network.n_edges)},
-            geometry=network.edge_geometries(),
-            crs=network.crs,
-        )
-        layer = folium.FeatureGroup(name="network", show=True)
-        _geojson(edges, style_function=lambda _: {"color": _STREET, "weight": 1.2,
-                                                  "opacity": 0.8}).add_to(layer)  # fmt: skip
-        layer.add_to(m)
+    legend: list[tuple[str, str]] = []
+    notes: list[str] = []
+    if land is not None:
+        if network.crs is None:
+            msg = "land and water need a network with a CRS; this one is in a local frame"
+            raise InvalidParameterError(msg)
+        # a pane under the vectors' (400): an image in theirs would cover them once toggled
+        folium.map.CustomPane("land_water", z_index=350).add_to(m)
+        _land_water_overlay(land).add_to(m)
+        for colour, text in ((_LAND, "land"), (_WATER, "water (passable)")):
+            swatch = f'<span style="color:{colour};opacity:{_LAND_WATER_OPACITY}">&#9632;</span>'
+            legend.append((swatch, text))
+        notes.append(f"land and water: {html.escape(land.name)}")
+    if network.n_edges:
+        note = _add_network(m, network, max_edges)
+        notes += [note] if note else []
+        legend.append((f'<span style="color:{_STREET}">&#9473;</span>', "network"))
     if window is not None:
         win = gpd.GeoDataFrame({"area_m2": [window.area]}, geometry=[window.geometry],
                                crs=network.crs)  # fmt: skip
-        style = {"color": _WINDOW, "weight": 2, "fillColor": _WINDOW, "fillOpacity": 0.04,
-                 "dashArray": "6 4"}  # fmt: skip
+        win_style = {"color": _WINDOW, "weight": 2, "fillColor": _WINDOW, "fillOpacity": 0.04,
+                     "dashArray": "6 4"}  # fmt: skip
         _geojson(
             win,
             name="window",
-            style_function=lambda _: style,
+            style_function=lambda _: win_style,
             tooltip=folium.GeoJsonTooltip(["area_m2"], aliases=["window area"]),
         ).add_to(m)
+    return _Context(legend=legend, notes=notes)
+
+
+def _add_network(m: folium.Map, network: Network, max_edges: int) -> str | None:
+    """Add the network: edge by edge, else simplified, else as an image; return the note."""
+    import folium
+    import geopandas as gpd
+    import shapely
+
+    note = None
+    if network.n_edges <= max_edges:
+        edges = gpd.GeoDataFrame({"edge": np.arange(network.n_edges)},
+                                 geometry=network.edge_geometries(), crs=network.crs)  # fmt: skip
+    else:
+        edges, tolerance = _simplified_edges(network)
+        vertices = int(shapely.get_num_coordinates(edges.geometry.values).sum())
+        if vertices > MAX_VERTICES:
+            image, (h, w) = _network_image(network)
+            folium.map.CustomPane("network_image", z_index=360).add_to(m)  # under the vectors
+            image.add_to(m)
+            return f"network drawn as an image: {network.n_edges:,} edges, {w:,} × {h:,} pixels"
+        unit = "m" if network.crs is not None else LOCAL_UNIT
+        note = (f"network simplified for display: {network.n_edges:,} edges drawn as "
+                f"{int(edges['lines'].sum()):,} lines of {vertices:,} vertices "
+                f"(within {tolerance:.2g} {unit})")  # fmt: skip
+    layer = folium.FeatureGroup(name="network", show=True)
+    style = {"color": _STREET, "weight": 1.2 if note is None else 1.0, "opacity": 0.8}
+    _geojson(edges, style_function=lambda _: style).add_to(layer)
+    layer.add_to(m)
+    return note
+
+
+#: Direction classes of the simplified network (edges of one class are merged into lines).
+_DIRECTIONS = 8
+
+
+def _simplified_edges(network: Network) -> tuple[gpd.GeoDataFrame, float]:
+    """Return the edges merged into a few long lines (one feature per direction), and the tolerance.
+
+    Edges are grouped by the direction of their chord (eight classes of 22.5°), so a grid's
+    rows, columns and diagonals each become one straight line; within a class, edges that
+    continue each other are merged (``line_merge``) and then simplified within 2 % of the
+    median edge length, which removes the collinear vertices. Every edge stays within that
+    tolerance of the lines drawn: the network is shown whole, in far fewer vertices.
+    """
+    import geopandas as gpd
+    import shapely
+
+    geoms = network.edge_geometries()
+    ends = shapely.get_coordinates(shapely.get_point(geoms, -1))
+    chord = ends - shapely.get_coordinates(shapely.get_point(geoms, 0))
+    angle = np.mod(np.arctan2(chord[:, 1], chord[:, 0]), np.pi)
+    group = np.rint(angle / (np.pi / _DIRECTIONS)).astype(np.int64) % _DIRECTIONS
+    tolerance = 0.02 * float(np.median(shapely.length(geoms)))
+    lines = []
+    for k in np.unique(group):
+        merged = shapely.line_merge(shapely.multilinestrings(geoms[group == k]))
+        lines.append(shapely.simplify(merged, tolerance, preserve_topology=False))
+    frame = gpd.GeoDataFrame({"lines": shapely.get_num_geometries(lines)}, geometry=lines,
+                             crs=network.crs)  # fmt: skip
+    return frame, tolerance
+
+
+def _network_image(network: Network) -> tuple[folium.raster_layers.ImageOverlay, tuple]:
+    """Return the edges burnt into an image (Web Mercator; the frame itself without CRS), its shape.
+
+    For networks whose simplified lines would still weigh megabytes: the image's size is
+    bounded (:data:`MAX_IMAGE_SIDE`), every edge touches at least one pixel of it.
+    """
+    import folium
+    import geopandas as gpd
+    import pyproj
+    from rasterio.features import rasterize
+
+    edges = gpd.GeoSeries(network.edge_geometries(), crs=network.crs)
+    if network.crs is not None:
+        edges = edges.to_crs(3857)  # Leaflet stretches the image linearly in Web Mercator
+    x0, y0, x1, y1 = edges.total_bounds
+    # half a pixel of margin, so that the lines on the extent's border stay inside
+    pad = 0.5 * max(x1 - x0, y1 - y0, 1e-9) / MAX_IMAGE_SIDE
+    x0, y0, x1, y1 = x0 - pad, y0 - pad, x1 + pad, y1 + pad
+    w, h, transform = _mercator_grid(x0, y0, x1, y1, MAX_IMAGE_SIDE)
+    burnt = rasterize(((g, 1) for g in edges.values), out_shape=(h, w), all_touched=True,
+                      transform=transform, dtype="uint8")  # fmt: skip
+    palette = np.array([[0, 0, 0, 0], [*_rgb(_STREET), 255]], np.uint8)
+    if network.crs is not None:
+        to_ll = pyproj.Transformer.from_crs(3857, 4326, always_xy=True)
+        (x0, x1), (y0, y1) = to_ll.transform([x0, x1], [y0, y1])
+    image = folium.raster_layers.ImageOverlay(palette[burnt], bounds=[[y0, x0], [y1, x1]],
+                                              opacity=0.8, name="network", interactive=False,
+                                              pane="network_image", pixelated=False)  # fmt: skip
+    return image, (h, w)
+
+
+def _land_water_overlay(land: LandWater) -> folium.raster_layers.ImageOverlay:
+    """Return the land and water as an image in Web Mercator, below the vectors.
+
+    Leaflet stretches an image overlay linearly between its corners in Web Mercator, so the
+    raster is warped (nearest cell) onto an EPSG:3857 grid, up to 4 pixels a cell and
+    :data:`MAX_IMAGE_SIDE` pixels a side, and placed at that grid's corners in lat/lon.
+    """
+    import folium
+    import pyproj
+    from rasterio.crs import CRS
+    from rasterio.transform import array_bounds
+    from rasterio.warp import Resampling, reproject, transform_bounds
+
+    height, width = land.classes.shape
+    src_crs = CRS.from_wkt(land.crs.to_wkt())
+    x0, y0, x1, y1 = transform_bounds(src_crs, "EPSG:3857",
+                                      *array_bounds(height, width, land.transform))  # fmt: skip
+    out_w, out_h, dst = _mercator_grid(x0, y0, x1, y1, min(4 * max(width, height), MAX_IMAGE_SIDE))
+    classes = np.zeros((out_h, out_w), dtype=np.uint8)
+    reproject(land.classes, classes, src_transform=land.transform, src_crs=src_crs,
+              dst_transform=dst, dst_crs="EPSG:3857", resampling=Resampling.nearest,
+              src_nodata=0, dst_nodata=0)  # fmt: skip
+    palette = np.array([[0, 0, 0, 0], [*_rgb(_LAND), 255], [*_rgb(_WATER), 255]], np.uint8)
+    to_ll = pyproj.Transformer.from_crs(3857, 4326, always_xy=True)
+    (west, east), (south, north) = to_ll.transform([x0, x1], [y0, y1])
+    return folium.raster_layers.ImageOverlay(
+        palette[classes],
+        bounds=[[south, west], [north, east]],
+        opacity=_LAND_WATER_OPACITY,
+        name="land and water",
+        interactive=False,
+        pane="land_water",
+        pixelated=True,
+    )
+
+
+def _mercator_grid(x0: float, y0: float, x1: float, y1: float, side: int) -> tuple[int, int, Any]:
+    """Return ``(width, height, transform)`` of a north-up grid over a box, ``side`` pixels long."""
+    from affine import Affine
+
+    span = max(x1 - x0, y1 - y0, 1e-9)
+    w, h = max(1, round(side * (x1 - x0) / span)), max(1, round(side * (y1 - y0) / span))
+    # built directly: affine's products warn (rasterio's from_bounds uses them)
+    return w, h, Affine((x1 - x0) / w, 0.0, x0, 0.0, -(y1 - y0) / h, y1)
+
+
+def _rgb(colour: str) -> tuple[int, int, int]:
+    """Return a ``#rrggbb`` colour's components."""
+    return int(colour[1:3], 16), int(colour[3:5], 16), int(colour[5:7], 16)
 
 
 def _obstacle_frame(field: ObstacleField, traversal: Traversal) -> gpd.GeoDataFrame:
-    """Return the obstacle disks with their outcome under the traversal."""
+    """Return the obstacles (their centres) with their outcome under the traversal."""
+    import shapely
+
     ev = np.asarray(traversal.event_obstacle, dtype=np.int64)
     k = len(field)
     if len(ev) and (ev.min() < 0 or ev.max() >= k):
@@ -299,15 +566,23 @@ def _obstacle_frame(field: ObstacleField, traversal: Traversal) -> gpd.GeoDataFr
     gdf["disambiguated"] = np.where(order >= 0, "yes", "no")
     gdf["order"] = [int(o) if o >= 0 else None for o in order]
     gdf["outcome"] = outcome
-    return gdf
+    # drawn as circles of their radius (_add_run), not as polygons: Leaflet rounds a polygon's
+    # vertices to whole pixels, which makes small disks octagons
+    return gdf.set_geometry(shapely.points(field.centers))
 
 
-def _obstacle_style(feature: dict) -> dict:
-    """Style true disks filled red, false ones dashed grey; disambiguated ones bolder."""
+def _obstacle_style(feature: dict, *, metres: float) -> dict:
+    """Style true disks filled red, false ones dashed grey; disambiguated ones bolder.
+
+    ``radius`` is the circle's (``L.circle``): metres on the ground, or map units on a map
+    without CRS; ``metres`` is the length of one unit of the network's CRS in those.
+    """
     props = feature["properties"]
     true = props["truth"] == "true"
     done = props["disambiguated"] == "yes"
     return {
+        "radius": float(props["radius"]) * metres,
+        "fill": True,
         "color": _TRUE if true else _FALSE,
         "weight": 2.5 if done else 1.2,
         "fillColor": _TRUE if true else _FALSE,
@@ -340,10 +615,11 @@ def _add_run(
     group = folium.FeatureGroup(name=f"{name}obstacles", show=detail)
     if len(field):
         fields = ["id", "truth", "p", "cost", "radius", "disambiguated", "order", "outcome"]
+        metres = _unit_metres(network.crs)
         _geojson(
             _obstacle_frame(field, traversal),
-            style_function=_obstacle_style,
-            smooth_factor=0.1,  # keep the disks round at every zoom
+            marker=folium.Circle(),  # true circles (SVG arcs), the radius from the style
+            style_function=lambda f: _obstacle_style(f, metres=metres),
             popup=folium.GeoJsonPopup(fields, aliases=_OBSTACLE_ALIASES),
         ).add_to(group)
     group.add_to(m)
@@ -381,6 +657,19 @@ def _add_run(
                                                        "cost", "cumulative cost"]),
         ).add_to(events)  # fmt: skip
         events.add_to(m)
+
+
+def _unit_metres(crs: pyproj.CRS | None) -> float:
+    """Return the length in metres of one unit of a projected CRS (1 for a local frame).
+
+    Leaflet's ``L.circle`` takes its radius in metres on the ground under Web Mercator (and
+    in map units on ``CRS.Simple``); a projected CRS's metre is the ground's within its scale
+    factor (UTM: 0.04 %-0.1 %), well under a pixel for a disk on screen.
+    """
+    if crs is None or not crs.axis_info:
+        return 1.0
+    factor = crs.axis_info[0].unit_conversion_factor
+    return float(factor) if factor else 1.0
 
 
 def _leg_colour(leg: Any) -> str:
@@ -448,10 +737,11 @@ def _legend(
     *,
     route: bool = True,
     legs: bool = True,
+    context: Iterable[tuple[str, str]] = (),
 ) -> str:
     """One line of symbols, listing only what the map shows when it opens."""
     fields = [f for f, _ in runs]
-    items = []
+    items = list(context)
     if route:
         items.append((f'<span style="color:{_ROUTE}">&#9473;</span>', "route"))
     if legs:
@@ -486,9 +776,9 @@ def _finish(
     bounds: list,
     title: str,
     lines: list[str],
-    max_edges: int,
+    context_notes: list[str],
 ) -> None:
-    """Fit the view, add the layer control and the info box (title, costs, CRS, credit)."""
+    """Fit the view, add the layer control and the info box (title, costs, CRS, notes, credit)."""
     import folium
     from branca.element import Element
 
@@ -497,8 +787,7 @@ def _finish(
     crs = network.crs.name if network.crs is not None else "local frame (no CRS)"
     notes = [f"coordinates: WGS 84, from {html.escape(crs)}" if network.crs is not None
              else "coordinates: local frame (no CRS)"]  # fmt: skip
-    if network.n_edges > max_edges:
-        notes.append(f"network not drawn: {network.n_edges:,} edges (more than {max_edges:,})")
+    notes += context_notes
     if network.attribution:
         notes.append(html.escape(network.attribution))
     body = "<br>".join(lines + [f'<span style="color:#555">{n}</span>' for n in notes])

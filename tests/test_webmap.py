@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import base64
+import io
 import os
 import re
 import shutil
@@ -12,17 +14,23 @@ import matplotlib.image as mpimg
 import numpy as np
 import pyproj
 import pytest
+import rasterio
 import shapely
+from helpers import data_file
 
+from oopgis import webmap
 from oopgis.cli import main
+from oopgis.datasets import sample
 from oopgis.errors import InvalidParameterError, OutputError
 from oopgis.experiment import realize, trial_rng
 from oopgis.experiment.compare import parse_placement
 from oopgis.scenarios import load_scenario, paper_scenario
-from oopgis.webmap import compare_map, route_map, save_html
+from oopgis.webmap import MAX_EDGES, compare_map, land_water, route_map, save_html
 
-#: Colours the map draws with (oopgis.webmap): route, true disks, false disks, window.
-ROUTE, TRUE, FALSE, WINDOW = "#1f4fd1", "#d62728", "#7f7f7f", "#1b7837"
+#: Colours the map draws with (oopgis.webmap): route, true disks, false disks, window, network.
+ROUTE, TRUE, FALSE, WINDOW, STREET = "#1f4fd1", "#d62728", "#7f7f7f", "#1b7837", "#b0b0b0"
+#: The land and water of a raster's image, its opacity, and the page's background under it.
+LAND, WATER, LAND_WATER_OPACITY, BACKGROUND = "#cdbb8e", "#8fc1e3", 0.55, "#dddddd"
 
 
 @pytest.fixture(scope="module")
@@ -39,6 +47,22 @@ def busy_run(case):
         if real.traversal.n_disambiguations and real.traversal.reached:
             return real
     raise AssertionError("no replicate with a disambiguation in 40")  # pragma: no cover
+
+
+@pytest.fixture(scope="module")
+def bay():
+    return load_scenario("mobile-bay-minefield")
+
+
+@pytest.fixture(scope="module")
+def bay_map(bay, tmp_path_factory):
+    """The Mobile Bay map of the regular placement, its land and water from the shipped mask."""
+    real = realize(bay.scenario, bay.composition("regular"), trial_rng(bay.seed, 0))
+    land = land_water(sample("mobile-bay"), passable=0)
+    m = route_map(bay.scenario.network, real.field, real.traversal, window=bay.scenario.window,
+                  title="Mobile Bay", land=land)  # fmt: skip
+    page = save_html(m, tmp_path_factory.mktemp("bay") / "bay.html")
+    return real, m, page
 
 
 def _geojson_layers(m):
@@ -64,7 +88,51 @@ def _external_references(text: str) -> list[str]:
     found += re.findall(r"<link[^>]+href=[\"']([^\"']+)", text)
     found += [u for u in re.findall(r"url\(\s*[\"']?([^\"')]+)", text) if not u.startswith("data:")]
     found += [u for u in re.findall(r"@import\s+[\"']([^\"']+)", text)]
+    found += [u for u in re.findall(r"L\.imageOverlay\(\s*\"([^\"]+)", text)
+              if not u.startswith("data:")]  # fmt: skip
     return [u for u in found if not u.startswith("#")]  # "#default#VML": no fetch
+
+
+def _image_overlays(text: str) -> list[tuple[np.ndarray, list]]:
+    """The page's image overlays: (RGBA pixels as floats, [[south, west], [north, east]])."""
+    found = re.findall(r"L\.imageOverlay\(\s*\"data:image/png;base64,([^\"]+)\",\s*(\[\[[^\]]+\]"
+                       r",\s*\[[^\]]+\]\])", text)  # fmt: skip
+    out = []
+    for data, bounds in found:
+        img = mpimg.imread(io.BytesIO(base64.b64decode(data)), format="png")
+        out.append(
+            (img, [[float(v) for v in c.split(",")] for c in re.findall(r"\[([^\[\]]+)\]", bounds)])
+        )
+    return out
+
+
+def _image_pixels(img: np.ndarray, bounds: list, lon: np.ndarray, lat: np.ndarray) -> np.ndarray:
+    """Rows and columns of an overlay's pixels under lon/lat points (linear in Web Mercator)."""
+    to_merc = pyproj.Transformer.from_crs(4326, 3857, always_xy=True)
+    (x0, x1), (y0, y1) = to_merc.transform(
+        [bounds[0][1], bounds[1][1]], [bounds[0][0], bounds[1][0]]
+    )
+    x, y = to_merc.transform(lon, lat)
+    h, w = img.shape[:2]
+    col = np.floor((np.asarray(x) - x0) / (x1 - x0) * w).astype(int)
+    row = np.floor((y1 - np.asarray(y)) / (y1 - y0) * h).astype(int)
+    return row, col
+
+
+def _rgb(colour: str) -> np.ndarray:
+    return np.array([int(colour[i : i + 2], 16) for i in (1, 3, 5)]) / 255.0
+
+
+def _network_midpoints_off(net, features, transform=None) -> float:
+    """The largest distance (network units) from an edge's midpoint to the lines drawn."""
+    drawn = [shapely.geometry.shape(f["geometry"]) for f in features]
+    if transform is not None:
+        drawn = [shapely.transform(g, transform) for g in drawn]
+    parts = np.concatenate([shapely.get_parts(g) for g in drawn])
+    mids = shapely.line_interpolate_point(net.edge_geometries(), 0.5, normalized=True)
+    _, dist = shapely.STRtree(parts).query_nearest(mids, return_distance=True, all_matches=False)
+    assert len(dist) == net.n_edges
+    return float(dist.max())
 
 
 # -- the page ----------------------------------------------------------------------------------
@@ -112,13 +180,138 @@ def test_lattice_map_uses_the_local_frame_and_says_what_it_leaves_out(tmp_path):
     m = route_map(scen.network, real.field, real.traversal, window=scen.window)
     text = save_html(m, tmp_path / "lattice.html").read_text(encoding="utf-8")
     assert "L.CRS.Simple" in text
-    assert "network not drawn: 40,200 edges" in text  # too many edges: said, not silent
+    # too many edges to draw one by one: drawn simplified, and the note says so
+    assert "network simplified for display: 40,200 edges drawn as 600 lines" in text
     layers = _geojson_layers(m)
-    assert "network" not in layers
+    assert _network_midpoints_off(scen.network, layers["network"]["features"]) < 1e-9
+    assert len(layers["network"]["features"]) <= 8  # one feature per direction
     xs, ys = np.array(layers["route"]["features"][0]["geometry"]["coordinates"]).T
     assert (xs.min(), ys.max()) == (pytest.approx(xs.min()), 100.0)  # lattice units, s at y=100
     with pytest.raises(InvalidParameterError, match="tiles need a network with a CRS"):
         route_map(scen.network, real.field, real.traversal, tiles="OpenStreetMap")
+    land = land_water(sample("mobile-bay"), passable=0)
+    with pytest.raises(InvalidParameterError, match="land and water need a network with a CRS"):
+        route_map(scen.network, real.field, real.traversal, land=land)
+
+
+def test_obstacles_are_circles_of_their_radius_with_their_popup(case, busy_run):
+    """L.circle (SVG arcs, true circles at every zoom), not polygons Leaflet rounds to pixels."""
+    net, field = case.scenario.network, busy_run.field
+    m = route_map(net, field, busy_run.traversal)
+    (layer,) = [c for c in _walk(m) if isinstance(c, folium.GeoJson) and c.data["features"]
+                and "truth" in c.data["features"][0]["properties"]]  # fmt: skip
+    assert isinstance(layer.marker, folium.Circle)
+    feats = layer.data["features"]
+    assert {f["geometry"]["type"] for f in feats} == {"Point"}
+    styles = [layer.style_function(f) for f in feats]
+    # metres on the ground: the field's radii (UTM metres)
+    np.testing.assert_allclose([st["radius"] for st in styles], field.radius, rtol=1e-6)
+    true = [st for st, t in zip(styles, field.truth, strict=True) if t]
+    assert all(st["fill"] and st["color"] == TRUE and st["dashArray"] is None for st in true)
+    false = [st for st, t in zip(styles, field.truth, strict=True) if not t]
+    assert all(st["color"] == FALSE and st["dashArray"] == "4 3" for st in false)
+    text = m.get_root().render()
+    assert "new L.circle(latlng, opts)" in text
+
+
+def _walk(element):
+    for child in element._children.values():
+        yield child
+        yield from _walk(child)
+
+
+def test_land_water_needs_a_rule(tmp_path):
+    with pytest.raises(InvalidParameterError, match="passability rule"):
+        land_water(sample("mobile-bay"))
+
+
+# -- large networks and rasters (Mobile Bay) -------------------------------------------------------
+
+
+def test_a_large_network_is_drawn_simplified_and_whole(bay, bay_map):
+    net = bay.scenario.network
+    _, m, page = bay_map
+    assert net.n_edges > MAX_EDGES  # edge by edge it would be 5.8 MB
+    text = page.read_text(encoding="utf-8")
+    match = re.search(r"network simplified for display: ([\d,]+) edges drawn as ([\d,]+) lines "
+                      r"of ([\d,]+) vertices \(within ([\d.]+) m\)", text)  # fmt: skip
+    assert match, "the note says the network is simplified"
+    assert int(match[1].replace(",", "")) == net.n_edges
+    feats = _geojson_layers(m)["network"]["features"]
+    assert len(feats) <= 8
+    vertices = sum(len(shapely.get_coordinates(shapely.geometry.shape(f["geometry"])))
+                   for f in feats)  # fmt: skip
+    assert vertices == int(match[3].replace(",", "")) < 0.1 * 2 * net.n_edges
+    # every edge is there: its midpoint within the tolerance of a line drawn (pyproj back to UTM)
+    to_utm = pyproj.Transformer.from_crs(4326, net.crs, always_xy=True)
+
+    def back(xy):
+        return np.column_stack(to_utm.transform(xy[:, 0], xy[:, 1]))
+
+    assert _network_midpoints_off(net, feats, back) <= float(match[4]) + 0.01
+
+
+def test_raster_land_and_water_image_is_placed_cell_by_cell(bay_map):
+    """Each cell centre of the mask falls on a pixel of its class (Web Mercator placement)."""
+    _, _, page = bay_map
+    text = page.read_text(encoding="utf-8")
+    assert _external_references(text) == []  # the image is a data URI
+    ((img, bounds),) = _image_overlays(text)
+    with rasterio.open(data_file("rasters/mobile_bay_landmask.tif")) as src:
+        mask = src.read(1)
+        rows, cols = np.indices(mask.shape)
+        lon, lat = src.xy(rows.ravel(), cols.ravel())
+    row, col = _image_pixels(img, bounds, np.asarray(lon), np.asarray(lat))
+    got = img[row, col]
+    assert (got[:, 3] == 1.0).all()  # opaque pixels; the layer's opacity makes them see-through
+    want = np.where((mask.ravel() == 0)[:, None], _rgb(WATER), _rgb(LAND))
+    np.testing.assert_allclose(got[:, :3], want, atol=1 / 255)
+    # the raster's corners, not the network's extent
+    np.testing.assert_allclose(bounds, [[30.0, -88.5], [31.0, -87.5]], atol=1e-9)
+    assert f"opacity&#58;{LAND_WATER_OPACITY}" in text or f"opacity:{LAND_WATER_OPACITY}" in text
+    for words in ("land", "water (passable)", "land and water: mobile_bay_landmask.tif"):
+        assert words in text
+
+
+def test_the_mobile_bay_html_stays_small_from_the_cli(bay, tmp_path, capsys):
+    page = tmp_path / "bay.html"
+    code = main(["route", "--scenario", str(bay.path), "--seed", "3", "--html", str(page)])
+    _, err = capsys.readouterr()
+    assert code == 0, err
+    text = page.read_text(encoding="utf-8")
+    assert _external_references(text) == []
+    assert f"network simplified for display: {bay.scenario.network.n_edges:,} edges" in text
+    # 310 kB measured (Leaflet inlined: 150 kB); drawn edge by edge the page was 5.8 MB
+    assert page.stat().st_size < 450_000
+    # the endpoints of the PNG maps and QGIS: a green triangle and a purple star
+    for symbol, colour in ((webmap._TRIANGLE, "#2ca02c"), (webmap._STAR, "#6a3d9a")):
+        assert f'path d=\\"{symbol}\\" fill=\\"{colour}\\"' in text
+    assert text.count("oopgis-endpoint") == 2
+
+
+def test_a_network_too_large_even_simplified_is_drawn_as_an_image(case, busy_run, monkeypatch):
+    net = case.scenario.network
+    monkeypatch.setattr(webmap, "MAX_VERTICES", 100)
+    m = route_map(net, busy_run.field, busy_run.traversal, max_edges=0)
+    text = m.get_root().render()
+    assert f"network drawn as an image: {net.n_edges:,} edges" in text
+    assert "network" not in _geojson_layers(m)
+    ((img, bounds),) = _image_overlays(text)
+    assert max(img.shape[:2]) == webmap.MAX_IMAGE_SIDE
+    # the pixel under every edge's midpoint (or one next to it) is burnt in the network colour
+    mids = shapely.line_interpolate_point(net.edge_geometries(), 0.5, normalized=True)
+    lon, lat = pyproj.Transformer.from_crs(net.crs, 4326, always_xy=True).transform(
+        shapely.get_x(mids), shapely.get_y(mids)
+    )
+    row, col = _image_pixels(img, bounds, lon, lat)
+    h, w = img.shape[:2]
+    near = np.zeros(len(row), dtype=bool)
+    for dr in (-1, 0, 1):
+        for dc in (-1, 0, 1):
+            r, c = np.clip(row + dr, 0, h - 1), np.clip(col + dc, 0, w - 1)
+            near |= (img[r, c, 3] == 1.0) & (np.abs(img[r, c, :3] - _rgb(STREET)).max(1) < 0.01)
+    assert near.all()
+    assert (img[..., 3] > 0).mean() < 0.2  # lines, not a filled block
 
 
 def test_legs_take_the_palette_of_the_png_and_qgis(tmp_path):
@@ -208,6 +401,39 @@ def _strokes(dom: str) -> dict[str, int]:
     return counts
 
 
+def _circles(dom: str, colour: str) -> np.ndarray:
+    """Centres and radii (pixels) of the SVG circles (two arcs: L.circle) of one stroke colour."""
+    out = []
+    for tag in re.findall(r"<path [^>]*>", dom):
+        if f'stroke="{colour}"' in tag:
+            m = re.search(r'd="M([-\d.]+),([-\d.]+)a([\d.]+),([\d.]+) 0 1,0 ([\d.]+),0 a', tag)
+            assert m, f"not a circle: {tag}"  # a polygon is M x y L x y ... z
+            x, y, rx, ry = map(float, m.groups()[:4])
+            out.append((x + rx, y, rx, ry))
+    return np.array(out).reshape(-1, 4)
+
+
+def _window_pixels(dom: str) -> tuple[float, float]:
+    """Width and height (pixels) of the window's outline."""
+    (tag,) = [t for t in re.findall(r"<path [^>]*>", dom) if f'stroke="{WINDOW}"' in t]
+    xy = np.array(re.findall(r"([-\d.]+)[ ,]([-\d.]+)", re.search(r'd="([^"]+)"', tag)[1]), float)
+    return float(np.ptp(xy[:, 0])), float(np.ptp(xy[:, 1]))
+
+
+def _expected_radius_px(net, window, radius, dom) -> float:
+    """A disk's radius in pixels, scaled like the window's outline (Web Mercator at its latitude).
+
+    Leaflet's L.circle takes metres on a sphere of 6,371 km and draws them in Web Mercator
+    (6,378,137 m), where a ground metre at latitude φ is sec φ Mercator metres.
+    """
+    width_px, _ = _window_pixels(dom)
+    box = shapely.transform(window.geometry, lambda xy: np.column_stack(
+        pyproj.Transformer.from_crs(net.crs, 3857, always_xy=True).transform(*xy.T)))  # fmt: skip
+    x0, y0, x1, y1 = box.bounds
+    lat = pyproj.Transformer.from_crs(3857, 4326, always_xy=True).transform(0, (y0 + y1) / 2)[1]
+    return radius / np.cos(np.radians(lat)) * 6378137 / 6371000 * width_px / (x1 - x0)
+
+
 def _pixels_near(img: np.ndarray, colour: str, tol: float = 0.06) -> int:
     rgb = np.array([int(colour[i : i + 2], 16) for i in (1, 3, 5)]) / 255.0
     return int((np.abs(img[..., :3] - rgb).max(axis=2) < tol).sum())
@@ -229,7 +455,13 @@ def test_route_map_loads_without_console_errors_and_shows_the_layers(case, busy_
     strokes = _strokes(dom)
     assert strokes.get(ROUTE) == 1 and strokes.get(WINDOW) == 1
     assert strokes.get(TRUE) == field.n_true and strokes.get(FALSE) == field.n_false
-    assert strokes.get("#b0b0b0", 0) > 1000  # the streets
+    assert strokes.get("#b0b0b0", 0) > 1000  # the streets, edge by edge
+    # the disks are circles of their radius, to scale with the window
+    want = _expected_radius_px(case.scenario.network, case.scenario.window, field.radius[0], dom)
+    for colour in (TRUE, FALSE):
+        circles = _circles(dom, colour)
+        assert len(circles) and want > 4
+        np.testing.assert_allclose(circles[:, 2:], want, rtol=0.02, atol=0.5)  # SVG: whole px
     assert "leaflet-control-layers" in dom and "ODbL" in dom
     shot = tmp_path / "route.png"
     _browse(page, tmp_path, f"--screenshot={shot}")
@@ -238,6 +470,49 @@ def test_route_map_loads_without_console_errors_and_shows_the_layers(case, busy_
     assert _pixels_near(img, ROUTE) > 300  # the route is on screen, drawn wide
     assert _pixels_near(img, TRUE) > 20  # true disks' outlines
     assert _pixels_near(img, WINDOW) > 300  # the window's outline
+
+
+def test_mobile_bay_map_shows_network_land_water_and_circles(bay, bay_map, tmp_path):
+    real, m, page = bay_map
+    net, field = bay.scenario.network, real.field
+    dom, console = _browse(page, tmp_path, "--dump-dom")
+    assert console == []
+    strokes = _strokes(dom)
+    assert strokes.get(STREET) == len(_geojson_layers(m)["network"]["features"])
+    assert strokes.get(ROUTE) == 1 and strokes.get(WINDOW) == 1
+    want = _expected_radius_px(net, bay.scenario.window, field.radius[0], dom)
+    assert [len(_circles(dom, c)) for c in (TRUE, FALSE)] == [field.n_true, field.n_false]
+    np.testing.assert_allclose(np.vstack([_circles(dom, c) for c in (TRUE, FALSE)])[:, 2:],
+                               want, rtol=0.02, atol=0.5)  # fmt: skip
+    # the land and water image in its own pane, under the vectors' (z-index 400)
+    assert re.search(r'class="leaflet-pane leaflet-land_water-pane" style="z-index: 350;', dom)
+    assert re.search(r'leaflet-land_water-pane"[^>]*><img[^>]+src="data:image/png', dom)
+    shot = tmp_path / "bay.png"
+    _browse(page, tmp_path, f"--screenshot={shot}")
+    img = mpimg.imread(shot)
+    a = LAND_WATER_OPACITY
+    for colour in (LAND, WATER):  # seen through, over the page's grey
+        seen = "#" + "".join(f"{round(255 * v):02x}" for v in a * _rgb(colour)
+                             + (1 - a) * _rgb(BACKGROUND))  # fmt: skip
+        assert _pixels_near(img, seen, tol=0.03) > 50_000, colour
+    assert _pixels_near(img, ROUTE) > 300 and _pixels_near(img, TRUE, tol=0.1) > 20
+
+
+def test_lattice_map_in_the_browser_draws_circles_in_lattice_units(tmp_path):
+    scen = paper_scenario()
+    comp = parse_placement("uniform n_true=5 n_false=5", scen.window).composition
+    real = realize(scen, comp, trial_rng(1, 0))
+    page = save_html(route_map(scen.network, real.field, real.traversal, window=scen.window),
+                     tmp_path / "lattice.html")  # fmt: skip
+    dom, console = _browse(page, tmp_path, "--dump-dom")
+    assert console == []
+    width_px, height_px = _window_pixels(dom)
+    assert width_px == pytest.approx(height_px, abs=1)  # CRS.Simple: a square stays square
+    circles = np.vstack([_circles(dom, c) for c in (TRUE, FALSE)])
+    assert len(circles) == 10
+    # CRS.Simple: the radius in lattice units (Leaflet rounds it to whole pixels)
+    np.testing.assert_allclose(circles[:, 2:], 4.5 * width_px / 80, atol=1.0)
+    assert _strokes(dom).get(STREET) == 4  # rows, columns and two diagonals
 
 
 def test_compare_map_from_the_cli_loads_in_the_browser(capsys, tmp_path):
