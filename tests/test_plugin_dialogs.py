@@ -228,7 +228,8 @@ DIALOGS = {
         "COST": 60,
     },
 }
-DIALOGS["what_if"] = dict(DIALOGS["rd_route"])
+# the endpoints left empty too: the network's default corner nodes
+DIALOGS["what_if"] = {"INPUT": "lines", "RADIUS": 40, "COST": 60}
 #: what the dialogs' defaults are on the command line (oopgis route)
 DEFAULTS = ("--pattern", "uniform", "--n-true", 10, "--n-false", 10, "--seed", 0)
 
@@ -274,8 +275,7 @@ def dialogs(tmp_path_factory):
 
 
 def _cli(*args):
-    argv = [OOPGIS, "route", "--lines", str(PBF), "--lines-layer", "lines",
-            f"--from={START[0]},{START[1]}", f"--to={END[0]},{END[1]}", "--radius", "40",
+    argv = [OOPGIS, "route", "--lines", str(PBF), "--lines-layer", "lines", "--radius", "40",
             "--cost", "60", *map(str, DEFAULTS), *map(str, args), "--json",
             "--progress=none"]  # fmt: skip
     done = subprocess.run(argv, capture_output=True, text=True, timeout=300)
@@ -299,18 +299,21 @@ def test_a_dialog_with_its_defaults_runs(dialogs, name):
     report, _ = dialogs
     entry = report["dialogs"][name]
     assert entry["run_button"] == "Run"
-    sent = entry["sent"]
+    sent, log = entry["sent"], entry["log"]
     left = [p for p in entry["optional"] if p not in DIALOGS[name]]
     assert left and set(left) <= set(sent)  # the dialog sends the optional ones too
-    if name != "sample_obstacles":  # an empty field widget sends NULL: no --cost-field=
-        assert sent["COST_FIELD"] == ["QVariant", "NULL"], sent["COST_FIELD"]
-    assert entry["finished"] is True, entry.get("log", "")[-3000:]
-    log = entry["log"]
+    assert entry["finished"] is True, log[-3000:]
     assert "Execution completed in" in log and "Execution failed" not in log, log[-3000:]
     assert "oopgis failed" not in log and "Traceback" not in log, log[-3000:]
     # no empty option was passed on to oopgis
     (command,) = [line for line in log.splitlines() if " --radius=" in line]
     assert not [w for w in command.split() if w.startswith("--") and w.endswith("=")], command
+    if name != "sample_obstacles":  # an empty field widget sends NULL: no --cost-field
+        assert sent["COST_FIELD"] == ["QVariant", "NULL"], sent["COST_FIELD"]
+        assert "--cost-field" not in command
+    if name == "what_if":  # empty point widgets: the default endpoints
+        assert sent["START_POINT"][1] in ("None", "''", "NULL"), sent["START_POINT"]
+        assert "--from" not in command and "--to" not in command
     bad = [m for m in report["message_bar"] if m["level"] in (1, 2)]  # warning, critical
     assert bad == [], bad
 
@@ -336,7 +339,7 @@ def test_rd_route_dialog_loads_styled_layers(dialogs):
     assert entry["order"] == ["Start and end points", "Disambiguations", "Route legs", "Route",
                               "Obstacles"]  # fmt: skip
     assert layers["Obstacles"]["features"] == 20 and layers["Route"]["features"] == 1
-    ref = _cli()
+    ref = _cli(f"--from={START[0]},{START[1]}", f"--to={END[0]},{END[1]}")
     assert entry["results"]["TRAVEL_COST"] == pytest.approx(ref["cost"], rel=1e-12)
     assert entry["results"]["STATUS"] == ref["status"]
 
@@ -347,7 +350,7 @@ def test_what_if_dialog_loads_its_table_and_report(dialogs):
     layers = entry["layers"]
     assert set(layers) == {"What-if table"}
     assert layers["What-if table"]["features"] == results["REPS_DONE"] == 100  # the default
-    ref = _cli("--reps", 100)
+    ref = _cli("--reps", 100)  # no endpoints: the default ones
     assert results["REACHED"] == ref["reached"]
     assert results["COST_MEAN"] == pytest.approx(ref["cost"]["mean"], rel=1e-12)
     html = Path(results["OUTPUT_HTML"])  # created by default, a temporary file
