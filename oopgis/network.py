@@ -105,6 +105,11 @@ class Network:
         arrays): nodes where a street merely continues were removed and edges follow the
         streets' shapes, their attributes merged (lists where they differ). :meth:`to_osmnx`
         flags such a graph ``simplified``, as osmnx does.
+    provenance : dict or None
+        Where the network's data came from when a map needs it again, as JSON values: for a
+        raster network ``{"kind": "raster", "path", "band", "passable", "below", "above",
+        "cost", "crs"}`` (its file and passability rule: :func:`oopgis.webmap.route_map`
+        draws its land and water from them). ``None`` for other sources.
     indptr, indices, adj_edge : numpy.ndarray
         CSR adjacency of the allowed arcs: the nodes reachable in one step from ``u`` are
         ``indices[indptr[u]:indptr[u+1]]`` in ascending order, through edges
@@ -129,6 +134,7 @@ class Network:
     unit: str = ""
     connector: np.ndarray | None = field(default=None, repr=False)
     simplified: bool = False
+    provenance: dict | None = field(default=None, repr=False)
     indptr: np.ndarray = field(init=False, repr=False)
     indices: np.ndarray = field(init=False, repr=False)
     adj_edge: np.ndarray = field(init=False, repr=False)
@@ -221,6 +227,7 @@ class Network:
         unit: str = "",
         connector: np.ndarray | None = None,
         simplified: bool = False,
+        provenance: dict | None = None,
     ) -> Network:
         """Build a network from node coordinates and an edge list.
 
@@ -260,6 +267,8 @@ class Network:
             (:attr:`connector`).
         simplified : bool
             The source's topology was simplified (:attr:`simplified`).
+        provenance : dict, optional
+            Where the data came from (:attr:`provenance`).
 
         Returns
         -------
@@ -299,6 +308,7 @@ class Network:
             unit=unit,
             connector=connector,
             simplified=bool(simplified),
+            provenance=provenance,
         )
 
     @classmethod

@@ -72,7 +72,7 @@ def route_map(
     title: str | None = None,
     tiles: str | None = None,
     max_edges: int = MAX_EDGES,
-    land: LandWater | None = None,
+    land: LandWater | bool | None = None,
 ) -> folium.Map:
     """Build the interactive map of one traversal.
 
@@ -102,9 +102,11 @@ def route_map(
         need the network, the vectors do not). Refused for a network without CRS.
     max_edges : int
         Draw the network edge by edge up to this many edges, simplified beyond.
-    land : LandWater, optional
+    land : LandWater or bool, optional
         The land and water of the raster the network was built from (:func:`land_water`),
-        drawn under everything else.
+        drawn under everything else. Default: read from the raster the network records
+        (:attr:`Network.provenance <oopgis.network.Network.provenance>`), when it has one
+        with a passability rule; ``False``: none.
 
     Returns
     -------
@@ -136,7 +138,7 @@ def compare_map(
     title: str | None = None,
     tiles: str | None = None,
     max_edges: int = MAX_EDGES,
-    land: LandWater | None = None,
+    land: LandWater | bool | None = None,
 ) -> folium.Map:
     """Build the interactive map of several placements on one network (one layer group each).
 
@@ -289,21 +291,29 @@ def land_water(
         A raster without CRS and no ``crs``.
     """
     # the network's own reader and rule, so the map's water is the network's passable cells
-    from .sources.raster import _check_rule, _passable, _read_band
+    from .sources.raster import raster_classes
 
     path = Path(path)
-    _check_rule(passable, below, above, False)
-    data, transform, src_crs = _read_band(path, band, crs)
-    values = np.asarray(data.filled(np.nan) if data.dtype.kind == "f" else data.data)
-    valid = ~np.ma.getmaskarray(data)
-    if values.dtype.kind == "f":
-        valid &= np.isfinite(values)
-    water = _passable(values, valid, passable, below, above, False)
-    classes = np.where(valid, np.where(water, 2, 1), 0).astype(np.uint8)
+    classes, transform, src_crs = raster_classes(path, band=band, passable=passable, below=below,
+                                                 above=above, crs=crs)  # fmt: skip
     return LandWater(classes=classes, transform=transform, crs=src_crs, name=path.name)
 
 
 # -- building blocks -------------------------------------------------------------------------------
+
+
+def _recorded_land(network: Network) -> tuple[LandWater | None, str]:
+    """Return the land and water of the raster ``network`` records, or say why there is none."""
+    src = network.provenance or {}
+    if src.get("kind") != "raster" or src.get("cost") or network.crs is None:
+        return None, ""
+    path = Path(str(src.get("path", "")))
+    if not path.is_file():
+        return None, f"land and water not drawn: the raster {html.escape(path.name)} is gone"
+    land = land_water(path, band=int(src.get("band", 1)), passable=src.get("passable"),
+                      below=src.get("below"), above=src.get("above"),
+                      crs=src.get("crs"))  # fmt: skip
+    return land, ""
 
 
 @cache
@@ -369,7 +379,7 @@ def _add_context(
     network: Network,
     window: Window | None,
     max_edges: int,
-    land: LandWater | None,
+    land: LandWater | bool | None,
 ) -> _Context:
     """Add the land and water (when given), the network and the window; say what was drawn."""
     import folium
@@ -377,6 +387,11 @@ def _add_context(
 
     legend: list[tuple[str, str]] = []
     notes: list[str] = []
+    if land is None or land is True:
+        land, missing = _recorded_land(network)
+        notes += [missing] if missing else []
+    elif land is False:
+        land = None
     if land is not None:
         if network.crs is None:
             msg = "land and water need a network with a CRS; this one is in a local frame"

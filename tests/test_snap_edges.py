@@ -184,6 +184,17 @@ def test_costs_equal_networkx_on_an_independent_split(agu):
         done += 1
 
 
+def test_the_split_network_keeps_what_the_network_says_of_itself(agu):
+    """A split copy stays the network it was: osmnx's simplified flag, its recorded source."""
+    import dataclasses
+
+    net = dataclasses.replace(agu, simplified=True, provenance={"kind": "test"})
+    split = real_scenario(net, START, END, radius=30, cost=75).network
+    assert split.n_edges > net.n_edges  # the endpoints' edges were split
+    assert split.simplified and split.provenance == {"kind": "test"}
+    assert split.to_osmnx().graph.get("simplified") is True
+
+
 def test_the_split_is_deterministic_and_seeds_reproduce(agu):
     a = real_scenario(agu, START, END, radius=30, cost=75, on_network=True)
     b = real_scenario(agu, START, END, radius=30, cost=75, on_network=True)

@@ -8,6 +8,7 @@ import os
 import re
 import shutil
 import subprocess
+from pathlib import Path
 
 import folium
 import matplotlib.image as mpimg
@@ -287,6 +288,39 @@ def test_the_mobile_bay_html_stays_small_from_the_cli(bay, tmp_path, capsys):
     for symbol, colour in ((webmap._TRIANGLE, "#2ca02c"), (webmap._STAR, "#6a3d9a")):
         assert f'path d=\\"{symbol}\\" fill=\\"{colour}\\"' in text
     assert text.count("oopgis-endpoint") == 2
+    # the raster the network records gives the land and water, as the API's land= does
+    assert "land and water: mobile_bay_landmask.tif" in text
+    assert text.count("data:image/png;base64") >= 1
+
+
+def test_a_raster_network_records_its_raster_and_rule(bay, tmp_path):
+    """route_map reads the land and water of the raster the network was built from."""
+    from oopgis.sources.cache import read_network, write_network
+
+    src = bay.scenario.network.provenance
+    assert src["kind"] == "raster" and src["passable"] == [0.0] and not src["cost"]
+    assert Path(src["path"]).name == "mobile_bay_landmask.tif"
+    # kept through a network cache entry (JSON, no pickle)
+    entry = tmp_path / "bay.npz"
+    write_network(bay.scenario.network, entry)
+    back, _ = read_network(entry)
+    assert back.provenance == src
+    real = realize(bay.scenario, bay.composition("regular"), trial_rng(bay.seed, 0))
+    auto = route_map(back, real.field, real.traversal, window=bay.scenario.window)
+    none = route_map(back, real.field, real.traversal, window=bay.scenario.window, land=False)
+    auto_html = auto.get_root().render()
+    assert "land and water: mobile_bay_landmask.tif" in auto_html
+    assert "land and water" not in none.get_root().render()
+
+
+def test_a_recorded_raster_that_is_gone_is_said(bay, tmp_path):
+    import dataclasses
+
+    src = dict(bay.scenario.network.provenance, path=str(tmp_path / "moved.tif"))
+    net = dataclasses.replace(bay.scenario.network, provenance=src)
+    real = realize(bay.scenario, bay.composition("regular"), trial_rng(bay.seed, 0))
+    text = route_map(net, real.field, real.traversal).get_root().render()
+    assert "land and water not drawn: the raster moved.tif is gone" in text
 
 
 def test_a_network_too_large_even_simplified_is_drawn_as_an_image(case, busy_run, monkeypatch):

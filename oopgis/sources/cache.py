@@ -370,6 +370,7 @@ def write_network(network: Network, path: str | os.PathLike, *, note: str = "") 
         "weight": network.weight,
         "unit": network.unit,
         "simplified": network.simplified,
+        "provenance": network.provenance,
         "note": note,
         "edge_data": edge_head,
         "members": sorted(arrays),
@@ -514,6 +515,7 @@ def _network_of(arrays: Mapping[str, np.ndarray], meta: Mapping[str, Any]) -> Ne
         weight=_typed(meta, "weight", str),
         unit=_typed(meta, "unit", str),
         simplified=meta.get("simplified") is True,
+        provenance=_provenance(meta.get("provenance")),
     )
 
 
@@ -602,3 +604,10 @@ def cached_network(
     except InvalidParameterError as exc:  # attributes JSON cannot carry: built, not cached
         lines.append(f"network cache: not cached ({exc})")
     return net, "\n".join([*lines, note] if note else lines), False
+
+
+def _provenance(value: Any) -> dict | None:
+    """Return a stored network's provenance: a table of JSON values, or None (older entries)."""
+    if not isinstance(value, dict):
+        return None
+    return {str(k): v for k, v in value.items()}

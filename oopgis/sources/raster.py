@@ -19,6 +19,7 @@ from .lattice import lattice_memory
 __all__ = [
     "MAX_CELLS",
     "network_from_raster",
+    "raster_classes",
     "raster_components",
 ]
 
@@ -107,13 +108,7 @@ def network_from_raster(
         No passable cell.
     """
     path = Path(path)
-    _check_rule(passable, below, above, cost)
-    data, transform, src_crs = _read_band(path, band, crs)
-    values = np.asarray(data.filled(np.nan) if data.dtype.kind == "f" else data.data)
-    valid = ~np.ma.getmaskarray(data)
-    if values.dtype.kind == "f":
-        valid &= np.isfinite(values)
-    mask = _passable(values, valid, passable, below, above, cost)
+    values, valid, mask, transform, src_crs = _cells(path, band, passable, below, above, cost, crs)
     rule = _rule_text(passable, below, above, cost)
     if not mask.any():
         msg = f"raster {str(path)!r} has no passable cell ({rule}, nodata excluded)"
@@ -151,7 +146,84 @@ def network_from_raster(
         spacing=spacing,
         name=name or path.name,
         attribution=attribution,
+        provenance=_provenance(path, band, passable, below, above, cost, crs),
     )
+
+
+def raster_classes(
+    path: str | Path,
+    *,
+    band: int = 1,
+    passable: Iterable[float] | float | None = None,
+    below: float | None = None,
+    above: float | None = None,
+    crs: Any = None,
+) -> tuple[np.ndarray, Any, pyproj.CRS]:
+    """Classify a raster's cells as :func:`network_from_raster` does: passable, not, no data.
+
+    Every passable cell counts (every component, not only the largest), so a map drawn from
+    it shows the network's water exactly.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The raster (any file GDAL reads, not a virtual source).
+    band : int
+        1-based band index.
+    passable, below, above
+        The passability rule, as :func:`network_from_raster`'s (a cost surface has no
+        impassable cells to draw).
+    crs : pyproj.CRS-like, optional
+        The raster's CRS when the file declares none.
+
+    Returns
+    -------
+    classes : numpy.ndarray
+        ``(rows, cols)`` uint8: 0 no data (or NaN), 1 not passable (land), 2 passable (water).
+    transform : affine.Affine
+        The raster's affine transform.
+    crs : pyproj.CRS
+        The raster's CRS.
+
+    Raises
+    ------
+    oopgis.errors.InputFileError
+        Missing or unreadable file, bad band.
+    oopgis.errors.InvalidParameterError
+        No passability rule.
+    """
+    _, valid, mask, transform, src_crs = _cells(
+        Path(path), band, passable, below, above, False, crs
+    )
+    return np.where(valid, np.where(mask, 2, 1), 0).astype(np.uint8), transform, src_crs
+
+
+def _cells(path: Path, band: int, passable, below, above, cost: bool, crs: Any):
+    """Read ``band``; return its values, valid cells, passable cells, transform and CRS."""
+    _check_rule(passable, below, above, cost)
+    data, transform, src_crs = _read_band(path, band, crs)
+    values = np.asarray(data.filled(np.nan) if data.dtype.kind == "f" else data.data)
+    valid = ~np.ma.getmaskarray(data)
+    if values.dtype.kind == "f":
+        valid &= np.isfinite(values)
+    return values, valid, _passable(values, valid, passable, below, above, cost), transform, src_crs
+
+
+def _provenance(path: Path, band: int, passable, below, above, cost: bool, crs: Any) -> dict:
+    """Return the raster and rule a network is built from (JSON values), for maps of it."""
+    if passable is not None:
+        passable = [float(v) for v in np.atleast_1d(np.asarray(passable, dtype=np.float64))]
+    given = as_crs(crs)
+    return {
+        "kind": "raster",
+        "path": str(path.resolve()),
+        "band": int(band),
+        "passable": passable,
+        "below": None if below is None else float(below),
+        "above": None if above is None else float(above),
+        "cost": bool(cost),
+        "crs": None if given is None else given.to_wkt(),
+    }
 
 
 def _check_rule(passable: Any, below: float | None, above: float | None, cost: bool) -> None:

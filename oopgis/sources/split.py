@@ -196,6 +196,8 @@ class _SplitPlan:
             weight=net.weight,
             unit=net.unit,
             connector=np.concatenate([flags, flags[src], np.ones(n_conn, bool)]),
+            simplified=net.simplified,
+            provenance=net.provenance,
         )  # fmt: skip
 
     def _parts(self, e: int, xy: np.ndarray) -> tuple[list, list, list]:
