@@ -45,6 +45,9 @@ MAX_EDGES = 20_000
 #: Beyond this many vertices (about 40 bytes each in the page) the simplified network is drawn
 #: as an image instead (street networks merge little: Aguascalientes' 1,375 edges give 2,101).
 MAX_VERTICES = 150_000
+#: Pixels kept free at the bottom of the view for the info box (about its height).
+_BOX_CLEARANCE = 150
+
 #: Largest side (pixels) of the land/water and network images.
 MAX_IMAGE_SIDE = 2048
 
@@ -797,7 +800,8 @@ def _finish(
     import folium
     from branca.element import Element
 
-    m.fit_bounds(bounds, padding=(20, 20))
+    # the info box holds the bottom right corner: keep the data above it
+    m.fit_bounds(bounds, padding_top_left=(20, 20), padding_bottom_right=(20, _BOX_CLEARANCE))
     folium.LayerControl(collapsed=False).add_to(m)
     crs = network.crs.name if network.crs is not None else "local frame (no CRS)"
     notes = [f"coordinates: WGS 84, from {html.escape(crs)}" if network.crs is not None
