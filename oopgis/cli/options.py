@@ -38,10 +38,20 @@ APPLIES: dict[str, tuple[tuple[str, ...], str]] = {
     ),
     "snap": (_REAL, "lattice endpoints must be lattice points (--from/--to X,Y)"),
     "connector": (_REAL, "lattice endpoints must be lattice points (--from/--to X,Y)"),
-    "window_factor": (_REAL, "on the lattice use --window XMIN,YMIN,XMAX,YMAX"),
-    "path_buffer": (_REAL, "on the lattice use --window XMIN,YMIN,XMAX,YMAX"),
-    "keep_clear": (_REAL, "the lattice window already leaves its endpoints outside"),
-    "on_network": (_REAL, "the lattice's obstacles are placed in its window"),
+    # the window on a network built from the options (a scenario file has its [window] table)
+    "window_factor": (_BUILT, "on the lattice use --window; a --scenario file: [window] factor"),
+    "path_buffer": (_BUILT, "on the lattice use --window; a --scenario file: [window] path_buffer"),
+    "keep_clear": (
+        _BUILT,
+        "the lattice window already leaves its endpoints outside; a --scenario file: [window] "
+        "keep_clear",
+    ),
+    "on_network": (
+        _BUILT,
+        "the lattice's obstacles are placed in its window; a --scenario file: [window] on_network",
+    ),
+    "window_file": (("lattice", *_BUILT), "a --scenario file gives its window ([window] file)"),
+    "make_valid": (("lattice", *_BUILT), "a --scenario file gives its window ([window] file)"),
     "cache": (_REAL, "the lattice is built in milliseconds; --cache is for real networks"),
     "placement": (("scenario",), "named placements belong to a --scenario file"),
     # how a network is built (a scenario file says it itself)
