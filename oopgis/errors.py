@@ -1,8 +1,9 @@
 """Exceptions and warnings raised by oopgis; every error names the input and what is wrong.
 
 The hierarchy is rooted at :class:`OopgisError` (an :class:`Exception`); each class also
-derives from the built-in exception that fits it, :class:`ValueError` for bad values and
-:class:`OSError` for files, folders and services, so ``except ValueError`` keeps working.
+derives from the built-in exception that fits it, :class:`ValueError` for bad values,
+:class:`OSError` for files, folders and services and :class:`ImportError` for an optional
+dependency that is not installed, so ``except ValueError`` keeps working.
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ __all__ = [
     "InputFileError",
     "InvalidParameterError",
     "MemoryLimitError",
+    "MissingDependencyError",
     "NetworkError",
     "ObstacleError",
     "OopgisError",
@@ -81,6 +83,30 @@ class ExecutionError(OopgisError, OSError):
 
 class MemoryLimitError(OopgisError, ValueError):
     """A request would need more memory than the limit allows (estimated before any work)."""
+
+
+class MissingDependencyError(OopgisError, ImportError):
+    """An optional dependency a feature needs is not installed (the message names the extra).
+
+    Parameters
+    ----------
+    message : str
+        The one line the CLI prints, e.g. ``"the HTML map (--html) needs folium: pip install
+        'oopgis[web]'"``.
+    package : str, optional
+        The distribution to install (``"folium"``, ``"scikit-learn"``).
+    extra : str, optional
+        The oopgis extra that installs it (``"web"``).
+    module : str, optional
+        The module that could not be imported (:attr:`ImportError.name`).
+    """
+
+    def __init__(
+        self, message: str, *, package: str = "", extra: str = "", module: str | None = None
+    ) -> None:
+        super().__init__(message, name=module)
+        self.package = package
+        self.extra = extra
 
 
 class OopgisWarning(UserWarning):
