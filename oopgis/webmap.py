@@ -25,6 +25,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ._files import atomic_path, check_writable
+from ._optional import require
 from ._styles import LEG_COLORS
 from .errors import InvalidParameterError, OutputError
 from .network import LOCAL_UNIT, Network
@@ -38,6 +39,10 @@ if TYPE_CHECKING:
     import pyproj
 
 __all__ = ["MAX_EDGES", "LandWater", "compare_map", "land_water", "route_map", "save_html"]
+
+#: folium and rasterio are the extras "web" and "raster" (oopgis._optional.require's arguments)
+_WEB = {"extra": "web", "feature": "an HTML map (--html)"}
+_RASTER = {"extra": "raster", "feature": "the image of a large network or raster in an HTML map"}
 
 #: Networks with up to this many edges are drawn edge by edge; larger ones are drawn
 #: simplified (edges merged into a few long lines), and the map says so.
@@ -327,6 +332,7 @@ def _vendored(name: str) -> str:
 
 def _base_map(network: Network, tiles: str | None) -> folium.Map:
     """Return an empty map with Leaflet inlined and no CDN links (tiles only when asked)."""
+    require("folium", **_WEB)
     import folium
     from branca.element import Element
 
@@ -360,6 +366,7 @@ def _wgs84(gdf: gpd.GeoDataFrame) -> gpd.GeoDataFrame:
 
 def _geojson(gdf: gpd.GeoDataFrame, **kwargs: Any) -> folium.GeoJson:
     """Return a folium GeoJson layer of a frame, its non-finite numbers as null."""
+    require("folium", **_WEB)
     import folium
 
     frame = _wgs84(gdf).copy()
@@ -385,6 +392,7 @@ def _add_context(
     land: LandWater | bool | None,
 ) -> _Context:
     """Add the land and water (when given), the network and the window; say what was drawn."""
+    require("folium", **_WEB)
     import folium
     import geopandas as gpd
 
@@ -426,6 +434,7 @@ def _add_context(
 
 def _add_network(m: folium.Map, network: Network, max_edges: int) -> str | None:
     """Add the network: edge by edge, else simplified, else as an image; return the note."""
+    require("folium", **_WEB)
     import folium
     import geopandas as gpd
     import shapely
@@ -490,9 +499,12 @@ def _network_image(network: Network) -> tuple[folium.raster_layers.ImageOverlay,
     For networks whose simplified lines would still weigh megabytes: the image's size is
     bounded (:data:`MAX_IMAGE_SIDE`), every edge touches at least one pixel of it.
     """
+    require("folium", **_WEB)
     import folium
     import geopandas as gpd
     import pyproj
+
+    require("rasterio", **_RASTER)
     from rasterio.features import rasterize
 
     edges = gpd.GeoSeries(network.edge_geometries(), crs=network.crs)
@@ -522,8 +534,11 @@ def _land_water_overlay(land: LandWater) -> folium.raster_layers.ImageOverlay:
     raster is warped (nearest cell) onto an EPSG:3857 grid, up to 4 pixels a cell and
     :data:`MAX_IMAGE_SIDE` pixels a side, and placed at that grid's corners in lat/lon.
     """
+    require("folium", **_WEB)
     import folium
     import pyproj
+
+    require("rasterio", **_RASTER)
     from rasterio.crs import CRS
     from rasterio.transform import array_bounds
     from rasterio.warp import Resampling, reproject, transform_bounds
@@ -627,6 +642,7 @@ def _add_run(
     ``show``: the route is shown; ``detail``: its obstacles, legs and events are shown too
     (else listed in the layer control, switched off); ``legs``: its legs are shown with them.
     """
+    require("folium", **_WEB)
     import folium
 
     frames = traversal.to_gdf(network)
@@ -706,6 +722,7 @@ _STAR = ("M12 1.5 L14.6 8.6 L22.2 8.9 L16.2 13.6 L18.3 20.9 L12 16.7 L5.7 20.9 L
 
 def _endpoint_icon(path: str, colour: str, size: int) -> Any:
     """Return a folium DivIcon drawing ``path`` (a 24 x 24 SVG path) filled in ``colour``."""
+    require("folium", **_WEB)
     import folium
 
     svg = (f'<svg xmlns="http://www.w3.org/2000/svg" width="{size}" height="{size}" '
@@ -717,6 +734,7 @@ def _endpoint_icon(path: str, colour: str, size: int) -> Any:
 
 def _add_endpoints(m: folium.Map, network: Network, traversal: Traversal) -> None:
     """Add the source (green triangle) and the target (purple star), as QGIS and PNG draw them."""
+    require("folium", **_WEB)
     import folium
     import geopandas as gpd
     import shapely
@@ -797,6 +815,7 @@ def _finish(
     context_notes: list[str],
 ) -> None:
     """Fit the view, add the layer control and the info box (title, costs, CRS, notes, credit)."""
+    require("folium", **_WEB)
     import folium
     from branca.element import Element
 
