@@ -15,6 +15,7 @@ import shapely
 import shapely.ops
 
 from ._crs import as_crs
+from ._optional import require
 from .errors import CRSError, InvalidParameterError, NetworkError
 
 if TYPE_CHECKING:
@@ -524,7 +525,7 @@ class Network:
         # no "crs": osmnx's default lon/lat; "crs" None: a local frame (to_osmnx of a lattice)
         crs = as_crs(G.graph.get("crs", "EPSG:4326"))
         if crs is not None and crs.is_geographic:
-            import osmnx
+            osmnx = require("osmnx", extra="osm", feature="projecting a lon/lat graph")
 
             G = osmnx.project_graph(G)
             crs = as_crs(G.graph["crs"])
@@ -1222,7 +1223,7 @@ def _with_speeds(G: nx.MultiDiGraph) -> nx.MultiDiGraph:
     """Return ``G`` with ``speed_kph`` on every arc (osmnx ``add_edge_speeds`` on a copy)."""
     if all(d.get("speed_kph") is not None for _, _, d in G.edges(data=True)):
         return G
-    import osmnx
+    osmnx = require("osmnx", extra="osm", feature="travel times (--weight travel_time)")
 
     try:
         return osmnx.add_edge_speeds(G.copy())
