@@ -12,6 +12,7 @@ import numpy as np
 import shapely
 
 from ._files import atomic_path, check_writable
+from ._optional import require
 from ._styles import LEG_COLORS
 from .errors import InputFileError, InvalidParameterError, OutputError
 from .network import OSM_ATTRIBUTION, Network
@@ -829,6 +830,7 @@ def _north_arrow(ax: Axes, crs: Any, extent: tuple[float, float, float, float]) 
 @functools.cache
 def _scalebar_class() -> type:
     """Return matplotlib-scalebar's ScaleBar, drawn inside a group carrying its gid (SVG id)."""
+    require("matplotlib_scalebar", extra="plot", feature="the scale bar of a map (--png)")
     from matplotlib_scalebar.scalebar import ScaleBar
 
     class _ScaleBar(ScaleBar):
