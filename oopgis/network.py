@@ -791,6 +791,17 @@ class Network:
 
     # -- queries ------------------------------------------------------------------------------
     @property
+    def workspace(self) -> dict:
+        """Per-network memo of derived arrays (edge grids, RD buffers, snapping trees).
+
+        Modules that derive something from the network's (read-only) arrays keep it here, so
+        it is built once per network: each under keys of its own (``"rd_csr"``,
+        ``"edge_grid"``). A network made from this one (``dataclasses.replace``, an edge split)
+        starts with an empty workspace.
+        """
+        return self._cache
+
+    @property
     def n_nodes(self) -> int:
         """Number of nodes."""
         return len(self.xy)
