@@ -11,7 +11,7 @@ from helpers import DATA, data_file
 
 import oopgis as og
 from oopgis.cli import main
-from oopgis.cli.route import _point_option
+from oopgis.cli.network_options import _point_option
 from oopgis.errors import (
     InvalidParameterError,
     NetworkError,

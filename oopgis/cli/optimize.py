@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InvalidParameterError
-from . import route as _route
+from . import network_options
 from ._common import (
     Progress,
     add_pattern_options,
@@ -56,16 +56,16 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     g.add_argument("--cost", type=float, default=None, help="disambiguation cost (default: 5)")
     g.add_argument("--true-beta", default="6,2", metavar="A,B", help="true marks (6,2)")
     g.add_argument("--false-beta", default="2,6", metavar="A,B", help="false marks (2,6)")
-    _route._add_lattice_options(p)
+    network_options.add_lattice_options(p)
     rn = p.add_argument_group("real network (instead of the lattice)")
-    _route._add_source_options(rn)
+    network_options.add_source_options(rn)
     rn.add_argument(
         "--scenario",
         type=Path,
         metavar="NAME_OR_FILE",
         help="a shipped case study by name (e.g. aguascalientes) or a scenario file",
     )
-    _route._add_endpoint_and_window_options(rn)
+    network_options.add_endpoint_and_window_options(rn)
     _add_search_options(p)
     _add_output_options(p)
     p.set_defaults(func=run)
@@ -143,7 +143,7 @@ def _add_output_options(p: argparse.ArgumentParser) -> None:
 def _check_outputs(args: argparse.Namespace) -> None:
     from .._files import check_writable
 
-    inputs = _route._input_files(args)
+    inputs = network_options.input_files(args)
     for name, suffixes in (("trace", (".csv", ".json")), ("figure", (".png",)),
                            ("out", (".gpkg",))):  # fmt: skip
         path = getattr(args, name)
@@ -174,7 +174,7 @@ def _problem(args: argparse.Namespace) -> Any:
     ns = argparse.Namespace(**vars(args))
     ns.placement = None  # route's named placements of a case study are not used here
     ns.given = frozenset(getattr(args, "given", ())) - {"placement"}  # here: pattern or free
-    scenario, _, snaps = _route._scenario(ns, sensor)
+    scenario, _, snaps = network_options.scenario_from_args(ns, sensor)
     for role, snap in zip(("source", "target"), snaps, strict=False):
         note(snap.describe(role))
     if args.pattern is None:
