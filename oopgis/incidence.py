@@ -443,7 +443,7 @@ def _polyline_hits(coords, offsets, cand_e, cand_o, centers, radius):
 
 def edge_coords(network: Network) -> tuple[np.ndarray, np.ndarray]:
     """Flattened edge polylines (oriented ``edges[:, 0]`` → ``edges[:, 1]``) and offsets."""
-    cached = network._cache.get("edge_coords")
+    cached = network.workspace.get("edge_coords")
     if cached is None:
         if network.straight:
             coords = np.empty((2 * network.n_edges, 2))
@@ -457,7 +457,7 @@ def edge_coords(network: Network) -> tuple[np.ndarray, np.ndarray]:
             offsets = np.zeros(network.n_edges + 1, dtype=np.int64)
             np.cumsum(np.bincount(index, minlength=network.n_edges), out=offsets[1:])
         cached = (np.ascontiguousarray(coords, dtype=np.float64), offsets)
-        network._cache["edge_coords"] = cached
+        network.workspace["edge_coords"] = cached
     return cached
 
 
@@ -466,7 +466,7 @@ def edge_grid(network: Network) -> tuple:
 
     The endpoints' connectors (:attr:`Network.connector`) are left out: no disk acts on them.
     """
-    cached = network._cache.get("edge_grid")
+    cached = network.workspace.get("edge_grid")
     if cached is not None:
         return cached
     xy = network.xy
@@ -511,7 +511,7 @@ def edge_grid(network: Network) -> tuple:
         ncy,
         h / 2,
     )
-    network._cache["edge_grid"] = grid
+    network.workspace["edge_grid"] = grid
     return grid
 
 

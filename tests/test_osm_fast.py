@@ -180,7 +180,7 @@ def test_copied_osmnx_defaults_equal_osmnx():
     import osmnx as ox
 
     for network_type in osm.NETWORK_TYPES:
-        mine = osm_settings._network_filter(network_type, osm_settings._DEFAULT_ACCESS)
+        mine = osm_settings.network_filter(network_type, osm_settings._DEFAULT_ACCESS)
         assert mine == ox._overpass._get_network_filter(network_type)
     assert list(osm_settings._USEFUL_TAGS_WAY) == ox.settings.useful_tags_way
     assert osm_settings._DEFAULT_ACCESS == ox.settings.default_access

@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
+from .._optional import require
 from ..errors import AnalysisError
 
 __all__ = [
@@ -107,8 +108,9 @@ def random_forest(
     -------
     ForestResult
     """
-    from sklearn.ensemble import RandomForestRegressor
-    from sklearn.inspection import permutation_importance
+    needs = {"extra": "analysis", "feature": "the random forest (oopgis analyze)"}
+    RandomForestRegressor = require("sklearn.ensemble", **needs).RandomForestRegressor
+    permutation_importance = require("sklearn.inspection", **needs).permutation_importance
 
     for c in [*predictors, response]:
         if c not in frame:

@@ -10,6 +10,7 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
+from .._optional import require
 from ..errors import AnalysisError
 from .data import check_varying, subsample
 
@@ -109,8 +110,13 @@ def _fit(y, x_count, x_infl, *, maxiter: int):
     with α held fixed.
     """
     from scipy import optimize
-    from statsmodels.discrete.count_model import ZeroInflatedNegativeBinomialP
-    from statsmodels.discrete.discrete_model import NegativeBinomial
+
+    feature = "the ZINB model of N_dis (oopgis analyze)"
+    count_model = require("statsmodels.discrete.count_model", extra="analysis", feature=feature)
+    ZeroInflatedNegativeBinomialP = count_model.ZeroInflatedNegativeBinomialP
+    NegativeBinomial = require(
+        "statsmodels.discrete.discrete_model", extra="analysis", feature=feature
+    ).NegativeBinomial
 
     n = len(y)
     model = ZeroInflatedNegativeBinomialP(y, x_count, exog_infl=x_infl, inflation="logit", p=2)
@@ -152,7 +158,7 @@ def _fit(y, x_count, x_infl, *, maxiter: int):
         cov = None
         try:
             if at_boundary:  # the ZIP limit: its analytic Hessian at the same optimum
-                from statsmodels.discrete.count_model import ZeroInflatedPoisson
+                ZeroInflatedPoisson = count_model.ZeroInflatedPoisson
 
                 zip_model = ZeroInflatedPoisson(y, x_count, exog_infl=x_infl, inflation="logit")
                 h = zip_model.hessian(params[:-1])

@@ -16,6 +16,7 @@ import numpy as np
 import pandas as pd
 
 from .._interrupt import deferred, interrupting, sigint_blocked, stop_workers
+from .._optional import require, require_installed
 from ..errors import ExecutionError, InvalidParameterError, OutputError
 from ..obstacles import Composition, SensorModel, mean_marks, sampled_arrays
 from ..policies import REACHED, UNREACHABLE, LatticeRD
@@ -599,12 +600,9 @@ def parse_scheduler(address: str) -> tuple[str, int]:
 
 def _check_dask(scheduler: str | None) -> None:
     """Refuse a missing dask.distributed, a malformed or an unreachable scheduler address."""
-    import importlib.util
     import socket
 
-    if importlib.util.find_spec("distributed") is None:
-        msg = "the dask backend needs dask.distributed: pip install 'oopgis[dask]'"
-        raise InvalidParameterError(msg)
+    require_installed("distributed", extra="dask", feature="the dask backend")
     if scheduler is None:
         return
     host, port = parse_scheduler(scheduler)
@@ -772,11 +770,12 @@ def _execute_processes(data, store, todo, n_workers):
 
 
 def _execute_dask(data, store, todo, n_workers, scheduler):
-    try:
-        from distributed import Client, LocalCluster, as_completed
-    except ImportError:
-        msg = "the dask backend needs dask.distributed: pip install 'oopgis[dask]'"
-        raise InvalidParameterError(msg) from None
+    distributed = require("distributed", extra="dask", feature="the dask backend")
+    Client, LocalCluster, as_completed = (
+        distributed.Client,
+        distributed.LocalCluster,
+        distributed.as_completed,
+    )
     cluster = None
     try:
         if scheduler is None:

@@ -14,7 +14,7 @@ from ..processes import (
     Uniform,
 )
 from ..window import Window
-from .field import ObstacleField, _sampled_field
+from .field import ObstacleField
 from .marks import MARKS, RadiusSet, SensorModel, mean_marks
 
 __all__ = ["Composition", "sample_field"]
@@ -318,7 +318,8 @@ def sample_field(
     if isinstance(radius, RadiusSet):
         radius, cost = radius.sample(len(centers), rng)
     meta = {"diagnostics": diag}
-    field = _sampled_field(centers, radius, truth, p, cost, window.crs, meta, from_set=from_set)
+    field = ObstacleField.from_samples(centers, radius, truth, p, cost, window.crs, meta,
+                                       from_set=from_set)  # fmt: skip
     if field is not None:
         return field
     return ObstacleField(

@@ -127,6 +127,43 @@ class ObstacleField:
         return self
 
     @classmethod
+    def from_samples(cls, centers, radius, truth, p, cost, crs, meta, *, from_set: bool
+                     ) -> ObstacleField | None:  # fmt: skip
+        """Return a sampled field with only the checks it needs, or None for the full ones.
+
+        Truth and marks come from the composition and the sensor (bool, in [0, 1]); the
+        centres are checked finite (a user's process could return anything), the caller's
+        radius and cost when they are scalars. Arrays of a :class:`RadiusSet` (``from_set``)
+        were checked when the set was built. On None, build the field with
+        :class:`ObstacleField` itself, which names what is wrong.
+
+        Parameters
+        ----------
+        centers : numpy.ndarray
+            ``(k, 2)`` float64 centres.
+        radius, cost : float or numpy.ndarray
+            Scalars, or ``(k,)`` arrays.
+        truth : numpy.ndarray
+            ``(k,)`` bool.
+        p : numpy.ndarray
+            ``(k,)`` marks in [0, 1].
+        crs : pyproj.CRS or None
+            The centres' CRS.
+        meta : dict
+            The field's metadata.
+        from_set : bool
+            The radius and cost arrays come from a :class:`RadiusSet`.
+
+        Returns
+        -------
+        ObstacleField or None
+        """
+        arrays = sampled_arrays(centers, radius, truth, cost, crs, from_set=from_set)
+        if arrays is None:
+            return None
+        return cls._unchecked(centers, arrays[0], truth.copy(), p, arrays[1], crs, meta)
+
+    @classmethod
     def empty(cls, *, crs: Any = None) -> ObstacleField:
         """Return a field with no obstacles.
 
@@ -337,24 +374,9 @@ def _frame_centers(frame: Any) -> tuple[np.ndarray, np.ndarray | None]:
     raise ObstacleError(msg)
 
 
-def _sampled_field(centers, radius, truth, p, cost, crs, meta, *, from_set: bool
-                   ) -> ObstacleField | None:  # fmt: skip
-    """Return the sampled field with only the checks it needs, or None for the full ones.
-
-    Truth and marks come from the composition and the sensor (bool, in [0, 1]); the centres
-    are checked finite (a user's process could return anything), the caller's radius and cost
-    when they are scalars. Arrays of a :class:`RadiusSet` (``from_set``) were checked when the
-    set was built. Anything else goes through :class:`ObstacleField`, which names what is wrong.
-    """
-    arrays = sampled_arrays(centers, radius, truth, cost, crs, from_set=from_set)
-    if arrays is None:
-        return None
-    return ObstacleField._unchecked(centers, arrays[0], truth.copy(), p, arrays[1], crs, meta)
-
-
 def sampled_arrays(centers, radius, truth, cost, crs, *, from_set: bool
                     ) -> tuple[np.ndarray, np.ndarray] | None:  # fmt: skip
-    """Run the checks of :func:`_sampled_field`; return ``(radius, cost)`` arrays, or None."""
+    """Run the checks of :meth:`ObstacleField.from_samples`; return ``(radius, cost)``, or None."""
     k = len(centers)
     r, c = np.asarray(radius), np.asarray(cost)
     if r.ndim == 0 and c.ndim == 0:

@@ -26,10 +26,14 @@ import numpy as np
 import pandas as pd
 
 from .._interrupt import deferred, sigint_blocked, stop_workers
+from .._optional import require, require_installed
 from ..errors import InvalidParameterError
 from .evaluate import Problem, column, objective_value
 from .space import SearchSpace
 from .storage import PROBLEM_ATTR, StudyStorage, open_storage, storage_url
+
+#: optuna is the extra "optimize" (oopgis._optional.require's arguments)
+_NEEDS = {"extra": "optimize", "feature": "the placement search (oopgis optimize)"}
 
 __all__ = ["SAMPLERS", "SearchResult", "run_search", "storage_url"]
 
@@ -104,7 +108,7 @@ def _rung_schedule(min_reps: int, max_reps: int, eta: int) -> list[int]:
 
 
 def _sampler(kind: str, seed: int, startup: int):
-    import optuna
+    optuna = require("optuna", **_NEEDS)
 
     if kind == "tpe":
         return optuna.samplers.TPESampler(
@@ -112,11 +116,7 @@ def _sampler(kind: str, seed: int, startup: int):
         )
     if kind == "random":
         return optuna.samplers.RandomSampler(seed=seed)
-    import importlib.util
-
-    if importlib.util.find_spec("cmaes") is None:
-        msg = "the cmaes sampler needs the cmaes package: pip install cmaes"
-        raise InvalidParameterError(msg)
+    require_installed("cmaes", extra="optimize", feature="the CMA-ES sampler (--sampler cmaes)")
     return optuna.samplers.CmaEsSampler(seed=seed, n_startup_trials=startup)
 
 
@@ -130,20 +130,22 @@ class _FinishedOnly:
         return getattr(self._study, name)
 
     def get_trials(self, deepcopy: bool = True, states: Any = None) -> list:
-        from optuna.trial import TrialState
+        TrialState = require("optuna.trial", **_NEEDS).TrialState
 
         trials = self._study.get_trials(deepcopy=deepcopy, states=states)
         return [t for t in trials if t.state != TrialState.FAIL]
 
 
 def _pruner(min_reps: int, eta: int):
-    import optuna
+    optuna = require("optuna", **_NEEDS)
 
     inner = optuna.pruners.SuccessiveHalvingPruner(
         min_resource=int(min_reps), reduction_factor=int(eta), min_early_stopping_rate=0
     )
 
-    class IgnoreFailed(optuna.pruners.BasePruner):
+    base: Any = optuna.pruners.BasePruner  # a module imported at run time, not a type
+
+    class IgnoreFailed(base):
         """Successive halving that ignores the FAIL trials of an interrupted run."""
 
         def prune(self, study, trial):  # noqa: D102 - optuna API
@@ -153,7 +155,9 @@ def _pruner(min_reps: int, eta: int):
 
 
 def _distributions(space: SearchSpace) -> dict:
-    from optuna.distributions import FloatDistribution, IntDistribution
+    distributions = require("optuna.distributions", **_NEEDS)
+    FloatDistribution = distributions.FloatDistribution
+    IntDistribution = distributions.IntDistribution
 
     return {
         r.name: IntDistribution(int(r.low), int(r.high), log=r.log)
@@ -262,11 +266,8 @@ class Evaluator:
         self.replications = 0
 
     def _open_dask(self) -> None:
-        try:
-            from distributed import Client, LocalCluster
-        except ImportError:
-            msg = "the dask backend needs dask.distributed: pip install 'oopgis[dask]'"
-            raise InvalidParameterError(msg) from None
+        distributed = require("distributed", extra="dask", feature="the dask backend")
+        Client, LocalCluster = distributed.Client, distributed.LocalCluster
         if self.scheduler is not None:
             _probe(self.scheduler)
         try:
@@ -375,7 +376,7 @@ def _split(params: dict, start: int, stop: int, parts: int) -> list[tuple[dict, 
 def _open_study(
     problem: Problem, space: SearchSpace, settings: dict, storage: StudyStorage, name: str
 ):
-    import optuna
+    optuna = require("optuna", **_NEEDS)
 
     identity = json.dumps({"problem": problem.describe(), "space": space.to_dict(),
                            "settings": {k: v for k, v in settings.items() if k != "n_trials"}},
@@ -414,7 +415,7 @@ def _recover_running(study: Any) -> tuple[int, int]:
     as the run would have. Otherwise no trial of the batch was told yet: they are marked FAIL
     (ignored by sampler and pruner) and the batch is asked again from the same history.
     """
-    from optuna.trial import TrialState
+    TrialState = require("optuna.trial", **_NEEDS).TrialState
 
     running = study.get_trials(deepcopy=False, states=(TrialState.RUNNING,))
     decided = set(study.user_attrs.get("oopgis_decided", []))
@@ -433,7 +434,7 @@ _NO_REACHED = "no replication reached the target"
 
 def _finished(study: Any) -> int:
     """Count evaluated trials: complete, pruned, or failed for want of a reached run."""
-    from optuna.trial import TrialState
+    TrialState = require("optuna.trial", **_NEEDS).TrialState
 
     return sum(
         t.state in (TrialState.COMPLETE, TrialState.PRUNED)
@@ -493,7 +494,7 @@ def _decide(trial, rows, objective, batch, max_reps) -> None:
 
 def _tell(study: Any, number: int, outcome: dict) -> None:
     """Tell a trial its recorded outcome."""
-    from optuna.trial import TrialState
+    TrialState = require("optuna.trial", **_NEEDS).TrialState
 
     if outcome["state"] == "FAIL":
         study.tell(number, state=TrialState.FAIL)
@@ -574,7 +575,7 @@ def run_search(
     """
     import time
 
-    import optuna
+    optuna = require("optuna", **_NEEDS)
 
     t0 = time.perf_counter()
     if space.pattern != problem.pattern:
@@ -604,7 +605,7 @@ def run_search(
                 b = done // batch
                 study = optuna.load_study(
                     study_name=study_name,
-                    storage=study._storage,
+                    storage=opened.optuna,
                     sampler=_sampler(sampler, _batch_seed(problem.seed, b), startup),
                     pruner=_pruner(schedule[0], reduction_factor),
                 )

@@ -45,7 +45,11 @@ from pathlib import Path
 from typing import Any
 
 from .._files import atomic_path
+from .._optional import require
 from ..errors import InputFileError, InvalidParameterError, OopgisError, OutputError
+
+#: optuna is the extra "optimize" (oopgis._optional.require's arguments)
+_NEEDS = {"extra": "optimize", "feature": "the placement search (oopgis optimize)"}
 
 __all__ = [
     "APPLICATION_ID",
@@ -153,7 +157,7 @@ def _label(path: Path) -> str:
 @functools.lru_cache(maxsize=1)
 def _reference() -> tuple[str, tuple[str, ...], frozenset[str], str]:
     """Return the installed optuna's schema: head revision, all revisions, tables, version."""
-    import optuna
+    optuna = require("optuna", **_NEEDS)
     import sqlalchemy
 
     ref = optuna.storages.RDBStorage("sqlite:///:memory:")
@@ -522,8 +526,9 @@ class StudyStorage:
 
     Attributes
     ----------
-    optuna : optuna.storages.RDBStorage or None
-        What optuna's ``create_study``/``load_study`` take; ``None`` for a study in memory.
+    optuna : optuna.storages.BaseStorage
+        What optuna's ``create_study``/``load_study`` take: an ``RDBStorage``, or an
+        ``InMemoryStorage`` for a study in memory.
     label : str
         How error messages name it.
     path : pathlib.Path or None
@@ -595,7 +600,9 @@ def open_storage(storage: str | os.PathLike | None) -> Iterator[StudyStorage]:
         It cannot be written: read-only, full disk, locked or in use by another run.
     """
     if storage is None:
-        yield StudyStorage(None, "the study in memory")
+        # an explicit storage object, so that the study can be loaded again with its trials
+        memory = require("optuna", **_NEEDS).storages.InMemoryStorage()
+        yield StudyStorage(memory, "the study in memory")
         return
     path = storage_path(storage)
     if path is None:
@@ -632,7 +639,7 @@ def _opened(url: str, where: str, path: Path | None = None) -> Iterator[StudySto
     """Open optuna's storage at ``url``; storage faults of the block become one line."""
     rdb = None
     try:
-        import optuna
+        optuna = require("optuna", **_NEEDS)
 
         # an inspected file already has every table: optuna then only reads while opening
         rdb = optuna.storages.RDBStorage(url, skip_table_creation=path is not None)
@@ -651,7 +658,7 @@ def _opened(url: str, where: str, path: Path | None = None) -> Iterator[StudySto
 
 def _create(path: Path) -> None:
     """Create an empty marked storage at ``path`` (atomically: it appears complete or not)."""
-    import optuna
+    optuna = require("optuna", **_NEEDS)
 
     where = _label(path)
     try:

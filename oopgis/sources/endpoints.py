@@ -538,7 +538,7 @@ def _snap_tree(network: Network, *, largest_only: bool) -> tuple[shapely.STRtree
     snapped onto.
     """
     key = "snap_tree_largest" if largest_only else "snap_tree"
-    hit = network._cache.get(key)
+    hit = network.workspace.get(key)
     if hit is not None:
         return hit
     keep = np.ones(network.n_edges, dtype=bool)
@@ -553,7 +553,7 @@ def _snap_tree(network: Network, *, largest_only: bool) -> tuple[shapely.STRtree
         tree = network.edge_tree()
     else:
         tree = shapely.STRtree(network.edge_geometries()[items])
-    network._cache[key] = (tree, items)
+    network.workspace[key] = (tree, items)
     return tree, items
 
 
@@ -607,7 +607,7 @@ def components(network: Network, *, strong: bool | None = None) -> np.ndarray:
     """
     strong = network.directed if strong is None else bool(strong)
     key = "strong_components" if strong and network.directed else "components"
-    labels = network._cache.get(key)
+    labels = network.workspace.get(key)
     if labels is None:
         from scipy.sparse.csgraph import connected_components
 
@@ -615,7 +615,7 @@ def components(network: Network, *, strong: bool | None = None) -> np.ndarray:
             _arc_matrix(network), directed=key == "strong_components", connection="strong"
         )
         labels.setflags(write=False)
-        network._cache[key] = labels
+        network.workspace[key] = labels
     return labels
 
 

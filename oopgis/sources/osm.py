@@ -23,6 +23,7 @@ import shapely
 import shapely.ops
 from shapely.geometry.base import BaseGeometry
 
+from .._optional import require
 from ..errors import (
     InputFileError,
     InvalidParameterError,
@@ -52,7 +53,7 @@ __all__ = [
 #: Attribution every layer built from OpenStreetMap data must carry.
 OSM_ATTRIBUTION = "© OpenStreetMap contributors, ODbL 1.0"
 
-#: osmnx's network types (``osmnx._overpass._get_network_filter``).
+#: osmnx's network types (the filters of :func:`._osm_arrays._rules.network_filter`).
 NETWORK_TYPES = ("all", "all_public", "bike", "drive", "drive_service", "walk")
 
 #: The network types read directed by default (as osmnx builds them: one-way streets one-way).
@@ -489,12 +490,7 @@ def _conversion(network_type: str | None, directed: bool | None, weight: str) ->
 
 # -- helpers --------------------------------------------------------------------------------------
 def _osmnx():
-    try:
-        import osmnx
-    except ImportError:  # pragma: no cover - a dependency
-        msg = "OpenStreetMap sources need osmnx: pip install 'osmnx>=2.0'"
-        raise InputFileError(msg) from None
-    return osmnx
+    return require("osmnx", extra="osm", feature="an OpenStreetMap network")
 
 
 def _first_line(exc: BaseException) -> str:
@@ -564,7 +560,8 @@ def _online(
         why = type(exc).__name__ if dead is None else f"{dead} does not answer"
         msg = f"cannot reach OpenStreetMap (Nominatim/Overpass) for {what}: {why}; {_OFFLINE_HINT}"
         raise SourceUnavailableError(msg) from None
-    except ox._errors.InsufficientResponseError as exc:
+    # osmnx raises it from its queries but exposes it only in its private _errors module
+    except ox._errors.InsufficientResponseError as exc:  # noqa: SLF001 - (osmnx<3 pinned)
         msg = f"OpenStreetMap returned no street network for {what}: {_first_line(exc)}"
         raise NetworkError(msg) from None
     except (ValueError, TypeError) as exc:
@@ -633,11 +630,7 @@ def _unreachable(targets: list[tuple[str, int]], timeout: float) -> str | None:
 
 def _pbf_to_xml(src: Path, dest: Path) -> None:
     """Copy every object of a PBF file into an OSM XML file (pyosmium)."""
-    try:
-        import osmium
-    except ImportError:  # pragma: no cover - a dependency
-        msg = "reading .osm.pbf needs pyosmium: pip install osmium"
-        raise InputFileError(msg) from None
+    osmium = require("osmium", extra="osm", feature="reading an .osm.pbf file")
     try:
         with osmium.SimpleWriter(str(dest)) as writer:
             for obj in osmium.FileProcessor(str(src)):
@@ -662,7 +655,9 @@ def _read_xml(
         if network_type is None:
             G = ox.graph_from_xml(xml, simplify=simplify, retain_all=retain_all, **extra)
         else:
-            flt = _parse_filter(ox._overpass._get_network_filter(network_type))
+            from ._osm_arrays._rules import network_filter
+
+            flt = _parse_filter(network_filter(network_type, ox.settings.default_access))
             keys = sorted({k for k, _, _ in flt} | set(ox.settings.useful_tags_way))
             with _settings(useful_tags_way=keys):
                 G = ox.graph_from_xml(xml, simplify=False, retain_all=True, **extra)

@@ -11,6 +11,7 @@ import pyproj
 
 from .._crs import as_crs, metric_target, utm_crs_for
 from .._memory import check_memory
+from .._optional import require
 from ..datasets import check_plain_file
 from ..errors import CRSError, InputFileError, InvalidParameterError, NetworkError
 from ..network import Network
@@ -238,7 +239,7 @@ def _check_rule(passable: Any, below: float | None, above: float | None, cost: b
 
 def _read_band(path: Path, band: int, crs: Any) -> tuple[np.ma.MaskedArray, Any, pyproj.CRS]:
     """Read one band as a masked array; return it, the affine transform and the raster's CRS."""
-    import rasterio
+    rasterio = require("rasterio", extra="raster", feature="a raster network (--raster)")
 
     if not path.is_file():
         msg = f"raster file {str(path)!r} does not exist"

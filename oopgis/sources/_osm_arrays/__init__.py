@@ -17,10 +17,12 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+import networkx as nx
 import numpy as np
 import pandas as pd
 import pyproj
 
+from ..._optional import require
 from ...errors import NetworkError
 from ...network import Network
 from ._convert import (
@@ -125,35 +127,31 @@ def read_osm_arrays(
 def _speeds(attrs: _Attributes, order: np.ndarray) -> np.ndarray:
     """Run osmnx ``add_edge_speeds`` (default options) over the arcs of ``G.edges`` (``order``).
 
-    Returns the speed in km/h of every arc (by arc index).
+    Its public function runs on a stand-in graph: one arc per arc of ``order``, in that order,
+    with only the tags it reads (``highway``, ``maxspeed``), so its imputation by highway type
+    sees exactly the rows it would see in ``G``. Returns the speed in km/h of every arc (by arc
+    index).
     """
-    from osmnx.routing import _clean_maxspeed, _collapse_multiple_maxspeed_values
-
-    rows = []
-    for e in order.tolist():
+    ox = require("osmnx", extra="osm", feature="travel times (--weight travel_time)")
+    stand_in = nx.MultiDiGraph(crs="EPSG:4326")
+    stand_in.add_nodes_from([(0, {"x": 0.0, "y": 0.0}), (1, {"x": 0.0, "y": 0.0})])
+    highway = False
+    for key, e in enumerate(order.tolist()):
         d = attrs.of(e)
-        rows.append({k: d[k] for k in ("highway", "maxspeed") if k in d})
-    edges = pd.DataFrame(rows)
-    if "highway" not in edges.columns:
+        tags = {k: d[k] for k in ("highway", "maxspeed") if k in d}
+        highway = highway or "highway" in tags
+        stand_in.add_edge(0, 1, key=key, **tags)
+    if not highway:
         msg = "no highway tags for travel times"
         raise Unsupported(msg)
-    edges["highway"] = edges["highway"].map(lambda x: x[0] if isinstance(x, list) else x)
-    if "maxspeed" in edges.columns:
-        edges["maxspeed"] = edges["maxspeed"].apply(_collapse_multiple_maxspeed_values,
-                                                    agg=np.mean)  # fmt: skip
-        edges["speed_kph"] = edges["maxspeed"].astype(str).map(_clean_maxspeed).astype(float)
-    else:
-        edges["speed_kph"] = None
-    avg = pd.Series(dtype=float)
-    for hwy, group in edges.groupby("highway"):
-        avg.loc[hwy] = np.mean(group["speed_kph"])
-    avg = avg.fillna(np.nan).fillna(np.mean(avg))
-    kph = edges[["highway", "speed_kph"]].set_index("highway").iloc[:, 0].fillna(avg)
-    if pd.isna(kph).all():
+    try:
+        ox.add_edge_speeds(stand_in)
+    except ValueError:  # osmnx: no maxspeed at all, and no hwy_speeds or fallback
         msg = "no maxspeed tags for travel times"
-        raise Unsupported(msg)
+        raise Unsupported(msg) from None
+    kph = [d["speed_kph"] for _, _, d in stand_in.edges(data=True)]  # in key order
     out = np.full(len(attrs.g.u), np.nan)
-    out[order] = kph.to_numpy(dtype=np.float64, na_value=np.nan)
+    out[order] = np.asarray(kph, dtype=np.float64)
     return out
 
 

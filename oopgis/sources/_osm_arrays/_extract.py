@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 
+from ..._optional import require
 from ._rules import _FINE_COORDINATE, Unreadable, Unsupported
 
 
@@ -33,7 +34,7 @@ def _read(path: Path, keys: frozenset[str]) -> _Extract:
 
 
 def _parse(path: Path, keys: frozenset[str]) -> _Extract:
-    import osmium
+    osmium = require("osmium", extra="osm", feature="the pyosmium OSM reader")
 
     lower = path.name.lower()
     source: Any = str(path)

@@ -41,8 +41,25 @@ class _Settings:
     filter: str | None
 
 
-def _network_filter(network_type: str, access: str) -> str:
-    """Return osmnx 2.1's way filter of a network type (``_overpass._get_network_filter``)."""
+def network_filter(network_type: str, access: str) -> str:
+    """Return osmnx 2's Overpass way filter of a network type, oopgis's own copy of its table.
+
+    osmnx builds it in a private function (``osmnx._overpass._get_network_filter``), which
+    oopgis does not call; ``tests/test_osm_fast.py`` checks the copy against it.
+
+    Parameters
+    ----------
+    network_type : str
+        One of ``oopgis.sources.osm.NETWORK_TYPES``.
+    access : str
+        The access clause osmnx puts in every filter but ``all``
+        (``osmnx.settings.default_access``).
+
+    Returns
+    -------
+    str
+        The filter, e.g. ``'["highway"]["area"!~"yes"]["access"!~"private"]...'``.
+    """
     hwy = (
         "abandoned|bridleway|bus_guideway|construction|corridor|cycleway|elevator|escalator|"
         "footway|no|path|pedestrian|planned|platform|proposed|raceway|razed|rest_area|"
@@ -76,11 +93,11 @@ def _settings(network_type: str | None) -> _Settings:
     if ox is not None and hasattr(ox, "settings"):
         s = ox.settings
         tags = tuple(s.useful_tags_way)
-        flt = None if network_type is None else ox._overpass._get_network_filter(network_type)
+        flt = None if network_type is None else network_filter(network_type, s.default_access)
         setting = _Settings(tags, bool(s.all_oneway), tuple(s.bidirectional_network_types),
                             s.default_access, s.default_crs, flt)  # fmt: skip
     else:
-        flt = None if network_type is None else _network_filter(network_type, _DEFAULT_ACCESS)
+        flt = None if network_type is None else network_filter(network_type, _DEFAULT_ACCESS)
         setting = _Settings(_USEFUL_TAGS_WAY, False, _BIDIRECTIONAL, _DEFAULT_ACCESS,
                             _DEFAULT_CRS, flt)  # fmt: skip
     if flt is not None:
