@@ -12,6 +12,7 @@ from __future__ import annotations
 import importlib.metadata
 import json
 import os
+import re
 import shutil
 import site
 import subprocess
@@ -151,3 +152,47 @@ def test_sweep_dry_run_of_a_packaged_design_by_name(run_venv, tmp_path):
     out = tmp_path / "out"
     done = run_venv("-m", "oopgis", "sweep", "strauss-false", "--out", str(out), "--dry-run")
     assert "330000" in done.stdout.replace(",", "")  # the trial count of the design
+
+
+#: What `pip install oopgis` installs: no optional feature's package (pyproject's extras).
+CORE = {"numpy", "scipy", "numba", "shapely", "pyproj", "pyogrio", "geopandas", "pandas",
+        "pyarrow", "networkx", "matplotlib", "tqdm", "tomli"}  # fmt: skip
+
+
+def test_wheel_requires_only_the_core_and_names_every_extra(wheel):
+    (meta,) = [n for n in zipfile.ZipFile(wheel).namelist() if n.endswith(".dist-info/METADATA")]
+    lines = zipfile.ZipFile(wheel).read(meta).decode("utf-8").splitlines()
+    requires = [
+        line.split(":", 1)[1].strip() for line in lines if line.startswith("Requires-Dist:")
+    ]
+    core = {re.split(r"[<>=!~;\s\[]", r, maxsplit=1)[0] for r in requires if "extra ==" not in r}
+    assert core == CORE
+    extras = {line.split(":", 1)[1].strip() for line in lines if line.startswith("Provides-Extra:")}
+    assert {"osm", "raster", "plot", "web", "optimize", "analysis", "dask", "all", "lint",
+            "test"} <= extras  # fmt: skip
+    assert 'osmnx<3,>=2.0; extra == "osm"' in requires
+
+
+def test_the_package_list_is_pyproject_alone():
+    assert not (ROOT / "setup.py").exists()
+    tool = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["tool"]
+    listed = set(tool["setuptools"]["packages"])
+    found = {p.parent.relative_to(ROOT).as_posix().replace("/", ".")
+             for p in (ROOT / "oopgis").rglob("__init__.py")}  # fmt: skip
+    data = {"oopgis.data", *(f"oopgis.data.{p.name}" for p in (ROOT / "data").iterdir()
+                             if p.is_dir() and p.name != "__pycache__")}  # fmt: skip
+    assert listed == found | data
+    assert tool["setuptools"]["package-dir"] == {"oopgis": "oopgis", "oopgis.data": "data"}
+
+
+def test_ci_installs_once_and_ends_with_the_readme_test_command():
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    (command,) = [line for line in readme.splitlines()
+                  if line.startswith("python3 -m venv") and ".[test]" in line]  # fmt: skip
+    ci = [line for line in (ROOT / ".ci" / "run").read_text(encoding="utf-8").splitlines()
+          if line.strip() and not line.lstrip().startswith("#")]  # fmt: skip
+    assert ci[-1] == command
+    installs = [i for i, line in enumerate(ci) if "pip install" in line]
+    assert len(installs) == 2 and installs[-1] == len(ci) - 1  # once, and the README's no-op
+    gates = [i for i, line in enumerate(ci) if "ruff check" in line or "mypy" in line]
+    assert installs[0] < min(gates) and max(gates) < installs[1]
