@@ -17,7 +17,17 @@ from .obstacles import Composition, ObstacleField, SensorModel, sample_field
 from .policies import Traversal, clairvoyant, optimistic, reset_disambiguation
 from .processes import MaternCluster, PointProcess, Poisson, Strauss, Thomas, Uniform, fit
 from .scenarios import LatticeScenario, Scenario, load_scenario, paper_scenario
-from .sources import lattice
+from .sources import (
+    lattice,
+    network_from_bbox,
+    network_from_graphml,
+    network_from_lines,
+    network_from_osm_file,
+    network_from_place,
+    network_from_point,
+    network_from_polygon,
+    network_from_raster,
+)
 from .summaries import envelope, kest, lest
 from .window import Window
 
@@ -30,6 +40,7 @@ __all__ = [
     "ObstacleField",
     "PointProcess",
     "Poisson",
+    "RunResult",
     "Scenario",
     "SensorModel",
     "Strauss",
@@ -48,8 +59,27 @@ __all__ = [
     "lattice",
     "lest",
     "load_scenario",
+    "network_from_bbox",
+    "network_from_graphml",
+    "network_from_lines",
+    "network_from_osm_file",
+    "network_from_place",
+    "network_from_point",
+    "network_from_polygon",
+    "network_from_raster",
     "optimistic",
     "paper_scenario",
     "reset_disambiguation",
+    "run",
     "sample_field",
 ]
+
+
+def __getattr__(name: str) -> object:
+    """Import the front door (:func:`run`, :class:`RunResult`) on first use, not at import."""
+    if name in ("run", "RunResult"):
+        from . import api
+
+        return getattr(api, name)
+    msg = f"module 'oopgis' has no attribute {name!r}"
+    raise AttributeError(msg)

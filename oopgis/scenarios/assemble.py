@@ -9,6 +9,7 @@ place, with one set of defaults. Checks that name command-line options stay with
 from __future__ import annotations
 
 import dataclasses
+import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -67,7 +68,7 @@ class ScenarioRequest:
         How the two endpoints are named in messages (the CLI's ``--from``, ``--to``).
     """
 
-    scenario: str | Path | None = None
+    scenario: str | os.PathLike | None = None
     placement: str | None = None
     network: Mapping[str, Any] | None = None
     size: int = 101
