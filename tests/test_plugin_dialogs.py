@@ -13,6 +13,7 @@ QGIS's exit code. Without QGIS or Xvfb the tests skip, or fail when ``CI`` is se
 
 from __future__ import annotations
 
+import importlib.metadata
 import json
 import os
 import shutil
@@ -308,6 +309,9 @@ def test_a_dialog_with_its_defaults_runs(dialogs, name):
     # no empty option was passed on to oopgis
     (command,) = [line for line in log.splitlines() if " --radius=" in line]
     assert not [w for w in command.split() if w.startswith("--") and w.endswith("=")], command
+    # the provider's version in QGIS's run header, the command's path in its command line
+    assert f"oopgis version: {importlib.metadata.version('oopgis')}\n" in log, log[:2000]
+    assert command.strip().startswith(f"{OOPGIS} "), command
     if name != "sample_obstacles":  # an empty field widget sends NULL: no --cost-field
         assert sent["COST_FIELD"] == ["QVariant", "NULL"], sent["COST_FIELD"]
         assert "--cost-field" not in command

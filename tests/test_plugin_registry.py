@@ -18,6 +18,7 @@ import zipfile
 from pathlib import Path
 
 import pytest
+from helpers import desktop_env
 
 from oopgis.processes.registry import PATTERNS, registry_json
 
@@ -97,7 +98,9 @@ def test_the_plugin_writes_no_pattern_or_parameter_name_itself():
     params = set(_registry_parameters())
     forbidden = patterns | params | {p.upper() for p in params} | {f"--{p}" for p in params}
     sources = sorted((PLUGIN_SOURCE / "oopgis_qgis").glob("*.py"))
-    assert any(p.name == "algorithms.py" for p in sources)
+    assert {"base.py", "sample_obstacles.py", "rd_route.py", "what_if.py"} <= {
+        p.name for p in sources
+    }  # the pattern parameters (base) and the algorithms that pass them
     found = [
         f"{path.name}:{line}: {text!r}"
         for path in sources
@@ -105,8 +108,7 @@ def test_the_plugin_writes_no_pattern_or_parameter_name_itself():
         if text.strip().lower() in forbidden or text.strip() in forbidden
     ]
     assert not found, found
-    text = (PLUGIN_SOURCE / "oopgis_qgis" / "algorithms.py").read_text(encoding="utf-8")
-    assert "PATTERNS =" not in text
+    assert not [p.name for p in sources if "PATTERNS =" in p.read_text(encoding="utf-8")]
 
 
 @pytest.fixture(scope="module")
@@ -117,13 +119,9 @@ def qgis_env(tmp_path_factory, built):
         if os.environ.get("CI"):
             pytest.fail(msg)
         pytest.skip(msg)
-    home = tmp_path_factory.mktemp("qgis_home_registry")
-    runtime = home / "xdg"
-    runtime.mkdir(mode=0o700)
-    env = {k: v for k, v in os.environ.items()
-           if k not in ("PYTHONPATH", "PYTHONHOME", "VIRTUAL_ENV")}  # fmt: skip
-    env.update(HOME=str(home), XDG_RUNTIME_DIR=str(runtime), QT_QPA_PLATFORM="offscreen",
-               QGIS_PLUGINPATH=str(built.parent))  # fmt: skip
+    # the system Python first on PATH (a venv's lacks QGIS's SIP module)
+    env = desktop_env(tmp_path_factory.mktemp("qgis_home_registry"),
+                      QT_QPA_PLATFORM="offscreen", QGIS_PLUGINPATH=str(built.parent))  # fmt: skip
     done = subprocess.run([QGIS_PROCESS, "plugins", "enable", "oopgis_qgis"], env=env,
                           capture_output=True, text=True, timeout=120)  # fmt: skip
     assert done.returncode == 0, done.stdout + done.stderr

@@ -9,6 +9,7 @@ unless set). Without QGIS the tests skip, or fail when ``CI`` is set.
 
 from __future__ import annotations
 
+import importlib.metadata
 import json
 import os
 import shutil
@@ -20,7 +21,7 @@ from pathlib import Path
 import pyogrio
 import pytest
 import shapely
-from helpers import data_file
+from helpers import data_file, desktop_env
 
 #: every test here starts QGIS (qgis_process) at least once
 pytestmark = pytest.mark.slow
@@ -66,13 +67,10 @@ def qgis(tmp_path_factory, plugin_path):
         if os.environ.get("CI"):
             pytest.fail(msg)
         pytest.skip(msg)
-    home = tmp_path_factory.mktemp("qgis_home")
-    runtime = home / "xdg"
-    runtime.mkdir(mode=0o700)
-    env = {k: v for k, v in os.environ.items()
-           if k not in ("PYTHONPATH", "PYTHONHOME", "VIRTUAL_ENV")}  # fmt: skip
-    env.update(HOME=str(home), XDG_RUNTIME_DIR=str(runtime), QT_QPA_PLATFORM="offscreen",
-               QGIS_PLUGINPATH=str(plugin_path), OOPGIS_COMMAND=OOPGIS)  # fmt: skip
+    # the system Python first on PATH: qgis_process's embedded Python finds its prefix
+    # through ``python3`` on PATH, and a venv's or pyenv's lacks QGIS's SIP and bindings
+    env = desktop_env(tmp_path_factory.mktemp("qgis_home"), QT_QPA_PLATFORM="offscreen",
+                      QGIS_PLUGINPATH=str(plugin_path), OOPGIS_COMMAND=OOPGIS)  # fmt: skip
     done = subprocess.run([QGIS_PROCESS, "plugins", "enable", "oopgis_qgis"], env=env,
                           capture_output=True, text=True, timeout=120)  # fmt: skip
     assert done.returncode == 0, done.stdout + done.stderr
@@ -331,6 +329,43 @@ def test_what_if_table_and_statistics(qgis, tmp_path, streets):
     assert report.count("<rect") == 20  # the histogram's bins
 
 
+def _provider_version(env):
+    """The provider's ``versionInfo()``, as ``qgis_process --json help`` reports it."""
+    done = subprocess.run([QGIS_PROCESS, "--json", "help", "oopgis:rd_route"], env=env,
+                          capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert done.returncode == 0, done.stdout + done.stderr
+    return json.loads(done.stdout)["provider_details"]["version"]
+
+
+def test_the_provider_reports_the_oopgis_version(qgis, tmp_path):
+    """QGIS logs ``versionInfo()`` as "oopgis version: ...": the version, not the path."""
+    assert _provider_version(qgis) == importlib.metadata.version("oopgis") == VERSION
+    missing = tmp_path / "no" / "oopgis"
+    assert _provider_version(dict(qgis, OOPGIS_COMMAND=str(missing))) == (
+        f"unknown ({missing}, from the environment variable OOPGIS_COMMAND: not found)"
+    )
+    path = os.pathsep.join(p for p in qgis["PATH"].split(os.pathsep)
+                           if not (Path(p) / "oopgis").exists())  # fmt: skip
+    env = {k: v for k, v in qgis.items() if k != "OOPGIS_COMMAND"}
+    assert _provider_version(dict(env, PATH=path)) == "unknown (oopgis on PATH: not found)"
+    broken = tmp_path / "oopgis"  # a command that fails: its exit status, no version
+    broken.write_text("#!/bin/sh\nexit 3\n")
+    broken.chmod(0o755)
+    assert _provider_version(dict(qgis, OOPGIS_COMMAND=str(broken))) == (
+        f"unknown ({broken}: oopgis failed: exit status 3)"
+    )
+
+
+def test_the_run_log_shows_the_command_path(qgis, tmp_path):
+    """The path of the oopgis command stays in the log: the command line starts with it."""
+    lee = data_file("boundaries/lee_county_al.geojson")
+    argv = [QGIS_PROCESS, "run", "oopgis:sample_obstacles", "--", f"INPUT={lee}",
+            f"OUTPUT={tmp_path / 'o.gpkg'}"]  # fmt: skip
+    done = subprocess.run(argv, env=qgis, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert [line for line in done.stdout.splitlines() if line.startswith(f"{OOPGIS} sample ")]
+
+
 def test_missing_oopgis_is_a_clear_error(qgis, tmp_path, streets):
     env = dict(qgis, OOPGIS_COMMAND=str(tmp_path / "no" / "oopgis"))
     code, _, text = qgis_run(env, "rd_route", check=False, INPUT=streets,
@@ -478,8 +513,10 @@ def test_build_zip(tmp_path):
                           capture_output=True, text=True)  # fmt: skip
     assert done.returncode == 0, done.stderr
     names = zipfile.ZipFile(out).namelist()
-    assert {"oopgis_qgis/metadata.txt", "oopgis_qgis/__init__.py",
-            "oopgis_qgis/provider.py"} <= set(names)  # fmt: skip
+    modules = ("__init__", "provider", "base", "route_inputs", "sample_obstacles", "rd_route",
+               "what_if", "runner", "layers", "registry", "cache")  # fmt: skip
+    assert {"oopgis_qgis/metadata.txt", *(f"oopgis_qgis/{m}.py" for m in modules)} <= set(names)
+    assert "oopgis_qgis/algorithms.py" not in names  # one module per algorithm now
     assert not any("__pycache__" in n for n in names)
     assert "oopgis_qgis/metadata.txt.in" not in names
     _check_metadata(zipfile.ZipFile(out).read("oopgis_qgis/metadata.txt").decode())

@@ -1,6 +1,5 @@
 """The ``oopgis`` Processing provider and its setting (the path of the oopgis command)."""
 
-import os
 import shutil
 
 from qgis.core import QgsProcessingProvider
@@ -68,11 +67,17 @@ class OopgisProvider(QgsProcessingProvider):
 
     def loadAlgorithms(self):  # noqa: N802
         """Add the three algorithms: sample_obstacles, rd_route, what_if."""
-        from .algorithms import RdRoute, SampleObstacles, WhatIf
+        from .rd_route import RdRoute
+        from .sample_obstacles import SampleObstacles
+        from .what_if import WhatIf
 
         for alg in (SampleObstacles(), RdRoute(), WhatIf()):
             self.addAlgorithm(alg)
 
     def versionInfo(self):  # noqa: N802
-        """Return the oopgis command in use (``OOPGIS_COMMAND``, else ``oopgis``)."""
-        return os.environ.get(SETTING, "") or "oopgis"
+        """Return the version of the oopgis command (``oopgis --version``, asked once).
+
+        QGIS logs it as ``oopgis version: ...`` before each run; the command's path shows in
+        the command line the run logs.
+        """
+        return runner.version()

@@ -26,19 +26,30 @@ def _setting_value():
         return ""
 
 
-def oopgis_command():
-    """Return the oopgis command as an argv prefix, and where it was found.
+def _configured():
+    """Return ``(value, origin)`` of the oopgis command asked for, ``("", "PATH")`` if none.
 
-    Order: the environment variable ``OOPGIS_COMMAND``, the Processing setting of the same
-    name (Processing > Options > Providers > oopgis), then ``oopgis`` on ``PATH``.
+    Order: the environment variable ``OOPGIS_COMMAND``, then the Processing setting of the
+    same name (Processing > Options > Providers > oopgis).
     """
     for origin, value in (
         ("environment variable OOPGIS_COMMAND", os.environ.get(SETTING, "")),
         ("Processing setting 'oopgis command'", _setting_value()),
     ):
         value = str(value).strip()
-        if not value:
-            continue
+        if value:
+            return value, origin
+    return "", "PATH"
+
+
+def oopgis_command():
+    """Return the oopgis command as an argv prefix, and where it was found.
+
+    Order: the environment variable ``OOPGIS_COMMAND``, the Processing setting of the same
+    name (Processing > Options > Providers > oopgis), then ``oopgis`` on ``PATH``.
+    """
+    value, origin = _configured()
+    if value:
         if os.path.isfile(value):
             return [value], origin
         argv = shlex.split(value)
@@ -58,6 +69,39 @@ def oopgis_command():
             "oopgis, or in the environment variable OOPGIS_COMMAND."
         )
     return [exe], "PATH"
+
+
+#: the version each oopgis command (argv prefix) reported; failures are not kept, so a
+#: command installed or fixed later is asked again
+_VERSIONS = {}
+
+
+def version():
+    """Return the version of the oopgis command in use, from ``oopgis --version`` (run once).
+
+    Returns
+    -------
+    str
+        The version (``0.1.0``); ``unknown (COMMAND: not found)`` when there is no such
+        command, ``unknown (COMMAND: REASON)`` when it does not answer.
+    """
+    try:
+        prefix, _ = oopgis_command()
+    except QgsProcessingException:
+        value, origin = _configured()
+        wanted = f"{value}, from the {origin}" if value else "oopgis on PATH"
+        return f"unknown ({wanted}: not found)"
+    key = tuple(prefix)
+    if key not in _VERSIONS:
+        try:
+            text = run(["--version"], None, progress=False)
+        except QgsProcessingException as exc:
+            return f"unknown ({prefix[0]}: {exc})"
+        words = text.split()  # "oopgis 0.1.0"
+        if not words:
+            return f"unknown ({prefix[0]}: no answer to --version)"
+        _VERSIONS[key] = words[-1]
+    return _VERSIONS[key]
 
 
 def run(args, feedback, *, progress=True):
