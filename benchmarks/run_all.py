@@ -3,7 +3,8 @@
 Each benchmark runs in its own process (a fresh interpreter: no benchmark warms another's
 caches) and prints one JSON object with its reference measured in the same run. ``--quick``
 uses small repetition counts (minutes instead of tens of minutes); ``--results FILE`` also
-writes the Markdown record (``benchmarks/RESULTS.md``): the machine, the date and every figure.
+writes the Markdown record (``benchmarks/RESULTS.md``): the machine, the date and every figure,
+below the notes the file opens with, which it keeps.
 
 Usage: python benchmarks/run_all.py [--quick] [--results benchmarks/RESULTS.md] [--only NAME ...]
 """
@@ -62,9 +63,23 @@ def _run(name: str, extra: list[str]) -> dict:
     return {"wall_s": round(wall, 1), "result": out}
 
 
+#: The line of the results file above which the text is the maintainers' notes on the figures:
+#: ``--results`` keeps it and rewrites only the record below it.
+NOTES_END = "<!-- run_all.py writes everything below this line; the notes above are kept -->"
+
+
+def results_text(report: dict, previous: str | None) -> str:
+    """The results file: the notes of ``previous`` (the file as it was), then this run's record."""
+    if previous is not None and NOTES_END in previous:
+        notes = previous.split(NOTES_END, 1)[0]
+    else:
+        notes = "# Benchmark results\n\n"
+    return notes + NOTES_END + "\n\n" + _markdown(report) + "\n"
+
+
 def _markdown(report: dict) -> str:
     lines = [
-        "# Benchmark results",
+        "## The latest run",
         "",
         f"Recorded {report['date']} by `python benchmarks/run_all.py"
         f"{' --quick' if report['quick'] else ''}` on {report['machine']} "
@@ -73,7 +88,7 @@ def _markdown(report: dict) -> str:
         "",
     ]
     for name, entry in report["benchmarks"].items():
-        lines += [f"## {name}", ""]
+        lines += [f"### {name}", ""]
         if "result" not in entry:
             lines += [f"{next(iter(entry.values()))}", ""]
             continue
@@ -103,7 +118,8 @@ def main() -> None:
         report["benchmarks"][name] = _run(name, quick if args.quick else full)
     print(json.dumps(report, indent=2))
     if args.results is not None:
-        args.results.write_text(_markdown(report) + "\n", encoding="utf-8")
+        previous = args.results.read_text(encoding="utf-8") if args.results.exists() else None
+        args.results.write_text(results_text(report, previous), encoding="utf-8")
 
 
 if __name__ == "__main__":

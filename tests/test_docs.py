@@ -8,14 +8,22 @@
   of the repository.
 * ``python qgis_plugin/build_zip.py`` builds with any Python 3, Debian's ``/usr/bin/python3``
   (no oopgis, numpy or numba there) included, as README.md and qgis_plugin/README.md say.
+* The README stays short (at most 150 lines) and its Python example runs; every ``python``
+  block of the user guide runs (or says why not in an ``<!-- not run: ... -->`` comment right
+  before it); every ``oopgis ...`` command of a shell block parses with the real parser.
+* The Sphinx site builds with warnings as errors (``slow``).
 """
 
 from __future__ import annotations
 
+import importlib.util
 import json
+import os
 import re
+import shlex
 import shutil
 import subprocess
+import sys
 import zipfile
 from pathlib import Path
 
@@ -25,7 +33,7 @@ ROOT = Path(__file__).resolve().parents[1]
 BUILD = ROOT / "qgis_plugin" / "build_zip.py"
 SYSTEM_PYTHON = Path("/usr/bin/python3")
 #: The documents whose relative links must resolve (the brief list and every tracked README).
-LINKED_DOCS = ("README.md", "CONTRIBUTING.md", "docs/*.md", "results/README.md",
+LINKED_DOCS = ("README.md", "CONTRIBUTING.md", "docs/**/*.md", "results/README.md",
                "data/README.md", "data/scenarios/README.md", "notebooks/README.md",
                "qgis_plugin/README.md", "benchmarks/RESULTS.md", "SECURITY.md")  # fmt: skip
 
@@ -199,3 +207,201 @@ def test_the_readmes_name_the_interpreter_of_build_zip():
         text = (ROOT / doc).read_text(encoding="utf-8")
         assert "/usr/bin/python3 qgis_plugin/build_zip.py" in text, doc
         assert "standard library" in text, doc
+
+
+# -- the README and the user guide run ------------------------------------------------------------
+#: The user guide's pages: every ``python`` block of them (and of the front page) runs.
+GUIDE = ROOT / "docs" / "guide"
+#: The documents whose shell blocks' ``oopgis`` commands must parse.
+COMMAND_DOCS = ("README.md", "CONTRIBUTING.md", "docs/**/*.md", "qgis_plugin/README.md",
+                "results/README.md", "data/README.md", "data/scenarios/README.md")  # fmt: skip
+#: The languages of shell blocks.
+SHELLS = ("bash", "sh", "console", "shell")
+_BLOCK = re.compile(r"^```([\w-]*)[^\n]*\n(.*?)^```", re.MULTILINE | re.DOTALL)
+_NOT_RUN = re.compile(r"<!--\s*not run:\s*[^\s>-][^\n]*?-->\s*$")
+
+
+def code_blocks(text: str, languages: tuple[str, ...]) -> list[tuple[int, str, bool]]:
+    """``(line, code, marked_not_run)`` of every fenced block of ``text`` in ``languages``.
+
+    A block is marked when an HTML comment ``<!-- not run: REASON -->`` stands right before it
+    (blank lines between allowed).
+    """
+    found = []
+    for match in _BLOCK.finditer(text):
+        if match.group(1) in languages:
+            line = text.count("\n", 0, match.start()) + 1
+            found.append((line, match.group(2), bool(_NOT_RUN.search(text[: match.start()]))))
+    return found
+
+
+def oopgis_commands(code: str) -> list[list[str]]:
+    """The argument lists of every ``oopgis`` command of a shell block (prompts, comments and
+    continuation lines handled; ``a && oopgis ...`` and ``.venv/bin/oopgis`` count too)."""
+    joined = code.replace("\\\n", " ")
+    commands = []
+    for line in joined.splitlines():
+        lexer = shlex.shlex(re.sub(r"^\s*\$\s+", "", line), posix=True, punctuation_chars=True)
+        lexer.whitespace_split = True
+        words: list[str] = []
+        for token in [*lexer, ";"]:  # the shell's separators end a command
+            if token not in ("&&", "||", ";", "|", "&"):
+                words.append(token)
+                continue
+            if words and (words[0] == "oopgis" or words[0].endswith("/oopgis")):
+                commands.append(words[1:])
+            words = []
+    return commands
+
+
+def refused_commands(docs: list[Path]) -> list[str]:
+    """``doc:line: command: error`` for every documented command the real parser refuses."""
+    from oopgis.cli import _glue_negative_values, build_parser
+
+    refused = []
+    for doc in docs:
+        for line, code, _ in code_blocks(doc.read_text(encoding="utf-8"), SHELLS):
+            for argv in oopgis_commands(code):
+                errors = _parse_error(build_parser(), _glue_negative_values(argv))
+                if errors is not None:
+                    refused.append(f"{doc.name}:{line}: oopgis {shlex.join(argv)}: {errors}")
+    return refused
+
+
+def _parse_error(parser, argv: list[str]) -> str | None:
+    """The parser's one-line error for ``argv`` (``--help`` and ``--version`` count as errors:
+    a documented command must do its work), or None when it parses."""
+    import contextlib
+    import io
+
+    stderr, stdout = io.StringIO(), io.StringIO()
+    try:
+        with contextlib.redirect_stderr(stderr), contextlib.redirect_stdout(stdout):
+            parser.parse_args(argv)
+    except SystemExit as exc:
+        return (stderr.getvalue().strip() or stdout.getvalue().strip()[:80]) or f"exit {exc.code}"
+    return None
+
+
+def _docs(patterns: tuple[str, ...]) -> list[Path]:
+    root = ROOT.resolve()
+    return sorted({p.resolve() for pattern in patterns for p in root.glob(pattern)})
+
+
+def test_the_readme_is_short():
+    lines = (ROOT / "README.md").read_text(encoding="utf-8").splitlines()
+    assert len(lines) <= 150, f"README.md has {len(lines)} lines: move the details to docs/"
+
+
+def test_the_readme_python_example_runs(tmp_path, monkeypatch):
+    import geopandas as gpd
+
+    blocks = code_blocks((ROOT / "README.md").read_text(encoding="utf-8"), ("python",))
+    assert len(blocks) == 1, "README.md has one Python example"
+    _, code, _ = blocks[0]
+    assert len(code.strip().splitlines()) <= 5
+    monkeypatch.chdir(tmp_path)  # whatever it writes goes here
+    scope: dict = {}
+    exec(compile(code, "README.md", "exec"), scope)  # noqa: S102 - our own README
+    for name in ("route", "legs", "events"):
+        assert isinstance(scope[name], gpd.GeoDataFrame), name
+    assert scope["route"]["status"].iloc[0] == "reached"
+    assert scope["route"]["cost"].iloc[0] == pytest.approx(scope["trav"].cost)
+
+
+def _guide_blocks() -> list:
+    blocks = []
+    for page in [ROOT / "docs" / "index.md", *sorted(GUIDE.glob("*.md"))]:
+        for line, code, marked in code_blocks(page.read_text(encoding="utf-8"), ("python",)):
+            blocks.append(pytest.param(page.name, line, code, marked, id=f"{page.name}:{line}"))
+    return blocks
+
+
+def test_the_guide_has_python_examples():
+    assert {b.values[0] for b in _guide_blocks()} >= {"python.md", "catalog.md", "compare.md"}
+
+
+@pytest.mark.parametrize(("page", "line", "code", "marked"), _guide_blocks())
+def test_every_python_block_of_the_guide_runs(page, line, code, marked, tmp_path, monkeypatch):
+    if marked:
+        pytest.skip(f"{page}:{line} is marked not run")
+    monkeypatch.chdir(tmp_path)  # files the example writes go here
+    exec(compile(code, f"{page}:{line}", "exec"), {"__name__": "__guide__"})  # noqa: S102
+
+
+def test_the_not_run_marker_is_read():
+    text = (
+        "<!-- not run: needs network access -->\n\n```python\nimport x\n```\n\n"
+        "```python\nimport y\n```\n<!-- not run: -->\n```python\nimport z\n```\n"
+    )
+    assert [marked for _, _, marked in code_blocks(text, ("python",))] == [True, False, False]
+
+
+def test_every_documented_command_parses():
+    docs = _docs(COMMAND_DOCS)
+    assert sum(len(oopgis_commands(c)) for d in docs
+               for _, c, _ in code_blocks(d.read_text(encoding="utf-8"), SHELLS)) > 25  # fmt: skip
+    assert refused_commands(docs) == []
+
+
+def test_the_command_check_finds_bad_commands(tmp_path):
+    doc = tmp_path / "guide.md"
+    doc.write_text(
+        "```bash\n$ oopgis route --seed 7 \\\n    --no-such-option 1   # a comment\n"
+        "oopgis route --from -85.48,32.6 --json\n```\n\n"
+        "```console\npython -m venv .venv && .venv/bin/oopgis sweep\n```\n\n"
+        "```text\noopgis route --not-a-shell-block\n```\n"
+    )
+    refused = refused_commands([doc])
+    assert len(refused) == 2, refused
+    assert refused[0].startswith("guide.md:1: oopgis route --seed 7 --no-such-option 1:")
+    assert "unrecognized arguments" in refused[0] or "--no-such-option" in refused[0]
+    assert refused[1].startswith("guide.md:7: oopgis sweep:")
+
+
+# -- benchmarks/RESULTS.md keeps its notes ---------------------------------------------------------
+def test_run_all_keeps_the_notes_of_the_results_file():
+    spec = importlib.util.spec_from_file_location("run_all", ROOT / "benchmarks" / "run_all.py")
+    run_all = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(run_all)
+    report = {"date": "2026-01-01 00:00 UTC", "quick": True, "machine": "Linux x86_64",
+              "cpus": 2, "python": "3.11.7", "benchmarks": {"rd": {"wall_s": 1.0,
+              "result": {"x": 1}}}}  # fmt: skip
+    previous = (ROOT / "benchmarks" / "RESULTS.md").read_text(encoding="utf-8")
+    assert run_all.NOTES_END in previous
+    text = run_all.results_text(report, previous)
+    assert text.split(run_all.NOTES_END)[0] == previous.split(run_all.NOTES_END)[0]
+    assert "Recorded 2026-01-01 00:00 UTC" in text and '"x": 1' in text
+    assert "Recorded 2026-01-01" not in previous
+    fresh = run_all.results_text(report, None)
+    assert fresh.startswith("# Benchmark results") and run_all.NOTES_END in fresh
+
+
+# -- the Sphinx site ------------------------------------------------------------------------------
+#: What the documentation build needs (the ``docs`` extra).
+SPHINX_MODULES = ("sphinx", "myst_parser", "sphinxarg", "furo")
+
+
+@pytest.mark.slow
+def test_the_sphinx_site_builds_without_warnings(tmp_path):
+    missing = [m for m in SPHINX_MODULES if importlib.util.find_spec(m) is None]
+    if missing:
+        msg = f"the docs extra is not installed ({', '.join(missing)} missing)"
+        if os.environ.get("CI"):
+            pytest.fail(msg)
+        pytest.skip(msg)
+    out = tmp_path / "html"
+    argv = [sys.executable, "-m", "sphinx", "-W", "--keep-going", "-E", "-q", "-b", "html",
+            "-d", str(tmp_path / "doctrees"), "docs", str(out)]  # fmt: skip
+    done = subprocess.run(argv, cwd=ROOT, capture_output=True, text=True, timeout=900)
+    assert done.returncode == 0, done.stderr[-4000:]
+    assert done.stderr.strip() == "", done.stderr[-4000:]
+    pages = {p.relative_to(out).as_posix() for p in out.rglob("*.html")}
+    for page in ("index.html", "cli.html", "specification.html", "reproduction.html",
+                 "layers.html", "qgis.html", "benchmarks.html", "guide/route.html",
+                 "api/index.html", "api/generated/oopgis.network.html"):  # fmt: skip
+        assert page in pages, page
+    cli = (out / "cli.html").read_text(encoding="utf-8")
+    for command in ("route", "compare", "sample", "sweep", "optimize", "analyze", "fit"):
+        assert f'id="oopgis-{command}"' in cli, command
+    assert "--max-snap" in cli and "--certify-reps" in cli

@@ -21,7 +21,8 @@ from oopgis.errors import CRSError, InvalidParameterError, NetworkError, Obstacl
 from oopgis.network import OSM_ATTRIBUTION
 from oopgis.sources import osm
 
-README = Path(__file__).resolve().parents[1] / "README.md"
+#: The user guide page with the GeoDataFrame example.
+GUIDE = Path(__file__).resolve().parents[1] / "docs" / "guide" / "python.md"
 UTM13 = pyproj.CRS.from_epsg(32613)
 
 
@@ -319,13 +320,13 @@ def test_summaries_take_geoseries_and_multipoints():
         og.kest(gpd.GeoSeries([win.geometry], crs=UTM13), win)
 
 
-# -- the README example ---------------------------------------------------------------------------
-def test_readme_geodataframe_example_runs():
-    text = README.read_text(encoding="utf-8")
+# -- the user guide's example ----------------------------------------------------------------------
+def test_guide_geodataframe_example_runs():
+    text = GUIDE.read_text(encoding="utf-8")
     found = re.search(r"<!-- example: geodataframes -->\s*```python\n(.*?)```", text, re.DOTALL)
-    assert found, "README.md lost its GeoDataFrame example"
+    assert found, "docs/guide/python.md lost its GeoDataFrame example"
     scope: dict = {}
-    exec(compile(found.group(1), "README.md", "exec"), scope)  # noqa: S102 - our own README
+    exec(compile(found.group(1), "docs/guide/python.md", "exec"), scope)  # noqa: S102 - our guide
     for name in ("route", "legs", "events", "nodes", "edges"):
         assert isinstance(scope[name], gpd.GeoDataFrame), name
     assert scope["route"].crs == scope["net"].crs == UTM13

@@ -20,7 +20,8 @@ from oopgis.errors import InvalidParameterError, NetworkError, SourceUnavailable
 from oopgis.scenarios import load_network, real_scenario
 from oopgis.sources import endpoints, osm, snap_point
 
-README = Path(__file__).resolve().parents[1] / "README.md"
+#: The user guide page whose first block holds the real-network examples.
+GUIDE = Path(__file__).resolve().parents[1] / "docs" / "guide" / "real-networks.md"
 
 #: a stderr line reporting an endpoint: its role, node and snap distance
 SNAP_LINE = re.compile(r"oopgis: (source|target)\b.*?node (\d+).*?([0-9.]+) m away")
@@ -133,19 +134,19 @@ def test_cli_far_point_exits_2_in_one_line(capsys, tmp_path):
     assert code == 0, err
 
 
-def _readme_commands() -> list[list[str]]:
-    """The ``oopgis route`` commands of the README's "Real networks" block on data/ files."""
-    text = README.read_text(encoding="utf-8")
-    block = text.split("## Real networks", 1)[1].split("```bash", 1)[1].split("```", 1)[0]
+def _guide_commands() -> list[list[str]]:
+    """The ``oopgis route`` commands of the guide's "Real networks" block on data/ files."""
+    text = GUIDE.read_text(encoding="utf-8")
+    block = text.split("# Real networks", 1)[1].split("```bash", 1)[1].split("```", 1)[0]
     joined = block.replace("\\\n", " ")
     return [shlex.split(line)[1:] for line in joined.splitlines()
             if line.startswith("oopgis route") and "data/" in line]  # fmt: skip
 
 
-def test_readme_real_examples_snap_within_the_limit(capsys, tmp_path, monkeypatch):
-    commands = _readme_commands()
+def test_guide_real_examples_snap_within_the_limit(capsys, tmp_path, monkeypatch):
+    commands = _guide_commands()
     assert {c[1] for c in commands} >= {"--osm-file", "--raster"}, commands
-    monkeypatch.chdir(DATA.parent)  # the README runs from the repository
+    monkeypatch.chdir(DATA.parent)  # the guide runs from the repository
     for argv in commands:
         argv = [str(tmp_path / Path(a).name) if a.endswith((".gpkg", ".png")) else a
                 for a in argv]  # fmt: skip

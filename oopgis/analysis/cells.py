@@ -43,9 +43,9 @@ def _store(path: str | os.PathLike) -> tuple[SweepStore, dict]:
 def _cell_rows(rows: pd.DataFrame, params: list[str]) -> list[dict[str, Any]]:
     """One summary row per cell, from trial rows sorted by cell.
 
-    Plain slices of the columns' arrays, one cell after another: a pandas group per cell cost
-    about 2 ms (18 s for the 8,910 cells of strauss-mixed-ratios); the statistics are the same
-    numpy calls on the same values.
+    Plain slices of the columns' arrays, one cell after another: a pandas group per cell was
+    far slower (``benchmarks/RESULTS.md``, "Analysis"); the statistics are the same numpy
+    calls on the same values.
     """
     cell = rows["cell"].to_numpy()
     starts = np.flatnonzero(np.r_[True, cell[1:] != cell[:-1]])

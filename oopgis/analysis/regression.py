@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
+from .._optional import require
 from ..errors import AnalysisError
 from .data import check_varying, subsample
 
@@ -167,7 +168,7 @@ def _fit_rlm(y: np.ndarray, x: np.ndarray, *, maxiter: int):
     import gc
     import warnings
 
-    import statsmodels.api as sm
+    sm = require("statsmodels.api", extra="analysis", feature="the robust regression")
     from statsmodels.tools.sm_exceptions import ConvergenceWarning
 
     # column scaling only conditions the IRLS; estimates are mapped back exactly
@@ -215,8 +216,8 @@ def robust_regression(
     """Fit the paper's second-order robust model with Huber weights and backward elimination.
 
     The full model has an intercept, every predictor, its square and every two-way
-    interaction. Elimination rule: refit, and while some term has |t| < 1.96 (two-sided 5 %),
-    drop the one with the smallest |t| — with ``hierarchy=True`` only among terms that no
+    interaction. Elimination rule: refit, and while some term has ``|t| < 1.96`` (two-sided 5 %),
+    drop the one with the smallest ``|t|`` — with ``hierarchy=True`` only among terms that no
     remaining higher-order term contains (a main effect stays while its square or an
     interaction with it stays). The paper's own selections sometimes break hierarchy (eq. A5
     keeps n_T² without n_T); ``hierarchy=False`` allows that.
@@ -237,8 +238,9 @@ def robust_regression(
         Respect marginality when eliminating.
     max_rows : int or None
         Fit on a seeded uniform subsample of at most this many trial rows (``None``: all).
-        Huber IRLS on the 330,000 rows of a full study takes ≈ 10 s per fit; 100,000 rows keep
-        the standard errors far below the effects and elimination within seconds.
+        Huber IRLS on the 330,000 rows of a full study is slow per fit, and backward
+        elimination refits many times; 100,000 rows keep the standard errors far below the
+        effects (timings: ``benchmarks/RESULTS.md``, "Analysis").
     seed : int
         Seed of the subsample.
     maxiter : int

@@ -1,7 +1,7 @@
 """``oopgis analyze``: every model, table and figure of a set of sweeps.
 
-They are written atomically as one report directory: report.html, figures/*.png, tables/*.csv
-and *.json, and report.json.
+They are written atomically as one report directory: ``report.html``, ``figures/*.png``,
+``tables/*.csv`` and ``*.json``, and ``report.json``.
 """
 
 from __future__ import annotations

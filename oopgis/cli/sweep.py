@@ -25,7 +25,7 @@ __all__ = ["add_parser", "run"]
 _EXIT_INTERRUPTED = 130
 
 #: Seconds of pilot start-up beyond which ``--dry-run`` says a cold kernel cache was compiled
-#: (warm, a start-up takes 0.3 s serial and 2 s on a 2-process pool here).
+#: (a warm start-up takes a fraction of that: ``benchmarks/RESULTS.md``, "Sweep backends").
 _SLOW_STARTUP = 10.0
 
 

@@ -40,11 +40,10 @@ __all__ = [
 
 
 #: Serial trial time (seconds of work) from which the default backend is a process pool:
-#: below it the pool's start-up (spawning workers, imports, loading the compiled kernels:
-#: 1.8 s more than serial) costs more than its second core saves (it halves the time per
-#: trial). Measured on a 2-core machine with 2 workers, where the two lines cross at 3.5 s of
-#: work (``benchmarks/bench_backend.py``, the quietest of three runs; with other processes on
-#: the cores the pool pays off later: 30-56 s at a load average of 2.2-3).
+#: below it the pool's start-up (spawning workers, imports, loading the compiled kernels)
+#: costs more than its second core saves (it halves the time per trial). Where the two cross
+#: on a 2-core machine with 2 workers is measured by ``benchmarks/bench_backend.py``
+#: (``benchmarks/RESULTS.md``, "Sweep backends").
 POOL_MIN_WORK_SECONDS = 3.5
 
 #: Pilot trials of :func:`choose_backend` and of :func:`estimate_sweep` (spread over the grid).
@@ -80,7 +79,7 @@ def _remaining_trials(
         if manifest is not None:
             store = SweepStore(Path(out), manifest)
             asked = manifest["chunk_size"] if chunk_size is None else chunk
-            SweepStore._check_same(store.root, manifest, design, asked)
+            SweepStore.check_same(store.root, manifest, design, asked)
             chunk = manifest["chunk_size"]
             done = sum(b - a for a, b in map(store.chunk_range, store.done()))
     return chunk, done

@@ -41,7 +41,7 @@ def trial_rng(seed: int, *key: int) -> np.random.Generator:
     trial, but computed from the key alone, so any trial can be recomputed in isolation, in any
     order, by any worker. The Generator is numpy's ``default_rng`` of that SeedSequence, draw
     for draw; its seed sequence is a :class:`TrialSeed`, which computes the same state words
-    compiled: 6.4 µs against numpy's 17 µs in one run (``benchmarks/bench_seeding.py``).
+    compiled, several times faster than numpy's (``benchmarks/bench_seeding.py``).
     """
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         msg = f"seed must be a non-negative integer, got {seed!r}"
@@ -384,7 +384,7 @@ SUMMARY_OVER = "reached runs"
 
 @functools.lru_cache(maxsize=16)
 def _z(level: float) -> float:
-    """Return the ``(1 + level) / 2`` normal quantile (scipy's ``ppf`` costs 0.2 ms a call)."""
+    """Return the ``(1 + level) / 2`` normal quantile (cached: scipy's ``ppf`` is dear a call)."""
     from scipy.stats import norm
 
     return float(norm.ppf(0.5 + level / 2.0))

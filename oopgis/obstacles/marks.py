@@ -63,7 +63,7 @@ class SensorModel:
             return np.zeros(0)
         # Beta draws are made one per obstacle in id order with that obstacle's parameters, so
         # a run of equal status drawn as one scalar-parameter call gives the same stream as the
-        # per-obstacle arrays; it skips the array path's checks (20 µs a field). Used when the
+        # per-obstacle arrays; it skips the array path's checks (dear per field). Used when the
         # status is in at most two runs (true then false, as independent patterns give).
         cuts = np.flatnonzero(truth[1:] != truth[:-1])
         if len(cuts) > 1:

@@ -245,7 +245,8 @@ def _rd_lattice_summary(nx, ny, diagonal, spacing, indptr, indices, adj_edge, xy
                         sense, mode, contact, ws, buf_e, buf_o):  # fmt: skip
     """:func:`_rd_lattice` returning only (reached, L, disambiguation cost, N_dis, queries).
 
-    The walk and events stay in compiled code: boxing their eight arrays costs about 4 µs.
+    The walk and events stay in compiled code: boxing their eight arrays is a measurable share
+    of a small realization (``benchmarks/RESULTS.md``, "RD kernel").
     """
     out = _rd_lattice(nx, ny, diagonal, spacing, indptr, indices, adj_edge, xy, length, eu,
                       coords, offsets, centers, radius, p, cost, truth, s, t, factor, heur,
@@ -283,8 +284,8 @@ def _rd_kernel(  # noqa: C901
     next call). ``meta`` is ``[next query id, hv's target, hv's
     heuristic]``: query ids keep growing over the calls (``stamp`` is reset once), and ``hv`` is
     recomputed only for a new target. The edge arrays are swept each call on purpose:
-    restoring only the touched edges was measured 10 % slower (the pairs are nearly as many as
-    the edges, and random writes lose to a sequential sweep).
+    restoring only the touched edges was slower (the pairs are nearly as many as the edges, and
+    random writes lose to a sequential sweep; ``benchmarks/RESULTS.md``).
     """
     acc, unres, w, head, hv, g, pred, pred_e, stamp, hk, hn, pos, meta = ws
     n = len(xy)
@@ -454,10 +455,10 @@ def _rd_kernel(  # noqa: C901
 
 # -- Python API -----------------------------------------------------------------------------------
 def _edge_tails(network: Network) -> np.ndarray:
-    eu = network._cache.get("edge_tails")
+    eu = network.workspace.get("edge_tails")
     if eu is None:
         eu = np.ascontiguousarray(network.edges[:, 0])
-        network._cache["edge_tails"] = eu
+        network.workspace["edge_tails"] = eu
     return eu
 
 
@@ -466,10 +467,10 @@ def _workspace(network: Network) -> tuple[np.ndarray, ...]:
 
     Allocating them per call made the speed depend on the call history: glibc serves these
     sizes (hundreds of kB) by mmap or from the heap depending on its dynamic threshold, which
-    earlier calls move (measured 1.1 vs 1.4 ms per lattice realization). Sharing is safe: the
+    earlier calls move (``benchmarks/RESULTS.md``, "RD kernel"). Sharing is safe: the
     kernels hold the GIL (no ``nogil``), so two threads never run in the same workspace.
     """
-    ws = network._cache.get("rd_workspace")
+    ws = network.workspace.get("rd_workspace")
     if ws is None:
         n, ne = network.n_nodes, network.n_edges
         f8, i8 = np.float64, np.int64
@@ -478,7 +479,7 @@ def _workspace(network: Network) -> tuple[np.ndarray, ...]:
         ix = _index_dtype(network)  # node and edge ids: 4 bytes when they fit
         kinds = (f8, f8, ix, ix, i8, f8, ix, ix)
         ws = (*edge, *(np.empty(n, k) for k in kinds), np.array([0, -1, -1], i8))
-        network._cache["rd_workspace"] = ws
+        network.workspace["rd_workspace"] = ws
     return ws
 
 
@@ -492,25 +493,25 @@ def _csr(network: Network) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Return the adjacency (``indptr``, ``indices``, ``adj_edge``) as :func:`_index_dtype` ids.
 
     The A* search reads these at every relaxation; 4-byte ids halve the memory it streams
-    (measured 4–16 % off a lattice realization, the same paths).
+    (faster, the same paths: ``benchmarks/RESULTS.md``).
     """
-    csr = network._cache.get("rd_csr")
+    csr = network.workspace.get("rd_csr")
     if csr is None:
         ix = _index_dtype(network)
         csr = tuple(np.ascontiguousarray(a, dtype=ix)
                     for a in (network.indptr, network.indices, network.adj_edge))  # fmt: skip
-        network._cache["rd_csr"] = csr
+        network.workspace["rd_csr"] = csr
     return csr
 
 
 def _pair_buffers(network: Network, size: int) -> tuple[np.ndarray, np.ndarray]:
     """Return the network's (edge, disk) pair buffers, at least ``size`` long (grown by 2x)."""
-    bufs = network._cache.get("rd_pairs")
+    bufs = network.workspace.get("rd_pairs")
     if bufs is None or len(bufs[0]) < size:
         n = max(size, 2 * len(bufs[0])) if bufs is not None else size
         # edge ids as the search's (4 bytes when they fit), disk ids (< MAX_OBSTACLES) in 4
         bufs = (np.empty(n, _index_dtype(network)), np.empty(n, np.int32))
-        network._cache["rd_pairs"] = bufs
+        network.workspace["rd_pairs"] = bufs
     return bufs
 
 

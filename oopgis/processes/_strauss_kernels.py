@@ -5,18 +5,11 @@ Private to :mod:`oopgis.processes`; the pure-Python reference chains live in the
 
 The shift loops are specialised copies on purpose (scan / cell lists / hard-core raster, and
 the line-support twin). One generic loop, with a spot helper for areas and lines and one
-neighbour counter for both strategies, gave bit-identical patterns but was measured 3-5 times
-slower (Strauss(100, 7, 0) 1.9 -> 9.4 ms, Strauss(100, 7, 0.5) 2.1 -> 7.5 ms, on lines
-8.1 -> 10.9 ms), so the copies stay. The same holds inside a loop: a helper that takes the
-state arrays and branches (a "spot is free" test, the rare accepted move as a call) was measured
-5-16 % slower in the hard-core chain, and 3 times slower in the repair pass, than the same code
-written out, so hot paths are written out.
-
-Where the hard-core chain's time goes (Strauss(100, 7, 0), 1e5 proposals; variants of the loop
-timed on fixed states): about 4 ns per proposal for its three draws, 2 ns for the raster load,
-1.5-2 ns for exact checks of the ~4.5 % of spots the raster cannot settle (~30 ns each, a scan
-of every point, plus a mispredicted branch) and 1 ns for the ~0.5 % accepted moves (two raster
-updates of ~90 ns). A finer raster trades exact checks for dearer updates: no gain at d/6, d/8.
+neighbour counter for both strategies, gave bit-identical patterns but was several times
+slower, so the copies stay. The same holds inside a loop: a helper that takes the state arrays
+and branches (a "spot is free" test, the rare accepted move as a call) was slower than the same
+code written out, so hot paths are written out. The measurements, and where the hard-core
+chain's time goes, are in ``benchmarks/RESULTS.md`` ("Strauss kernels").
 """
 
 from __future__ import annotations
@@ -29,8 +22,8 @@ from numba import njit
 #: cell lists.
 BRUTE_MAX = 256
 #: The scans' arrays are padded to a multiple of this many entries (two 4-double vectors, the
-#: compiled loop's step), so no scalar remainder runs: measured 2.2-2.6 % off the chains of the
-#: strauss-mixed-ratios cells (up to 17 % at n = 30 and 70), the same patterns.
+#: compiled loop's step), so no scalar remainder runs (faster, the same patterns:
+#: ``benchmarks/RESULTS.md``).
 _PAD = 8
 
 # Uniform spots of the window are drawn inline in each loop (uniform in the bounding box,
@@ -38,7 +31,7 @@ _PAD = 8
 # per call, several times the draw itself.
 # xoshiro256** (Blackman & Vigna 2018), seeded through splitmix64 by one 63-bit draw of the
 # caller's Generator: the MH chain draws ~3 numbers per proposal, and numpy's per-call cost
-# (or a numpy Generator inside numba, ~17 ns a draw) would dominate it.
+# (or a numpy Generator inside numba) would dominate it.
 _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 _MIX1 = np.uint64(0xBF58476D1CE4E5B9)
 _MIX2 = np.uint64(0x94D049BB133111EB)
