@@ -89,7 +89,7 @@ class SweepStore:
         root = Path(os.path.abspath(Path(out).expanduser()))
         existing = cls.read_manifest(root)
         if existing is not None:
-            cls._check_same(root, existing, design, chunk_size)
+            cls.check_same(root, existing, design, chunk_size)
             store = cls(root, existing)
             store._lock()
         else:
@@ -179,7 +179,25 @@ class SweepStore:
         return manifest
 
     @staticmethod
-    def _check_same(root: Path, manifest: dict, design: Design, chunk_size: int) -> None:
+    def check_same(root: Path, manifest: dict, design: Design, chunk_size: int) -> None:
+        """Refuse to resume a store with another design or chunk size than it was made with.
+
+        Parameters
+        ----------
+        root : pathlib.Path
+            The store's folder (named in the message).
+        manifest : dict
+            Its manifest (:meth:`read_manifest`).
+        design : Design
+            The design asked now.
+        chunk_size : int
+            The chunk size asked now.
+
+        Raises
+        ------
+        oopgis.errors.DesignError
+            The fingerprints or chunk sizes differ; the message names the keys that changed.
+        """
         if manifest["fingerprint"] != design.fingerprint:
             old, new = manifest["design"], design.to_dict()
             keys = [
