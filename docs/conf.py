@@ -63,9 +63,14 @@ autoclass_content = "class"
 autosummary_generate = False
 add_module_names = False
 
-#: Public modules left out of the API pages: the CLI's subcommand modules (documented by the
-#: CLI reference), the shipped data package.
-_API_SKIP = ("oopgis.cli.", "oopgis.data")
+#: Packages whose modules stay out of the API pages: the CLI's subcommand modules (documented
+#: by the CLI reference) and the shipped data package (``oopgis.data``, files only).
+_API_SKIP = ("oopgis.cli", "oopgis.data")
+
+
+def _skipped(name: str) -> bool:
+    """Whether the module ``name`` lies inside one of :data:`_API_SKIP` (not the CLI itself)."""
+    return any(name.startswith(package + ".") for package in _API_SKIP) or name == "oopgis.data"
 
 
 def public_modules() -> list[str]:
@@ -73,7 +78,7 @@ def public_modules() -> list[str]:
     names = ["oopgis"]
     for info in pkgutil.walk_packages(oopgis.__path__, "oopgis."):
         parts = info.name.split(".")[1:]
-        if any(p.startswith("_") for p in parts) or info.name.startswith(_API_SKIP):
+        if any(p.startswith("_") for p in parts) or _skipped(info.name):
             continue
         module = importlib.import_module(info.name)
         if hasattr(module, "__all__"):
