@@ -20,7 +20,7 @@ from .core import OSM_ATTRIBUTION, WEIGHTS, Network, _missing, _orient
 if TYPE_CHECKING:
     pass
 
-__all__ = ["from_networkx", "from_osmnx", "to_networkx", "to_osmnx"]
+__all__ = ["from_networkx", "from_osmnx", "to_networkx", "to_osmnx", "travel_times"]
 
 
 def from_networkx(
@@ -249,7 +249,7 @@ def from_osmnx(
     if str(G.graph.get("simplified", False)).lower() == "true":  # GraphML: text
         net = dataclasses.replace(net, simplified=True)
     if weight == "travel_time":
-        net = _travel_times(net)
+        net = travel_times(net)
     return net
 
 
@@ -545,10 +545,27 @@ def _with_speeds(G: nx.MultiDiGraph) -> nx.MultiDiGraph:
         raise NetworkError(msg) from None
 
 
-def _travel_times(net: Network) -> Network:
-    """Return ``net`` weighted by travel time: length (m) over ``speed_kph``, in seconds."""
-    import dataclasses
+def travel_times(net: Network) -> Network:
+    """Return the network weighted by travel time: each length (m) over its ``speed_kph``.
 
+    The speeds are the ``speed_kph`` column of :attr:`~oopgis.network.Network.edge_data`
+    (osmnx's ``add_edge_speeds``); lengths become seconds, the unit ``"s"`` and the A*
+    heuristic ``"none"`` (straight-line metres bound no travel time).
+
+    Parameters
+    ----------
+    net : Network
+        A network weighted by length in metres, with ``speed_kph`` edge data.
+
+    Returns
+    -------
+    Network
+
+    Raises
+    ------
+    oopgis.errors.NetworkError
+        Some edges lack a finite positive speed (or the network has no ``speed_kph``).
+    """
     data = net.edge_data
     speed = None if data is None or "speed_kph" not in data else data["speed_kph"]
     kph = pd.to_numeric(speed, errors="coerce").to_numpy(np.float64) if speed is not None else None

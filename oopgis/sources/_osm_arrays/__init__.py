@@ -19,12 +19,11 @@ from typing import Any
 
 import networkx as nx
 import numpy as np
-import pandas as pd
 import pyproj
 
 from ..._optional import require
-from ...errors import NetworkError
 from ...network import Network
+from ...network.graphs import travel_times
 from ._convert import (
     _Attributes,
     _columns,
@@ -121,7 +120,7 @@ def read_osm_arrays(
 
     net = _network(built, rev, coords, directed, rows_of, crs=crs, name=name or path.name,
                    attribution=attribution, simplified=simplify)  # fmt: skip
-    return net if speeds is None else _travel_times(net)
+    return net if speeds is None else travel_times(net)
 
 
 def _speeds(attrs: _Attributes, order: np.ndarray) -> np.ndarray:
@@ -153,22 +152,3 @@ def _speeds(attrs: _Attributes, order: np.ndarray) -> np.ndarray:
     out = np.full(len(attrs.g.u), np.nan)
     out[order] = np.asarray(kph, dtype=np.float64)
     return out
-
-
-def _travel_times(net: Network) -> Network:
-    """``oopgis.network``'s travel times: length (m) over ``speed_kph``, in seconds."""
-    import dataclasses
-
-    assert net.edge_data is not None  # speed_kph added above
-    kph = pd.to_numeric(net.edge_data["speed_kph"], errors="coerce").to_numpy(np.float64)
-    if not (np.isfinite(kph).all() and (kph > 0).all()):
-        bad = int((~(np.isfinite(kph) & (kph > 0))).sum())
-        msg = (
-            f"{bad} edges of network {net.name!r} have no speed (speed_kph) for travel times "
-            "(ways without a highway type?): choose a network type (e.g. drive) or add "
-            "speeds first (osmnx.add_edge_speeds(G, hwy_speeds=..., fallback=...))"
-        )
-        raise NetworkError(msg)
-    return dataclasses.replace(
-        net, length=net.length / (kph / 3.6), weight="travel_time", unit="s", heuristic="none"
-    )
