@@ -139,7 +139,7 @@ def test_dask_cluster_rows_equal_serial_and_processes(cluster, tmp_path, capsys)
 
 
 def test_unreachable_scheduler_is_a_one_line_error(tmp_path, capsys, monkeypatch):
-    monkeypatch.setattr("oopgis.experiment.sweep.DASK_CONNECT_TIMEOUT", 2)
+    monkeypatch.setattr("oopgis.experiment.backends.DASK_CONNECT_TIMEOUT", 2)
     design = tmp_path / "design.toml"
     design.write_text(DESIGN.replace("replications = 4", "replications = 1"))
     import socket

@@ -1,9 +1,10 @@
 """Experiments: trials and seeding, what-if repetitions, designs and resumable sweeps.
 
 :mod:`.trials` (one realization, what-if tables and their summaries), :mod:`.design` (sweep
-designs from TOML or Python, shipped designs by name), :mod:`.store` (the resumable Parquet
-store), :mod:`.sweep` (running a design on a backend, reading its rows) and :mod:`.variants`
-(the RD variant study).
+designs from TOML or Python, shipped designs by name; their checks in :mod:`.design_checks`),
+:mod:`.store` (the resumable Parquet store), :mod:`.runner` (a design's trials, one process's
+runner), :mod:`.backends` (serial, process-pool and Dask execution), :mod:`.sweep` (running a
+design on a backend, reading its rows) and :mod:`.variants` (the RD variant study).
 """
 
 from __future__ import annotations

@@ -17,17 +17,11 @@ import numpy as np
 
 from .._interrupt import deferred, sigint_blocked, stop_workers
 from ..errors import ExecutionError
+from .backends import _check_backend
 from .design import Design
+from .runner import TrialRunner, _init_worker, _worker_runner
 from .store import SweepStore
-from .sweep import (
-    TrialRunner,
-    _as_design,
-    _check_backend,
-    _init_worker,
-    _validate_chunk,
-    _worker_runner,
-    default_chunk_size,
-)
+from .sweep import _as_design, _validate_chunk, default_chunk_size
 
 __all__ = [
     "PILOT_TRIALS",
