@@ -23,6 +23,7 @@ from helpers import run_with_both_outcomes
 
 import oopgis as og
 from oopgis import io as ogio
+from oopgis._files import check_writable
 from oopgis.errors import CRSError, InputFileError, InvalidParameterError, OutputError
 
 LAYERS = [
@@ -357,7 +358,7 @@ def test_missing_directory_raises_before_work(tmp_path, local_run):
     assert not (tmp_path / "nope").exists()
     assert list(tmp_path.iterdir()) == []
     with pytest.raises(OutputError, match="nope"):
-        ogio.check_writable(target)
+        check_writable(target)
 
 
 def test_bad_output_paths(tmp_path, local_run):
@@ -372,8 +373,8 @@ def test_bad_output_paths(tmp_path, local_run):
     with pytest.raises(OutputError, match="not a directory"):
         _write(afile / "run.gpkg", local_run)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["dir.gpkg", "file.txt"]
-    assert ogio.check_writable(tmp_path / "ok.GPKG") == tmp_path / "ok.GPKG"
-    assert ogio.check_writable(tmp_path / "ok.png", suffixes=".png").name == "ok.png"
+    assert check_writable(tmp_path / "ok.GPKG") == tmp_path / "ok.GPKG"
+    assert check_writable(tmp_path / "ok.png", suffixes=".png").name == "ok.png"
 
 
 def _as_nobody(code: str, home: Path) -> subprocess.CompletedProcess:

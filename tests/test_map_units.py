@@ -114,5 +114,5 @@ def test_sample_png_has_the_route_maps_cartography(projected):
 def test_html_endpoints_are_the_triangle_and_the_star(lattice):
     sc, field, trav = lattice
     page = webmap.route_map(sc.network, field, trav).get_root().render()
-    assert webmap._TRIANGLE in page and webmap._STAR in page  # not two circle markers
+    assert webmap.maps._TRIANGLE in page and webmap.maps._STAR in page  # not two circle markers
     assert "source" in page and "target" in page

@@ -103,8 +103,8 @@ def test_large_edge_layers_are_written_in_batches(tmp_path, monkeypatch):
     trav = og.reset_disambiguation(sc.network, field, sc.source, sc.target)
     whole = tmp_path / "whole.gpkg"
     io.write_gpkg(whole, network=sc.network, field=field, traversal=trav, window=sc.window)
-    monkeypatch.setattr(io, "EDGE_BATCH_ABOVE", 10)
-    monkeypatch.setattr(io, "EDGE_BATCH", 7)
+    monkeypatch.setattr("oopgis.io._layers.EDGE_BATCH_ABOVE", 10)
+    monkeypatch.setattr("oopgis.io._layers.EDGE_BATCH", 7)
     batched = tmp_path / "batched.gpkg"
     io.write_gpkg(batched, network=sc.network, field=field, traversal=trav, window=sc.window)
     a = pyogrio.read_dataframe(whole, layer="network_edges")

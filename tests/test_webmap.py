@@ -285,7 +285,7 @@ def test_the_mobile_bay_html_stays_small_from_the_cli(bay, tmp_path, capsys):
     # 310 kB measured (Leaflet inlined: 150 kB); drawn edge by edge the page was 5.8 MB
     assert page.stat().st_size < 450_000
     # the endpoints of the PNG maps and QGIS: a green triangle and a purple star
-    for symbol, colour in ((webmap._TRIANGLE, "#2ca02c"), (webmap._STAR, "#6a3d9a")):
+    for symbol, colour in ((webmap.maps._TRIANGLE, "#2ca02c"), (webmap.maps._STAR, "#6a3d9a")):
         assert f'path d=\\"{symbol}\\" fill=\\"{colour}\\"' in text
     assert text.count("oopgis-endpoint") == 2
     # the raster the network records gives the land and water, as the API's land= does
@@ -325,13 +325,13 @@ def test_a_recorded_raster_that_is_gone_is_said(bay, tmp_path):
 
 def test_a_network_too_large_even_simplified_is_drawn_as_an_image(case, busy_run, monkeypatch):
     net = case.scenario.network
-    monkeypatch.setattr(webmap, "MAX_VERTICES", 100)
+    monkeypatch.setattr("oopgis.webmap.layers.MAX_VERTICES", 100)
     m = route_map(net, busy_run.field, busy_run.traversal, max_edges=0)
     text = m.get_root().render()
     assert f"network drawn as an image: {net.n_edges:,} edges" in text
     assert "network" not in _geojson_layers(m)
     ((img, bounds),) = _image_overlays(text)
-    assert max(img.shape[:2]) == webmap.MAX_IMAGE_SIDE
+    assert max(img.shape[:2]) == webmap.layers.MAX_IMAGE_SIDE
     # the pixel under every edge's midpoint (or one next to it) is burnt in the network colour
     mids = shapely.line_interpolate_point(net.edge_geometries(), 0.5, normalized=True)
     lon, lat = pyproj.Transformer.from_crs(net.crs, 4326, always_xy=True).transform(
