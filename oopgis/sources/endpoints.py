@@ -1,4 +1,4 @@
-"""Endpoints on real networks: parsing points, snapping them onto the network, connectivity.
+"""Endpoints on real networks: parsing points and snapping them onto the network.
 
 A point snaps onto the network in one of two ways (:data:`SNAP_MODES`):
 
@@ -24,6 +24,9 @@ they snap at 0 m by construction.
 Every point option takes longitude first (lon,lat, or x,y in the network's CRS); a pair
 given the other way round is caught by one function, :func:`latlon_hint`, for the CLI's
 ``--point``, ``--from``/``--to`` and scenario files' ``[route]`` alike.
+
+Whether two endpoints are connected (components, reachability) is
+:mod:`oopgis.sources.connectivity`'s, re-exported here.
 """
 
 from __future__ import annotations
@@ -40,6 +43,7 @@ import shapely
 from .._crs import LONLAT, as_crs, crs_label
 from ..errors import InvalidParameterError, NetworkError, OopgisWarning
 from ..network import Network
+from .connectivity import check_connected, components, reaches
 
 __all__ = [
     "CONNECTOR_MODES",
@@ -586,98 +590,6 @@ def _cumulative(coords: np.ndarray) -> np.ndarray:
     """Return the distance along a polyline to each of its vertices (0 first)."""
     seg = np.hypot(*np.diff(coords, axis=0).T)
     return np.concatenate([[0.0], np.cumsum(seg)])
-
-
-def components(network: Network, *, strong: bool | None = None) -> np.ndarray:
-    """Connected-component label of every node (cached on the network).
-
-    Parameters
-    ----------
-    network : Network
-        The network.
-    strong : bool, optional
-        Strongly connected components (along the allowed arcs: each node of one reaches every
-        other) rather than weakly connected ones; default: whether the network is directed.
-        Undirected, both are the connected components.
-
-    Returns
-    -------
-    numpy.ndarray
-        ``(N,)`` int labels.
-    """
-    strong = network.directed if strong is None else bool(strong)
-    key = "strong_components" if strong and network.directed else "components"
-    labels = network.workspace.get(key)
-    if labels is None:
-        from scipy.sparse.csgraph import connected_components
-
-        _, labels = connected_components(
-            _arc_matrix(network), directed=key == "strong_components", connection="strong"
-        )
-        labels.setflags(write=False)
-        network.workspace[key] = labels
-    return labels
-
-
-def _arc_matrix(network: Network) -> Any:
-    """Return the allowed arcs as a sparse ``(N, N)`` matrix (both arcs of an undirected edge)."""
-    from scipy.sparse import csr_matrix
-
-    n = network.n_nodes
-    data = np.ones(len(network.indices), dtype=np.int8)
-    return csr_matrix((data, network.indices, network.indptr), shape=(n, n))
-
-
-def reaches(network: Network, source: int, target: int) -> bool:
-    """Whether ``target`` can be reached from ``source`` along the allowed arcs.
-
-    Parameters
-    ----------
-    network : Network
-        The network (one-way edges only forwards when it is directed).
-    source, target : int
-        Node indices.
-
-    Returns
-    -------
-    bool
-    """
-    if not network.directed:
-        labels = components(network)
-        return bool(labels[source] == labels[target])
-    from scipy.sparse.csgraph import breadth_first_order
-
-    order = breadth_first_order(
-        _arc_matrix(network), int(source), directed=True, return_predecessors=False
-    )
-    return bool(np.isin(int(target), order))
-
-
-def check_connected(network: Network, source: int, target: int) -> None:
-    """Raise :class:`~oopgis.errors.NetworkError` unless ``target`` is reachable from ``source``.
-
-    On a directed network reachability follows the one-way streets (``source`` → ``target``
-    only). The one-line message gives both components' sizes and the remedy.
-    """
-    if network.directed:
-        if not reaches(network, source, target):
-            msg = (
-                f"target node {target} of network {network.name!r} cannot be reached from "
-                f"source node {source} along its one-way streets; pick other endpoints (the "
-                "default ones lie in the largest strongly connected component)"
-            )
-            raise NetworkError(msg)
-        return
-    labels = components(network)
-    if labels[source] != labels[target]:
-        sizes = np.bincount(labels)
-        msg = (
-            f"source node {source} and target node {target} of network {network.name!r} are "
-            f"not connected (components of {sizes[labels[source]]} and "
-            f"{sizes[labels[target]]} nodes); pick endpoints in one component or keep only "
-            "the largest component"
-        )
-        raise NetworkError(msg)
 
 
 def _limit(network: Network, max_distance: float | None) -> tuple[float, str]:
