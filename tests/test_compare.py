@@ -117,6 +117,7 @@ def test_same_placement_gets_the_same_field_and_another_rep_does_not(lattice):
     assert not np.allclose(a.centers, c.centers)
 
 
+@pytest.mark.statistical
 def test_crn_marks_follow_the_sensor_beta_laws(lattice):
     comp = parse_placement("uniform n_true=40 n_false=40", lattice.window).composition
     sensor = SensorModel((3.0, 5.0), (2.0, 2.0))

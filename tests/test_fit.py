@@ -23,6 +23,8 @@ from oopgis.sensor import calibrate_sensor, fit_beta
 from oopgis.summaries import estimators as SE
 from oopgis.window import Window
 
+pytestmark = pytest.mark.statistical
+
 W = Window.rectangle(10, 10, 90, 90)
 
 

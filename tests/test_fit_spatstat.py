@@ -19,6 +19,8 @@ from oopgis.processes import fit as F
 from oopgis.processes.fit import _quadrature as FQ
 from oopgis.window import Window
 
+pytestmark = pytest.mark.statistical
+
 W = Window.rectangle(10, 10, 90, 90)
 GRID = np.linspace(1.0, 12.0, 23)
 

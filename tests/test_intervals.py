@@ -20,6 +20,8 @@ from oopgis.experiment.intervals import (
     student_mean_interval,
 )
 
+pytestmark = pytest.mark.statistical
+
 #: A compare whose Student-t intervals reached below zero: 3 disambiguations in 100 runs gave
 #: ``disamb. cost 0.1 [-0.0, 0.3]`` and ``N_dis 0.03 [-0.00, 0.06]``.
 RARE = ["compare", "--pattern", "none", "--pattern", "c:uniform n_false=20", "--reps", "100",

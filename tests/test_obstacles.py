@@ -118,6 +118,7 @@ def _beta_se(a: float, b: float, n: int) -> float:
     return math.sqrt(var / n)
 
 
+@pytest.mark.statistical
 def test_sensor_marks_follow_the_paper_betas():
     n = 4000
     f = og.sample_field(
@@ -134,6 +135,7 @@ def test_sensor_marks_follow_the_paper_betas():
     assert ((f.p > 0) & (f.p < 1)).all()
 
 
+@pytest.mark.statistical
 def test_custom_sensor_betas():
     sensor = og.SensorModel(true_beta=(3, 3), false_beta=(1, 9))
     truth = np.array([True] * 3000 + [False] * 3000)
@@ -195,6 +197,7 @@ def test_mixed_single_exact_true_count():
     assert len(first_true) > 1  # the true subset is random, not the first 13 ids
 
 
+@pytest.mark.statistical
 def test_mixed_single_true_subset_is_uniform():
     """Each point is true with probability n_true / n (binomial 4-SE check per id)."""
     comp = og.Composition.mixed_single(10, n_true=3)
@@ -218,6 +221,7 @@ def test_mixed_single_true_fraction_rounds_to_nearest(n, fraction, expected):
     assert (len(f), f.n_true) == (n, expected)
 
 
+@pytest.mark.statistical
 def test_mixed_single_true_fraction_with_random_counts():
     comp = og.Composition.mixed_single(og.Poisson.with_mean(30, WIN), true_fraction=0.25)
     for seed in range(10):

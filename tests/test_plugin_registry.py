@@ -129,6 +129,7 @@ def qgis_env(tmp_path_factory, built):
 
 
 @pytest.mark.parametrize("alg", ALGORITHMS)
+@pytest.mark.qgis
 def test_qgis_shows_the_registry_patterns_and_parameters(qgis_env, alg):
     done = subprocess.run([QGIS_PROCESS, "--json", "help", f"oopgis:{alg}"], env=qgis_env,
                           capture_output=True, text=True, timeout=120)  # fmt: skip

@@ -34,6 +34,8 @@ from oopgis import summaries as S
 from oopgis.errors import HardCoreError, HardCoreWarning, InvalidParameterError
 from oopgis.processes import process_from_name
 
+pytestmark = pytest.mark.statistical
+
 #: The paper's insertion window [10, 90]² (area 6400).
 PAPER = og.Window.rectangle(10, 10, 90, 90)
 AREA = PAPER.area

@@ -71,6 +71,7 @@ def test_multipolygon_parts_get_area_shares():
     assert abs(got - 0.25) < 3 * se
 
 
+@pytest.mark.statistical
 def test_uniform_is_uniform_on_a_rectangle():
     win = og.Window.rectangle(10, 10, 90, 50)
     n = 20_000
@@ -86,6 +87,7 @@ def test_uniform_is_uniform_on_a_rectangle():
     assert abs(stats.pearsonr(pts[:, 0], pts[:, 1]).statistic) < 4 / math.sqrt(n)
 
 
+@pytest.mark.statistical
 def test_uniform_rejects_points_from_a_skewed_sampler():
     """The chi-square check above has power: a pattern crowded to one side fails it."""
     rng = np.random.default_rng(4)
@@ -94,6 +96,7 @@ def test_uniform_rejects_points_from_a_skewed_sampler():
     assert stats.chisquare(counts.ravel()).pvalue < 1e-3
 
 
+@pytest.mark.statistical
 def test_poisson_counts():
     win = og.Window.rectangle(10, 10, 90, 90)
     proc = og.Poisson(30 / 6400)
@@ -115,6 +118,7 @@ def test_poisson_counts():
     assert stats.chisquare(obs, exp).pvalue > 1e-3
 
 
+@pytest.mark.statistical
 def test_poisson_with_mean():
     win = og.Window.annulus((0, 0), 1, 3)
     proc = og.Poisson.with_mean(12.0, win)

@@ -30,7 +30,7 @@ import pyogrio
 import pytest
 from helpers import desktop_env, run_desktop
 
-pytestmark = pytest.mark.slow  # starts the QGIS desktop (about 20 s)
+pytestmark = [pytest.mark.slow, pytest.mark.qgis]  # starts the QGIS desktop (about 20 s)
 
 OOPGIS = os.environ.get("OOPGIS_COMMAND") or str(Path(sys.executable).parent / "oopgis")
 #: The PNG maps' leg colours (oopgis.plot), which route_legs.qml repeats.

@@ -24,7 +24,7 @@ import shapely
 from helpers import data_file, desktop_env
 
 #: every test here starts QGIS (qgis_process) at least once
-pytestmark = pytest.mark.slow
+pytestmark = [pytest.mark.slow, pytest.mark.qgis]
 
 if sys.version_info >= (3, 11):
     import tomllib

@@ -438,6 +438,7 @@ def _ellipsoidal(line, crs):
 
 
 @pytest.mark.slow
+@pytest.mark.qgis
 def test_qgis_native_on_the_pbf_lines(native, capsys):
     """The plugin's test case: the PBF ``lines`` layer (lon, lat) and its endpoints.
 
@@ -467,6 +468,7 @@ def test_qgis_native_on_the_pbf_lines(native, capsys):
 
 
 @pytest.mark.slow
+@pytest.mark.qgis
 def test_qgis_native_on_the_same_streets_in_utm(native, agu, tmp_path):
     """The same streets in UTM for both: the very same route, to the last digit.
 

@@ -219,6 +219,7 @@ def qgis_styles(qgis_env, tmp_path_factory, lattice_run, osm_run, fit_run):
     return json.loads(done.stdout.strip().splitlines()[-1])
 
 
+@pytest.mark.qgis
 def test_qgis_finds_the_default_style_of_every_layer(qgis_styles, lattice_run, osm_run):
     for path in (lattice_run, osm_run):
         found = {
@@ -232,6 +233,7 @@ def test_qgis_finds_the_default_style_of_every_layer(qgis_styles, lattice_run, o
         assert found["endpoints"]["type"] == "categorizedSymbol" and found["endpoints"]["labels"]
 
 
+@pytest.mark.qgis
 def test_fit_files_are_styled_too(qgis_styles, fit_run):
     found = {k.split("|")[1]: v for k, v in qgis_styles.items() if k.startswith(str(fit_run))}
     assert set(found) == {"window", "observed_points"} == set(_spatial_layers(fit_run))
@@ -245,6 +247,7 @@ def _fills(rec):
     return [s for s in rec["symbols"] if s["class"] == "SimpleFill"]
 
 
+@pytest.mark.qgis
 def test_true_disks_red_false_dashed_grey_disambiguated_marked(qgis_styles, lattice_run, osm_run):
     disks = qgis_styles[f"{lattice_run}|obstacles"]["features"]
     disks += qgis_styles[f"{osm_run}|obstacles"]["features"]
@@ -262,6 +265,7 @@ def test_true_disks_red_false_dashed_grey_disambiguated_marked(qgis_styles, latt
             assert fill["color"] != "#e31a1c"
 
 
+@pytest.mark.qgis
 def test_route_and_legs_distinct_and_above_the_streets(qgis_styles, osm_run):
     def lines(name):
         (rec,) = qgis_styles[f"{osm_run}|{name}"]["features"][:1]

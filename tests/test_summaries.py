@@ -240,6 +240,7 @@ def test_fewer_than_two_points_give_nan(n):
 @pytest.mark.parametrize(
     "sampler", [og.Uniform(100), og.Poisson.with_mean(100, PAPER)], ids=["uniform", "poisson"]
 )
+@pytest.mark.statistical
 def test_csr_translation_k_envelope_contains_poisson_k(sampler):
     env = S.envelope(sampler, PAPER, np.random.default_rng(20), nsim=99, savefuns=True)
     assert list(env.columns) == ["r", "theo", "mean", "lo", "hi"]
@@ -275,6 +276,7 @@ def _border_k_expectation(win: og.Window, n: int, r: float, rng) -> float:
     return w_area / n * inner
 
 
+@pytest.mark.statistical
 def test_csr_border_k_envelope_in_a_window_with_a_hole():
     win = _holed_box()
     env = S.envelope(
@@ -300,6 +302,7 @@ def test_csr_border_k_envelope_in_a_window_with_a_hole():
     assert max(abs(v) for v in z) < 3, z
 
 
+@pytest.mark.statistical
 def test_binomial_translation_k_is_unbiased_in_a_window_with_a_hole():
     win = _holed_box()
     env = S.envelope(og.Uniform(100), win, np.random.default_rng(22), nsim=99, savefuns=True)
@@ -309,6 +312,7 @@ def test_binomial_translation_k_is_unbiased_in_a_window_with_a_hole():
     assert max(abs(v) for v in z) < 3, z
 
 
+@pytest.mark.statistical
 def test_regular_and_clustered_patterns_leave_the_envelope():
     env = S.envelope(og.Uniform(100), PAPER, np.random.default_rng(23), nsim=99)
     theo = np.pi * env["r"].to_numpy() ** 2
@@ -381,6 +385,7 @@ def test_matern_h_limits_and_continuity():
     assert isinstance(out, np.ndarray) and out.shape == (3,)
 
 
+@pytest.mark.statistical
 def test_matern_h_is_the_sibling_distance_distribution():
     """h(r / 2r0) = P(|U − V| <= r) for U, V uniform in a disk of radius r0 (Monte Carlo)."""
     rng = np.random.default_rng(26)
@@ -397,6 +402,7 @@ def test_matern_h_is_the_sibling_distance_distribution():
         assert abs(np.mean(d <= r) - p) < 4 * se + 1e-12
 
 
+@pytest.mark.statistical
 def test_thomas_limits_and_offspring_distance():
     kappa, sigma = 0.01, 2.0
     assert S.k_thomas(0.0, kappa=kappa, sigma=sigma) == 0.0
@@ -439,6 +445,7 @@ class _HandMatern:
         return xy[keep]
 
 
+@pytest.mark.statistical
 def test_matern_k_matches_monte_carlo():
     win = og.Window.rectangle(0, 0, 100, 100)
     kappa, r0, mu = 0.003, 6.0, 6.0  # 30 parents, about 180 points
@@ -488,6 +495,7 @@ def test_pcf_equals_brute_force():
     pd.testing.assert_frame_equal(S.pcf(xy, PAPER, r=r), S.pcf(xy, PAPER, r=r, bandwidth=bw0))
 
 
+@pytest.mark.statistical
 def test_pcf_envelope_under_csr_and_a_clustered_pattern():
     env = S.envelope(
         og.Uniform(100),
