@@ -216,7 +216,7 @@ def test_the_extras_of_pyproject_install_every_optional_package():
     assert set(everything.removeprefix("oopgis[").removesuffix("]").split(",")) == {
         extra for extra, _ in EXTRAS.values()
     }
-    assert _requirement_name(extras["test"][0]) == "oopgis[all,lint]"
+    assert _requirement_name(extras["test"][0]) == "oopgis[all,lint,docs]"
     assert all(re.fullmatch(r"[a-z-]+==[0-9.]+", d) for d in extras["lint"]), extras["lint"]
     assert {_requirement_name(d) for d in extras["lint"]} == {"ruff", "import-linter", "mypy"}
     assert "osmnx>=2.0,<3" in extras["osm"]

@@ -24,7 +24,8 @@ from pathlib import Path
 import pytest
 from helpers import data_file, desktop_env, run_desktop
 
-pytestmark = [pytest.mark.slow, pytest.mark.qgis]  # starts the QGIS desktop and runs three algorithms
+# starts the QGIS desktop and runs three algorithms
+pytestmark = [pytest.mark.slow, pytest.mark.qgis]
 
 ROOT = Path(__file__).resolve().parents[1]
 BUILD = ROOT / "qgis_plugin" / "build_zip.py"

@@ -21,7 +21,8 @@ import pytest
 from helpers import data_file, desktop_env
 from test_qgis_plugin import END, OOPGIS, QGIS_PROCESS, START, _point, plugin_path  # noqa: F401
 
-pytestmark = [pytest.mark.slow, pytest.mark.qgis]  # starts QGIS (its own interpreter, and qgis_process)
+# starts QGIS (its own interpreter, and qgis_process)
+pytestmark = [pytest.mark.slow, pytest.mark.qgis]
 
 PBF_LINES = f"{data_file('osm/aguascalientes.osm.pbf')}|layername=lines"
 ENDS = {"START_POINT": _point(START), "END_POINT": _point(END)}
