@@ -951,10 +951,11 @@ def test_the_corpus_is_large_and_named_uniquely():
 
 
 @pytest.mark.parametrize("c", CASES, ids=[c.id for c in CASES])
-def test_bad_input_is_one_line_and_touches_nothing(c, tmp_path, monkeypatch, capsys, sweep_dir):
+def test_bad_input_is_one_line_and_touches_nothing(c, tmp_path, monkeypatch, capsys, request):
     for name, make in c.files.items():
         if getattr(make, "needs_sweep", False):
-            make(tmp_path / name, source=sweep_dir)
+            # the finished sweep only for the few cases that damage one: built on first use
+            make(tmp_path / name, source=request.getfixturevalue("sweep_dir"))
         else:
             make(tmp_path / name)
     monkeypatch.chdir(tmp_path)
