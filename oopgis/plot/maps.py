@@ -11,21 +11,21 @@ from typing import TYPE_CHECKING, Any, overload
 import numpy as np
 import shapely
 
-from ._files import atomic_path, check_writable
-from ._optional import require
-from ._styles import LEG_COLORS
-from .errors import InputFileError, InvalidParameterError, OutputError
-from .network import OSM_ATTRIBUTION, Network
-from .obstacles import ObstacleField
-from .policies.base import Traversal
-from .window import Window
+from .._files import atomic_path, check_writable
+from .._optional import require
+from .._styles import LEG_COLORS
+from ..errors import InputFileError, InvalidParameterError, OutputError
+from ..network import OSM_ATTRIBUTION, Network
+from ..obstacles import ObstacleField
+from ..policies.base import Traversal
+from ..window import Window
 
 if TYPE_CHECKING:
     import pandas as pd
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure, SubFigure
 
-    from .sources.endpoints import Snap
+    from ..sources.endpoints import Snap
 
 __all__ = [
     "FIGURE_SUFFIXES",
@@ -699,7 +699,7 @@ def _credit(network: Network, credit: str | None) -> str:
         return credit
     if network.attribution:
         return network.attribution
-    from . import datasets
+    from .. import datasets
 
     for name, description in datasets.samples().items():
         try:
