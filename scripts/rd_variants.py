@@ -4,7 +4,7 @@ Runs :func:`oopgis.experiment.variants.variant_study` (the named variants of
 ``oopgis.experiment.variants.VARIANTS`` on a reduced Strauss grid of the paper's lattice:
 false-only, true-only and 50/50 mixed, counts 20/60/100 × d 1/4/7/10/13 × γ 0/0.5/1, paired
 trials), writes ``variants.parquet`` and ``manifest.json`` into ``--out``, and prints the fit of
-every variant to the paper's models (:func:`oopgis.analysis.variants.variant_fit`) as JSON; the
+every variant to the paper's models (:func:`oopgis.reproduction.variant_fit`) as JSON; the
 fit also goes to ``fit.json``.
 
 Run: ``.venv/bin/python scripts/rd_variants.py --out results/rd-variants --workers 2`` (about
@@ -19,8 +19,8 @@ import sys
 from pathlib import Path
 
 from oopgis._files import atomic_path
-from oopgis.analysis.variants import variant_fit
 from oopgis.experiment.variants import VARIANT_SEED, variant_study, write_variant_study
+from oopgis.reproduction import variant_fit
 
 
 def _progress(done: int, total: int) -> None:

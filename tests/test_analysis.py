@@ -192,6 +192,15 @@ def test_report_has_every_figure_table_and_reference(tiny_report):
     assert not list(tiny_report.parent.glob(".report.*"))  # no temporary left
 
 
+def test_a_report_without_the_paper_hooks_has_no_findings(tiny_sweep, tiny_report, tmp_path):
+    """The generic report holds no paper claims; ``oopgis analyze`` passes the paper's hooks."""
+    bare = build_report(tiny_sweep, tmp_path / "bare", max_rows=100)
+    meta = json.loads((bare / "report.json").read_text(encoding="utf-8"))
+    assert "findings" not in meta["tables"] and not (bare / "tables" / "findings.csv").exists()
+    assert "Paper findings" not in (bare / "report.html").read_text(encoding="utf-8")
+    assert "findings" in json.loads((tiny_report / "report.json").read_text())["tables"]
+
+
 def test_report_replaces_an_earlier_report_and_json(tiny_sweep, tiny_report, capsys):
     code = main(["analyze", str(tiny_sweep), "--out", str(tiny_report), "--json",
                  "--max-rows", "100", "--log-cost"])  # fmt: skip

@@ -9,9 +9,9 @@ import pandas as pd
 import pytest
 
 from oopgis.analysis import load_study
-from oopgis.analysis.findings import NOT_HERE, findings_table
-from oopgis.analysis.reproduction import _findings_section, _headline_section
 from oopgis.experiment import run_sweep
+from oopgis.reproduction.document import _findings_section, _headline_section
+from oopgis.reproduction.findings import NOT_HERE, findings_table
 
 #: No cell with d ≤ 1.5, and the d nearest 2r = 9 is the one nearest 1.5 r = 6.75 (d = 7).
 SMALL = """

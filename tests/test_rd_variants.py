@@ -342,8 +342,8 @@ def test_study_refuses_unknown_options_and_compositions():
 
 
 def test_variant_fit_on_a_synthetic_frame():
-    from oopgis.analysis.paper import PAPER_MODELS
-    from oopgis.analysis.variants import variant_fit
+    from oopgis.reproduction.paper import PAPER_MODELS
+    from oopgis.reproduction.variants import variant_fit
 
     cells = pd.DataFrame(
         [(n, d, g) for n in (20, 100) for d in (1.0, 7.0) for g in (0.0, 1.0)],

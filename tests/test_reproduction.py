@@ -11,16 +11,16 @@ import pytest
 
 from oopgis.analysis import build_report, load_study
 from oopgis.analysis.cells import export_cells
-from oopgis.analysis.findings import NEEDS_TRIALS, NOT_HERE, radius_pairs
-from oopgis.analysis.paper import PAPER_MODELS, term_key
-from oopgis.analysis.reproduction import (
+from oopgis.cli import main
+from oopgis.experiment import run_sweep
+from oopgis.reproduction.document import (
     level_table,
     share_readings,
     variance_floor,
     write_reproduction,
 )
-from oopgis.cli import main
-from oopgis.experiment import run_sweep
+from oopgis.reproduction.findings import NEEDS_TRIALS, NOT_HERE, findings_table, radius_pairs
+from oopgis.reproduction.paper import PAPER_MODELS, term_key
 
 _COUNT = {"false": "n_false", "true": "n_true", "mixed": "n"}
 
@@ -110,7 +110,8 @@ def folder(tmp_path_factory):
         run_sweep(base / f"{name}.toml", out, backend="serial")
         export_cells(out, results)
         sweeps.append(out)
-    build_report(sweeps, results / "analysis", max_rows=None)
+    build_report(sweeps, results / "analysis", max_rows=None, findings=findings_table,
+                 pairs=radius_pairs)  # fmt: skip
     return base
 
 

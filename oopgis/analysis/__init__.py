@@ -1,13 +1,13 @@
 """Analysis of sweep results (paper §4.5, §6, Appendix A1).
 
-Robust regression, random forests, ZINB, stochastic ordering, figures, the paper-findings table
-and the report.
+Robust regression, random forests, ZINB, stochastic ordering, figures and the report. Nothing
+here imports the paper: its reference numbers and claims are :mod:`oopgis.reproduction`, whose
+findings ``oopgis analyze`` hands to :func:`build_report`.
 """
 
 from __future__ import annotations
 
 from .data import Study, load_study, make_study
-from .findings import findings_table
 from .forest import ForestResult, random_forest
 from .ordering import (
     Dominance,
@@ -20,13 +20,14 @@ from .ordering import (
     variability,
 )
 from .regression import RegressionResult, robust_regression, second_order_terms
-from .report import analyse_study, build_report
-from .variants import variant_fit
+from .report import FindingsHook, PairsHook, analyse_study, build_report
 from .zinb import ZINBResult, zinb
 
 __all__ = [
     "Dominance",
+    "FindingsHook",
     "ForestResult",
+    "PairsHook",
     "ProbLess",
     "RegressionResult",
     "Study",
@@ -37,7 +38,6 @@ __all__ = [
     "dominance",
     "dominance_chain",
     "ecdf",
-    "findings_table",
     "load_study",
     "make_study",
     "prob_less",
@@ -45,6 +45,5 @@ __all__ = [
     "robust_regression",
     "second_order_terms",
     "variability",
-    "variant_fit",
     "zinb",
 ]

@@ -22,7 +22,6 @@ from .._files import atomic_dir, check_apart
 from ..errors import AnalysisError, OutputError
 from . import figures as F
 from .data import NEEDS_ROWS, Study, load_study, require, symbol
-from .findings import findings_table, radius_pairs
 from .forest import random_forest
 from .ordering import dominance_chain, prob_less, variability
 from .regression import robust_regression
@@ -33,12 +32,23 @@ if TYPE_CHECKING:
 
 __all__ = [
     "MARKER",
+    "FindingsHook",
+    "PairsHook",
     "analyse_study",
     "build_report",
 ]
 
 
 MARKER = "report.json"
+
+#: ``findings(studies, analyses)``: a table of claims held against the studies and their fitted
+#: models (:func:`analyse_study`), shown first in the report and written as ``findings``.
+FindingsHook = Callable[[list[Study], dict[str, dict]], pd.DataFrame]
+
+#: ``pairs(studies)``: pairs of one-cell studies compared with each other, as
+#: ``(first, second, record)``; the records are the ``radius_comparison`` table, and a paired
+#: study needs no cost predictors of its own.
+PairsHook = Callable[[list[Study]], list[tuple[Study, Study, dict]]]
 
 
 def analyse_study(
@@ -235,6 +245,8 @@ def build_report(
     seed: int = 0,
     progress: Callable[[str], None] | None = None,
     allow_incomplete: bool = False,
+    findings: FindingsHook | None = None,
+    pairs: PairsHook | None = None,
 ) -> Path:
     """Analyse one or more sweep directories and write the report directory ``out``.
 
@@ -259,6 +271,15 @@ def build_report(
     allow_incomplete : bool
         Analyse sweeps with missing chunks (their finished trials; see
         :func:`~oopgis.analysis.load_study`). Default: refuse them.
+    findings : callable, optional
+        ``findings(studies, analyses)`` returns a table of claims held against the studies,
+        written as ``tables/findings.*`` and shown first, under "Paper findings" (``oopgis
+        analyze`` passes :func:`oopgis.reproduction.findings_table`). Default: no such table.
+    pairs : callable, optional
+        ``pairs(studies)`` returns the one-cell studies compared pairwise, ``(first, second,
+        record)``, written as ``tables/radius_comparison.*``; a paired study needs no cost
+        predictors (``oopgis analyze`` passes :func:`oopgis.reproduction.radius_pairs`).
+        Default: no pairs, and every study needs cost predictors.
 
     Returns
     -------
@@ -282,7 +303,8 @@ def build_report(
     check_apart(out, [("a sweep to analyse", p) for p in paths])
     _check_out(out)
     t0 = time.perf_counter()
-    studies = _read_studies(paths, say, allow_incomplete)
+    pair = pairs or (lambda _studies: [])
+    studies = _read_studies(paths, say, allow_incomplete, pair)
     with atomic_dir(out) as tmp:
         w = _Writer(tmp)
         analyses: dict[str, dict] = {}
@@ -293,10 +315,12 @@ def build_report(
             overview.append(_overview_row(s, a))
             _write_study(w, s, a, say)
         w.table("Overview", "studies", pd.DataFrame(overview))
-        _write_across_studies(w, studies)
-        say("findings table")
-        findings = findings_table(studies, analyses)
-        w.table("Paper findings", "findings", findings)
+        _write_across_studies(w, studies, pair)
+        table = None
+        if findings is not None:
+            say("findings table")
+            table = findings(studies, analyses)
+            w.table("Paper findings", "findings", table)
         meta = {
             "format": "oopgis-report/1",
             "studies": overview,
@@ -310,14 +334,17 @@ def build_report(
             "seconds": round(time.perf_counter() - t0, 2),
             "peak_rss_mb": _peak_rss_mb(),
         }  # fmt: skip
-        _write_meta_and_html(tmp, w, meta, findings)
+        _write_meta_and_html(tmp, w, meta, table)
     return out
 
 
 def _read_studies(
-    paths: list[str | os.PathLike], say: Callable[[str], None], allow_incomplete: bool = False
+    paths: list[str | os.PathLike],
+    say: Callable[[str], None],
+    allow_incomplete: bool,
+    pairs: PairsHook,
 ) -> list[Study]:
-    """Read every sweep, make the study names unique and check each has cost predictors."""
+    """Read every sweep, make the study names unique and check each unpaired has predictors."""
     studies = []
     for p in paths:
         say(f"reading {p}")
@@ -326,7 +353,7 @@ def _read_studies(
     for i, s in enumerate(studies):  # unique names
         if names.count(s.name) > 1:
             studies[i] = replace(s, name=f"{s.name}-{i + 1}")
-    paired = {id(x) for f, h, _ in radius_pairs(studies) for x in (f, h)}
+    paired = {id(x) for f, h, _ in pairs(studies) for x in (f, h)}
     for s in studies:
         if id(s) not in paired:  # one-cell studies enter only the two-sample comparisons
             require(s, s.regression_predictors(), what="the regression of C")
@@ -391,11 +418,11 @@ def _write_study(w: _Writer, s: Study, a: dict, say: Callable[[str], None]) -> N
         w.figure(sec, f"{s.name}_{stem}", fig)
 
 
-def _write_across_studies(w: _Writer, studies: list[Study]) -> None:
-    """Write the cross-study orderings: by composition (F ≤st M ≤st T) and by pattern."""
-    pairs = radius_pairs(studies)
-    if pairs:
-        w.table("Across studies", "radius_comparison", pd.DataFrame([p for _, _, p in pairs]))
+def _write_across_studies(w: _Writer, studies: list[Study], pairs: PairsHook) -> None:
+    """Write the cross-study comparisons: the pairs, by composition (F ≤st M ≤st T), by pattern."""
+    paired = pairs(studies)
+    if paired:
+        w.table("Across studies", "radius_comparison", pd.DataFrame([p for _, _, p in paired]))
     if any(s.summary for s in studies):
         return
     # the first pattern with two compositions, its first study of each (as the findings do)
@@ -425,7 +452,7 @@ def _write_across_studies(w: _Writer, studies: list[Study]) -> None:
         )
 
 
-def _write_meta_and_html(tmp: Path, w: _Writer, meta: dict, findings: pd.DataFrame) -> None:
+def _write_meta_and_html(tmp: Path, w: _Writer, meta: dict, findings: pd.DataFrame | None) -> None:
     """Write ``report.json`` (the marker) and ``report.html`` into the report directory."""
     (tmp / MARKER).write_text(json.dumps(meta, indent=1, default=_json_default,
                                          ensure_ascii=False), encoding="utf-8")  # fmt: skip
@@ -470,7 +497,7 @@ def _fmt_table(df: pd.DataFrame, max_rows: int = 60) -> str:
     return body
 
 
-def _html(w: _Writer, meta: dict, findings: pd.DataFrame) -> str:
+def _html(w: _Writer, meta: dict, findings: pd.DataFrame | None) -> str:
     e = html.escape
     parts = [
         "<!doctype html><html><head><meta charset='utf-8'><title>oopgis analysis</title>",
@@ -484,11 +511,14 @@ def _html(w: _Writer, meta: dict, findings: pd.DataFrame) -> str:
         f"options {e(json.dumps(meta['options']))}. Every table is in <code>tables/</code> as "
         "CSV and JSON.</p>",
         *(f"<p class='note'>{e(n)}</p>" for n in meta["notes"]),
-        "<h2>Paper findings</h2>",
-        "<p class='note'><a href='tables/findings.csv'>CSV</a> · "
-        "<a href='tables/findings.json'>JSON</a></p>",
-        _fmt_table(findings, max_rows=200),
     ]
+    if findings is not None:
+        parts += [
+            "<h2>Paper findings</h2>",
+            "<p class='note'><a href='tables/findings.csv'>CSV</a> · "
+            "<a href='tables/findings.json'>JSON</a></p>",
+            _fmt_table(findings, max_rows=200),
+        ]
     sections: list[str] = []
     for sec, _, _ in w.tables:
         if sec not in sections and sec != "Paper findings":

@@ -101,6 +101,7 @@ def run(args: argparse.Namespace) -> int:
         The exit code (0).
     """
     from ..analysis import build_report
+    from ..reproduction import findings_table, radius_pairs
 
     if args.markdown is not None:
         return _markdown(args)
@@ -121,6 +122,8 @@ def run(args: argparse.Namespace) -> int:
         seed=args.seed,
         progress=_messages(args.progress),
         allow_incomplete=args.allow_incomplete,
+        findings=findings_table,  # the paper's claims beside ours, and its §4.3 radius pairs
+        pairs=radius_pairs,
     )
     meta = json.loads((out / "report.json").read_text(encoding="utf-8"))
     if args.json:
@@ -146,7 +149,7 @@ def run(args: argparse.Namespace) -> int:
 
 def _markdown(args: argparse.Namespace) -> int:
     """Write the reproduction document from one results folder."""
-    from ..analysis.reproduction import write_reproduction
+    from ..reproduction import write_reproduction
 
     if len(args.results) != 1:
         msg = f"--markdown takes one results folder, got {len(args.results)}"

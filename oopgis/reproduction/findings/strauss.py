@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ..data import Study
-from ..ordering import prob_less
+from ...analysis.data import Study
+from ...analysis.ordering import prob_less
 from ._rows import (
     NEEDS_TRIALS,
     NOT_HERE,

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ..data import Study
+from ...analysis.data import Study
 
 __all__ = ["NEEDS_TRIALS", "NOT_HERE", "PAPER_A1", "PAPER_RADIUS", "TOLERANCE"]
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pandas as pd
 
-from ..data import Study
+from ...analysis.data import Study
 from ._rows import _find
 from .others import (
     _composition_findings,

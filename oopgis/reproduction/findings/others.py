@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..data import Study
-from ..ordering import dominance_chain, prob_less
+from ...analysis.data import Study
+from ...analysis.ordering import dominance_chain, prob_less
 from ._rows import (
     NEEDS_TRIALS,
     NOT_HERE,
