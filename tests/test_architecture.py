@@ -8,9 +8,16 @@ from __future__ import annotations
 
 import ast
 import importlib
+import re
+import sys
 from pathlib import Path
 
 import pytest
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - Python 3.10
+    import tomli as tomllib
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "oopgis"
@@ -119,3 +126,31 @@ def test_the_analysis_knows_every_registered_pattern_parameter():
 
     # proposals is a sampler budget, not a shape of the pattern
     assert set(PARAMETERS) - {"proposals"} <= set(SHAPE_PARAMETERS)
+
+
+def _contract_layers() -> list[set[str]]:
+    """The import-linter layers of ``pyproject.toml``, lowest first, without ``oopgis.``."""
+    config = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))
+    (contract,) = [c for c in config["tool"]["importlinter"]["contracts"] if c["type"] == "layers"]
+    return [
+        {m.strip().removeprefix("oopgis.") for m in layer.split("|")}
+        for layer in reversed(contract["layers"])
+    ]
+
+
+def _contributing_layers() -> list[set[str]]:
+    """CONTRIBUTING.md's layer list, lowest first: ``; `` between layers, ``, `` within one."""
+    text = (ROOT / "CONTRIBUTING.md").read_text(encoding="utf-8")
+    # the sentence after the colon, up to its full stop (no layer name holds a full stop)
+    match = re.search(r"The layers, lowest first[^:]*:(.*?)\.\s", text, flags=re.S)
+    assert match, "CONTRIBUTING.md has no sentence 'The layers, lowest first ...: ...'"
+    return [set(re.findall(r"`([^`]+)`", layer)) for layer in match.group(1).split(";")]
+
+
+def test_contributing_lists_the_import_linter_layers():
+    """CONTRIBUTING.md lists the ``[tool.importlinter]`` layers contract, layer by layer."""
+    contract, written = _contract_layers(), _contributing_layers()
+    assert all(written), f"CONTRIBUTING.md lists an empty layer: {written}"
+    assert written == contract, (
+        f"CONTRIBUTING.md's layers (lowest first) {written} are not pyproject.toml's {contract}"
+    )
