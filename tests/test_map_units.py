@@ -77,7 +77,7 @@ def test_compare_scale_bars_are_clear_of_the_data(projected):
     panels = [("a", field, trav), ("b", field, trav)]
     fig = plot.plot_compare(panels, net, window=win)
     fig.canvas.draw()
-    data = plot.maps._panel_data(net, field, trav, win)
+    data = plot.cartography._panel_data(net, field, trav, win)
     maps = [ax for ax in fig.axes if _scalebars_of(ax)]
     assert len(maps) == 2
     for ax in maps:
