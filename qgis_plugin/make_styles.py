@@ -160,7 +160,7 @@ def route():
     return QgsSingleSymbolRenderer(symbol)
 
 
-#: Leg colours in walking order, those of the PNG maps (oopgis.plot._LEG_COLORS); they repeat
+#: Leg colours in walking order, those of the PNG maps (oopgis._styles.LEG_COLORS); they repeat
 #: after the last, as on the PNG.
 LEG_COLORS = ("31,95,209", "230,97,0", "123,44,191", "0,138,122", "194,24,91", "140,109,31")
 

@@ -33,7 +33,7 @@ _WINDOW_COLOR = "#333333"
 #: The endpoints, as in QGIS (oopgis/styles/endpoints.qml) and on the HTML maps: the source a
 #: green triangle, the target a purple star.
 _SOURCE_COLOR, _TARGET_COLOR = "#2ca02c", "#6a3d9a"
-#: Leg colours in walking order (they repeat after the last).
+#: Route legs named in the legend; later ones are counted in one entry (their colours repeat).
 _MAX_LEG_ENTRIES = 6
 
 

@@ -164,13 +164,20 @@ def _north_arrow(ax: Axes, crs: Any, extent: tuple[float, float, float, float]) 
     arrow.set_gid(GIDS["north_arrow"])
 
 
-@functools.cache
 def _scalebar_class() -> type:
     """Return matplotlib-scalebar's ScaleBar, drawn inside a group carrying its gid (SVG id)."""
-    require("matplotlib_scalebar", extra="plot", feature="the scale bar of a map (--png)")
-    from matplotlib_scalebar.scalebar import ScaleBar
+    # checked at every map, not cached: a package removed since the first map is still said
+    scalebar = require(
+        "matplotlib_scalebar.scalebar", extra="plot", feature="the scale bar of a map (--png)"
+    )
+    return _gid_scalebar(scalebar.ScaleBar)
 
-    class _ScaleBar(ScaleBar):
+
+@functools.cache
+def _gid_scalebar(base: type) -> type:
+    """Return the ScaleBar subclass (made once, so every map draws the same class)."""
+
+    class _ScaleBar(base):
         """A ScaleBar whose gid reaches vector files (the SVG group's id)."""
 
         def draw(self, renderer: Any, *args: Any, **kwargs: Any) -> None:
