@@ -1,6 +1,6 @@
 """Benchmark: loading the Helsinki extract (7.7k nodes) built by osmnx vs read from the cache.
 
-Prints one JSON object: the seconds of a cold build through ``load_network(osm_file=...)``
+Prints one JSON object: the seconds of a cold build through ``load_network("osm_file", ...)``
 (osmnx parse, simplify, project, convert), of the first cached call (build + write) and of
 cached reads (median of ``--reads``), with their ratio, measured in the same run.
 
@@ -31,10 +31,10 @@ def main() -> None:
     ap.add_argument("--reads", type=int, default=5)
     args = ap.parse_args()
     path = sample("helsinki")
-    net, cold = _timed(lambda: load_network(osm_file=path))
+    net, cold = _timed(lambda: load_network("osm_file", path))
     with tempfile.TemporaryDirectory() as folder:
-        _, first = _timed(lambda: load_network(osm_file=path, network_cache=folder))
-        reads = [_timed(lambda: load_network(osm_file=path, network_cache=folder))[1]
+        _, first = _timed(lambda: load_network("osm_file", path, network_cache=folder))
+        reads = [_timed(lambda: load_network("osm_file", path, network_cache=folder))[1]
                  for _ in range(args.reads)]  # fmt: skip
     read = statistics.median(reads)
     print(

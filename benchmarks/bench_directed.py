@@ -25,7 +25,7 @@ import numpy as np
 import oopgis as og
 from oopgis.experiment import trial_rng
 from oopgis.incidence import incidence
-from oopgis.scenarios import real_scenario
+from oopgis.scenarios import WindowOptions, real_scenario
 from oopgis.sources import osm, snap_point
 
 #: The repository's data folder (``osm/``).
@@ -40,7 +40,7 @@ def _case(name: str, load, cost: float, reps: int, seed: int) -> dict:
     load_s = time.perf_counter() - t0
     s = snap_point(net, ENDS[0], largest_only=True)
     t = snap_point(net, ENDS[1], largest_only=True)
-    sc = real_scenario(net, s, t, radius=20.0, cost=cost, factor=0.8)
+    sc = real_scenario(net, s, t, radius=20.0, cost=cost, window=WindowOptions(factor=0.8))
     comp = og.Composition.mixed_single(og.Uniform(100), n_true=50)
     # warm-up: compile kernels, build and cache the spatial index
     f0 = og.sample_field(sc.window, comp, trial_rng(seed, 0), radius=20.0, cost=cost)

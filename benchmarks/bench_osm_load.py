@@ -72,8 +72,8 @@ def main() -> None:
         and np.array_equal(fast.length, ref.length)
     )
     with tempfile.TemporaryDirectory() as folder:
-        load_network(osm_file=path, network_cache=folder)
-        reads = [_timed(lambda: load_network(osm_file=path, network_cache=folder))[1]
+        load_network("osm_file", path, network_cache=folder)
+        reads = [_timed(lambda: load_network("osm_file", path, network_cache=folder))[1]
                  for _ in range(max(args.reps, 3))]  # fmt: skip
     cold = {engine: round(_cold(str(path), engine), 3) for engine in ("osmium", "osmnx")}
     med = {k: statistics.median(v) for k, v in times.items()}

@@ -23,7 +23,7 @@ import numpy as np
 import oopgis as og
 from oopgis.experiment import trial_rng
 from oopgis.incidence import incidence
-from oopgis.scenarios import real_scenario
+from oopgis.scenarios import WindowOptions, real_scenario
 from oopgis.sources import osm, raster, snap_point
 
 #: The repository's data folder (``osm/``, ``rasters/``).
@@ -36,7 +36,7 @@ def _case(name: str, load, ends, radius: float, cost: float, reps: int, seed: in
     load_s = time.perf_counter() - t0
     s = snap_point(net, ends[0], largest_only=True)
     t = snap_point(net, ends[1], largest_only=True)
-    sc = real_scenario(net, s, t, radius=radius, cost=cost, factor=0.8)
+    sc = real_scenario(net, s, t, radius=radius, cost=cost, window=WindowOptions(factor=0.8))
     comp = og.Composition.mixed_single(og.Uniform(100), n_true=50)
     method = "strtree" if not net.straight else "grid"
     # warm-up: compile kernels, build and cache the spatial indexes

@@ -24,7 +24,7 @@ import shapely
 
 from oopgis.datasets import data_dir
 from oopgis.scenarios import load_network
-from oopgis.sources import snap_point
+from oopgis.sources import LinesOptions, snap_point
 
 
 def main() -> None:
@@ -32,8 +32,9 @@ def main() -> None:
     ap.add_argument("--points", type=int, default=300, help="random points per round")
     ap.add_argument("--rounds", type=int, default=5, help="interleaved rounds")
     args = ap.parse_args()
-    net = load_network(lines=data_dir() / "osm" / "aguascalientes.osm.pbf", layer="lines",
-                       where="highway IS NOT NULL", largest_component=True)  # fmt: skip
+    net = load_network("lines", data_dir() / "osm" / "aguascalientes.osm.pbf",
+                       options=LinesOptions(layer="lines", where="highway IS NOT NULL"),
+                       largest_component=True)  # fmt: skip
     rng = np.random.default_rng(3)
     xmin, ymin, xmax, ymax = net.bounds()
     pts = rng.uniform((xmin, ymin), (xmax, ymax), size=(args.points, 2))

@@ -85,7 +85,7 @@ AGU_PBF = data_file("osm/aguascalientes.osm.pbf")
 
 @pytest.fixture(scope="module")
 def agu():
-    return load_network(osm_file=data_file("osm/aguascalientes.osm.bz2"))
+    return load_network("osm_file", data_file("osm/aguascalientes.osm.bz2"))
 
 
 def _route(capsys, *argv):

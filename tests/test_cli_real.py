@@ -72,7 +72,7 @@ def test_obstacle_free_cost_matches_networkx(capsys, agu):
         "--cost", 10, "--json",
     )  # fmt: skip
     assert code == 0
-    net = load_network(osm_file=agu)
+    net = load_network("osm_file", agu)
     from oopgis.sources.endpoints import default_endpoints
 
     s, t = (snap.node for snap in default_endpoints(net))

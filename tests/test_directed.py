@@ -299,9 +299,9 @@ def test_line_layer_travel_times():
 
 def test_load_network_refuses_what_a_source_cannot_give(tmp_path):
     with pytest.raises(InvalidParameterError, match="speed-field"):
-        og.scenarios.load_network(lines=tmp_path / "x.gpkg", weight="travel_time")
+        og.scenarios.load_network("lines", tmp_path / "x.gpkg", weight="travel_time")
     with pytest.raises(InvalidParameterError, match="weight"):
-        og.scenarios.load_network(osm_file=tmp_path / "x.osm", weight="seconds")
+        og.scenarios.load_network("osm_file", tmp_path / "x.osm", weight="seconds")
 
 
 def test_cli_route_directed_travel_time(tmp_path):

@@ -23,7 +23,7 @@ FROM, TO = "-102.279,21.874", "-102.2645,21.864"
 
 @pytest.fixture(scope="module")
 def agu():
-    return load_network(osm_file=AGU_BZ2)
+    return load_network("osm_file", AGU_BZ2)
 
 
 def _layer(path, name):

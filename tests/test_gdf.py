@@ -202,7 +202,9 @@ def test_traversal_to_gdf_matches_the_geopackage(tmp_path, crs):
 
 
 def test_osm_traversal_to_gdf_follows_the_streets(tmp_path, osm_net):
-    sc = og.scenarios.real_scenario(osm_net, radius=20.0, cost=40.0, factor=0.8)
+    sc = og.scenarios.real_scenario(
+        osm_net, radius=20.0, cost=40.0, window=og.scenarios.WindowOptions(factor=0.8)
+    )
     comp = og.Composition.mixed_single(og.Uniform(30), n_true=10)
     field = og.sample_field(sc.window, comp, np.random.default_rng(7), radius=20.0, cost=40.0)
     trav = og.reset_disambiguation(osm_net, field, sc.source, sc.target)

@@ -18,7 +18,7 @@ import oopgis as og
 from oopgis.cli import main
 from oopgis.errors import InvalidParameterError, NetworkError, SourceUnavailableError
 from oopgis.scenarios import load_network, real_scenario
-from oopgis.sources import endpoints, osm, snap_point
+from oopgis.sources import RasterOptions, endpoints, osm, snap_point
 
 #: The user guide page whose first block holds the real-network examples.
 GUIDE = Path(__file__).resolve().parents[1] / "docs" / "guide" / "real-networks.md"
@@ -29,13 +29,13 @@ SNAP_LINE = re.compile(r"oopgis: (source|target)\b.*?node (\d+).*?([0-9.]+) m aw
 
 @pytest.fixture(scope="module")
 def agu():
-    return load_network(osm_file=data_file("osm/aguascalientes.osm.bz2"))
+    return load_network("osm_file", data_file("osm/aguascalientes.osm.bz2"))
 
 
 @pytest.fixture(scope="module")
 def bay():
     path = data_file("rasters/mobile_bay_landmask.tif")
-    return load_network(raster=path, passable=[0], largest_component=True)
+    return load_network("raster", path, options=RasterOptions(passable=[0]), largest_component=True)
 
 
 def run(capsys, *argv):

@@ -42,7 +42,9 @@ def osm_net():
 
 @pytest.fixture(scope="module")
 def osm_file(osm_net, tmp_path_factory):
-    sc = og.scenarios.real_scenario(osm_net, radius=20.0, cost=40.0, factor=0.8)
+    sc = og.scenarios.real_scenario(
+        osm_net, radius=20.0, cost=40.0, window=og.scenarios.WindowOptions(factor=0.8)
+    )
     comp = og.Composition.mixed_single(og.Uniform(30), n_true=10)
     field = og.sample_field(sc.window, comp, np.random.default_rng(7), radius=20.0, cost=40.0)
     trav = og.reset_disambiguation(osm_net, field, sc.source, sc.target)

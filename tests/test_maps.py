@@ -383,10 +383,12 @@ def test_no_text_is_cut_off(case_map, aguas_runs):
 def test_lines_map_is_not_cut_off():
     """A line layer's map (wide, with a tall legend): the axis labels stay on the figure."""
     from oopgis.scenarios import load_network, real_scenario
+    from oopgis.sources import LinesOptions
     from oopgis.sources.endpoints import default_endpoints
 
-    net = load_network(lines=data_file("osm/aguascalientes.osm.pbf"), layer="lines",
-                       where="highway IS NOT NULL", largest_component=True)  # fmt: skip
+    net = load_network("lines", data_file("osm/aguascalientes.osm.pbf"),
+                       options=LinesOptions(layer="lines", where="highway IS NOT NULL"),
+                       largest_component=True)  # fmt: skip
     src, dst = default_endpoints(net)
     sc = real_scenario(net, src, dst, radius=25.0, cost=60.0)
     real = realize(sc, og.Composition.mixed_single(og.Uniform(16), n_true=8), trial_rng(4, 0))

@@ -15,7 +15,7 @@ from helpers import data_file
 from oopgis.cli import main
 from oopgis.errors import OutputError
 from oopgis.scenarios import load_network
-from oopgis.sources import cache
+from oopgis.sources import OsmOptions, cache
 
 
 def _same(a, b) -> None:
@@ -42,8 +42,8 @@ def osm(tmp_path):
 
 @pytest.mark.parametrize("directed", [False, True])
 def test_a_hit_is_the_network_built(osm, tmp_path, directed, monkeypatch):
-    built = load_network(osm_file=osm, directed=directed)
-    first = load_network(osm_file=osm, directed=directed, network_cache=tmp_path / "c")
+    built = load_network("osm_file", osm, directed=directed)
+    first = load_network("osm_file", osm, directed=directed, network_cache=tmp_path / "c")
     _same(first, built)
     calls = []
     real = cache.cached_network
@@ -54,17 +54,17 @@ def test_a_hit_is_the_network_built(osm, tmp_path, directed, monkeypatch):
         return net, note, hit
 
     monkeypatch.setattr(cache, "cached_network", spy)
-    again = load_network(osm_file=osm, directed=directed, network_cache=tmp_path / "c")
+    again = load_network("osm_file", osm, directed=directed, network_cache=tmp_path / "c")
     assert calls == []
     _same(again, built)
 
 
 def test_keys_follow_the_bytes_and_the_options(osm, tmp_path):
     folder = tmp_path / "c"
-    load_network(osm_file=osm, network_cache=folder)
-    load_network(osm_file=osm, network_cache=folder)
+    load_network("osm_file", osm, network_cache=folder)
+    load_network("osm_file", osm, network_cache=folder)
     assert len(list(folder.glob("network-*.npz"))) == 1
-    load_network(osm_file=osm, network_cache=folder, network_type="drive")
+    load_network("osm_file", osm, network_cache=folder, options=OsmOptions(network_type="drive"))
     assert len(list(folder.glob("network-*.npz"))) == 2
     k1 = cache.cache_key(osm, {"a": 1, "b": 2})
     assert k1 == cache.cache_key(osm, {"b": 2, "a": 1})  # order does not matter
@@ -76,10 +76,10 @@ def test_keys_follow_the_bytes_and_the_options(osm, tmp_path):
 
 def test_a_damaged_entry_is_rebuilt(osm, tmp_path):
     folder = tmp_path / "c"
-    built = load_network(osm_file=osm, network_cache=folder)
+    built = load_network("osm_file", osm, network_cache=folder)
     (entry,) = folder.glob("network-*.npz")
     entry.write_bytes(entry.read_bytes()[:100])
-    _same(load_network(osm_file=osm, network_cache=folder), built)
+    _same(load_network("osm_file", osm, network_cache=folder), built)
     assert entry.stat().st_size > 1000  # replaced by a whole entry
 
 
@@ -88,8 +88,8 @@ def test_line_layers_replay_their_noding_note(tmp_path):
     path = tmp_path / "cross.gpkg"
     gpd.GeoDataFrame({"name": ["a", "b"]}, geometry=lines, crs="EPSG:32616").to_file(path)
     notes_a, notes_b = [], []
-    a = load_network(lines=path, network_cache=tmp_path / "c", note=notes_a.append)
-    b = load_network(lines=path, network_cache=tmp_path / "c", note=notes_b.append)
+    a = load_network("lines", path, network_cache=tmp_path / "c", note=notes_a.append)
+    b = load_network("lines", path, network_cache=tmp_path / "c", note=notes_b.append)
     _same(a, b)
     assert notes_a and notes_a == notes_b
     assert a.n_nodes == 5  # noded at the crossing
@@ -109,7 +109,7 @@ def test_an_unwritable_cache_folder_is_one_error(osm, tmp_path):
     blocker = tmp_path / "file"
     blocker.write_text("not a folder")
     with pytest.raises(OutputError, match="network cache folder"):
-        load_network(osm_file=osm, network_cache=blocker / "c")
+        load_network("osm_file", osm, network_cache=blocker / "c")
 
 
 def test_compare_reads_its_file_network_from_the_cache(tmp_path, capsys):

@@ -18,7 +18,7 @@ from scipy.sparse.csgraph import dijkstra
 from oopgis import datasets
 from oopgis.errors import InputFileError, InvalidParameterError
 from oopgis.scenarios import load_network
-from oopgis.sources import osm
+from oopgis.sources import OsmOptions, osm
 from oopgis.sources._osm_arrays import _convert as osm_convert
 from oopgis.sources._osm_arrays import _rules as osm_settings
 
@@ -215,8 +215,9 @@ def test_utm_zone_shortcut_equals_pyproj_query():
 def test_cache_key_names_the_engine(tmp_path):
     path = data_file("osm/west-oakland.osm.bz2")
     cache = tmp_path / "cache"
-    a = load_network(osm_file=path, network_cache=cache)
-    b = load_network(osm_file=path, network_cache=cache, osm_engine="osmnx")
+    a = load_network("osm_file", path, network_cache=cache)
+    b = load_network("osm_file", path, network_cache=cache,
+                     options=OsmOptions(engine="osmnx"))  # fmt: skip
     assert len(list(cache.glob("network-*.npz"))) == 2
     assert np.array_equal(a.node_ids, b.node_ids) and np.array_equal(a.length, b.length)
 

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import inspect
 import json
 import sys
 from pathlib import Path
@@ -19,7 +18,7 @@ import oopgis as og
 from oopgis import io, scenarios
 from oopgis.errors import InputFileError, NetworkError, WindowError
 from oopgis.experiment import realize, traverse, trial_rng
-from oopgis.scenarios import load_network, load_scenario, real_scenario
+from oopgis.scenarios import WindowOptions, load_network, load_scenario, real_scenario
 from oopgis.sources import endpoints, osm, snap_point
 from oopgis.window import LineSupport, Window
 
@@ -97,7 +96,7 @@ def test_window_from_a_file_in_another_crs(tmp_path, agu):
 def test_window_not_meeting_the_network(agu):
     far = Window.rectangle(0, 0, 100, 100, crs=agu.crs)
     with pytest.raises(WindowError, match="does not meet") as info:
-        real_scenario(agu, 0, 1, radius=20, cost=50, window=far)
+        real_scenario(agu, 0, 1, radius=20, cost=50, window=WindowOptions(window=far))
     assert "\n" not in str(info.value)
     lee = data_file("boundaries/lee_county_al.geojson")  # Alabama, far from Mexico
     with pytest.raises(WindowError, match="does not meet"):
@@ -113,12 +112,14 @@ def test_window_around_the_shortest_path(agu):
     ref = nx.shortest_path_length(agu.to_networkx(), int(agu.node_ids[s]), int(agu.node_ids[t]),
                                   weight="length")  # fmt: skip
     assert line.length == pytest.approx(ref, rel=1e-9)
-    sc = real_scenario(agu, s, t, radius=20, cost=50, path_buffer=80.0, on_network=True)
+    sc = real_scenario(agu, s, t, radius=20, cost=50,
+                       window=WindowOptions(path_buffer=80.0, on_network=True))  # fmt: skip
     assert isinstance(sc.window, LineSupport)
 
 
 def test_homothetic_window_and_keep_clear(agu):
-    sc = real_scenario(agu, 0, 5, radius=20, cost=50, factor=0.5, keep_clear=40.0)
+    sc = real_scenario(agu, 0, 5, radius=20, cost=50,
+                       window=WindowOptions(factor=0.5, keep_clear=40.0))  # fmt: skip
     xmin, ymin, xmax, ymax = agu.bounds()
     assert sc.window.area <= 0.25 * (xmax - xmin) * (ymax - ymin) + 1e-6
     ends = shapely.points(agu.xy[[0, 5]])
@@ -180,7 +181,7 @@ def test_mobile_bay_minefield_case(bay_case):
 
 def test_auburn_file_is_well_formed():
     spec = tomllib.loads((HERE_SCENARIOS / "auburn.toml").read_text(encoding="utf-8"))
-    assert set(spec["network"]) <= set(inspect.signature(load_network).parameters)
+    assert set(spec["network"]) <= scenarios.NETWORK_KEYS
     assert spec["network"]["point"] == [32.6066, -85.4808]  # Toomer's Corner (lat, lon)
     ref = spec["reference"]
     assert (ref["baseline_cost"], ref["clustered_cost"], ref["regular_cost"]) == (
@@ -230,5 +231,23 @@ def test_scenario_file_errors(tmp_path):
     with pytest.raises(InputFileError, match="unknown key"):
         load_scenario(stray)
     with pytest.raises(og.errors.InvalidParameterError, match="exactly one"):
-        load_network()
+        load_network("osm_file", None)
+    with pytest.raises(og.errors.InvalidParameterError, match="source must be one of"):
+        load_network("shapefile", "x.shp")
     json.dumps(scenarios.SOURCES)
+
+
+def test_option_objects_belong_to_their_source_kind():
+    from oopgis.scenarios import load_network_from_mapping
+    from oopgis.sources import LinesOptions, OsmOptions, SnapOptions
+
+    with pytest.raises(og.errors.InvalidParameterError, match="LinesOptions are options of"):
+        load_network("osm_file", "x.osm", options=LinesOptions())
+    with pytest.raises(og.errors.InvalidParameterError, match="not of 'graphml'"):
+        load_network("graphml", "x.graphml", options=OsmOptions())
+    with pytest.raises(TypeError, match="unexpected keyword argument 'colour'"):
+        load_network_from_mapping({"osm_file": "x.osm", "colour": "red"})
+    with pytest.raises(og.errors.InvalidParameterError, match="exactly one"):
+        load_network_from_mapping({"osm_file": "x.osm", "lines": "x.gpkg"})
+    with pytest.raises(og.errors.InvalidParameterError, match=r"snap \(--snap\) must be one"):
+        SnapOptions(snap="vertex")

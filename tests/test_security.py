@@ -236,14 +236,14 @@ def _renamed(arrays, meta) -> None:
 )
 def test_a_damaged_entry_is_rebuilt_with_a_note(osm, tmp_path, damage, reason):
     folder = tmp_path / "c"
-    built = load_network(osm_file=osm, network_cache=folder)
+    built = load_network("osm_file", osm, network_cache=folder)
     entry = _entry(folder)
     good = entry.read_bytes()
     damage(entry)
     with pytest.raises(InputFileError, match=reason):
         cache.read_network(entry)
     notes: list[str] = []
-    again = load_network(osm_file=osm, network_cache=folder, note=notes.append)
+    again = load_network("osm_file", osm, network_cache=folder, note=notes.append)
     assert len(notes) == 1 and reason in notes[0] and "rebuilt and replaced" in notes[0]
     assert np.array_equal(again.xy, built.xy) and again.name == built.name
     assert entry.read_bytes() == good  # the same entry again: the build is deterministic
@@ -446,7 +446,7 @@ def small_entry(tmp_path_factory):
     src = folder / "cross.gpkg"
     gpd.GeoDataFrame({"name": ["a", None], "k": [1, 2], "f": [1.5, math.nan]}, geometry=lines,
                      crs="EPSG:32616").to_file(src)  # fmt: skip
-    net = load_network(lines=src)
+    net = load_network("lines", src)
     entry = folder / "entry.npz"
     cache.write_network(net, entry, note="a note")
     return entry.read_bytes(), net

@@ -32,8 +32,8 @@ from oopgis.experiment import realize, traverse, trial_rng
 from oopgis.incidence import incidence
 from oopgis.obstacles import Composition
 from oopgis.processes import Uniform
-from oopgis.scenarios import load_network, load_scenario, real_scenario
-from oopgis.sources import snap_point
+from oopgis.scenarios import WindowOptions, load_network, load_scenario, real_scenario
+from oopgis.sources import LinesOptions, SnapOptions, snap_point
 from oopgis.sources.lines import network_from_lines
 
 #: A UTM 16N origin for the small layers (points there are not mistaken for lon, lat).
@@ -85,11 +85,12 @@ def test_cost_is_connector_plus_partial_edge(ell):
     assert tuple(walk[0]) == _pt(60, 10) and tuple(walk[-1]) == _pt(100, 100)  # at the point
     assert "connector counted" in s.describe("source") and "10.0 m away" in s.describe("source")
     # the connector only reported: the walk starts at the projection (QGIS native's cost)
-    free = real_scenario(ell, _pt(60, 10), c, radius=1, cost=1, connector="ignore")
+    free = real_scenario(ell, _pt(60, 10), c, radius=1, cost=1,
+                         snapping=SnapOptions(connector="ignore"))  # fmt: skip
     assert traverse(free, _empty(free)).cost == pytest.approx(140.0, rel=1e-12)
     assert not free.snaps[0].counted and free.snaps[0].distance == pytest.approx(10.0)
     # node snapping (the former behaviour): B is the nearest node, 41.2 m away, not counted
-    old = real_scenario(ell, _pt(60, 10), c, radius=1, cost=1, snap="node")
+    old = real_scenario(ell, _pt(60, 10), c, radius=1, cost=1, snapping=SnapOptions(snap="node"))
     assert old.network is ell and old.source == _node_at(ell, 100, 0)
     assert traverse(old, _empty(old)).cost == pytest.approx(100.0)
     assert old.snaps[0].distance == pytest.approx(math.hypot(40, 10))
@@ -159,8 +160,8 @@ def _oracle_cost(net, p, q):
 
 @pytest.fixture(scope="module")
 def agu():
-    return load_network(lines=PBF, layer="lines", where="highway IS NOT NULL",
-                        largest_component=True)  # fmt: skip
+    return load_network("lines", PBF, options=LinesOptions(layer="lines",
+                        where="highway IS NOT NULL"), largest_component=True)  # fmt: skip
 
 
 def test_costs_equal_networkx_on_an_independent_split(agu):
@@ -173,7 +174,8 @@ def test_costs_equal_networkx_on_an_independent_split(agu):
         d = shapely.distance(geoms, shapely.points([p, q]).reshape(2, 1))
         if np.argmin(d[0]) == np.argmin(d[1]) or d.min(axis=1).max() > 250:
             continue  # the oracle splits two distinct edges within the default limit
-        sc = real_scenario(agu, p, q, radius=10, cost=10, point_crs=None)
+        sc = real_scenario(agu, p, q, radius=10, cost=10,
+                           snapping=SnapOptions(point_crs=None))  # fmt: skip
         trav = traverse(sc, _empty(sc))
         assert trav.cost == pytest.approx(_oracle_cost(agu, p, q), rel=1e-9)
         # and networkx on the split network itself
@@ -196,8 +198,10 @@ def test_the_split_network_keeps_what_the_network_says_of_itself(agu):
 
 
 def test_the_split_is_deterministic_and_seeds_reproduce(agu):
-    a = real_scenario(agu, START, END, radius=30, cost=75, on_network=True)
-    b = real_scenario(agu, START, END, radius=30, cost=75, on_network=True)
+    a = real_scenario(agu, START, END, radius=30, cost=75,
+                      window=WindowOptions(on_network=True))  # fmt: skip
+    b = real_scenario(agu, START, END, radius=30, cost=75,
+                      window=WindowOptions(on_network=True))  # fmt: skip
     assert a.network is not b.network
     for name in ("xy", "edges", "length", "connector"):
         assert np.array_equal(getattr(a.network, name), getattr(b.network, name)), name
@@ -286,7 +290,8 @@ def test_the_guard_is_on_the_connector(tmp_path):
     snap = snap_point(net, beside, onto="edge")
     assert snap.distance == pytest.approx(30.0) and snap.pending
     with pytest.raises(NetworkError) as info:
-        real_scenario(net, beside, _pt(0, 0), radius=1, cost=1, max_snap=20.0)
+        real_scenario(net, beside, _pt(0, 0), radius=1, cost=1,
+                      snapping=SnapOptions(max_snap=20.0))  # fmt: skip
     text = str(info.value)
     assert "30.0 m from the nearest edge" in text and "max_distance = 20.0 m" in text
     assert "\n" not in text and "--max-snap" in text
@@ -317,7 +322,7 @@ def test_snap_node_is_the_former_behaviour(agu, capsys):
     old_s = snap_point(agu, START, largest_only=True)
     old_t = snap_point(agu, END, largest_only=True)
     old = real_scenario(agu, old_s.node, old_t.node, radius=30, cost=75)
-    new = real_scenario(agu, START, END, radius=30, cost=75, snap="node")
+    new = real_scenario(agu, START, END, radius=30, cost=75, snapping=SnapOptions(snap="node"))
     assert new.network is agu and (new.source, new.target) == (old.source, old.target)
     assert traverse(new, _empty(new)).cost == traverse(old, _empty(old)).cost
     assert new.snaps[0].describe("source") == old_s.describe("source")
@@ -479,8 +484,9 @@ def test_qgis_native_on_the_same_streets_in_utm(native, agu, tmp_path):
     df = pyogrio.read_dataframe(PBF, layer="lines", where="highway IS NOT NULL")
     layer = tmp_path / "streets_utm.gpkg"
     df.to_crs(agu.crs).to_file(layer, layer="streets")
-    net = load_network(lines=layer, largest_component=True)
-    free = real_scenario(net, START, END, radius=30, cost=75, connector="ignore")
+    net = load_network("lines", layer, largest_component=True)
+    free = real_scenario(net, START, END, radius=30, cost=75,
+                         snapping=SnapOptions(connector="ignore"))  # fmt: skip
     counted = real_scenario(net, START, END, radius=30, cost=75)
     start, end = (s.point for s in free.snaps)
     cost, line = native(f"{layer}|layername=streets", start, end, agu.crs.to_string())

@@ -19,10 +19,12 @@ from ..errors import InvalidParameterError
 from ..obstacles import Composition, SensorModel
 from ..processes import Uniform
 from ..sources.endpoints import Snap, default_endpoints, default_snap, snap_point
+from ..sources.options import SnapOptions
 from .base import Scenario
 from .files import CaseStudy, load_scenario
 from .lattice import paper_scenario
-from .real import load_network, real_scenario
+from .options import WindowOptions
+from .real import load_network_from_mapping, real_scenario
 
 __all__ = ["Assembled", "ScenarioRequest", "assemble"]
 
@@ -197,24 +199,26 @@ def _network_scenario(request: ScenarioRequest) -> Assembled:
     if request.radius is None or request.cost is None:
         msg = "a scenario on a real network needs radius and cost (in the network's units)"
         raise InvalidParameterError(msg)
-    network = load_network(**dict(request.network or {}))
+    network = load_network_from_mapping(request.network or {})
     src, dst = _endpoints(network, request)
-    scenario = real_scenario(
-        network,
-        src,
-        dst,
-        radius=request.radius,
-        cost=request.cost,
+    window = WindowOptions(
         window_file=request.window_file,
         make_valid=request.make_valid,
         factor=request.window_factor,
         path_buffer=request.path_buffer,
         on_network=request.on_network,
         keep_clear=request.keep_clear,
+    )
+    scenario = real_scenario(
+        network,
+        src,
+        dst,
+        radius=request.radius,
+        cost=request.cost,
+        window=window,
+        snapping=SnapOptions(snap=request.snap, connector=request.connector),
         sensor=request.sensor,
         penalty_factor=request.penalty_factor,
-        snap=request.snap,
-        connector=request.connector,
     )
     return Assembled(scenario, None, tuple(scenario.snaps or (src, dst)))
 

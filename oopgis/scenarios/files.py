@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -13,9 +14,11 @@ from ..errors import InputFileError, InvalidParameterError, NetworkError
 from ..network import Network
 from ..obstacles import Composition, SensorModel, build_composition
 from ..sources.endpoints import Snap, default_snap, snap_point
+from ..sources.options import SnapOptions
 from ..window import Window, reproject
 from .base import Scenario
-from .real import load_network, real_scenario
+from .options import WindowOptions
+from .real import load_network_from_mapping, real_scenario
 
 __all__ = ["CaseStudy", "load_scenario"]
 
@@ -181,24 +184,27 @@ def load_scenario(
     if "sensor" in obst:
         a_t, b_t, a_f, b_f = obst["sensor"]
         sensor = SensorModel((a_t, b_t), (a_f, b_f))
-    scenario = real_scenario(
-        network,
-        snaps[0],
-        snaps[1],
-        radius=obst.get("radius", 25.0),
-        cost=obst.get("cost", 50.0),
+    window_options = WindowOptions(
         window=window,
         window_file=resolve("window", "file", win_spec["file"]) if "file" in win_spec else None,
         factor=win_spec.get("factor"),
         path_buffer=win_spec.get("path_buffer"),
         on_network=bool(win_spec.get("on_network", False)),
         keep_clear=win_spec.get("keep_clear"),
+    )
+    scenario = real_scenario(
+        network,
+        snaps[0],
+        snaps[1],
+        radius=obst.get("radius", 25.0),
+        cost=obst.get("cost", 50.0),
+        window=window_options,
+        snapping=SnapOptions(snap=snap, connector=connector),
         sensor=sensor,
         penalty_factor=obst.get("penalty_factor", 0.5),
-        name=spec.get("name", path.stem),
-        snap=snap,
-        connector=connector,
     )
+    # the file's name, else the network's (an empty name falls back as it always did)
+    scenario = dataclasses.replace(scenario, name=spec.get("name", path.stem) or scenario.name)
     placements = _placements(spec, path)
     case = CaseStudy(
         name=str(spec.get("name", path.stem)),
@@ -249,7 +255,7 @@ def _network(
         if key in net_spec:
             net_spec[key] = tuple(net_spec[key])
     try:
-        return load_network(**net_spec)
+        return load_network_from_mapping(net_spec)
     except TypeError as exc:
         msg = f"scenario file {str(path)!r}: bad [network] key: {exc}"
         raise InputFileError(msg) from None

@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, TypedDict
 
@@ -13,17 +14,18 @@ from ..errors import InvalidParameterError, WindowError
 from ..network import Network
 from ..obstacles import SensorModel
 from ..sources.endpoints import (
-    SNAP_MODES,
     Snap,
     check_connected,
     default_endpoints,
     default_snap,
     snap_point,
 )
+from ..sources.options import LinesOptions, OsmOptions, RasterOptions, SnapOptions
 from ..sources.split import split_at_snaps
 from ..window import Window
 from . import windows
 from .base import Scenario
+from .options import WindowOptions
 from .windows import (
     check_window,
     window_around_path,
@@ -31,7 +33,7 @@ from .windows import (
     window_homothetic,
 )
 
-__all__ = ["SOURCES", "load_network", "real_scenario"]
+__all__ = ["NETWORK_KEYS", "SOURCES", "load_network", "load_network_from_mapping", "real_scenario"]
 
 #: The network sources of :func:`load_network` (exactly one per call); the CLI options.
 SOURCES = ("place", "point", "bbox", "polygon", "osm_file", "graphml", "lines", "raster")
@@ -48,86 +50,101 @@ class _OnlineOptions(TypedDict):
     weight: str
 
 
+#: The sources each option object applies to (graphml reads none of them).
+_OPTION_SOURCES: dict[type, tuple[str, ...]] = {
+    OsmOptions: ("place", "point", "bbox", "polygon", "osm_file"),
+    LinesOptions: ("lines",),
+    RasterOptions: ("raster",),
+}
+
+#: The flat keywords of :func:`load_network_from_mapping`: option object fields by keyword.
+_OSM_KEYS = {"network_type": "network_type", "simplify": "simplify",
+             "retain_all": "retain_all", "cache_folder": "cache_folder",
+             "osm_engine": "engine", "dist": "dist"}  # fmt: skip
+_LINES_KEYS = {"layer": "layer", "tolerance": "tolerance", "oneway_field": "oneway_field",
+               "cost_field": "cost_field", "where": "where", "node": "node",
+               "level_field": "level_field", "speed_field": "speed_field"}  # fmt: skip
+_RASTER_KEYS = {"passable": "passable", "below": "below", "above": "above", "cost": "cost",
+                "corner_cutting": "corner_cutting"}  # fmt: skip
+_SHARED_KEYS = ("largest_component", "directed", "weight", "network_cache", "note")
+
+
+@dataclass(frozen=True)
+class _Build:
+    """Every option shaping a network: the three option objects and the shared ones."""
+
+    osm: OsmOptions
+    lines: LinesOptions
+    raster: RasterOptions
+    largest_component: bool
+    directed: bool | None
+    weight: str
+
+    def flat(self) -> dict[str, Any]:
+        """Return the options keyed as the network cache has always keyed them."""
+        o, li, r = self.osm, self.lines, self.raster
+        return {
+            "network_type": o.network_type, "simplify": o.simplify, "retain_all": o.retain_all,
+            "layer": li.layer, "tolerance": li.tolerance, "oneway_field": li.oneway_field,
+            "cost_field": li.cost_field, "where": li.where, "node": li.node,
+            "level_field": li.level_field, "passable": r.passable, "below": r.below,
+            "above": r.above, "cost": r.cost, "corner_cutting": r.corner_cutting,
+            "largest_component": self.largest_component, "directed": self.directed,
+            "weight": self.weight, "speed_field": li.speed_field, "osm_engine": o.engine,
+        }  # fmt: skip
+
+
 def load_network(
+    source: str,
+    value: Any,
     *,
-    place: str | None = None,
-    point: tuple[float, float] | None = None,
-    dist: float | None = None,
-    bbox: tuple[float, float, float, float] | None = None,
-    polygon: str | Path | None = None,
-    osm_file: str | Path | None = None,
-    graphml: str | Path | None = None,
-    lines: str | Path | None = None,
-    raster: str | Path | None = None,
-    network_type: str | None = None,
-    simplify: bool = True,
-    retain_all: bool = False,
-    cache_folder: str | Path | None = None,
-    layer: str | int | None = None,
-    tolerance: float = 0.5,
-    oneway_field: str | None = None,
-    cost_field: str | None = None,
-    where: str | None = None,
-    node: bool = True,
-    level_field: str | None = None,
-    note: Callable[[str], None] | None = None,
-    passable: Any = None,
-    below: float | None = None,
-    above: float | None = None,
-    cost: bool = False,
-    corner_cutting: bool = False,
-    largest_component: bool = False,
+    options: OsmOptions | LinesOptions | RasterOptions | None = None,
     directed: bool | None = None,
     weight: str = "length",
-    speed_field: str | None = None,
+    largest_component: bool = False,
     network_cache: str | Path | None = None,
-    osm_engine: str = "osmium",
+    note: Callable[[str], None] | None = None,
 ) -> Network:
-    """Build a network from exactly one source.
+    """Build a network from one source.
 
-    The sources are the CLI's ``--place``, ``--point``/``--dist``, ``--bbox``, ``--polygon``,
-    ``--osm-file``, ``--graphml``, ``--lines`` and ``--raster``.
+    The sources (:data:`SOURCES`) are the CLI's ``--place``, ``--point``/``--dist``,
+    ``--bbox``, ``--polygon``, ``--osm-file``, ``--graphml``, ``--lines`` and ``--raster``.
+    Scenario files and :class:`~oopgis.scenarios.assemble.ScenarioRequest` give the flat
+    keywords of :func:`load_network_from_mapping` instead.
 
     Parameters
     ----------
-    place, point, dist, bbox, polygon : optional
-        Online OpenStreetMap queries (:mod:`oopgis.sources.osm`); ``point`` is ``(lat, lon)``
-        with ``dist`` metres (default 1000), ``bbox`` is ``(west, south, east, north)``.
-    osm_file, graphml : str or pathlib.Path, optional
-        Offline OpenStreetMap extract (``.osm``, ``.osm.bz2``, ``.osm.pbf``) or osmnx GraphML.
-    lines : str or pathlib.Path, optional
-        OGR line layer (:func:`oopgis.sources.lines.network_from_lines`).
-    raster : str or pathlib.Path, optional
-        Raster grid (:func:`oopgis.sources.raster.network_from_raster`).
-    network_type : str, optional
-        OSM network type; default ``"all"`` online (osmnx's) and every way of a file.
-    simplify, retain_all, cache_folder
-        OSM options.
-    layer, tolerance, oneway_field, cost_field, where, node, level_field, note
-        Line-layer options (``node=False`` trusts the layer's topology; ``note`` receives the
-        one-line noding report).
-    passable, below, above, cost, corner_cutting
-        Raster options.
-    largest_component : bool
-        Keep only the largest component (line layers and rasters; OSM keeps it unless
-        ``retain_all``).
+    source : str
+        One of :data:`SOURCES`.
+    value : str, pathlib.Path or tuple
+        The source: ``place`` a place name, ``point`` ``(lat, lon)`` (``dist`` metres around
+        it, :class:`~oopgis.sources.options.OsmOptions`), ``bbox``
+        ``(west, south, east, north)``, ``polygon`` a vector file, ``osm_file`` an OSM extract
+        (``.osm``, ``.osm.bz2``, ``.osm.pbf``), ``graphml`` an osmnx GraphML file, ``lines``
+        an OGR line layer (:func:`oopgis.sources.lines.network_from_lines`), ``raster`` a
+        raster grid (:func:`oopgis.sources.raster.network_from_raster`).
+    options : OsmOptions, LinesOptions or RasterOptions, optional
+        The source's options (:mod:`oopgis.sources.options`): OSM options for ``place``,
+        ``point``, ``bbox``, ``polygon`` and ``osm_file``, line-layer options for ``lines``,
+        raster options for ``raster``; default their defaults. ``graphml`` takes none.
     directed : bool, optional
         One-way streets one-way (OSM tags; a line layer's ``oneway_field``). Default: directed
         for OSM's drive network types (osmnx's default), undirected otherwise. Rasters are
         undirected.
     weight : {"length", "travel_time"}
         Edge weight: length in metres, or travel time in seconds (OSM: osmnx speeds; line
-        layers: ``speed_field``). Disambiguation costs are then in the same unit.
-    speed_field : str, optional
-        Line layers, ``weight="travel_time"``: the features' speeds in km/h.
+        layers: :attr:`~oopgis.sources.options.LinesOptions.speed_field`). Disambiguation
+        costs are then in the same unit.
+    largest_component : bool
+        Keep only the largest component (line layers and rasters; OSM keeps it unless
+        ``retain_all``).
     network_cache : str or pathlib.Path, optional
         A folder caching networks built from files (``osm_file``, ``graphml``, ``lines``,
         ``raster``), keyed by the file's bytes and these options
         (:func:`oopgis.sources.cache.cached_network`); online sources use osmnx's own cache
-        (``cache_folder``).
-    osm_engine : {"osmium", "osmnx"}
-        Reader of ``osm_file`` (:func:`oopgis.sources.osm.network_from_osm_file`'s ``engine``;
-        part of the cache key).
+        (:attr:`~oopgis.sources.options.OsmOptions.cache_folder`).
+    note : callable, optional
+        Receives the line layer's one-line noding report and the network cache's lines.
 
     Returns
     -------
@@ -136,88 +153,168 @@ def load_network(
     Raises
     ------
     oopgis.errors.InvalidParameterError
+        An unknown source, no source value, or options of another source kind.
+    oopgis.errors.OopgisError
+        The source's own errors (see each ``network_from_*`` function).
+    """
+    if source not in SOURCES:
+        msg = f"source must be one of {', '.join(SOURCES)}, got {source!r}"
+        raise InvalidParameterError(msg)
+    if options is not None:
+        kinds = _OPTION_SOURCES.get(type(options))
+        if kinds is None:
+            msg = (
+                "options must be an OsmOptions, LinesOptions or RasterOptions, got "
+                f"{type(options).__name__}"
+            )
+            raise InvalidParameterError(msg)
+        if source not in kinds:
+            msg = (
+                f"{type(options).__name__} are options of the {', '.join(kinds)} source(s), "
+                f"not of {source!r}"
+            )
+            raise InvalidParameterError(msg)
+    build = _Build(
+        osm=options if isinstance(options, OsmOptions) else OsmOptions(),
+        lines=options if isinstance(options, LinesOptions) else LinesOptions(),
+        raster=options if isinstance(options, RasterOptions) else RasterOptions(),
+        largest_component=largest_component,
+        directed=directed,
+        weight=weight,
+    )
+    given = {} if value is None else {source: value}
+    return _load(given, build, network_cache, note)
+
+
+def load_network_from_mapping(spec: Mapping[str, Any]) -> Network:
+    """Build a network from flat keywords: a source key and the options of every source kind.
+
+    The keys of a scenario file's ``[network]`` table and of
+    :attr:`~oopgis.scenarios.assemble.ScenarioRequest.network`: the sources of
+    :data:`SOURCES` (exactly one not ``None``), the fields of
+    :class:`~oopgis.sources.options.OsmOptions` (its ``engine`` keyed ``osm_engine``),
+    :class:`~oopgis.sources.options.LinesOptions` and
+    :class:`~oopgis.sources.options.RasterOptions`, and ``largest_component``, ``directed``,
+    ``weight``, ``network_cache`` and ``note`` (see :func:`load_network`). Options of another
+    source kind than the one given are ignored (``speed_field`` is refused without
+    ``lines``).
+
+    Parameters
+    ----------
+    spec : mapping of str
+        The keywords.
+
+    Returns
+    -------
+    Network
+
+    Raises
+    ------
+    TypeError
+        An unknown key (``load_network() got an unexpected keyword argument ...``).
+    oopgis.errors.InvalidParameterError
         When not exactly one source is given.
     oopgis.errors.OopgisError
         The source's own errors (see each ``network_from_*`` function).
     """
+    kw = dict(spec)
+    for key in kw:
+        if key not in NETWORK_KEYS:
+            # the message a keyword call of the flat load_network gave, which files.py reports
+            msg = f"load_network() got an unexpected keyword argument {key!r}"
+            raise TypeError(msg)
+    build = _Build(
+        osm=OsmOptions(**{f: kw[k] for k, f in _OSM_KEYS.items() if k in kw}),
+        lines=LinesOptions(**{f: kw[k] for k, f in _LINES_KEYS.items() if k in kw}),
+        raster=RasterOptions(**{f: kw[k] for k, f in _RASTER_KEYS.items() if k in kw}),
+        largest_component=kw.get("largest_component", False),
+        directed=kw.get("directed"),
+        weight=kw.get("weight", "length"),
+    )
+    given = {k: kw[k] for k in SOURCES if kw.get(k) is not None}
+    return _load(given, build, kw.get("network_cache"), kw.get("note"))
+
+
+#: The keys :func:`load_network_from_mapping` accepts (a scenario file's ``[network]`` table).
+NETWORK_KEYS = frozenset((*SOURCES, *_OSM_KEYS, *_LINES_KEYS, *_RASTER_KEYS, *_SHARED_KEYS))
+
+
+def _load(
+    given: dict[str, Any],
+    build: _Build,
+    network_cache: str | Path | None,
+    note: Callable[[str], None] | None,
+) -> Network:
+    """Build the network of the one source in ``given`` (else refused) with ``build``."""
     from ..sources import lines as _lines
     from ..sources import osm
     from ..sources import raster as _raster
 
-    given = {k: v for k, v in {"place": place, "point": point, "bbox": bbox,
-                               "polygon": polygon, "osm_file": osm_file, "graphml": graphml,
-                               "lines": lines, "raster": raster}.items()
-             if v is not None}  # fmt: skip
     if len(given) != 1:
         opts = ", ".join("--" + k.replace("_", "-") for k in SOURCES)
         msg = f"give exactly one network source ({opts}), got {len(given)}"
         raise InvalidParameterError(msg)
-    _check_weight(weight, directed, speed_field, lines=lines, raster=raster)
+    o, li, r = build.osm, build.lines, build.raster
+    directed, weight = build.directed, build.weight
+    _check_weight(weight, directed, li.speed_field, lines=given.get("lines"),
+                  raster=given.get("raster"))  # fmt: skip
+    if network_cache is not None:
+        return _cached_load(network_cache, given, note, build)
+    ((kind, value),) = given.items()
     online: _OnlineOptions = {
-        "simplify": simplify,
-        "retain_all": retain_all,
-        "cache_folder": cache_folder,
-        "network_type": network_type or "all",
+        "simplify": o.simplify,
+        "retain_all": o.retain_all,
+        "cache_folder": o.cache_folder,
+        "network_type": o.network_type or "all",
         "directed": directed,
         "weight": weight,
     }
-    if network_cache is not None:
-        return _cached_load(network_cache, given, note, locals())
-    if place is not None:
-        return osm.network_from_place(place, **online)
-    if point is not None:
-        return osm.network_from_point(point, 1000.0 if dist is None else dist, **online)
-    if bbox is not None:
-        return osm.network_from_bbox(bbox, **online)
-    if polygon is not None:
-        return osm.network_from_polygon(polygon, **online)
-    if osm_file is not None:
+    if kind == "place":
+        return osm.network_from_place(value, **online)
+    if kind == "point":
+        return osm.network_from_point(value, 1000.0 if o.dist is None else o.dist, **online)
+    if kind == "bbox":
+        return osm.network_from_bbox(value, **online)
+    if kind == "polygon":
+        return osm.network_from_polygon(value, **online)
+    if kind == "osm_file":
         return osm.network_from_osm_file(
-            osm_file, network_type=network_type, simplify=simplify, retain_all=retain_all,
-            directed=directed, weight=weight, engine=osm_engine,
+            value, network_type=o.network_type, simplify=o.simplify, retain_all=o.retain_all,
+            directed=directed, weight=weight, engine=o.engine,
         )  # fmt: skip
-    if graphml is not None:
-        return osm.network_from_graphml(graphml, directed=bool(directed), weight=weight)
-    if lines is not None:
+    if kind == "graphml":
+        return osm.network_from_graphml(value, directed=bool(directed), weight=weight)
+    if kind == "lines":
         return _lines.network_from_lines(
-            lines,
-            layer=layer,
-            where=where,
-            tolerance=tolerance,
-            node=node,
-            level_field=level_field,
-            oneway_field=oneway_field,
-            cost_field=cost_field,
-            largest_component=largest_component,
+            value,
+            layer=li.layer,
+            where=li.where,
+            tolerance=li.tolerance,
+            node=li.node,
+            level_field=li.level_field,
+            oneway_field=li.oneway_field,
+            cost_field=li.cost_field,
+            largest_component=build.largest_component,
             note=note,
             directed=bool(directed),
-            speed_field=speed_field,
+            speed_field=li.speed_field,
         )
-    assert raster is not None  # the one source given
     return _raster.network_from_raster(
-        raster,
-        passable=passable,
-        below=below,
-        above=above,
-        cost=cost,
-        corner_cutting=corner_cutting,
-        largest_component=largest_component,
+        value,
+        passable=r.passable,
+        below=r.below,
+        above=r.above,
+        cost=r.cost,
+        corner_cutting=r.corner_cutting,
+        largest_component=build.largest_component,
     )
-
-
-#: The options of :func:`load_network` that shape a network built from a file.
-_BUILD_OPTIONS = (
-    "network_type", "simplify", "retain_all", "layer", "tolerance", "oneway_field", "cost_field",
-    "where", "node", "level_field", "passable", "below", "above", "cost", "corner_cutting",
-    "largest_component", "directed", "weight", "speed_field", "osm_engine",
-)  # fmt: skip
 
 
 def _cached_load(
     folder: str | Path,
     given: dict[str, Any],
     note: Callable[[str], None] | None,
-    arguments: dict[str, Any],
+    build: _Build,
 ) -> Network:
     """:func:`load_network` through the network cache (file sources only)."""
     from ..sources.cache import cached_network
@@ -226,15 +323,14 @@ def _cached_load(
         msg = "--cache holds networks built from files (--osm-file, --graphml, --lines, --raster)"
         raise InvalidParameterError(msg)
     ((kind, source),) = given.items()
-    options = {"source": kind, **{k: arguments[k] for k in _BUILD_OPTIONS}}
+    options = {"source": kind, **build.flat()}
     lines: list[str] = []
 
-    def build() -> tuple[Network, str]:
-        kw = {k: arguments[k] for k in _BUILD_OPTIONS}
-        net = load_network(**{kind: source}, **kw, note=lines.append)
+    def make() -> tuple[Network, str]:
+        net = _load(given, build, None, lines.append)
         return net, "\n".join(lines)
 
-    net, text, _hit = cached_network(folder, source, options, build)
+    net, text, _hit = cached_network(folder, source, options, make)
     if note is not None:
         for line in text.splitlines():  # a miss: the build's lines, after any cache line
             note(line)
@@ -271,20 +367,10 @@ def real_scenario(
     *,
     radius: float,
     cost: float,
-    window: Window | None = None,
-    window_file: str | Path | None = None,
-    make_valid: bool = False,
-    factor: float | None = None,
-    path_buffer: float | None = None,
-    on_network: bool = False,
-    keep_clear: float | None = None,
+    window: WindowOptions | None = None,
+    snapping: SnapOptions | None = None,
     sensor: SensorModel | None = None,
     penalty_factor: float = 0.5,
-    max_snap: float | None = None,
-    point_crs: Any = "auto",
-    name: str | None = None,
-    snap: str | None = None,
-    connector: str | None = None,
 ) -> Scenario:
     """Build a :class:`~oopgis.scenarios.Scenario` on a real network.
 
@@ -303,49 +389,24 @@ def real_scenario(
         The network (metric CRS).
     source, target : int, Snap, tuple or str, optional
         Node indices, snaps (:func:`~oopgis.sources.endpoints.snap_point`), or points snapped
-        as ``snap`` says (``(lon, lat)`` or ``(x, y)`` in the network CRS, see ``point_crs``)
-        within ``max_snap``. Default: the nodes of the largest component nearest the
-        north-west and the south-east corners of the network's extent
+        as ``snapping`` says (``(lon, lat)`` or ``(x, y)`` in the network CRS, see its
+        ``point_crs``) within its ``max_snap``. Default: the nodes of the largest component
+        nearest the north-west and the south-east corners of the network's extent
         (:func:`~oopgis.sources.endpoints.default_endpoints`, 0 m away by construction).
     radius, cost : float
         Disk radius and disambiguation cost, in metres (both are lengths on real data).
-    window, window_file, factor, path_buffer : optional
-        The insertion window, first given of: a :class:`Window` in the network CRS; the
-        polygons of a vector file (any CRS, reprojected); the obstacle-free shortest path
-        buffered by ``path_buffer`` metres; the network's extent scaled by ``factor``. Default:
-        the network's whole extent. It must meet the network.
-    make_valid : bool
-        Repair invalid polygons of ``window_file`` (default: refuse them with the GEOS reason).
-    on_network : bool
-        Obstacle centres on the network lines inside the window (a
-        :class:`~oopgis.window.LineSupport`) instead of anywhere in it.
-    keep_clear : float, optional
-        Remove the disks of this radius (metres) around both endpoints from the window, so no
-        obstacle sits on top of the source or the target (the paper's lattice window leaves
-        its endpoints outside too). ``keep_clear >= radius`` keeps every disk off them. The
-        disks are centred where the endpoints meet the network: their projections (edge
-        snaps) or nodes.
+    window : WindowOptions, optional
+        The insertion window (:class:`~oopgis.scenarios.options.WindowOptions`): a
+        :class:`Window` in the network CRS, the polygons of a vector file, the obstacle-free
+        shortest path buffered, or the network's extent scaled; default the network's whole
+        extent. It must meet the network; ``keep_clear`` and ``on_network`` shape it further.
+    snapping : SnapOptions, optional
+        How points snap (:class:`~oopgis.sources.options.SnapOptions`): onto the nearest edge
+        or to the nearest node, the connector counted or ignored, within ``max_snap`` metres,
+        in ``point_crs``; default ``SnapOptions()``. ``connector`` is refused with node snaps.
     sensor, penalty_factor
-        As in :class:`~oopgis.scenarios.Scenario`.
-    max_snap : float, optional
-        Largest accepted distance from a point to the network (metres): to its projection
-        (the connector's length) or to its node; default
-        :func:`~oopgis.sources.endpoints.default_max_snap` (250 m on street networks, two
-        cells' diagonal on rasters); ``math.inf`` accepts any distance.
-    point_crs : pyproj.CRS-like or "auto"
-        CRS of point endpoints (see :func:`~oopgis.sources.endpoints.snap_point`).
-    name : str, optional
-        Scenario name (default the network's).
-    snap : {"edge", "node"}, optional
-        How points snap: onto the nearest edge, or to the nearest node (the walk then starts
-        at the node, and the distance is only reported). Default
-        :func:`~oopgis.sources.endpoints.default_snap`: ``"edge"``, except on the paper's
-        lattice (``"node"``).
-    connector : {"count", "ignore"}, optional
-        Edge snaps: walk the connector from each given point to the network, so that L and C
-        include it (``"count"``, the default: the walk starts at the point, as QNEAT3 counts
-        its entry cost), or start at the projection and only report it (``"ignore"``: QGIS
-        native's cost). Refused with ``snap="node"``.
+        As in :class:`~oopgis.scenarios.Scenario`. The scenario is named after the network
+        (``dataclasses.replace(scenario, name=...)`` renames it).
 
     Returns
     -------
@@ -358,10 +419,10 @@ def real_scenario(
     oopgis.errors.WindowError
         A window not meeting the network.
     """
-    onto = default_snap(network) if snap is None else snap
-    if onto not in SNAP_MODES:
-        msg = f"snap (--snap) must be one of {', '.join(SNAP_MODES)}, got {snap!r}"
-        raise InvalidParameterError(msg)
+    snapping = SnapOptions() if snapping is None else snapping
+    opts = WindowOptions() if window is None else window
+    snap, connector = snapping.snap, snapping.connector
+    onto = default_snap(network) if snap is None else snap  # SnapOptions checked ``snap``
     if onto == "node" and connector is not None:
         msg = (
             f"connector (--connector) {connector!r} is an option of edge snaps (--snap edge); "
@@ -373,21 +434,21 @@ def real_scenario(
         source = defaults[0] if source is None else source
         target = defaults[1] if target is None else target
     base = network
-    ends = [_endpoint(base, v, role, point_crs, max_snap, onto)
+    ends = [_endpoint(base, v, role, snapping.point_crs, snapping.max_snap, onto)
             for v, role in ((source, "source"), (target, "target"))]  # fmt: skip
     network, resolved = split_at_snaps(base, ends, connector=connector or "count")
     s, t = (v.node if isinstance(v, Snap) else int(v) for v in resolved)
     check_connected(network, s, t)
-    if window is not None:
-        win = check_window(base, window)
-    elif window_file is not None:
-        win = window_from_file(base, window_file, make_valid=make_valid)
-    elif path_buffer is not None:
-        win = window_around_path(network, s, t, path_buffer)
+    if opts.window is not None:
+        win = check_window(base, opts.window)
+    elif opts.window_file is not None:
+        win = window_from_file(base, opts.window_file, make_valid=opts.make_valid)
+    elif opts.path_buffer is not None:
+        win = window_around_path(network, s, t, opts.path_buffer)
     else:
-        win = window_homothetic(base, 1.0 if factor is None else factor)
-    if keep_clear is not None:
-        keep_clear = _validate.real("keep_clear", keep_clear, minimum=0.0)
+        win = window_homothetic(base, 1.0 if opts.factor is None else opts.factor)
+    if opts.keep_clear is not None:
+        keep_clear = _validate.real("keep_clear", opts.keep_clear, minimum=0.0)
         import shapely
 
         # where the endpoints meet the network (their nodes, or their projections)
@@ -398,7 +459,7 @@ def real_scenario(
             msg = f"keep_clear = {keep_clear:g} leaves nothing of the window"
             raise WindowError(msg)
         win = check_window(base, Window(geom, crs=win.crs))
-    if on_network:
+    if opts.on_network:
         win = windows.on_network(base, win)
     radius = _validate.real("radius", radius, positive=True)
     cost = _validate.real("cost", cost, minimum=0.0)
@@ -412,7 +473,7 @@ def real_scenario(
         cost=float(cost),
         sensor=sensor or SensorModel(),
         penalty_factor=float(penalty_factor),
-        name=name or network.name,
+        name=network.name,
         snaps=_snaps_of(network, resolved),
     )
 

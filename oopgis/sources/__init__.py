@@ -1,5 +1,7 @@
 """Network sources: the paper's lattice, OpenStreetMap, line layers and rasters; snapping.
 
+Their options are plain frozen dataclasses (:mod:`oopgis.sources.options`).
+
 The OSM, line-layer and raster loaders import osmnx, pyogrio and rasterio only when called.
 Scenarios built on these networks live in :mod:`oopgis.scenarios`.
 """
@@ -15,6 +17,7 @@ from .endpoints import (
 )
 from .lattice import lattice
 from .lines import network_from_lines
+from .options import LinesOptions, OsmOptions, RasterOptions, SnapOptions
 from .osm import (
     OSM_ATTRIBUTION,
     graph_to_network,
@@ -30,7 +33,11 @@ from .split import split_at_snaps
 
 __all__ = [
     "OSM_ATTRIBUTION",
+    "LinesOptions",
+    "OsmOptions",
+    "RasterOptions",
     "Snap",
+    "SnapOptions",
     "check_connected",
     "components",
     "graph_to_network",
