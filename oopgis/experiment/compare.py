@@ -39,7 +39,13 @@ import pandas as pd
 from .._files import read_toml
 from .._interrupt import deferred
 from ..errors import InputFileError, InvalidParameterError
-from ..obstacles import Composition, ObstacleField, RadiusSet, SensorModel, build_composition
+from ..obstacles import (
+    Composition,
+    ObstacleField,
+    SensorModel,
+    build_composition,
+    field_from_draws,
+)
 from ..scenarios import CaseStudy, Scenario, load_scenario
 from .intervals import (
     bootstrap_mean_interval,
@@ -445,18 +451,15 @@ def sample_crn_field(
     streams = compare_streams(seed, rep)
     centers, truth, diag = composition.sample_centers(window, streams["centres"])
     p = _crn_marks(truth, scenario.sensor, streams)
-    radius: Any = scenario.radius
-    cost: Any = scenario.cost
-    if isinstance(radius, RadiusSet):
-        radius, cost = radius.sample(len(centers), streams["radii"])
-    return ObstacleField(
-        centers=centers,
-        radius=np.asarray(radius, dtype=np.float64),
-        truth=truth,
-        p=p,
-        cost=np.asarray(cost, dtype=np.float64),
-        crs=window.crs,
-        meta={"diagnostics": diag},
+    return field_from_draws(
+        centers,
+        truth,
+        p,
+        diag,
+        window.crs,
+        radius=scenario.radius,
+        cost=scenario.cost,
+        rng=streams["radii"],
     )
 
 

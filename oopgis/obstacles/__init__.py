@@ -8,7 +8,7 @@ built from named parameters (the CLI's and the designs').
 from __future__ import annotations
 
 from .build import build_composition
-from .composition import Composition, sample_field
+from .composition import Composition, field_from_draws, sample_field
 from .field import MAX_OBSTACLES, ObstacleField, sampled_arrays
 from .marks import MARKS, RadiusSet, SensorModel, mean_marks
 
@@ -20,6 +20,7 @@ __all__ = [
     "RadiusSet",
     "SensorModel",
     "build_composition",
+    "field_from_draws",
     "mean_marks",
     "sample_field",
     "sampled_arrays",

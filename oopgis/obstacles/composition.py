@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -17,7 +18,7 @@ from ..window import Window
 from .field import ObstacleField
 from .marks import MARKS, RadiusSet, SensorModel, mean_marks
 
-__all__ = ["Composition", "sample_field"]
+__all__ = ["Composition", "field_from_draws", "sample_field"]
 
 
 @dataclass(frozen=True)
@@ -314,11 +315,52 @@ def sample_field(
     p = sensor.sample(truth, rng)
     if marks == "mean":
         p = mean_marks(sensor, truth)
+    return field_from_draws(centers, truth, p, diag, window.crs, radius=radius, cost=cost, rng=rng)
+
+
+def field_from_draws(
+    centers: np.ndarray,
+    truth: np.ndarray,
+    p: np.ndarray,
+    diag: dict,
+    crs: Any,
+    *,
+    radius: float | np.ndarray | RadiusSet,
+    cost: float | np.ndarray,
+    rng: np.random.Generator,
+) -> ObstacleField:
+    """Build the field of sampled centres, truth and marks (the last step of :func:`sample_field`).
+
+    A :class:`RadiusSet` draws each obstacle's radius and paired cost from ``rng``; the field
+    then takes the few checks of :meth:`ObstacleField.from_samples`, or the full ones of
+    :class:`ObstacleField` when those do not pass (which name what is wrong).
+
+    Parameters
+    ----------
+    centers : numpy.ndarray
+        ``(k, 2)`` centres, as a composition samples them.
+    truth : numpy.ndarray
+        ``(k,)`` bool.
+    p : numpy.ndarray
+        ``(k,)`` sensor marks.
+    diag : dict
+        The sampler's diagnostics, kept as ``meta["diagnostics"]``.
+    crs : pyproj.CRS or None
+        The centres' CRS.
+    radius, cost : float or array, or RadiusSet
+        As for :func:`sample_field`.
+    rng : numpy.random.Generator
+        The radii's stream (used only by a :class:`RadiusSet`).
+
+    Returns
+    -------
+    ObstacleField
+    """
     from_set = isinstance(radius, RadiusSet)
     if isinstance(radius, RadiusSet):
         radius, cost = radius.sample(len(centers), rng)
     meta = {"diagnostics": diag}
-    field = ObstacleField.from_samples(centers, radius, truth, p, cost, window.crs, meta,
+    field = ObstacleField.from_samples(centers, radius, truth, p, cost, crs, meta,
                                        from_set=from_set)  # fmt: skip
     if field is not None:
         return field
@@ -328,6 +370,6 @@ def sample_field(
         truth=truth,
         p=p,
         cost=np.asarray(cost, dtype=np.float64),
-        crs=window.crs,
+        crs=crs,
         meta={"diagnostics": diag},
     )
