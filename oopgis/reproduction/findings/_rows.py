@@ -6,6 +6,7 @@ import numpy as np
 import pandas as pd
 
 from ...analysis.data import Study
+from ...analysis.ordering import ProbLess, prob_less
 
 __all__ = ["NEEDS_TRIALS", "NOT_HERE", "PAPER_A1", "PAPER_RADIUS", "TOLERANCE"]
 
@@ -71,3 +72,23 @@ def _count_col(s: Study) -> str:
 
 def _means(s: Study, keys: list[str]) -> pd.Series:
     return s.rows.groupby(keys)["cost"].mean()
+
+
+def _conjecture_prob(rows: pd.DataFrame, col: str, sym: str, a, b, claim: str, study: str
+                     ) -> ProbLess | dict:  # fmt: skip
+    """Return ``P(W_a ≤ W_b)`` of the costs at ``col == a`` and ``col == b`` (a §6.4 conjecture).
+
+    Without two reached trials on each side, return instead the row saying so (``sym`` names
+    ``col`` there and in the labels).
+    """
+    xa = rows.loc[rows[col] == a, "cost"].to_numpy(np.float64)
+    xb = rows.loc[rows[col] == b, "cost"].to_numpy(np.float64)
+    if min(np.isfinite(xa).sum(), np.isfinite(xb).sum()) < 2:
+        return _unavailable(
+            "§6.4 conjecture",
+            claim,
+            "> 0.5",
+            study,
+            f"needs two reached trials at {sym} = {a:g} and at {sym} = {b:g}",
+        )
+    return prob_less(xa, xb, labels=(f"{sym}={a:g}", f"{sym}={b:g}"))

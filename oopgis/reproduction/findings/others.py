@@ -5,11 +5,12 @@ from __future__ import annotations
 import numpy as np
 
 from ...analysis.data import Study
-from ...analysis.ordering import dominance_chain, prob_less
+from ...analysis.ordering import dominance_chain
 from ._rows import (
     NEEDS_TRIALS,
     NOT_HERE,
     PAPER_RADIUS,
+    _conjecture_prob,
     _enough,
     _finite,
     _means,
@@ -68,20 +69,10 @@ def _matern_rows(s: Study) -> list[dict]:
     if s.summary:
         rows.append(_row("§6.4 conjecture", claim, "> 0.5", NEEDS_TRIALS, NEEDS_TRIALS, s.name))
         return rows
-    xa = s.rows.loc[s.rows["r0"] == lo, "cost"].to_numpy(np.float64)
-    xb = s.rows.loc[s.rows["r0"] == hi, "cost"].to_numpy(np.float64)
-    if min(np.isfinite(xa).sum(), np.isfinite(xb).sum()) < 2:
-        rows.append(
-            _unavailable(
-                "§6.4 conjecture",
-                claim,
-                "> 0.5",
-                s.name,
-                f"needs two reached trials at r0 = {lo:g} and at r0 = {hi:g}",
-            )
-        )
+    pl = _conjecture_prob(s.rows, "r0", "r0", lo, hi, claim, s.name)
+    if isinstance(pl, dict):
+        rows.append(pl)
         return rows
-    pl = prob_less(xa, xb, labels=(f"r0={lo:g}", f"r0={hi:g}"))
     rows.append(_row("§6.4 conjecture", claim,
                      "> 0.5", f"{pl.estimate:.3f} [{pl.low:.3f}, {pl.high:.3f}] "
                      f"(r0 = {lo:g} vs {hi:g}; ties {pl.p_tie:.3f})",

@@ -6,11 +6,11 @@ import numpy as np
 import pandas as pd
 
 from ...analysis.data import Study
-from ...analysis.ordering import prob_less
 from ._rows import (
     NEEDS_TRIALS,
     NOT_HERE,
     PAPER_A1,
+    _conjecture_prob,
     _count_col,
     _finite,
     _means,
@@ -219,20 +219,10 @@ def _spread_rows(s: Study, n_col: str, radius: float, g0, g1, label: str) -> lis
         if not len(sub):
             continue
         claim = f"{conj} for γ = {g0:g} < γ' = {g1:g}, {cond}"
-        xa = sub.loc[sub["gamma"] == a, "cost"].to_numpy(np.float64)
-        xb = sub.loc[sub["gamma"] == b, "cost"].to_numpy(np.float64)
-        if min(np.isfinite(xa).sum(), np.isfinite(xb).sum()) < 2:
-            rows.append(
-                _unavailable(
-                    "§6.4 conjecture",
-                    claim,
-                    "> 0.5",
-                    label,
-                    f"needs two reached trials at γ = {a:g} and at γ = {b:g}",
-                )
-            )
+        pl = _conjecture_prob(sub, "gamma", "γ", a, b, claim, label)
+        if isinstance(pl, dict):
+            rows.append(pl)
             continue
-        pl = prob_less(xa, xb, labels=(f"γ={a:g}", f"γ={b:g}"))
         adj = pl.estimate - pl.p_tie / 2
         if not _finite(pl.low, adj):
             rows.append(_unavailable("§6.4 conjecture", claim, "> 0.5", label,
