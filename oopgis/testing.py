@@ -56,16 +56,18 @@ TIE_RTOL = 1e-9
 
 
 # -- geometry -------------------------------------------------------------------------------------
+def _floats(a, b, c, r) -> tuple[float, float, float, float, float, float, float]:
+    """Return ``a``, ``b``, ``c`` (points) and ``r`` as the plain floats the geometry uses."""
+    return float(a[0]), float(a[1]), float(b[0]), float(b[1]), float(c[0]), float(c[1]), float(r)
+
+
 def segment_meets_disk(a, b, c, r) -> bool:
     """Tell whether the closed disk (centre ``c``, radius ``r``) meets the segment ``a``--``b``.
 
     Exactly: ``t_ = clamp(((c - a) . (b - a)) / |b - a|^2, 0, 1)``, ``q = a + t_ (b - a)``,
     ``d2 = |c - q|^2``; the disk meets the segment iff ``d2 <= r * r``.
     """
-    ax, ay = float(a[0]), float(a[1])
-    bx, by = float(b[0]), float(b[1])
-    cx, cy = float(c[0]), float(c[1])
-    r = float(r)
+    ax, ay, bx, by, cx, cy, r = _floats(a, b, c, r)
     dx, dy = bx - ax, by - ay
     seg2 = dx * dx + dy * dy
     if seg2 == 0.0:
@@ -86,10 +88,7 @@ def entry_distance(a, b, c, r) -> float:
     the squared distance from ``c`` to the line. Only meaningful when the disk meets the
     segment (the caller checks that first).
     """
-    ax, ay = float(a[0]), float(a[1])
-    bx, by = float(b[0]), float(b[1])
-    cx, cy = float(c[0]), float(c[1])
-    r = float(r)
+    ax, ay, bx, by, cx, cy, r = _floats(a, b, c, r)
     acx, acy = cx - ax, cy - ay
     ac2 = acx * acx + acy * acy
     if ac2 <= r * r:
