@@ -203,16 +203,7 @@ def _plot_lattice(
 
 def _set_limits(ax: Axes, network: Network, field: ObstacleField, route: np.ndarray) -> None:
     """Fit the axes to the nodes, the route and the disks, with equal aspect."""
-    pts = [network.xy, route]
-    if len(field):
-        r = field.radius[:, None]
-        pts += [field.centers - r, field.centers + r]
-    allxy = np.concatenate(pts)
-    lo, hi = allxy.min(axis=0), allxy.max(axis=0)
-    pad = 0.02 * max(float((hi - lo).max()), 1e-9)
-    ax.set_xlim(lo[0] - pad, hi[0] + pad)
-    ax.set_ylim(lo[1] - pad, hi[1] + pad)
-    ax.set_aspect("equal")
+    _fit_limits(ax, [network.xy, route], field)
 
 
 def _set_labels(
@@ -410,9 +401,17 @@ def _set_field_limits(ax: Axes, field: ObstacleField, window: Window | None) -> 
     if window is not None:
         xmin, ymin, xmax, ymax = window.geometry.bounds
         pts.append(np.array([[xmin, ymin], [xmax, ymax]], dtype=np.float64))
+    _fit_limits(ax, pts, field)
+
+
+def _fit_limits(ax: Axes, pts: list[np.ndarray], field: ObstacleField) -> None:
+    """Fit the axes to the points ``pts`` and the disks of ``field``, with equal aspect.
+
+    The margin is 2 % of the larger extent; with neither points nor disks the axes are left.
+    """
     if len(field):
         r = field.radius[:, None]
-        pts += [field.centers - r, field.centers + r]
+        pts = [*pts, field.centers - r, field.centers + r]
     if not pts:
         return
     allxy = np.concatenate(pts)
