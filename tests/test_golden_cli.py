@@ -6,7 +6,6 @@ import json
 from pathlib import Path
 
 import pytest
-
 from golden_cli import COMMANDS, run
 
 GOLDEN = Path(__file__).parent / "data" / "golden_cli"
