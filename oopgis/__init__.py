@@ -9,27 +9,76 @@ from ._interrupt import guard_command_start
 # the oopgis command only: Ctrl-C while it imports (seconds) is a quiet exit, not a traceback
 guard_command_start("oopgis", message="oopgis: interrupted")
 
+import sys
+import types
+from typing import TYPE_CHECKING
+
 from . import datasets, errors
 from ._version import __version__
-from .incidence import Incidence, incidence
-from .network import Network
-from .obstacles import Composition, ObstacleField, SensorModel, sample_field
-from .policies import Traversal, clairvoyant, optimistic, reset_disambiguation
-from .processes import MaternCluster, PointProcess, Poisson, Strauss, Thomas, Uniform, fit
-from .scenarios import LatticeScenario, Scenario, load_scenario, paper_scenario
-from .sources import (
-    lattice,
-    network_from_bbox,
-    network_from_graphml,
-    network_from_lines,
-    network_from_osm_file,
-    network_from_place,
-    network_from_point,
-    network_from_polygon,
-    network_from_raster,
-)
-from .summaries import envelope, kest, lest
-from .window import Window
+
+if TYPE_CHECKING:  # what the names below are, for type checkers and editors
+    from .api import RunResult, run
+    from .incidence import Incidence, incidence
+    from .network import Network
+    from .obstacles import Composition, ObstacleField, SensorModel, sample_field
+    from .policies import Traversal, clairvoyant, optimistic, reset_disambiguation
+    from .processes import MaternCluster, PointProcess, Poisson, Strauss, Thomas, Uniform, fit
+    from .scenarios import LatticeScenario, Scenario, load_scenario, paper_scenario
+    from .sources import (  # type: ignore[no-redef]
+        lattice,
+        network_from_bbox,
+        network_from_graphml,
+        network_from_lines,
+        network_from_osm_file,
+        network_from_place,
+        network_from_point,
+        network_from_polygon,
+        network_from_raster,
+    )
+    from .summaries import envelope, kest, lest  # type: ignore[no-redef]
+    from .window import Window
+
+#: Where each name of the front door lives: imported on first use (PEP 562), so that
+#: ``import oopgis`` and ``oopgis --help`` load no numba, pandas, shapely or scipy.
+_LAZY = {
+    "run": "api",
+    "RunResult": "api",
+    "Incidence": "incidence",
+    "incidence": "incidence",
+    "Network": "network",
+    "Composition": "obstacles",
+    "ObstacleField": "obstacles",
+    "SensorModel": "obstacles",
+    "sample_field": "obstacles",
+    "Traversal": "policies",
+    "clairvoyant": "policies",
+    "optimistic": "policies",
+    "reset_disambiguation": "policies",
+    "MaternCluster": "processes",
+    "PointProcess": "processes",
+    "Poisson": "processes",
+    "Strauss": "processes",
+    "Thomas": "processes",
+    "Uniform": "processes",
+    "fit": "processes",
+    "LatticeScenario": "scenarios",
+    "Scenario": "scenarios",
+    "load_scenario": "scenarios",
+    "paper_scenario": "scenarios",
+    "lattice": "sources",
+    "network_from_bbox": "sources",
+    "network_from_graphml": "sources",
+    "network_from_lines": "sources",
+    "network_from_osm_file": "sources",
+    "network_from_place": "sources",
+    "network_from_point": "sources",
+    "network_from_polygon": "sources",
+    "network_from_raster": "sources",
+    "envelope": "summaries",
+    "kest": "summaries",
+    "lest": "summaries",
+    "Window": "window",
+}
 
 __all__ = [
     "Composition",
@@ -76,10 +125,39 @@ __all__ = [
 
 
 def __getattr__(name: str) -> object:
-    """Import the front door (:func:`run`, :class:`RunResult`) on first use, not at import."""
-    if name in ("run", "RunResult"):
-        from . import api
+    """Import a name of the front door from its module on first use, then keep it here."""
+    module = _LAZY.get(name)
+    if module is None:
+        msg = f"module 'oopgis' has no attribute {name!r}"
+        raise AttributeError(msg)
+    import importlib
 
-        return getattr(api, name)
-    msg = f"module 'oopgis' has no attribute {name!r}"
-    raise AttributeError(msg)
+    found = importlib.import_module(f".{module}", __name__)
+    try:
+        value = getattr(found, name)
+    except AttributeError:  # a subpackage (oopgis.processes.fit)
+        value = importlib.import_module(f".{module}.{name}", __name__)
+    globals()[name] = value  # later lookups skip this function
+    return value
+
+
+def __dir__() -> list[str]:
+    """Return the module's names, the lazily imported ones included."""
+    return sorted(set(globals()) | set(__all__))
+
+
+class _FrontDoor(types.ModuleType):
+    """The package module, keeping :func:`incidence` the function, not the submodule.
+
+    Importing the submodule ``oopgis.incidence`` binds it as the package's attribute; the
+    front door's ``oopgis.incidence`` is the function of that module, as it was when the
+    package imported it eagerly.
+    """
+
+    def __setattr__(self, name: str, value: object) -> None:
+        if name == "incidence" and isinstance(value, types.ModuleType):
+            value = value.incidence
+        super().__setattr__(name, value)
+
+
+sys.modules[__name__].__class__ = _FrontDoor

@@ -222,6 +222,8 @@ def _in_hook(frame: FrameType | None) -> bool:
 
 #: The unraisable hooks :func:`handling` replaced (the last one is called for other errors).
 _PREVIOUS_HOOK: list[Any] = []
+#: The numba listener of each active :func:`handling` block (``None``: not watching yet).
+_LISTENERS: list[Any] = []
 
 
 @contextlib.contextmanager
@@ -255,19 +257,15 @@ def handling(*, exit_message: str | None = None, exit_code: int = 130) -> Iterat
     if previous is signal.SIG_IGN or previous is None:  # ignored, or a handler set from C
         yield
         return
-    listener = None
-    if "numba" in sys.modules:  # compiling is deferred too (numba loaded already: no import)
-        from numba.core import event
-
-        listener = _compile_listener()
-        for kind in _COMPILE_EVENTS:
-            event.register(kind, listener)
     hook = sys.unraisablehook
     state = _STATE
     state.pending = state.raised = False
     state.count = 0
     state.exit_message, state.exit_code = exit_message, exit_code
     state.active = True
+    _LISTENERS.append(None)
+    if "numba" in sys.modules:  # compiling is deferred too (numba loaded already: no import)
+        watch_compiling()
     signal.signal(signal.SIGINT, _handler)
     _PREVIOUS_HOOK.append(hook)
     sys.unraisablehook = _unraisable
@@ -283,12 +281,31 @@ def handling(*, exit_message: str | None = None, exit_code: int = 130) -> Iterat
         state.pending = state.raised = False
         state.count = 0
         state.exit_message = None
+        listener = _LISTENERS.pop()
         if listener is not None:
             from numba.core import event
 
             for kind in _COMPILE_EVENTS:
                 with contextlib.suppress(ValueError):
                     event.unregister(kind, listener)
+
+
+def watch_compiling() -> None:
+    """Make numba's compilation steps safe points of the active :func:`handling` block.
+
+    :func:`handling` does so itself when numba is loaded already; a command that imports
+    numba later (``import oopgis`` does not) calls this first, so that Ctrl-C during its first
+    compilation stops at the next step instead of waiting for the whole kernel. Outside a
+    block, or once done, it does nothing.
+    """
+    if not _STATE.active or not _LISTENERS or _LISTENERS[-1] is not None:
+        return
+    from numba.core import event
+
+    listener = _compile_listener()
+    for kind in _COMPILE_EVENTS:
+        event.register(kind, listener)
+    _LISTENERS[-1] = listener
 
 
 def caused_by_interrupt(exc: BaseException) -> bool:

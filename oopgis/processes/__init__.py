@@ -8,18 +8,8 @@ patterns (:mod:`.registry`). Second-order summaries are re-exported from
 
 from __future__ import annotations
 
-from ..summaries import (
-    close_pairs,
-    envelope,
-    k_matern_cluster,
-    k_poisson,
-    k_thomas,
-    kest,
-    lest,
-    pcf,
-)
-from .base import MAX_POINTS, Pattern, PointProcess, Poisson, Uniform, uniform_points
-from .cluster import ClusterProcess, MaternCluster, Thomas
+from typing import TYPE_CHECKING
+
 from .registry import (
     CLUSTER_PATTERNS,
     COUNT_PATTERNS,
@@ -28,7 +18,36 @@ from .registry import (
     get_pattern,
     process_from_name,
 )
-from .strauss import STRAUSS_SWEEPS, STRAUSS_SWEEPS_HARD_CORE, Strauss
+
+if TYPE_CHECKING:
+    from ..summaries import (  # type: ignore[no-redef]
+        close_pairs,
+        envelope,
+        k_matern_cluster,
+        k_poisson,
+        k_thomas,
+        kest,
+        lest,
+        pcf,
+    )
+    from .base import MAX_POINTS, Pattern, PointProcess, Poisson, Uniform, uniform_points
+    from .cluster import ClusterProcess, MaternCluster, Thomas
+    from .strauss import STRAUSS_SWEEPS, STRAUSS_SWEEPS_HARD_CORE, Strauss
+
+#: Where each name lives: imported on first use (PEP 562), so that the registry (the CLI's
+#: help, the plugin) is read without importing numba, scipy or the compiled samplers.
+_LAZY = {
+    **dict.fromkeys(
+        ("close_pairs", "envelope", "k_matern_cluster", "k_poisson", "k_thomas", "kest", "lest",
+         "pcf"),
+        "..summaries",
+    ),
+    **dict.fromkeys(
+        ("MAX_POINTS", "Pattern", "PointProcess", "Poisson", "Uniform", "uniform_points"), ".base"
+    ),
+    **dict.fromkeys(("ClusterProcess", "MaternCluster", "Thomas"), ".cluster"),
+    **dict.fromkeys(("STRAUSS_SWEEPS", "STRAUSS_SWEEPS_HARD_CORE", "Strauss"), ".strauss"),
+}  # fmt: skip
 
 __all__ = [
     "CLUSTER_PATTERNS",
@@ -58,3 +77,21 @@ __all__ = [
     "process_from_name",
     "uniform_points",
 ]
+
+
+def __getattr__(name: str) -> object:
+    """Import a name from its module on first use, then keep it here."""
+    module = _LAZY.get(name)
+    if module is None:
+        msg = f"module {__name__!r} has no attribute {name!r}"
+        raise AttributeError(msg)
+    import importlib
+
+    value = getattr(importlib.import_module(module, __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    """Return the module's names, the lazily imported ones included."""
+    return sorted(set(globals()) | set(__all__))

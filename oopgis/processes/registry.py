@@ -6,13 +6,14 @@ generated JSON mirror, :func:`registry_json`) all read the pattern names and par
 
 from __future__ import annotations
 
+import importlib
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..errors import InvalidParameterError
-from .base import PointProcess, Poisson, Uniform
-from .cluster import MaternCluster, Thomas
-from .strauss import Strauss
+
+if TYPE_CHECKING:
+    from .base import PointProcess
 
 __all__ = [
     "CLUSTER_PATTERNS",
@@ -67,8 +68,10 @@ class PatternSpec:
     ----------
     name : str
         The name users type (``--pattern NAME``, ``pattern = "NAME"``).
-    process : type
-        Its :class:`~oopgis.processes.PointProcess` class.
+    process_ref : type or str
+        Its :class:`~oopgis.processes.PointProcess` class, or ``"module:Class"`` of
+        :mod:`oopgis.processes` imported on first use of :attr:`process` (so that the CLI's
+        help and the plugin read the registry without compiling a sampler).
     kind : {"count", "cluster"}
         Counted patterns take ``n`` / ``n_true`` / ``n_false``; cluster patterns have random
         counts and take a ``true_share``.
@@ -82,11 +85,20 @@ class PatternSpec:
     """
 
     name: str
-    process: type
+    process_ref: type | str
     kind: str
     parameters: tuple[Parameter, ...]
     summary: str
     diagnostics: tuple[str, ...] = ()
+
+    @property
+    def process(self) -> type:
+        """The pattern's :class:`~oopgis.processes.PointProcess` class."""
+        ref = self.process_ref
+        if isinstance(ref, str):
+            module, _, attr = ref.partition(":")
+            ref = getattr(importlib.import_module(f".{module}", __package__), attr)
+        return ref
 
     @property
     def parameter_names(self) -> tuple[str, ...]:
@@ -126,14 +138,16 @@ def _params(*names: str) -> tuple[Parameter, ...]:
 PATTERNS: dict[str, PatternSpec] = {
     s.name: s
     for s in (
-        PatternSpec("uniform", Uniform, "count", (), "binomial: n independent uniform points"),
-        PatternSpec("poisson", Poisson, "count", (), "homogeneous Poisson (counts are expected)"),
-        PatternSpec("strauss", Strauss, "count", _params("d", "gamma", "proposals"),
+        PatternSpec("uniform", "base:Uniform", "count", (),
+                    "binomial: n independent uniform points"),
+        PatternSpec("poisson", "base:Poisson", "count", (),
+                    "homogeneous Poisson (counts are expected)"),
+        PatternSpec("strauss", "strauss:Strauss", "count", _params("d", "gamma", "proposals"),
                     "Strauss conditioned on n points (regular; gamma = 0 is a hard core)",
                     diagnostics=("close_pairs",)),
-        PatternSpec("matern", MaternCluster, "cluster", _params("kappa", "r0", "mu"),
+        PatternSpec("matern", "cluster:MaternCluster", "cluster", _params("kappa", "r0", "mu"),
                     "Matérn cluster (clustered; uniform offspring in a disk of radius r0)"),
-        PatternSpec("thomas", Thomas, "cluster", _params("kappa", "sigma", "mu"),
+        PatternSpec("thomas", "cluster:Thomas", "cluster", _params("kappa", "sigma", "mu"),
                     "Thomas cluster (clustered; Gaussian offspring of sd sigma)"),
     )
 }  # fmt: skip
