@@ -178,3 +178,30 @@ def test_trial_rng_is_numpys_seed_sequence_draw_for_draw():
         trial_rng(5, -1)
     with pytest.raises(ValueError):
         TrialSeed(5, (1,)).generate_state(2, np.float64)
+
+
+# -- OpenStreetMap attributes: one order whatever the hash seed ------------------------------------
+EDGES = """
+import json, sys
+import oopgis as og
+from oopgis.sources.osm import network_from_osm_file
+net = network_from_osm_file(sys.argv[1], engine=sys.argv[2])
+rows = net.edge_data.to_dict("records")
+print(json.dumps([r for r in rows if any(isinstance(v, list) for v in r.values())], default=str))
+"""
+
+
+@pytest.mark.parametrize("engine", ["osmium", "osmnx"])
+def test_merged_osm_attributes_do_not_depend_on_the_hash_seed(engine):
+    """osmnx merges a simplified edge's values as list(set(...)): text order is per process."""
+    path = Path(__file__).resolve().parents[1] / "data" / "osm" / "aguascalientes.osm.pbf"
+    runs = []
+    for seed in ("1", "2", "3"):
+        proc = subprocess.run([sys.executable, "-c", EDGES, str(path), engine],
+                              capture_output=True, text=True, timeout=300, check=False,
+                              env=dict(os.environ, PYTHONHASHSEED=seed))  # fmt: skip
+        assert proc.returncode == 0, proc.stderr[-2000:]
+        runs.append(json.loads(proc.stdout.strip().splitlines()[-1]))
+    merged = runs[0]
+    assert any(isinstance(r.get("highway"), list) for r in merged)  # merged text values exist
+    assert runs[1] == merged and runs[2] == merged

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator
 from typing import TYPE_CHECKING, Any
 
 import networkx as nx
@@ -20,7 +20,14 @@ from .core import OSM_ATTRIBUTION, WEIGHTS, Network, _missing, _orient
 if TYPE_CHECKING:
     pass
 
-__all__ = ["from_networkx", "from_osmnx", "to_networkx", "to_osmnx", "travel_times"]
+__all__ = [
+    "from_networkx",
+    "from_osmnx",
+    "merged_values",
+    "to_networkx",
+    "to_osmnx",
+    "travel_times",
+]
 
 
 def from_networkx(
@@ -248,9 +255,48 @@ def from_osmnx(
         net = _from_osmnx_undirected(G, crs, name, attribution)
     if str(G.graph.get("simplified", False)).lower() == "true":  # GraphML: text
         net = dataclasses.replace(net, simplified=True)
+    if net.edge_data is not None:
+        net = dataclasses.replace(net, edge_data=_merged_in_order(net.edge_data))
     if weight == "travel_time":
         net = travel_times(net)
     return net
+
+
+def merged_values(values: Iterable[Any]) -> list[Any]:
+    """Return the distinct values of a merged edge attribute in one order, whatever the run.
+
+    osmnx's simplification keeps ``list(set(values))``, whose order for strings changes
+    with each process's hash seed (``PYTHONHASHSEED``), so a GeoPackage's ``highway`` or
+    ``name`` lists would differ between two runs of one command. Numbers and text sort by
+    value, anything else by its ``repr``.
+
+    Parameters
+    ----------
+    values : iterable
+        The values of the edges merged into one (hashable).
+
+    Returns
+    -------
+    list
+        The distinct values, sorted.
+    """
+    return sorted(set(values), key=_value_order)
+
+
+def _value_order(value: Any) -> tuple[str, Any]:
+    """Sort key of :func:`merged_values`: kind first, then the value (or its ``repr``)."""
+    if isinstance(value, bool) or not isinstance(value, int | float | str):
+        return (type(value).__name__, repr(value))
+    return ("number", value) if not isinstance(value, str) else ("str", value)
+
+
+def _merged_in_order(frame: pd.DataFrame) -> pd.DataFrame:
+    """``frame`` with every list value in :func:`merged_values` order (osmnx graphs)."""
+    out = frame.copy()
+    for column in out.columns:
+        if out[column].dtype == object:
+            out[column] = out[column].map(lambda v: merged_values(v) if isinstance(v, list) else v)
+    return out
 
 
 def to_osmnx(network: Network, *, bidirectional: bool = True) -> nx.MultiDiGraph:

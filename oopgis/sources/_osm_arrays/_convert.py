@@ -12,6 +12,7 @@ import shapely
 import shapely.ops
 
 from ...network import Network
+from ...network.graphs import merged_values
 from ._extract import _Extract
 from ._graph import _Arcs, _edges_order, _first_occurrence, _Graph, _ptr, _ranges
 from ._rules import Unsupported, _Settings
@@ -67,9 +68,9 @@ class _Attributes:
 
     An unsimplified arc carries its way's: ``osmid``, the kept tags (osmnx
     ``settings.useful_tags_way``), ``oneway``, ``reversed`` (and ``length``). A simplified one
-    merges those of the arcs along it: one value, or ``list(set(values))``. A set's order
-    depends only on the order in which its distinct values first arrive, so only the distinct
-    (way, direction) sources of each arc matter, in order of first appearance.
+    merges those of the arcs along it: one value, or the distinct values (osmnx's
+    ``list(set(values))``) in :func:`~oopgis.network.graphs.merged_values` order, the same
+    in every run.
     """
 
     def __init__(self, ext: _Extract, arcs: _Arcs, one: np.ndarray, s: _Settings, g: _Graph):
@@ -115,7 +116,8 @@ class _Attributes:
             d = {}
             for k, vals in values.items():
                 uniq = set(vals)
-                d[k] = vals[0] if len(uniq) == 1 else list(uniq)
+                # one order whatever the hash seed (osmnx's list(set(...)) order is not)
+                d[k] = vals[0] if len(uniq) == 1 else merged_values(uniq)
             d["length"] = None
             d["geometry"] = None
         self._arcs[e] = d
