@@ -35,7 +35,7 @@ if TYPE_CHECKING:  # what the names below are, for type checkers and editors
         network_from_polygon,
         network_from_raster,
     )
-    from .summaries import envelope, kest, lest  # type: ignore[no-redef]
+    from .summaries import envelope, kest, lest
     from .window import Window
 
 #: Where each name of the front door lives: imported on first use (PEP 562), so that

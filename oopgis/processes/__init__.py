@@ -20,7 +20,7 @@ from .registry import (
 )
 
 if TYPE_CHECKING:
-    from ..summaries import (  # type: ignore[no-redef]
+    from ..summaries import (
         close_pairs,
         envelope,
         k_matern_cluster,

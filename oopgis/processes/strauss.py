@@ -10,7 +10,6 @@ import numpy as np
 from .. import _validate
 from .._interrupt import deferred
 from ..errors import HardCoreError, HardCoreWarning, InvalidParameterError
-from ..summaries import close_pairs
 from ..window import LineSupport, Window
 from ._strauss_kernels import BRUTE_MAX, strauss_kernel, strauss_lines_kernel
 from .base import Pattern, PointProcess, check_count, uniform_points
@@ -117,6 +116,8 @@ class Strauss(PointProcess):
         xmin, ymin, xmax, ymax, area = _frame(window)
         sx, sy = xmax - xmin, ymax - ymin
         if gamma == 1.0 or d == 0.0 or n < 2:
+            from ..summaries.estimators import close_pairs  # scipy.spatial, only here
+
             # no interaction: the chain's stationary law is the binomial pattern itself
             xy = uniform_points(window, n, rng)
             info = {"n": n, "proposals": 0, "accepted": 0, "acceptance": 0.0,

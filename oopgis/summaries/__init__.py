@@ -8,10 +8,22 @@ The estimators (:func:`kest`, :func:`lest`, :func:`pcf`, :func:`k_isotropic`) li
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from ._common import MAX_EDGE_WEIGHT, N_R, as_points, rmax_rule
-from .envelope import envelope
-from .estimators import close_pairs, k_isotropic, kest, lest, pcf
-from .theory import k_matern_cluster, k_poisson, k_thomas
+
+if TYPE_CHECKING:
+    from .envelope import envelope
+    from .estimators import close_pairs, k_isotropic, kest, lest, pcf
+    from .theory import k_matern_cluster, k_poisson, k_thomas
+
+#: Where each summary lives: imported on first use (PEP 562), so that a sampler or a route
+#: does not load scipy.spatial and pandas for the estimators it does not call.
+_LAZY = {
+    "envelope": ".envelope",
+    **dict.fromkeys(("close_pairs", "k_isotropic", "kest", "lest", "pcf"), ".estimators"),
+    **dict.fromkeys(("k_matern_cluster", "k_poisson", "k_thomas"), ".theory"),
+}
 
 __all__ = [
     "MAX_EDGE_WEIGHT",
@@ -28,3 +40,21 @@ __all__ = [
     "pcf",
     "rmax_rule",
 ]
+
+
+def __getattr__(name: str) -> object:
+    """Import a summary from its module on first use, then keep it here."""
+    module = _LAZY.get(name)
+    if module is None:
+        msg = f"module {__name__!r} has no attribute {name!r}"
+        raise AttributeError(msg)
+    import importlib
+
+    value = getattr(importlib.import_module(module, __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    """Return the module's names, the lazily imported ones included."""
+    return sorted(set(globals()) | set(__all__))
