@@ -57,6 +57,26 @@ COMPARE = ["compare", "--pattern", "none", "--pattern", "uniform n_true=6 n_fals
            "--seed", "2"]  # fmt: skip
 
 
+def _sigint_default() -> None:
+    """Ctrl-C as a terminal gives it, even when the suite runs as a background job.
+
+    A shell starts background jobs with SIGINT ignored and oopgis keeps an ignored SIGINT
+    ignored (as it should), so the child, and this process for the in-process tests, get the
+    default back.
+    """
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
+@pytest.fixture(autouse=True)
+def _sigint_handled():
+    """Python's own SIGINT handler in this process for each test, as in a terminal."""
+    before = signal.getsignal(signal.SIGINT)
+    if before is signal.SIG_IGN:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, before)
+
+
 class Run:
     """The command in its own process group, its stderr lines read as they come."""
 
@@ -65,7 +85,7 @@ class Run:
         self.t0 = time.monotonic()
         self.proc = subprocess.Popen(
             [*cmd, *argv], cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-            start_new_session=True, env=env,
+            start_new_session=True, env=env, preexec_fn=_sigint_default,
         )  # fmt: skip
         self.err: list[str] = []
         self.out = b""

@@ -194,7 +194,15 @@ def _committed(out: Path) -> int:
 
 
 def _start(cmd: list[str], *, stderr: int = subprocess.DEVNULL) -> subprocess.Popen:
-    return subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=stderr, start_new_session=True)
+    # SIGINT as a terminal gives it, even when the suite runs as a background job (a shell
+    # starts those with SIGINT ignored, and oopgis keeps an ignored SIGINT ignored)
+    return subprocess.Popen(
+        cmd,
+        stdout=subprocess.DEVNULL,
+        stderr=stderr,
+        start_new_session=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
 
 
 def _stop_group(proc: subprocess.Popen, sig: int) -> None:
