@@ -14,6 +14,7 @@ import types
 from typing import TYPE_CHECKING
 
 from . import datasets, errors
+from ._lazy import attach
 from ._version import __version__
 
 if TYPE_CHECKING:  # what the names below are, for type checkers and editors
@@ -124,26 +125,7 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str) -> object:
-    """Import a name of the front door from its module on first use, then keep it here."""
-    module = _LAZY.get(name)
-    if module is None:
-        msg = f"module 'oopgis' has no attribute {name!r}"
-        raise AttributeError(msg)
-    import importlib
-
-    found = importlib.import_module(f".{module}", __name__)
-    try:
-        value = getattr(found, name)
-    except AttributeError:  # a subpackage (oopgis.processes.fit)
-        value = importlib.import_module(f".{module}.{name}", __name__)
-    globals()[name] = value  # later lookups skip this function
-    return value
-
-
-def __dir__() -> list[str]:
-    """Return the module's names, the lazily imported ones included."""
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__ = attach(__name__, {k: f".{v}" for k, v in _LAZY.items()}, __all__)
 
 
 class _FrontDoor(types.ModuleType):

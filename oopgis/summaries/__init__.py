@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from .._lazy import attach
 from ._common import MAX_EDGE_WEIGHT, N_R, as_points, rmax_rule
 
 if TYPE_CHECKING:
@@ -42,19 +43,4 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str) -> object:
-    """Import a summary from its module on first use, then keep it here."""
-    module = _LAZY.get(name)
-    if module is None:
-        msg = f"module {__name__!r} has no attribute {name!r}"
-        raise AttributeError(msg)
-    import importlib
-
-    value = getattr(importlib.import_module(module, __name__), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    """Return the module's names, the lazily imported ones included."""
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__ = attach(__name__, _LAZY, __all__)
