@@ -27,6 +27,7 @@ HERE = Path(__file__).resolve().parent
 BENCHMARKS: dict[str, tuple[list[str], list[str]]] = {
     "rd": (["--reps", "300"], ["--reps", "100", "--ref-reps", "2"]),
     "processes": ([], ["--reps", "10"]),
+    "startup": ([], ["--rounds", "3"]),
     "seeding": ([], ["--keys", "5000", "--rounds", "5"]),
     "interrupt": ([], ["--calls", "50000", "--reps", "100", "--rounds", "3"]),
     "snap": ([], ["--points", "100", "--rounds", "2"]),
