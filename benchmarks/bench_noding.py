@@ -20,6 +20,7 @@ from pathlib import Path
 
 import shapely
 
+from oopgis.sources import LinesOptions
 from oopgis.sources.lines import network_from_lines, noding_report
 
 #: The repository's data folder (``osm/``).
@@ -43,7 +44,9 @@ def main() -> None:
     pbf = args.data / "osm" / "aguascalientes.osm.pbf"
 
     def load(node: bool):
-        return network_from_lines(pbf, layer="lines", where="highway IS NOT NULL", node=node)
+        return network_from_lines(
+            pbf, options=LinesOptions(layer="lines", where="highway IS NOT NULL", node=node)
+        )
 
     load(True)  # warm-up: imports, GDAL's OSM driver
     raw_s, raw = _median_seconds(lambda: load(False), args.runs)

@@ -24,7 +24,7 @@ import oopgis as og
 from oopgis.experiment import trial_rng
 from oopgis.incidence import incidence
 from oopgis.scenarios import WindowOptions, real_scenario
-from oopgis.sources import osm, raster, snap_point
+from oopgis.sources import RasterOptions, osm, raster, snap_point
 
 #: The repository's data folder (``osm/``, ``rasters/``).
 DATA = Path(__file__).resolve().parents[1] / "data"
@@ -105,7 +105,9 @@ def main() -> None:
             ),
             _case(
                 "mobile_bay_landmask.tif (water, largest component)",
-                lambda: raster.network_from_raster(bay, passable=0, largest_component=True),
+                lambda: raster.network_from_raster(
+                    bay, options=RasterOptions(passable=0), largest_component=True
+                ),
                 ((-88.00, 30.05), (-88.00, 30.55)),
                 radius=700.0,
                 cost=2500.0,

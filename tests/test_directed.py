@@ -20,7 +20,7 @@ import oopgis as og
 from oopgis.errors import InvalidParameterError, NetworkError
 from oopgis.network import Network, oneway_flags
 from oopgis.obstacles import ObstacleField
-from oopgis.sources import endpoints, osm
+from oopgis.sources import LinesOptions, endpoints, osm
 from oopgis.sources.lines import OnewayWarning, network_from_lines
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -159,15 +159,18 @@ def _node(net: Network, x: float, y: float) -> int:
 
 @pytest.mark.parametrize(("value", "reverse"), [("yes", False), ("-1", True), ("True", False)])
 def test_one_way_side_is_not_walked_backwards(value, reverse):
-    net = network_from_lines(_square(value, reverse), directed=True, oneway_field="oneway")
+    net = network_from_lines(
+        _square(value, reverse), options=LinesOptions(oneway_field="oneway"), directed=True
+    )
     assert net.directed and int(net.oneway.sum()) == 1
     s, t = _node(net, 0, 0), _node(net, 100, 0)
     e = int(np.flatnonzero(net.oneway)[0])
     assert tuple(net.edges[e]) == (t, s)  # stored along its direction
     coords = shapely.get_coordinates(net.geometry[e])
     np.testing.assert_allclose(coords[0], net.xy[t])
-    undirected = network_from_lines(_square(value, reverse), oneway="ignore",
-                                    oneway_field="oneway")  # fmt: skip
+    undirected = network_from_lines(
+        _square(value, reverse), options=LinesOptions(oneway="ignore", oneway_field="oneway")
+    )
     assert _rd_cost(undirected, s, t).cost == pytest.approx(100.0)
     trav = _rd_cost(net, s, t)
     assert trav.cost == pytest.approx(300.0)  # around the square
@@ -183,13 +186,15 @@ def test_one_way_side_is_not_walked_backwards(value, reverse):
 
 def test_undirected_line_layers_still_warn():
     with pytest.warns(OnewayWarning, match="read as two-way"):
-        net = network_from_lines(_square(), oneway_field="oneway")
+        net = network_from_lines(_square(), options=LinesOptions(oneway_field="oneway"))
     assert not net.directed
 
 
 def test_unknown_one_way_values_are_two_way_with_a_warning():
     with pytest.warns(OnewayWarning, match="no known direction"):
-        net = network_from_lines(_square("ft"), directed=True, oneway_field="oneway")
+        net = network_from_lines(
+            _square("ft"), options=LinesOptions(oneway_field="oneway"), directed=True
+        )
     assert net.directed and not net.oneway.any()
 
 
@@ -201,7 +206,7 @@ def test_oneway_flags():
 
 def test_rd_with_disks_on_a_directed_network():
     """A true disk on the one-way side: RD senses it, replans around; both ways are blocked."""
-    net = network_from_lines(_square(), directed=True, oneway_field="oneway")
+    net = network_from_lines(_square(), options=LinesOptions(oneway_field="oneway"), directed=True)
     s, t = _node(net, 0, 0), _node(net, 100, 0)
     field = ObstacleField(
         centers=np.array([[50.0, 0.0]]),
@@ -287,7 +292,9 @@ def test_drive_travel_time_equals_networkx(drive_tt, drive_graph):
 
 
 def test_line_layer_travel_times():
-    net = network_from_lines(_square(), directed=True, oneway_field="oneway", speed_field="speed")
+    net = network_from_lines(
+        _square(), options=LinesOptions(oneway_field="oneway", speed_field="speed"), directed=True
+    )
     assert net.weight == "travel_time" and net.unit == "s" and net.heuristic == "none"
     s, t = _node(net, 0, 0), _node(net, 100, 0)
     assert _rd_cost(net, t, s).cost == pytest.approx(100 / 10)  # 36 km/h = 10 m/s

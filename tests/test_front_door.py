@@ -13,6 +13,7 @@ from helpers import data_file
 import oopgis as og
 from oopgis.cli import main
 from oopgis.errors import InvalidParameterError
+from oopgis.sources import LinesOptions
 
 
 def test_run_gives_the_layers_of_a_realization():
@@ -57,8 +58,10 @@ def test_run_refuses_what_it_cannot_use():
 
 
 def test_loaders_are_at_the_top_level():
-    net = og.network_from_lines(data_file("osm/aguascalientes.osm.pbf"), layer="lines",
-                                where="highway IS NOT NULL")  # fmt: skip
+    net = og.network_from_lines(
+        data_file("osm/aguascalientes.osm.pbf"),
+        options=LinesOptions(layer="lines", where="highway IS NOT NULL"),
+    )
     assert net.n_edges > 1000 and net.crs.utm_zone == "13N"
     assert og.network_from_osm_file is og.sources.network_from_osm_file
     assert og.network_from_raster is og.sources.network_from_raster

@@ -18,7 +18,7 @@ import oopgis as og
 from oopgis.cli import main
 from oopgis.errors import InvalidParameterError, NetworkError, SourceUnavailableError
 from oopgis.scenarios import load_network, real_scenario
-from oopgis.sources import RasterOptions, endpoints, osm, snap_point
+from oopgis.sources import OsmOptions, RasterOptions, endpoints, osm, snap_point
 
 #: The user guide page whose first block holds the real-network examples.
 GUIDE = Path(__file__).resolve().parents[1] / "docs" / "guide" / "real-networks.md"
@@ -203,7 +203,7 @@ def test_offline_queries_still_answer_from_the_osmnx_cache(monkeypatch, tmp_path
 
     monkeypatch.setattr(osmnx._http, "_retrieve_from_cache", spy)
     with pytest.raises(SourceUnavailableError):
-        osm.network_from_point((32.6066, -85.4808), 150, cache_folder=tmp_path)
+        osm.network_from_point((32.6066, -85.4808), 150, options=OsmOptions(cache_folder=tmp_path))
     assert len(asked) == 1 and "overpass" in asked[0]
     lat, lon = 32.6066, -85.4808
     nodes = [{"type": "node", "id": i + 1, "lat": lat + 5e-4 * (i // 2),
@@ -211,7 +211,9 @@ def test_offline_queries_still_answer_from_the_osmnx_cache(monkeypatch, tmp_path
     way = {"type": "way", "id": 100, "nodes": [1, 2, 4, 3], "tags": {"highway": "residential"}}
     monkeypatch.setattr(osmnx.settings, "cache_folder", str(tmp_path))
     osmnx._http._save_to_cache(asked[0], {"elements": [*nodes, way]}, True)
-    net = osm.network_from_point((lat, lon), 150, cache_folder=tmp_path, retain_all=True)
+    net = osm.network_from_point(
+        (lat, lon), 150, options=OsmOptions(cache_folder=tmp_path, retain_all=True)
+    )
     assert net.n_edges >= 1 and net.crs.to_epsg() == 32616  # simplified: one street
 
 

@@ -8,7 +8,7 @@ import pytest
 from helpers import data_file
 
 from oopgis.cli import main
-from oopgis.sources import lines, osm
+from oopgis.sources import LinesOptions, lines, osm
 
 PAIRS = 50
 MAX_SNAP = 2.0  # metres: both networks put their junctions on the same OSM nodes
@@ -22,7 +22,9 @@ def osmnx_net(request):
 
 def _lines_net(node):
     pbf = data_file("osm/aguascalientes.osm.pbf")
-    return lines.network_from_lines(pbf, layer="lines", where="highway IS NOT NULL", node=node)
+    return lines.network_from_lines(
+        pbf, options=LinesOptions(layer="lines", where="highway IS NOT NULL", node=node)
+    )
 
 
 def _relative_differences(ref, net, seed=20261215):

@@ -132,6 +132,7 @@ def test_the_api_raises_missing_dependency_errors(monkeypatch, tmp_path):
     from oopgis.experiment.compare import parse_placement
     from oopgis.network import Network
     from oopgis.scenarios import paper_scenario
+    from oopgis.sources.options import RasterOptions
     from oopgis.sources.osm import network_from_osm_file
     from oopgis.sources.raster import network_from_raster
     from oopgis.webmap import route_map
@@ -153,7 +154,7 @@ def test_the_api_raises_missing_dependency_errors(monkeypatch, tmp_path):
     with _raises("osmnx"):
         Network.from_osmnx(G)
     with _raises("rasterio"):
-        network_from_raster(BAY, passable=0)
+        network_from_raster(BAY, options=RasterOptions(passable=0))
     rng = np.random.default_rng(0)
     frame = pd.DataFrame({"a": rng.uniform(size=40), "b": rng.uniform(size=40)})
     frame["cost"] = frame["a"] + rng.uniform(size=40)

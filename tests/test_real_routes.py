@@ -201,13 +201,13 @@ def test_auburn_loader_path_offline(monkeypatch):
                       diagonal=False)  # fmt: skip
     seen = {}
 
-    def fake(center, dist, **kwargs):
+    def fake(center, dist=None, **kwargs):
         seen.update(kwargs, center=center, dist=dist)
         return grid
 
     monkeypatch.setattr(osm, "network_from_point", fake)
     case = load_scenario(HERE_SCENARIOS / "auburn.toml")
-    assert seen["center"] == (32.6066, -85.4808) and seen["network_type"] == "drive"
+    assert seen["center"] == (32.6066, -85.4808) and seen["options"].network_type == "drive"
     sc = case.scenario
     assert isinstance(sc.window, LineSupport)
     base = traverse(sc, og.ObstacleField.empty(crs=sc.network.crs))

@@ -129,7 +129,7 @@ def test_same_point_twice_and_points_on_the_line(ell):
 def test_travel_times_pro_rata_and_the_connector_at_the_street_speed(tmp_path):
     lines = [shapely.LineString([(0, 0), (100, 0)]), shapely.LineString([(100, 0), (100, 100)])]
     path = _layer(tmp_path, lines, kph=[36.0, 72.0])
-    net = network_from_lines(path, speed_field="kph")
+    net = network_from_lines(path, options=LinesOptions(speed_field="kph"))
     assert net.weight == "travel_time"
     c = _node_at(net, 100, 100)
     sc = real_scenario(net, _pt(60, 10), c, radius=1, cost=1)
@@ -244,7 +244,7 @@ def one_way(tmp_path):
     a, b, c, d, e = (0, 0), (100, 0), (100, 100), (0, 100), (200, 0)
     lines = [shapely.LineString(p) for p in ((a, b), (b, c), (c, d), (d, a), (b, e))]
     path = _layer(tmp_path, lines, oneway=["yes"] * 5)
-    return network_from_lines(path, oneway_field="oneway", directed=True)
+    return network_from_lines(path, options=LinesOptions(oneway_field="oneway"), directed=True)
 
 
 def test_one_way_parts_keep_their_direction(one_way):

@@ -11,7 +11,7 @@ from helpers import data_file
 
 import oopgis as og
 from oopgis.errors import CRSError, InputFileError, InvalidParameterError
-from oopgis.sources import endpoints, osm
+from oopgis.sources import LinesOptions, ReadOptions, endpoints, osm
 from oopgis.sources.lines import OnewayWarning, network_from_lines
 
 
@@ -29,11 +29,11 @@ def test_endpoints_snap_within_tolerance(tmp_path):
         shapely.LineString([(100, 100), (50, 150), (0, 100)]),  # curved
     ]
     path = _layer(tmp_path, lines)
-    net = network_from_lines(path, tolerance=0.5)
+    net = network_from_lines(path, options=LinesOptions(tolerance=0.5))
     assert net.n_nodes == 4 and net.n_edges == 3
     assert len(np.unique(endpoints.components(net))) == 1
     assert not net.straight
-    loose = network_from_lines(path, tolerance=0.1)
+    loose = network_from_lines(path, options=LinesOptions(tolerance=0.1))
     assert loose.n_nodes == 5 and len(np.unique(endpoints.components(loose))) == 2
     # edges end exactly on their (snapped) nodes
     for (a, b), g in zip(net.edges, net.geometry, strict=True):
@@ -64,24 +64,24 @@ def test_oneway_field(tmp_path):
     lines = [shapely.LineString([(0, 0), (100, 0)]), shapely.LineString([(100, 0), (200, 0)])]
     path = _layer(tmp_path, lines, oneway=["yes", "no"])
     with pytest.warns(OnewayWarning, match="1 one-way"):
-        net = network_from_lines(path, oneway_field="oneway")
+        net = network_from_lines(path, options=LinesOptions(oneway_field="oneway"))
     assert net.n_edges == 2
     with pytest.raises(InputFileError, match="undirected"):
-        network_from_lines(path, oneway_field="oneway", oneway="error")
+        network_from_lines(path, options=LinesOptions(oneway_field="oneway", oneway="error"))
     with pytest.raises(InputFileError, match="no field"):
-        network_from_lines(path, oneway_field="dir")
+        network_from_lines(path, options=LinesOptions(oneway_field="dir"))
 
 
 def test_cost_field(tmp_path):
     lines = [shapely.LineString([(0, 0), (100, 0)]), shapely.LineString([(100, 0), (200, 0)])]
     path = _layer(tmp_path, lines, c=[150.0, 300.0], f=[0.5, 2.0])
-    net = network_from_lines(path, cost_field="c")
+    net = network_from_lines(path, options=LinesOptions(cost_field="c"))
     assert sorted(net.length) == [150.0, 300.0] and net.heuristic == "euclidean"
-    fac = network_from_lines(path, cost_field="f", cost_mode="factor")
+    fac = network_from_lines(path, options=LinesOptions(cost_field="f", cost_mode="factor"))
     assert sorted(fac.length) == [50.0, 200.0] and fac.heuristic == "none"
     bad = _layer(tmp_path, lines, name="b.gpkg", c=[1.0, -1.0])
     with pytest.raises(InputFileError, match="> 0"):
-        network_from_lines(bad, cost_field="c")
+        network_from_lines(bad, options=LinesOptions(cost_field="c"))
 
 
 def test_bad_line_layers(tmp_path):
@@ -97,7 +97,7 @@ def test_bad_line_layers(tmp_path):
     df = gpd.GeoDataFrame(geometry=[shapely.LineString([(0, 0), (1, 0)])])
     with pytest.raises(CRSError, match="no CRS"):
         network_from_lines(df)
-    assert network_from_lines(df, crs="EPSG:32616").n_edges == 1
+    assert network_from_lines(df, read=ReadOptions(crs="EPSG:32616")).n_edges == 1
 
 
 def test_osm_network_round_trips_through_a_gpkg(tmp_path):
@@ -108,9 +108,9 @@ def test_osm_network_round_trips_through_a_gpkg(tmp_path):
     df.to_file(path)
     # an edge layer is already noded; without its bridge/tunnel/layer fields, noding it again
     # would join the streets that cross under bridges: trust its topology
-    back = network_from_lines(path, tolerance=0.01, node=False)
+    back = network_from_lines(path, options=LinesOptions(tolerance=0.01, node=False))
     assert back.n_edges == net.n_edges and back.n_nodes == net.n_nodes
-    assert network_from_lines(path, tolerance=0.01).n_nodes > net.n_nodes
+    assert network_from_lines(path, options=LinesOptions(tolerance=0.01)).n_nodes > net.n_nodes
     s = net.nearest_node(*net.xy[0])[0]
     t = int(np.argmax(np.hypot(*(net.xy - net.xy[0]).T)))
     a = og.reset_disambiguation(net, og.ObstacleField.empty(crs=net.crs), s, t).cost
@@ -153,7 +153,7 @@ def test_crossing_and_touching_lines_are_noded(tmp_path):
     assert sorted(names) == ["a", "a", "a", "a", "b", "b", "c", "d", "e"]
     for e, g in enumerate(net.geometry):
         assert g.distance(lines["abcde".index(names[e])]) < 0.5
-    raw = network_from_lines(path, node=False)
+    raw = network_from_lines(path, options=LinesOptions(node=False))
     assert raw.n_nodes == 10 and raw.n_edges == 5
     assert len(np.unique(endpoints.components(raw))) == 5
     assert og.sources.lines.noding_report(raw).noded is False
@@ -225,7 +225,7 @@ def test_level_field_joins_levels_only_at_shared_end_points():
         shapely.LineString([(30, 40), (70, 40)]),  # level 1 crossing level 1: joined
     ]
     df = _frame(lines, deck=[0, 1, 1, 1, 1])
-    net = network_from_lines(df, level_field="deck")
+    net = network_from_lines(df, options=LinesOptions(level_field="deck"))
     report = og.sources.lines.noding_report(net)
     assert report.levels == "field:deck" and report.crossings_kept_apart == 2
     assert report.nodes_added == 1
@@ -234,29 +234,33 @@ def test_level_field_joins_levels_only_at_shared_end_points():
     assert net.n_edges == 1 + 2 + 1 + 1 + 2
     assert "('deck' levels)" in report.summary()
     with pytest.raises(InputFileError, match="no field 'floor'"):
-        network_from_lines(df, level_field="floor")
+        network_from_lines(df, options=LinesOptions(level_field="floor"))
 
 
 def test_noded_costs_are_shared_by_length():
     lines = [shapely.LineString([(0, 0), (100, 0)]), shapely.LineString([(25, -10), (25, 10)])]
     df = _frame(lines, c=[400.0, 20.0])
-    net = network_from_lines(df, cost_field="c")
+    net = network_from_lines(df, options=LinesOptions(cost_field="c"))
     assert net.length.sum() == pytest.approx(420.0)
     assert sorted(net.length) == pytest.approx([10.0, 10.0, 100.0, 300.0])
-    fac = network_from_lines(df, cost_field="c", cost_mode="factor")
+    fac = network_from_lines(df, options=LinesOptions(cost_field="c", cost_mode="factor"))
     assert fac.length.sum() == pytest.approx(400.0 * 100 + 20.0 * 20)
 
 
 def test_noding_reads_a_pbf_lines_layer_with_a_filter():
     pbf = data_file("osm/aguascalientes.osm.pbf")
     notes = []
-    net = network_from_lines(pbf, layer="lines", where="highway IS NOT NULL", note=notes.append)
+    net = network_from_lines(
+        pbf, options=LinesOptions(layer="lines", where="highway IS NOT NULL"), note=notes.append
+    )
     assert net.edge_data["highway"].notna().all()
     report = og.sources.lines.noding_report(net)
     assert report.features == 674 and report.nodes_added > 100
     assert 0 < report.crossings_kept_apart < 30  # the bridges over at-grade streets
     assert notes == [report.summary()] and notes[0].startswith("noding: 674 lines")
     with pytest.raises(InputFileError, match="cannot read"):
-        network_from_lines(pbf, layer="lines", where="no_such_field = 1")
+        network_from_lines(pbf, options=LinesOptions(layer="lines", where="no_such_field = 1"))
     with pytest.raises(InvalidParameterError, match="filter a GeoDataFrame"):
-        network_from_lines(_frame([shapely.LineString([(0, 0), (1, 0)])]), where="x = 1")
+        network_from_lines(
+            _frame([shapely.LineString([(0, 0), (1, 0)])]), options=LinesOptions(where="x = 1")
+        )

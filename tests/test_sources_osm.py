@@ -14,7 +14,7 @@ from helpers import data_file
 import oopgis as og
 from oopgis.errors import InputFileError, InvalidParameterError, SourceUnavailableError
 from oopgis.incidence import incidence
-from oopgis.sources import osm
+from oopgis.sources import OsmOptions, osm
 
 
 @pytest.fixture(scope="module")
@@ -161,7 +161,7 @@ def test_online_path_projects_and_passes_options(monkeypatch, agu_xml):
         return osmnx.graph_from_xml(agu_xml)
 
     monkeypatch.setattr(osmnx, "graph_from_point", fake)
-    net = osm.network_from_point((21.869, -102.27), 500, network_type="drive")
+    net = osm.network_from_point((21.869, -102.27), 500, options=OsmOptions(network_type="drive"))
     assert seen["center"] == (21.869, -102.27) and seen["dist"] == 500.0
     assert seen["network_type"] == "drive"
     assert net.crs.to_epsg() == 32613 and net.attribution == osm.OSM_ATTRIBUTION

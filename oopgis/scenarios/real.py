@@ -91,6 +91,9 @@ class _Build:
             "above": r.above, "cost": r.cost, "corner_cutting": r.corner_cutting,
             "largest_component": self.largest_component, "directed": self.directed,
             "weight": self.weight, "speed_field": li.speed_field, "osm_engine": o.engine,
+            # options added since: keyed only when set, so earlier keys (and caches) hold
+            **({} if li.oneway == "warn" else {"oneway": li.oneway}),
+            **({} if li.cost_mode == "weight" else {"cost_mode": li.cost_mode}),
         }  # fmt: skip
 
 
@@ -272,7 +275,7 @@ def _load(
     if kind == "place":
         return osm.network_from_place(value, **online)
     if kind == "point":
-        return osm.network_from_point(value, 1000.0 if o.dist is None else o.dist, **online)
+        return osm.network_from_point(value, options=o, directed=directed, weight=weight)
     if kind == "bbox":
         return osm.network_from_bbox(value, **online)
     if kind == "polygon":
@@ -286,28 +289,10 @@ def _load(
         return osm.network_from_graphml(value, directed=bool(directed), weight=weight)
     if kind == "lines":
         return _lines.network_from_lines(
-            value,
-            layer=li.layer,
-            where=li.where,
-            tolerance=li.tolerance,
-            node=li.node,
-            level_field=li.level_field,
-            oneway_field=li.oneway_field,
-            cost_field=li.cost_field,
-            largest_component=build.largest_component,
+            value, options=li, directed=bool(directed), largest_component=build.largest_component,
             note=note,
-            directed=bool(directed),
-            speed_field=li.speed_field,
-        )
-    return _raster.network_from_raster(
-        value,
-        passable=r.passable,
-        below=r.below,
-        above=r.above,
-        cost=r.cost,
-        corner_cutting=r.corner_cutting,
-        largest_component=build.largest_component,
-    )
+        )  # fmt: skip
+    return _raster.network_from_raster(value, options=r, largest_component=build.largest_component)
 
 
 def _cached_load(

@@ -17,7 +17,7 @@ from .endpoints import (
 )
 from .lattice import lattice
 from .lines import network_from_lines
-from .options import LinesOptions, OsmOptions, RasterOptions, SnapOptions
+from .options import LinesOptions, OsmOptions, RasterOptions, ReadOptions, SnapOptions
 from .osm import (
     OSM_ATTRIBUTION,
     graph_to_network,
@@ -36,6 +36,7 @@ __all__ = [
     "LinesOptions",
     "OsmOptions",
     "RasterOptions",
+    "ReadOptions",
     "Snap",
     "SnapOptions",
     "check_connected",

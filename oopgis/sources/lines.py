@@ -21,6 +21,7 @@ from ..datasets import check_plain_file
 from ..errors import CRSError, InputFileError, InvalidParameterError, OopgisWarning
 from ..network import Network, oneway_flags
 from ._noding import _clusters, _end_points, _node
+from .options import LinesOptions, ReadOptions, fold_legacy
 
 __all__ = [
     "COST_MODES",
@@ -122,23 +123,12 @@ def noding_report(network: Network) -> NodingReport | None:
 def network_from_lines(
     path: str | Path | Any,
     *,
-    layer: str | int | None = None,
-    where: str | None = None,
-    tolerance: float = 0.5,
-    node: bool = True,
-    level_field: str | None = None,
-    crs: Any = None,
-    to_crs: Any = None,
-    oneway_field: str | None = None,
-    oneway: str = "warn",
-    cost_field: str | None = None,
-    cost_mode: str = "weight",
+    options: LinesOptions | None = None,
+    read: ReadOptions | None = None,
     directed: bool = False,
-    speed_field: str | None = None,
     largest_component: bool = False,
-    name: str | None = None,
-    attribution: str = "",
     note: Callable[[str], None] | None = None,
+    **legacy: Any,
 ) -> Network:
     """Build a network from a line layer: lines noded where they meet, end points snapped.
 
@@ -165,38 +155,41 @@ def network_from_lines(
     path : str, pathlib.Path or geopandas.GeoDataFrame
         Any OGR vector file (an ``.osm.pbf`` with ``layer="lines"``), or a GeoDataFrame
         (e.g. a QGIS layer already read).
-    layer : str or int, optional
-        Layer name or index; default the first.
-    where : str, optional
-        OGR SQL filter of the features read (e.g. ``"highway IS NOT NULL"``); files only.
-    tolerance : float
-        End point snapping distance in metres (>= 0).
-    node : bool
-        Node the layer (default). ``False`` trusts its topology as it is: lines are joined
-        only where their end points meet.
-    level_field : str, optional
-        Field of the features' levels (any values, compared for equality; missing values are
-        a level of their own). Replaces the OSM tags.
-    crs : pyproj.CRS-like, optional
-        The layer's CRS when the file declares none (else refused: lengths would be
-        meaningless).
-    to_crs : pyproj.CRS-like, optional
-        Metric CRS of the network. Default: the layer's own when projected, else its local
-        UTM zone (geographic layers).
-    oneway_field : str, optional
-        Field marking one-way features. With ``directed=True``: ``yes``, ``true``, ``1``,
-        ``t``, ``y`` mean one-way along the digitised direction, ``-1`` and ``reverse``
-        against it, anything else two-way (other values of :data:`ONEWAY_TRUE`, such as
-        ``ft``/``tf``, are read two-way with an :class:`OnewayWarning`). Undirected (default),
-        one-way features are read as two-way: ``oneway="warn"`` (default) says how many with an
-        :class:`OnewayWarning`, ``"ignore"`` keeps quiet, ``"error"`` refuses the layer.
-    cost_field : str, optional
-        Numeric field giving each feature's cost. ``cost_mode="weight"``: the cost replaces the
-        length ``ℓ(e)`` (in metre-equivalents: traversal costs and disambiguation costs then
-        share its unit), shared among a feature's pieces in proportion to their lengths;
-        ``"factor"``: ``ℓ(e) = geometric length × cost``. Costs must be finite and > 0. When
-        some ``ℓ(e)`` falls below the edge's straight-line length, the A* heuristic is
-        switched off (``Network.heuristic = "none"``) so paths stay optimal.
+    options : LinesOptions, optional
+        What to read and how (:class:`~oopgis.sources.options.LinesOptions`; default its
+        defaults):
+
+        - ``layer``: layer name or index; default the first.
+        - ``where``: OGR SQL filter of the features read (e.g. ``"highway IS NOT NULL"``);
+          files only.
+        - ``tolerance``: end point snapping distance in metres (>= 0).
+        - ``node``: node the layer (default). ``False`` trusts its topology as it is: lines
+          are joined only where their end points meet.
+        - ``level_field``: field of the features' levels (any values, compared for equality;
+          missing values are a level of their own). Replaces the OSM tags.
+        - ``oneway_field``: field marking one-way features. With ``directed=True``: ``yes``,
+          ``true``, ``1``, ``t``, ``y`` mean one-way along the digitised direction, ``-1`` and
+          ``reverse`` against it, anything else two-way (other values of
+          :data:`ONEWAY_TRUE`, such as ``ft``/``tf``, are read two-way with an
+          :class:`OnewayWarning`). Undirected (default), one-way features are read as
+          two-way: ``oneway="warn"`` (default) says how many with an :class:`OnewayWarning`,
+          ``"ignore"`` keeps quiet, ``"error"`` refuses the layer.
+        - ``cost_field``: numeric field giving each feature's cost. ``cost_mode="weight"``:
+          the cost replaces the length ``ℓ(e)`` (in metre-equivalents: traversal costs and
+          disambiguation costs then share its unit), shared among a feature's pieces in
+          proportion to their lengths; ``"factor"``: ``ℓ(e) = geometric length × cost``.
+          Costs must be finite and > 0. When some ``ℓ(e)`` falls below the edge's
+          straight-line length, the A* heuristic is switched off
+          (``Network.heuristic = "none"``) so paths stay optimal.
+        - ``speed_field``: numeric field of the features' speeds in km/h (finite, > 0): the
+          edges are weighted by travel time in seconds (``Network.weight = "travel_time"``,
+          ``unit = "s"``; the A* heuristic is off, as metres bound no seconds). Excludes
+          ``cost_field``.
+    read : ReadOptions, optional
+        The layer's CRS when the file declares none (``crs``), the network's metric CRS
+        (``to_crs``; default the layer's own when projected, else its local UTM zone), its
+        name (default the file name) and data attribution
+        (:class:`~oopgis.sources.options.ReadOptions`).
     directed : bool
         Build a directed network whose one-way edges follow ``oneway_field`` (a disk still
         blocks both directions of a street); default undirected. Its edges' attributes gain a
@@ -212,6 +205,9 @@ def network_from_lines(
         Network name (default the file name) and data attribution for output files.
     note : callable, optional
         Called with :meth:`NodingReport.summary`, one line, once the network is built.
+    **legacy
+        Deprecated: the fields of ``options`` and ``read`` as keywords (a
+        :class:`DeprecationWarning`).
 
     Returns
     -------
@@ -229,14 +225,21 @@ def network_from_lines(
     """
     import geopandas as gpd
 
-    tolerance = _check_options(tolerance, oneway, cost_mode)
+    options, read = fold_legacy(
+        "network_from_lines", legacy, ("options", LinesOptions, options),
+        ("read", ReadOptions, read),
+    )  # fmt: skip
+    o = options
+    where, level_field, node, name = o.where, o.level_field, o.node, read.name
+    oneway_field, cost_field, speed_field = o.oneway_field, o.cost_field, o.speed_field
+    tolerance = _check_options(o.tolerance, o.oneway, o.cost_mode)
     if isinstance(path, gpd.GeoDataFrame):
         if where is not None:
             msg = "where= filters a file as it is read; filter a GeoDataFrame before passing it"
             raise InvalidParameterError(msg)
         df, shown = path, name or "line layer"
     else:
-        df, shown = _read(Path(path), layer, where), str(path)
+        df, shown = _read(Path(path), o.layer, where), str(path)
     for field in (oneway_field, cost_field, level_field, speed_field):
         if field is not None and field not in df.columns:
             msg = f"line layer {shown!r} has no field {field!r} (fields: {list(df.columns)})"
@@ -244,14 +247,14 @@ def network_from_lines(
     if speed_field is not None and cost_field is not None:
         msg = "give speed_field (travel times) or cost_field, not both"
         raise InvalidParameterError(msg)
-    df, geoms, target = _metric_lines(df, shown, crs, to_crs)
+    df, geoms, target = _metric_lines(df, shown, read.crs, read.to_crs)
     direction = None
     if oneway_field is not None:
         if directed:
             direction = _directions(df, shown, oneway_field)
         else:
-            _check_oneway(df, shown, oneway_field, oneway)
-    cost, cost_mode = _feature_costs(df, shown, cost_field, cost_mode, speed_field)
+            _check_oneway(df, shown, oneway_field, o.oneway)
+    cost, cost_mode = _feature_costs(df, shown, cost_field, o.cost_mode, speed_field)
     level, joints, levels = _levels(df, level_field)
     if node:
         pieces, feature, kept_apart = _node(geoms, level, joints, tolerance)
@@ -274,7 +277,7 @@ def network_from_lines(
         length="length",
         crs=target,
         name=name or Path(shown).name,
-        attribution=attribution,
+        attribution=read.attribution,
         heuristic="euclidean" if speed_field is None and _straight_ok(G) else "none",
         weight="length" if speed_field is None else "travel_time",
     )
@@ -326,7 +329,7 @@ def _metric_lines(df: Any, shown: str, crs: Any, to_crs: Any) -> tuple[Any, np.n
     df = df.explode(index_parts=False)  # parts keep their feature's index label
     src = as_crs(df.crs) if df.crs is not None else as_crs(crs)
     if src is None:
-        msg = f"line layer {shown!r} declares no CRS; give its CRS (crs=...)"
+        msg = f"line layer {shown!r} declares no CRS; give its CRS (ReadOptions(crs=...))"
         raise CRSError(msg)
     df = df.set_crs(src, allow_override=True)
     target = _target_crs(df, src, to_crs)

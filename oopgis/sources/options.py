@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import dataclasses
+import warnings
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -9,7 +12,7 @@ from typing import Any
 from ..errors import InvalidParameterError
 from .endpoints import SNAP_MODES
 
-__all__ = ["LinesOptions", "OsmOptions", "RasterOptions", "SnapOptions"]
+__all__ = ["LinesOptions", "OsmOptions", "RasterOptions", "ReadOptions", "SnapOptions"]
 
 
 @dataclass(frozen=True)
@@ -67,6 +70,12 @@ class LinesOptions:
         Node the layer (default); ``False`` trusts its topology as it is.
     speed_field : str, optional
         With ``weight="travel_time"``: the features' speeds in km/h (both or neither).
+    oneway : {"warn", "ignore", "error"}
+        An undirected read of one-way features: say how many with an ``OnewayWarning``,
+        keep quiet, or refuse the layer.
+    cost_mode : {"weight", "factor"}
+        ``cost_field`` replaces the length (shared among a feature's pieces), or multiplies
+        the geometric length.
     """
 
     layer: str | int | None = None
@@ -77,6 +86,8 @@ class LinesOptions:
     node: bool = True
     level_field: str | None = None
     speed_field: str | None = None
+    oneway: str = "warn"
+    cost_mode: str = "weight"
 
 
 @dataclass(frozen=True)
@@ -104,6 +115,74 @@ class RasterOptions:
     above: float | None = None
     cost: bool = False
     corner_cutting: bool = False
+
+
+@dataclass(frozen=True)
+class ReadOptions:
+    """How a file source is georeferenced and labelled (line layers and rasters).
+
+    Attributes
+    ----------
+    crs : pyproj.CRS-like, optional
+        The file's CRS when it declares none (else refused: lengths would be meaningless).
+    to_crs : pyproj.CRS-like, optional
+        Metric CRS of the network. Default: the file's own when projected, else its local
+        UTM zone (geographic files).
+    name : str, optional
+        Network name; default the file name.
+    attribution : str
+        Data attribution for output files.
+    """
+
+    crs: Any = None
+    to_crs: Any = None
+    name: str | None = None
+    attribution: str = ""
+
+
+def fold_legacy(func: str, legacy: Mapping[str, Any], *given: tuple[str, type, Any]) -> list[Any]:
+    """Return a loader's option objects with its deprecated flat keywords folded in.
+
+    Parameters
+    ----------
+    func : str
+        The loader's name (in the messages).
+    legacy : mapping of str
+        The flat keywords the loader took before its option objects.
+    *given : tuple of (str, type, object or None)
+        Each option keyword, its class and the object passed for it (``None``: the class's
+        defaults).
+
+    Returns
+    -------
+    list
+        The option objects, in the order of ``given``.
+
+    Raises
+    ------
+    TypeError
+        A keyword no option object has, or one whose object was passed too.
+    """
+    out = [cls() if obj is None else obj for _, cls, obj in given]
+    if not legacy:
+        return out
+    left = dict(legacy)
+    hints = []
+    for i, (keyword, cls, obj) in enumerate(given):
+        mine = {f.name: left.pop(f.name) for f in dataclasses.fields(cls) if f.name in left}
+        if not mine:
+            continue
+        if obj is not None:
+            msg = f"{func}() got {keyword}= and its field(s) {', '.join(mine)} as keywords"
+            raise TypeError(msg)
+        out[i] = cls(**mine)
+        hints.append(f"{keyword}={cls.__name__}({', '.join(f'{k}=...' for k in mine)})")
+    if left:
+        msg = f"{func}() got an unexpected keyword argument {next(iter(left))!r}"
+        raise TypeError(msg)
+    msg = f"{func}({', '.join(f'{k}=' for k in legacy)}) is deprecated: pass {', '.join(hints)}"
+    warnings.warn(msg, DeprecationWarning, stacklevel=3)
+    return out
 
 
 @dataclass(frozen=True)

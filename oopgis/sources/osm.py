@@ -18,6 +18,7 @@ from shapely.geometry.base import BaseGeometry
 from .._optional import require
 from ..errors import InputFileError, InvalidParameterError
 from ..network import Network
+from .options import OsmOptions, fold_legacy
 
 # the probe and its helpers are osm_online's; _probe_targets and _unreachable are re-exported
 from .osm_online import (  # noqa: F401
@@ -129,15 +130,13 @@ def network_from_place(
 
 def network_from_point(
     center: tuple[float, float],
-    dist: float,
+    dist: float | None = None,
     *,
-    network_type: str = "all",
+    options: OsmOptions | None = None,
     dist_type: str = "bbox",
-    simplify: bool = True,
-    retain_all: bool = False,
-    cache_folder: str | Path | None = None,
     directed: bool | None = None,
     weight: str = "length",
+    **legacy: Any,
 ) -> Network:
     """Download the street network within ``dist`` metres of ``center = (lat, lon)``.
 
@@ -147,17 +146,35 @@ def network_from_point(
     ----------
     center : tuple of float
         ``(lat, lon)`` in degrees, osmnx's order (the CLI's ``--point LON,LAT``).
-    dist : float
-        Distance in metres (> 0).
-    network_type, simplify, retain_all, cache_folder, directed, weight
-        As in :func:`network_from_place`.
+    dist : float, optional
+        Distance in metres (> 0); default ``options.dist``, else 1000.
+    options : OsmOptions, optional
+        ``network_type`` (default ``"all"``), ``simplify``, ``retain_all`` and
+        ``cache_folder``, as in :func:`network_from_place`, and ``dist``
+        (:class:`~oopgis.sources.options.OsmOptions`; its ``engine`` is a file option).
     dist_type : {"bbox", "network"}
         osmnx's meaning of ``dist``.
+    directed, weight
+        As in :func:`network_from_place`.
+    **legacy
+        Deprecated: ``network_type``, ``simplify``, ``retain_all`` and ``cache_folder`` as
+        keywords (a :class:`DeprecationWarning`).
 
     Returns
     -------
     Network
+
+    Raises
+    ------
+    oopgis.errors.InvalidParameterError
+        A ``dist`` that is not positive, or that differs from ``options.dist``.
     """
+    (o,) = fold_legacy("network_from_point", legacy, ("options", OsmOptions, options))
+    if dist is not None and o.dist is not None and dist != o.dist:
+        msg = f"give dist ({dist!r}) or options.dist ({o.dist!r}), not both"
+        raise InvalidParameterError(msg)
+    dist = (1000.0 if o.dist is None else o.dist) if dist is None else dist
+    network_type = o.network_type or "all"
     ox = _osmnx()
     _check_network_type(network_type)
     lat, lon = _latlon(center)
@@ -165,9 +182,9 @@ def network_from_point(
         msg = f"dist must be a positive number of metres, got {dist!r}"
         raise InvalidParameterError(msg)
     kwargs = {"dist": float(dist), "dist_type": dist_type, "network_type": network_type,
-              "simplify": simplify, "retain_all": retain_all}  # fmt: skip
+              "simplify": o.simplify, "retain_all": o.retain_all}  # fmt: skip
     where = f"{lon:g},{lat:g} (lon,lat)"  # the order of every point option, whatever osmnx's
-    G = _online(ox.graph_from_point, ((lat, lon),), kwargs, f"point {where}", cache_folder)
+    G = _online(ox.graph_from_point, ((lat, lon),), kwargs, f"point {where}", o.cache_folder)
     return graph_to_network(G, name=f"OSM {network_type} within {dist:g} m of {where}",
                             **_conversion(network_type, directed, weight))  # fmt: skip
 

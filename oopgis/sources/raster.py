@@ -16,6 +16,7 @@ from ..datasets import check_plain_file
 from ..errors import CRSError, InputFileError, InvalidParameterError, NetworkError
 from ..network import Network
 from .lattice import lattice_memory
+from .options import RasterOptions, ReadOptions, fold_legacy
 
 __all__ = [
     "MAX_CELLS",
@@ -32,17 +33,11 @@ MAX_CELLS = 25_000_000
 def network_from_raster(
     path: str | Path,
     *,
+    options: RasterOptions | None = None,
+    read: ReadOptions | None = None,
     band: int = 1,
-    passable: Iterable[float] | float | None = None,
-    below: float | None = None,
-    above: float | None = None,
-    cost: bool = False,
-    corner_cutting: bool = False,
     largest_component: bool = False,
-    crs: Any = None,
-    to_crs: Any = None,
-    name: str | None = None,
-    attribution: str = "",
+    **legacy: Any,
 ) -> Network:
     """Build the 8-adjacency network of the passable cells of a raster band.
 
@@ -81,21 +76,20 @@ def network_from_raster(
     ----------
     path : str or pathlib.Path
         A GeoTIFF (any raster GDAL reads).
+    options : RasterOptions
+        The passability rule (:class:`~oopgis.sources.options.RasterOptions`: at least one of
+        ``passable``, ``below``, ``above`` or ``cost``) and ``corner_cutting``, see above.
+    read : ReadOptions, optional
+        The raster's CRS when the file declares none (``crs``), the network's metric CRS
+        (``to_crs``; default the raster's, or its local UTM zone), its name (default the file
+        name) and data attribution (:class:`~oopgis.sources.options.ReadOptions`).
     band : int
         1-based band index.
-    passable, below, above, cost
-        The passability rule, see above (at least one of ``passable``, ``below``, ``above``
-        or ``cost``).
-    corner_cutting : bool
-        Allow diagonals between two blocked cells (see above).
     largest_component : bool
         Keep only the largest connected component (e.g. the open sea, not inland ponds).
-    crs : pyproj.CRS-like, optional
-        The raster's CRS when the file declares none.
-    to_crs : pyproj.CRS-like, optional
-        Metric CRS of the network (default: the raster's, or its local UTM zone).
-    name, attribution : str, optional
-        Network name (default the file name) and data attribution for output files.
+    **legacy
+        Deprecated: the fields of ``options`` and ``read`` as keywords (a
+        :class:`DeprecationWarning`).
 
     Returns
     -------
@@ -108,6 +102,12 @@ def network_from_raster(
     oopgis.errors.NetworkError
         No passable cell.
     """
+    options, read = fold_legacy(
+        "network_from_raster", legacy, ("options", RasterOptions, options),
+        ("read", ReadOptions, read),
+    )  # fmt: skip
+    passable, below, above, cost = options.passable, options.below, options.above, options.cost
+    crs, to_crs = read.crs, read.to_crs
     path = Path(path)
     values, valid, mask, transform, src_crs = _cells(path, band, passable, below, above, cost, crs)
     rule = _rule_text(passable, below, above, cost)
@@ -125,7 +125,7 @@ def network_from_raster(
     cell_id = rows.astype(np.int64) * width + cols
     index = np.full(mask.shape, -1, dtype=np.int64)
     index[rows, cols] = np.arange(len(rows))
-    pairs = _adjacency(mask, index, corner_cutting)
+    pairs = _adjacency(mask, index, options.corner_cutting)
     xy, target = _centres(transform, rows, cols, src_crs, to_crs)
     spacing = _cell_size(transform, rows, cols, src_crs, target)
     length = np.hypot(*(xy[pairs[:, 1]] - xy[pairs[:, 0]]).T)
@@ -145,8 +145,8 @@ def network_from_raster(
         node_ids=cell_id,
         heuristic=heuristic,
         spacing=spacing,
-        name=name or path.name,
-        attribution=attribution,
+        name=read.name or path.name,
+        attribution=read.attribution,
         provenance=_provenance(path, band, passable, below, above, cost, crs),
     )
 
