@@ -27,8 +27,11 @@ import time
 
 import numpy as np
 
+from oopgis.experiment import Execution
 from oopgis.optimize import (
+    FreeMoves,
     Problem,
+    SearchSettings,
     certify,
     certify_placement,
     optimize_free,
@@ -43,9 +46,14 @@ _FALSE = {"n_true": 0, "mode": "independent"}
 
 def _search_and_certify(problem, ranges, trials, workers=1):
     space = parse_search(problem.pattern, ranges)
-    res = run_search(problem, space, n_trials=trials, workers=workers)
+    res = run_search(
+        problem,
+        space,
+        settings=SearchSettings(n_trials=trials),
+        execution=Execution(workers=workers),
+    )
     t0 = time.perf_counter()
-    cert = certify(problem, res.top(5), reps=200, workers=workers)
+    cert = certify(problem, res.top(5), execution=Execution(workers=workers), reps=200)
     return res, cert, time.perf_counter() - t0
 
 
@@ -85,7 +93,7 @@ def matern(trials, seeds):
 def free(n, trials):
     pb = Problem(paper_scenario(), "strauss", {**_FALSE, "n_false": n}, seed=0)
     res, cert, cs = _search_and_certify(pb, ["d=0.5:15", "gamma=0:1"], trials)
-    fr = optimize_free(pb, n=n, reps=16, spots=120, sweeps=2)
+    fr = optimize_free(pb, moves=FreeMoves(spots=120, sweeps=2), n=n, reps=16)
     out = certify_placement(pb, fr.centres, 0, reps=200, against=cert.rows["best"])
     return {
         "strauss": _summary(res, cert, cs),
@@ -104,7 +112,7 @@ def free_methods(n, trials):
         start = None
         if method == "pattern":
             start, _ = pattern_start(pb, cert.best["params"], reps=16)
-        fr = optimize_free(pb, n=n, reps=16, spots=120, sweeps=2, start=start)
+        fr = optimize_free(pb, moves=FreeMoves(spots=120, sweeps=2), n=n, reps=16, start=start)
         c = certify_placement(pb, fr.centres, 0, reps=200, against=cert.rows["best"])
         out[method] = {"seconds": round(fr.seconds, 2), "evaluations": fr.evaluations,
                        "search_value": fr.value, "certified": c["placement"],
@@ -124,7 +132,9 @@ def workers():
     space = parse_search("strauss", ["d=0.5:15", "gamma=0:1"])
     runs = {}
     for w in (1, 2):
-        r = run_search(pb, space, n_trials=32, workers=w)
+        r = run_search(
+            pb, space, settings=SearchSettings(n_trials=32), execution=Execution(workers=w)
+        )
         runs[w] = r
     cols = ["number", "state", "d", "gamma", "value", "reps"]
     same = runs[1].trace[cols].equals(runs[2].trace[cols])

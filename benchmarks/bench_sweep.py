@@ -27,7 +27,7 @@ import sys
 import tempfile
 import time
 
-from oopgis.experiment import Design, load_design, run_sweep
+from oopgis.experiment import Design, Execution, load_design, run_sweep
 
 
 def _cell_design(trials: int) -> Design:
@@ -52,7 +52,10 @@ def _timed(design: Design, workers: int, chunk: int) -> float:
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
         run_sweep(
-            design, os.path.join(tmp, "out"), backend="processes", workers=workers, chunk_size=chunk
+            design,
+            os.path.join(tmp, "out"),
+            execution=Execution(backend="processes", workers=workers),
+            chunk_size=chunk,
         )
         return time.perf_counter() - t0
 
@@ -86,12 +89,20 @@ def _dask_timed(design: Design, workers: int, chunk: int) -> tuple[float, float]
     try:
         with Client(cluster), tempfile.TemporaryDirectory() as tmp:
             warm = dataclasses.replace(design, replications=2 * workers)
-            run_sweep(warm, os.path.join(tmp, "warm"), backend="dask",
-                      scheduler=cluster.scheduler_address, chunk_size=1)  # fmt: skip
+            run_sweep(
+                warm,
+                os.path.join(tmp, "warm"),
+                execution=Execution(backend="dask", scheduler=cluster.scheduler_address),
+                chunk_size=1,
+            )
             start = time.perf_counter() - t0
             t1 = time.perf_counter()
-            run_sweep(design, os.path.join(tmp, "out"), backend="dask",
-                      scheduler=cluster.scheduler_address, chunk_size=chunk)  # fmt: skip
+            run_sweep(
+                design,
+                os.path.join(tmp, "out"),
+                execution=Execution(backend="dask", scheduler=cluster.scheduler_address),
+                chunk_size=chunk,
+            )
             return time.perf_counter() - t1, start
     finally:
         cluster.close()
@@ -116,7 +127,7 @@ def bench_dask(trials: int) -> dict:
 def full(path: str, out: str, workers: int | None) -> dict:
     design = load_design(path)
     t0 = time.perf_counter()
-    res = run_sweep(design, out, backend="processes", workers=workers)
+    res = run_sweep(design, out, execution=Execution(backend="processes", workers=workers))
     wall = time.perf_counter() - t0
     return {
         "design": design.name,

@@ -2,8 +2,12 @@
 
 from __future__ import annotations
 
+import dataclasses
 import numbers
 import re
+import warnings
+from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 
@@ -75,3 +79,48 @@ def generator(name: str, value, *, error=InvalidParameterError) -> np.random.Gen
         msg = f"{name} must be a numpy.random.Generator, got {type(value).__name__}"
         raise error(msg)
     return value
+
+
+def fold_legacy(func: str, legacy: Mapping[str, Any], *given: tuple[str, type, Any]) -> list[Any]:
+    """Return a loader's option objects with its deprecated flat keywords folded in.
+
+    Parameters
+    ----------
+    func : str
+        The loader's name (in the messages).
+    legacy : mapping of str
+        The flat keywords the loader took before its option objects.
+    *given : tuple of (str, type, object or None)
+        Each option keyword, its class and the object passed for it (``None``: the class's
+        defaults).
+
+    Returns
+    -------
+    list
+        The option objects, in the order of ``given``.
+
+    Raises
+    ------
+    TypeError
+        A keyword no option object has, or one whose object was passed too.
+    """
+    out = [cls() if obj is None else obj for _, cls, obj in given]
+    if not legacy:
+        return out
+    left = dict(legacy)
+    hints = []
+    for i, (keyword, cls, obj) in enumerate(given):
+        mine = {f.name: left.pop(f.name) for f in dataclasses.fields(cls) if f.name in left}
+        if not mine:
+            continue
+        if obj is not None:
+            msg = f"{func}() got {keyword}= and its field(s) {', '.join(mine)} as keywords"
+            raise TypeError(msg)
+        out[i] = cls(**mine)
+        hints.append(f"{keyword}={cls.__name__}({', '.join(f'{k}=...' for k in mine)})")
+    if left:
+        msg = f"{func}() got an unexpected keyword argument {next(iter(left))!r}"
+        raise TypeError(msg)
+    msg = f"{func}({', '.join(f'{k}=' for k in legacy)}) is deprecated: pass {', '.join(hints)}"
+    warnings.warn(msg, DeprecationWarning, stacklevel=3)
+    return out

@@ -23,7 +23,7 @@ import pandas as pd
 from oopgis._files import atomic_path
 from oopgis._version import __version__
 from oopgis.analysis.cells import cell_summaries
-from oopgis.experiment import run_sweep
+from oopgis.experiment import Execution, run_sweep
 from oopgis.experiment.design import Design, load_design
 from oopgis.experiment.variants import VARIANT_DEFAULTS, VARIANTS
 
@@ -56,7 +56,11 @@ def main(argv: list[str] | None = None) -> int:
     with tempfile.TemporaryDirectory() as tmp:
         for name, options in variants.items():
             out = Path(tmp) / name
-            run_sweep(_design(name, options, args.reps, args.seed), out, workers=args.workers)
+            run_sweep(
+                _design(name, options, args.reps, args.seed),
+                out,
+                execution=Execution(workers=args.workers),
+            )
             cells = cell_summaries(out)
             cells.insert(0, "variant", name)
             frames.append(cells)

@@ -23,7 +23,7 @@ from oopgis.analysis import (
 )
 from oopgis.cli import main
 from oopgis.errors import AnalysisError
-from oopgis.experiment import run_sweep
+from oopgis.experiment import Execution, run_sweep
 
 TINY = """
 name = "tiny-strauss-false"
@@ -55,7 +55,7 @@ def tiny_sweep(tmp_path_factory):
     design = base / "tiny.toml"
     design.write_text(TINY)
     out = base / "sweep"
-    run_sweep(design, out, backend="serial")
+    run_sweep(design, out, execution=Execution(backend="serial"))
     return out
 
 
@@ -233,7 +233,7 @@ def test_bad_inputs_exit_2_with_one_line(tmp_path, tiny_sweep, capsys):
     design = tmp_path / "one.toml"
     design.write_text(ONE_CELL)
     one = tmp_path / "one"
-    run_sweep(design, one, backend="serial")
+    run_sweep(design, one, execution=Execution(backend="serial"))
     _one_line_error(capsys, ["analyze", str(one), "--out", str(tmp_path / "r")],
                     "needs at least one predictor that varies")  # fmt: skip
     assert not (tmp_path / "r").exists()

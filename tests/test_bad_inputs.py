@@ -23,7 +23,7 @@ from helpers import TINY_DESIGN, data_file
 
 from oopgis.cli import main
 from oopgis.errors import OopgisError
-from oopgis.experiment import run_sweep
+from oopgis.experiment import Execution, run_sweep
 
 # -- input files -----------------------------------------------------------------------------------
 
@@ -119,7 +119,7 @@ def sweep_dir(tmp_path_factory) -> Path:
     design = base / "tiny.toml"
     # two cells, so the analysis has a predictor, and enough rows for its models
     _design(d="d = [3.0, 5.0]", replications="replications = 12")(design)
-    run_sweep(design, base / "s", backend="serial", chunk_size=6)
+    run_sweep(design, base / "s", execution=Execution(backend="serial"), chunk_size=6)
     return base / "s"
 
 

@@ -9,7 +9,7 @@ import pandas as pd
 import pytest
 
 from oopgis.analysis import load_study
-from oopgis.experiment import run_sweep
+from oopgis.experiment import Execution, run_sweep
 from oopgis.reproduction.document import _findings_section, _headline_section
 from oopgis.reproduction.findings import NOT_HERE, findings_table
 
@@ -33,7 +33,7 @@ proposals = 1000
 def small(tmp_path_factory):
     base = tmp_path_factory.mktemp("findings")
     (base / "small.toml").write_text(SMALL)
-    run_sweep(base / "small.toml", base / "sweep", backend="serial")
+    run_sweep(base / "small.toml", base / "sweep", execution=Execution(backend="serial"))
     return load_study(base / "sweep")
 
 

@@ -13,7 +13,7 @@ from helpers import TINY_DESIGN, assert_refused, data_file, snapshot
 
 from oopgis.cli import main
 from oopgis.errors import OutputError
-from oopgis.experiment import load_design, run_sweep
+from oopgis.experiment import Execution, load_design, run_sweep
 
 LATTICE = TINY_DESIGN.replace("replications = 2", "replications = {reps}")
 
@@ -51,7 +51,7 @@ def test_a_scenario_design_fingerprint_covers_the_bytes_it_reads(tmp_path):
     first = load_design(design)
     before = first.fingerprint  # a property: it reads the files when asked
     assert set(first.input_digests) == {"the scenario file", "[network] raster of bay.toml"}
-    run_sweep(design, tmp_path / "s", backend="serial")
+    run_sweep(design, tmp_path / "s", execution=Execution(backend="serial"))
     # the same bytes resume; a changed raster is another design, named in the refusal
     assert load_design(design).fingerprint == before
     raster = tmp_path / "land.tif"
@@ -62,7 +62,7 @@ def test_a_scenario_design_fingerprint_covers_the_bytes_it_reads(tmp_path):
     assert changed.fingerprint != before
     assert changed.to_dict() == first.to_dict()  # only the file moved the fingerprint
     with pytest.raises(Exception, match=r"the bytes of \[network\] raster of bay.toml"):
-        run_sweep(design, tmp_path / "s", backend="serial")
+        run_sweep(design, tmp_path / "s", execution=Execution(backend="serial"))
 
 
 def test_a_lattice_design_fingerprint_reads_no_file(tmp_path):

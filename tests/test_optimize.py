@@ -14,9 +14,12 @@ import pytest
 from scipy import stats
 
 from oopgis.errors import InvalidParameterError
+from oopgis.experiment import Execution
 from oopgis.optimize import (
     COLUMNS,
+    FreeMoves,
     Problem,
+    SearchSettings,
     bootstrap_interval,
     certify,
     certify_placement,
@@ -193,8 +196,12 @@ def test_navigator_regret_false_only_is_cost_minus_99(scenario):
 
 def _search(pb, n_trials=24, **kw):
     sp = parse_search("strauss", ["d=0.5:15", "gamma=0:1"])
-    return run_search(pb, sp, n_trials=n_trials, batch=8, min_reps=2, max_reps=8, startup=8,
-                      **kw)  # fmt: skip
+    return run_search(
+        pb,
+        sp,
+        settings=SearchSettings(n_trials=n_trials, batch=8, min_reps=2, max_reps=8, startup=8),
+        **kw,
+    )
 
 
 def test_search_trace_and_successive_halving(scenario):
@@ -221,7 +228,7 @@ def test_search_finds_the_papers_optimum_with_a_small_budget(scenario):
     """False-only n_F = 100: d in [6, 8], gamma <= 0.1 (a small budget; the full run is 300)."""
     pb = Problem(scenario, "strauss", {**FALSE_ONLY, "n_false": 100}, seed=0)
     sp = parse_search("strauss", ["d=0.5:15", "gamma=0:1"])
-    res = run_search(pb, sp, n_trials=64)
+    res = run_search(pb, sp, settings=SearchSettings(n_trials=64))
     cert = certify(pb, res.top(3), reps=40, baseline=False)
     best = cert.best["params"]
     assert 6.0 <= best["d"] <= 8.0 and best["gamma"] <= 0.1, best
@@ -231,13 +238,13 @@ def test_search_refuses_bad_settings(scenario):
     pb = _problem(scenario)
     sp = parse_search("strauss", ["d=1:5", "gamma=0:1"])
     with pytest.raises(InvalidParameterError, match="reduction_factor >= 2"):
-        run_search(pb, sp, n_trials=4, reduction_factor=1)
+        run_search(pb, sp, settings=SearchSettings(n_trials=4, reduction_factor=1))
     with pytest.raises(InvalidParameterError, match="unknown sampler"):
-        run_search(pb, sp, n_trials=4, sampler="grid")
+        run_search(pb, sp, settings=SearchSettings(n_trials=4, sampler="grid"))
     with pytest.raises(InvalidParameterError, match="for 'matern'"):
-        run_search(pb, parse_search("matern", ["kappa=1:5"]), n_trials=4)
+        run_search(pb, parse_search("matern", ["kappa=1:5"]), settings=SearchSettings(n_trials=4))
     with pytest.raises(InvalidParameterError, match="workers"):
-        run_search(pb, sp, n_trials=4, workers=0)
+        run_search(pb, sp, settings=SearchSettings(n_trials=4), execution=Execution(workers=0))
 
 
 def test_storage_refuses_another_search(scenario, tmp_path):
@@ -251,12 +258,13 @@ def test_storage_refuses_another_search(scenario, tmp_path):
 
 _KILLED = """
 import sys
-from oopgis.optimize import Problem, parse_search, run_search
+from oopgis.optimize import Problem, SearchSettings, parse_search, run_search
 from oopgis.scenarios import paper_scenario
 pb = Problem(paper_scenario(), "strauss", {"n_true": 0, "n_false": 30, "mode": "independent"},
              seed=6)
 sp = parse_search("strauss", ["d=0.5:15", "gamma=0:1"])
-run_search(pb, sp, n_trials=400, batch=8, min_reps=2, max_reps=8, startup=8, storage=sys.argv[1],
+settings = SearchSettings(n_trials=400, batch=8, min_reps=2, max_reps=8, startup=8)
+run_search(pb, sp, settings=settings, storage=sys.argv[1],
            progress=lambda done, total: print(done, flush=True))
 """
 
@@ -290,10 +298,13 @@ def test_sigkilled_study_resumes_to_the_uninterrupted_result(scenario, tmp_path)
 
 def test_one_and_two_workers_give_the_same_study(scenario):
     pb = _problem(scenario, n=30, seed=9)
-    one, two = _search(pb, n_trials=16, workers=1), _search(pb, n_trials=16, workers=2)
+    one, two = (
+        _search(pb, n_trials=16, execution=Execution(workers=1)),
+        _search(pb, n_trials=16, execution=Execution(workers=2)),
+    )
     assert one.trace.equals(two.trace)
-    c1 = certify(pb, one.top(2), reps=12, workers=1)
-    c2 = certify(pb, one.top(2), reps=12, workers=2)
+    c1 = certify(pb, one.top(2), execution=Execution(workers=1), reps=12)
+    c2 = certify(pb, one.top(2), execution=Execution(workers=2), reps=12)
     np.testing.assert_array_equal(c1.rows["best"], c2.rows["best"])
 
 
@@ -302,7 +313,7 @@ def test_one_and_two_workers_give_the_same_study(scenario):
 
 def test_free_placement_greedy_then_moves(scenario):
     pb = _problem(scenario, n=8, seed=1)
-    res = optimize_free(pb, n=8, reps=4, spots=20, sweeps=1, proposals=4)
+    res = optimize_free(pb, moves=FreeMoves(spots=20, sweeps=1, proposals=4), n=8, reps=4)
     assert res.centres.shape == (8, 2)
     assert scenario.window.contains(res.centres).all()
     greedy = res.trace[res.trace["stage"] == "greedy"]["value"].to_numpy()
@@ -314,14 +325,14 @@ def test_free_placement_greedy_then_moves(scenario):
     # the greedy placement beats a uniform one of 8 points on the same replications
     uni = pb.evaluate_centres(rep_streams(1, 0, 99)[0].uniform(10, 90, (8, 2)), 0, range(4))
     assert res.value > objective_value("mean", uni)
-    again = optimize_free(pb, n=8, reps=4, spots=20, sweeps=1, proposals=4)
+    again = optimize_free(pb, moves=FreeMoves(spots=20, sweeps=1, proposals=4), n=8, reps=4)
     np.testing.assert_array_equal(again.centres, res.centres)
 
 
 def test_free_placement_from_a_start_and_certified(scenario):
     pb = _problem(scenario, n=10, seed=2)
     start = pb.realize({"d": 7.0, "gamma": 0.0}, 0, 0)[0].centers
-    res = optimize_free(pb, n=10, reps=4, start=start, sweeps=1, proposals=4)
+    res = optimize_free(pb, moves=FreeMoves(sweeps=1, proposals=4), n=10, reps=4, start=start)
     assert res.value >= res.trace["value"].iloc[0]
     cert = certify(pb, [{"d": 7.0, "gamma": 0.0}], reps=20, baseline=False)
     out = certify_placement(pb, res.centres, 0, reps=20, against=cert.rows["best"])
@@ -337,20 +348,23 @@ def test_dask_backend_gives_the_same_study(scenario):
     pytest.importorskip("distributed")
     pb = _problem(scenario, n=30, seed=9)
     serial = _search(pb, n_trials=16)
-    dask = _search(pb, n_trials=16, backend="dask", workers=1)
+    dask = _search(pb, n_trials=16, execution=Execution(backend="dask", workers=1))
     assert dask.trace.equals(serial.trace)
     with pytest.raises(InvalidParameterError, match="needs the dask backend"):
-        _search(pb, n_trials=8, scheduler="tcp://127.0.0.1:9")
+        _search(pb, n_trials=8, execution=Execution(scheduler="tcp://127.0.0.1:9"))
     with pytest.raises(InvalidParameterError, match="cannot connect"):
-        _search(pb, n_trials=8, backend="dask", scheduler="tcp://127.0.0.1:9")
+        _search(pb, n_trials=8, execution=Execution(backend="dask", scheduler="tcp://127.0.0.1:9"))
 
 
 def test_candidates_that_never_reach_fail_with_a_reason_and_count():
     """A blocked corridor: cost objectives are undefined, the trial fails and is counted."""
     sc = paper_scenario(size=21, window=(0, 5, 20, 15), source=(10, 20), target=(10, 0))
     pb = Problem(sc, "uniform", {"n": 60}, seed=0)
-    res = run_search(pb, parse_search("uniform", ["n_true=0:60"]), n_trials=8, min_reps=2,
-                     max_reps=6, startup=8)  # fmt: skip
+    res = run_search(
+        pb,
+        parse_search("uniform", ["n_true=0:60"]),
+        settings=SearchSettings(n_trials=8, min_reps=2, max_reps=6, startup=8),
+    )
     tr = res.trace
     assert res.evaluations == len(tr) == 8  # the loop ends: failed candidates count
     failed = tr[tr["state"] == "FAIL"]

@@ -62,12 +62,12 @@ def _line(module: str) -> str:
 # -- the CLI ---------------------------------------------------------------------------------
 @pytest.fixture(scope="module")
 def sweep_dir(tmp_path_factory):
-    from oopgis.experiment import run_sweep
+    from oopgis.experiment import Execution, run_sweep
 
     base = tmp_path_factory.mktemp("optional")
     design = base / "tiny.toml"
     design.write_text(ANALYSABLE, encoding="utf-8")
-    run_sweep(design, base / "sweep", backend="serial")
+    run_sweep(design, base / "sweep", execution=Execution(backend="serial"))
     return base / "sweep"
 
 
@@ -128,7 +128,7 @@ def _raises(module: str):
 
 def test_the_api_raises_missing_dependency_errors(monkeypatch, tmp_path):
     from oopgis.analysis import random_forest, robust_regression, zinb
-    from oopgis.experiment import realize, run_sweep, trial_rng
+    from oopgis.experiment import Execution, realize, run_sweep, trial_rng
     from oopgis.experiment.compare import parse_placement
     from oopgis.network import Network
     from oopgis.scenarios import paper_scenario
@@ -168,7 +168,7 @@ def test_the_api_raises_missing_dependency_errors(monkeypatch, tmp_path):
     design = tmp_path / "tiny.toml"
     design.write_text(TINY_DESIGN, encoding="utf-8")
     with _raises("distributed"):
-        run_sweep(design, tmp_path / "s", backend="dask")
+        run_sweep(design, tmp_path / "s", execution=Execution(backend="dask"))
     assert not (tmp_path / "s").exists()
 
 

@@ -13,7 +13,7 @@ import oopgis as og
 from oopgis.analysis import load_study
 from oopgis.cli import main
 from oopgis.errors import InputFileError, WindowError
-from oopgis.experiment import estimate_sweep, load_design, run_sweep
+from oopgis.experiment import Execution, estimate_sweep, load_design, run_sweep
 
 BOWTIE = shapely.Polygon([(10, 10), (90, 90), (90, 10), (10, 90)])
 
@@ -145,7 +145,7 @@ def test_a_failed_start_removes_only_what_it_created(tmp_path, monkeypatch):
 
     monkeypatch.setattr(sweep_mod, "_execute", boom)
     with pytest.raises(og.errors.ExecutionError):
-        run_sweep(path, out, backend="serial")
+        run_sweep(path, out, execution=Execution(backend="serial"))
     assert out.is_dir() and not any(out.iterdir())
 
 
@@ -153,7 +153,7 @@ def test_analysis_of_an_incomplete_sweep_needs_allow_incomplete(tmp_path):
     path = tmp_path / "d.toml"
     path.write_text(DESIGN.replace("WINDOW", "[2.0, 2.0, 18.0, 18.0]"))
     out = tmp_path / "s"
-    run_sweep(path, out, backend="serial", chunk_size=2)
+    run_sweep(path, out, execution=Execution(backend="serial"), chunk_size=2)
     (out / "trials" / "part-000001.parquet").unlink()
     with pytest.raises(og.errors.AnalysisError, match="part-000001.parquet"):
         load_study(out)

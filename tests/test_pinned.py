@@ -33,7 +33,7 @@ from pathlib import Path
 
 import pytest
 
-from oopgis.experiment import Design, read_sweep, run_sweep
+from oopgis.experiment import Design, Execution, read_sweep, run_sweep
 
 PINNED = json.loads((Path(__file__).parent / "data" / "pinned.json").read_text())
 ROOT = Path(__file__).resolve().parents[1]
@@ -47,7 +47,9 @@ def _plain(v):
 @pytest.mark.parametrize("name", sorted(PINNED["sweeps"]))
 def test_sweep_rows_unchanged(name, tmp_path):
     pinned = PINNED["sweeps"][name]
-    run_sweep(Design.from_dict(pinned["design"]), tmp_path / "s", backend="serial")
+    run_sweep(
+        Design.from_dict(pinned["design"]), tmp_path / "s", execution=Execution(backend="serial")
+    )
     df = read_sweep(tmp_path / "s").drop(columns=["runtime"])
     rows = [{k: _plain(v) for k, v in r.items()} for r in df.to_dict("records")]
     assert len(rows) == len(pinned["rows"])

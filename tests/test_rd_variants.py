@@ -16,7 +16,7 @@ from scipy.spatial import Delaunay
 
 import oopgis as og
 from oopgis.errors import DesignError, InvalidParameterError
-from oopgis.experiment import Design, load_design, read_sweep, run_sweep
+from oopgis.experiment import Design, Execution, load_design, read_sweep, run_sweep
 from oopgis.experiment.variants import variant_design, variant_study
 from oopgis.obstacles import RadiusSet
 from oopgis.testing import reference_rd
@@ -319,7 +319,7 @@ def test_study_rows_are_the_sweeps_of_its_designs(tmp_path):
     for name, opts in TINY_VARIANTS.items():
         design = variant_design(opts, "mixed", grid=TINY, reps=4, seed=7, name=name)
         assert study.manifest["designs"]["mixed"][name] == design.fingerprint
-        run_sweep(design, tmp_path / name, backend="serial")
+        run_sweep(design, tmp_path / name, execution=Execution(backend="serial"))
         rows = read_sweep(tmp_path / name)
         reached = rows[rows["status"] == "reached"]
         want = reached.groupby("cell")["cost"].agg(["mean", "count"])

@@ -12,7 +12,7 @@ import pytest
 from oopgis.analysis import build_report, load_study
 from oopgis.analysis.cells import export_cells
 from oopgis.cli import main
-from oopgis.experiment import run_sweep
+from oopgis.experiment import Execution, run_sweep
 from oopgis.reproduction.document import (
     level_table,
     share_readings,
@@ -107,7 +107,7 @@ def folder(tmp_path_factory):
     for name, text in _DESIGNS.items():
         (base / f"{name}.toml").write_text(text)
         out = base / "sweeps" / name
-        run_sweep(base / f"{name}.toml", out, backend="serial")
+        run_sweep(base / f"{name}.toml", out, execution=Execution(backend="serial"))
         export_cells(out, results)
         sweeps.append(out)
     build_report(sweeps, results / "analysis", max_rows=None, findings=findings_table,

@@ -13,7 +13,7 @@ import pandas as pd
 import pytest
 
 from oopgis.cli import main
-from oopgis.experiment import read_sweep, run_sweep
+from oopgis.experiment import Execution, read_sweep, run_sweep
 
 pytest.importorskip("distributed")
 
@@ -110,8 +110,13 @@ def cluster(tmp_path):
 def test_dask_cluster_rows_equal_serial_and_processes(cluster, tmp_path, capsys):
     design = tmp_path / "design.toml"
     design.write_text(DESIGN)
-    run_sweep(design, tmp_path / "serial", backend="serial")
-    run_sweep(design, tmp_path / "procs", backend="processes", workers=2, chunk_size=7)
+    run_sweep(design, tmp_path / "serial", execution=Execution(backend="serial"))
+    run_sweep(
+        design,
+        tmp_path / "procs",
+        execution=Execution(backend="processes", workers=2),
+        chunk_size=7,
+    )
     code = main(
         [
             "sweep",

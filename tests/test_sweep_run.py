@@ -16,7 +16,7 @@ import pytest
 
 from oopgis.cli import main
 from oopgis.errors import DesignError, InvalidParameterError, OutputError
-from oopgis.experiment import load_design, read_sweep, run_sweep
+from oopgis.experiment import Execution, load_design, read_sweep, run_sweep
 
 SMALL = """
 name = "small"
@@ -55,7 +55,7 @@ def small(tmp_path_factory):
     path = base / "small.toml"
     path.write_text(SMALL)
     ref = base / "serial"
-    run_sweep(path, ref, backend="serial", chunk_size=24)  # one chunk
+    run_sweep(path, ref, execution=Execution(backend="serial"), chunk_size=24)  # one chunk
     return path, rows(ref)
 
 
@@ -88,7 +88,12 @@ def test_backends_workers_and_chunking_give_identical_rows(
     small, tmp_path, backend, workers, chunk
 ):
     path, ref = small
-    res = run_sweep(path, tmp_path / "o", backend=backend, workers=workers, chunk_size=chunk)
+    res = run_sweep(
+        path,
+        tmp_path / "o",
+        execution=Execution(backend=backend, workers=workers),
+        chunk_size=chunk,
+    )
     assert res.computed_trials == 24 and res.summary["rows"] == 24
     pd.testing.assert_frame_equal(rows(tmp_path / "o"), ref)
     manifest = json.loads((tmp_path / "o" / "manifest.json").read_text())
@@ -100,39 +105,39 @@ def test_backends_workers_and_chunking_give_identical_rows(
 def test_dask_local_cluster_gives_identical_rows(small, tmp_path):
     pytest.importorskip("distributed")
     path, ref = small
-    run_sweep(path, tmp_path / "o", backend="dask", workers=1, chunk_size=6)
+    run_sweep(path, tmp_path / "o", execution=Execution(backend="dask", workers=1), chunk_size=6)
     pd.testing.assert_frame_equal(rows(tmp_path / "o"), ref)
 
 
 def test_resume_computes_only_missing_chunks(small, tmp_path):
     path, ref = small
     out = tmp_path / "o"
-    run_sweep(path, out, backend="serial", chunk_size=5)
+    run_sweep(path, out, execution=Execution(backend="serial"), chunk_size=5)
     parts = sorted((out / "trials").glob("part-*.parquet"))
     assert len(parts) == 5
     for p in parts[1::2]:
         p.unlink()
     (out / "trials" / ".part-000001.parquet.x.tmp").write_bytes(b"half a file")
     stamp = parts[0].stat().st_mtime_ns
-    res = run_sweep(path, out, backend="serial")  # the manifest's chunk size
+    res = run_sweep(path, out, execution=Execution(backend="serial"))  # the manifest's chunk size
     assert res.computed_chunks == 2 and res.skipped_chunks == 3
     assert parts[0].stat().st_mtime_ns == stamp
     assert not list((out / "trials").glob(".*"))
     pd.testing.assert_frame_equal(rows(out), ref)
-    again = run_sweep(path, out, backend="serial")
+    again = run_sweep(path, out, execution=Execution(backend="serial"))
     assert again.computed_chunks == 0 and again.summary["complete"]
 
 
 def test_changed_design_or_chunking_is_refused(small, tmp_path, capsys):
     path, _ = small
     out = tmp_path / "o"
-    run_sweep(path, out, backend="serial", chunk_size=12)
+    run_sweep(path, out, execution=Execution(backend="serial"), chunk_size=12)
     changed = tmp_path / "changed.toml"
     changed.write_text(SMALL.replace("d = [3.0, 7.0]", "d = [3.0, 8.0]"))
     with pytest.raises(DesignError, match=r"different design \(changed: grid\.d\)"):
-        run_sweep(changed, out, backend="serial")
+        run_sweep(changed, out, execution=Execution(backend="serial"))
     with pytest.raises(DesignError, match="chunk size 12"):
-        run_sweep(path, out, backend="serial", chunk_size=5)
+        run_sweep(path, out, execution=Execution(backend="serial"), chunk_size=5)
     code = main(["sweep", str(changed), "--out", str(out), "--progress", "none"])
     err = capsys.readouterr().err
     assert code == 2 and err.startswith("oopgis: error: ") and "grid.d" in err
@@ -225,7 +230,7 @@ def test_sigkill_at_random_points_then_resume_gives_identical_rows(tmp_path):
     design = tmp_path / "kill.toml"
     design.write_text(KILL)
     ref = tmp_path / "ref"
-    run_sweep(design, ref, backend="serial", chunk_size=60)
+    run_sweep(design, ref, execution=Execution(backend="serial"), chunk_size=60)
     expected = rows(ref)
     n_chunks = -(-len(expected) // 4)  # 60 chunks of 4
     out = tmp_path / "o"
@@ -272,14 +277,14 @@ def test_ctrl_c_stops_cleanly_and_resumes(tmp_path):
     assert proc.returncode == 130 and "rerun the same command to resume" in err
     manifest = json.loads((out / "manifest.json").read_text())
     assert not manifest["complete"] and manifest["runs"][-1]["chunks_computed"] >= 3
-    res = run_sweep(design, out, backend="serial")
+    res = run_sweep(design, out, execution=Execution(backend="serial"))
     assert res.skipped_chunks >= 3 and res.summary["rows"] == 240
 
 
 def test_a_damaged_chunk_is_refused_by_readers_kept_on_disk_and_recomputed(small, tmp_path):
     path, ref = small
     out = tmp_path / "o"
-    run_sweep(path, out, backend="serial", chunk_size=5)
+    run_sweep(path, out, execution=Execution(backend="serial"), chunk_size=5)
     part = sorted((out / "trials").glob("part-*.parquet"))[2]
     part.write_bytes(b"not parquet at all")
     before = sorted(p.name for p in (out / "trials").iterdir())
@@ -289,7 +294,7 @@ def test_a_damaged_chunk_is_refused_by_readers_kept_on_disk_and_recomputed(small
     # readers never change their input: the damaged file is still there, nothing removed
     assert sorted(p.name for p in (out / "trials").iterdir()) == before
     assert part.read_bytes() == b"not parquet at all"
-    res = run_sweep(path, out, backend="serial")  # the writer recomputes it
+    res = run_sweep(path, out, execution=Execution(backend="serial"))  # the writer recomputes it
     assert res.computed_chunks == 1
     pd.testing.assert_frame_equal(rows(out), ref)
 
@@ -301,7 +306,7 @@ def test_several_designs_share_one_pool_with_identical_rows(small, tmp_path, cap
         SMALL.replace('name = "small"', 'name = "other"').replace("seed = 11", "seed = 12")
     )
     solo = tmp_path / "solo"
-    run_sweep(other, solo, backend="serial", chunk_size=24)
+    run_sweep(other, solo, execution=Execution(backend="serial"), chunk_size=24)
     out = tmp_path / "all"
     cells = str(tmp_path / "cells")
     argv = ["sweep", str(path), str(other), "--out", str(out), "--workers", "2", "--json",
@@ -332,7 +337,7 @@ def test_process_pool_is_reused_across_run_sweep_calls(small, tmp_path):
     pd.testing.assert_frame_equal(rows(tmp_path / "a"), ref)
     pd.testing.assert_frame_equal(rows(tmp_path / "b"), ref)
     with pytest.raises(InvalidParameterError, match="processes backend"):
-        run_sweep(path, tmp_path / "c", backend="serial", executor=object())
+        run_sweep(path, tmp_path / "c", execution=Execution(backend="serial"), executor=object())
 
     assert pool.workers == 2
 
@@ -423,7 +428,7 @@ def test_a_design_on_a_real_network_reads_it_from_the_cache(tmp_path, capsys):
     (entry,) = cache.glob("network-*.npz")  # built once, read back by both workers
     stamp = entry.stat().st_mtime_ns
     serial = tmp_path / "s"
-    run_sweep(path, serial, backend="serial", network_cache=cache)
+    run_sweep(path, serial, execution=Execution(backend="serial"), network_cache=cache)
     assert entry.stat().st_mtime_ns == stamp
     got = rows(tmp_path / "p")
     pd.testing.assert_frame_equal(got, rows(serial))

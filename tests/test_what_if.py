@@ -26,6 +26,7 @@ from oopgis.cli import main
 from oopgis.errors import AnalysisError, InvalidParameterError
 from oopgis.experiment import (
     Design,
+    Execution,
     read_sweep,
     run_sweep,
     summarize,
@@ -185,7 +186,7 @@ WALL_DESIGN = {
 @pytest.fixture(scope="module")
 def wall_sweep(tmp_path_factory):
     out = tmp_path_factory.mktemp("wall-sweep") / "s"
-    run_sweep(Design.from_dict(WALL_DESIGN), out, backend="serial")
+    run_sweep(Design.from_dict(WALL_DESIGN), out, execution=Execution(backend="serial"))
     return out
 
 
@@ -282,7 +283,7 @@ def test_analysis_report_says_how_many_trials_were_set_aside(wall_sweep, tmp_pat
 def test_analysis_refuses_a_sweep_where_nothing_reached(tmp_path):
     design = dict(WALL_DESIGN, pattern="uniform", grid={"n_true": [1, 2], "n_false": [1]},
                   replications=2)  # fmt: skip
-    run_sweep(Design.from_dict(design), tmp_path / "s", backend="serial")
+    run_sweep(Design.from_dict(design), tmp_path / "s", execution=Execution(backend="serial"))
     with pytest.raises(AnalysisError, match="ended unreachable"):
         load_study(tmp_path / "s")
 

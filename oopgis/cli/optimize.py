@@ -246,27 +246,31 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _pattern_search(args: argparse.Namespace, problem: Any, space: Any) -> tuple[Any, Any]:
-    from ..optimize import certify, run_search
+    from ..optimize import SearchSettings, certify, run_search
 
     release_notes()  # the inputs are checked: the snap lines come before the search
     bar = Progress(args.progress, desc="optimize", unit="candidate", total=args.trials)
     try:
-        search = run_search(
-            problem, space, n_trials=args.trials, batch=args.batch, min_reps=args.min_reps,
+        settings = SearchSettings(
+            n_trials=args.trials, batch=args.batch, min_reps=args.min_reps,
             max_reps=args.max_reps, reduction_factor=args.reduction_factor,
-            sampler=args.sampler, startup=args.startup, storage=args.storage,
-            study_name=args.study_name, workers=args.workers, progress=bar,
-            backend=args.backend, scheduler=args.scheduler,
+            sampler=args.sampler, startup=args.startup,
         )  # fmt: skip
+        search = run_search(problem, space, settings=settings, storage=args.storage,
+                            study_name=args.study_name, execution=_execution(args),
+                            progress=bar)  # fmt: skip
     finally:
         bar.close()
     top = search.top(args.top)
-    cert = certify(problem, top, reps=args.certify_reps, **_backend(args))
+    cert = certify(problem, top, reps=args.certify_reps, execution=_execution(args))
     return search, cert
 
 
-def _backend(args: argparse.Namespace) -> dict[str, Any]:
-    return {"workers": args.workers, "backend": args.backend, "scheduler": args.scheduler}
+def _execution(args: argparse.Namespace) -> Any:
+    """Return the :class:`~oopgis.experiment.backends.Execution` of the command's options."""
+    from ..experiment import Execution
+
+    return Execution(backend=args.backend, workers=args.workers, scheduler=args.scheduler)
 
 
 def _search_info(search: Any) -> dict[str, Any]:
@@ -299,7 +303,7 @@ def _free_count(args: argparse.Namespace, problem: Any) -> tuple[int, int]:
 
 
 def _free(args: argparse.Namespace, problem: Any, cert: Any) -> tuple[dict[str, Any], Any, Any]:
-    from ..optimize import certify_placement, optimize_free, pattern_start
+    from ..optimize import FreeMoves, certify_placement, optimize_free, pattern_start
 
     n, n_true = _free_count(args, problem)
     start = None
@@ -307,12 +311,13 @@ def _free(args: argparse.Namespace, problem: Any, cert: Any) -> tuple[dict[str, 
         start, n_true = pattern_start(problem, cert.best["params"], reps=args.free_reps)
         n = len(start)
     fr = optimize_free(
-        problem, n=n, n_true=n_true, reps=args.free_reps, spots=args.free_spots,
-        sweeps=args.free_sweeps, start=start, **_backend(args),
+        problem, n=n, n_true=n_true, reps=args.free_reps,
+        moves=FreeMoves(spots=args.free_spots, sweeps=args.free_sweeps), start=start,
+        execution=_execution(args),
     )  # fmt: skip
     against = cert.rows["best"] if cert is not None else None
     out = certify_placement(problem, fr.centres, n_true, reps=args.certify_reps,
-                            against=against, **_backend(args))  # fmt: skip
+                            against=against, execution=_execution(args))  # fmt: skip
     info = {"search": fr.to_dict(), "certified": out["placement"], "vs_best_pattern": out["vs"],
             "start": args.free_start}  # fmt: skip
     return info, out["rows"], fr.centres

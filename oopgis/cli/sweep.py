@@ -355,7 +355,7 @@ def _sweep(
     design: Any, args: argparse.Namespace, backend: str, out: Path, *, executor: Any = None
 ) -> tuple[int, Any]:
     """Run the sweep with progress; return the exit code and the result (None if interrupted)."""
-    from ..experiment import run_sweep
+    from ..experiment import Execution, run_sweep
 
     desc = "sweep" if len(args.design) == 1 else design.name
     bar = Progress(args.progress, desc=desc, unit="trial")
@@ -368,9 +368,7 @@ def _sweep(
         result = run_sweep(
             design,
             out,
-            backend=backend,
-            workers=args.workers,
-            scheduler=args.scheduler,
+            execution=Execution(backend=backend, workers=args.workers, scheduler=args.scheduler),
             chunk_size=args.chunk_size,
             progress=progress,
             executor=executor,

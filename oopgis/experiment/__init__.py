@@ -9,6 +9,7 @@ design on a backend, reading its rows) and :mod:`.variants` (the RD variant stud
 
 from __future__ import annotations
 
+from .backends import Execution
 from .design import Design, Obstacles, load_design
 from .estimate import estimate_sweep
 from .store import SweepStore
@@ -44,6 +45,7 @@ __all__ = [
     "BACKENDS",
     "DEFAULT_CHUNK",
     "Design",
+    "Execution",
     "Obstacles",
     "Realization",
     "SweepPool",

@@ -11,11 +11,13 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from .._validate import fold_legacy
 from ..errors import InvalidParameterError, OutputError
 from .backends import (
     BACKENDS,
     DASK_CONNECT_TIMEOUT,
     SCHEDULER_PROBE_TIMEOUT,
+    Execution,
     SweepPool,
     _check_backend,
     _check_dask,
@@ -97,13 +99,12 @@ def run_sweep(
     design: Design | str | os.PathLike,
     out: str | os.PathLike,
     *,
-    backend: str = "processes",
-    workers: int | None = None,
-    scheduler: str | None = None,
+    execution: Execution | None = None,
     chunk_size: int | None = None,
     progress: Callable[[int, int], None] | None = None,
     executor: Any = None,
     network_cache: str | os.PathLike | None = None,
+    **legacy: Any,
 ) -> SweepResult:
     """Run (or resume) a Monte Carlo sweep into a Parquet store.
 
@@ -118,13 +119,12 @@ def run_sweep(
         The design, or its TOML file.
     out : str or os.PathLike
         Output directory (created; an existing one must hold the same design).
-    backend : {"serial", "processes", "dask"}
-        In-process loop, a local process pool (default), or Dask distributed.
-    workers : int, optional
-        Processes (or LocalCluster workers); default all cores. Ignored with a scheduler.
-    scheduler : str, optional
-        Address of a running Dask scheduler (``tcp://host:port``); dask backend only. Without
-        it the dask backend starts a LocalCluster.
+    execution : Execution, optional
+        Where the trials run (:class:`~oopgis.experiment.backends.Execution`): ``backend``
+        ``"serial"`` (an in-process loop), ``"processes"`` (a local process pool, default) or
+        ``"dask"``; ``workers`` processes (or LocalCluster workers), default all cores,
+        ignored with a ``scheduler`` (a running Dask scheduler's ``tcp://host:port``; dask
+        only; without it the dask backend starts a LocalCluster).
     chunk_size : int, optional
         Trials per chunk (default :func:`default_chunk_size`; a resumed sweep keeps its own).
     progress : callable, optional
@@ -140,6 +140,9 @@ def run_sweep(
         Folder of built networks for a design whose network is a file-based scenario: the
         first process to need the network builds and stores it, the others (every worker)
         read it back (:func:`~oopgis.scenarios.load_network`). Refused for a lattice.
+    **legacy
+        Deprecated: ``backend``, ``workers`` and ``scheduler`` as keywords (a
+        :class:`DeprecationWarning`).
 
     Returns
     -------
@@ -147,6 +150,8 @@ def run_sweep(
     """
     import time as _time
 
+    (execution,) = fold_legacy("run_sweep", legacy, ("execution", Execution, execution))
+    backend, workers, scheduler = execution.backend, execution.workers, execution.scheduler
     design = _as_design(design)
     n_workers = _check_backend(backend, workers, scheduler)
     if executor is not None:

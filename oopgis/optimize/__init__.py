@@ -17,8 +17,8 @@ from .certify import (
     paired_difference,
 )
 from .evaluate import COLUMNS, OBJECTIVES, Problem, objective_value, parse_objective
-from .free import FREE_METHODS, FreeResult, optimize_free, pattern_start
-from .search import SAMPLERS, Evaluator, SearchResult, run_search, storage_url
+from .free import FREE_METHODS, FreeMoves, FreeResult, optimize_free, pattern_start
+from .search import SAMPLERS, Evaluator, SearchResult, SearchSettings, run_search, storage_url
 from .space import Range, SearchSpace, parse_search
 
 __all__ = [
@@ -28,10 +28,12 @@ __all__ = [
     "SAMPLERS",
     "Certificate",
     "Evaluator",
+    "FreeMoves",
     "FreeResult",
     "Problem",
     "Range",
     "SearchResult",
+    "SearchSettings",
     "SearchSpace",
     "bootstrap_interval",
     "certify",

@@ -18,10 +18,12 @@ from typing import Any
 
 import numpy as np
 
+from .._validate import fold_legacy
 from ..errors import InvalidParameterError
+from ..experiment.backends import Execution
 from ..processes.base import uniform_points
 from .evaluate import COLUMNS, Problem, column, crn_field, objective_value, rep_streams
-from .search import Evaluator
+from .search import Evaluator, _evaluator
 
 __all__ = [
     "Certificate",
@@ -188,17 +190,21 @@ def _worst(objective: str, rows: np.ndarray) -> int:
     return int(np.argmax(cost))
 
 
+def _rep_edges(reps: int, workers: int) -> np.ndarray:
+    """Return the bounds of ``reps`` replications cut into one slice per worker."""
+    return np.unique(np.linspace(0, reps, max(1, workers) + 1).round().astype(int))
+
+
 def certify(
     problem: Problem,
     candidates: list[dict],
     *,
     reps: int = 200,
-    workers: int = 1,
     baseline: bool = True,
     level: float = 0.95,
     evaluator: Evaluator | None = None,
-    backend: str = "processes",
-    scheduler: str | None = None,
+    execution: Execution | None = None,
+    **legacy: Any,
 ) -> Certificate:
     """Re-evaluate candidates on ``reps`` fresh common replications and certify the best.
 
@@ -210,16 +216,18 @@ def certify(
         Parameter sets (e.g. :meth:`SearchResult.top`), at least one.
     reps : int
         Fresh replications per candidate (phase 1 streams, shared by all).
-    workers : int
-        Processes (the result does not depend on it).
     baseline : bool
         Also evaluate the uniform placement of the same counts (paired).
     level : float
         Confidence level of the intervals.
     evaluator : Evaluator, optional
-        An open evaluator to reuse (else one is opened with ``workers``).
-    backend, scheduler
-        See :class:`~oopgis.optimize.search.Evaluator`.
+        An open evaluator to reuse (else one is opened where ``execution`` says).
+    execution : Execution, optional
+        Where replications run (:class:`~oopgis.experiment.backends.Execution`; default 1
+        worker, see :class:`~oopgis.optimize.search.Evaluator`); the result does not depend
+        on it.
+    **legacy
+        Deprecated: the fields of ``execution`` as keywords (a :class:`DeprecationWarning`).
 
     Returns
     -------
@@ -231,15 +239,15 @@ def certify(
     if isinstance(reps, bool) or not isinstance(reps, (int, np.integer)) or reps < 2:
         msg = f"reps must be an integer >= 2, got {reps!r}"
         raise InvalidParameterError(msg)
+    (execution,) = fold_legacy("certify", legacy, ("execution", Execution, execution))
     policies = ("clairvoyant", "optimistic")
     if evaluator is None:
-        with Evaluator(problem, workers=workers, backend=backend, scheduler=scheduler) as ev:
+        with _evaluator(problem, execution) as ev:
             return certify(problem, candidates, reps=reps, baseline=baseline, level=level,
                            evaluator=ev)  # fmt: skip
-    per = max(1, evaluator.workers)
     tasks, owner = [], []
     for i, c in enumerate(candidates):
-        edges = np.unique(np.linspace(0, reps, per + 1).round().astype(int))
+        edges = _rep_edges(reps, evaluator.workers)
         for a, b in zip(edges[:-1], edges[1:], strict=False):
             tasks.append((c, int(a), int(b)))
             owner.append(i)
@@ -352,9 +360,8 @@ def certify_placement(
     reps: int = 200,
     against: np.ndarray | None = None,
     level: float = 0.95,
-    workers: int = 1,
-    backend: str = "processes",
-    scheduler: str | None = None,
+    execution: Execution | None = None,
+    **legacy: Any,
 ) -> dict[str, Any]:
     """Re-evaluate a fixed placement on fresh replications, paired with a certified pattern.
 
@@ -374,10 +381,10 @@ def certify_placement(
         difference ``placement − other``; it must have ``reps`` rows.
     level : float
         Confidence level.
-    workers : int
-        Processes (the result does not depend on it).
-    backend, scheduler
-        See :class:`~oopgis.optimize.search.Evaluator`.
+    execution : Execution, optional
+        Where replications run, as in :func:`certify`.
+    **legacy
+        Deprecated: the fields of ``execution`` as keywords (a :class:`DeprecationWarning`).
 
     Returns
     -------
@@ -388,9 +395,9 @@ def certify_placement(
     if against is not None and len(against) != reps:
         msg = f"the rows to compare with have {len(against)} replications, not reps = {reps}"
         raise InvalidParameterError(msg)
-    with Evaluator(problem, workers=workers, backend=backend, scheduler=scheduler) as ev:
-        per = max(1, ev.workers)
-        edges = np.unique(np.linspace(0, reps, per + 1).round().astype(int))
+    (execution,) = fold_legacy("certify_placement", legacy, ("execution", Execution, execution))
+    with _evaluator(problem, execution) as ev:
+        edges = _rep_edges(reps, ev.workers)
         parts = [ev.map_centres([centres], int(n_true), range(int(a), int(b)), phase=1,
                                 policies=("clairvoyant", "optimistic"))[0]
                  for a, b in zip(edges[:-1], edges[1:], strict=False)]  # fmt: skip

@@ -26,12 +26,14 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from .._validate import fold_legacy
 from ..errors import InvalidParameterError
+from ..experiment.backends import Execution
 from ..processes.base import uniform_points
 from .evaluate import Problem, objective_value
-from .search import Evaluator
+from .search import _evaluator
 
-__all__ = ["FREE_METHODS", "FreeResult", "optimize_free", "pattern_start"]
+__all__ = ["FREE_METHODS", "FreeMoves", "FreeResult", "optimize_free", "pattern_start"]
 
 #: Ways to start the local moves: greedy insertion, or the best of a pattern's realizations.
 FREE_METHODS = ("greedy", "pattern")
@@ -134,19 +136,33 @@ def _moves(problem, ev, centres, value, n_true, reps, sweeps, proposals, rng, tr
     return centres, value, evals
 
 
+@dataclass(frozen=True)
+class FreeMoves:
+    """How :func:`optimize_free` places and moves centres (checked there).
+
+    Attributes
+    ----------
+    spots : int
+        Candidate spots of the greedy insertion.
+    sweeps, proposals : int
+        Local moves: sweeps over the points, new positions tried per point.
+    """
+
+    spots: int = 120
+    sweeps: int = 2
+    proposals: int = 8
+
+
 def optimize_free(
     problem: Problem,
     *,
     n: int,
     n_true: int = 0,
     reps: int = 16,
-    spots: int = 120,
-    sweeps: int = 2,
-    proposals: int = 8,
+    moves: FreeMoves | None = None,
     start: np.ndarray | None = None,
-    workers: int = 1,
-    backend: str = "processes",
-    scheduler: str | None = None,
+    execution: Execution | None = None,
+    **legacy: Any,
 ) -> FreeResult:
     """Place ``n`` centres directly to maximise the problem's objective.
 
@@ -161,35 +177,40 @@ def optimize_free(
         paper's one-pattern mixed case).
     reps : int
         Search replications (phase 0; each evaluation uses all of them).
-    spots : int
-        Candidate spots of the greedy insertion.
-    sweeps, proposals : int
-        Local moves: sweeps over the points, new positions tried per point.
+    moves : FreeMoves, optional
+        The greedy insertion's candidate spots and the local moves (:class:`FreeMoves`);
+        default ``FreeMoves()``.
     start : numpy.ndarray, optional
         A ``(n, 2)`` start (e.g. the best Strauss realization) instead of greedy insertion.
-    workers : int
-        Processes (the result does not depend on it).
-    backend, scheduler
-        See :class:`~oopgis.optimize.search.Evaluator`.
+    execution : Execution, optional
+        Where replications run (:class:`~oopgis.experiment.backends.Execution`; default 1
+        worker, see :class:`~oopgis.optimize.search.Evaluator`); the result does not depend
+        on it.
+    **legacy
+        Deprecated: the fields of ``moves`` and ``execution`` as keywords (a
+        :class:`DeprecationWarning`).
 
     Returns
     -------
     FreeResult
     """
     t0 = time.perf_counter()
+    moves, execution = fold_legacy(
+        "optimize_free", legacy, ("moves", FreeMoves, moves), ("execution", Execution, execution)
+    )
     n = _check_int("n", n, 1)
     n_true = _check_int("n_true", n_true, 0)
     if n_true > n:
         msg = f"n_true = {n_true} exceeds n = {n}"
         raise InvalidParameterError(msg)
     reps_ = range(_check_int("reps", reps, 1))
-    n_spots = _check_int("spots", spots, 1)
+    n_spots = _check_int("spots", moves.spots, 1)
     if start is None and n_spots < n:
         msg = f"greedy insertion needs at least n = {n} spots, got {n_spots}"
         raise InvalidParameterError(msg)
     rng = np.random.default_rng(np.random.SeedSequence(int(problem.seed), spawn_key=(5,)))
     trace: list[dict] = []
-    with Evaluator(problem, workers=workers, backend=backend, scheduler=scheduler) as ev:
+    with _evaluator(problem, execution) as ev:
         if start is None:
             centres, value, evals = _greedy(
                 problem, ev, uniform_points(problem.scenario.window, n_spots, rng), n, n_true,
@@ -204,8 +225,8 @@ def optimize_free(
             evals = 1
             trace.append({"stage": "start", "step": 0, "value": value})
         centres, value, more = _moves(
-            problem, ev, centres, value, n_true, reps_, _check_int("sweeps", sweeps, 0),
-            _check_int("proposals", proposals, 1), rng, trace,
+            problem, ev, centres, value, n_true, reps_, _check_int("sweeps", moves.sweeps, 0),
+            _check_int("proposals", moves.proposals, 1), rng, trace,
         )  # fmt: skip
         replications = ev.replications
     return FreeResult(centres, n_true, float(value), pd.DataFrame(trace), evals + more,

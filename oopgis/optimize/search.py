@@ -27,7 +27,9 @@ import pandas as pd
 
 from .._interrupt import deferred, sigint_blocked, stop_workers
 from .._optional import require, require_installed
+from .._validate import fold_legacy
 from ..errors import InvalidParameterError
+from ..experiment.backends import Execution
 from .evaluate import Problem, column, objective_value
 from .space import SearchSpace
 from .storage import PROBLEM_ATTR, StudyStorage, open_storage, storage_url
@@ -35,13 +37,46 @@ from .storage import PROBLEM_ATTR, StudyStorage, open_storage, storage_url
 #: optuna is the extra "optimize" (oopgis._optional.require's arguments)
 _NEEDS = {"extra": "optimize", "feature": "the placement search (oopgis optimize)"}
 
-__all__ = ["SAMPLERS", "SearchResult", "run_search", "storage_url"]
+__all__ = ["SAMPLERS", "SearchResult", "SearchSettings", "run_search", "storage_url"]
 
 #: Samplers by name (``cmaes`` needs the ``cmaes`` package).
 SAMPLERS = ("tpe", "random", "cmaes")
 
 #: The study's user attribute holding the problem; a resume must match it.
 _PROBLEM_ATTR = PROBLEM_ATTR
+
+
+@dataclass(frozen=True)
+class SearchSettings:
+    """The settings of a :func:`run_search` study (recorded in it; a resume must match them).
+
+    The values are checked by :func:`run_search`.
+
+    Attributes
+    ----------
+    n_trials : int
+        Candidates to evaluate in the study (complete, pruned, or failed for want of a
+        reached run; a resumed study counts its earlier ones).
+    batch : int
+        Candidates asked at once (the unit of parallel evaluation; part of the result, unlike
+        the workers).
+    min_reps, max_reps, reduction_factor : int
+        Successive halving over replications: a candidate runs ``min_reps`` replications,
+        continues to ``min_reps·η``, ``min_reps·η²``… only while in the top ``1/η`` of the
+        candidates that reached the same rung, and completes at ``max_reps``.
+    sampler : {"tpe", "random", "cmaes"}
+        optuna sampler (multivariate TPE with a constant liar by default).
+    startup : int
+        Random candidates before TPE or CMA-ES model the surface.
+    """
+
+    n_trials: int = 100
+    batch: int = 8
+    min_reps: int = 4
+    max_reps: int = 36
+    reduction_factor: int = 3
+    sampler: str = "tpe"
+    startup: int = 16
 
 
 @dataclass(frozen=True)
@@ -504,23 +539,23 @@ def _tell(study: Any, number: int, outcome: dict) -> None:
         study.tell(number, outcome["value"])
 
 
+def _evaluator(problem: Problem, execution: Execution) -> Evaluator:
+    """Return an :class:`Evaluator` of ``problem`` where ``execution`` says (default 1 worker)."""
+    workers = 1 if execution.workers is None else execution.workers
+    return Evaluator(problem, workers=workers, backend=execution.backend,
+                     scheduler=execution.scheduler)  # fmt: skip
+
+
 def run_search(
     problem: Problem,
     space: SearchSpace,
     *,
-    n_trials: int = 100,
-    batch: int = 8,
-    min_reps: int = 4,
-    max_reps: int = 36,
-    reduction_factor: int = 3,
-    sampler: str = "tpe",
-    startup: int = 16,
+    settings: SearchSettings | None = None,
     storage: str | os.PathLike | None = None,
     study_name: str = "oopgis",
-    workers: int = 1,
-    backend: str = "processes",
-    scheduler: str | None = None,
+    execution: Execution | None = None,
     progress: Callable[[int, int], None] | None = None,
+    **legacy: Any,
 ) -> SearchResult:
     """Search the parameters of ``space`` maximising ``problem``'s objective.
 
@@ -530,20 +565,9 @@ def run_search(
         Scenario, pattern, fixed counts, objective and seed.
     space : SearchSpace
         The searched parameters and their ranges (its pattern must be the problem's).
-    n_trials : int
-        Candidates to evaluate in the study (complete, pruned, or failed for want of a
-        reached run; a resumed study counts its earlier ones).
-    batch : int
-        Candidates asked at once (the unit of parallel evaluation; part of the result, unlike
-        ``workers``).
-    min_reps, max_reps, reduction_factor : int
-        Successive halving over replications: a candidate runs ``min_reps`` replications,
-        continues to ``min_reps·η``, ``min_reps·η²``… only while in the top ``1/η`` of the
-        candidates that reached the same rung, and completes at ``max_reps``.
-    sampler : {"tpe", "random", "cmaes"}
-        optuna sampler (multivariate TPE with a constant liar by default).
-    startup : int
-        Random candidates before TPE or CMA-ES model the surface.
+    settings : SearchSettings, optional
+        The search's own settings (:class:`SearchSettings`: candidates, batches, successive
+        halving, sampler), recorded in the study; default ``SearchSettings()``.
     storage : str or os.PathLike, optional
         SQLite file for a resumable study, created if absent; an existing file must be an
         oopgis study (see :mod:`oopgis.optimize.storage`), and it is locked for the run.
@@ -551,13 +575,16 @@ def run_search(
         memory.
     study_name : str
         The study's name in the storage.
-    workers : int
-        Processes evaluating replications; the result does not depend on it.
-    backend, scheduler
-        ``"processes"`` (default) or ``"dask"`` (a LocalCluster of ``workers``, or the
-        cluster at ``scheduler``), see :class:`Evaluator`; the result does not depend on them.
+    execution : Execution, optional
+        Where replications run (:class:`~oopgis.experiment.backends.Execution`): ``workers``
+        processes (default 1), ``backend`` ``"processes"`` (default) or ``"dask"`` (a
+        LocalCluster of ``workers``, or the cluster at ``scheduler``), see
+        :class:`Evaluator`; the result does not depend on it.
     progress : callable, optional
         ``progress(finished, n_trials)`` after each batch.
+    **legacy
+        Deprecated: the fields of ``settings`` and ``execution`` as keywords (a
+        :class:`DeprecationWarning`).
 
     Returns
     -------
@@ -578,6 +605,13 @@ def run_search(
     optuna = require("optuna", **_NEEDS)
 
     t0 = time.perf_counter()
+    settings, execution = fold_legacy(
+        "run_search", legacy, ("settings", SearchSettings, settings),
+        ("execution", Execution, execution),
+    )  # fmt: skip
+    n_trials, batch, sampler, startup = (settings.n_trials, settings.batch, settings.sampler,
+                                         settings.startup)  # fmt: skip
+    reduction_factor = settings.reduction_factor
     if space.pattern != problem.pattern:
         msg = f"search space is for {space.pattern!r} but the problem's pattern is "
         msg += f"{problem.pattern!r}"
@@ -589,18 +623,18 @@ def run_search(
         if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < (name != "startup"):
             msg = f"{name} must be a positive integer, got {v!r}"
             raise InvalidParameterError(msg)
-    schedule = _rung_schedule(min_reps, max_reps, reduction_factor)
+    schedule = _rung_schedule(settings.min_reps, settings.max_reps, reduction_factor)
     problem.composition({r.name: r.low for r in space.ranges})  # refuse what a trial would
-    settings = {"space": space.to_dict(), "n_trials": int(n_trials), "batch": int(batch),
+    recorded = {"space": space.to_dict(), "n_trials": int(n_trials), "batch": int(batch),
                 "schedule": schedule, "reduction_factor": int(reduction_factor),
                 "sampler": sampler, "startup": int(startup)}  # fmt: skip
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     with warnings.catch_warnings(), open_storage(storage) as opened:
         warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
-        study = _open_study(problem, space, settings, opened, study_name)
+        study = _open_study(problem, space, recorded, opened, study_name)
         recovered, abandoned = _recover_running(study)
         dists = _distributions(space)
-        with Evaluator(problem, workers=workers, backend=backend, scheduler=scheduler) as ev:
+        with _evaluator(problem, execution) as ev:
             while (done := _finished(study)) < n_trials:
                 b = done // batch
                 study = optuna.load_study(
@@ -622,7 +656,7 @@ def run_search(
             replications = ev.replications
         trace = _trace(study, space)
         evaluations = _finished(study)
-    return SearchResult(trace, settings, evaluations, replications, abandoned,
+    return SearchResult(trace, recorded, evaluations, replications, abandoned,
                         time.perf_counter() - t0, recovered)  # fmt: skip
 
 

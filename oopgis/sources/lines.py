@@ -17,11 +17,12 @@ import shapely
 import shapely.ops
 
 from .._crs import as_crs, metric_target, utm_crs_for
+from .._validate import fold_legacy
 from ..datasets import check_plain_file
 from ..errors import CRSError, InputFileError, InvalidParameterError, OopgisWarning
 from ..network import Network, oneway_flags
 from ._noding import _clusters, _end_points, _node
-from .options import LinesOptions, ReadOptions, fold_legacy
+from .options import LinesOptions, ReadOptions
 
 __all__ = [
     "COST_MODES",

@@ -16,9 +16,10 @@ import shapely.ops
 from shapely.geometry.base import BaseGeometry
 
 from .._optional import require
+from .._validate import fold_legacy
 from ..errors import InputFileError, InvalidParameterError
 from ..network import Network
-from .options import OsmOptions, fold_legacy
+from .options import OsmOptions
 
 # the probe and its helpers are osm_online's; _probe_targets and _unreachable are re-exported
 from .osm_online import (  # noqa: F401

@@ -12,11 +12,12 @@ import pyproj
 from .._crs import as_crs, metric_target, utm_crs_for
 from .._memory import check_memory
 from .._optional import require
+from .._validate import fold_legacy
 from ..datasets import check_plain_file
 from ..errors import CRSError, InputFileError, InvalidParameterError, NetworkError
 from ..network import Network
 from .lattice import lattice_memory
-from .options import RasterOptions, ReadOptions, fold_legacy
+from .options import RasterOptions, ReadOptions
 
 __all__ = [
     "MAX_CELLS",
