@@ -28,7 +28,7 @@ from oopgis import _interrupt, io
 from oopgis._files import atomic_path, committed_together, is_temporary
 from oopgis._interrupt import caused_by_interrupt, deferred, handling
 from oopgis.cli import main
-from oopgis.experiment import read_sweep, run_sweep
+from oopgis.experiment import Execution, read_sweep, run_sweep
 
 pytestmark = pytest.mark.skipif(os.name != "posix", reason="SIGINT to a process group is POSIX")
 
@@ -179,7 +179,7 @@ def warm(tmp_path_factory):
     design = base / "ctrl-c.toml"
     design.write_text(DESIGN)
     ref = base / "ref"
-    run_sweep(design, ref, backend="serial", chunk_size=60)
+    run_sweep(design, ref, execution=Execution(backend="serial"), chunk_size=60)
     assert main(["route", "--reps", "2", "--progress", "none", "--json"]) == 0
     assert main([*COMPARE, "--reps", "2", "--progress", "none", "--json"]) == 0
     assert main([*OPTIMIZE, "--trials", "4", "--progress", "none", "--json"]) == 0
