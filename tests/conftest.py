@@ -18,3 +18,35 @@ def lee_county() -> Path:
 def _osm_hosts_unreachable(monkeypatch):
     """Tests never touch the network: the online OSM sources probe a closed local port."""
     monkeypatch.setenv("OOPGIS_OSM_PROBE", "127.0.0.1:9")
+
+
+#: The longest files, longest first (measured with ``--durations``). ``--dist loadfile`` hands
+#: a worker a whole file at a time, in collection order (``--no-loadscope-reorder`` keeps it):
+#: started first, a long file runs beside the many short ones instead of alone at the end
+#: while the other worker idles. A file missing here only runs in its usual place.
+LONGEST_FIRST = (
+    "test_qgis_plugin.py",
+    "test_wheel.py",
+    "test_fit_coverage.py",
+    "test_plugin_empty_options.py",
+    "test_docs.py",
+    "test_interrupts.py",
+    "test_reproduction.py",
+    "test_styles.py",
+    "test_pinned.py",
+    "test_determinism.py",
+    "test_plugin_dialogs.py",
+    "test_analysis.py",
+    "test_optimize.py",
+    "test_osm_fast.py",
+    "test_sweep_run.py",
+    "test_osmnx_roundtrip.py",
+    "test_qgis_lattice.py",
+    "test_qgis_desktop.py",
+)
+
+
+def pytest_collection_modifyitems(config, items):
+    """Put the files of :data:`LONGEST_FIRST` first, in its order (a file's tests keep theirs)."""
+    rank = {name: i for i, name in enumerate(LONGEST_FIRST)}
+    items.sort(key=lambda item: rank.get(item.path.name, len(rank)))
