@@ -393,6 +393,37 @@ def check_folder_writable(path: str | os.PathLike, *, what: str) -> Path:
     return dest
 
 
+def make_folder(path: str | os.PathLike, *, what: str = "") -> Path:
+    """Create a folder and its parents unless it exists.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The folder.
+    what : str
+        How the folder is named in the message before its path (``"the results folder"``);
+        default only the path.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path`` as given (not resolved).
+
+    Raises
+    ------
+    oopgis.errors.OutputError
+        The folder cannot be created.
+    """
+    folder = Path(path)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        named = f"{what} " if what else ""
+        msg = f"cannot create {named}{str(folder)!r}: {exc.strerror or exc}"
+        raise OutputError(msg) from None
+    return folder
+
+
 # -- reading JSON and TOML inputs ------------------------------------------------------------------
 
 #: Deepest nesting of arrays and tables (JSON objects) an input may have, and most parts of one

@@ -81,7 +81,9 @@ def generator(name: str, value, *, error=InvalidParameterError) -> np.random.Gen
     return value
 
 
-def fold_legacy(func: str, legacy: Mapping[str, Any], *given: tuple[str, type, Any]) -> list[Any]:
+def fold_legacy(
+    func: str, legacy: Mapping[str, Any], *given: tuple[str, type, Any], stacklevel: int = 3
+) -> list[Any]:
     """Return a loader's option objects with its deprecated flat keywords folded in.
 
     Parameters
@@ -93,6 +95,8 @@ def fold_legacy(func: str, legacy: Mapping[str, Any], *given: tuple[str, type, A
     *given : tuple of (str, type, object or None)
         Each option keyword, its class and the object passed for it (``None``: the class's
         defaults).
+    stacklevel : int
+        Of the warning: 3 names the caller of the function calling this one.
 
     Returns
     -------
@@ -122,5 +126,5 @@ def fold_legacy(func: str, legacy: Mapping[str, Any], *given: tuple[str, type, A
         msg = f"{func}() got an unexpected keyword argument {next(iter(left))!r}"
         raise TypeError(msg)
     msg = f"{func}({', '.join(f'{k}=' for k in legacy)}) is deprecated: pass {', '.join(hints)}"
-    warnings.warn(msg, DeprecationWarning, stacklevel=3)
+    warnings.warn(msg, DeprecationWarning, stacklevel=stacklevel)
     return out

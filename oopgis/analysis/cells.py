@@ -16,10 +16,10 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from .._files import atomic_path, committed_together
+from .._files import atomic_path, committed_together, make_folder
 from .._validate import safe_name
 from .._version import __version__
-from ..errors import AnalysisError, OutputError
+from ..errors import AnalysisError
 from ..experiment.store import SweepStore
 from ..experiment.trials import wilson_interval
 
@@ -161,12 +161,7 @@ def export_cells(
     _, manifest = _store(path)
     # the name comes from a file on disk: it must stay one component of ``out``
     name = safe_name("the sweep's design name", manifest["design"].get("name"), error=AnalysisError)
-    folder = Path(out) / name
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        msg = f"cannot create the results folder {str(folder)!r}: {exc.strerror or exc}"
-        raise OutputError(msg) from None
+    folder = make_folder(Path(out) / name, what="the results folder")
     meta = {
         "design": manifest["design"],
         "fingerprint": manifest["fingerprint"],

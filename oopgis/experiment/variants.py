@@ -448,15 +448,9 @@ def write_variant_study(study: VariantStudy, out: str | os.PathLike) -> Path:
     pathlib.Path
         The folder.
     """
-    from .._files import atomic_path
-    from ..errors import OutputError
+    from .._files import atomic_path, make_folder
 
-    folder = Path(out)
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        msg = f"cannot create {str(folder)!r}: {exc.strerror or exc}"
-        raise OutputError(msg) from None
+    folder = make_folder(out)
     with atomic_path(folder / "variants.parquet") as tmp:
         study.frame.to_parquet(tmp, index=False)
     with atomic_path(folder / "manifest.json") as tmp:

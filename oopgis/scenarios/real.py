@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, TypedDict
+from typing import Any
 
 import numpy as np
 
@@ -37,17 +37,6 @@ __all__ = ["NETWORK_KEYS", "SOURCES", "load_network", "load_network_from_mapping
 
 #: The network sources of :func:`load_network` (exactly one per call); the CLI options.
 SOURCES = ("place", "point", "bbox", "polygon", "osm_file", "graphml", "lines", "raster")
-
-
-class _OnlineOptions(TypedDict):
-    """Keywords shared by the online OpenStreetMap sources of :mod:`oopgis.sources.osm`."""
-
-    simplify: bool
-    retain_all: bool
-    cache_folder: str | Path | None
-    network_type: str
-    directed: bool | None
-    weight: str
 
 
 #: The sources each option object applies to (graphml reads none of them).
@@ -264,22 +253,14 @@ def _load(
     if network_cache is not None:
         return _cached_load(network_cache, given, note, build)
     ((kind, value),) = given.items()
-    online: _OnlineOptions = {
-        "simplify": o.simplify,
-        "retain_all": o.retain_all,
-        "cache_folder": o.cache_folder,
-        "network_type": o.network_type or "all",
-        "directed": directed,
-        "weight": weight,
+    online: dict[str, Callable[..., Network]] = {
+        "place": osm.network_from_place,
+        "point": osm.network_from_point,
+        "bbox": osm.network_from_bbox,
+        "polygon": osm.network_from_polygon,
     }
-    if kind == "place":
-        return osm.network_from_place(value, **online)
-    if kind == "point":
-        return osm.network_from_point(value, options=o, directed=directed, weight=weight)
-    if kind == "bbox":
-        return osm.network_from_bbox(value, **online)
-    if kind == "polygon":
-        return osm.network_from_polygon(value, **online)
+    if kind in online:
+        return online[kind](value, options=o, directed=directed, weight=weight)
     if kind == "osm_file":
         return osm.network_from_osm_file(
             value, network_type=o.network_type, simplify=o.simplify, retain_all=o.retain_all,

@@ -29,9 +29,9 @@ import numpy as np
 import shapely
 
 from .._crs import as_crs
-from .._files import atomic_path, parse_json
+from .._files import atomic_path, make_folder, parse_json
 from .._version import __version__
-from ..errors import InputFileError, InvalidParameterError, OutputError
+from ..errors import InputFileError, InvalidParameterError
 from ..network import Network
 
 __all__ = [
@@ -584,12 +584,7 @@ def cached_network(
     oopgis.errors.OutputError
         The folder cannot be created or written.
     """
-    folder = Path(folder)
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        msg = f"cannot create the network cache folder {str(folder)!r}: {exc.strerror or exc}"
-        raise OutputError(msg) from None
+    folder = make_folder(folder, what="the network cache folder")
     entry = folder / f"network-{cache_key(source, options)}.npz"
     lines: list[str] = []
     if entry.is_file():

@@ -69,16 +69,24 @@ OSM_ENGINES = ("osmium", "osmnx")
 
 
 # -- online queries -------------------------------------------------------------------------------
+def _osm_options(
+    func: str, options: OsmOptions | None, legacy: dict[str, Any]
+) -> tuple[OsmOptions, str]:
+    """Return an online loader's options (deprecated keywords folded in), its network type."""
+    (o,) = fold_legacy(func, legacy, ("options", OsmOptions, options), stacklevel=4)
+    network_type = o.network_type or "all"
+    _check_network_type(network_type)
+    return o, network_type
+
+
 def network_from_place(
     query: str | dict,
     *,
-    network_type: str = "all",
-    simplify: bool = True,
-    retain_all: bool = False,
+    options: OsmOptions | None = None,
     which_result: int | None = None,
-    cache_folder: str | Path | None = None,
     directed: bool | None = None,
     weight: str = "length",
+    **legacy: Any,
 ) -> Network:
     """Street network of a geocoded place (osmnx ``graph_from_place``), in its UTM zone.
 
@@ -86,23 +94,25 @@ def network_from_place(
     ----------
     query : str or dict
         Place to geocode with Nominatim, e.g. ``"Auburn, Alabama, USA"``.
-    network_type : str
-        One of :data:`NETWORK_TYPES` (osmnx's filters).
-    simplify : bool
-        Simplify the topology (osmnx): interstitial nodes become curved edge geometries.
-    retain_all : bool
-        Keep every component; default only the largest (weakly) connected one.
+    options : OsmOptions, optional
+        The query's options (:class:`~oopgis.sources.options.OsmOptions`; its ``engine`` and
+        ``dist`` are other sources'): ``network_type`` one of :data:`NETWORK_TYPES` (osmnx's
+        filters; default ``"all"``); ``simplify`` the topology (osmnx: interstitial nodes
+        become curved edge geometries); ``retain_all`` to keep every component (default only
+        the largest, weakly, connected one); ``cache_folder`` the osmnx HTTP cache folder for
+        this call (default ``osmnx.settings.cache_folder``; cached responses are used without
+        network access).
     which_result : int, optional
         Which Nominatim result to use (osmnx's default picks the first polygon).
-    cache_folder : str or pathlib.Path, optional
-        osmnx HTTP cache folder for this call (default ``osmnx.settings.cache_folder``); cached
-        responses are used without network access.
     directed : bool, optional
         Keep one-way streets one-way (:meth:`Network.from_osmnx
         <oopgis.network.Network.from_osmnx>`); default: directed for the drive network types
         (:data:`DIRECTED_TYPES`, as osmnx), undirected otherwise.
     weight : {"length", "travel_time"}
         Edge weight: length in metres, or travel time in seconds (osmnx speeds).
+    **legacy
+        Deprecated: ``network_type``, ``simplify``, ``retain_all`` and ``cache_folder`` as
+        keywords (a :class:`DeprecationWarning`).
 
     Returns
     -------
@@ -120,11 +130,11 @@ def network_from_place(
         osmnx's cache answers and a query not in it fails within seconds.
     """
     ox = _osmnx()
-    _check_network_type(network_type)
-    kwargs = {"network_type": network_type, "simplify": simplify, "retain_all": retain_all}
+    o, network_type = _osm_options("network_from_place", options, legacy)
+    kwargs = {"network_type": network_type, "simplify": o.simplify, "retain_all": o.retain_all}
     if which_result is not None:
         kwargs["which_result"] = which_result
-    G = _online(ox.graph_from_place, (query,), kwargs, f"place {query!r}", cache_folder,
+    G = _online(ox.graph_from_place, (query,), kwargs, f"place {query!r}", o.cache_folder,
                 nominatim=True)  # fmt: skip
     return graph_to_network(G, name=str(query), **_conversion(network_type, directed, weight))
 
@@ -170,14 +180,12 @@ def network_from_point(
     oopgis.errors.InvalidParameterError
         A ``dist`` that is not positive, or that differs from ``options.dist``.
     """
-    (o,) = fold_legacy("network_from_point", legacy, ("options", OsmOptions, options))
+    ox = _osmnx()
+    o, network_type = _osm_options("network_from_point", options, legacy)
     if dist is not None and o.dist is not None and dist != o.dist:
         msg = f"give dist ({dist!r}) or options.dist ({o.dist!r}), not both"
         raise InvalidParameterError(msg)
     dist = (1000.0 if o.dist is None else o.dist) if dist is None else dist
-    network_type = o.network_type or "all"
-    ox = _osmnx()
-    _check_network_type(network_type)
     lat, lon = _latlon(center)
     if not (np.isfinite(dist) and dist > 0):
         msg = f"dist must be a positive number of metres, got {dist!r}"
@@ -193,12 +201,10 @@ def network_from_point(
 def network_from_bbox(
     bbox: tuple[float, float, float, float],
     *,
-    network_type: str = "all",
-    simplify: bool = True,
-    retain_all: bool = False,
-    cache_folder: str | Path | None = None,
+    options: OsmOptions | None = None,
     directed: bool | None = None,
     weight: str = "length",
+    **legacy: Any,
 ) -> Network:
     """Download the street network in ``bbox = (west, south, east, north)`` degrees.
 
@@ -209,7 +215,7 @@ def network_from_bbox(
     ----------
     bbox : tuple of float
         ``(west, south, east, north)`` = osmnx 2's ``(left, bottom, right, top)``.
-    network_type, simplify, retain_all, cache_folder, directed, weight
+    options, directed, weight, **legacy
         As in :func:`network_from_place`.
 
     Returns
@@ -217,7 +223,7 @@ def network_from_bbox(
     Network
     """
     ox = _osmnx()
-    _check_network_type(network_type)
+    o, network_type = _osm_options("network_from_bbox", options, legacy)
     try:
         west, south, east, north = (float(v) for v in bbox)
     except (TypeError, ValueError):
@@ -226,9 +232,9 @@ def network_from_bbox(
     if not (-180 <= west < east <= 180 and -90 <= south < north <= 90):
         msg = f"bbox {bbox!r} needs -180 <= west < east <= 180 and -90 <= south < north <= 90"
         raise InvalidParameterError(msg)
-    kwargs = {"network_type": network_type, "simplify": simplify, "retain_all": retain_all}
+    kwargs = {"network_type": network_type, "simplify": o.simplify, "retain_all": o.retain_all}
     G = _online(ox.graph_from_bbox, ((west, south, east, north),), kwargs, f"bbox {bbox}",
-                cache_folder)  # fmt: skip
+                o.cache_folder)  # fmt: skip
     return graph_to_network(G, name=f"OSM {network_type} in bbox {west},{south},{east},{north}",
                             **_conversion(network_type, directed, weight))  # fmt: skip
 
@@ -237,12 +243,10 @@ def network_from_polygon(
     polygon: BaseGeometry | str | Path,
     *,
     crs: Any = "EPSG:4326",
-    network_type: str = "all",
-    simplify: bool = True,
-    retain_all: bool = False,
-    cache_folder: str | Path | None = None,
+    options: OsmOptions | None = None,
     directed: bool | None = None,
     weight: str = "length",
+    **legacy: Any,
 ) -> Network:
     """Street network inside a polygon (osmnx ``graph_from_polygon``), in its UTM zone.
 
@@ -253,7 +257,7 @@ def network_from_polygon(
         ``--polygon FILE``).
     crs : pyproj.CRS-like
         CRS of a geometry given directly (default longitude/latitude).
-    network_type, simplify, retain_all, cache_folder, directed, weight
+    options, directed, weight, **legacy
         As in :func:`network_from_place`.
 
     Returns
@@ -261,7 +265,7 @@ def network_from_polygon(
     Network
     """
     ox = _osmnx()
-    _check_network_type(network_type)
+    o, network_type = _osm_options("network_from_polygon", options, legacy)
     if isinstance(polygon, (str, Path)):
         geom, src = _polygon_file(Path(polygon))
     else:
@@ -275,8 +279,8 @@ def network_from_polygon(
     if not src.equals(pyproj.CRS.from_epsg(4326)):
         tr = pyproj.Transformer.from_crs(src, "EPSG:4326", always_xy=True)
         geom = shapely.transform(geom, lambda xy: np.column_stack(tr.transform(*xy.T)))
-    kwargs = {"network_type": network_type, "simplify": simplify, "retain_all": retain_all}
-    G = _online(ox.graph_from_polygon, (geom,), kwargs, "polygon", cache_folder)
+    kwargs = {"network_type": network_type, "simplify": o.simplify, "retain_all": o.retain_all}
+    G = _online(ox.graph_from_polygon, (geom,), kwargs, "polygon", o.cache_folder)
     return graph_to_network(G, name=f"OSM {network_type} in polygon",
                             **_conversion(network_type, directed, weight))  # fmt: skip
 
