@@ -202,6 +202,7 @@ def _shortest_path(n_nodes, edges, weights, u, t):
 
 
 # -- the policy ---------------------------------------------------------------------------------
+# mirrors the RD kernel's arguments (oopgis.policies.rd), so the oracle runs the same inputs
 def reference_rd(  # noqa: C901 - written out plainly on purpose
     xy,
     edges,

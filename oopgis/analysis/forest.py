@@ -64,6 +64,7 @@ class ForestResult:
         }
 
 
+# mirrors scikit-learn RandomForestRegressor and permutation_importance (n_repeats, n_jobs)
 def random_forest(
     frame: pd.DataFrame,
     predictors: list[str],

@@ -201,6 +201,7 @@ def _fit_rlm(y: np.ndarray, x: np.ndarray, *, maxiter: int):
     return out
 
 
+# mirrors MASS::rlm (Huber weights, maxiter), then backward elimination as stats::step
 def robust_regression(
     frame: pd.DataFrame,
     predictors: list[str],

@@ -311,6 +311,7 @@ class Network:
             provenance=provenance,
         )
 
+    # mirrors networkx/osmnx converters: attribute keys (x, y, length, geometry) by keyword
     @classmethod
     def from_networkx(
         cls,

@@ -30,6 +30,7 @@ __all__ = [
 ]
 
 
+# mirrors networkx/osmnx converters: attribute keys (x, y, length, geometry) by keyword
 def from_networkx(
     G: nx.Graph,
     *,

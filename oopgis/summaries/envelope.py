@@ -18,6 +18,7 @@ from .estimators import kest
 __all__ = ["envelope"]
 
 
+# mirrors spatstat envelope (nsim, fun, r, savefuns; alpha for its nrank)
 def envelope(
     sampler: Any,
     window: Window,

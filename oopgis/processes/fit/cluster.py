@@ -244,6 +244,7 @@ def _mincon(
     return math.exp(best.x[0]), math.exp(best.x[1]), float(best.fun)
 
 
+# mirrors spatstat kppm with its minimum-contrast controls (q, p, rmin, rmax)
 def fit_cluster(
     points: Any,
     window: Window,

@@ -68,6 +68,7 @@ def _l_values(xy: np.ndarray, window: Window, rr: np.ndarray) -> np.ndarray:
     return np.sqrt(k_isotropic(xy, window, r=rr)["k"].to_numpy() / np.pi)
 
 
+# mirrors spatstat mad.test / dclf.test (nsim, use.theory; rmax for its rinterval)
 def envelope_test(
     points: Any,
     window: Window,
