@@ -12,6 +12,7 @@ import pandas as pd
 import pytest
 
 from oopgis.analysis import (
+    ModelOptions,
     build_report,
     dominance,
     dominance_chain,
@@ -194,7 +195,7 @@ def test_report_has_every_figure_table_and_reference(tiny_report):
 
 def test_a_report_without_the_paper_hooks_has_no_findings(tiny_sweep, tiny_report, tmp_path):
     """The generic report holds no paper claims; ``oopgis analyze`` passes the paper's hooks."""
-    bare = build_report(tiny_sweep, tmp_path / "bare", max_rows=100)
+    bare = build_report(tiny_sweep, tmp_path / "bare", models=ModelOptions(max_rows=100))
     meta = json.loads((bare / "report.json").read_text(encoding="utf-8"))
     assert "findings" not in meta["tables"] and not (bare / "tables" / "findings.csv").exists()
     assert "Paper findings" not in (bare / "report.html").read_text(encoding="utf-8")

@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from oopgis.analysis import build_report, load_study
+from oopgis.analysis import ModelOptions, build_report, load_study
 from oopgis.analysis.cells import export_cells
 from oopgis.cli import main
 from oopgis.experiment import Execution, run_sweep
@@ -110,8 +110,8 @@ def folder(tmp_path_factory):
         run_sweep(base / f"{name}.toml", out, execution=Execution(backend="serial"))
         export_cells(out, results)
         sweeps.append(out)
-    build_report(sweeps, results / "analysis", max_rows=None, findings=findings_table,
-                 pairs=radius_pairs)  # fmt: skip
+    build_report(sweeps, results / "analysis", models=ModelOptions(max_rows=None),
+                 findings=findings_table, pairs=radius_pairs)  # fmt: skip
     return base
 
 

@@ -20,13 +20,14 @@ from .ordering import (
     variability,
 )
 from .regression import RegressionResult, robust_regression, second_order_terms
-from .report import FindingsHook, PairsHook, analyse_study, build_report
+from .report import FindingsHook, ModelOptions, PairsHook, analyse_study, build_report
 from .zinb import ZINBResult, zinb
 
 __all__ = [
     "Dominance",
     "FindingsHook",
     "ForestResult",
+    "ModelOptions",
     "PairsHook",
     "ProbLess",
     "RegressionResult",

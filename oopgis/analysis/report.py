@@ -11,14 +11,15 @@ import json
 import os
 import time
 from collections.abc import Callable
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pandas as pd
 
 from .._files import atomic_dir, check_apart
+from .._validate import fold_legacy
 from ..errors import AnalysisError, OutputError
 from . import figures as F
 from .data import NEEDS_ROWS, Study, load_study, require, symbol
@@ -33,6 +34,7 @@ if TYPE_CHECKING:
 __all__ = [
     "MARKER",
     "FindingsHook",
+    "ModelOptions",
     "PairsHook",
     "analyse_study",
     "build_report",
@@ -51,20 +53,12 @@ FindingsHook = Callable[[list[Study], dict[str, dict]], pd.DataFrame]
 PairsHook = Callable[[list[Study]], list[tuple[Study, Study, dict]]]
 
 
-def analyse_study(
-    study: Study,
-    *,
-    log: bool = False,
-    max_rows: int | None = 100_000,
-    seed: int = 0,
-    progress: Callable[[str], None] | None = None,
-) -> dict:
-    """Fit the paper's models to one study.
+@dataclass(frozen=True)
+class ModelOptions:
+    """How the paper's models are fitted (:func:`analyse_study`, :func:`build_report`).
 
-    Parameters
+    Attributes
     ----------
-    study : Study
-        The study; its :meth:`~Study.regression_predictors` are the cost models' predictors.
     log : bool
         Model log C instead of C in the robust regressions.
     max_rows : int or None
@@ -72,22 +66,49 @@ def analyse_study(
         capped at 60,000).
     seed : int
         Seed of the subsamples and forests.
+    """
+
+    log: bool = False
+    max_rows: int | None = 100_000
+    seed: int = 0
+
+
+def analyse_study(
+    study: Study,
+    *,
+    models: ModelOptions | None = None,
+    progress: Callable[[str], None] | None = None,
+    **legacy: Any,
+) -> dict:
+    """Fit the paper's models to one study.
+
+    Parameters
+    ----------
+    study : Study
+        The study; its :meth:`~Study.regression_predictors` are the cost models' predictors.
+    models : ModelOptions, optional
+        Log C or C, the row cap and the seed of the fits (:class:`ModelOptions`); default
+        ``ModelOptions()``.
     progress : callable, optional
         ``progress(message)`` before each fit.
+    **legacy
+        Deprecated: the fields of ``models`` as keywords (a :class:`DeprecationWarning`).
 
     Returns
     -------
     dict
         ``predictors`` (list of str) and the fitted models: ``regression`` (of C, or log C
-        with ``log=True``) and ``forest``; ``regression_ndis`` and ``forest_ndis`` (with N_dis
-        as a further predictor) when N_dis varies; ``zinb`` (of N_dis) when the study has ZINB
-        predictors and N_dis has both zeros and positive counts.
+        with ``ModelOptions(log=True)``) and ``forest``; ``regression_ndis`` and
+        ``forest_ndis`` (with N_dis as a further predictor) when N_dis varies; ``zinb`` (of
+        N_dis) when the study has ZINB predictors and N_dis has both zeros and positive counts.
 
     Raises
     ------
     oopgis.errors.AnalysisError
         When the study lacks the predictors a model needs.
     """
+    (models,) = fold_legacy("analyse_study", legacy, ("models", ModelOptions, models))
+    log, max_rows, seed = models.log, models.max_rows, models.seed
     say = progress or (lambda _m: None)
     preds = study.regression_predictors()
     if study.summary or not study.varying:
@@ -240,13 +261,12 @@ def build_report(
     results: list[str | os.PathLike] | str | os.PathLike,
     out: str | os.PathLike,
     *,
-    log: bool = False,
-    max_rows: int | None = 100_000,
-    seed: int = 0,
+    models: ModelOptions | None = None,
     progress: Callable[[str], None] | None = None,
     allow_incomplete: bool = False,
     findings: FindingsHook | None = None,
     pairs: PairsHook | None = None,
+    **legacy: Any,
 ) -> Path:
     """Analyse one or more sweep directories and write the report directory ``out``.
 
@@ -259,13 +279,9 @@ def build_report(
         Report directory: ``report.html``, ``figures/*.png``, ``tables/*.csv`` and
         ``tables/*.json``, ``report.json``. Built in a temporary sibling directory and renamed
         into place; an earlier oopgis report there is replaced.
-    log : bool
-        Model log C instead of C in the robust regressions.
-    max_rows : int or None
-        Row cap of each model fit (seeded uniform subsample; ``None``: all rows; the ZINB is
-        capped at 60,000).
-    seed : int
-        Seed of the subsamples and forests.
+    models : ModelOptions, optional
+        How the models are fitted (:class:`ModelOptions`: log C or C, the row cap, the seed);
+        default ``ModelOptions()``.
     progress : callable, optional
         ``progress(message)`` before each slow step.
     allow_incomplete : bool
@@ -280,6 +296,8 @@ def build_report(
         record)``, written as ``tables/radius_comparison.*``; a paired study needs no cost
         predictors (``oopgis analyze`` passes :func:`oopgis.reproduction.radius_pairs`).
         Default: no pairs, and every study needs cost predictors.
+    **legacy
+        Deprecated: the fields of ``models`` as keywords (a :class:`DeprecationWarning`).
 
     Returns
     -------
@@ -293,6 +311,7 @@ def build_report(
     oopgis.errors.OutputError
         ``out`` cannot be written.
     """
+    (models,) = fold_legacy("build_report", legacy, ("models", ModelOptions, models))
     say = progress or (lambda _m: None)
     paths = [results] if isinstance(results, (str, os.PathLike)) else list(results)
     if not paths:
@@ -310,7 +329,7 @@ def build_report(
         analyses: dict[str, dict] = {}
         overview = []
         for s in studies:
-            a = analyse_study(s, log=log, max_rows=max_rows, seed=seed, progress=say)
+            a = analyse_study(s, models=models, progress=say)
             analyses[s.name] = a
             overview.append(_overview_row(s, a))
             _write_study(w, s, a, say)
@@ -326,7 +345,7 @@ def build_report(
             "studies": overview,
             "models": {s: {k: v.summary() for k, v in a.items() if hasattr(v, "summary")}
                        for s, a in analyses.items()},
-            "options": {"log": log, "max_rows": max_rows, "seed": seed},
+            "options": {"log": models.log, "max_rows": models.max_rows, "seed": models.seed},
             "unreachable": {s.name: s.unreachable for s in studies},
             "notes": _notes(studies),
             "figures": [f for _, f, _ in w.figures],

@@ -100,7 +100,7 @@ def run(args: argparse.Namespace) -> int:
     int
         The exit code (0).
     """
-    from ..analysis import build_report
+    from ..analysis import ModelOptions, build_report
     from ..reproduction import findings_table, radius_pairs
 
     if args.markdown is not None:
@@ -117,9 +117,7 @@ def run(args: argparse.Namespace) -> int:
     out = build_report(
         args.results,
         args.out,
-        log=args.log_cost,
-        max_rows=args.max_rows or None,
-        seed=args.seed,
+        models=ModelOptions(log=args.log_cost, max_rows=args.max_rows or None, seed=args.seed),
         progress=_messages(args.progress),
         allow_incomplete=args.allow_incomplete,
         findings=findings_table,  # the paper's claims beside ours, and its §4.3 radius pairs
