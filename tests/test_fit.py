@@ -12,7 +12,7 @@ import scipy.stats as st
 import statsmodels.api as sm
 
 from oopgis.errors import InvalidParameterError, ObstacleError, WindowError
-from oopgis.experiment.diagnose import STRATEGIES, paper_region, recommend, regime_of
+from oopgis.experiment.diagnose import STRATEGIES, Simulation, paper_region, recommend, regime_of
 from oopgis.obstacles import ObstacleField, SensorModel
 from oopgis.processes import MaternCluster, Strauss, Uniform
 from oopgis.processes import fit as F
@@ -255,7 +255,7 @@ def test_recommendation_on_the_lattice():
     models = {"strauss": Strauss(50, 7.0, 0.0)}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        rec = recommend(sc, models, "strauss", "csr", 50, reps=4, seed=3,
+        rec = recommend(sc, models, "strauss", "csr", 50, simulation=Simulation(reps=4, seed=3),
                         params={"strauss": {"d": 7.0, "gamma": 0.0}})  # fmt: skip
     assert rec["regime"] == "regular" and rec["strategy"] == STRATEGIES["regular"]
     assert "inside the paper's worst-case Strauss region" in rec["paper_region"]

@@ -429,7 +429,7 @@ def _recommend(
     n: int,
     summary: dict[str, Any],
 ) -> dict[str, Any]:
-    from ..experiment.diagnose import recommend
+    from ..experiment.diagnose import Simulation, recommend
     from ..obstacles import SensorModel
 
     sensor = None
@@ -452,10 +452,9 @@ def _recommend(
             cmp["verdict"],
             cmp["runner_up"],
             n,
-            true_fraction=args.true_fraction,
-            reps=args.reps,
-            seed=args.seed,
-            sensor=sensor,
+            simulation=Simulation(
+                true_fraction=args.true_fraction, reps=args.reps, seed=args.seed, sensor=sensor
+            ),
             params=params,
             progress=bar,
         )

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -15,7 +16,7 @@ from ..scenarios import Scenario
 from .intervals import INTERVAL_METHODS, bootstrap_mean_interval, interval_rng
 from .trials import summarize, what_if
 
-__all__ = ["REGIMES", "STRATEGIES", "paper_region", "recommend", "regime_of"]
+__all__ = ["REGIMES", "STRATEGIES", "Simulation", "paper_region", "recommend", "regime_of"]
 
 #: The regime each fitted model stands for.
 REGIMES = {"csr": "random", "strauss": "regular", "matern": "clustered", "thomas": "clustered"}
@@ -113,18 +114,37 @@ def _mean_ci(values: np.ndarray, seed: int, label: str) -> tuple[float, float, f
     return float(values.mean()), float(lo[0]), float(hi[0])
 
 
+@dataclass(frozen=True)
+class Simulation:
+    """How :func:`recommend` simulates each model on the network.
+
+    Attributes
+    ----------
+    true_fraction : float
+        Share of true obstacles.
+    reps : int
+        Realizations per model.
+    seed : int
+        Root seed (each model's realizations are seeded from it alike).
+    sensor : SensorModel, optional
+        The user's (e.g. calibrated) sensor; default the scenario's.
+    """
+
+    true_fraction: float = 0.5
+    reps: int = 100
+    seed: int = 0
+    sensor: SensorModel | None = None
+
+
 def _run(
     scenario: Scenario,
     process: PointProcess,
-    true_fraction: float,
-    *,
-    reps: int,
-    seed: int,
-    sensor: SensorModel | None,
+    sim: Simulation,
     progress: Callable[[int, int], None] | None,
 ) -> dict[str, Any]:
-    comp = Composition.mixed_single(process, true_fraction=true_fraction)
-    table = what_if(scenario, comp, reps=reps, seed=seed, sensor=sensor, progress=progress)
+    reps, seed = sim.reps, sim.seed
+    comp = Composition.mixed_single(process, true_fraction=sim.true_fraction)
+    table = what_if(scenario, comp, reps=reps, seed=seed, sensor=sim.sensor, progress=progress)
     reached = table.loc[table["status"] == "reached", "cost"].to_numpy(dtype=float)
     mean, lo, hi = _mean_ci(reached, seed, process.name)
     return {
@@ -157,10 +177,7 @@ def recommend(
     runner_up: str,
     n: int,
     *,
-    true_fraction: float = 0.5,
-    reps: int = 100,
-    seed: int = 0,
-    sensor: SensorModel | None = None,
+    simulation: Simulation | None = None,
     params: dict[str, dict[str, float]] | None = None,
     progress: Callable[[int, int], None] | None = None,
 ) -> dict[str, Any]:
@@ -184,19 +201,15 @@ def recommend(
         The best-fitting model and the next one.
     n : int
         Observed count (of the uniform reference).
-    true_fraction : float
-        Share of true obstacles.
-    reps : int
-        Realizations per model.
-    seed : int
-        Root seed (each model's realizations are seeded from it alike).
-    sensor : SensorModel, optional
-        The user's (e.g. calibrated) sensor; default the scenario's.
+    simulation : Simulation, optional
+        The share of true obstacles, realizations per model, root seed and sensor
+        (:class:`Simulation`); default ``Simulation()``.
     params : dict, optional
         Fitted parameters per model for :func:`paper_region`.
     progress : callable, optional
         ``progress(done, total)`` per realization, over every model simulated (``total`` =
-        ``reps`` times the number of distinct models among the verdict, the runner-up and
+        ``simulation.reps`` times the number of distinct models among the verdict, the
+        runner-up and
         uniform).
 
     Returns
@@ -206,6 +219,8 @@ def recommend(
         model (``verdict``, ``runner_up``, ``uniform``) the cost summary, plus the differences
         to uniform.
     """
+    sim = Simulation() if simulation is None else simulation
+    reps = sim.reps
     procs = dict(models)
     procs["csr"] = Uniform(n)
     for name in (verdict, runner_up):
@@ -218,13 +233,7 @@ def recommend(
     for label, name in (("verdict", verdict), ("runner_up", runner_up), ("uniform", "csr")):
         if name not in done:  # the same model is simulated once
             done[name] = _run(
-                scenario,
-                procs[name],
-                true_fraction,
-                reps=reps,
-                seed=seed,
-                sensor=sensor,
-                progress=_offset(progress, len(done) * reps, distinct * reps),
+                scenario, procs[name], sim, _offset(progress, len(done) * reps, distinct * reps)
             )
             done[name]["model"] = name
         runs[label] = done[name]
@@ -246,9 +255,9 @@ def recommend(
         "regime": regime,
         "strategy": STRATEGIES[regime],
         "paper_region": region or paper_region("csr", {}),
-        "true_fraction": true_fraction,
+        "true_fraction": sim.true_fraction,
         "reps": reps,
-        "seed": seed,
+        "seed": sim.seed,
         "differences": diffs,
     }
     for label, run in runs.items():
