@@ -5,13 +5,32 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from helpers import data_file
+from helpers import OOPGIS, build_plugin, data_file, qgis_profile
 
 
 @pytest.fixture
 def lee_county() -> Path:
     """The Lee County, Alabama boundary (US Census outline, EPSG:4326 GeoJSON)."""
     return data_file("boundaries/lee_county_al.geojson")
+
+
+@pytest.fixture(scope="session")
+def plugin_path(tmp_path_factory) -> Path:
+    """A ``QGIS_PLUGINPATH`` folder holding the built plugin (``build_zip.py --dir``)."""
+    root = tmp_path_factory.mktemp("qgis_plugins")
+    build_plugin(root)
+    return root
+
+
+@pytest.fixture(scope="module")
+def qgis(tmp_path_factory, plugin_path) -> dict:
+    """Environment of a private headless QGIS profile with the plugin enabled.
+
+    The oopgis command passes through ``OOPGIS_COMMAND``. Without qgis_process the test skips,
+    or fails when ``CI`` is set.
+    """
+    home = tmp_path_factory.mktemp("qgis_home")
+    return qgis_profile(home, plugin_path, OOPGIS_COMMAND=OOPGIS)
 
 
 @pytest.fixture(autouse=True)

@@ -3,7 +3,11 @@
 from __future__ import annotations
 
 import difflib
+import os
 import re
+import shutil
+import subprocess
+import sys
 from html.parser import HTMLParser
 from pathlib import Path
 
@@ -307,15 +311,110 @@ def assert_refused(argv, root: Path, capsys, match: str = "") -> str:
     return lines[0]
 
 
-# -- QGIS desktop under Xvfb -------------------------------------------------------------------
+# -- the oopgis command ----------------------------------------------------------------------------
+#: The oopgis command the QGIS plugin runs: ``OOPGIS_COMMAND``, else this interpreter's script.
+OOPGIS = os.environ.get("OOPGIS_COMMAND") or str(Path(sys.executable).parent / "oopgis")
+
+
+def run_oopgis(*args) -> tuple[int, str, str]:
+    """``oopgis ARGS``: its exit status, standard output and standard error.
+
+    The plugin tests' reference runs. Unless ``OOPGIS_COMMAND`` names another command, they run
+    in this process (``oopgis.cli.main``, what this interpreter's ``oopgis`` script calls), which
+    saves each run a fresh interpreter's start-up and kernel load (about 2 s of the 2.5 s).
+    """
+    import contextlib
+    import io
+
+    argv = [str(a) for a in args]
+    if os.environ.get("OOPGIS_COMMAND"):
+        done = subprocess.run([OOPGIS, *argv], capture_output=True, text=True, timeout=300)
+        return done.returncode, done.stdout, done.stderr
+    from oopgis.cli import main
+
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        code = main(argv)
+    return code, out.getvalue(), err.getvalue()
+
+
+def oopgis_json(*args) -> dict:
+    """``oopgis ARGS --json --progress=none`` (:func:`run_oopgis`), which must succeed: its JSON."""
+    import json
+
+    code, out, err = run_oopgis(*args, "--json", "--progress=none")
+    assert code == 0, err
+    return json.loads(out)
+
+
+# -- QGIS: qgis_process, the built plugin, the desktop under Xvfb ----------------------------------
+QGIS_PROCESS = (
+    os.environ.get("QGIS_PROCESS")
+    or shutil.which("qgis_process.bin")
+    or ("/usr/bin/qgis_process.bin" if Path("/usr/bin/qgis_process.bin").exists() else None)
+)
+#: The plugin's ``build_zip.py``.
+BUILD_PLUGIN = Path(__file__).resolve().parents[1] / "qgis_plugin" / "build_zip.py"
+
+
+def skip_or_fail(msg: str) -> None:
+    """Skip the test for want of ``msg``, or fail it when ``CI`` is set (CI has everything)."""
+    if os.environ.get("CI"):
+        pytest.fail(msg)
+    pytest.skip(msg)
+
+
+def build_plugin(folder: Path) -> Path:
+    """Build the plugin into ``folder`` (``build_zip.py --dir``): its ``oopgis_qgis`` folder."""
+    done = subprocess.run([sys.executable, str(BUILD_PLUGIN), "--dir", str(folder)],
+                          capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert (folder / "oopgis_qgis" / "metadata.txt").is_file()
+    return folder / "oopgis_qgis"
+
+
+def qgis_profile(home: Path, plugins: Path, *, offscreen: bool = True, **extra: str) -> dict:
+    """The environment of a private QGIS profile in ``home`` with the plugin of ``plugins`` on.
+
+    ``qgis_process plugins enable`` turns it on (headless); ``offscreen`` keeps
+    ``QT_QPA_PLATFORM=offscreen`` in the environment returned (not for the desktop);
+    ``extra`` adds variables (``OOPGIS_COMMAND``). Without qgis_process the test skips, or
+    fails when ``CI`` is set.
+    """
+    if QGIS_PROCESS is None:
+        skip_or_fail("qgis_process.bin not found (apt-get install qgis python3-qgis)")
+    # the system Python first on PATH: qgis_process's embedded Python finds its prefix
+    # through ``python3`` on PATH, and a venv's or pyenv's lacks QGIS's SIP and bindings
+    env = desktop_env(home, QGIS_PLUGINPATH=str(plugins), **extra)
+    headless = {**env, "QT_QPA_PLATFORM": "offscreen"}
+    done = subprocess.run([QGIS_PROCESS, "plugins", "enable", "oopgis_qgis"], env=headless,
+                          capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert done.returncode == 0, done.stdout + done.stderr
+    return headless if offscreen else env
+
+
+def desktop_profile(root: Path) -> tuple[Path, dict]:
+    """A folder for the QGIS desktop's output and the environment of its profile.
+
+    ``root`` gets ``plugins/`` (the built plugin), ``home/`` (the profile, plugin enabled) and
+    ``out/`` (returned). Without the desktop, xvfb-run or qgis_process the test skips, or
+    fails when ``CI`` is set.
+    """
+    if shutil.which("qgis") is None or shutil.which("xvfb-run") is None or QGIS_PROCESS is None:
+        skip_or_fail("the QGIS desktop (qgis) and xvfb-run are needed")
+    plugins, out, home = root / "plugins", root / "out", root / "home"
+    for folder in (plugins, out, home):
+        folder.mkdir()
+    build_plugin(plugins)
+    return out, qgis_profile(home, plugins, offscreen=False, OOPGIS_COMMAND=OOPGIS)
+
+
 def desktop_env(home: Path, **extra: str) -> dict[str, str]:
     """The environment QGIS desktop runs in: a private HOME and runtime folder, system Python.
 
     The test's virtual environment is dropped (QGIS runs Debian's Python and its own
     packages); ``extra`` adds variables (``QGIS_PLUGINPATH``, ``OOPGIS_COMMAND``).
     """
-    import os
-
     runtime = home / "xdg"
     runtime.mkdir(mode=0o700, exist_ok=True)
     env = {k: v for k, v in os.environ.items()
@@ -333,10 +432,7 @@ def run_desktop(script: Path, env: dict[str, str], log_file: Path, *, timeout: f
     the script wrote, never by the exit code.
     """
     import contextlib
-    import os
-    import shutil
     import signal
-    import subprocess
 
     qgis, xvfb = shutil.which("qgis"), shutil.which("xvfb-run")
     argv = [xvfb, "-a", "-s", "-screen 0 1600x1000x24", qgis, "--nologo", "--noversioncheck",

@@ -15,21 +15,14 @@ from __future__ import annotations
 
 import importlib.metadata
 import json
-import os
-import shutil
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
-from helpers import data_file, desktop_env, run_desktop
+from helpers import OOPGIS, data_file, desktop_profile, oopgis_json, run_desktop
 
 # starts the QGIS desktop and runs three algorithms
 pytestmark = [pytest.mark.slow, pytest.mark.qgis]
 
-ROOT = Path(__file__).resolve().parents[1]
-BUILD = ROOT / "qgis_plugin" / "build_zip.py"
-OOPGIS = os.environ.get("OOPGIS_COMMAND") or str(Path(sys.executable).parent / "oopgis")
 # endpoints on the Aguascalientes streets (those of tests/test_qgis_plugin.py)
 START = (-102.2790, 21.8740)
 END = (-102.2645, 21.8640)
@@ -236,30 +229,10 @@ DIALOGS["what_if"] = {"INPUT": "lines", "RADIUS": 40, "COST": 60}
 DEFAULTS = ("--pattern", "uniform", "--n-true", 10, "--n-false", 10, "--seed", 0)
 
 
-def _skip_or_fail(msg):
-    if os.environ.get("CI"):
-        pytest.fail(msg)
-    pytest.skip(msg)
-
-
 @pytest.fixture(scope="module")
 def dialogs(tmp_path_factory):
     """Run QGIS desktop under Xvfb with the startup script; return ``(report, folder)``."""
-    qgis, xvfb = shutil.which("qgis"), shutil.which("xvfb-run")
-    qgis_process = shutil.which("qgis_process.bin") or "/usr/bin/qgis_process.bin"
-    if qgis is None or xvfb is None or not Path(qgis_process).exists():
-        _skip_or_fail("the QGIS desktop (qgis) and xvfb-run are needed")
-    root = tmp_path_factory.mktemp("qgis_dialogs")
-    plugins, out, home = root / "plugins", root / "out", root / "home"
-    for folder in (plugins, out, home):
-        folder.mkdir()
-    subprocess.run([sys.executable, str(BUILD), "--dir", str(plugins)], check=True,
-                   capture_output=True, timeout=120)  # fmt: skip
-    env = desktop_env(home, QGIS_PLUGINPATH=str(plugins), OOPGIS_COMMAND=OOPGIS)
-    enable = subprocess.run([qgis_process, "plugins", "enable", "oopgis_qgis"],
-                            env={**env, "QT_QPA_PLATFORM": "offscreen"}, capture_output=True,
-                            text=True, timeout=120)  # fmt: skip
-    assert enable.returncode == 0, enable.stdout + enable.stderr
+    out, env = desktop_profile(tmp_path_factory.mktemp("qgis_dialogs"))
     config = {
         "out": str(out), "dialogs": DIALOGS, "timeout": 180,
         "layers": {"lines": [f"{PBF}|layername=lines", "aguascalientes lines"],
@@ -277,12 +250,8 @@ def dialogs(tmp_path_factory):
 
 
 def _cli(*args):
-    argv = [OOPGIS, "route", "--lines", str(PBF), "--lines-layer", "lines", "--radius", "40",
-            "--cost", "60", *map(str, DEFAULTS), *map(str, args), "--json",
-            "--progress=none"]  # fmt: skip
-    done = subprocess.run(argv, capture_output=True, text=True, timeout=300)
-    assert done.returncode == 0, done.stderr
-    return json.loads(done.stdout)
+    return oopgis_json("route", "--lines", PBF, "--lines-layer", "lines", "--radius", 40,
+                       "--cost", 60, *DEFAULTS, *args)  # fmt: skip
 
 
 def test_the_script_ran_every_dialog(dialogs):

@@ -12,14 +12,13 @@ output layer. Without QGIS the tests skip, or fail when ``CI`` is set.
 from __future__ import annotations
 
 import json
-import os
 import re
 import subprocess
 
 import pyogrio
 import pytest
-from helpers import data_file, desktop_env
-from test_qgis_plugin import END, OOPGIS, QGIS_PROCESS, START, _point, plugin_path  # noqa: F401
+from helpers import QGIS_PROCESS, data_file
+from test_qgis_plugin import END, START, _point
 
 # starts QGIS (its own interpreter, and qgis_process)
 pytestmark = [pytest.mark.slow, pytest.mark.qgis]
@@ -96,28 +95,12 @@ print("RESULT " + json.dumps(out, default=str))
 """
 
 
-@pytest.fixture(scope="module")
-def qgis(tmp_path_factory, plugin_path):  # noqa: F811 (a fixture)
-    """Environment of a private QGIS profile with the plugin on (the system Python first)."""
-    if QGIS_PROCESS is None:
-        msg = "qgis_process.bin not found (apt-get install qgis python3-qgis)"
-        if os.environ.get("CI"):
-            pytest.fail(msg)
-        pytest.skip(msg)
-    env = desktop_env(tmp_path_factory.mktemp("qgis_home"), QT_QPA_PLATFORM="offscreen",
-                      QGIS_PLUGINPATH=str(plugin_path), OOPGIS_COMMAND=OOPGIS)  # fmt: skip
-    done = subprocess.run([QGIS_PROCESS, "plugins", "enable", "oopgis_qgis"], env=env,
-                          capture_output=True, text=True, timeout=120)  # fmt: skip
-    assert done.returncode == 0, done.stdout + done.stderr
-    return env
-
-
 def _outputs(folder, case, ways):
     return {way: str(folder / f"{case.replace(' ', '_')}-{way}.gpkg") for way in ways}
 
 
 @pytest.fixture(scope="module")
-def empty_runs(qgis, tmp_path_factory, plugin_path):  # noqa: F811 (a fixture)
+def empty_runs(qgis, tmp_path_factory, plugin_path):
     """Run :data:`SCRIPT` once: the optional parameters of each case and every run."""
     folder = tmp_path_factory.mktemp("empty_options")
     cases = {case: [name, given] for case, (name, given) in CASES.items()}

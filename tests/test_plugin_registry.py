@@ -10,26 +10,19 @@ from __future__ import annotations
 import ast
 import importlib.util
 import json
-import os
-import shutil
 import subprocess
 import sys
 import zipfile
 from pathlib import Path
 
 import pytest
-from helpers import desktop_env
+from helpers import QGIS_PROCESS, qgis_profile
 
 from oopgis.processes.registry import PATTERNS, registry_json
 
 ROOT = Path(__file__).resolve().parents[1]
 PLUGIN_SOURCE = ROOT / "qgis_plugin"
 BUILD = PLUGIN_SOURCE / "build_zip.py"
-QGIS_PROCESS = (
-    os.environ.get("QGIS_PROCESS")
-    or shutil.which("qgis_process.bin")
-    or ("/usr/bin/qgis_process.bin" if Path("/usr/bin/qgis_process.bin").exists() else None)
-)
 ALGORITHMS = ("sample_obstacles", "rd_route", "what_if")
 
 
@@ -114,18 +107,7 @@ def test_the_plugin_writes_no_pattern_or_parameter_name_itself():
 @pytest.fixture(scope="module")
 def qgis_env(tmp_path_factory, built):
     """A private QGIS profile with the built plugin enabled."""
-    if QGIS_PROCESS is None:
-        msg = "qgis_process.bin not found (apt-get install qgis python3-qgis)"
-        if os.environ.get("CI"):
-            pytest.fail(msg)
-        pytest.skip(msg)
-    # the system Python first on PATH (a venv's lacks QGIS's SIP module)
-    env = desktop_env(tmp_path_factory.mktemp("qgis_home_registry"),
-                      QT_QPA_PLATFORM="offscreen", QGIS_PLUGINPATH=str(built.parent))  # fmt: skip
-    done = subprocess.run([QGIS_PROCESS, "plugins", "enable", "oopgis_qgis"], env=env,
-                          capture_output=True, text=True, timeout=120)  # fmt: skip
-    assert done.returncode == 0, done.stdout + done.stderr
-    return env
+    return qgis_profile(tmp_path_factory.mktemp("qgis_home_registry"), built.parent)
 
 
 @pytest.mark.parametrize("alg", ALGORITHMS)

@@ -12,20 +12,12 @@ Without QGIS or Xvfb the test skips, or fails when ``CI`` is set.
 from __future__ import annotations
 
 import json
-import os
-import shutil
-import subprocess
-import sys
-from pathlib import Path
 
 import pytest
-from helpers import data_file, desktop_env, run_desktop
+from helpers import data_file, desktop_profile, oopgis_json, run_desktop
 
 pytestmark = [pytest.mark.slow, pytest.mark.qgis]  # starts the QGIS desktop (about half a minute)
 
-ROOT = Path(__file__).resolve().parents[1]
-BUILD = ROOT / "qgis_plugin" / "build_zip.py"
-OOPGIS = os.environ.get("OOPGIS_COMMAND") or str(Path(sys.executable).parent / "oopgis")
 # endpoints on the Aguascalientes streets (those of tests/test_qgis_plugin.py)
 START = (-102.2790, 21.8740)
 END = (-102.2645, 21.8640)
@@ -105,30 +97,10 @@ QTimer.singleShot(3000, work)
 """
 
 
-def _skip_or_fail(msg):
-    if os.environ.get("CI"):
-        pytest.fail(msg)
-    pytest.skip(msg)
-
-
 @pytest.fixture(scope="module")
 def desktop(tmp_path_factory):
     """Run QGIS desktop under Xvfb with the startup script; return its output folder."""
-    qgis, xvfb = shutil.which("qgis"), shutil.which("xvfb-run")
-    qgis_process = shutil.which("qgis_process.bin") or "/usr/bin/qgis_process.bin"
-    if qgis is None or xvfb is None or not Path(qgis_process).exists():
-        _skip_or_fail("the QGIS desktop (qgis) and xvfb-run are needed")
-    root = tmp_path_factory.mktemp("qgis_desktop")
-    plugins, out, home = root / "plugins", root / "out", root / "home"
-    for folder in (plugins, out, home):
-        folder.mkdir()
-    subprocess.run([sys.executable, str(BUILD), "--dir", str(plugins)], check=True,
-                   capture_output=True, timeout=120)  # fmt: skip
-    env = desktop_env(home, QGIS_PLUGINPATH=str(plugins), OOPGIS_COMMAND=OOPGIS)
-    enable = subprocess.run([qgis_process, "plugins", "enable", "oopgis_qgis"],
-                            env={**env, "QT_QPA_PLATFORM": "offscreen"}, capture_output=True,
-                            text=True, timeout=120)  # fmt: skip
-    assert enable.returncode == 0, enable.stdout + enable.stderr
+    out, env = desktop_profile(tmp_path_factory.mktemp("qgis_desktop"))
     params = {
         "INPUT": f"{data_file('osm/aguascalientes.osm.pbf')}|layername=lines",
         "START_POINT": f"{START[0]!r},{START[1]!r} [EPSG:4326]",
@@ -166,12 +138,10 @@ def test_rd_route_in_the_desktop_loads_styled_layers(desktop):
     assert report["order"] == ["Start and end points", "Disambiguations", "Route legs", "Route",
                                "Obstacles", "streets"]  # fmt: skip
     # the same cost as the command line on the same data and seed
-    pbf = str(data_file("osm/aguascalientes.osm.pbf"))
-    argv = [OOPGIS, "route", "--lines", pbf, "--lines-layer", "lines",
-            f"--from={START[0]},{START[1]}", f"--to={END[0]},{END[1]}", "--radius", "40",
-            "--cost", "60", "--n-true", "15", "--n-false", "15", "--on-network", "--seed", "2",
-            "--json", "--progress=none"]  # fmt: skip
-    done = subprocess.run(argv, capture_output=True, text=True, timeout=300)
-    assert report["travel_cost"] == pytest.approx(json.loads(done.stdout)["cost"], rel=1e-12)
+    ref = oopgis_json("route", "--lines", data_file("osm/aguascalientes.osm.pbf"),
+                      "--lines-layer", "lines", f"--from={START[0]},{START[1]}",
+                      f"--to={END[0]},{END[1]}", "--radius", 40, "--cost", 60, "--n-true", 15,
+                      "--n-false", 15, "--on-network", "--seed", 2)  # fmt: skip
+    assert report["travel_cost"] == pytest.approx(ref["cost"], rel=1e-12)
     canvas = out / "canvas.png"
     assert canvas.is_file() and canvas.stat().st_size > 20_000  # a drawn map, not a blank

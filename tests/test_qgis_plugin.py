@@ -21,7 +21,7 @@ from pathlib import Path
 import pyogrio
 import pytest
 import shapely
-from helpers import data_file, desktop_env
+from helpers import OOPGIS, QGIS_PROCESS, data_file, oopgis_json, run_oopgis
 
 #: every test here starts QGIS (qgis_process) at least once
 pytestmark = [pytest.mark.slow, pytest.mark.qgis]
@@ -36,45 +36,10 @@ ROOT = Path(__file__).resolve().parents[1]
 PLUGIN_SOURCE = ROOT / "qgis_plugin"
 BUILD = PLUGIN_SOURCE / "build_zip.py"
 VERSION = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["project"]["version"]
-QGIS_PROCESS = (
-    os.environ.get("QGIS_PROCESS")
-    or shutil.which("qgis_process.bin")
-    or ("/usr/bin/qgis_process.bin" if Path("/usr/bin/qgis_process.bin").exists() else None)
-)
-OOPGIS = os.environ.get("OOPGIS_COMMAND") or str(Path(sys.executable).parent / "oopgis")
 # endpoints on the Aguascalientes streets (lon, lat; those of data/scenarios/aguascalientes.toml,
 # 43 m and 79 m from their nodes, within the default 250 m snap limit)
 START = (-102.2790, 21.8740)
 END = (-102.2645, 21.8640)
-
-
-@pytest.fixture(scope="session")
-def plugin_path(tmp_path_factory):
-    """A ``QGIS_PLUGINPATH`` folder holding the built plugin (``build_zip.py --dir``)."""
-    root = tmp_path_factory.mktemp("qgis_plugins")
-    done = subprocess.run([sys.executable, str(BUILD), "--dir", str(root)],
-                          capture_output=True, text=True, timeout=60)  # fmt: skip
-    assert done.returncode == 0, done.stderr
-    assert (root / "oopgis_qgis" / "metadata.txt").is_file()
-    return root
-
-
-@pytest.fixture(scope="module")
-def qgis(tmp_path_factory, plugin_path):
-    """Environment of a private QGIS profile with the plugin enabled."""
-    if QGIS_PROCESS is None:
-        msg = "qgis_process.bin not found (apt-get install qgis python3-qgis)"
-        if os.environ.get("CI"):
-            pytest.fail(msg)
-        pytest.skip(msg)
-    # the system Python first on PATH: qgis_process's embedded Python finds its prefix
-    # through ``python3`` on PATH, and a venv's or pyenv's lacks QGIS's SIP and bindings
-    env = desktop_env(tmp_path_factory.mktemp("qgis_home"), QT_QPA_PLATFORM="offscreen",
-                      QGIS_PLUGINPATH=str(plugin_path), OOPGIS_COMMAND=OOPGIS)  # fmt: skip
-    done = subprocess.run([QGIS_PROCESS, "plugins", "enable", "oopgis_qgis"], env=env,
-                          capture_output=True, text=True, timeout=120)  # fmt: skip
-    assert done.returncode == 0, done.stdout + done.stderr
-    return env
 
 
 def qgis_run(env, alg, check=True, **params):
@@ -93,11 +58,8 @@ def qgis_run(env, alg, check=True, **params):
 
 
 def cli(*args):
-    """``oopgis ARGS --json``: the JSON summary."""
-    done = subprocess.run([OOPGIS, *map(str, args), "--json", "--progress=none"],
-                          capture_output=True, text=True, timeout=300)  # fmt: skip
-    assert done.returncode == 0, done.stderr
-    return json.loads(done.stdout)
+    """``oopgis ARGS --json``: the JSON summary (run in this process, see ``run_oopgis``)."""
+    return oopgis_json(*args)
 
 
 def _point(lonlat):
@@ -177,11 +139,11 @@ def test_sample_obstacles_in_a_county_matches_the_cli(qgis, tmp_path):
     assert df["truth"].astype(bool).sum() == 20 and (df["radius"] == 500).all()
     assert (df["cost"] == 900).all() and df["p"].between(0, 1).all()
     ref = tmp_path / "ref.gpkg"
-    done = subprocess.run([OOPGIS, "sample", "--window-file", str(lee), "--pattern", "strauss",
-                           "--n-true", "20", "--n-false", "20", "--d", "2000", "--gamma", "0",
-                           "--radius", "500", "--cost", "900", "--seed", "4", "--out",
-                           str(ref)], capture_output=True, text=True)  # fmt: skip
-    assert done.returncode == 0, done.stderr
+    code, _, err = run_oopgis("sample", "--window-file", lee, "--pattern", "strauss",
+                              "--n-true", 20, "--n-false", 20, "--d", 2000, "--gamma", 0,
+                              "--radius", 500, "--cost", 900, "--seed", 4,
+                              "--out", ref)  # fmt: skip
+    assert code == 0, err
     expected = pyogrio.read_dataframe(ref, layer="obstacles")
     assert list(df["x"]) == list(expected["x"]) and list(df["p"]) == list(expected["p"])
     assert json.loads(res["results"]["JSON"])["n"] == 40
@@ -195,13 +157,12 @@ def test_a_cluster_pattern_matches_the_cli(qgis, tmp_path):
                          PATTERN="matern", KAPPA=6, R0=3000, MU=4,
                          TRUE_SHARE=0.25, RADIUS=300, COST=60, SEED=7, OUTPUT=out)  # fmt: skip
     ref = tmp_path / "ref.gpkg"
-    done = subprocess.run([OOPGIS, "sample", "--window-file", str(lee), "--pattern", "matern",
-                           "--kappa", "6", "--r0", "3000", "--mu", "4", "--true-share", "0.25",
-                           "--radius", "300", "--cost", "60", "--seed", "7", "--out", str(ref),
-                           "--json"],
-                          capture_output=True, text=True, timeout=300)  # fmt: skip
-    assert done.returncode == 0, done.stderr
-    assert json.loads(res["results"]["JSON"]) == json.loads(done.stdout)
+    code, summary, err = run_oopgis("sample", "--window-file", lee, "--pattern", "matern",
+                                    "--kappa", 6, "--r0", 3000, "--mu", 4, "--true-share", 0.25,
+                                    "--radius", 300, "--cost", 60, "--seed", 7, "--out", ref,
+                                    "--json")  # fmt: skip
+    assert code == 0, err
+    assert json.loads(res["results"]["JSON"]) == json.loads(summary)
     df = _layer(out)[1]
     expected = pyogrio.read_dataframe(ref, layer="obstacles")
     assert res["results"]["COUNT"] == len(expected) > 0
@@ -392,11 +353,10 @@ def test_failing_oopgis_reports_its_error_line_once(qgis, tmp_path, streets):
         qgis, "rd_route", check=False, INPUT=streets, START_POINT=_point(far),
         OUTPUT=tmp_path / "r.gpkg",
     )  # fmt: skip
-    done = subprocess.run([OOPGIS, "route", "--lines", str(streets), f"--from={far[0]},{far[1]}",
-                           "--radius=25.0", "--cost=60.0", "--progress=none"],
-                          capture_output=True, text=True)  # fmt: skip
-    line = done.stderr.strip().splitlines()[-1]
-    assert done.returncode == 2 and line.startswith("oopgis: error: ")
+    status, _, err = run_oopgis("route", "--lines", streets, f"--from={far[0]},{far[1]}",
+                                "--radius=25.0", "--cost=60.0", "--progress=none")  # fmt: skip
+    line = err.strip().splitlines()[-1]
+    assert status == 2 and line.startswith("oopgis: error: ")
     detail = line[len("oopgis: error: ") :]
     assert code != 0 and f"oopgis failed: {detail}" in text
     # as often as qgis_process shows a native algorithm's error (the report and the failure):
