@@ -10,8 +10,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import shutil
 import subprocess
 from pathlib import Path
 
@@ -22,7 +20,7 @@ import pyogrio
 import pyproj
 import pytest
 import shapely
-from helpers import data_file
+from helpers import QGIS_PROCESS, data_file, desktop_env, skip_or_fail
 
 import oopgis as og
 from oopgis import io
@@ -391,11 +389,6 @@ def test_geopackage_reports_the_connectors(ell, tmp_path):
 
 
 # -- (2) QGIS native as the oracle ---------------------------------------------------------------
-QGIS_PROCESS = (
-    os.environ.get("QGIS_PROCESS")
-    or shutil.which("qgis_process.bin")
-    or ("/usr/bin/qgis_process.bin" if Path("/usr/bin/qgis_process.bin").exists() else None)
-)
 #: qgis_process (QGIS 3.22) runs native algorithms only within a project: an empty one.
 PROJECT = """<!DOCTYPE qgis PUBLIC 'http://mrcc.com/qgis.dtd' 'SYSTEM'>
 <qgis projectname="" version="3.22.16">
@@ -408,16 +401,9 @@ PROJECT = """<!DOCTYPE qgis PUBLIC 'http://mrcc.com/qgis.dtd' 'SYSTEM'>
 def native(tmp_path_factory):
     """Run ``native:shortestpathpointtopoint`` headless: ``native(layer, start, end)``."""
     if QGIS_PROCESS is None:
-        msg = "qgis_process.bin not found (apt-get install qgis python3-qgis)"
-        if os.environ.get("CI"):
-            pytest.fail(msg)
-        pytest.skip(msg)
+        skip_or_fail("qgis_process.bin not found (apt-get install qgis python3-qgis)")
     home = tmp_path_factory.mktemp("qgis_home")
-    runtime = home / "xdg"
-    runtime.mkdir(mode=0o700)
-    env = {k: v for k, v in os.environ.items()
-           if k not in ("PYTHONPATH", "PYTHONHOME", "VIRTUAL_ENV")}  # fmt: skip
-    env.update(HOME=str(home), XDG_RUNTIME_DIR=str(runtime), QT_QPA_PLATFORM="offscreen")
+    env = desktop_env(home, QT_QPA_PLATFORM="offscreen")
     project = home / "empty.qgs"
     project.write_text(PROJECT, encoding="utf-8")
 

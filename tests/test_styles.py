@@ -11,32 +11,26 @@ red, false disks dashed grey and unfilled, ...). Without QGIS that part skips, o
 from __future__ import annotations
 
 import json
-import os
 import sqlite3
 import subprocess
-import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pyogrio
 import pytest
-from helpers import data_file
+from helpers import data_file, desktop_env, oopgis_json, run_oopgis, skip_or_fail
 
 from oopgis import _styles
 from oopgis import io as ogio
 from oopgis.errors import OutputError
 
-OOPGIS = str(Path(sys.executable).parent / "oopgis")
 QGIS_PYTHON = "/usr/bin/python3"
 SPATIAL = {"network_edges", "window", "obstacles", "route", "route_legs", "disambiguations",
            "endpoints"}  # fmt: skip
 
 
 def _oopgis(*args):
-    done = subprocess.run([OOPGIS, *map(str, args), "--progress=none", "--json"],
-                          capture_output=True, text=True, timeout=300)  # fmt: skip
-    assert done.returncode == 0, done.stderr
-    return json.loads(done.stdout)
+    return oopgis_json(*args)  # in this process, see helpers.run_oopgis
 
 
 @pytest.fixture(scope="module")
@@ -61,14 +55,12 @@ def fit_run(tmp_path_factory):
     """``oopgis fit`` on a sampled pattern: its own layers (observed points, window)."""
     base = tmp_path_factory.mktemp("fit")
     sample = base / "sample.gpkg"
-    done = subprocess.run([OOPGIS, "sample", "--n", "40", "--seed", "1", "--out", str(sample)],
-                          capture_output=True, text=True, timeout=120)  # fmt: skip
-    assert done.returncode == 0, done.stderr
+    code, _, err = run_oopgis("sample", "--n", 40, "--seed", 1, "--out", sample)
+    assert code == 0, err
     out = base / "fit.gpkg"
-    done = subprocess.run([OOPGIS, "fit", str(sample), "--window", str(sample), "--window-layer",
-                           "window", "--nsim", "19", "--out", str(out)],
-                          capture_output=True, text=True, timeout=300)  # fmt: skip
-    assert done.returncode == 0, done.stderr
+    code, _, err = run_oopgis("fit", sample, "--window", sample, "--window-layer", "window",
+                              "--nsim", 19, "--out", out)  # fmt: skip
+    assert code == 0, err
     return out
 
 
@@ -104,9 +96,8 @@ def test_every_spatial_layer_has_one_default_style(lattice_run, osm_run):
 
 def test_obstacle_files_are_styled(tmp_path):
     out = tmp_path / "sample.gpkg"
-    done = subprocess.run([OOPGIS, "sample", "--n-true", "5", "--n-false", "5", "--out", str(out)],
-                          capture_output=True, text=True, timeout=120)  # fmt: skip
-    assert done.returncode == 0, done.stderr
+    code, _, err = run_oopgis("sample", "--n-true", 5, "--n-false", 5, "--out", out)
+    assert code == 0, err
     assert [r["f_table_name"] for r in _rows(out)] == ["points", "obstacles", "window"]
 
 
@@ -196,17 +187,8 @@ print(json.dumps(out, default=str))
 def qgis_env(tmp_path_factory):
     probe = subprocess.run([QGIS_PYTHON, "-c", "import qgis.core"], capture_output=True)
     if probe.returncode != 0:
-        msg = "python3-qgis is not importable by /usr/bin/python3"
-        if os.environ.get("CI"):
-            pytest.fail(msg)
-        pytest.skip(msg)
-    home = tmp_path_factory.mktemp("qgis_home")
-    runtime = home / "xdg"
-    runtime.mkdir(mode=0o700)
-    env = {k: v for k, v in os.environ.items()
-           if k not in ("PYTHONPATH", "PYTHONHOME", "VIRTUAL_ENV")}  # fmt: skip
-    env.update(HOME=str(home), XDG_RUNTIME_DIR=str(runtime), QT_QPA_PLATFORM="offscreen")
-    return env
+        skip_or_fail("python3-qgis is not importable by /usr/bin/python3")
+    return desktop_env(tmp_path_factory.mktemp("qgis_home"), QT_QPA_PLATFORM="offscreen")
 
 
 @pytest.fixture(scope="module")
