@@ -316,34 +316,42 @@ def assert_refused(argv, root: Path, capsys, match: str = "") -> str:
 OOPGIS = os.environ.get("OOPGIS_COMMAND") or str(Path(sys.executable).parent / "oopgis")
 
 
-def run_oopgis(*args) -> tuple[int, str, str]:
-    """``oopgis ARGS``: its exit status, standard output and standard error.
+def run_oopgis(*args, cwd: Path | None = None) -> tuple[int, str, str]:
+    """``oopgis ARGS`` (in folder ``cwd``): its exit status, standard output and standard error.
 
-    The plugin tests' reference runs. Unless ``OOPGIS_COMMAND`` names another command, they run
-    in this process (``oopgis.cli.main``, what this interpreter's ``oopgis`` script calls), which
-    saves each run a fresh interpreter's start-up and kernel load (about 2 s of the 2.5 s).
+    The reference runs of tests that compare against the command. Unless ``OOPGIS_COMMAND``
+    names another command, they run in this process (``oopgis.cli.main``, what this
+    interpreter's ``oopgis`` script calls), which saves each run a fresh interpreter's start-up
+    and kernel load (about 2 s of the 2.5 s).
     """
     import contextlib
     import io
 
     argv = [str(a) for a in args]
     if os.environ.get("OOPGIS_COMMAND"):
-        done = subprocess.run([OOPGIS, *argv], capture_output=True, text=True, timeout=300)
+        done = subprocess.run([OOPGIS, *argv], capture_output=True, text=True, timeout=300,
+                              cwd=cwd)  # fmt: skip
         return done.returncode, done.stdout, done.stderr
     from oopgis.cli import main
 
     out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        code = main(argv)
+    here = os.getcwd()
+    try:
+        if cwd is not None:
+            os.chdir(cwd)
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            code = main(argv)
+    finally:
+        os.chdir(here)
     return code, out.getvalue(), err.getvalue()
 
 
-def oopgis_json(*args) -> dict:
+def oopgis_json(*args, cwd: Path | None = None) -> dict:
     """``oopgis ARGS --json --progress=none`` (:func:`run_oopgis`), which must succeed: its JSON."""
     import json
 
-    code, out, err = run_oopgis(*args, "--json", "--progress=none")
-    assert code == 0, err
+    code, out, err = run_oopgis(*args, "--json", "--progress=none", cwd=cwd)
+    assert code == 0, err[-2000:]
     return json.loads(out)
 
 

@@ -3,9 +3,6 @@
 from __future__ import annotations
 
 import dataclasses
-import json
-import subprocess
-import sys
 from pathlib import Path
 
 import geopandas as gpd
@@ -14,7 +11,7 @@ import numpy as np
 import pytest
 import shapely
 import shapely.affinity
-from helpers import data_file
+from helpers import data_file, oopgis_json
 
 import oopgis as og
 from oopgis.errors import InvalidParameterError, NetworkError
@@ -317,20 +314,10 @@ def test_cli_route_directed_travel_time(tmp_path):
     args = ["--lines", str(path), "--oneway-field", "oneway", "--directed",
             "--from", "780000,2420000", "--to", "780100,2420000",
             "--radius", "5", "--cost", "5", "--n", "0"]  # fmt: skip
-    proc = subprocess.run(
-        [sys.executable, "-m", "oopgis", "route", *args, "--json", "--progress", "none"],
-        capture_output=True, text=True, cwd=ROOT, check=False,
-    )  # fmt: skip
-    assert proc.returncode == 0, proc.stderr[-2000:]
-    out = json.loads(proc.stdout)
+    out = oopgis_json("route", *args, cwd=ROOT)  # in this process, see helpers.run_oopgis
     assert out["directed"] is True and out["weight"] == "length" and out["unit"] == "m"
     assert out["cost"] == pytest.approx(300.0)
-    proc = subprocess.run(
-        [sys.executable, "-m", "oopgis", "route", *args, "--weight", "travel_time",
-         "--speed-field", "speed", "--json", "--progress", "none"],
-        capture_output=True, text=True, cwd=ROOT, check=False,
-    )  # fmt: skip
-    assert proc.returncode == 0, proc.stderr[-2000:]
-    out = json.loads(proc.stdout)
+    out = oopgis_json("route", *args, "--weight", "travel_time", "--speed-field", "speed",
+                      cwd=ROOT)  # fmt: skip
     assert out["weight"] == "travel_time" and out["unit"] == "s"
     assert out["cost"] == pytest.approx(60.0)

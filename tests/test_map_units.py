@@ -3,20 +3,14 @@ scale bars clear of the data, and the route maps' furniture on ``sample --png``.
 
 from __future__ import annotations
 
-import subprocess
-import sys
-from pathlib import Path
-
 import numpy as np
 import pytest
 import shapely
-from helpers import run_with_both_outcomes
+from helpers import run_oopgis, run_with_both_outcomes
 from matplotlib.colors import to_hex
 
 import oopgis as og
 from oopgis import plot, webmap
-
-OOPGIS = str(Path(sys.executable).parent / "oopgis")
 
 
 @pytest.fixture(scope="module")
@@ -56,15 +50,15 @@ def test_lattice_png_title_has_the_unit_and_the_shared_endpoint_symbols(lattice)
 
 
 def test_route_cli_and_compare_print_lattice_units(tmp_path):
-    run = subprocess.run([OOPGIS, "route", "--progress=none"], capture_output=True, text=True,
-                         timeout=300, cwd=tmp_path)  # fmt: skip
-    assert run.returncode == 0, run.stderr
-    assert " lattice units = length " in run.stdout.splitlines()[0]
-    comp = subprocess.run([OOPGIS, "compare", "--pattern", "none", "--pattern",
-                           "uniform n_true=6 n_false=6", "--reps", "2", "--progress=none"],
-                          capture_output=True, text=True, timeout=300, cwd=tmp_path)  # fmt: skip
-    assert comp.returncode == 0, comp.stderr
-    assert "costs in lattice units" in comp.stdout and "costs in m" not in comp.stdout
+    # in this process (helpers.run_oopgis), in a scratch folder: what each writes stays there
+    code, out, err = run_oopgis("route", "--progress=none", cwd=tmp_path)
+    assert code == 0, err
+    assert " lattice units = length " in out.splitlines()[0]
+    code, out, err = run_oopgis("compare", "--pattern", "none", "--pattern",
+                                "uniform n_true=6 n_false=6", "--reps", "2", "--progress=none",
+                                cwd=tmp_path)  # fmt: skip
+    assert code == 0, err
+    assert "costs in lattice units" in out and "costs in m" not in out
 
 
 def _scalebars(fig):

@@ -27,11 +27,10 @@ The lattice pins did not change.
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+from helpers import oopgis_json
 
 from oopgis.experiment import Design, Execution, read_sweep, run_sweep
 
@@ -73,15 +72,7 @@ STATS = ("cost", "length", "disambiguation_cost", "n_disambiguations")
 
 
 def _route(*args):
-    proc = subprocess.run(
-        [sys.executable, "-m", "oopgis", *args, "--json", "--progress", "none"],
-        capture_output=True,
-        text=True,
-        cwd=ROOT,
-        check=False,
-    )
-    assert proc.returncode == 0, proc.stderr[-2000:]
-    return json.loads(proc.stdout)
+    return oopgis_json(*args, cwd=ROOT)  # in this process, see helpers.run_oopgis
 
 
 @pytest.mark.parametrize("case", sorted(PINNED["cli"]))
