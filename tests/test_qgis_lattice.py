@@ -19,20 +19,16 @@ Without QGIS or Xvfb they skip, or fail when ``CI`` is set.
 from __future__ import annotations
 
 import json
-import os
 import shutil
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pyogrio
 import pytest
-from helpers import desktop_env, run_desktop
+from helpers import desktop_env, run_desktop, run_oopgis, skip_or_fail
 
 pytestmark = [pytest.mark.slow, pytest.mark.qgis]  # starts the QGIS desktop (about 20 s)
 
-OOPGIS = os.environ.get("OOPGIS_COMMAND") or str(Path(sys.executable).parent / "oopgis")
 #: The PNG maps' leg colours (oopgis.plot), which route_legs.qml repeats.
 LEG_COLORS = ["#1f5fd1", "#e66100", "#7b2cbf", "#008a7a", "#c2185b", "#8c6d1f"]
 #: A lattice seed whose RD route replans once after a true disk: two legs.
@@ -129,16 +125,9 @@ QTimer.singleShot(3000, lambda: start(0))
 """
 
 
-def _skip_or_fail(msg):
-    if os.environ.get("CI"):
-        pytest.fail(msg)
-    pytest.skip(msg)
-
-
 def _route(cwd: Path, *args: str) -> None:
-    argv = [OOPGIS, "route", *args, "--progress=none"]
-    done = subprocess.run(argv, cwd=cwd, capture_output=True, text=True, timeout=300)
-    assert done.returncode == 0, done.stderr
+    code, _, err = run_oopgis("route", *args, "--progress=none", cwd=cwd)  # in this process
+    assert code == 0, err
 
 
 @pytest.fixture(scope="module")
@@ -146,7 +135,7 @@ def desktop(tmp_path_factory):
     """Run QGIS desktop under Xvfb over the two files; return its output folder and report."""
     qgis, xvfb = shutil.which("qgis"), shutil.which("xvfb-run")
     if qgis is None or xvfb is None:
-        _skip_or_fail("the QGIS desktop (qgis) and xvfb-run are needed")
+        skip_or_fail("the QGIS desktop (qgis) and xvfb-run are needed")
     root = tmp_path_factory.mktemp("qgis_lattice")
     out, home = root / "out", root / "home"
     for folder in (out, home):
