@@ -275,6 +275,44 @@ def assert_outputs_match(committed, fresh, name: str) -> None:
     )
 
 
+def execute_stripped(path: Path, cwd: Path, figure_cells: dict):
+    """Execute a copy of the notebook ``path`` without its outputs, in a kernel working in ``cwd``.
+
+    As a fresh checkout runs it; then fail unless its figure cells show their figures
+    (:func:`check_figures`) and its outputs match the committed ones
+    (:func:`assert_outputs_match`). Returns the executed notebook.
+    """
+    import nbclient
+    import nbformat
+
+    nb = nbformat.read(path, as_version=4)
+    for cell in nb.cells:
+        if cell.cell_type == "code":
+            cell.outputs, cell.execution_count = [], None
+    client = nbclient.NotebookClient(
+        nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(cwd)}}
+    )
+    client.execute()
+    check_figures(nb, figure_cells, path.name)
+    assert_outputs_match(nbformat.read(path, as_version=4), nb, path.name)
+    return nb
+
+
+# -- GeoPackages ---------------------------------------------------------------------------------
+def ogrinfo_layers(path: Path) -> list[str]:
+    """The layer names ``ogrinfo -ro`` lists for ``path``, in its order (GDAL's own reading).
+
+    Without ogrinfo the test skips, or fails when ``CI`` is set.
+    """
+    exe = shutil.which("ogrinfo")
+    if exe is None:
+        skip_or_fail("ogrinfo (GDAL command line tools) is not on PATH")
+    out = subprocess.run(
+        [exe, "-ro", str(path)], capture_output=True, text=True, check=True, timeout=60
+    ).stdout
+    return [m.group(1) for m in re.finditer(r"^\d+: (\w+)", out, flags=re.MULTILINE)]
+
+
 # -- the one-line error contract -------------------------------------------------------------------
 def snapshot(root: Path) -> dict[str, str]:
     """Every path under ``root``: a file's sha256, or ``dir`` (to prove nothing changed)."""

@@ -21,7 +21,7 @@ import re
 from pathlib import Path
 
 import pytest
-from helpers import assert_outputs_match, check_figures, code_cells, png_count
+from helpers import assert_outputs_match, check_figures, code_cells, execute_stripped, png_count
 
 nbformat = pytest.importorskip("nbformat")
 nbclient = pytest.importorskip("nbclient")
@@ -50,16 +50,7 @@ def test_lattice_study_notebook_executes(tmp_path, monkeypatch):
     cwd, out = tmp_path / "cwd", tmp_path / "out"
     cwd.mkdir()
     monkeypatch.setenv("OOPGIS_NOTEBOOK_OUT", str(out))
-    nb = nbformat.read(NOTEBOOK, as_version=4)
-    for cell in nb.cells:  # start from a stripped copy, as a fresh checkout would run it
-        if cell.cell_type == "code":
-            cell.outputs, cell.execution_count = [], None
-    client = nbclient.NotebookClient(
-        nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(cwd)}}
-    )
-    client.execute()
-    check_figures(nb, FIGURE_CELLS, NOTEBOOK.name)
-    assert_outputs_match(nbformat.read(NOTEBOOK, as_version=4), nb, NOTEBOOK.name)
+    nb = execute_stripped(NOTEBOOK, cwd, FIGURE_CELLS)
 
     report = out / "report"
     html = (report / "report.html").read_text(encoding="utf-8")

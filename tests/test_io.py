@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 import os
-import re
 import shutil
 import sqlite3
 import subprocess
@@ -19,7 +18,7 @@ import pyogrio
 import pyproj
 import pytest
 import shapely
-from helpers import run_with_both_outcomes
+from helpers import ogrinfo_layers, run_with_both_outcomes
 
 import oopgis as og
 from oopgis import io as ogio
@@ -256,17 +255,7 @@ def test_geopackage_version_1_3(local_file):
 
 
 def test_ogrinfo_lists_every_layer(local_file):
-    exe = shutil.which("ogrinfo")
-    if exe is None:
-        msg = "ogrinfo (GDAL command line tools) is not on PATH"
-        if os.environ.get("CI"):
-            pytest.fail(msg)
-        pytest.skip(msg)
-    out = subprocess.run(
-        [exe, "-ro", str(local_file)], capture_output=True, text=True, check=True, timeout=60
-    ).stdout
-    listed = [m.group(1) for m in re.finditer(r"^\d+: (\w+)", out, flags=re.MULTILINE)]
-    assert listed == [*LAYERS, "reps", STYLES]
+    assert ogrinfo_layers(local_file) == [*LAYERS, "reps", STYLES]
 
 
 # -- attribution, empty layers, degenerate walks --------------------------------------------------

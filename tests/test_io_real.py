@@ -4,18 +4,14 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import re
-import shutil
 import sqlite3
-import subprocess
 
 import numpy as np
 import pandas as pd
 import pyogrio
 import pytest
 import shapely
-from helpers import data_file
+from helpers import data_file, ogrinfo_layers
 
 import oopgis as og
 from oopgis import io as ogio
@@ -126,17 +122,7 @@ def test_network_nodes_map_edges_to_source_ids(osm_net, osm_file):
 
 def test_ogrinfo_lists_every_layer_of_a_real_run(osm_file):
     assert ogio.read_layers(osm_file) == [*REAL_LAYERS, "layer_styles"]
-    exe = shutil.which("ogrinfo")
-    if exe is None:
-        msg = "ogrinfo (GDAL command line tools) is not on PATH"
-        if os.environ.get("CI"):
-            pytest.fail(msg)
-        pytest.skip(msg)
-    out = subprocess.run(
-        [exe, "-ro", str(osm_file)], capture_output=True, text=True, check=True, timeout=60
-    ).stdout
-    listed = [m.group(1) for m in re.finditer(r"^\d+: (\w+)", out, flags=re.MULTILINE)]
-    assert listed == [*REAL_LAYERS, "layer_styles"]
+    assert ogrinfo_layers(osm_file) == [*REAL_LAYERS, "layer_styles"]
 
 
 class _Unprintable:

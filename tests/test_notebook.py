@@ -27,7 +27,7 @@ import hashlib
 from pathlib import Path
 
 import pytest
-from helpers import assert_outputs_match, check_figures, data_file, normalise_text
+from helpers import assert_outputs_match, check_figures, data_file, execute_stripped, normalise_text
 
 nbformat = pytest.importorskip("nbformat")
 nbclient = pytest.importorskip("nbclient")
@@ -78,16 +78,7 @@ def test_case_studies_notebook_executes(tmp_path, monkeypatch):
     cwd = tmp_path / "cwd"
     cwd.mkdir()
     monkeypatch.setenv("OOPGIS_NOTEBOOK_OUT", str(tmp_path / "out"))
-    nb = nbformat.read(NOTEBOOK, as_version=4)
-    for cell in nb.cells:  # start from a stripped copy, as a fresh checkout would run it
-        if cell.cell_type == "code":
-            cell.outputs, cell.execution_count = [], None
-    client = nbclient.NotebookClient(
-        nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(cwd)}}
-    )
-    client.execute()
-    check_figures(nb, FIGURE_CELLS, NOTEBOOK.name)
-    assert_outputs_match(nbformat.read(NOTEBOOK, as_version=4), nb, NOTEBOOK.name)
+    nb = execute_stripped(NOTEBOOK, cwd, FIGURE_CELLS)
     text = _text(nb)
     assert "aguascalientes-downtown" in text and "mobile-bay-minefield" in text
     assert "reached" in text
