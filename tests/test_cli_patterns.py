@@ -25,7 +25,7 @@ from oopgis import summaries as S
 from oopgis.cli import main
 from oopgis.errors import HardCoreWarning
 from oopgis.experiment import realize, summarize, traverse, trial_rng
-from oopgis.obstacles import build_composition
+from oopgis.obstacles import build_composition, composition_from_mapping
 
 SINGLE_KEYS = {"cost", "length", "disambiguation_cost", "n_disambiguations", "replans", "status",
                "composition"}  # fmt: skip
@@ -48,7 +48,8 @@ def _features(path: Path) -> dict[str, int]:
 
 
 def _api_field(window, seed, pattern_kw, **field_kw):
-    comp = build_composition(window=window, **pattern_kw)
+    kw = dict(pattern_kw)
+    comp = composition_from_mapping(kw.pop("pattern"), window, kw)
     return og.sample_field(window, comp, trial_rng(seed, 0), **field_kw)
 
 
@@ -216,7 +217,7 @@ def test_route_matern_reps_contract(capsys):
     assert res["cost"]["q05"] >= 99.0 - 1e-9
     # the same realizations through the API: rep i seeded by trial_rng(seed, i)
     sc = og.paper_scenario()
-    comp = build_composition("matern", sc.window, kappa=6.0, r0=10.0, mu=10.0)
+    comp = build_composition("matern", sc.window, params={"kappa": 6.0, "r0": 10.0, "mu": 10.0})
     rows = [realize(sc, comp, trial_rng(12, i)).traversal.summary() for i in range(5)]
     import pandas as pd
 

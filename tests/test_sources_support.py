@@ -9,7 +9,7 @@ from scipy import stats
 
 import oopgis as og
 from oopgis.errors import WindowError
-from oopgis.obstacles import build_composition
+from oopgis.obstacles import Counts, build_composition
 from oopgis.processes import MaternCluster, Poisson, Strauss, Thomas, Uniform
 from oopgis.window import LineSupport, Window
 
@@ -103,8 +103,8 @@ def test_composition_and_field_on_lines(grid_support):
     for pattern, kw in [("uniform", {}), ("poisson", {}), ("strauss", {"d": 8.0, "gamma": 0.0}),
                         ("matern", {"kappa": 3.0, "r0": 10.0}),
                         ("thomas", {"kappa": 3.0, "sigma": 4.0})]:  # fmt: skip
-        counts = {} if pattern in ("matern", "thomas") else {"n_true": 5, "n_false": 5}
-        comp = build_composition(pattern, sup, **kw, **counts)
+        counts = Counts() if pattern in ("matern", "thomas") else Counts(n_true=5, n_false=5)
+        comp = build_composition(pattern, sup, counts=counts, params=kw)
         field = og.sample_field(sup, comp, np.random.default_rng(2), radius=2.0, cost=1.0)
         assert sup.contains(field.centers).all()
 

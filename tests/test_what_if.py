@@ -34,7 +34,7 @@ from oopgis.experiment import (
     trial_rng,
     wilson_interval,
 )
-from oopgis.obstacles import build_composition
+from oopgis.obstacles import Counts, build_composition
 
 WALL = ["--size", "11", "--source", "5,10", "--target", "5,0", "--window", "1,1,9,9",
         "--radius", "30", "--cost", "5"]  # fmt: skip
@@ -291,10 +291,11 @@ def test_analysis_refuses_a_sweep_where_nothing_reached(tmp_path):
 # -- the one-pattern default ------------------------------------------------------------------
 def test_build_composition_default_is_one_pattern():
     win = og.Window.rectangle(10, 10, 90, 90)
-    comp = build_composition("strauss", win, n_true=50, n_false=50, d=7.0, gamma=0.0)
+    strauss = {"d": 7.0, "gamma": 0.0}
+    comp = build_composition("strauss", win, counts=Counts(n_true=50, n_false=50), params=strauss)
     assert comp.mode == "single" and comp.n_true == 50 and comp.process.n == 100
-    ind = build_composition("strauss", win, n_true=50, n_false=50, d=7.0, gamma=0.0,
-                            mode="independent")  # fmt: skip
+    ind = build_composition("strauss", win, counts=Counts(n_true=50, n_false=50,
+                            mode="independent"), params=strauss)  # fmt: skip
     assert ind.mode == "independent" and ind.true_process.n == ind.false_process.n == 50
 
 

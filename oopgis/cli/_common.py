@@ -332,13 +332,11 @@ def composition_from(args: argparse.Namespace, window: Any) -> Any:
     -------
     Composition
     """
-    from ..obstacles import build_composition
+    from ..obstacles import Counts, build_composition
 
     params = {k: getattr(args, k) for k in pattern_parameters() if getattr(args, k) is not None}
-    counts = {k: getattr(args, k) for k in COUNT_KEYS}
-    return build_composition(
-        args.pattern or "uniform", window, mode=args.composition, **counts, **params
-    )
+    counts = Counts(mode=args.composition, **{k: getattr(args, k) for k in COUNT_KEYS})
+    return build_composition(args.pattern or "uniform", window, counts=counts, params=params)
 
 
 def pattern_info(args: argparse.Namespace) -> dict[str, Any]:

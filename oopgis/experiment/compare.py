@@ -43,7 +43,7 @@ from ..obstacles import (
     Composition,
     ObstacleField,
     SensorModel,
-    build_composition,
+    composition_from_mapping,
     field_from_draws,
 )
 from ..scenarios import CaseStudy, Scenario, load_scenario
@@ -93,7 +93,7 @@ class Placement:
     composition : Composition or None
         ``None`` for the obstacle-free baseline (``pattern = "none"``).
     spec : dict
-        ``pattern`` and the :func:`~oopgis.obstacles.build_composition` keywords.
+        ``pattern`` and the :func:`~oopgis.obstacles.composition_from_mapping` keys.
     """
 
     label: str
@@ -192,7 +192,7 @@ def _spec_value(key: str, text: str, where: str) -> Any:
 def parse_placement(text: str, window: Any, *, label: str | None = None) -> Placement:
     """Parse a placement spec ``[LABEL:]PATTERN [key=value ...]`` on a window.
 
-    The keys are those of :func:`~oopgis.obstacles.build_composition` (``n_true``,
+    The keys are those of :func:`~oopgis.obstacles.composition_from_mapping` (``n_true``,
     ``n_false``, ``n``, ``true_share``, ``mode``, ``d``, ``gamma``, ``proposals``,
     ``kappa``, ``r0``, ``sigma``, ``mu``; ``-`` and ``_`` alike); ``none`` is the
     obstacle-free baseline. E.g. ``regular:strauss n=12 n_true=6 d=250 gamma=0``.
@@ -249,7 +249,7 @@ def placement_from_spec(
         The placement's label (an identifier).
     spec : mapping
         ``pattern`` (``none`` for no obstacles) and
-        :func:`~oopgis.obstacles.build_composition` keywords.
+        :func:`~oopgis.obstacles.composition_from_mapping` keys.
     window : Window
         The insertion window.
     where : str, optional
@@ -275,7 +275,7 @@ def placement_from_spec(
             raise InvalidParameterError(msg)
         return Placement(label, None, {"pattern": "none"})
     try:
-        composition = build_composition(pattern, window, **params)
+        composition = composition_from_mapping(pattern, window, params)
     except TypeError as exc:  # an unknown keyword
         msg = f"{where or f'placement {label!r}'}: {exc}"
         raise InvalidParameterError(msg) from None

@@ -74,19 +74,21 @@ def design_scenario(design: Design, *, network_cache: str | os.PathLike | None =
 
 def cell_composition(design: Design, cell: dict, window) -> Composition:
     """Return the :class:`~oopgis.obstacles.Composition` of one cell's parameters."""
-    from ..obstacles import build_composition
+    from ..obstacles import Counts, build_composition
 
     spec = get_pattern(design.pattern)
     pat = {k: cell[k] for k in spec.parameter_names if k in cell}
     comp = design.composition
     if spec.kind == "cluster":
         share = {"false": 0.0, "true": 1.0}.get(comp, cell.get("true_share", 0.5))
-        return build_composition(design.pattern, window, true_share=share, **pat)
-    one_type = {"window": window, "mode": "independent", **pat}  # one pattern of one type
-    if comp == "false":
-        return build_composition(design.pattern, n_true=0, n_false=cell["n_false"], **one_type)
-    if comp == "true":
-        return build_composition(design.pattern, n_true=cell["n_true"], n_false=0, **one_type)
+        return build_composition(design.pattern, window, counts=Counts(true_share=share),
+                                 params=pat)  # fmt: skip
+    if comp in ("false", "true"):  # one pattern of one type
+        if comp == "false":
+            counts = Counts(n_true=0, n_false=cell["n_false"], mode="independent")
+        else:
+            counts = Counts(n_true=cell["n_true"], n_false=0, mode="independent")
+        return build_composition(design.pattern, window, counts=counts, params=pat)
     if "n" in cell:
         n = cell["n"]
         n_true = cell.get("n_true")
@@ -95,9 +97,8 @@ def cell_composition(design: Design, cell: dict, window) -> Composition:
         n_false = n - n_true
     else:
         n_true, n_false = cell["n_true"], cell["n_false"]
-    return build_composition(
-        design.pattern, window, n_true=n_true, n_false=n_false, mode=design.mode, **pat
-    )
+    counts = Counts(n_true=n_true, n_false=n_false, mode=design.mode)
+    return build_composition(design.pattern, window, counts=counts, params=pat)
 
 
 def _schema(design: Design):

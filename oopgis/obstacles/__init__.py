@@ -7,7 +7,7 @@ built from named parameters (the CLI's and the designs').
 
 from __future__ import annotations
 
-from .build import build_composition
+from .build import Counts, build_composition, composition_from_mapping
 from .composition import Composition, field_from_draws, sample_field
 from .field import MAX_OBSTACLES, ObstacleField, sampled_arrays
 from .marks import MARKS, RadiusSet, SensorModel, mean_marks
@@ -16,10 +16,12 @@ __all__ = [
     "MARKS",
     "MAX_OBSTACLES",
     "Composition",
+    "Counts",
     "ObstacleField",
     "RadiusSet",
     "SensorModel",
     "build_composition",
+    "composition_from_mapping",
     "field_from_draws",
     "mean_marks",
     "sample_field",

@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import warnings
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, fields
+from typing import Any
 
 import numpy as np
 
@@ -22,25 +25,89 @@ from ..processes.registry import PARAMETERS
 from ..window import Window
 from .composition import Composition
 
-__all__ = ["build_composition"]
+__all__ = ["Counts", "build_composition", "composition_from_mapping"]
+
+
+@dataclass(frozen=True)
+class Counts:
+    """How many obstacles of each type a composition has, and how they are drawn.
+
+    Checked by :func:`build_composition` (which documents the rules).
+
+    Attributes
+    ----------
+    n_true, n_false : int, optional
+        True obstacles and false alarms (counted patterns; default 25 each).
+    n : int, optional
+        One pattern of ``n`` points, ``n_true`` of them true.
+    true_share : float, optional
+        Share of true points of a single pattern (``n``, cluster patterns; default ½).
+    mode : {"single", "independent"}
+        One pattern with ``n_true`` of its points true, or independent patterns per type.
+    """
+
+    n_true: int | None = None
+    n_false: int | None = None
+    n: int | None = None
+    true_share: float | None = None
+    mode: str = "single"
+
+
+_COUNT_KEYS = tuple(f.name for f in fields(Counts))
+
+
+def _split(spec: Mapping[str, Any]) -> tuple[dict[str, Any], dict[str, Any]]:
+    """Split flat keywords into :class:`Counts` fields and pattern parameters."""
+    counts, params = {}, {}
+    for key, value in spec.items():
+        if key in _COUNT_KEYS:
+            counts[key] = value
+        elif key in PARAMETERS:
+            params[key] = value
+        else:  # the message a keyword call of the flat build_composition gave, relayed by files
+            msg = f"build_composition() got an unexpected keyword argument {key!r}"
+            raise TypeError(msg)
+    return counts, params
+
+
+def composition_from_mapping(pattern: str, window: Window, spec: Mapping[str, Any]) -> Composition:
+    """Build a composition from flat keywords: the fields of :class:`Counts` and parameters.
+
+    The keys of a design cell, a scenario file's placement and a search problem's fixed
+    values: ``n_true``, ``n_false``, ``n``, ``true_share``, ``mode`` and the pattern's
+    parameters (see :func:`build_composition`).
+
+    Parameters
+    ----------
+    pattern : str
+        ``uniform``, ``poisson``, ``strauss``, ``matern`` or ``thomas``.
+    window : Window
+        The insertion window (for expected counts).
+    spec : mapping of str
+        The keywords.
+
+    Returns
+    -------
+    Composition
+
+    Raises
+    ------
+    TypeError
+        An unknown key (``build_composition() got an unexpected keyword argument ...``).
+    oopgis.errors.InvalidParameterError
+        What :func:`build_composition` refuses.
+    """
+    counts, params = _split(spec)
+    return build_composition(pattern, window, counts=Counts(**counts), params=params)
 
 
 def build_composition(
     pattern: str,
     window: Window,
     *,
-    n_true: int | None = None,
-    n_false: int | None = None,
-    n: int | None = None,
-    true_share: float | None = None,
-    mode: str = "single",
-    d: float | None = None,
-    gamma: float | None = None,
-    proposals: int | None = None,
-    kappa: float | None = None,
-    r0: float | None = None,
-    sigma: float | None = None,
-    mu: float | None = None,
+    counts: Counts | None = None,
+    params: Mapping[str, Any] | None = None,
+    **legacy: Any,
 ) -> Composition:
     """Build a composition from a pattern name and its parameters, as the command line gives them.
 
@@ -65,13 +132,17 @@ def build_composition(
         ``uniform``, ``poisson``, ``strauss``, ``matern`` or ``thomas``.
     window : Window
         The insertion window (for expected counts).
-    n_true, n_false, n, true_share, mode
-        Counts and composition, see above.
-    d, gamma, proposals
-        Strauss interaction distance, interaction parameter and MH proposals.
-    kappa, r0, sigma, mu
-        Cluster parameters: expected parents in the window, Matérn cluster radius, Thomas
-        offspring standard deviation, mean offspring per parent (default 10).
+    counts : Counts, optional
+        Counts and composition (:class:`Counts`: ``n_true``, ``n_false``, ``n``,
+        ``true_share``, ``mode``), see above; default ``Counts()``.
+    params : mapping of str, optional
+        The pattern's parameters by name: Strauss ``d``, ``gamma`` and ``proposals``
+        (interaction distance, interaction parameter and MH proposals); cluster ``kappa``,
+        ``r0``, ``sigma`` and ``mu`` (expected parents in the window, Matérn cluster radius,
+        Thomas offspring standard deviation, mean offspring per parent, default 10).
+    **legacy
+        Deprecated: the fields of ``counts`` and the parameters as keywords (a
+        :class:`DeprecationWarning`; :func:`composition_from_mapping` takes them flat).
 
     Returns
     -------
@@ -79,10 +150,31 @@ def build_composition(
 
     Raises
     ------
+    TypeError
+        A parameter name no pattern has.
     oopgis.errors.InvalidParameterError
         An unknown pattern or mode, parameters the pattern does not take, a missing required
         parameter, bad values, or counts that do not add up.
     """
+    if legacy:
+        flat_counts, flat_params = _split(legacy)
+        if (flat_counts and counts is not None) or (flat_params and params is not None):
+            msg = "build_composition() got counts=/params= and their keys as keywords"
+            raise TypeError(msg)
+        hint = ", ".join(f"{k}=" for k in legacy)
+        msg = f"build_composition({hint}) is deprecated: pass counts=Counts(...), params={{...}}"
+        warnings.warn(msg, DeprecationWarning, stacklevel=2)
+        counts = Counts(**flat_counts) if flat_counts else counts
+        params = flat_params if flat_params else params
+    c = Counts() if counts is None else counts
+    n_true, n_false, n, true_share, mode = c.n_true, c.n_false, c.n, c.true_share, c.mode
+    unknown = [k for k in (params or {}) if k not in PARAMETERS]
+    if unknown:
+        msg = f"build_composition() got an unexpected keyword argument {unknown[0]!r}"
+        raise TypeError(msg)
+    p = dict(params or {})
+    d, gamma, proposals = p.get("d"), p.get("gamma"), p.get("proposals")
+    kappa, r0, sigma, mu = p.get("kappa"), p.get("r0"), p.get("sigma"), p.get("mu")
     spec = get_pattern(pattern)
     pattern = spec.name
     given = {

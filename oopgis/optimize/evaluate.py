@@ -32,7 +32,7 @@ import numpy as np
 
 from .._interrupt import deferred
 from ..errors import HardCoreWarning, InvalidParameterError
-from ..obstacles import Composition, ObstacleField, build_composition
+from ..obstacles import Composition, ObstacleField, composition_from_mapping
 from ..policies import POLICIES, Traversal
 from ..scenarios import Scenario
 
@@ -219,7 +219,7 @@ class Problem:
     pattern : str
         The registry's pattern (``strauss``, ``matern``, ``thomas``, ``uniform``...).
     fixed : dict
-        Keywords of :func:`~oopgis.obstacles.build_composition` held fixed: counts (``n``,
+        Keys of :func:`~oopgis.obstacles.composition_from_mapping` held fixed: counts (``n``,
         ``n_true``, ``n_false``, ``true_share``), ``mode`` and unsearched parameters.
     objective : str
         See :func:`parse_objective` (default ``mean``).
@@ -252,7 +252,7 @@ class Problem:
         kw = {**self.fixed, **params}
         if "n_true" in params:
             kw["n_true"] = int(round(params["n_true"]))
-        return build_composition(self.pattern, self.scenario.window, **kw)
+        return composition_from_mapping(self.pattern, self.scenario.window, kw)
 
     def realize(self, params: dict[str, Any], phase: int, rep: int) -> tuple[ObstacleField, int]:
         """Sample replication ``rep`` of candidate ``params``: its field and close pairs."""

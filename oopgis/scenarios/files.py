@@ -12,7 +12,7 @@ from .._crs import as_crs
 from ..datasets import resolve_data_path, scenario_file
 from ..errors import InputFileError, InvalidParameterError, NetworkError
 from ..network import Network
-from ..obstacles import Composition, SensorModel, build_composition
+from ..obstacles import Composition, SensorModel, composition_from_mapping
 from ..sources.endpoints import Snap, default_snap, snap_point
 from ..sources.options import SnapOptions
 from ..window import Window, reproject
@@ -48,7 +48,7 @@ class CaseStudy:
     scenario : Scenario
         Network, endpoints, window (a line support when ``on_network``), radius, cost, marks.
     placements : dict
-        Placement name → :func:`~oopgis.obstacles.build_composition` keywords (with
+        Placement name → :func:`~oopgis.obstacles.composition_from_mapping` keys (with
         ``pattern``); ``pattern = "none"`` is the obstacle-free baseline.
     snaps : tuple of Snap
         The source and target snaps (distances in metres).
@@ -96,7 +96,7 @@ class CaseStudy:
         if pattern == "none":
             return None
         try:
-            return build_composition(pattern, self.scenario.window, **params)
+            return composition_from_mapping(pattern, self.scenario.window, params)
         except TypeError as exc:  # a key the pattern does not take, or a value of no use
             msg = f"placement {placement!r}: {exc}"
             raise InvalidParameterError(msg) from None
@@ -338,7 +338,7 @@ def _check_types(spec: dict[str, Any], path: Path) -> None:
 
 
 #: The shapes of the values the scenario reader uses itself (``[network]`` values are
-#: :func:`load_network`'s, placements :func:`build_composition`'s).
+#: :func:`load_network`'s, placements :func:`composition_from_mapping`'s).
 _VALUE_KINDS = {
     ("route", "from"): "2 numbers", ("route", "to"): "2 numbers", ("route", "crs"): "text",
     ("route", "max_snap"): "a number", ("route", "snap"): "text",
