@@ -43,7 +43,7 @@ from numba import njit
 import oopgis as og
 from oopgis.errors import HardCoreWarning
 from oopgis.experiment import trial_rng
-from oopgis.processes._strauss_kernels import _scan, _seed_state, _unif
+from oopgis._kernels.strauss import _scan, _seed_state, _unif
 
 
 # -- the previous hard-core kernel (for rectangles, n <= BRUTE_MAX), the reference ---------------

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import importlib
+import importlib.util
 import sys
 from collections.abc import Callable, Mapping
 
@@ -32,6 +33,9 @@ def attach(
     def __getattr__(name: str) -> object:
         module = names.get(name)
         if module is None:
+            # a public subpackage or module (``oopgis.summaries``), as osmnx's are after import
+            if not name.startswith("_") and importlib.util.find_spec(f"{package}.{name}"):
+                return importlib.import_module(f"{package}.{name}")
             msg = f"module {package!r} has no attribute {name!r}"
             raise AttributeError(msg)
         found = importlib.import_module(module, package)

@@ -199,8 +199,11 @@ def test_route_while_importing(warm, tmp_path):
 
 
 def test_route_while_compiling(warm, tmp_path):
-    """A first run compiles its kernels (about 20 s): Ctrl-C stops at a compiler step."""
-    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba")}
+    """A first JIT run compiles its kernels (about 20 s): Ctrl-C stops at a compiler step.
+
+    (The ahead-of-time build compiles nothing at run time: ``OOPGIS_KERNELS=jit`` turns it off.)
+    """
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba"), "OOPGIS_KERNELS": "jit"}
     out = tmp_path / "out"
     out.mkdir()
     run = Run(["route", "--reps", "20000", *ROUTE_OUTPUTS], out, env=env)

@@ -1,6 +1,6 @@
 """The compiled Strauss chains against a plain reference chain that replays the same draws.
 
-The kernels (:mod:`oopgis.processes._strauss_kernels`) draw from their own xoshiro256**
+The kernels (:mod:`oopgis._kernels.strauss`) draw from their own xoshiro256**
 generator, seeded through splitmix64 by one 63-bit draw of the caller's Generator. The
 reference below is that generator on Python integers and the same Metropolis–Hastings chain
 (random sequential adsorption, a repair pass with a shared budget, then uniform shifts), written
@@ -20,8 +20,8 @@ import pytest
 import shapely
 
 import oopgis as og
+from oopgis._kernels import strauss as K
 from oopgis.errors import HardCoreWarning
-from oopgis.processes import _strauss_kernels as K
 from oopgis.processes import strauss as strauss_module
 
 PAPER = og.Window.rectangle(10, 10, 90, 90)

@@ -112,6 +112,10 @@ def test_wheel_is_small_and_carries_data_and_types(wheel):
             if "__pycache__" not in p.parts}  # fmt: skip
     assert code <= names  # every module of every package
     assert not any(n.startswith(("data/", "tests/", "benchmarks/")) for n in names)
+    # the kernels built ahead of time, and the wheel tagged for this platform
+    assert any(n.startswith("oopgis/_kernels/_aot.") and n.endswith((".so", ".pyd")) for n in names)
+    assert "oopgis/_kernels/signatures.json" in names
+    assert not wheel.name.endswith("-none-any.whl")
 
 
 def test_installed_package_and_data_come_from_the_wheel(run_venv, venv):
@@ -139,6 +143,20 @@ print(json.dumps({
     assert {"aguascalientes", "mobile-bay", "lee-county", "helsinki"} <= set(out["samples"])
     project = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["project"]
     assert out["version"] == project["version"]
+
+
+def test_a_fresh_install_compiles_nothing(run_venv):
+    """The first route of a fresh install runs the wheel's kernels: numba is not even imported."""
+    script = (
+        "import json, sys\n"
+        "from oopgis._kernels import aot_status\n"
+        "from oopgis.cli import main\n"
+        "try:\n    main(['route', '--json'])\nexcept SystemExit:\n    pass\n"
+        "print(json.dumps([aot_status(), 'numba' in sys.modules]), file=sys.stderr)\n"
+    )
+    done = run_venv("-c", script)
+    assert json.loads(done.stderr.strip().splitlines()[-1]) == ["in use", False]
+    assert json.loads(done.stdout)["cost"] > 99
 
 
 def test_route_runs_a_packaged_scenario_by_name(run_venv):
@@ -174,7 +192,9 @@ def test_wheel_requires_only_the_core_and_names_every_extra(wheel):
 
 
 def test_the_package_list_is_pyproject_alone():
-    assert not (ROOT / "setup.py").exists()
+    # setup.py only builds the kernel module; packages and data are pyproject's
+    setup_py = (ROOT / "setup.py").read_text(encoding="utf-8")
+    assert "packages" not in setup_py and "package_dir" not in setup_py
     tool = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["tool"]
     listed = set(tool["setuptools"]["packages"])
     found = {p.parent.relative_to(ROOT).as_posix().replace("/", ".")

@@ -7,7 +7,7 @@ import os
 import re
 import sys
 
-from .._interrupt import caused_by_interrupt, command_finished, handling, watch_compiling
+from .._interrupt import caused_by_interrupt, command_finished, handling
 from .._memory import ENV_VAR as MEMORY_ENV
 from .._version import __version__
 from ..errors import OopgisError
@@ -144,8 +144,6 @@ def _main(argv: list[str] | None = None) -> int:
     try:
         args.given = given_options(parser, tokens)  # refuses an option given twice
         apply_memory_option(args)
-        if not getattr(args, "lists_only", False):  # a command that may compile kernels
-            watch_compiling()
         code = int(args.func(args))
         release_notes()
         return code

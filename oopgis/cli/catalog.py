@@ -59,7 +59,7 @@ def add_parser(subparsers: Any) -> list[argparse.ArgumentParser]:
         p = subparsers.add_parser(name, help=help_text, description=description)
         p.add_argument("--path", metavar="NAME", help=path_help)
         p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
-        p.set_defaults(func=run, lists_only=True)  # no kernel: no Ctrl-C watch of numba
+        p.set_defaults(func=run)
         parsers.append(p)
     return parsers
 

@@ -44,7 +44,8 @@ def now() -> str:
 
 
 def _versions() -> dict:
-    import numba
+    from importlib.metadata import version
+
     import numpy
 
     from .._version import __version__
@@ -52,7 +53,7 @@ def _versions() -> dict:
     return {
         "oopgis": __version__,
         "numpy": numpy.__version__,
-        "numba": numba.__version__,
+        "numba": version("numba"),  # without importing it (the kernels may not need it)
         "pyarrow": pa.__version__,
         "python": platform.python_version(),
     }

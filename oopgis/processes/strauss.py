@@ -9,9 +9,9 @@ import numpy as np
 
 from .. import _validate
 from .._interrupt import deferred
+from .._kernels import BRUTE_MAX, kernel
 from ..errors import HardCoreError, HardCoreWarning, InvalidParameterError
 from ..window import LineSupport, Window
-from ._strauss_kernels import BRUTE_MAX, strauss_kernel, strauss_lines_kernel
 from .base import Pattern, PointProcess, check_count, uniform_points
 
 __all__ = ["STRAUSS_SWEEPS", "STRAUSS_SWEEPS_HARD_CORE", "Strauss"]
@@ -144,13 +144,13 @@ class Strauss(PointProcess):
                 # on the network: proposals are uniform spots on the lines (a symmetric
                 # proposal, so the chain targets γ^s with respect to length measure);
                 # distances Euclidean
-                xy, s, accepted, failed, trace = strauss_lines_kernel(
+                xy, s, accepted, failed, trace = kernel("strauss_lines_kernel")(
                     n, d, gamma, n_prop, 20, 20 * n, seed, *window.pieces,
                     xmin, ymin, h, ncx, ncy, thin, n <= BRUTE_MAX,
                 )  # fmt: skip
             else:
                 coords, ring_ptr = _rings(window)
-                xy, s, accepted, failed, trace = strauss_kernel(
+                xy, s, accepted, failed, trace = kernel("strauss_kernel")(
                     n, d, gamma, n_prop, 20, 20 * n, seed, xmin, ymin, sx, sy,
                     window.is_rectangle, coords, ring_ptr, h, ncx, ncy, thin, n <= BRUTE_MAX,
                     raster,

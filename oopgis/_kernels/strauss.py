@@ -18,9 +18,6 @@ import numpy as np
 from numba import njit
 
 # -- Strauss (regular) ----------------------------------------------------------------------------
-#: Up to this many points, neighbour counts scan all points (vectorised, branch-free); above it,
-#: cell lists.
-BRUTE_MAX = 256
 #: The scans' arrays are padded to a multiple of this many entries (two 4-double vectors, the
 #: compiled loop's step), so no scalar remainder runs (faster, the same patterns:
 #: ``benchmarks/RESULTS.md``).
