@@ -66,6 +66,7 @@ seed = 1
 n = [20, 100]
 d = [7.0]
 gamma = [0.0, 0.5]
+true_share = [0.5]
 """,
     "matern.toml": """name = "kernels-matern"
 pattern = "matern"

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import hashlib
 import importlib
+import inspect
 import json
 import os
 from collections.abc import Callable
@@ -225,6 +226,17 @@ class Kernel:
 
     def __repr__(self) -> str:
         return f"<oopgis kernel {self.name}>"
+
+    # help() and the API pages show the kernel's own docstring and parameters (numba is
+    # imported for them: they are read by people, never on a run's path)
+    @property
+    def __doc__(self) -> str | None:  # type: ignore[override]  # noqa: D105
+        return self.jit.__doc__
+
+    @property
+    def __signature__(self) -> inspect.Signature:  # noqa: D105
+        dispatcher: Any = self.jit
+        return inspect.signature(dispatcher.py_func)
 
 
 _KERNELS: dict[str, Kernel] = {}
