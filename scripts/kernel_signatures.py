@@ -116,10 +116,25 @@ def _library_calls() -> None:
 
 
 def collect() -> dict:
-    """Run the workloads and return the ``signatures.json`` document."""
-    from oopgis._kernels import ENTRIES, kernel
+    """Run the workloads and return the ``signatures.json`` document.
+
+    Only the types of calls from Python count (each :class:`oopgis._kernels.Kernel` call is
+    typed as numba types it): a kernel called from another kernel is compiled into it, and
+    what numba's cache holds does not change the result.
+    """
+    import numba
+
+    from oopgis._kernels import ENTRIES, Kernel
     from oopgis._kernels.build import describe
 
+    seen: dict[str, set] = {name: set() for name in ENTRIES}
+    call = Kernel.__call__
+
+    def typed_call(self, *args):
+        seen[self.name].add(tuple(numba.typeof(a) for a in args))
+        return call(self, *args)
+
+    Kernel.__call__ = typed_call  # type: ignore[method-assign]
     with tempfile.TemporaryDirectory() as tmp:
         cwd = os.getcwd()
         os.chdir(tmp)
@@ -132,11 +147,13 @@ def collect() -> dict:
             _library_calls()
         finally:
             os.chdir(cwd)
+            Kernel.__call__ = call  # type: ignore[method-assign]
     entries = {}
     for name in ENTRIES:
-        disp = kernel(name).jit
+        k = Kernel(name)
         variants = []
-        for sig, cres in disp.overloads.items():
+        for sig in seen[name]:
+            cres = k.jit.overloads[sig]
             variants.append({
                 "args": [describe(t) for t in sig],
                 "return": describe(cres.signature.return_type),
