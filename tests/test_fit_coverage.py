@@ -144,13 +144,15 @@ def test_hard_core_interval_inverts_the_monte_carlo_test():
 
 def test_hard_core_radius_coverage_at_a_small_count():
     """Strauss(100, 7, 0): r̂ >= 7 always, so a percentile interval (above r̂) misses 7."""
-    row = _script().run_setting("strauss(100, 7, 0)", sims=40, boot=99, seed=5)
+    # 39 replicates per fit, as the Matérn test below: the inversion is a Monte Carlo test,
+    # exact at any number of simulations (fewer coarsen its p-values, not its level), and the
+    # coverage is counted over the same 40 patterns (99 replicates took over twice as long)
+    row = _script().run_setting("strauss(100, 7, 0)", sims=40, boot=39, seed=5)
     r = row["parameters"]["r"]
     assert r["method"] == {"inversion": 40} or set(r["method"]) <= {"inversion", "percentile"}
     # nominal 0.95 over 40 patterns: 8 misses or more have probability 0.1 %. This seed draws
-    # 6 (the basic interval misses 6 as well): five of them have a smallest distance beyond
-    # the 96.5th percentile of its law at r = 7 (299 simulations). Over 200 patterns of
-    # another seed the interval covers 99 % (results/fit-coverage.json)
+    # 5 (the basic interval misses 8; with 99 replicates the seed drew 6 and 6). Over 200
+    # patterns of another seed the interval covers 99 % (results/fit-coverage.json)
     assert r["coverage"] >= 0.825
     assert r["missed_below"] == 0  # the upper end is r̂ itself, never below the truth
     assert r["coverage_by_method"]["percentile"] <= 0.5  # what the basic interval fixes
