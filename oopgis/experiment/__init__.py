@@ -2,7 +2,8 @@
 
 :mod:`.trials` (one realization, what-if tables and their summaries), :mod:`.design` (sweep
 designs from TOML or Python, shipped designs by name; their checks in :mod:`.design_checks`),
-:mod:`.store` (the resumable Parquet store), :mod:`.runner` (a design's trials, one process's
+:mod:`.od` (origin–destination matrices under uncertain obstacles), :mod:`.store` (the
+resumable Parquet store), :mod:`.runner` (a design's trials, one process's
 runner), :mod:`.backends` (serial, process-pool and Dask execution), :mod:`.sweep` (running a
 design on a backend, reading its rows) and :mod:`.variants` (the RD variant study).
 """
@@ -12,6 +13,7 @@ from __future__ import annotations
 from .backends import Execution
 from .design import Design, Obstacles, load_design
 from .estimate import estimate_sweep
+from .od import ODOptions, ODResult, od_matrix
 from .store import SweepStore
 from .sweep import (
     BACKENDS,
@@ -46,6 +48,8 @@ __all__ = [
     "DEFAULT_CHUNK",
     "Design",
     "Execution",
+    "ODOptions",
+    "ODResult",
     "Obstacles",
     "Realization",
     "SweepPool",
@@ -60,6 +64,7 @@ __all__ = [
     "estimate_sweep",
     "iter_reps",
     "load_design",
+    "od_matrix",
     "process_pool",
     "read_sweep",
     "realize",
