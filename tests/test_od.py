@@ -230,3 +230,41 @@ def test_to_gdf_lines_in_the_network_crs(agua, agua_points):
     xy = agua.scenario.network.xy
     assert first.coords[0] == tuple(xy[res.table.origin_node.iloc[0]])
     assert first.coords[-1] == tuple(xy[res.table.destination_node.iloc[0]])
+
+
+def test_the_geopackage_has_the_od_layers_their_crs_and_a_style(agua, agua_points, tmp_path):
+    import sqlite3
+    import xml.etree.ElementTree as ET
+
+    import pyogrio
+
+    from oopgis.io.od import OD_LAYERS, write_od_gpkg
+
+    origins, destinations, _ = agua_points
+    res = od_matrix(agua.scenario, agua.composition("regular"), origins, destinations, reps=2,
+                    options=ODOptions(id_field="name"))  # fmt: skip
+    path = write_od_gpkg(tmp_path / "od.gpkg", res)
+    assert ogrinfo_layers(path)[:4] == list(OD_LAYERS)
+    crs = agua.scenario.network.crs
+    lines = gpd.read_file(path, layer="od_lines")
+    assert lines.crs == crs and len(lines) == 9
+    assert list(lines["origin_id"].unique()) == ["p12", "p150", "p320"]
+    assert lines["ratio"].to_numpy() == pytest.approx(res.table["ratio"].to_numpy())
+    for layer in ("od_origins", "od_destinations"):
+        pts = gpd.read_file(path, layer=layer)
+        assert pts.crs == crs and len(pts) == 3
+    run = pyogrio.read_dataframe(path, layer="run")
+    assert run["reps"].iloc[0] == 2 and run["pairs"].iloc[0] == "all"
+    with sqlite3.connect(path) as con:
+        query = "SELECT styleQML FROM layer_styles WHERE f_table_name = 'od_lines'"
+        (qml,) = con.execute(query).fetchone()
+    renderer = ET.fromstring(qml.split("\n", 1)[1]).find("renderer-v2")
+    assert renderer.get("type") == "graduatedSymbol" and renderer.get("attr") == "ratio"
+
+
+def test_the_lattice_geopackage_has_no_crs(lattice_od, tmp_path):
+    from oopgis.io.od import write_od_gpkg
+
+    path = write_od_gpkg(tmp_path / "lattice.gpkg", lattice_od)
+    lines = gpd.read_file(path, layer="od_lines")
+    assert lines.crs is None and len(lines) == 4
