@@ -268,3 +268,77 @@ def test_the_lattice_geopackage_has_no_crs(lattice_od, tmp_path):
     path = write_od_gpkg(tmp_path / "lattice.gpkg", lattice_od)
     lines = gpd.read_file(path, layer="od_lines")
     assert lines.crs is None and len(lines) == 4
+
+
+# -- the command -----------------------------------------------------------------------------------
+def test_the_command_on_the_lattice_writes_the_table_and_the_geopackage(tmp_path):
+    code, out, err = run_oopgis("od", "--origin-nodes", f"{_node(50, 100)},{_node(20, 100)}",
+                                "--destination-nodes", str(_node(50, 1)), "--reps", "3",
+                                "--seed", "4", "--table", "od.csv", "--out", "od.gpkg",
+                                "--progress", "none", cwd=tmp_path)  # fmt: skip
+    assert code == 0, err
+    table = pd.read_csv(tmp_path / "od.csv")
+    assert len(table) == 2 and set(table["reps"]) == {3}
+    want = od_matrix(og.paper_scenario(), Composition.mixed_single(Uniform(50), n_true=25),
+                     [_node(50, 100), _node(20, 100)], [_node(50, 1)], reps=3, seed=4)  # fmt: skip
+    assert table["cost_mean"].to_numpy() == pytest.approx(want.table["cost_mean"].to_numpy())
+    assert ogrinfo_layers(tmp_path / "od.gpkg")[:4] == [
+        "od_lines", "od_origins", "od_destinations", "run"]  # fmt: skip
+    assert "wrote od.csv" in out
+
+
+def test_the_command_on_a_real_network_reads_point_layers(agua_points, tmp_path):
+    import json
+
+    origins, destinations, nodes = agua_points
+    origins.to_file(tmp_path / "o.gpkg", layer="starts")
+    destinations.to_file(tmp_path / "d.geojson")
+    code, out, err = run_oopgis("od", "--scenario", "aguascalientes", "--origins", "o.gpkg",
+                                "--origins-layer", "starts", "--destinations", "d.geojson",
+                                "--id-field", "name", "--reps", "2", "--table", "od.json",
+                                "--out", "od.gpkg", "--json", "--progress", "none",
+                                cwd=tmp_path)  # fmt: skip
+    assert code == 0, err
+    summary = json.loads(out)
+    assert summary["n_pairs"] == 9 and summary["origins"] == 3
+    rows = json.loads((tmp_path / "od.json").read_text())
+    assert {r["origin_id"] for r in rows} == {"p12", "p150", "p320"}
+    assert {r["destination_node"] for r in rows} == set(nodes[3:])
+    lines = gpd.read_file(tmp_path / "od.gpkg", layer="od_lines")
+    assert lines.crs == og.load_scenario("aguascalientes").scenario.network.crs
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--origin-nodes", "1,2", "--destination-nodes", "3", "--pairs", "one-to-one"],
+         "needs as many origins as destinations, got 2 and 1"),
+        (["--origin-nodes", "1"], "give the destinations"),
+        (["--origin-nodes", "1,x", "--destination-nodes", "3"], "must be node indices"),
+        (["--origin-nodes", "1", "--destination-nodes", "99999999"], "is not a node"),
+        (["--origin-nodes", "1", "--destination-nodes", "3", "--reps", "0"], "--reps"),
+    ],
+)  # fmt: skip
+def test_the_command_refuses_bad_input_in_one_line(argv, message, tmp_path):
+    code, out, err = run_oopgis("od", *argv, "--table", "t.csv", "--progress", "none",
+                                cwd=tmp_path)  # fmt: skip
+    assert code == 2 and out == ""
+    assert err.count("\n") == 1 and err.startswith("oopgis: error: ") and message in err
+    assert not (tmp_path / "t.csv").exists()
+
+
+def test_the_command_refuses_a_point_beyond_max_snap(agua, agua_points, tmp_path):
+    origins, destinations, _ = agua_points
+    far = origins.to_crs(agua.scenario.network.crs)
+    far.set_geometry(far.geometry.translate(xoff=3000.0)).to_file(tmp_path / "far.gpkg")
+    destinations.to_file(tmp_path / "d.gpkg")
+    code, out, err = run_oopgis("od", "--scenario", "aguascalientes", "--origins", "far.gpkg",
+                                "--destinations", "d.gpkg", "--id-field", "name",
+                                "--out", "od.gpkg", cwd=tmp_path)  # fmt: skip
+    assert code == 2 and err.count("\n") == 1
+    assert "origin p12" in err and "m from the nearest node" in err and "max_distance" in err
+    assert not (tmp_path / "od.gpkg").exists()
+    # an input is never an output
+    argv = ["--origins", "d.gpkg", "--destinations", "d.gpkg", "--out", "d.gpkg"]
+    code, _, err = run_oopgis("od", "--scenario", "aguascalientes", *argv, cwd=tmp_path)
+    assert code == 2 and "inputs are never overwritten" in err

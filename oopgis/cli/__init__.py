@@ -11,7 +11,7 @@ from .._interrupt import caused_by_interrupt, command_finished, handling
 from .._memory import ENV_VAR as MEMORY_ENV
 from .._version import __version__
 from ..errors import OopgisError
-from . import analyze, catalog, compare, fit, optimize, route, sample, sweep
+from . import analyze, catalog, compare, fit, od, optimize, route, sample, sweep
 from ._common import (
     EXIT_USAGE,
     Parser,
@@ -26,7 +26,7 @@ from .options import given_options
 __all__ = ["EXIT_USAGE", "build_parser", "main"]
 
 #: The subcommand modules, in the order ``oopgis --help`` lists them.
-_COMMANDS = (route, compare, sample, sweep, optimize, analyze, catalog, fit)
+_COMMANDS = (route, compare, od, sample, sweep, optimize, analyze, catalog, fit)
 
 #: Options whose value is a comma-separated list of numbers that may start with a minus sign.
 _COORD_OPTIONS = ("--from", "--to", "--point", "--bbox", "--source", "--target", "--window")

@@ -229,11 +229,12 @@ def od_endpoints(
     ----------
     scenario : Scenario
         The scenario (its network).
-    points : sequence of int, array or GeoDataFrame
+    points : sequence of int, array, GeoDataFrame or ODEndpoints
         Node indices (1-d integers); ``(k, 2)`` coordinates in the network's CRS; or a
         GeoDataFrame of points in any CRS (reprojected to the network's). Points snap to the
         nearest node of the largest connected component, as given endpoints do, within
-        ``max_snap`` (:func:`~oopgis.sources.endpoints.snap_point`).
+        ``max_snap`` (:func:`~oopgis.sources.endpoints.snap_point`). :class:`ODEndpoints`
+        are returned as they are.
     role : str
         How the points are named in messages (``"origin"``, ``"destination"``).
     max_snap : float, optional
@@ -254,6 +255,8 @@ def od_endpoints(
         Points that are none of the above, or a GeoDataFrame without CRS on a network with one.
     """
     network = scenario.network
+    if isinstance(points, ODEndpoints):  # resolved already (the command checks them first)
+        return points
     if _is_frame(points):
         return _frame_endpoints(scenario, points, role, max_snap, id_field)
     if id_field is not None:
