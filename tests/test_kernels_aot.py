@@ -138,13 +138,14 @@ def test_a_stale_build_is_not_used(monkeypatch):
     assert "turned off" in aot_status()
 
 
-def test_a_route_imports_no_numba():
+def test_a_route_imports_no_numba_nor_networkx():
     code = (
         "import sys, json\n"
         "from oopgis.cli import main\n"
         "try:\n    main(['route', '--json'])\nexcept SystemExit:\n    pass\n"
-        "print(json.dumps('numba' in sys.modules), file=sys.stderr)\n"
+        "print(json.dumps([m in sys.modules for m in ('numba', 'networkx')]), file=sys.stderr)\n"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert json.loads(out.stderr.strip().splitlines()[-1]) is False
+    # no compiler, and no graph library: the lattice route needs neither
+    assert json.loads(out.stderr.strip().splitlines()[-1]) == [False, False]
     assert json.loads(out.stdout)["status"] == "reached"

@@ -6,7 +6,6 @@ from collections.abc import Hashable, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
-import networkx as nx
 import numpy as np
 import pandas as pd
 import pyproj
@@ -21,6 +20,7 @@ from ._arrays import _csr, _edge_array, _missing, _oneway_array, _orient, oneway
 
 if TYPE_CHECKING:
     import geopandas as gpd
+    import networkx as nx  # the conversions import it (a lattice route needs none)
 
 
 __all__ = [

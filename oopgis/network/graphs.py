@@ -6,7 +6,6 @@ import dataclasses
 from collections.abc import Iterable, Iterator
 from typing import TYPE_CHECKING, Any
 
-import networkx as nx
 import numpy as np
 import pandas as pd
 import shapely
@@ -18,7 +17,7 @@ from ..errors import InvalidParameterError, NetworkError
 from .core import OSM_ATTRIBUTION, WEIGHTS, Network, _missing, _orient
 
 if TYPE_CHECKING:
-    pass
+    import networkx as nx  # imported where a conversion runs
 
 __all__ = [
     "from_networkx",
@@ -146,6 +145,8 @@ def to_networkx(network: Network) -> nx.Graph:
     the lightest of parallel edges is kept. An undirected network gives a Graph (of
     parallel edges, the last one).
     """
+    import networkx as nx
+
     directed = network.directed
     G: nx.Graph = (
         nx.DiGraph(crs=network.crs, name=network.name)
@@ -334,6 +335,8 @@ def to_osmnx(network: Network, *, bidirectional: bool = True) -> nx.MultiDiGraph
     -------
     networkx.MultiDiGraph
     """
+    import networkx as nx
+
     G = nx.MultiDiGraph(crs=network.crs, name=network.name)
     if network.attribution:
         G.graph["attribution"] = network.attribution
@@ -454,6 +457,8 @@ def _add_lighter(G: nx.DiGraph, u: Any, v: Any, data: dict) -> None:
 
 def _from_osmnx_undirected(G: nx.MultiDiGraph, crs: Any, name: str, attribution: str) -> Network:
     """Undirected conversion of a projected osmnx graph (see :meth:`Network.from_osmnx`)."""
+    import networkx as nx
+
     xy = {n: (float(d["x"]), float(d["y"])) for n, d in G.nodes(data=True)}
     position = {n: i for i, n in enumerate(xy)}
     H = nx.Graph(crs=crs)
@@ -656,6 +661,8 @@ def _street_counts(G: nx.MultiDiGraph) -> dict[Any, int]:
     The undirected street segments meeting at each node: the two arcs of a two-way street
     count once, parallel streets once each, a self-loop once (so twice at its node).
     """
+    import networkx as nx
+
     Gu = G.to_undirected(reciprocal=False, as_view=True)
     loops = set(nx.selfloop_edges(Gu, keys=False))
     counts: dict[Any, int] = dict.fromkeys(G.nodes, 0)

@@ -8,9 +8,8 @@ import weakref
 from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import networkx as nx
 import numpy as np
 import pyproj
 import shapely
@@ -23,6 +22,10 @@ from ..errors import CRSError, InputFileError, InvalidParameterError, OopgisWarn
 from ..network import Network, oneway_flags
 from ._noding import _clusters, _end_points, _node
 from .options import LinesOptions, ReadOptions
+
+if TYPE_CHECKING:
+    import networkx as nx
+
 
 __all__ = [
     "COST_MODES",
@@ -225,6 +228,7 @@ def network_from_lines(
         GeoDataFrame.
     """
     import geopandas as gpd
+    import networkx as nx
 
     options, read = fold_legacy(
         "network_from_lines", legacy, ("options", LinesOptions, options),
@@ -490,6 +494,8 @@ def _graph(
     1 one-way along it, -1 against it, 0 two-way), a one-way edge's ``tail`` is the node it
     leaves.
     """
+    import networkx as nx
+
     # snap endpoints: single-linkage clusters within the tolerance
     ends = _end_points(geoms)
     label = _clusters(ends, tolerance)

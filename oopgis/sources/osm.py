@@ -6,9 +6,8 @@ import re
 import tempfile
 import warnings
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import networkx as nx
 import numpy as np
 import pyproj
 import shapely
@@ -32,6 +31,9 @@ from .osm_online import (  # noqa: F401
     _settings,
     _unreachable,
 )
+
+if TYPE_CHECKING:
+    import networkx as nx
 
 __all__ = [
     "DIRECTED_TYPES",

@@ -10,12 +10,14 @@ import time
 import urllib.parse
 import urllib.request
 from collections.abc import Iterator
-from typing import Any
-
-import networkx as nx
+from typing import TYPE_CHECKING, Any
 
 from .._optional import require
 from ..errors import InvalidParameterError, NetworkError, SourceUnavailableError
+
+if TYPE_CHECKING:
+    import networkx as nx
+
 
 __all__ = ["PROBE_ENV", "PROBE_TIMEOUT"]
 

@@ -17,7 +17,6 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-import networkx as nx
 import numpy as np
 import pyproj
 
@@ -131,6 +130,8 @@ def _speeds(attrs: _Attributes, order: np.ndarray) -> np.ndarray:
     sees exactly the rows it would see in ``G``. Returns the speed in km/h of every arc (by arc
     index).
     """
+    import networkx as nx
+
     ox = require("osmnx", extra="osm", feature="travel times (--weight travel_time)")
     stand_in = nx.MultiDiGraph(crs="EPSG:4326")
     stand_in.add_nodes_from([(0, {"x": 0.0, "y": 0.0}), (1, {"x": 0.0, "y": 0.0})])
