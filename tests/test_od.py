@@ -342,3 +342,11 @@ def test_the_command_refuses_a_point_beyond_max_snap(agua, agua_points, tmp_path
     argv = ["--origins", "d.gpkg", "--destinations", "d.gpkg", "--out", "d.gpkg"]
     code, _, err = run_oopgis("od", "--scenario", "aguascalientes", *argv, cwd=tmp_path)
     assert code == 2 and "inputs are never overwritten" in err
+
+
+def test_too_many_runs_are_refused_before_any_work(lattice, mixed, monkeypatch):
+    from oopgis.experiment import od
+
+    monkeypatch.setattr(od, "MAX_RUNS", 5)
+    with pytest.raises(InvalidParameterError, match="2 pairs x 3 realizations is 6 runs"):
+        od_matrix(lattice, mixed, [_node(50, 100), _node(20, 100)], [_node(50, 1)], reps=3)

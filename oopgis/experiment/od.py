@@ -34,6 +34,7 @@ if TYPE_CHECKING:
     import geopandas as gpd
 
 __all__ = [
+    "MAX_RUNS",
     "OD_PAIRS",
     "ODEndpoints",
     "ODOptions",
@@ -45,6 +46,9 @@ __all__ = [
 
 #: How origins and destinations form pairs.
 OD_PAIRS = ("all", "one-to-one")
+
+#: Most runs (pairs x realizations) of one matrix: each run's row is kept in memory (~100 B).
+MAX_RUNS = 20_000_000
 
 #: Per-run quantities recorded for every (pair, realization), in :attr:`ODResult.runs` order.
 _RUN_COLUMNS = ("cost", "length", "disambiguation_cost", "n_disambiguations", "replans")
@@ -137,6 +141,8 @@ class ODResult:
         ``penalty_mode``, ``disambiguate_at``, ``marks``, ``max_snap``, ``rng``, ``unit``.
     crs : pyproj.CRS or None
         The network's CRS (of every layer).
+    node_xy : numpy.ndarray
+        The network's node coordinates (where the lines and points are drawn).
     """
 
     table: pd.DataFrame
@@ -145,6 +151,7 @@ class ODResult:
     destinations: ODEndpoints
     params: dict
     crs: Any = None
+    node_xy: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)), repr=False)
 
     def to_gdf(self) -> gpd.GeoDataFrame:
         """Return the pairs as straight LineStrings origin node → destination node.
@@ -157,7 +164,7 @@ class ODResult:
         import geopandas as gpd
         import shapely
 
-        xy = self.params["_node_xy"]
+        xy = self.node_xy
         a = xy[self.table["origin_node"].to_numpy()]
         b = xy[self.table["destination_node"].to_numpy()]
         lines = shapely.linestrings(np.stack([a, b], axis=1)) if len(a) else []
@@ -184,7 +191,7 @@ class ODResult:
             msg = f"role must be 'origins' or 'destinations', got {role!r}"
             raise InvalidParameterError(msg)
         ends: ODEndpoints = getattr(self, role)
-        at = self.params["_node_xy"][ends.nodes]
+        at = self.node_xy[ends.nodes]
         return gpd.GeoDataFrame(
             {"id": ends.ids, "node": ends.nodes, "snap_distance": ends.distance,
              "x": ends.xy[:, 0], "y": ends.xy[:, 1]},
@@ -540,6 +547,12 @@ def od_matrix(
     d = od_endpoints(scenario, destinations, role="destination", max_snap=opt.max_snap,
                      id_field=opt.id_field)  # fmt: skip
     idx = _pairs(o, d, pairs)
+    if len(idx) * int(reps) > MAX_RUNS:  # every run's row is kept in memory
+        msg = (
+            f"{len(idx):,} pairs x {int(reps):,} realizations is {len(idx) * int(reps):,} runs, "
+            f"more than the {MAX_RUNS:,} kept in memory; use fewer pairs or realizations"
+        )
+        raise InvalidParameterError(msg)
     sources, targets = o.nodes[idx[:, 0]], d.nodes[idx[:, 1]]
     free = free_costs(scenario.network, sources, targets)
     # the callback stays here: workers get everything else
@@ -558,9 +571,8 @@ def od_matrix(
         "cost": scenario.cost, "penalty_factor": scenario.penalty_factor,
         "rng": "realization r: SeedSequence(seed, spawn_key=(r,)), shared by every pair",
         "stats_over": "reached runs", "unit": scenario.network.unit,
-        "_node_xy": scenario.network.xy,
     }  # fmt: skip
-    return ODResult(table, runs, o, d, params, scenario.network.crs)
+    return ODResult(table, runs, o, d, params, scenario.network.crs, scenario.network.xy)
 
 
 def _check_workers(workers: int | None) -> int:
