@@ -20,6 +20,7 @@ from ._common import (
     release_notes,
     sensor_from,
 )
+from .compare import _same
 from .network_options import add_lattice_options, add_real_options, input_files, scenario_from_args
 from .route import _add_obstacle_options, _add_variant_options
 
@@ -386,9 +387,3 @@ def _print_human(summary: dict[str, Any], args: argparse.Namespace) -> None:
     for option in ("table", "out"):
         if getattr(args, option) is not None:
             print(f"wrote {getattr(args, option)}")
-
-
-def _same(a: Path, b: Path) -> bool:
-    import os
-
-    return os.path.realpath(a.expanduser()) == os.path.realpath(b.expanduser())
