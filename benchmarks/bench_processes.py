@@ -41,9 +41,9 @@ import numpy as np
 from numba import njit
 
 import oopgis as og
+from oopgis._kernels.strauss import _scan, _seed_state, _unif
 from oopgis.errors import HardCoreWarning
 from oopgis.experiment import trial_rng
-from oopgis._kernels.strauss import _scan, _seed_state, _unif
 
 
 # -- the previous hard-core kernel (for rectangles, n <= BRUTE_MAX), the reference ---------------

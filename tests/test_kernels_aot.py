@@ -121,7 +121,7 @@ def test_other_types_go_to_numba_not_to_a_crash():
     expected = seed(words, 4)
     assert np.array_equal(seed(words.astype(np.uint32), 4), expected)
     ro = words.copy()
-    ro.flags.writeable = False  # another numba type (readonly): the JIT takes it
+    ro.flags.writeable = False  # the build writes nowhere here, but was built for writeable
     assert np.array_equal(seed(ro, 4), expected)
     from numba.core.errors import TypingError
 
@@ -149,3 +149,22 @@ def test_a_route_imports_no_numba_nor_networkx():
     # no compiler, and no graph library: the lattice route needs neither
     assert json.loads(out.stderr.strip().splitlines()[-1]) == [False, False]
     assert json.loads(out.stdout)["status"] == "reached"
+
+
+def test_a_pickled_scenario_still_runs_the_build():
+    # a worker receives the scenario pickled, its read-only arrays writeable again: the build
+    # (made for read-only ones) must still take them, or every worker would compile
+    code = (
+        "import json, pickle, sys\n"
+        "import oopgis as og\n"
+        "case = pickle.loads(pickle.dumps(og.load_scenario('aguascalientes')))\n"
+        "lat = pickle.loads(pickle.dumps(og.paper_scenario()))\n"
+        "comp = og.Composition.mixed_single(og.Strauss(50, 7, 0.0), n_true=25)\n"
+        "costs = [og.run(case.scenario, case.composition('regular'), seed=1).cost,\n"
+        "         og.run(lat, comp, seed=1).cost]\n"
+        "print(json.dumps(['numba' in sys.modules, costs]))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    numba_loaded, costs = json.loads(out.stdout.strip().splitlines()[-1])
+    assert numba_loaded is False
+    assert all(c > 0 for c in costs)

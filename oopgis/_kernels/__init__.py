@@ -117,14 +117,17 @@ def _check(spec: list) -> Callable[[Any], bool]:
     """Return a test that a value has exactly the numba type ``spec`` stands for."""
     if spec[0] == "array":
         _, dtype, ndim, layout, readonly = spec
-        dt, writeable = np.dtype(dtype), not readonly
+        dt = np.dtype(dtype)
 
+        # code built for a read-only array only reads it, so a writeable one may go there
+        # too (a pickled array comes back writeable); never a read-only one where the code
+        # was built to write
         def array(v: Any) -> bool:
             return (
                 type(v) is np.ndarray
                 and v.dtype == dt
                 and v.ndim == ndim
-                and v.flags.writeable is writeable
+                and (readonly or v.flags.writeable)
                 and _layout(v) == layout
             )
 

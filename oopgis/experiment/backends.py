@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import os
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass
 
+from .._execution import Execution
 from .._interrupt import deferred, interrupting, sigint_blocked, stop_workers
 from .._optional import require, require_installed
 from ..errors import ExecutionError, InvalidParameterError
@@ -27,30 +27,6 @@ DASK_CONNECT_TIMEOUT = 30
 
 #: Seconds to reach a scheduler's port before a sweep starts (no directory is made otherwise).
 SCHEDULER_PROBE_TIMEOUT = 3.0
-
-
-@dataclass(frozen=True)
-class Execution:
-    """Where a sweep's trials or a search's replications run; results never depend on it.
-
-    The values are checked by the function that runs them (:func:`~oopgis.experiment.run_sweep`
-    takes every backend, the optimisers ``"processes"`` and ``"dask"``).
-
-    Attributes
-    ----------
-    backend : {"serial", "processes", "dask"}
-        In-process loop, a local process pool (default), or Dask distributed.
-    workers : int, optional
-        Processes (or LocalCluster workers). Default: all cores for a sweep, 1 (in this
-        process) for the optimisers.
-    scheduler : str, optional
-        Address of a running Dask scheduler (``tcp://host:port``); dask backend only. Without
-        it the dask backend starts a LocalCluster.
-    """
-
-    backend: str = "processes"
-    workers: int | None = None
-    scheduler: str | None = None
 
 
 def _check_backend(backend: str, workers: int | None, scheduler: str | None) -> int:

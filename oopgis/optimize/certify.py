@@ -18,9 +18,9 @@ from typing import Any
 
 import numpy as np
 
+from .._execution import Execution
 from .._validate import fold_legacy
 from ..errors import InvalidParameterError
-from ..experiment.backends import Execution
 from ..processes.base import uniform_points
 from .evaluate import COLUMNS, Problem, column, crn_field, objective_value, rep_streams
 from .search import Evaluator, _evaluator

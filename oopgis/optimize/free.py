@@ -26,9 +26,9 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from .._execution import Execution
 from .._validate import fold_legacy
 from ..errors import InvalidParameterError
-from ..experiment.backends import Execution
 from ..processes.base import uniform_points
 from .evaluate import Problem, objective_value
 from .search import _evaluator

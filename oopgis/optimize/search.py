@@ -25,11 +25,11 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from .._execution import Execution
 from .._interrupt import deferred, sigint_blocked, stop_workers
 from .._optional import require, require_installed
 from .._validate import fold_legacy
 from ..errors import InvalidParameterError
-from ..experiment.backends import Execution
 from .evaluate import Problem, column, objective_value
 from .space import SearchSpace
 from .storage import PROBLEM_ATTR, StudyStorage, open_storage, storage_url
