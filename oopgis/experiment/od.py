@@ -362,16 +362,9 @@ def free_costs(network: Any, sources: np.ndarray, targets: np.ndarray) -> np.nda
     (the shortest of parallel edges), as :meth:`~oopgis.network.Network.shortest_path`; ``inf``
     when a target cannot be reached.
     """
-    from scipy.sparse import csr_matrix
     from scipy.sparse.csgraph import dijkstra
 
-    n = network.n_nodes
-    src = np.repeat(np.arange(n, dtype=np.int64), np.diff(network.indptr))
-    keys = src * n + network.indices
-    first = np.flatnonzero(np.r_[True, keys[1:] != keys[:-1]]) if len(keys) else np.zeros(0, int)
-    lengths = network.length[network.adj_edge]
-    weight = np.minimum.reduceat(lengths, first) if len(first) else np.zeros(0)
-    graph = csr_matrix((weight, (src[first], network.indices[first])), shape=(n, n))
+    graph = network.length_graph()
     out = np.full(len(sources), np.inf)
     for s in np.unique(sources):
         rows = np.flatnonzero(sources == s)

@@ -615,7 +615,6 @@ class Network:
         oopgis.errors.NetworkError
             When ``target`` cannot be reached from ``source``.
         """
-        from scipy.sparse import csr_matrix
         from scipy.sparse.csgraph import dijkstra
 
         n = self.n_nodes
@@ -623,14 +622,9 @@ class Network:
             if not 0 <= int(v) < n:
                 msg = f"{name} = {v} is not a node of {self.name!r} (0..{n - 1})"
                 raise NetworkError(msg)
-        # one entry per (row, column): the shortest of parallel edges (CSR keys ascend)
-        src = np.repeat(np.arange(n, dtype=np.int64), np.diff(self.indptr))
-        keys = src * n + self.indices
-        first = np.flatnonzero(np.r_[True, keys[1:] != keys[:-1]])
-        weight = np.minimum.reduceat(self.length[self.adj_edge], first)
-        graph = csr_matrix((weight, (src[first], self.indices[first])), shape=(n, n))
         # directed=True: the CSR rows hold exactly the allowed arcs (both, when undirected)
-        dist, pred = dijkstra(graph, directed=True, indices=int(source), return_predecessors=True)
+        dist, pred = dijkstra(self.length_graph(), directed=True, indices=int(source),
+                              return_predecessors=True)  # fmt: skip
         if not np.isfinite(dist[int(target)]):
             msg = f"target node {target} cannot be reached from source node {source}"
             raise NetworkError(msg)
@@ -638,6 +632,26 @@ class Network:
         while walk[-1] != int(source):
             walk.append(int(pred[walk[-1]]))
         return np.array(walk[::-1], dtype=np.int64)
+
+    def length_graph(self) -> Any:
+        """Return the allowed arcs as a scipy CSR matrix of lengths, for ``scipy.sparse.csgraph``.
+
+        One entry per (tail, head): the shortest of parallel edges; both directions of an
+        undirected edge, one-way edges forwards only. Built once (kept in :attr:`workspace`).
+        """
+        graph = self.workspace.get("length_graph")
+        if graph is None:
+            from scipy.sparse import csr_matrix
+
+            n = self.n_nodes
+            src = np.repeat(np.arange(n, dtype=np.int64), np.diff(self.indptr))
+            keys = src * n + self.indices  # ascending within the CSR
+            first = np.flatnonzero(np.r_[True, keys[1:] != keys[:-1]]) if len(keys) else keys
+            lengths = self.length[self.adj_edge]
+            weight: Any = np.minimum.reduceat(lengths, first) if len(keys) else []
+            graph = csr_matrix((weight, (src[first], self.indices[first])), shape=(n, n))
+            self.workspace["length_graph"] = graph
+        return graph
 
     def bounds(self) -> tuple[float, float, float, float]:
         """Return ``(xmin, ymin, xmax, ymax)`` of the node coordinates."""
