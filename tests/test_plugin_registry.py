@@ -23,7 +23,8 @@ from oopgis.processes.registry import PATTERNS, registry_json
 ROOT = Path(__file__).resolve().parents[1]
 PLUGIN_SOURCE = ROOT / "qgis_plugin"
 BUILD = PLUGIN_SOURCE / "build_zip.py"
-ALGORITHMS = ("sample_obstacles", "rd_route", "what_if")
+#: the algorithms with a ``PATTERN`` parameter (fit and compare take none)
+ALGORITHMS = ("sample_obstacles", "rd_route", "what_if", "optimize_placement")
 
 
 def _build(*args):
@@ -91,9 +92,10 @@ def test_the_plugin_writes_no_pattern_or_parameter_name_itself():
     params = set(_registry_parameters())
     forbidden = patterns | params | {p.upper() for p in params} | {f"--{p}" for p in params}
     sources = sorted((PLUGIN_SOURCE / "oopgis_qgis").glob("*.py"))
-    assert {"base.py", "sample_obstacles.py", "rd_route.py", "what_if.py"} <= {
+    assert {"base.py", "sample_obstacles.py", "rd_route.py", "what_if.py",
+            "optimize_placement.py", "compare_placements.py", "fit_obstacles.py"} <= {
         p.name for p in sources
-    }  # the pattern parameters (base) and the algorithms that pass them
+    }  # the pattern parameters (base) and the algorithms that pass them  # fmt: skip
     found = [
         f"{path.name}:{line}: {text!r}"
         for path in sources

@@ -118,10 +118,11 @@ OUTPUTS = ("OUTPUT", "OUTPUT_LEGS", "OUTPUT_OBSTACLES", "OUTPUT_DISAMBIGUATIONS"
            "OUTPUT_ENDPOINTS")  # fmt: skip
 
 
-def test_provider_lists_the_three_algorithms(qgis):
+def test_provider_lists_its_algorithms(qgis):
     done = subprocess.run([QGIS_PROCESS, "list"], env=qgis, capture_output=True, text=True,
                           timeout=120)  # fmt: skip
-    for alg in ("sample_obstacles", "rd_route", "what_if"):
+    for alg in ("sample_obstacles", "rd_route", "what_if", "fit_obstacles", "compare_placements",
+                "optimize_placement"):  # fmt: skip
         assert f"oopgis:{alg}" in done.stdout
 
 

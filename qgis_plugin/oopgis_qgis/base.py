@@ -1,9 +1,10 @@
 """The shared base of the oopgis algorithms, as ``GdalAlgorithm`` is of QGIS's GDAL ones.
 
 Each algorithm (one module apiece: :mod:`.sample_obstacles`, :mod:`.rd_route`,
-:mod:`.what_if`) writes its inputs for the oopgis command (:mod:`.layers`), runs it in a
-temporary folder (:mod:`.runner`) and copies the layers it wrote into its feature sinks,
-styled. Here: the QGIS enums of every version, the empty-value handling, the pattern
+:mod:`.what_if`, :mod:`.fit_obstacles`, :mod:`.compare_placements`,
+:mod:`.optimize_placement`) writes its inputs for the oopgis command (:mod:`.layers`), runs
+it in a temporary folder (:mod:`.runner`) and copies the layers it wrote into its feature
+sinks, styled. Here: the QGIS enums of every version, the empty-value handling, the pattern
 parameters (from the generated registry mirror, :mod:`.registry`), the command run and the
 sinks.
 """
@@ -45,6 +46,7 @@ def _enum(scoped, legacy_owner, legacy_name):
     return value if value is not None else getattr(legacy_owner, legacy_name)
 
 
+POINT = _enum("ProcessingSourceType.VectorPoint", QgsProcessing, "TypeVectorPoint")
 LINE = _enum("ProcessingSourceType.VectorLine", QgsProcessing, "TypeVectorLine")
 POLYGON = _enum("ProcessingSourceType.VectorPolygon", QgsProcessing, "TypeVectorPolygon")
 ANY_GEOMETRY = _enum(
@@ -66,9 +68,9 @@ FAST_INSERT = getattr(QgsFeatureSink, "Flag", QgsFeatureSink).FastInsert
 METERS = _enum("DistanceUnit.Meters", QgsUnitTypes, "DistanceMeters")
 FOLDER = _enum("ProcessingFileParameterBehavior.Folder", QgsProcessingParameterFile, "Folder")
 if Qgis.QGIS_VERSION_INT >= 33800:  # QgsField takes QMetaType types from QGIS 3.38 on
-    STRING, REAL = QMetaType.Type.QString, QMetaType.Type.Double
+    STRING, REAL, INT = QMetaType.Type.QString, QMetaType.Type.Double, QMetaType.Type.Int
 else:
-    STRING, REAL = QVariant.String, QVariant.Double
+    STRING, REAL, INT = QVariant.String, QVariant.Double, QVariant.Int
 
 COMPOSITIONS = ["single", "independent"]  # the first is the default (the paper's mixed case)
 

@@ -28,7 +28,7 @@ STYLES = Path(__file__).with_name("styles")
 
 
 def write_source(alg, parameters, name, context, feedback, folder, layer, extra=None,
-                 hasher=None):  # fmt: skip
+                 hasher=None, drop=()):  # fmt: skip
     """Write feature source ``name`` to ``folder/<layer>/<input layer name>.gpkg``, layer ``layer``.
 
     Parameters
@@ -49,6 +49,8 @@ def write_source(alg, parameters, name, context, feedback, folder, layer, extra=
     hasher : hashlib hash, optional
         Updated with what is written (layer name, CRS, fields, each feature's geometry WKB
         and values), so equal content gives an equal digest whatever the file's bytes.
+    drop : tuple of str, optional
+        Source fields (lower-case names) left out, e.g. those ``extra`` writes anew.
 
     Returns
     -------
@@ -60,7 +62,7 @@ def write_source(alg, parameters, name, context, feedback, folder, layer, extra=
         raise QgsProcessingException(alg.invalidSourceError(parameters, name))
     fields, keep = QgsFields(), []
     for i, field in enumerate(source.fields()):
-        if field.name().lower() in ("fid", "geom"):  # the GeoPackage's own columns
+        if field.name().lower() in ("fid", "geom", *drop):  # the GeoPackage's own columns
             continue
         fields.append(field)
         keep.append(i)

@@ -19,7 +19,7 @@ def _config():
 
 
 class OopgisProvider(QgsProcessingProvider):
-    """Obstacle sampling, RD routing and what-if studies through the oopgis command."""
+    """Obstacle sampling, fitting, RD routing, what-if, compare and optimize studies."""
 
     def id(self):
         """Return the provider id, the prefix of its algorithms: ``oopgis``."""
@@ -66,12 +66,16 @@ class OopgisProvider(QgsProcessingProvider):
                 pass
 
     def loadAlgorithms(self):  # noqa: N802
-        """Add the three algorithms: sample_obstacles, rd_route, what_if."""
+        """Add the six algorithms: sampling, RD route, what-if, fit, compare and optimize."""
+        from .compare_placements import ComparePlacements
+        from .fit_obstacles import FitObstacles
+        from .optimize_placement import OptimizePlacement
         from .rd_route import RdRoute
         from .sample_obstacles import SampleObstacles
         from .what_if import WhatIf
 
-        for alg in (SampleObstacles(), RdRoute(), WhatIf()):
+        for alg in (SampleObstacles(), RdRoute(), WhatIf(), FitObstacles(), ComparePlacements(),
+                    OptimizePlacement()):  # fmt: skip
             self.addAlgorithm(alg)
 
     def versionInfo(self):  # noqa: N802

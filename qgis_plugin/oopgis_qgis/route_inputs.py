@@ -57,6 +57,31 @@ class RouteInputsAlgorithm(OopgisAlgorithm):
     def _route_parameters(self):
         """Add the network, endpoint, window, obstacle, pattern and policy parameters."""
         self._network_parameters()
+        self._place_parameters()
+        p = QgsProcessingParameterFeatureSource(
+            "OBSTACLES", self.tr("Obstacle layer (instead of sampling)"), [ANY_GEOMETRY],
+            optional=True,
+        )  # fmt: skip
+        self._finish(p, self.tr("A layer with the fields x, y, radius, truth, p, cost, e.g. "
+                                "the output of Sample obstacles; the point-process parameters "
+                                "are then not used."))  # fmt: skip
+        self._pattern_parameters("INPUT", default_radius=25.0, default_cost=60.0)
+        self._choice(
+            "POLICY", self.tr("Policy"), POLICIES, POLICIES[0],
+            self.tr("rd: Reset Disambiguation; optimistic and clairvoyant: baselines."), True,
+        )  # fmt: skip
+        self._penalty_parameter()
+
+    def _penalty_parameter(self):
+        """Add ``PENALTY_FACTOR``: the factor of RD's risk term (advanced)."""
+        self._number(
+            "PENALTY_FACTOR", self.tr("Risk penalty factor"), None, optional=True, minimum=0,
+            advanced=True, help_text=self.tr("Factor of the risk term of the edge weights "
+                                             "(default 0.5)."),
+        )  # fmt: skip
+
+    def _place_parameters(self):
+        """Add the endpoints, ``MAX_SNAP``, the window, ``ON_NETWORK`` and ``KEEP_CLEAR``."""
         p = QgsProcessingParameterPoint("START_POINT", self.tr("Start point"), optional=True)
         self._finish(p, self.tr("Projected onto the nearest line, as the native algorithms "
                                 "do; the walk starts at the point, the connector counted "
@@ -83,23 +108,6 @@ class RouteInputsAlgorithm(OopgisAlgorithm):
             "KEEP_CLEAR", self.tr("Keep disk centres away from the endpoints"), "INPUT",
             help_text=self.tr("No disk centre this close to the start or end point."),
             advanced=True,
-        )  # fmt: skip
-        p = QgsProcessingParameterFeatureSource(
-            "OBSTACLES", self.tr("Obstacle layer (instead of sampling)"), [ANY_GEOMETRY],
-            optional=True,
-        )  # fmt: skip
-        self._finish(p, self.tr("A layer with the fields x, y, radius, truth, p, cost, e.g. "
-                                "the output of Sample obstacles; the point-process parameters "
-                                "are then not used."))  # fmt: skip
-        self._pattern_parameters("INPUT", default_radius=25.0, default_cost=60.0)
-        self._choice(
-            "POLICY", self.tr("Policy"), POLICIES, POLICIES[0],
-            self.tr("rd: Reset Disambiguation; optimistic and clairvoyant: baselines."), True,
-        )  # fmt: skip
-        self._number(
-            "PENALTY_FACTOR", self.tr("Risk penalty factor"), None, optional=True, minimum=0,
-            advanced=True, help_text=self.tr("Factor of the risk term of the edge weights "
-                                             "(default 0.5)."),
         )  # fmt: skip
 
     def _network_parameters(self):
@@ -198,9 +206,28 @@ class RouteInputsAlgorithm(OopgisAlgorithm):
 
     def _route_args(self, parameters, context, feedback, tmp):
         """Return the ``oopgis route`` arguments of the parameters (without the outputs)."""
+        args, metres = self._place_args(parameters, context, feedback, tmp)
+        args = ["route", *args]
+        args += self._obstacle_args(parameters, context, feedback, tmp, metres)
+        args.append("--policy=" + self.parameterAsEnumString(parameters, "POLICY", context))
+        return args + self._penalty_args(parameters, context)
+
+    def _penalty_args(self, parameters, context):
+        """Return ``--penalty-factor`` when ``PENALTY_FACTOR`` is given."""
+        if not self._is_set(parameters, "PENALTY_FACTOR"):
+            return []
+        factor = self.parameterAsDouble(parameters, "PENALTY_FACTOR", context)
+        return [f"--penalty-factor={factor!r}"]
+
+    def _place_args(self, parameters, context, feedback, tmp):
+        """Return the network, snapping, endpoint and window arguments, and the metres reader.
+
+        What ``oopgis route`` and ``oopgis optimize`` share: the network (written for oopgis),
+        the snap options, ``--from``/``--to``, ``--window-file`` and ``--on-network``.
+        """
         network, crs = self._network_args(parameters, context, feedback, tmp)
         metres = self._metres(parameters, context, crs, feedback)
-        args = ["route", *network]
+        args = list(network)
         for key, option in (("TOLERANCE", "--snap-tolerance"), ("MAX_SNAP", "--max-snap"),
                             ("KEEP_CLEAR", "--keep-clear")):  # fmt: skip
             if key == "TOLERANCE" and not self._is_set(parameters, "INPUT"):
@@ -220,12 +247,7 @@ class RouteInputsAlgorithm(OopgisAlgorithm):
             args.append(f"--window-file={path}")
         if self.parameterAsBoolean(parameters, "ON_NETWORK", context):
             args.append("--on-network")
-        args += self._obstacle_args(parameters, context, feedback, tmp, metres)
-        args.append("--policy=" + self.parameterAsEnumString(parameters, "POLICY", context))
-        if self._is_set(parameters, "PENALTY_FACTOR"):
-            factor = self.parameterAsDouble(parameters, "PENALTY_FACTOR", context)
-            args.append(f"--penalty-factor={factor!r}")
-        return args
+        return args, metres
 
     def _network_args(self, parameters, context, feedback, tmp):
         """Return ``(--lines ... or --raster ..., the network's CRS or None)``.
