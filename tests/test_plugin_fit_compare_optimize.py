@@ -14,7 +14,7 @@ import subprocess
 import pyogrio
 import pytest
 from helpers import QGIS_PROCESS, data_file, oopgis_json, run_oopgis, skip_or_fail
-from test_qgis_plugin import qgis_run
+from test_qgis_plugin import END, START, _point, qgis_run, streets  # noqa: F401 (fixture)
 
 #: every test here starts QGIS (qgis_process)
 pytestmark = [pytest.mark.slow, pytest.mark.qgis]
@@ -157,6 +157,28 @@ def test_optimize_placement_matches_oopgis_optimize(qgis, tmp_path):
         theirs["truth"]
     )
     assert trace.read_text().count("\n") >= 7  # a header and the six candidates
+
+
+def test_optimize_placement_on_a_street_layer_matches_oopgis_optimize(qgis, streets):  # noqa: F811
+    """The network of RD route (a line layer, endpoints in EPSG:4326), distances in metres."""
+    _, result, _ = qgis_run(
+        qgis, "optimize_placement", INPUT=streets, START_POINT=_point(START),
+        END_POINT=_point(END), RADIUS=40, COST=60, ON_NETWORK="true", PATTERN="strauss", N=8,
+        SEARCH="d=50:400 gamma=0:1", TRIALS=4, BATCH=2, MIN_REPS=2, MAX_REPS=2, STARTUP=2,
+        TOP=2, CERTIFY_REPS=6, SEED=3, OUTPUT_OBSTACLES="TEMPORARY_OUTPUT",
+    )  # fmt: skip
+    ref = oopgis_json(
+        "optimize", "--lines", streets, f"--from={START[0]},{START[1]}",
+        f"--to={END[0]},{END[1]}", "--radius", 40, "--cost", 60, "--on-network", "--pattern",
+        "strauss", "--n", 8, "--search", "d=50:400", "gamma=0:1", "--trials", 4, "--batch", 2,
+        "--min-reps", 2, "--max-reps", 2, "--startup", 2, "--top", 2, "--certify-reps", 6,
+        "--seed", 3,
+    )  # fmt: skip
+    got = _summary(result)
+    for key in ("certificate", "navigator"):
+        assert got[key] == ref[key], key
+    assert got["problem"]["radius"] == 40 and got["problem"]["source"] == ref["problem"]["source"]
+    assert result["results"]["BEST_VALUE"] == ref["certificate"]["best"]["value"]
 
 
 @pytest.mark.parametrize(
