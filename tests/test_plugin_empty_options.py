@@ -32,6 +32,8 @@ CASES = {
     "rd_route": ("rd_route", {"INPUT": PBF_LINES, **ENDS, "RADIUS": 40, "COST": 60}),
     "rd_route default endpoints": ("rd_route", {"INPUT": PBF_LINES, "RADIUS": 40, "COST": 60}),
     "what_if": ("what_if", {"INPUT": PBF_LINES, **ENDS, "RADIUS": 40, "COST": 60, "REPS": 5}),
+    # the paper's lattice: the baseline against the default uniform placement
+    "compare_placements": ("compare_placements", {"REPS": 2}),
 }
 #: the ways a parameter is left empty in QGIS's own interpreter
 EMPTY = ("none", "blank", "nan")
@@ -157,6 +159,12 @@ def test_optional_parameters_come_from_the_definitions(empty_runs, case):
     optional = empty_runs["optional"][case]
     given = CASES[case][1]
     assert optional and not set(optional) & set(given)
+    if case == "compare_placements":  # no pattern parameters: its placements are texts
+        expected = {"SCENARIO", "PLACEMENTS", "PATTERNS", "RADIUS", "COST", "TRUE_BETA",
+                    "SENSOR", "SEED", "CACHE", "OUTPUT_GPKG", "OUTPUT_HTML",
+                    "OUTPUT_RUNS"}  # fmt: skip
+        assert expected <= set(optional), expected - set(optional)
+        return
     expected = {"N", "TRUE_SHARE", "D", "GAMMA", "TRUE_BETA"}
     expected.add("OUTPUT_HTML" if case == "what_if" else "OUTPUT_GPKG")
     if case != "sample_obstacles":
