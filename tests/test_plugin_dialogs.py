@@ -18,9 +18,9 @@ import json
 from pathlib import Path
 
 import pytest
-from helpers import OOPGIS, data_file, desktop_profile, oopgis_json, run_desktop
+from helpers import OOPGIS, data_file, desktop_profile, oopgis_json, run_desktop, run_oopgis
 
-# starts the QGIS desktop and runs three algorithms
+# starts the QGIS desktop and runs every algorithm
 pytestmark = [pytest.mark.slow, pytest.mark.qgis]
 
 # endpoints on the Aguascalientes streets (those of tests/test_qgis_plugin.py)
@@ -88,7 +88,8 @@ def open_next():
         ProcessingConfig.setSettingValue(ProcessingConfig.KEEP_DIALOG_OPEN, True)
         name = STEPS.pop(0)
         params = dict(CONFIG["dialogs"][name])
-        params["INPUT"] = state["layers"][params["INPUT"]]
+        if "INPUT" in params:  # the layer by its key (compare_placements has none)
+            params["INPUT"] = state["layers"][params["INPUT"]]
         report["stage"] = "dialog " + name
         save()
         dialog = processing.createAlgorithmDialog("oopgis:" + name, params)
@@ -190,7 +191,8 @@ def start():
         for key, (uri, name) in CONFIG["layers"].items():
             layer = QgsVectorLayer(uri, name, "ogr")
             assert layer.isValid(), uri
-            layer.renderer().symbol().setColor(QColor("#969696"))  # the user's grey streets
+            if hasattr(layer.renderer(), "symbol"):  # not the styled observed obstacles
+                layer.renderer().symbol().setColor(QColor("#969696"))  # the user's grey streets
             project.addMapLayer(layer)
             state["layers"][key] = layer
         state["sample"] = set()
@@ -225,6 +227,18 @@ DIALOGS = {
 }
 # the endpoints left empty too: the network's default corner nodes
 DIALOGS["what_if"] = {"INPUT": "lines", "RADIUS": 40, "COST": 60}
+# sampled points in Lee County, no window (the convex hull, with the command's warning)
+DIALOGS["fit_obstacles"] = {"INPUT": "points"}
+# no input at all: the baseline against 20 uniform disks on the paper's lattice
+DIALOGS["compare_placements"] = {}
+# the search's size small (its defaults are a long study), the rest as the dialog opens
+DIALOGS["optimize_placement"] = {
+    "INPUT": "lines", "RADIUS": 40, "COST": 60, "PATTERN": "strauss", "N": 8,
+    "SEARCH": "d=50:400 gamma=0:1", "TRIALS": 4, "BATCH": 2, "MIN_REPS": 2, "MAX_REPS": 2,
+    "STARTUP": 2, "TOP": 2, "CERTIFY_REPS": 6,
+}  # fmt: skip
+#: the dialogs without network fields (COST_FIELD)
+NO_NETWORK = ("sample_obstacles", "fit_obstacles", "compare_placements")
 #: what the dialogs' defaults are on the command line (oopgis route)
 DEFAULTS = ("--pattern", "uniform", "--n-true", 10, "--n-false", 10, "--seed", 0)
 
@@ -233,10 +247,16 @@ DEFAULTS = ("--pattern", "uniform", "--n-true", 10, "--n-false", 10, "--seed", 0
 def dialogs(tmp_path_factory):
     """Run QGIS desktop under Xvfb with the startup script; return ``(report, folder)``."""
     out, env = desktop_profile(tmp_path_factory.mktemp("qgis_dialogs"))
+    code, _, err = run_oopgis("sample", "--window-file", LEE, "--n-true", 15, "--n-false", 15,
+                              "--radius", 300, "--cost", 100, "--seed", 1, "--out",
+                              out / "observed.gpkg")  # fmt: skip
+    assert code == 0, err
     config = {
         "out": str(out), "dialogs": DIALOGS, "timeout": 180,
         "layers": {"lines": [f"{PBF}|layername=lines", "aguascalientes lines"],
-                   "window": [str(LEE), "lee county"]},
+                   "window": [str(LEE), "lee county"],
+                   "points": [f"{out / 'observed.gpkg'}|layername=points",
+                              "lee observed obstacles"]},
     }  # fmt: skip
     (out / "config.json").write_text(json.dumps(config))
     script = out / "startup.py"
@@ -277,12 +297,12 @@ def test_a_dialog_with_its_defaults_runs(dialogs, name):
     assert "Execution completed in" in log and "Execution failed" not in log, log[-3000:]
     assert "oopgis failed" not in log and "Traceback" not in log, log[-3000:]
     # no empty option was passed on to oopgis
-    (command,) = [line for line in log.splitlines() if " --radius=" in line]
+    (command,) = [line for line in log.splitlines() if line.strip().startswith(f"{OOPGIS} ")]
     assert not [w for w in command.split() if w.startswith("--") and w.endswith("=")], command
     # the provider's version in QGIS's run header, the command's path in its command line
     assert f"oopgis version: {importlib.metadata.version('oopgis')}\n" in log, log[:2000]
     assert command.strip().startswith(f"{OOPGIS} "), command
-    if name != "sample_obstacles":  # an empty field widget sends NULL: no --cost-field
+    if name not in NO_NETWORK:  # an empty field widget sends NULL: no --cost-field
         assert sent["COST_FIELD"] == ["QVariant", "NULL"], sent["COST_FIELD"]
         assert "--cost-field" not in command
     if name == "what_if":  # empty point widgets: the default endpoints
@@ -329,3 +349,27 @@ def test_what_if_dialog_loads_its_table_and_report(dialogs):
     assert results["COST_MEAN"] == pytest.approx(ref["cost"]["mean"], rel=1e-12)
     html = Path(results["OUTPUT_HTML"])  # created by default, a temporary file
     assert html.is_file() and "<svg" in html.read_text()
+
+
+def test_fit_obstacles_dialog_gives_its_diagnosis_and_figure(dialogs):
+    results = dialogs[0]["dialogs"]["fit_obstacles"]["results"]
+    assert results["N"] == 30 and results["VERDICT"] in json.loads(results["P_VALUES"])
+    assert json.loads(results["BEST_PARAMETERS"])  # the verdict's fitted parameters
+    png = Path(results["OUTPUT_PNG"])  # created by default, a temporary file
+    assert png.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_compare_placements_dialog_loads_its_table(dialogs):
+    entry = dialogs[0]["dialogs"]["compare_placements"]
+    assert entry["layers"]["Compare table"]["features"] == 2  # the baseline and uniform
+    assert entry["results"]["REFERENCE"] == "none" and entry["results"]["REPS_DONE"] == 10
+
+
+def test_optimize_placement_dialog_loads_the_styled_worst_case(dialogs):
+    entry = dialogs[0]["dialogs"]["optimize_placement"]
+    layers = entry["layers"]
+    assert layers["Obstacles of the worst case"]["renderer"] == "RuleRenderer"
+    assert layers["Obstacles of the worst case"]["features"] == 8
+    assert "#1f78b4" in layers["Route of the worst case"]["symbol_colors"]
+    assert entry["order"] == ["Route of the worst case", "Obstacles of the worst case"]
+    assert set(json.loads(entry["results"]["BEST_PARAMETERS"])) == {"d", "gamma"}
