@@ -48,6 +48,7 @@ LONGEST_FIRST = (
     "test_wheel.py",  # builds the kernels too when nothing is built yet
     "test_docs.py",
     "test_plugin_empty_options.py",
+    "test_plugin_fit_compare_optimize.py",
     "test_fit_coverage.py",
     "test_sweep_run.py",
     "test_osm_fast.py",
