@@ -35,12 +35,14 @@ pytestmark = pytest.mark.skipif(os.name != "posix", reason="SIGINT to a process 
 #: The console script next to this interpreter (else ``python -m oopgis``).
 _SCRIPT = Path(sys.executable).with_name("oopgis")
 
-#: 240 trials (n = 100 hard-core Strauss patterns, a few ms each) in 60 chunks of 4.
+#: 600 trials (n = 100 hard-core Strauss patterns, a few ms each) in 150 chunks of 4: long
+#: enough on two workers (which start at once: the kernels are built) for a Ctrl-C mid-run.
+CHUNKS = 150
 DESIGN = """
 name = "ctrl-c"
 pattern = "strauss"
 composition = "false"
-replications = 40
+replications = 100
 seed = 3
 [grid]
 n_false = [100]
@@ -269,7 +271,8 @@ def _resume_matches(warm, argv: list[str], out: Path, before: int, capsys) -> No
     capsys.readouterr()
     assert main([*argv, "--json"]) == 0
     res = json.loads(capsys.readouterr().out)
-    assert res["resumed_chunks"] >= before and res["computed_chunks"] == 60 - res["resumed_chunks"]
+    assert res["resumed_chunks"] >= before
+    assert res["computed_chunks"] == CHUNKS - res["resumed_chunks"]
     pd.testing.assert_frame_equal(read_sweep(out).drop(columns="runtime"), warm["rows"])
     assert _temporaries(out) == []
 

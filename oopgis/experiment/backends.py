@@ -126,12 +126,15 @@ class SweepPool(ProcessPoolExecutor):
     def __init__(self, workers: int) -> None:
         import multiprocessing as mp
 
-        super().__init__(
-            max_workers=workers,
-            mp_context=mp.get_context("spawn"),
-            initializer=_init_worker,
-            initargs=(None, None, os.getpid()),
-        )
+        # a Ctrl-C inside the constructor would leave a lock half made (its finaliser fails
+        # at exit with a traceback): it waits until the pool exists
+        with deferred():
+            super().__init__(
+                max_workers=workers,
+                mp_context=mp.get_context("spawn"),
+                initializer=_init_worker,
+                initargs=(None, None, os.getpid()),
+            )
         self.workers = workers
 
     def shutdown(self, wait: bool = True, *, cancel_futures: bool = False) -> None:
@@ -216,10 +219,11 @@ def _execute_processes(data, store, todo, n_workers):
     restarts = 0
     ctx = mp.get_context("spawn")
     while pending:
-        pool = ProcessPoolExecutor(
-            max_workers=n_workers, mp_context=ctx, initializer=_init_worker,
-            initargs=(*data, os.getpid()),
-        )  # fmt: skip
+        with deferred():  # not half made by a Ctrl-C (see SweepPool)
+            pool = ProcessPoolExecutor(
+                max_workers=n_workers, mp_context=ctx, initializer=_init_worker,
+                initargs=(*data, os.getpid()),
+            )  # fmt: skip
         try:
             for k, result in _stream(pool, data, store, list(pending), n_workers, {}):
                 pending.remove(k)

@@ -145,13 +145,14 @@ def _pilot_processes(
     from concurrent.futures.process import BrokenProcessPool
 
     ctx = mp.get_context("spawn")
-    barrier = ctx.Barrier(workers)
     data = design.to_dict()
     t0 = time.time()
-    pool = ProcessPoolExecutor(
-        max_workers=workers, mp_context=ctx, initializer=_init_pilot,
-        initargs=(data, cache, os.getpid(), barrier),
-    )  # fmt: skip
+    with deferred():  # locks and queues are not left half made by a Ctrl-C
+        barrier = ctx.Barrier(workers)
+        pool = ProcessPoolExecutor(
+            max_workers=workers, mp_context=ctx, initializer=_init_pilot,
+            initargs=(data, cache, os.getpid(), barrier),
+        )  # fmt: skip
     shutdown = 0.0
     try:
         with sigint_blocked(), deferred():  # workers never see Ctrl-C; the parent stops them

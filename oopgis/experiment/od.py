@@ -473,12 +473,13 @@ def _run_all(job: _Job, reps: int, workers: int, progress: Any) -> tuple[np.ndar
     from concurrent.futures import as_completed
 
     size = max(1, math.ceil(reps / (4 * workers)))
-    pool = ProcessPoolExecutor(
-        max_workers=workers,
-        mp_context=mp.get_context("spawn"),
-        initializer=_init_od_worker,
-        initargs=(_dumps(job), os.getpid()),
-    )
+    with deferred():  # locks and queues are not left half made by a Ctrl-C
+        pool = ProcessPoolExecutor(
+            max_workers=workers,
+            mp_context=mp.get_context("spawn"),
+            initializer=_init_od_worker,
+            initargs=(_dumps(job), os.getpid()),
+        )
     done = 0
     try:
         with sigint_blocked(), deferred():  # workers never see Ctrl-C, even starting

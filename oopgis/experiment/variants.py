@@ -394,8 +394,9 @@ def _execute(spec: dict, tasks: list[tuple[str, int]], workers: int) -> Iterable
     from .._interrupt import deferred, sigint_blocked, stop_workers
 
     ctx = mp.get_context("spawn")
-    pool = ProcessPoolExecutor(workers, mp_context=ctx, initializer=_init_worker,
-                               initargs=(spec,))  # fmt: skip
+    with deferred():  # locks and queues are not left half made by a Ctrl-C
+        pool = ProcessPoolExecutor(workers, mp_context=ctx, initializer=_init_worker,
+                                   initargs=(spec,))  # fmt: skip
     try:
         with sigint_blocked(), deferred():  # the workers never see Ctrl-C, even importing
             futures = [pool.submit(_cell_rows, spec, comp, cell) for comp, cell in tasks]

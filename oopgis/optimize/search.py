@@ -336,12 +336,13 @@ class Evaluator:
             import multiprocessing as mp
             from concurrent.futures import ProcessPoolExecutor
 
-            self._pool = ProcessPoolExecutor(
-                max_workers=self.workers,
-                mp_context=mp.get_context("spawn"),
-                initializer=_init_worker,
-                initargs=(self.problem,),
-            )
+            with deferred():  # locks and queues are not left half made by a Ctrl-C
+                self._pool = ProcessPoolExecutor(
+                    max_workers=self.workers,
+                    mp_context=mp.get_context("spawn"),
+                    initializer=_init_worker,
+                    initargs=(self.problem,),
+                )
         return self
 
     def __exit__(self, *exc: Any) -> None:
