@@ -8,6 +8,7 @@ import math
 import os
 import sys
 import time
+from pathlib import Path
 from typing import Any, NoReturn
 
 from .. import _memory
@@ -39,6 +40,7 @@ __all__ = [
     "pattern_keys",
     "pattern_parameters",
     "release_notes",
+    "same_file",
     "sensor_from",
 ]
 
@@ -187,6 +189,11 @@ def floats(name: str, text: str | None, count: int) -> tuple[float, ...] | None:
     if text is None:
         return None
     return _numbers(name, text, count, f"{count} comma-separated numbers")
+
+
+def same_file(a: Path, b: Path) -> bool:
+    """Whether two output paths name one file (``t.csv`` and ``./t.csv`` alike)."""
+    return os.path.realpath(a.expanduser()) == os.path.realpath(b.expanduser())
 
 
 def duration(seconds: float) -> str:

@@ -11,7 +11,15 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InvalidParameterError
-from ._common import Progress, add_progress_option, json_default, note, pair, release_notes
+from ._common import (
+    Progress,
+    add_progress_option,
+    json_default,
+    note,
+    pair,
+    release_notes,
+    same_file,
+)
 
 __all__ = ["add_parser", "run"]
 
@@ -237,7 +245,7 @@ def _check_outputs(args: argparse.Namespace) -> None:
         path = getattr(args, option)
         if path is not None:
             check_writable(path, suffixes=suffixes, inputs=inputs)
-    if args.table is not None and args.runs is not None and _same(args.table, args.runs):
+    if args.table is not None and args.runs is not None and same_file(args.table, args.runs):
         msg = f"--table and --runs are the same file {str(args.runs)!r}; give two files"
         raise InvalidParameterError(msg)
     if args.reps is not None and args.reps < 1:
@@ -526,10 +534,3 @@ def _diff(row: dict[str, Any], reps: int) -> str:
     """Format the paired cost difference to the first placement and its count."""
     text = _fmt(row["diff_cost_mean"], row["diff_cost_lo"], row["diff_cost_hi"], reps)
     return f"{text} (n={row['paired']})" if reps > 1 else text
-
-
-def _same(a: Path, b: Path) -> bool:
-    """Whether two output paths name one file (``t.csv`` and ``./t.csv`` alike)."""
-    import os
-
-    return os.path.realpath(a.expanduser()) == os.path.realpath(b.expanduser())

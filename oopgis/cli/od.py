@@ -18,11 +18,11 @@ from ._common import (
     pattern_given,
     pattern_info,
     release_notes,
+    same_file,
     sensor_from,
 )
-from .compare import _same
 from .network_options import add_lattice_options, add_real_options, input_files, scenario_from_args
-from .route import _add_obstacle_options, _add_variant_options
+from .run_options import add_obstacle_options, add_policy_options
 
 __all__ = ["add_parser", "run"]
 
@@ -59,7 +59,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
             "within --max-snap) or node indices; without network options the paper's lattice."
         ),
     )
-    _add_obstacle_options(c)
+    add_obstacle_options(c)
     add_lattice_options(c)
     add_real_options(c)
     _add_od_options(c)
@@ -100,21 +100,7 @@ def _add_od_options(c: argparse.ArgumentParser) -> None:
 
 def _add_run_options(c: argparse.ArgumentParser) -> None:
     """Add the policy, its options, the seed, the realizations and the workers."""
-    p = c.add_argument_group("policy and runs")
-    p.add_argument(
-        "--policy",
-        default="rd",
-        choices=["rd", "optimistic", "clairvoyant"],
-        help="traversal policy (default: rd)",
-    )
-    p.add_argument(
-        "--penalty-factor",
-        type=float,
-        default=0.5,
-        help="factor of the risk term of eq. (2.1) (default: 0.5)",
-    )
-    _add_variant_options(p)
-    p.add_argument("--seed", type=int, default=0, help="root seed (default: 0)")
+    p = add_policy_options(c)
     p.add_argument(
         "--reps",
         type=int,
@@ -254,7 +240,7 @@ def _check_options(args: argparse.Namespace) -> list[tuple[str, Any]]:
         path = getattr(args, option)
         if path is not None:
             check_writable(path, suffixes=suffixes, inputs=inputs)
-    if args.out is not None and args.table is not None and _same(args.out, args.table):
+    if args.out is not None and args.table is not None and same_file(args.out, args.table):
         msg = f"--out and --table are the same file {str(args.out)!r}; give two files"
         raise InvalidParameterError(msg)
     return inputs

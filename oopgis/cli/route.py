@@ -12,7 +12,6 @@ from ..errors import InvalidParameterError
 from ._common import (
     Progress,
     add_memory_option,
-    add_pattern_options,
     add_progress_option,
     composition_from,
     note,
@@ -22,6 +21,7 @@ from ._common import (
     sensor_from,
 )
 from .network_options import add_lattice_options, add_real_options, input_files, scenario_from_args
+from .run_options import add_obstacle_options, add_policy_options
 
 __all__ = ["add_parser", "run"]
 
@@ -54,7 +54,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
             "s=(50,100), t=(50,1), window [10,90]^2, r=4.5, c=5, Beta(6,2)/Beta(2,6) marks."
         ),
     )
-    g = _add_obstacle_options(r)
+    g = add_obstacle_options(r)
     add_lattice_options(r)
     add_real_options(r)
     _add_run_options(r)
@@ -62,39 +62,6 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     _add_output_options(r)
     r.set_defaults(func=run)
     return r
-
-
-def _add_obstacle_options(r: argparse.ArgumentParser) -> argparse._ArgumentGroup:
-    """Add the pattern, the disks and the sensor marks; return their group."""
-    g = add_pattern_options(r)
-    g.add_argument("--radius", type=float, default=None, help="disk radius (default: 4.5)")
-    g.add_argument(
-        "--cost",
-        type=float,
-        default=None,
-        help="disambiguation cost per disk, in the weight's unit (metres; seconds with "
-        "--weight travel_time) (default: 5)",
-    )
-    g.add_argument(
-        "--true-beta",
-        default=None,
-        metavar="A,B",
-        help="Beta law of the marks of true obstacles (default: 6,2)",
-    )
-    g.add_argument(
-        "--false-beta",
-        default=None,
-        metavar="A,B",
-        help="Beta law of the marks of false obstacles (default: 2,6)",
-    )
-    g.add_argument(
-        "--sensor",
-        type=Path,
-        metavar="FILE.json",
-        help="the Beta laws of true and false marks from a calibration (oopgis fit --calibrate "
-        "--sensor-out FILE.json), instead of --true-beta/--false-beta",
-    )
-    return g
 
 
 def _add_obstacles_file_options(g: argparse._ArgumentGroup) -> None:
@@ -113,21 +80,7 @@ def _add_obstacles_file_options(g: argparse._ArgumentGroup) -> None:
 
 def _add_run_options(r: argparse.ArgumentParser) -> None:
     """Add the policy, its risk factor, the seed and the what-if repetitions."""
-    p = r.add_argument_group("policy and runs")
-    p.add_argument(
-        "--policy",
-        default="rd",
-        choices=["rd", "optimistic", "clairvoyant"],
-        help="traversal policy (default: rd)",
-    )
-    p.add_argument(
-        "--penalty-factor",
-        type=float,
-        default=0.5,
-        help="factor of the risk term of eq. (2.1) (default: 0.5)",
-    )
-    _add_variant_options(p)
-    p.add_argument("--seed", type=int, default=0, help="root seed (default: 0)")
+    p = add_policy_options(r)
     p.add_argument(
         "--reps",
         type=int,
@@ -135,32 +88,6 @@ def _add_run_options(r: argparse.ArgumentParser) -> None:
         help="what-if: N independent realizations (rep i is seeded by (seed, i); "
         "a single run is rep 0); statistics over the reached runs, unreachable ones apart; "
         f"at most {MAX_REPS:,}",
-    )
-
-
-def _add_variant_options(p: argparse._ArgumentGroup) -> None:
-    """Add the RD variants and the marks option (defaults: the specification)."""
-    p.add_argument(
-        "--penalty-mode",
-        default="edge",
-        choices=["edge", "crossing"],
-        help="rd: every edge meeting an unresolved disk pays its penalty (edge, default), or "
-        "each crossing of a disk pays it once (crossing: an edge pays it per end outside "
-        "the disk, times the factor)",
-    )
-    p.add_argument(
-        "--disambiguate-at",
-        default="vertex",
-        choices=["vertex", "contact"],
-        help="rd: sense from the last vertex before the disk (vertex, default), or at the "
-        "disk's first point on the edge, walking back to the vertex when it is true (contact)",
-    )
-    p.add_argument(
-        "--marks",
-        default="sampled",
-        choices=["sampled", "mean"],
-        help="sensor marks drawn from the Beta laws (sampled, default) or set to their means "
-        "(mean: a_T/(a_T+b_T) for true, a_F/(a_F+b_F) for false obstacles)",
     )
 
 
