@@ -350,19 +350,3 @@ def test_too_many_runs_are_refused_before_any_work(lattice, mixed, monkeypatch):
     monkeypatch.setattr(od, "MAX_RUNS", 5)
     with pytest.raises(InvalidParameterError, match="2 pairs x 3 realizations is 6 runs"):
         od_matrix(lattice, mixed, [_node(50, 100), _node(20, 100)], [_node(50, 1)], reps=3)
-
-
-def test_workers_get_read_only_arrays_back(agua):
-    """Plain pickling makes arrays writeable: the compiled kernels would fall back to the JIT."""
-    import pickle
-
-    from oopgis.experiment import od
-
-    sc = agua.scenario
-    job = od._Job(sc, agua.composition("regular"), np.array([1]), np.array([2]), 0,
-                  ODOptions())  # fmt: skip
-    back = pickle.loads(od._dumps(job))
-    assert not back.scenario.network.xy.flags.writeable
-    assert not back.scenario.network.length.flags.writeable
-    assert back.sources.flags.writeable  # writeable arrays stay writeable
-    np.testing.assert_array_equal(back.scenario.network.xy, sc.network.xy)

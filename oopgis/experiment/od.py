@@ -10,10 +10,8 @@ with that source and target, bit for bit; only the field and its incidence are s
 from __future__ import annotations
 
 import dataclasses
-import io
 import math
 import os
-import pickle
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
@@ -419,38 +417,17 @@ def _run_reps(job: _Job, start: int, stop: int) -> tuple[np.ndarray, np.ndarray]
 _WORKER_JOB: _Job | None = None
 
 
-class _FlagPickler(pickle.Pickler):
-    """A pickler that keeps read-only arrays read-only (plain pickling makes them writeable).
+def _init_od_worker(job: _Job, parent: int) -> None:
+    """Process-pool initializer: keep the job; ignore Ctrl-C (the parent stops the pool).
 
-    The network's and window's arrays are read-only, and the ahead-of-time kernels were built
-    for exactly those argument types: writeable copies would send every call of a worker to
-    numba's JIT, compiling in each worker (``oopgis._kernels``).
+    The job comes as the pool's own initializer argument, as every oopgis pool's does. Its
+    arrays arrive writeable, which the ahead-of-time kernels take (``oopgis._kernels``).
     """
-
-    def reducer_override(self, obj: Any) -> Any:
-        if type(obj) is np.ndarray and not obj.flags.writeable:
-            return _read_only, (np.array(obj),)
-        return NotImplemented
-
-
-def _read_only(a: np.ndarray) -> np.ndarray:
-    a.setflags(write=False)
-    return a
-
-
-def _dumps(job: _Job) -> bytes:
-    buf = io.BytesIO()
-    _FlagPickler(buf, protocol=pickle.HIGHEST_PROTOCOL).dump(job)
-    return buf.getvalue()
-
-
-def _init_od_worker(data: bytes, parent: int) -> None:
-    """Process-pool initializer: keep the job; ignore Ctrl-C (the parent stops the pool)."""
     from .runner import _init_worker
 
     global _WORKER_JOB
     _init_worker(None, None, parent)
-    _WORKER_JOB = pickle.loads(data)  # noqa: S301 - our own job, from the parent process
+    _WORKER_JOB = job
 
 
 def _worker_reps(start: int, stop: int) -> tuple[int, np.ndarray, np.ndarray]:
@@ -478,7 +455,7 @@ def _run_all(job: _Job, reps: int, workers: int, progress: Any) -> tuple[np.ndar
             max_workers=workers,
             mp_context=mp.get_context("spawn"),
             initializer=_init_od_worker,
-            initargs=(_dumps(job), os.getpid()),
+            initargs=(job, os.getpid()),
         )
     done = 0
     try:
