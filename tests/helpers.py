@@ -494,3 +494,72 @@ def run_desktop(script: Path, env: dict[str, str], log_file: Path, *, timeout: f
             with contextlib.suppress(ProcessLookupError):
                 os.killpg(proc.pid, signal.SIGKILL)
             proc.wait()
+
+
+#: A QGIS script that runs one algorithm and presses Cancel (from another thread, as a user
+#: would while QGIS waits) once it reports progress; it prints RESULT, ELAPSED and ALIVE (the
+#: pids whose command line still holds ``{marker}``). ``{call}`` is the ``processing.run``
+#: algorithm id and parameters, written with ``sys.argv[2:]`` for the paths given.
+_CANCEL_SCRIPT = r"""
+import os, sys, threading, time
+from pathlib import Path
+from qgis.core import QgsApplication, QgsProcessingException, QgsProcessingFeedback
+app = QgsApplication([], False)
+app.initQgis()
+sys.path[:0] = ["/usr/share/qgis/python/plugins", sys.argv[1]]
+from processing.core.Processing import Processing
+Processing.initialize()
+import processing
+from oopgis_qgis.provider import OopgisProvider
+PROVIDER = OopgisProvider()  # referenced: QGIS does not keep the Python object alive
+QgsApplication.processingRegistry().addProvider(PROVIDER)
+
+class Cancel(QgsProcessingFeedback):
+    def __init__(self):
+        super().__init__()
+        threading.Thread(target=self.watch, daemon=True).start()
+    def watch(self):
+        while self.progress() <= 0:
+            time.sleep(0.05)
+        self.cancel()
+
+def alive():
+    found = []
+    for pid in filter(str.isdigit, os.listdir("/proc")):
+        try:
+            if MARKER in Path(f"/proc/{pid}/cmdline").read_bytes():
+                found.append(pid)
+        except OSError:
+            pass
+    return found
+
+start = time.time()
+try:
+    processing.run(CALL, feedback=Cancel())
+    print("RESULT finished")
+except QgsProcessingException as exc:
+    print("RESULT", exc)
+print("ELAPSED", time.time() - start)
+print("ALIVE", alive())
+"""
+
+
+def run_cancelled(env: dict, folder: Path, plugin: Path, marker: str, call: str,
+                  *paths: Path) -> dict[str, str]:  # fmt: skip
+    """Run :data:`_CANCEL_SCRIPT` in QGIS's Python; return its RESULT/ELAPSED/ALIVE lines.
+
+    ``call`` is the source of ``processing.run``'s first arguments (``"'oopgis:x', {...}"``);
+    ``paths`` become ``sys.argv[2:]``.
+    """
+    python = "/usr/bin/python3"
+    probe = subprocess.run([python, "-c", "import qgis.core"], env=env, capture_output=True)
+    if probe.returncode != 0:
+        skip_or_fail("python3-qgis is not importable by /usr/bin/python3")
+    script = folder / "cancel.py"
+    text = _CANCEL_SCRIPT.replace("MARKER", repr(marker.encode())).replace("CALL", call)
+    script.write_text(text)
+    done = subprocess.run([python, str(script), str(plugin), *map(str, paths)], env=env,
+                          capture_output=True, text=True, timeout=180)  # fmt: skip
+    lines = dict(line.split(" ", 1) for line in done.stdout.splitlines() if " " in line)
+    lines["output"] = done.stdout + done.stderr
+    return lines

@@ -13,7 +13,7 @@ import subprocess
 
 import pyogrio
 import pytest
-from helpers import QGIS_PROCESS, data_file, oopgis_json, run_oopgis, skip_or_fail
+from helpers import QGIS_PROCESS, data_file, oopgis_json, run_cancelled, run_oopgis
 from test_qgis_plugin import END, START, _point, qgis_run, streets  # noqa: F401 (fixture)
 
 #: every test here starts QGIS (qgis_process)
@@ -198,66 +198,15 @@ def test_bad_parameters_are_refused_before_running(qgis, alg, params, message):
     assert "oopgis optimize" not in text and "oopgis compare" not in text  # never ran
 
 
-CANCEL_SCRIPT = r"""
-import os, sys, threading, time
-from pathlib import Path
-from qgis.core import QgsApplication, QgsProcessingException, QgsProcessingFeedback
-app = QgsApplication([], False)
-app.initQgis()
-sys.path[:0] = ["/usr/share/qgis/python/plugins", sys.argv[1]]
-from processing.core.Processing import Processing
-Processing.initialize()
-import processing
-from oopgis_qgis.provider import OopgisProvider
-PROVIDER = OopgisProvider()  # referenced: QGIS does not keep the Python object alive
-QgsApplication.processingRegistry().addProvider(PROVIDER)
-
-class Cancel(QgsProcessingFeedback):
-    # a user pressing Cancel once the search's progress shows (from another thread)
-    def __init__(self):
-        super().__init__()
-        threading.Thread(target=self.watch, daemon=True).start()
-    def watch(self):
-        while self.progress() <= 0:
-            time.sleep(0.05)
-        self.cancel()
-
-def alive():
-    found = []
-    for pid in filter(str.isdigit, os.listdir("/proc")):
-        try:
-            if b"--trials=100000" in Path(f"/proc/{pid}/cmdline").read_bytes():
-                found.append(pid)
-        except OSError:
-            pass
-    return found
-
-start = time.time()
-try:
-    processing.run("oopgis:optimize_placement", {
-        "PATTERN": "strauss", "N": 10, "SEARCH": "d=1:15 gamma=0:1", "TRIALS": 100000,
-        "BATCH": 2, "OUTPUT_OBSTACLES": sys.argv[2]}, feedback=Cancel())
-    print("RESULT finished")
-except QgsProcessingException as exc:
-    print("RESULT", exc)
-print("ELAPSED", time.time() - start)
-print("ALIVE", alive())
-"""
-
-
 def test_cancelling_optimize_stops_the_search(qgis, tmp_path, plugin_path):
     """Cancel at the first progress line of a search of 100000 candidates: the child ends."""
-    python = "/usr/bin/python3"
-    probe = subprocess.run([python, "-c", "import qgis.core"], env=qgis, capture_output=True)
-    if probe.returncode != 0:
-        skip_or_fail("python3-qgis is not importable by /usr/bin/python3")
-    script = tmp_path / "cancel.py"
-    script.write_text(CANCEL_SCRIPT)
     out = tmp_path / "cancelled.gpkg"
-    done = subprocess.run([python, str(script), str(plugin_path), str(out)], env=qgis,
-                          capture_output=True, text=True, timeout=180)  # fmt: skip
-    lines = dict(line.split(" ", 1) for line in done.stdout.splitlines() if " " in line)
-    assert lines.get("RESULT", "").startswith("Cancelled"), done.stdout + done.stderr
+    call = (
+        "'oopgis:optimize_placement', {'PATTERN': 'strauss', 'N': 10, 'SEARCH': "
+        "'d=1:15 gamma=0:1', 'TRIALS': 100000, 'BATCH': 2, 'OUTPUT_OBSTACLES': sys.argv[2]}"
+    )
+    lines = run_cancelled(qgis, tmp_path, plugin_path, "--trials=100000", call, out)
+    assert lines.get("RESULT", "").startswith("Cancelled"), lines["output"]
     assert float(lines["ELAPSED"]) < 60  # 100000 candidates take far longer
     assert lines["ALIVE"] == "[]"
     assert not out.exists()

@@ -21,7 +21,7 @@ from pathlib import Path
 import pyogrio
 import pytest
 import shapely
-from helpers import OOPGIS, QGIS_PROCESS, data_file, oopgis_json, run_oopgis
+from helpers import OOPGIS, QGIS_PROCESS, data_file, oopgis_json, run_cancelled, run_oopgis
 
 #: every test here starts QGIS (qgis_process) at least once
 pytestmark = [pytest.mark.slow, pytest.mark.qgis]
@@ -372,71 +372,15 @@ def test_failing_oopgis_reports_its_error_line_once(qgis, tmp_path, streets):
     assert not (tmp_path / "r.gpkg").exists()
 
 
-CANCEL_SCRIPT = r"""
-import os, sys, time
-from pathlib import Path
-from qgis.core import QgsApplication, QgsProcessingException, QgsProcessingFeedback
-app = QgsApplication([], False)
-app.initQgis()
-sys.path[:0] = ["/usr/share/qgis/python/plugins", sys.argv[1]]
-from processing.core.Processing import Processing
-Processing.initialize()
-import processing
-from oopgis_qgis.provider import OopgisProvider
-PROVIDER = OopgisProvider()
-QgsApplication.processingRegistry().addProvider(PROVIDER)
-
-import threading
-
-class Cancel(QgsProcessingFeedback):
-    # as a user pressing Cancel once progress shows: from another thread, while QGIS waits
-    def __init__(self):
-        super().__init__()
-        threading.Thread(target=self.watch, daemon=True).start()
-    def watch(self):
-        while self.progress() <= 0:
-            time.sleep(0.05)
-        self.cancel()
-
-def alive():
-    found = []
-    for pid in filter(str.isdigit, os.listdir("/proc")):
-        try:
-            if b"--reps=100000" in Path(f"/proc/{pid}/cmdline").read_bytes():
-                found.append(pid)
-        except OSError:
-            pass
-    return found
-
-start = time.time()
-try:
-    processing.run("oopgis:what_if", {
-        "INPUT": sys.argv[2], "RADIUS": 40, "COST": 60, "N_TRUE": 15, "N_FALSE": 15,
-        "ON_NETWORK": True, "SEED": 2, "REPS": 100000, "OUTPUT": sys.argv[3]}, feedback=Cancel())
-    print("RESULT finished")
-except QgsProcessingException as exc:
-    print("RESULT", exc)
-print("ELAPSED", time.time() - start)
-print("ALIVE", alive())
-"""
-
-
 def test_cancelling_what_if_kills_the_process(qgis, tmp_path, streets, plugin_path):
     """In QGIS's own interpreter: cancel at the first progress report of a long what-if."""
-    python = "/usr/bin/python3"
-    probe = subprocess.run([python, "-c", "import qgis.core"], env=qgis, capture_output=True)
-    if probe.returncode != 0:
-        msg = "python3-qgis is not importable by /usr/bin/python3"
-        if os.environ.get("CI"):
-            pytest.fail(msg)
-        pytest.skip(msg)
-    script = tmp_path / "cancel.py"
-    script.write_text(CANCEL_SCRIPT)
     out = tmp_path / "cancelled.gpkg"
-    done = subprocess.run([python, str(script), str(plugin_path), str(streets), str(out)],
-                          env=qgis, capture_output=True, text=True, timeout=120)  # fmt: skip
-    lines = dict(line.split(" ", 1) for line in done.stdout.splitlines() if " " in line)
-    assert lines.get("RESULT", "").startswith("Cancelled"), done.stdout + done.stderr
+    call = (
+        "'oopgis:what_if', {'INPUT': sys.argv[2], 'RADIUS': 40, 'COST': 60, 'N_TRUE': 15, "
+        "'N_FALSE': 15, 'ON_NETWORK': True, 'SEED': 2, 'REPS': 100000, 'OUTPUT': sys.argv[3]}"
+    )
+    lines = run_cancelled(qgis, tmp_path, plugin_path, "--reps=100000", call, streets, out)
+    assert lines.get("RESULT", "").startswith("Cancelled"), lines["output"]
     assert float(lines["ELAPSED"]) < 30  # 100000 realizations take far longer
     assert lines["ALIVE"] == "[]"
     assert not out.exists()
