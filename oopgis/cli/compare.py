@@ -20,11 +20,9 @@ from ._common import (
     release_notes,
     same_file,
 )
+from .run_options import MAX_REPS
 
 __all__ = ["add_parser", "run"]
-
-#: Upper bound of ``--reps`` (as ``oopgis route``'s): each run's row is kept in memory.
-MAX_REPS = 100_000
 
 #: Suffixes of ``--table``.
 _TABLE_SUFFIXES = (".csv", ".json", ".parquet")

@@ -22,12 +22,9 @@ from ._common import (
     sensor_from,
 )
 from .network_options import add_lattice_options, add_real_options, input_files, scenario_from_args
-from .run_options import add_obstacle_options, add_policy_options
+from .run_options import MAX_REPS, add_obstacle_options, add_policy_options
 
 __all__ = ["add_parser", "run"]
-
-#: Upper bound of ``--reps`` (as ``oopgis route``'s): every run's row is kept in memory.
-MAX_REPS = 100_000
 
 #: Suffixes of ``--table``.
 _TABLE_SUFFIXES = (".csv", ".json", ".parquet")

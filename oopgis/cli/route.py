@@ -21,13 +21,10 @@ from ._common import (
     sensor_from,
 )
 from .network_options import add_lattice_options, add_real_options, input_files, scenario_from_args
-from .run_options import add_obstacle_options, add_policy_options
+from .run_options import MAX_REPS, add_obstacle_options, add_policy_options
 
 __all__ = ["add_parser", "run"]
 
-#: Upper bound of ``--reps``: its rows are kept in memory (about 1 KiB each, with the statistics
-#: computed at the end); larger studies belong to ``oopgis sweep``, which streams rows to disk.
-MAX_REPS = 100_000
 
 # -- parser ----------------------------------------------------------------------------------------
 

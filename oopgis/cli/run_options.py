@@ -7,7 +7,12 @@ from pathlib import Path
 
 from ._common import add_pattern_options
 
-__all__ = ["add_obstacle_options", "add_policy_options", "add_variant_options"]
+__all__ = ["MAX_REPS", "add_obstacle_options", "add_policy_options", "add_variant_options"]
+
+#: Upper bound of ``--reps`` of route, compare and od: their rows are kept in memory (about
+#: 1 KiB each, with the statistics computed at the end); larger studies belong to
+#: ``oopgis sweep``, which streams rows to disk.
+MAX_REPS = 100_000
 
 
 def add_obstacle_options(r: argparse.ArgumentParser) -> argparse._ArgumentGroup:
